@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(jointblocks VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# Every executable of the project lands in build/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(JB_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+option(JB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(JB_BUILD_TESTS "Build the tests" ON)
+option(JB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_library(jb_warnings INTERFACE)
+target_compile_options(jb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(JB_WARNINGS_AS_ERRORS)
+  target_compile_options(jb_warnings INTERFACE -Werror)
+endif()
+if(JB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
+find_package(CLI11 REQUIRED)
+find_package(tinyxml2 REQUIRED)
+
+# Bullet's config exports relative paths and plain library names; wrap them in one target whose
+# headers are SYSTEM (they warn under -Wextra) and whose scalar is double.
+add_library(jb_bullet INTERFACE)
+target_include_directories(jb_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_compile_definitions(jb_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+target_link_directories(jb_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
+target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(JB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,29 @@
+// jb: the jointblocks command line.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "robot_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointblocks: an IEC 61499 function-block runtime and distributable joint modules"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  jb::cli::add_robot_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, exit code 2, for any malformed command line.
+    std::string what = e.what();
+    if (what == "A subcommand is required" && argc > 1) {
+      // CLI11 says only that; name what was not understood.
+      what = std::string("unknown command '") + argv[argc - 1] + "'";
+    }
+    std::cerr << "jb: " << what << " (see --help)\n";
+    return 2;
+  }
+  return exit_code;
+}

@@ -1,0 +1,69 @@
+// Whole-chain functions that run the per-joint steps in order, as the joint modules would,
+// for tests, tools and benchmarks. The cycle functions (dp_*, inverse_dynamics) take caller-owned
+// workspaces and spans and do not allocate.
+#pragma once
+
+#include <array>
+#include <span>
+
+#include "jointblocks/robot/dynamics_steps.hpp"
+#include "jointblocks/robot/kinematics_steps.hpp"
+
+namespace jb {
+
+inline constexpr int kMaxJoints = 32;
+
+/// How the M forward iterations of the inverse kinematics are run.
+enum class IterationMode : std::uint8_t {
+  Ring,    ///< the paper: M forward passes, joint n returning eps_n to joint 1 each time
+  Folded,  ///< one pass from S_M xref (same numbers to round-off, 1/M of the messages)
+};
+
+struct DpOptions {
+  int iterations = 20;  ///< M
+  DampingParams damping;
+  IterationMode mode = IterationMode::Folded;
+};
+
+/// Scratch state of one DP solve: what each joint keeps, and what joint 1 ends the backward
+/// phase with.
+struct DpWorkspace {
+  std::array<JointKinematics, kMaxJoints> joints;
+  Pose base_to_tip;        ///< 0T_n
+  Mat6 V1 = Mat6::Identity();
+};
+
+/// 0T_n(q).
+Pose forward_kinematics(const Chain& chain, std::span<const double> q);
+
+/// The pose of every frame F_1..F_n in F_0 (out must have chain.size() entries).
+void frame_poses(const Chain& chain, std::span<const double> q, std::span<Pose> out);
+
+/// Geometric Jacobian at the flange point in F_0 (6 x n), columns from the backward phase.
+Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Chain& chain, std::span<const double> q);
+
+/// Backward phase, joint n down to 1.
+void dp_backward(const Chain& chain, std::span<const double> q, const DampingParams& damping,
+                 DpWorkspace& ws);
+
+/// Forward phase(s) after dp_backward: qdot for the reference twist xref (in F_0).
+/// Returns the final residual xref - J qdot in F_0.
+Twist dp_forward(const Chain& chain, const DpWorkspace& ws, const Twist& xref, int iterations,
+                 IterationMode mode, std::span<double> qdot);
+
+/// Backward and forward phases: joint rates for xref. Returns the residual in F_0.
+Twist dp_solve(const Chain& chain, std::span<const double> q, const Twist& xref,
+               const DpOptions& options, std::span<double> qdot, DpWorkspace& ws);
+
+/// Joint torques (forces for prismatic joints) by recursive Newton-Euler, gravity g in F_0.
+void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<const double> qd,
+                      std::span<const double> qdd, const Vec3& gravity, std::span<double> tau,
+                      const Wrench& tip_wrench = {});
+
+/// The joint-space mass matrix, one RNE per column (tests and tools; allocates).
+Eigen::MatrixXd mass_matrix(const Chain& chain, std::span<const double> q);
+
+/// Potential energy of the chain in gravity g (tests: tau_gravity = dU/dq).
+double potential_energy(const Chain& chain, std::span<const double> q, const Vec3& gravity);
+
+}  // namespace jb

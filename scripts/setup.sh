@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian package jointblocks needs to build, test and run its demo.
+# Idempotent: does nothing (no apt-get update, no install) when all packages are present.
+set -euo pipefail
+
+required=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev            # fixed-size linear algebra for the robot core
+  libbullet-dev            # Featherstone btMultiBody: the simulator and a dynamics oracle
+  liburdfdom-dev           # URDF parsing
+  libtinyxml2-dev          # IEC 61499 XML loading
+  libfastrtps-dev libfastcdr-dev  # Fast DDS transport between devices
+  libcli11-dev libspdlog-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox              # plots of the demo
+)
+# Optional: an independent dynamics engine used only by the benchmarks and an extra oracle test.
+optional=(libdart-dev)
+
+missing=()
+for p in "${required[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+want_optional=${JB_WITH_DART:-1}
+if [ "$want_optional" = 1 ]; then
+  for p in "${optional[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+fi
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+sudo_cmd=""
+if [ "$(id -u)" != 0 ]; then sudo_cmd="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo_cmd apt-get update -qq
+$sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"

@@ -1,0 +1,108 @@
+// RNE against an independent dynamics engine: the same chain built as a Bullet btMultiBody
+// (Featherstone's articulated-body algorithm). Torques computed by RNE for a requested
+// acceleration, applied in Bullet, must produce that acceleration.
+#include <gtest/gtest.h>
+
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/sim/bullet_arm.hpp"
+#include "test_chains.hpp"
+
+namespace jb {
+namespace {
+
+struct Arm {
+  const char* name;
+  std::string path;
+  std::string tip;
+};
+
+class BulletOracle : public ::testing::TestWithParam<int> {};
+
+const std::vector<Arm>& arms() {
+  static const std::vector<Arm> a = {
+      {"scara (URDF)", test::examples("robots/scara.urdf"), ""},
+      {"scara (DH)", test::examples("robots/scara_dh.csv"), ""},
+      {"kuka iiwa", test::shared("robots/kuka_iiwa/model.urdf"), ""},
+      {"franka panda", test::shared("robots/franka_panda/panda.urdf"), "panda_hand"},
+  };
+  return a;
+}
+
+TEST_P(BulletOracle, FlangePoseAgreesWithForwardKinematics) {
+  const Arm& arm = arms()[GetParam()];
+  const auto c = load_robot(arm.path, "", arm.tip);
+  ASSERT_TRUE(c) << c.error().message;
+  auto sim = BulletArm::create(*c);
+  ASSERT_TRUE(sim) << sim.error().message;
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 10; ++trial) {
+    auto q = test::random_vector(c->size(), rng, 1.5);
+    (*sim)->set_state(q, std::vector<double>(c->size(), 0.0));
+    const Pose a = (*sim)->flange_pose(), b = forward_kinematics(*c, q);
+    EXPECT_LT((a.matrix() - b.matrix()).cwiseAbs().maxCoeff(), 1e-12) << arm.name;
+  }
+}
+
+TEST_P(BulletOracle, RneTorquesProduceTheRequestedAccelerations) {
+  const Arm& arm = arms()[GetParam()];
+  const auto c = load_robot(arm.path, "", arm.tip);
+  ASSERT_TRUE(c) << c.error().message;
+  const double dt = 1e-3;
+  auto sim = BulletArm::create(*c, BulletArmOptions{Vec3(0, 0, -9.81), dt});
+  ASSERT_TRUE(sim) << sim.error().message;
+  std::mt19937 rng(22);
+  const int n = c->size();
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto q = test::random_vector(n, rng, 1.5);
+    const auto qd = test::random_vector(n, rng, 2.0);
+    const auto qdd = test::random_vector(n, rng, 5.0);
+    std::vector<double> tau(n);
+    inverse_dynamics(*c, q, qd, qdd, Vec3(0, 0, -9.81), tau);
+    (*sim)->set_state(q, qd);
+    (*sim)->set_torques(tau);
+    (*sim)->step();
+    std::vector<double> q1(n), qd1(n);
+    (*sim)->get_state(q1, qd1);
+    for (int i = 0; i < n; ++i) {
+      // Semi-implicit Euler: qd1 = qd + dt * qdd(q, qd, tau).
+      const double qdd_bullet = (qd1[i] - qd[i]) / dt;
+      EXPECT_NEAR(qdd_bullet, qdd[i], 1e-6 * std::max(1.0, std::abs(qdd[i])))
+          << arm.name << " joint " << i + 1 << " trial " << trial;
+    }
+  }
+}
+
+TEST_P(BulletOracle, GravityAloneMatchesZeroAccelerationTorques) {
+  const Arm& arm = arms()[GetParam()];
+  const auto c = load_robot(arm.path, "", arm.tip);
+  ASSERT_TRUE(c);
+  auto sim = BulletArm::create(*c);
+  ASSERT_TRUE(sim);
+  const int n = c->size();
+  std::mt19937 rng(23);
+  const auto q = test::random_vector(n, rng, 1.5);
+  const std::vector<double> zero(n, 0.0);
+  std::vector<double> tau(n);
+  inverse_dynamics(*c, q, zero, zero, Vec3(0, 0, -9.81), tau);
+  (*sim)->set_state(q, zero);
+  (*sim)->set_torques(tau);
+  (*sim)->step();
+  std::vector<double> q1(n), qd1(n);
+  (*sim)->get_state(q1, qd1);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(qd1[i], 0.0, 1e-10) << arm.name << " joint " << i + 1;
+}
+
+INSTANTIATE_TEST_SUITE_P(Arms, BulletOracle, ::testing::Range(0, 4));
+
+TEST(BulletArm, RejectsAMasslessLink) {
+  Chain c;
+  c.joints.push_back(joint_from_dh(JointType::Revolute, {}, LinkInertial{}));
+  c.joint_names.push_back("ghost");
+  const auto sim = BulletArm::create(c);
+  ASSERT_FALSE(sim);
+  EXPECT_NE(sim.error().message.find("'ghost'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace jb

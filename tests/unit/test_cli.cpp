@@ -1,0 +1,112 @@
+// `jb robot` from the outside: real processes, their JSON, their exit codes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <algorithm>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "test_chains.hpp"
+
+namespace jb {
+namespace {
+
+struct CommandResult {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CommandResult run(const std::string& args) {
+  const std::string cmd = std::string(JB_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<double> numbers_after(const std::string& json, const std::string& key) {
+  const auto pos = json.find("\"" + key + "\": [");
+  EXPECT_NE(pos, std::string::npos) << json;
+  if (pos == std::string::npos) return {};
+  const auto end = json.find(']', pos);
+  std::vector<double> out;
+  std::string body = json.substr(pos + key.size() + 5, end - pos - key.size() - 5);
+  std::stringstream ss(body);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(std::stod(cell));
+  return out;
+}
+
+const std::string kScara = test::examples("robots/scara.urdf");
+
+TEST(Cli, InverseDynamicsJsonEqualsTheLibrary) {
+  const CommandResult r = run("robot id " + kScara + " --q 0.1,0.2,0.3,0.2 --qd 1,0,0,0 --qdd 0,1,0,0 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto tau = numbers_after(r.out, "tau");
+  const auto c = load_robot(kScara);
+  std::vector<double> ref(4);
+  inverse_dynamics(*c, std::vector<double>{0.1, 0.2, 0.3, 0.2}, std::vector<double>{1, 0, 0, 0},
+                   std::vector<double>{0, 1, 0, 0}, Vec3(0, 0, -9.81), ref);
+  ASSERT_EQ(tau.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(tau[i], ref[i]);
+}
+
+TEST(Cli, InverseKinematicsAndForwardKinematics) {
+  const CommandResult ik = run("robot ik " + kScara + " --q 0.3,0.4,0,0.2 --xdot 0.1,0,0,0,0,0 --M 20 --json");
+  ASSERT_EQ(ik.code, 0) << ik.out;
+  const auto qdot = numbers_after(ik.out, "qdot");
+  const auto c = load_robot(kScara);
+  const auto J = jacobian(*c, std::vector<double>{0.3, 0.4, 0, 0.2});
+  Eigen::Map<const Eigen::Vector4d> v(qdot.data());
+  EXPECT_NEAR((J * v)(0), 0.1, 1e-12);
+  EXPECT_NEAR((J * v)(1), 0.0, 1e-12);
+
+  const CommandResult fk = run("robot fk " + kScara + " --q 0,0,0,0.24 --json");
+  ASSERT_EQ(fk.code, 0) << fk.out;
+  const auto p = numbers_after(fk.out, "p");
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_NEAR(p[0], 0.8, 1e-15);
+  EXPECT_NEAR(p[2], 0.16, 1e-15);
+}
+
+TEST(Cli, InfoListsTheJoints) {
+  const CommandResult r = run("robot info " + test::shared("robots/franka_panda/panda.urdf") + " --tip panda_hand --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"dof\": 7"), std::string::npos);
+  EXPECT_NE(r.out.find("\"panda_joint7\""), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsWithCode2AndOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"robot id " + kScara + " --q 0.1,0.2", "--q has 2 values; the chain has 4 joints"},
+      {"robot id " + kScara + " --q 0.1,abc,0,0", "--q: 'abc' is not a finite number"},
+      {"robot ik " + kScara + " --q 0,0,0,0 --xdot 1,2", "--xdot has 2 values"},
+      {"robot ik " + kScara + " --q 0,0,0,0 --xdot 1,0,0,0,0,0 --mode spiral", "--mode"},
+      {"robot info /nonexistent.urdf", "/nonexistent.urdf: cannot open the file"},
+      {"robot info " + test::shared("robots/franka_panda/panda.urdf"), "not a chain"},
+      {"robot fk " + kScara, "--q"},
+      {"robot frobnicate", "frobnicate"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+}
+
+TEST(Cli, HelpForEachSubcommand) {
+  for (const char* sub : {"robot info", "robot fk", "robot ik", "robot id"}) {
+    const CommandResult r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+}  // namespace
+}  // namespace jb

@@ -1,0 +1,248 @@
+// The distributed inverse kinematics against references this project did not write: Eigen's
+// complete orthogonal decomposition (least squares / pseudo-inverse) and finite differences.
+#include <gtest/gtest.h>
+
+#include <Eigen/QR>
+#include <numbers>
+
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/robot/joint_transform.hpp"
+#include "test_chains.hpp"
+
+namespace jb {
+namespace {
+
+using test::FrameKind;
+
+Eigen::VectorXd as_vector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+TEST(BellDamping, ShapeOfTheBell) {
+  const DampingParams p{0.5, 0.2};
+  EXPECT_DOUBLE_EQ(bell_damping(0.0, p), 0.25);
+  EXPECT_NEAR(bell_damping(0.1, p), 0.125, 1e-15);
+  EXPECT_EQ(bell_damping(0.2, p), 0.0);
+  EXPECT_EQ(bell_damping(1.0, p), 0.0);
+  for (double s = 0.0; s < 0.2; s += 0.01) EXPECT_GE(bell_damping(s, p), bell_damping(s + 0.01, p));
+  EXPECT_EQ(bell_damping(0.0, DampingParams{0.5, 0.0}), 0.0);  // threshold 0: damping off
+}
+
+TEST(Kinematics, BackwardPhaseEndsWithTheForwardKinematics) {
+  std::mt19937 rng(1);
+  for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
+    const Chain c = test::random_chain(6, kind, rng);
+    const auto q = test::random_vector(6, rng, 2.0);
+    DpWorkspace ws;
+    dp_backward(c, q, {}, ws);
+    // Reference: the product of 4x4 homogeneous matrices, eq. (1).
+    Mat4 T = Mat4::Identity();
+    for (int i = 0; i < 6; ++i) T = T * joint_transform(c.joints[i], q[i]).matrix();
+    EXPECT_LT((ws.base_to_tip.matrix() - T).cwiseAbs().maxCoeff(), 1e-13);
+  }
+}
+
+TEST(Kinematics, DhJointMatchesEquation2) {
+  const DhParameters dh{0.3, 0.2, 0.5, -0.7};
+  const double q = 0.4;
+  const Pose A = joint_transform(joint_from_dh(JointType::Revolute, dh), q);
+  const double t = dh.theta + q, ca = std::cos(dh.alpha), sa = std::sin(dh.alpha);
+  Mat4 ref;
+  ref << std::cos(t), -std::sin(t) * ca, std::sin(t) * sa, dh.a * std::cos(t), std::sin(t),
+      std::cos(t) * ca, -std::cos(t) * sa, dh.a * std::sin(t), 0, sa, ca, dh.d, 0, 0, 0, 1;
+  EXPECT_LT((A.matrix() - ref).cwiseAbs().maxCoeff(), 1e-15);
+  // Prismatic: q adds to d.
+  const Pose B = joint_transform(joint_from_dh(JointType::Prismatic, dh), q);
+  Mat4 ref_b = ref;
+  const double tb = dh.theta;
+  ref_b << std::cos(tb), -std::sin(tb) * ca, std::sin(tb) * sa, dh.a * std::cos(tb), std::sin(tb),
+      std::cos(tb) * ca, -std::cos(tb) * sa, dh.a * std::sin(tb), 0, sa, ca, dh.d + q, 0, 0, 0, 1;
+  EXPECT_LT((B.matrix() - ref_b).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(Kinematics, JacobianColumnsEqualFiniteDifferencesOfForwardKinematics) {
+  std::mt19937 rng(2);
+  for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const int n = 2 + trial % 8;
+      const Chain c = test::random_chain(n, kind, rng);
+      auto q = test::random_vector(n, rng, 2.0);
+      const auto J = jacobian(c, q);
+      const double h = 1e-6;
+      for (int i = 0; i < n; ++i) {
+        auto qp = q, qm = q;
+        qp[i] += h;
+        qm[i] -= h;
+        const Pose Tp = forward_kinematics(c, qp), Tm = forward_kinematics(c, qm);
+        Twist fd;
+        fd.head<3>() = (Tp.p - Tm.p) / (2 * h);
+        fd.tail<3>() = rotation_log(Tp.R * Tm.R.transpose()) / (2 * h);
+        EXPECT_LT((J.col(i) - fd).norm(), 1e-7 * std::max(1.0, fd.norm()))
+            << "chain of " << n << ", column " << i;
+      }
+    }
+  }
+}
+
+// p = 0 and a full column rank: one pass of the DP is the least-squares solution.
+TEST(Kinematics, UndampedDpEqualsLeastSquaresFromCompleteOrthogonalDecomposition) {
+  std::mt19937 rng(3);
+  int checked = 0;
+  for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
+    for (int n = 2; n <= 6; ++n) {
+      for (int trial = 0; trial < 40; ++trial) {
+        const Chain c = test::random_chain(n, kind, rng);
+        const auto q = test::random_vector(n, rng, 3.0);
+        const auto J = jacobian(c, q);
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+        const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
+        if (!(cond < 1e4)) continue;  // nearly singular: both solvers lose digits
+        const Twist x = test::random_twist(rng);
+        const Eigen::VectorXd ls = J.completeOrthogonalDecomposition().solve(x);
+        for (auto mode : {IterationMode::Ring, IterationMode::Folded}) {
+          std::vector<double> qdot(n);
+          DpWorkspace ws;
+          const Twist residual = dp_solve(c, q, x, DpOptions{1, {}, mode}, qdot, ws);
+          EXPECT_LT((as_vector(qdot) - ls).norm(), 1e-9 * std::max(1.0, ls.norm()))
+              << "n = " << n << " trial " << trial;
+          EXPECT_LT((residual - (x - J * as_vector(qdot))).norm(), 1e-12 * (1 + x.norm()));
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 300);
+}
+
+// The DP's pass is linear in its input; so is the pseudo-inverse: more iterations with p = 0
+// change nothing.
+TEST(Kinematics, UndampedIterationsDoNotChangeTheLeastSquaresSolution) {
+  std::mt19937 rng(4);
+  const Chain c = test::random_chain(4, FrameKind::Urdf, rng);
+  const auto q = test::random_vector(4, rng);
+  const Twist x = test::random_twist(rng);
+  DpWorkspace ws;
+  std::vector<double> one(4), many(4);
+  dp_solve(c, q, x, DpOptions{1, {}, IterationMode::Ring}, one, ws);
+  dp_solve(c, q, x, DpOptions{50, {}, IterationMode::Ring}, many, ws);
+  EXPECT_LT((as_vector(one) - as_vector(many)).norm(), 1e-10 * as_vector(one).norm());
+}
+
+// Redundant chains with the bell damping on: the residual after M iterations is V_1^M xref
+// and it shrinks geometrically until it reaches 1e-9 of |xref|.
+TEST(Kinematics, RedundantDampedResidualIsV1PowerMAndConverges) {
+  std::mt19937 rng(5);
+  for (int n = 7; n <= 12; ++n) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Chain c = test::random_chain(n, FrameKind::Urdf, rng, 0.1);
+      const auto q = test::random_vector(n, rng, 3.0);
+      const auto J = jacobian(c, q);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+      if (svd.singularValues()(5) < 1e-2) continue;  // keep xref reachable
+      const Twist x = test::random_twist(rng);
+      const DpOptions base{1, DampingParams{0.3, 0.2}, IterationMode::Ring};
+      DpWorkspace ws;
+      dp_backward(c, q, base.damping, ws);
+      int damped = 0;
+      for (int i = 0; i < n; ++i) damped += ws.joints[i].damping > 0 ? 1 : 0;
+      EXPECT_GT(damped, 0) << "the damping is meant to be active here";
+
+      Mat6 Vm = Mat6::Identity();
+      double previous = x.norm();
+      int reached = -1;
+      for (int M = 1; M <= 4000; ++M) {
+        Vm = ws.V1 * Vm;
+        if (M != 1 && M != 2 && M != 5 && M % 25 != 0) continue;
+        std::vector<double> qdot(n);
+        const Twist r = dp_forward(c, ws, x, M, IterationMode::Ring, qdot);
+        const Twist r_true = x - J * as_vector(qdot);
+        ASSERT_LT((r - r_true).norm(), 1e-9 * x.norm());
+        ASSERT_LT((r - Vm * x).norm(), 1e-9 * x.norm() + 1e-9 * r.norm()) << "M = " << M;
+        EXPECT_LE(r.norm(), previous * (1 + 1e-9)) << "n = " << n << " M = " << M;
+        previous = r.norm();
+        if (r.norm() < 1e-9 * x.norm()) {
+          reached = M;
+          break;
+        }
+      }
+      EXPECT_GT(reached, 0) << "n = " << n << ": residual " << previous << " after 4000 iterations";
+    }
+  }
+}
+
+TEST(Kinematics, RingModeEqualsFoldedModeWithDamping) {
+  std::mt19937 rng(6);
+  const auto scara = load_robot(test::examples("robots/scara.urdf"));
+  ASSERT_TRUE(scara) << scara.error().message;
+  std::vector<Chain> chains = {*scara};
+  for (int n = 3; n <= 9; n += 3) chains.push_back(test::random_chain(n, FrameKind::Urdf, rng));
+  for (const Chain& c : chains) {
+    for (int trial = 0; trial < 10; ++trial) {
+      auto q = test::random_vector(c.size(), rng, 2.0);
+      if (&c == &chains[0]) q[1] = 1e-3 * (trial + 1);  // SCARA near the stretched singularity
+      const Twist x = test::random_twist(rng);
+      for (int M : {1, 2, 20, 100}) {
+        std::vector<double> ring(c.size()), folded(c.size());
+        DpWorkspace ws;
+        const DampingParams d{0.2, 0.1};
+        const Twist r1 = dp_solve(c, q, x, DpOptions{M, d, IterationMode::Ring}, ring, ws);
+        const Twist r2 = dp_solve(c, q, x, DpOptions{M, d, IterationMode::Folded}, folded, ws);
+        const double scale = as_vector(ring).norm();
+        EXPECT_LE((as_vector(ring) - as_vector(folded)).norm(), 1e-12 * scale)
+            << c.name << " M = " << M;
+        EXPECT_LE((r1 - r2).norm(), 1e-12 * std::max(x.norm(), scale));
+      }
+    }
+  }
+}
+
+TEST(Kinematics, DampingBoundsJointRatesAtTheStretchedScaraSingularity) {
+  const auto c = load_robot(test::examples("robots/scara.urdf"));
+  ASSERT_TRUE(c);
+  // Stretched arm (q2 = 0) with a radial velocity request: undamped, the elbow rate diverges.
+  const std::vector<double> q = {0.0, 1e-6, 0.0, 0.24};
+  Twist x = Twist::Zero();
+  x(0) = 0.1;
+  std::vector<double> undamped(4), damped(4);
+  DpWorkspace ws;
+  dp_solve(*c, q, x, DpOptions{20, {}, IterationMode::Folded}, undamped, ws);
+  dp_solve(*c, q, x, DpOptions{20, DampingParams{0.1, 0.05}, IterationMode::Folded}, damped, ws);
+  EXPECT_GT(std::abs(undamped[1]), 1e3);
+  EXPECT_LT(std::abs(damped[1]), 10.0);
+  EXPECT_GT(ws.joints[0].damping + ws.joints[1].damping, 0.0);
+}
+
+TEST(PoseError, ZeroForEqualPosesAndTheRotationVectorOtherwise) {
+  Pose a;
+  a.R = rpy_to_matrix(0.1, -0.4, 2.0);
+  a.p = Vec3(1, 2, 3);
+  EXPECT_LT(pose_error(a, a).norm(), 1e-15);
+  Pose b = a;
+  b.p += Vec3(0.1, -0.2, 0.3);
+  const Vec3 w = Vec3(0.3, -0.2, 0.5);
+  b.R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * a.R;
+  const Twist e = pose_error(a, b);
+  EXPECT_LT((e.head<3>() - Vec3(0.1, -0.2, 0.3)).norm(), 1e-15);
+  EXPECT_LT((e.tail<3>() - w).norm(), 1e-14);
+  // Near pi the rotation vector keeps its length.
+  const Vec3 axis = Vec3(1, 2, -1).normalized();
+  b.R = Eigen::AngleAxisd(std::numbers::pi - 1e-9, axis).toRotationMatrix() * a.R;
+  EXPECT_NEAR(pose_error(a, b).tail<3>().norm(), std::numbers::pi - 1e-9, 1e-12);
+}
+
+TEST(FoldedReference, IsTheGeometricSeries) {
+  std::mt19937 rng(7);
+  Mat6 V = Mat6::Random() * 0.3;
+  const Twist x = test::random_twist(rng);
+  Mat6 S = Mat6::Zero(), P = Mat6::Identity();
+  for (int k = 0; k < 30; ++k) {
+    S += P;
+    P = V * P;
+  }
+  EXPECT_LT((folded_reference(V, x, 30) - S * x).norm(), 1e-13);
+  EXPECT_EQ(folded_reference(V, x, 1), x);
+}
+
+}  // namespace
+}  // namespace jb

@@ -1,0 +1,87 @@
+// The control-cycle math allocates nothing: every per-joint step and the whole-chain cycle
+// functions run under a counting global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/robot/joint_transform.hpp"
+#include "test_chains.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace jb {
+namespace {
+
+class AllocationCounter {
+ public:
+  AllocationCounter() : start_(g_allocations.load()) {}
+  long count() const { return g_allocations.load() - start_; }
+
+ private:
+  long start_;
+};
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  AllocationCounter c;
+  auto* p = new int(3);
+  EXPECT_EQ(c.count(), 1);
+  delete p;
+}
+
+TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {
+  const auto chain = load_robot(test::examples("robots/scara.urdf"));
+  ASSERT_TRUE(chain);
+  const Chain& c = *chain;
+  const std::vector<double> q = {0.3, 0.2, -0.1, 0.24}, qd = {0.1, -0.2, 0.3, 0.01},
+                            qdd = {1, 2, 3, 0.1};
+  std::vector<double> qdot(4), tau(4);
+  DpWorkspace ws;
+  Twist x;
+  x << 0.1, -0.2, 0.0, 0.0, 0.0, 0.1;
+  const DampingParams damping{0.1, 0.05};
+
+  AllocationCounter counter;
+  double sink = 0.0;
+  for (int rep = 0; rep < 10; ++rep) {
+    // The steps one joint module runs.
+    const Pose A = joint_transform(c.joints[3], q[3]);
+    KinematicsBackwardMessage in, out;
+    JointKinematics jk;
+    kinematics_backward_step(c.joints[3], A, damping, in, out, jk);
+    double qd_acc = 0.0;
+    const Twist eps = kinematics_forward_step(jk, x, qd_acc);
+    const Twist s = folded_reference(out.V, x, 100);
+    const Twist e = pose_error(out.tip, Pose::identity());
+    JointDynamics jd;
+    const LinkMotion m = rne_forward_step(c.joints[3], A, qd[3], qdd[3], base_motion(Vec3(0, 0, -9.81)), jd);
+    double t = 0.0;
+    const Wrench w = rne_backward_step(c.joints[3], jd, Wrench{}, t);
+    // The whole chain, ring and folded.
+    dp_solve(c, q, x, DpOptions{20, damping, IterationMode::Ring}, qdot, ws);
+    dp_solve(c, q, x, DpOptions{100, damping, IterationMode::Folded}, qdot, ws);
+    inverse_dynamics(c, q, qd, qdd, Vec3(0, 0, -9.81), tau);
+    sink += eps(0) + s(0) + e(0) + m.dv(0) + w.f(0) + t + qd_acc + forward_kinematics(c, q).p(0);
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace jb
