@@ -23,6 +23,18 @@ jb_test(test_cli unit/test_cli.cpp)
 add_dependencies(test_cli jb)
 target_compile_definitions(test_cli PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 
+# DART: an optional second dynamics oracle (and the benchmarks' reference).
+find_package(DART 6 QUIET COMPONENTS dart)
+if(DART_FOUND)
+  add_library(jb_dart_support INTERFACE)
+  target_include_directories(jb_dart_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(jb_dart_support INTERFACE dart)
+  jb_test(test_dart_oracle unit/test_dart_oracle.cpp)
+  target_link_libraries(test_dart_oracle PRIVATE jb_dart_support)
+else()
+  message(STATUS "DART not found: test_dart_oracle and the DART benchmark are not built")
+endif()
+
 if(JB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,6 +1,7 @@
 #include "jointblocks/robot/algorithms.hpp"
 
 #include <cassert>
+#include <utility>
 #include <vector>
 
 #include "jointblocks/robot/joint_transform.hpp"
@@ -29,32 +30,42 @@ void frame_poses(const Chain& chain, std::span<const double> q, std::span<Pose> 
 void dp_backward(const Chain& chain, std::span<const double> q, const DampingParams& damping,
                  DpWorkspace& ws) {
   const int n = chain.size();
-  KinematicsBackwardMessage msg;  // from LastLink: identity pose, V_(n+1) = I
-  KinematicsBackwardMessage next;
+  // Two messages in turn: the one joint i+1 sent and the one joint i sends.
+  KinematicsBackwardMessage a;  // from LastLink: identity pose, V_(n+1) = I
+  KinematicsBackwardMessage b;
+  KinematicsBackwardMessage* in = &a;
+  KinematicsBackwardMessage* out = &b;
   for (int i = n - 1; i >= 0; --i) {
     const JointModel& j = chain.joints[idx(i)];
-    kinematics_backward_step(j, joint_transform(j, q[idx(i)]), damping, msg, next, ws.joints[idx(i)]);
-    msg = next;
+    kinematics_backward_step(j, joint_transform(j, q[idx(i)]), damping, *in, *out, ws.joints[idx(i)]);
+    std::swap(in, out);
   }
-  ws.base_to_tip = msg.tip;
-  ws.V1 = msg.V;
+  ws.base_to_tip = in->tip;
+  ws.V1 = in->V;
 }
 
-Twist dp_forward(const Chain& chain, const DpWorkspace& ws, const Twist& xref, int iterations,
+Twist dp_forward(const Chain& chain, DpWorkspace& ws, const Twist& xref, int iterations,
                  IterationMode mode, std::span<double> qdot) {
   const int n = chain.size();
-  for (int i = 0; i < n; ++i) qdot[idx(i)] = 0.0;
+  // Rates accumulate in a local array: writes through the span would alias the twists.
+  std::array<double, kMaxJoints> rate{};
   const int passes = mode == IterationMode::Ring ? iterations : 1;
-  const Twist start = mode == IterationMode::Ring ? xref : folded_reference(ws.V1, xref, iterations);
+  if (passes > 2) {
+    for (int i = 0; i < n; ++i) prepare_forward_map(ws.joints[idx(i)]);
+  }
+  const Twist start = mode == IterationMode::Ring
+                          ? xref
+                          : folded_reference_in_base(ws.V1, ws.base_to_tip.R, xref, iterations);
   Twist eps0 = start;
   Twist residual = eps0;
   for (int k = 0; k < passes; ++k) {
     Twist eps = eps0;
-    for (int i = 0; i < n; ++i) eps = kinematics_forward_step(ws.joints[idx(i)], eps, qdot[idx(i)]);
+    for (int i = 0; i < n; ++i) eps = kinematics_forward_step(ws.joints[idx(i)], eps, rate[idx(i)]);
     // Joint n returns eps_n (in F_n); joint 1 rotates it into F_0.
     residual = rotate_twist(ws.base_to_tip.R, eps);
     eps0 = residual;
   }
+  for (int i = 0; i < n; ++i) qdot[idx(i)] = rate[idx(i)];
   if (mode == IterationMode::Folded) {
     // The pass started from S_M xref leaves V_1 S_M xref = S_M xref - xref + V_1^M xref, so the
     // residual against xref itself is V_1^M xref, the same as after M ring passes.
@@ -85,9 +96,9 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Chain& chain, std::span<
 
 void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<const double> qd,
                       std::span<const double> qdd, const Vec3& gravity, std::span<double> tau,
-                      const Wrench& tip_wrench) {
+                      DynamicsWorkspace& ws, const Wrench& tip_wrench) {
   const int n = chain.size();
-  std::array<JointDynamics, kMaxJoints> state;
+  auto& state = ws.joints;
   LinkMotion motion = base_motion(gravity);
   for (int i = 0; i < n; ++i) {
     const JointModel& j = chain.joints[idx(i)];
@@ -98,6 +109,13 @@ void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<c
   for (int i = n - 1; i >= 0; --i) {
     w = rne_backward_step(chain.joints[idx(i)], state[idx(i)], w, tau[idx(i)]);
   }
+}
+
+void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<const double> qd,
+                      std::span<const double> qdd, const Vec3& gravity, std::span<double> tau,
+                      const Wrench& tip_wrench) {
+  thread_local DynamicsWorkspace ws;
+  inverse_dynamics(chain, q, qd, qdd, gravity, tau, ws, tip_wrench);
 }
 
 Eigen::MatrixXd mass_matrix(const Chain& chain, std::span<const double> q) {

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#ifndef JB_DOUBLING_FROM
+#define JB_DOUBLING_FROM 16
+#endif
+
 namespace jb {
 
 double bell_damping(double s, const DampingParams& params) {
@@ -14,13 +18,13 @@ double bell_damping(double s, const DampingParams& params) {
 void kinematics_backward_step(const JointModel& joint, const Pose& A,
                               const DampingParams& damping, const KinematicsBackwardMessage& in,
                               KinematicsBackwardMessage& out, JointKinematics& state) {
-  // (i-1)T_n = A_i * iT_n, and V_(i+1) re-expressed in F_(i-1).
+  // (i-1)T_n = A_i * iT_n.
   out.tip.R.noalias() = A.R * in.tip.R;
   out.tip.p.noalias() = A.R * in.tip.p;
   out.tip.p += A.p;
-  const Mat6 V = rotate_map(A.R, in.V);
+  const Mat3& Rn = out.tip.R;  // F_n -> F_(i-1)
 
-  // Jacobian column of this joint at the flange point, in F_(i-1).
+  // Jacobian column of this joint at the flange point, in F_(i-1), and in F_n where V lives.
   const Vec3 axis = joint.axis();
   if (joint.is_revolute()) {
     state.h.head<3>() = axis.cross(out.tip.p - joint.axis_point());
@@ -29,35 +33,44 @@ void kinematics_backward_step(const JointModel& joint, const Pose& A,
     state.h.head<3>() = axis;
     state.h.tail<3>().setZero();
   }
+  const Twist hn = rotate_twist_back(Rn, state.h);
 
   // g = V h; W = V^T V, so h^T W h = |g|^2 and h^T W = (V^T g)^T: no 6x6 product needed.
-  const Twist g = V * state.h;
+  const Mat6& V = in.V;
+  const Twist g = V * hn;
   const double gg = g.squaredNorm();
   state.s = std::sqrt(gg);
   state.damping = bell_damping(state.s, damping);
   const double denom = state.damping + gg;
+  RowVec6 zeta_n;  // zeta acting on twists in F_n
   if (denom > 0.0) {
-    state.zeta.noalias() = (g.transpose() * V) / denom;
+    zeta_n.noalias() = (g.transpose() * V) / denom;
   } else {
     // p = 0 and a column the downstream joints already cover: this joint cannot contribute.
-    state.zeta.setZero();
+    zeta_n.setZero();
   }
-  // V_i = V (I - h zeta) = V - g zeta.
-  out.V = V;
-  out.V.noalias() -= g * state.zeta;
+  // V_i = V (I - h zeta) = V - g zeta, still in F_n.
+  out.V.noalias() = V - g * zeta_n;
+  // The forward phase hands this joint eps in F_(i-1): zeta there is zeta_n diag(Rn^T, Rn^T).
+  state.zeta = rotate_twist(Rn, zeta_n.transpose()).transpose();
   state.R = A.R;
+  state.has_pass_map = false;
 }
 
-Twist kinematics_forward_step(const JointKinematics& state, const Twist& eps, double& qdot) {
-  const double u = state.zeta.dot(eps);
-  qdot += u;
-  const Twist residual = eps - state.h * u;
-  return rotate_twist_back(state.R, residual);
+void prepare_forward_map(JointKinematics& state) {
+  // pass = diag(R^T, R^T) - (diag(R^T, R^T) h) zeta.
+  const Twist h_local = rotate_twist_back(state.R, state.h);
+  state.pass.setZero();
+  state.pass.topLeftCorner<3, 3>() = state.R.transpose();
+  state.pass.bottomRightCorner<3, 3>() = state.R.transpose();
+  state.pass.noalias() -= h_local * state.zeta;
+  state.has_pass_map = true;
 }
 
-Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations) {
-  // Horner-free sum of the series: the 6x6 matrix powers are never formed, only M-1 products of
-  // V_1 with a vector.
+namespace {
+
+// The series term by term: M-1 products of V_1 with a vector, each waiting for the last.
+Twist folded_reference_by_terms(const Mat6& V1, const Twist& xref, int iterations) {
   Twist term = xref;
   Twist sum = xref;
   for (int k = 1; k < iterations; ++k) {
@@ -66,6 +79,49 @@ Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations) {
     sum += term;
   }
   return sum;
+}
+
+// The series by doubling, bit by bit of M from the top: S_2m x = S_m x + V^m S_m x and
+// S_(2m+1) x = x + V S_2m x, with V^m kept by squaring. About 2 log2(M) 6x6 products, which
+// pipeline well, instead of M dependent matrix-vector products.
+Twist folded_reference_by_doubling(const Mat6& V1, const Twist& xref, int iterations) {
+  int top = 0;
+  while ((iterations >> (top + 1)) != 0) ++top;
+  Twist s = xref;  // S_1 xref
+  Mat6 P = V1;     // V^1
+  for (int bit = top - 1; bit >= 0; --bit) {
+    const bool last = bit == 0;
+    const Twist Ps = P * s;
+    s += Ps;  // S_2m
+    const bool set = ((iterations >> bit) & 1) != 0;
+    if (!last || set) {
+      const Mat6 P2 = P * P;
+      P = P2;
+    }
+    if (set) {
+      const Twist Vs = V1 * s;
+      s = xref + Vs;  // S_2m+1
+      if (!last) {
+        const Mat6 VP = V1 * P;
+        P = VP;
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations) {
+  // Measured crossover of the two (bench_robot, BM_FoldedStart*): the doubling wins from about M = 16 on.
+  constexpr int kDoublingFrom = JB_DOUBLING_FROM;
+  return iterations < kDoublingFrom ? folded_reference_by_terms(V1, xref, iterations)
+                                    : folded_reference_by_doubling(V1, xref, iterations);
+}
+
+Twist folded_reference_in_base(const Mat6& V1_flange, const Mat3& R0n, const Twist& xref,
+                               int iterations) {
+  return rotate_twist(R0n, folded_reference(V1_flange, rotate_twist_back(R0n, xref), iterations));
 }
 
 Twist pose_error(const Pose& actual, const Pose& desired) {

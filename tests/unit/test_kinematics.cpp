@@ -152,7 +152,7 @@ TEST(Kinematics, RedundantDampedResidualIsV1PowerMAndConverges) {
       double previous = x.norm();
       int reached = -1;
       for (int M = 1; M <= 4000; ++M) {
-        Vm = ws.V1 * Vm;
+        Vm = ws.V1_in_base() * Vm;
         if (M != 1 && M != 2 && M != 5 && M % 25 != 0) continue;
         std::vector<double> qdot(n);
         const Twist r = dp_forward(c, ws, x, M, IterationMode::Ring, qdot);
@@ -242,6 +242,14 @@ TEST(FoldedReference, IsTheGeometricSeries) {
   }
   EXPECT_LT((folded_reference(V, x, 30) - S * x).norm(), 1e-13);
   EXPECT_EQ(folded_reference(V, x, 1), x);
+  // Above the crossover the series is summed by doubling: every M up to 300 against the sum.
+  S.setZero();
+  P.setIdentity();
+  for (int M = 1; M <= 300; ++M) {
+    S += P;
+    P = V * P;
+    EXPECT_LT((folded_reference(V, x, M) - S * x).norm(), 1e-13 * (S * x).norm()) << "M = " << M;
+  }
 }
 
 }  // namespace

@@ -30,7 +30,10 @@ struct DpOptions {
 struct DpWorkspace {
   std::array<JointKinematics, kMaxJoints> joints;
   Pose base_to_tip;        ///< 0T_n
-  Mat6 V1 = Mat6::Identity();
+  Mat6 V1 = Mat6::Identity();  ///< V_1, in the flange frame F_n (see KinematicsBackwardMessage)
+
+  /// V_1 re-expressed in F_0: the map from a reference twist to the residual of one pass.
+  Mat6 V1_in_base() const { return rotate_map(base_to_tip.R, V1); }
 };
 
 /// 0T_n(q).
@@ -46,16 +49,27 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Chain& chain, std::span<
 void dp_backward(const Chain& chain, std::span<const double> q, const DampingParams& damping,
                  DpWorkspace& ws);
 
-/// Forward phase(s) after dp_backward: qdot for the reference twist xref (in F_0).
+/// Forward phase(s) after dp_backward: qdot for the reference twist xref (in F_0). Ring mode
+/// with more than two passes first forms each joint's forward map (prepare_forward_map).
 /// Returns the final residual xref - J qdot in F_0.
-Twist dp_forward(const Chain& chain, const DpWorkspace& ws, const Twist& xref, int iterations,
+Twist dp_forward(const Chain& chain, DpWorkspace& ws, const Twist& xref, int iterations,
                  IterationMode mode, std::span<double> qdot);
 
 /// Backward and forward phases: joint rates for xref. Returns the residual in F_0.
 Twist dp_solve(const Chain& chain, std::span<const double> q, const Twist& xref,
                const DpOptions& options, std::span<double> qdot, DpWorkspace& ws);
 
+/// What each joint keeps between the two recursions of one inverse-dynamics solve.
+struct DynamicsWorkspace {
+  std::array<JointDynamics, kMaxJoints> joints;
+};
+
 /// Joint torques (forces for prismatic joints) by recursive Newton-Euler, gravity g in F_0.
+void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<const double> qd,
+                      std::span<const double> qdd, const Vec3& gravity, std::span<double> tau,
+                      DynamicsWorkspace& ws, const Wrench& tip_wrench = {});
+
+/// The same with a per-thread workspace (set up once per thread; no allocation after that).
 void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<const double> qd,
                       std::span<const double> qdd, const Vec3& gravity, std::span<double> tau,
                       const Wrench& tip_wrench = {});

@@ -1,6 +1,8 @@
 // A joint's own transform A_i(q_i), from its own parameters only.
 #pragma once
 
+#include <cmath>
+
 #include "jointblocks/robot/chain.hpp"
 
 namespace jb {
@@ -10,8 +12,9 @@ inline Pose joint_transform(const JointModel& j, double q) {
   Pose out;
   const Mat3& Rb = j.before.R;
   if (j.is_revolute()) {
-    const double c = std::cos(q);
-    const double s = std::sin(q);
+    double s = 0.0;
+    double c = 0.0;
+    ::sincos(q, &s, &c);  // one call for both: the largest cost of a step otherwise
     Mat3 RbZ;  // before.R * Rz(q), column by column
     RbZ.col(0) = c * Rb.col(0) + s * Rb.col(1);
     RbZ.col(1) = c * Rb.col(1) - s * Rb.col(0);

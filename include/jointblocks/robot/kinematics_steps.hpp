@@ -18,8 +18,11 @@ struct DampingParams {
 };
 double bell_damping(double s, const DampingParams& params);
 
-/// What joint i+1 sends to joint i in the backward phase, in F_i:
-/// the flange pose iT_n and V_(i+1). LastLink sends (identity, identity).
+/// What joint i+1 sends to joint i in the backward phase: the flange pose iT_n (in F_i) and
+/// V_(i+1). V travels expressed in the flange frame F_n, not in F_i: every quantity the step
+/// derives from it (||V h||, zeta h, the update) is invariant under that change of frame, and
+/// keeping V in one frame spares each joint the 6x6 rotation Rb V Rb^T (216 multiplications);
+/// the joint rotates its 6-vector h into F_n instead (18). LastLink sends (identity, identity).
 struct KinematicsBackwardMessage {
   Pose tip;
   Mat6 V = Mat6::Identity();
@@ -32,21 +35,42 @@ struct JointKinematics {
   RowVec6 zeta = RowVec6::Zero();
   double s = 0.0;                ///< ||V_(i+1) h||, the damping's argument
   double damping = 0.0;          ///< p_i
+  /// The forward step as one linear map, eps -> diag(R^T, R^T) (I - h zeta) eps, formed by
+  /// prepare_forward_map() when the joint will run many forward steps (ring mode): each is then
+  /// one 6x6 product instead of two rotations and an update.
+  Mat6 pass = Mat6::Identity();
+  bool has_pass_map = false;
 };
 
 /// Backward step of joint i: from A_i(q_i) and joint i+1's message, the message to joint i-1
-/// ((i-1)T_n and V_i in F_(i-1)) and the joint's own state for the forward phase.
+/// ((i-1)T_n in F_(i-1), V_i in F_n) and the joint's own state for the forward phase.
 void kinematics_backward_step(const JointModel& joint, const Pose& A,
                               const DampingParams& damping, const KinematicsBackwardMessage& in,
                               KinematicsBackwardMessage& out, JointKinematics& state);
 
 /// Forward step of joint i: eps arrives in F_(i-1); the joint adds u = zeta eps to its rate and
 /// returns the residual eps - h u rotated into F_i, for joint i+1.
-Twist kinematics_forward_step(const JointKinematics& state, const Twist& eps, double& qdot);
+/// (Inline: the ring mode runs it n M times a cycle.)
+inline Twist kinematics_forward_step(const JointKinematics& state, const Twist& eps, double& qdot) {
+  const double u = state.zeta.dot(eps);
+  qdot += u;
+  if (state.has_pass_map) return state.pass * eps;
+  const Twist residual = eps - state.h * u;
+  return rotate_twist_back(state.R, residual);
+}
+
+/// Forms JointKinematics::pass after the backward step (worth it for more than a few passes).
+void prepare_forward_map(JointKinematics& state);
 
 /// The folded start at joint 1 (beyond the paper): the result of M ring iterations equals one
-/// forward pass started from S_M xref, S_M = I + V_1 + ... + V_1^(M-1). Returns S_M xref.
+/// forward pass started from S_M xref, S_M = I + V_1 + ... + V_1^(M-1). Returns S_M xref
+/// (V_1 and xref in the same frame).
 Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations);
+
+/// The same for twists in F_0 when V_1 is in F_n (as the backward phase leaves it): rotates
+/// xref into F_n, sums the series there and rotates the result back. R0n = 0R_n.
+Twist folded_reference_in_base(const Mat6& V1_flange, const Mat3& R0n, const Twist& xref,
+                               int iterations);
 
 /// Pose error in F_0: [p_des - p; rotation vector of R_des R^T]. Driving the flange with the
 /// twist psi * error closes both position and orientation.

@@ -1,0 +1,43 @@
+// RNE against DART's inverse dynamics (a second independent engine, beside Bullet).
+#include <gtest/gtest.h>
+
+#include "dart_chain.hpp"
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "test_chains.hpp"
+
+namespace jb {
+namespace {
+
+void compare(const Chain& c, std::mt19937& rng, const char* what) {
+  const Vec3 g(0, 0, -9.81);
+  auto skel = test::make_dart_skeleton(c, g);
+  const int n = c.size();
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto q = test::random_vector(n, rng, 2.0);
+    const auto qd = test::random_vector(n, rng, 2.0);
+    const auto qdd = test::random_vector(n, rng, 5.0);
+    std::vector<double> tau(n);
+    inverse_dynamics(c, q, qd, qdd, g, tau);
+    skel->setPositions(Eigen::Map<const Eigen::VectorXd>(q.data(), n));
+    skel->setVelocities(Eigen::Map<const Eigen::VectorXd>(qd.data(), n));
+    skel->setAccelerations(Eigen::Map<const Eigen::VectorXd>(qdd.data(), n));
+    skel->computeInverseDynamics();
+    const Eigen::VectorXd ref = skel->getForces();
+    const Eigen::VectorXd ours = Eigen::Map<const Eigen::VectorXd>(tau.data(), n);
+    EXPECT_LT((ours - ref).norm(), 1e-10 * std::max(1.0, ref.norm())) << what << " trial " << trial;
+  }
+}
+
+TEST(DartOracle, RandomChainsScaraAndSevenDofArms) {
+  std::mt19937 rng(31);
+  for (auto kind : {test::FrameKind::Dh, test::FrameKind::Urdf}) {
+    for (int n = 1; n <= 9; ++n) compare(test::random_chain(n, kind, rng), rng, "random chain");
+  }
+  compare(*load_robot(test::examples("robots/scara.urdf")), rng, "scara");
+  compare(*load_robot(test::shared("robots/kuka_iiwa/model.urdf")), rng, "iiwa");
+  compare(*load_robot(test::shared("robots/franka_panda/panda.urdf"), "", "panda_hand"), rng, "panda");
+}
+
+}  // namespace
+}  // namespace jb
