@@ -13,6 +13,7 @@ required=(
   libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox              # plots of the demo
+  clang-format             # the style check of scripts/test.sh
 )
 # Optional: an independent dynamics engine used only by the benchmarks and an extra oracle test.
 optional=(libdart-dev)

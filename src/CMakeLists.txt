@@ -3,7 +3,6 @@ add_library(jb_robot
   robot/spatial.cpp
   robot/chain.cpp
   robot/kinematics_steps.cpp
-  robot/dynamics_steps.cpp
   robot/algorithms.cpp
   robot/urdf_import.cpp
   robot/dh_table.cpp

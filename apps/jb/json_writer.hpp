@@ -20,10 +20,18 @@ inline std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -51,7 +59,9 @@ class JsonObject {
     return *this;
   }
   JsonObject& number(const std::string& key, double v) { return raw(key, json_number(v)); }
-  JsonObject& string(const std::string& key, const std::string& v) { return raw(key, json_string(v)); }
+  JsonObject& string(const std::string& key, const std::string& v) {
+    return raw(key, json_string(v));
+  }
   JsonObject& array(const std::string& key, std::span<const double> v) {
     return raw(key, json_array(v));
   }

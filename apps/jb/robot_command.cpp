@@ -7,9 +7,9 @@
 #include <sstream>
 #include <vector>
 
-#include "json_writer.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "json_writer.hpp"
 
 namespace jb::cli {
 
@@ -70,7 +70,9 @@ Chain load(const RobotArgs& a) {
   return std::move(chain).value();
 }
 
-std::string type_name(const JointModel& j) { return j.is_revolute() ? "revolute" : "prismatic"; }
+std::string type_name(const JointModel& j) {
+  return j.is_revolute() ? "revolute" : "prismatic";
+}
 
 std::string pose_json(const Pose& T) {
   std::string R = "[";
@@ -123,8 +125,8 @@ void run_info(const RobotArgs& a) {
               << '\n';
     return;
   }
-  std::cout << "robot " << c.name << ": " << c.size() << " joints from '" << c.base_link
-            << "' to '" << c.tip_link << "', moving mass " << total << " kg\n";
+  std::cout << "robot " << c.name << ": " << c.size() << " joints from '" << c.base_link << "' to '"
+            << c.tip_link << "', moving mass " << total << " kg\n";
   for (int i = 0; i < c.size(); ++i) {
     const JointModel& j = c.joints[static_cast<std::size_t>(i)];
     const Vec3 axis = j.axis();
@@ -168,7 +170,8 @@ void run_ik(const RobotArgs& a) {
   const Twist x = Eigen::Map<const Twist>(xdot.data());
   const Twist residual = dp_solve(c, q, x, opt, qdot, *ws);
   std::vector<double> damping;
-  for (int i = 0; i < c.size(); ++i) damping.push_back(ws->joints[static_cast<std::size_t>(i)].damping);
+  for (int i = 0; i < c.size(); ++i)
+    damping.push_back(ws->joints[static_cast<std::size_t>(i)].damping);
   if (a.json) {
     std::cout << JsonObject()
                      .array("qdot", qdot)
@@ -201,7 +204,8 @@ void run_id(const RobotArgs& a) {
 
 void add_robot_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RobotArgs>();
-  CLI::App* robot = app.add_subcommand("robot", "Inspect a robot model (URDF or DH table) and solve");
+  CLI::App* robot =
+      app.add_subcommand("robot", "Inspect a robot model (URDF or DH table) and solve");
   robot->require_subcommand(1);
 
   auto common = [&](CLI::App* sub) {
@@ -228,13 +232,15 @@ void add_robot_command(CLI::App& app, int& exit_code) {
 
   CLI::App* fk = robot->add_subcommand("fk", "flange pose 0T_n for joint positions");
   common(fk);
-  fk->add_option("--q", args->q, "joint positions, base to tip, comma-separated [rad, m]")->required();
+  fk->add_option("--q", args->q, "joint positions, base to tip, comma-separated [rad, m]")
+      ->required();
   fk->callback(wrap(run_fk));
 
   CLI::App* ik = robot->add_subcommand("ik", "one distributed DP solve: joint rates for a twist");
   common(ik);
   ik->add_option("--q", args->q, "joint positions [rad, m]")->required();
-  ik->add_option("--xdot", args->xdot, "flange twist vx,vy,vz,wx,wy,wz in the base frame [m/s, rad/s]")
+  ik->add_option("--xdot", args->xdot,
+                 "flange twist vx,vy,vz,wx,wy,wz in the base frame [m/s, rad/s]")
       ->required();
   ik->add_option("--M", args->iterations, "forward iterations M")->capture_default_str();
   ik->add_option("--lambda", args->lambda, "lambda_max of the bell damping (p = lambda^2 at s = 0)")

@@ -9,7 +9,9 @@
 namespace jb {
 
 namespace {
-std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+std::size_t idx(int i) {
+  return static_cast<std::size_t>(i);
+}
 }  // namespace
 
 Pose forward_kinematics(const Chain& chain, std::span<const double> q) {
@@ -37,7 +39,8 @@ void dp_backward(const Chain& chain, std::span<const double> q, const DampingPar
   KinematicsBackwardMessage* out = &b;
   for (int i = n - 1; i >= 0; --i) {
     const JointModel& j = chain.joints[idx(i)];
-    kinematics_backward_step(j, joint_transform(j, q[idx(i)]), damping, *in, *out, ws.joints[idx(i)]);
+    kinematics_backward_step(j, joint_transform(j, q[idx(i)]), damping, *in, *out,
+                             ws.joints[idx(i)]);
     std::swap(in, out);
   }
   ws.base_to_tip = in->tip;
@@ -89,7 +92,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Chain& chain, std::span<
   Mat3 R0 = Mat3::Identity();
   for (int i = 0; i < n; ++i) {
     J.col(i) = rotate_twist(R0, ws.joints[idx(i)].h);
-    R0 = R0 * ws.joints[idx(i)].R;
+    R0 = R0 * ws.joints[idx(i)].A.R;
   }
   return J;
 }

@@ -96,14 +96,14 @@ std::string check_inertial(const LinkInertial& l) {
 Result<bool> validate_chain(const Chain& chain, const std::string& where) {
   if (chain.joints.empty()) return Error{where + ": the chain has no movable joint"};
   if (chain.size() > kMaxJoints) {
-    return Error{where + ": the chain has " + std::to_string(chain.size()) +
-                 " joints; at most " + std::to_string(kMaxJoints) + " are supported"};
+    return Error{where + ": the chain has " + std::to_string(chain.size()) + " joints; at most " +
+                 std::to_string(kMaxJoints) + " are supported"};
   }
   for (int i = 0; i < chain.size(); ++i) {
     const JointModel& j = chain.joints[static_cast<std::size_t>(i)];
-    const std::string name =
-        i < static_cast<int>(chain.joint_names.size()) ? chain.joint_names[static_cast<std::size_t>(i)]
-                                                        : "#" + std::to_string(i + 1);
+    const std::string name = i < static_cast<int>(chain.joint_names.size())
+                                 ? chain.joint_names[static_cast<std::size_t>(i)]
+                                 : "#" + std::to_string(i + 1);
     const std::string problem = check_inertial(j.link);
     if (!problem.empty()) {
       return Error{where + ": the link moved by joint '" + name + "': " + problem};

@@ -14,8 +14,8 @@ namespace jb {
 namespace {
 
 constexpr std::array<const char*, 20> kColumns = {
-    "joint", "type",  "theta", "d",     "a",     "alpha", "mass",  "com_x",    "com_y",  "com_z",
-    "ixx",   "ixy",   "ixz",   "iyy",   "iyz",   "izz",   "lower", "upper", "velocity", "effort"};
+    "joint", "type", "theta", "d",   "a",   "alpha", "mass",  "com_x", "com_y",    "com_z",
+    "ixx",   "ixy",  "ixz",   "iyy", "iyz", "izz",   "lower", "upper", "velocity", "effort"};
 
 std::string trim(std::string s) {
   const auto b = s.find_first_not_of(" \t\r");

@@ -15,9 +15,9 @@ double bell_damping(double s, const DampingParams& params) {
   return l2 * (0.5 * std::cos(std::numbers::pi * s / params.threshold) + 0.5);
 }
 
-void kinematics_backward_step(const JointModel& joint, const Pose& A,
-                              const DampingParams& damping, const KinematicsBackwardMessage& in,
-                              KinematicsBackwardMessage& out, JointKinematics& state) {
+void kinematics_backward_step(const JointModel& joint, const Pose& A, const DampingParams& damping,
+                              const KinematicsBackwardMessage& in, KinematicsBackwardMessage& out,
+                              JointKinematics& state) {
   // (i-1)T_n = A_i * iT_n.
   out.tip.R.noalias() = A.R * in.tip.R;
   out.tip.p.noalias() = A.R * in.tip.p;
@@ -53,16 +53,16 @@ void kinematics_backward_step(const JointModel& joint, const Pose& A,
   out.V.noalias() = V - g * zeta_n;
   // The forward phase hands this joint eps in F_(i-1): zeta there is zeta_n diag(Rn^T, Rn^T).
   state.zeta = rotate_twist(Rn, zeta_n.transpose()).transpose();
-  state.R = A.R;
+  state.A = A;
   state.has_pass_map = false;
 }
 
 void prepare_forward_map(JointKinematics& state) {
   // pass = diag(R^T, R^T) - (diag(R^T, R^T) h) zeta.
-  const Twist h_local = rotate_twist_back(state.R, state.h);
+  const Twist h_local = rotate_twist_back(state.A.R, state.h);
   state.pass.setZero();
-  state.pass.topLeftCorner<3, 3>() = state.R.transpose();
-  state.pass.bottomRightCorner<3, 3>() = state.R.transpose();
+  state.pass.topLeftCorner<3, 3>() = state.A.R.transpose();
+  state.pass.bottomRightCorner<3, 3>() = state.A.R.transpose();
   state.pass.noalias() -= h_local * state.zeta;
   state.has_pass_map = true;
 }
@@ -113,7 +113,8 @@ Twist folded_reference_by_doubling(const Mat6& V1, const Twist& xref, int iterat
 }  // namespace
 
 Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations) {
-  // Measured crossover of the two (bench_robot, BM_FoldedStart*): the doubling wins from about M = 16 on.
+  // Measured crossover of the two (bench_robot, BM_FoldedStart*): the doubling wins from about M =
+  // 16 on.
   constexpr int kDoublingFrom = JB_DOUBLING_FROM;
   return iterations < kDoublingFrom ? folded_reference_by_terms(V1, xref, iterations)
                                     : folded_reference_by_doubling(V1, xref, iterations);

@@ -5,8 +5,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -79,13 +79,18 @@ void fold_fixed_subtree(const urdf::Link& link, const std::string& skip, Folded&
 
 std::string joint_type_name(int t) {
   switch (t) {
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    default: return "unknown";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    default:
+      return "unknown";
   }
 }
 
-bool is_leaf(const urdf::Link& link) { return link.child_links.empty(); }
+bool is_leaf(const urdf::Link& link) {
+  return link.child_links.empty();
+}
 
 /// urdfdom reads a <mass value="nan"> as 0 without a word: check the numbers of every
 /// <inertial> in the text itself first, which also gives the line.
@@ -104,7 +109,8 @@ std::string check_inertial_numbers(const std::string& xml, const std::string& wh
     while (end && *end == ' ') ++end;
     return end && *end == '\0' && end != text && std::isfinite(v);
   };
-  for (auto* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+  for (auto* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
     const char* name = link->Attribute("name");
     const auto* inertial = link->FirstChildElement("inertial");
     if (!inertial) continue;
@@ -172,9 +178,9 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
     if (leaves.size() != 1) {
       std::string list;
       for (const auto& l : leaves) list += (list.empty() ? "" : ", ") + l;
-      return Error{where + ": the tree below '" + base_name + "' is not a chain: it branches into " +
-                   std::to_string(leaves.size()) + " leaves (" + list +
-                   "); name the tip link (--tip)"};
+      return Error{where + ": the tree below '" + base_name +
+                   "' is not a chain: it branches into " + std::to_string(leaves.size()) +
+                   " leaves (" + list + "); name the tip link (--tip)"};
     }
     tip = model->getLink(leaves.front());
   } else {
@@ -201,8 +207,8 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
   // `pending` maps the current URDF link frame into the frame the next movable joint's origin
   // is expressed in (F_0 before the first movable joint, else the last movable child frame).
   Pose pending = Pose::identity();
-  Folded moving;           // mass properties riding on the current moving link, in its frame
-  std::string moving_link; // the link whose inertial was required
+  Folded moving;            // mass properties riding on the current moving link, in its frame
+  std::string moving_link;  // the link whose inertial was required
   auto finish_link = [&](void) -> Result<bool> {
     if (chain.joints.empty()) return true;  // the base carries it: no dynamics needed
     if (!moving.any) {

@@ -13,8 +13,12 @@ namespace jb {
 
 namespace {
 
-btVector3 to_bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
-Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btVector3 to_bt(const Vec3& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Vec3 from_bt(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
 btQuaternion to_bt_quat(const Mat3& R) {
   const Eigen::Quaterniond q(R);
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
@@ -22,8 +26,8 @@ btQuaternion to_bt_quat(const Mat3& R) {
 
 /// Bullet wants each link's frame at its centre of mass on its principal axes.
 struct ComFrame {
-  Pose pose;                      ///< the COM frame in the link frame F_i
-  Vec3 moments = Vec3::Zero();    ///< principal moments of inertia
+  Pose pose;                    ///< the COM frame in the link frame F_i
+  Vec3 moments = Vec3::Zero();  ///< principal moments of inertia
 };
 
 ComFrame principal_frame(const LinkInertial& link) {
@@ -110,8 +114,12 @@ Result<std::unique_ptr<BulletArm>> BulletArm::create(const Chain& chain,
   return std::unique_ptr<BulletArm>(new BulletArm(std::move(impl)));
 }
 
-int BulletArm::dof() const { return impl_->n; }
-double BulletArm::time_step() const { return impl_->dt; }
+int BulletArm::dof() const {
+  return impl_->n;
+}
+double BulletArm::time_step() const {
+  return impl_->dt;
+}
 
 void BulletArm::set_state(std::span<const double> q, std::span<const double> qd) {
   for (int i = 0; i < impl_->n; ++i) {
@@ -133,7 +141,9 @@ void BulletArm::set_torques(std::span<const double> tau) {
   }
 }
 
-void BulletArm::step() { impl_->world.stepSimulation(impl_->dt, 0); }
+void BulletArm::step() {
+  impl_->world.stepSimulation(impl_->dt, 0);
+}
 
 Pose BulletArm::flange_pose() const {
   const int last = impl_->n - 1;

@@ -9,6 +9,7 @@
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
+#include "jointblocks/robot/kinematics_steps.hpp"
 #ifdef JB_HAVE_DART
 #include "dart_chain.hpp"
 #endif
@@ -18,10 +19,13 @@ namespace {
 
 const Chain& robot(int which) {
   static const Chain scara = *load_robot(std::string(JB_EXAMPLES_DIR) + "/robots/scara.urdf");
-  static const Chain iiwa = *load_robot(std::string(JB_SHARED_DIR) + "/robots/kuka_iiwa/model.urdf");
+  static const Chain iiwa =
+      *load_robot(std::string(JB_SHARED_DIR) + "/robots/kuka_iiwa/model.urdf");
   return which == 0 ? scara : iiwa;
 }
-const char* robot_name(int which) { return which == 0 ? "scara" : "iiwa7"; }
+const char* robot_name(int which) {
+  return which == 0 ? "scara" : "iiwa7";
+}
 
 struct State {
   std::vector<double> q, qd, qdd, qdot, tau;
@@ -105,27 +109,51 @@ void BM_Rne(benchmark::State& st) {
   }
 }
 
-/// One control cycle of the paper's controller: backward phase, pose error and reference
-/// twist, M forward iterations (ring or folded), desired accelerations, RNE.
+/// One control cycle of the paper's controller, run joint by joint with the per-joint steps as
+/// the joint modules run them: GetAngle has given q_i; each joint computes its own A_i(q_i) once
+/// (Kinematics and Dynamics of one joint share it); backward phase; pose error and reference
+/// twist at joint 1; M forward iterations (ring, or folded from S_M xref); desired
+/// accelerations; RNE forward and backward.
 void BM_TorqueCycle(benchmark::State& st) {
   const Chain& c = robot(static_cast<int>(st.range(0)));
+  const int n = c.size();
   const int M = static_cast<int>(st.range(1));
   const auto mode = st.range(2) == 0 ? IterationMode::Ring : IterationMode::Folded;
   st.SetLabel(std::string(robot_name(static_cast<int>(st.range(0)))) + " M=" + std::to_string(M) +
               (mode == IterationMode::Ring ? " ring" : " folded"));
-  State s(c.size());
+  State s(n);
   auto ws = std::make_unique<DpWorkspace>();
+  auto dyn = std::make_unique<DynamicsWorkspace>();
   Pose target = forward_kinematics(c, s.q);
   target.p += Vec3(0.001, -0.001, 0.0005);
   const Vec3 g(0, 0, -9.81);
   const double psi = 50.0, dt = 1e-3;
-  auto dyn = std::make_unique<DynamicsWorkspace>();
+  KinematicsBackwardMessage msg[2];
   for (auto _ : st) {
-    dp_backward(c, s.q, kDamping, *ws);
+    // Backward phase, joint n .. 1.
+    msg[0] = KinematicsBackwardMessage{};
+    int cur = 0;
+    for (int i = n - 1; i >= 0; --i) {
+      const JointModel& j = c.joints[i];
+      kinematics_backward_step(j, joint_transform(j, s.q[i]), kDamping, msg[cur], msg[1 - cur],
+                               ws->joints[i]);
+      cur = 1 - cur;
+    }
+    ws->base_to_tip = msg[cur].tip;
+    ws->V1 = msg[cur].V;
+    // ErrorVal and FirstLink, then the forward iterations.
     const Twist xref = s.xref + psi * pose_error(ws->base_to_tip, target);
     dp_forward(c, *ws, xref, M, mode, s.qdot);
-    for (int i = 0; i < c.size(); ++i) s.qdd[i] = (s.qdot[i] - s.qd[i]) / dt;
-    inverse_dynamics(c, s.q, s.qdot, s.qdd, g, s.tau, *dyn);
+    // Dynamics: RNE on the desired rates, each joint with the A_i it already has.
+    LinkMotion motion = base_motion(g);
+    for (int i = 0; i < n; ++i) {
+      s.qdd[i] = (s.qdot[i] - s.qd[i]) / dt;
+      motion = rne_forward_step(c.joints[i], ws->joints[i].A, s.qdot[i], s.qdd[i], motion,
+                                dyn->joints[i]);
+    }
+    Wrench w;
+    for (int i = n - 1; i >= 0; --i)
+      w = rne_backward_step(c.joints[i], dyn->joints[i], w, s.tau[i]);
     benchmark::DoNotOptimize(s.tau.data());
     benchmark::ClobberMemory();
   }
@@ -154,7 +182,8 @@ void BM_DartInverseDynamics(benchmark::State& st) {
     skel->setVelocities(qd);
     skel->setAccelerations(qdd);
     skel->computeInverseDynamics();
-    benchmark::DoNotOptimize(skel->getForces().data());
+    double f = skel->getForce(0);  // not getForces(): see test_dart_oracle.cpp
+    benchmark::DoNotOptimize(f);
   }
 }
 BENCHMARK(BM_DartInverseDynamics)->Arg(0)->Arg(1);

@@ -25,6 +25,7 @@ const std::vector<Arm>& arms() {
       {"scara (DH)", test::examples("robots/scara_dh.csv"), ""},
       {"kuka iiwa", test::shared("robots/kuka_iiwa/model.urdf"), ""},
       {"franka panda", test::shared("robots/franka_panda/panda.urdf"), "panda_hand"},
+      {"ur5 (DH)", test::examples("robots/ur5_dh.csv"), ""},
   };
   return a;
 }
@@ -93,7 +94,7 @@ TEST_P(BulletOracle, GravityAloneMatchesZeroAccelerationTorques) {
   for (int i = 0; i < n; ++i) EXPECT_NEAR(qd1[i], 0.0, 1e-10) << arm.name << " joint " << i + 1;
 }
 
-INSTANTIATE_TEST_SUITE_P(Arms, BulletOracle, ::testing::Range(0, 4));
+INSTANTIATE_TEST_SUITE_P(Arms, BulletOracle, ::testing::Range(0, 5));
 
 TEST(BulletArm, RejectsAMasslessLink) {
   Chain c;

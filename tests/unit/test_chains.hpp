@@ -38,8 +38,8 @@ inline Chain random_chain(int n, FrameKind kind, std::mt19937& rng, double p_pri
   for (int i = 0; i < n; ++i) {
     const JointType t = prismatic(rng) ? JointType::Prismatic : JointType::Revolute;
     if (kind == FrameKind::Dh) {
-      c.joints.push_back(
-          joint_from_dh(t, DhParameters{ang(rng), len(rng), len(rng), ang(rng)}, random_inertial(rng)));
+      c.joints.push_back(joint_from_dh(t, DhParameters{ang(rng), len(rng), len(rng), ang(rng)},
+                                       random_inertial(rng)));
     } else {
       Pose origin;
       origin.R = rpy_to_matrix(ang(rng), ang(rng), ang(rng));
@@ -67,7 +67,11 @@ inline Twist random_twist(std::mt19937& rng) {
   return t;
 }
 
-inline std::string examples(const std::string& rel) { return std::string(JB_EXAMPLES_DIR) + "/" + rel; }
-inline std::string shared(const std::string& rel) { return std::string(JB_SHARED_DIR) + "/" + rel; }
+inline std::string examples(const std::string& rel) {
+  return std::string(JB_EXAMPLES_DIR) + "/" + rel;
+}
+inline std::string shared(const std::string& rel) {
+  return std::string(JB_SHARED_DIR) + "/" + rel;
+}
 
 }  // namespace jb::test

@@ -1,11 +1,11 @@
 // `jb robot` from the outside: real processes, their JSON, their exit codes.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <algorithm>
 #include <array>
 #include <cstdio>
-#include <algorithm>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
@@ -45,7 +45,8 @@ std::vector<double> numbers_after(const std::string& json, const std::string& ke
 const std::string kScara = test::examples("robots/scara.urdf");
 
 TEST(Cli, InverseDynamicsJsonEqualsTheLibrary) {
-  const CommandResult r = run("robot id " + kScara + " --q 0.1,0.2,0.3,0.2 --qd 1,0,0,0 --qdd 0,1,0,0 --json");
+  const CommandResult r =
+      run("robot id " + kScara + " --q 0.1,0.2,0.3,0.2 --qd 1,0,0,0 --qdd 0,1,0,0 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto tau = numbers_after(r.out, "tau");
   const auto c = load_robot(kScara);
@@ -57,7 +58,8 @@ TEST(Cli, InverseDynamicsJsonEqualsTheLibrary) {
 }
 
 TEST(Cli, InverseKinematicsAndForwardKinematics) {
-  const CommandResult ik = run("robot ik " + kScara + " --q 0.3,0.4,0,0.2 --xdot 0.1,0,0,0,0,0 --M 20 --json");
+  const CommandResult ik =
+      run("robot ik " + kScara + " --q 0.3,0.4,0,0.2 --xdot 0.1,0,0,0,0,0 --M 20 --json");
   ASSERT_EQ(ik.code, 0) << ik.out;
   const auto qdot = numbers_after(ik.out, "qdot");
   const auto c = load_robot(kScara);
@@ -75,7 +77,8 @@ TEST(Cli, InverseKinematicsAndForwardKinematics) {
 }
 
 TEST(Cli, InfoListsTheJoints) {
-  const CommandResult r = run("robot info " + test::shared("robots/franka_panda/panda.urdf") + " --tip panda_hand --json");
+  const CommandResult r = run("robot info " + test::shared("robots/franka_panda/panda.urdf") +
+                              " --tip panda_hand --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"dof\": 7"), std::string::npos);
   EXPECT_NE(r.out.find("\"panda_joint7\""), std::string::npos);

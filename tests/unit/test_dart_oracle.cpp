@@ -23,7 +23,10 @@ void compare(const Chain& c, std::mt19937& rng, const char* what) {
     skel->setVelocities(Eigen::Map<const Eigen::VectorXd>(qd.data(), n));
     skel->setAccelerations(Eigen::Map<const Eigen::VectorXd>(qdd.data(), n));
     skel->computeInverseDynamics();
-    const Eigen::VectorXd ref = skel->getForces();
+    // Read element by element: a VectorXd made inside libdart must not be freed here (the
+    // Debian build's Eigen allocator differs from ours; ASan sees the mismatch).
+    Eigen::VectorXd ref(n);
+    for (int i = 0; i < n; ++i) ref(i) = skel->getForce(static_cast<std::size_t>(i));
     const Eigen::VectorXd ours = Eigen::Map<const Eigen::VectorXd>(tau.data(), n);
     EXPECT_LT((ours - ref).norm(), 1e-10 * std::max(1.0, ref.norm())) << what << " trial " << trial;
   }
@@ -36,7 +39,8 @@ TEST(DartOracle, RandomChainsScaraAndSevenDofArms) {
   }
   compare(*load_robot(test::examples("robots/scara.urdf")), rng, "scara");
   compare(*load_robot(test::shared("robots/kuka_iiwa/model.urdf")), rng, "iiwa");
-  compare(*load_robot(test::shared("robots/franka_panda/panda.urdf"), "", "panda_hand"), rng, "panda");
+  compare(*load_robot(test::shared("robots/franka_panda/panda.urdf"), "", "panda_hand"), rng,
+          "panda");
 }
 
 }  // namespace

@@ -41,8 +41,10 @@ TEST(Dynamics, GravityTorquesAreTheGradientOfPotentialEnergy) {
         auto qp = q, qm = q;
         qp[i] += h;
         qm[i] -= h;
-        const double grad = (potential_energy(c, qp, kGravity) - potential_energy(c, qm, kGravity)) / (2 * h);
-        EXPECT_NEAR(tau[i], grad, 1e-6 * std::max(1.0, std::abs(grad))) << "n = " << n << " i = " << i;
+        const double grad =
+            (potential_energy(c, qp, kGravity) - potential_energy(c, qm, kGravity)) / (2 * h);
+        EXPECT_NEAR(tau[i], grad, 1e-6 * std::max(1.0, std::abs(grad)))
+            << "n = " << n << " i = " << i;
       }
     }
   }

@@ -15,16 +15,32 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// These replace the global allocation functions: malloc and free are their matching pair here,
+// which GCC cannot see once it inlines them (-Wmismatched-new-delete under the sanitizer build).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+#pragma GCC diagnostic pop
 
 namespace jb {
 namespace {
@@ -70,7 +86,8 @@ TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {
     const Twist s = folded_reference(out.V, x, 100);
     const Twist e = pose_error(out.tip, Pose::identity());
     JointDynamics jd;
-    const LinkMotion m = rne_forward_step(c.joints[3], A, qd[3], qdd[3], base_motion(Vec3(0, 0, -9.81)), jd);
+    const LinkMotion m =
+        rne_forward_step(c.joints[3], A, qd[3], qdd[3], base_motion(Vec3(0, 0, -9.81)), jd);
     double t = 0.0;
     const Wrench w = rne_backward_step(c.joints[3], jd, Wrench{}, t);
     // The whole chain, ring and folded.

@@ -13,10 +13,11 @@
 namespace jb {
 namespace {
 
-std::string link(const std::string& name, const std::string& inertial =
-                                              "<inertial><origin xyz=\"0.1 0 0\"/><mass value=\"1\"/>"
-                                              "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\" "
-                                              "iyz=\"0\" izz=\"0.02\"/></inertial>") {
+std::string link(const std::string& name,
+                 const std::string& inertial =
+                     "<inertial><origin xyz=\"0.1 0 0\"/><mass value=\"1\"/>"
+                     "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\" "
+                     "iyz=\"0\" izz=\"0.02\"/></inertial>") {
   return "<link name=\"" + name + "\">" + inertial + "</link>";
 }
 
@@ -25,10 +26,13 @@ std::string joint(const std::string& name, const std::string& type, const std::s
                   const std::string& axis = "0 0 1") {
   return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
          "\"/><child link=\"" + child + "\"/><origin xyz=\"" + origin + "\" rpy=\"0.1 0.2 0.3\"/>" +
-         "<axis xyz=\"" + axis + "\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>";
+         "<axis xyz=\"" + axis +
+         "\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>";
 }
 
-std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
+std::string robot(const std::string& body) {
+  return "<robot name=\"r\">" + body + "</robot>";
+}
 
 std::string error_of(const std::string& xml, const UrdfChainOptions& opt = {}) {
   auto r = parse_urdf_chain(xml, "test.urdf", opt);
@@ -77,9 +81,9 @@ TEST(UrdfImport, PandaBranchesAtTheHand) {
 TEST(UrdfImport, FixedJointsFoldIntoTheirNeighbours) {
   // The same two-joint arm, once plain and once with fixed joints and a massive fixed link
   // between, before and after the movable joints.
-  const std::string plain = robot(link("base") + link("a") + link("b") +
-                                  joint("j1", "revolute", "base", "a") +
-                                  joint("j2", "prismatic", "a", "b", "0.3 0.1 0", "1 1 0"));
+  const std::string plain =
+      robot(link("base") + link("a") + link("b") + joint("j1", "revolute", "base", "a") +
+            joint("j2", "prismatic", "a", "b", "0.3 0.1 0", "1 1 0"));
   const auto c1 = parse_urdf_chain(plain, "plain");
   ASSERT_TRUE(c1) << c1.error().message;
 
@@ -104,7 +108,8 @@ TEST(UrdfImport, FixedJointsFoldIntoTheirNeighbours) {
     const Pose pre = O(Vec3(0, 0, 0.1));
     const Pose a = pre * O(Vec3(0.2, 0, 0)) * Pose{rot_z(q1), Vec3::Zero()};
     const Pose mid = a * O(Vec3(0.1, 0, 0));
-    const Pose b = mid * O(Vec3(0.3, 0.1, 0)) * Pose{Mat3::Identity(), q2 * Vec3(1, 1, 0).normalized()};
+    const Pose b =
+        mid * O(Vec3(0.3, 0.1, 0)) * Pose{Mat3::Identity(), q2 * Vec3(1, 1, 0).normalized()};
     const Pose tool = b * O(Vec3(0, 0, 0.05));
     return std::array<Pose, 4>{a, mid, b, tool};
   };
@@ -127,7 +132,8 @@ TEST(UrdfImport, FixedJointsFoldIntoTheirNeighbours) {
 }
 
 TEST(UrdfImport, ContinuousCountsAsRevoluteWithoutPositionLimits) {
-  const auto c = parse_urdf_chain(robot(link("base") + link("a") + joint("j", "continuous", "base", "a")), "t");
+  const auto c = parse_urdf_chain(
+      robot(link("base") + link("a") + joint("j", "continuous", "base", "a")), "t");
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_TRUE(c->joints[0].is_revolute());
   EXPECT_TRUE(std::isinf(c->joints[0].limits.upper));
@@ -144,54 +150,79 @@ TEST(UrdfImport, EveryFailureNamesTheFileAndTheCulprit) {
   const std::string ok_base = link("base");
   const std::vector<FailureCase> cases = {
       {"not xml", "this is not xml", {}, {"test.urdf", "not a valid URDF"}},
-      {"not urdf", "<robot name=\"r\"><link name=\"a\"/><link name=\"a\"/></robot>", {}, {"test.urdf"}},
+      {"not urdf",
+       "<robot name=\"r\"><link name=\"a\"/><link name=\"a\"/></robot>",
+       {},
+       {"test.urdf"}},
       {"several leaves",
        robot(ok_base + link("a") + link("b") + joint("ja", "revolute", "base", "a") +
              joint("jb", "revolute", "base", "b")),
        {},
        {"test.urdf", "not a chain", "2 leaves", "--tip"}},
-      {"unknown tip", robot(ok_base + link("a") + joint("j", "revolute", "base", "a")), {"", "nope"},
+      {"unknown tip",
+       robot(ok_base + link("a") + joint("j", "revolute", "base", "a")),
+       {"", "nope"},
        {"test.urdf", "'nope'", "tip"}},
-      {"unknown base", robot(ok_base + link("a") + joint("j", "revolute", "base", "a")), {"nope", ""},
+      {"unknown base",
+       robot(ok_base + link("a") + joint("j", "revolute", "base", "a")),
+       {"nope", ""},
        {"'nope'", "base"}},
       {"tip not below base",
        robot(ok_base + link("a") + link("b") + joint("ja", "revolute", "base", "a") +
              joint("jb", "revolute", "base", "b")),
        {"a", "b"},
        {"'b' is not below link 'a'"}},
-      {"missing inertial", robot(ok_base + link("a", "") + joint("j", "revolute", "base", "a")), {},
+      {"missing inertial",
+       robot(ok_base + link("a", "") + joint("j", "revolute", "base", "a")),
+       {},
        {"test.urdf", "link 'a'", "joint 'j'", "no <inertial>"}},
-      {"floating joint", robot(ok_base + link("a") + joint("j", "floating", "base", "a")), {},
+      {"floating joint",
+       robot(ok_base + link("a") + joint("j", "floating", "base", "a")),
+       {},
        {"joint 'j'", "floating"}},
-      {"planar joint", robot(ok_base + link("a") + joint("j", "planar", "base", "a")), {},
+      {"planar joint",
+       robot(ok_base + link("a") + joint("j", "planar", "base", "a")),
+       {},
        {"joint 'j'", "planar"}},
       {"negative mass",
-       robot(ok_base + link("a", "<inertial><mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
-                                 "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
+       robot(ok_base +
+             link("a",
+                  "<inertial><mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+                  "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
              joint("j", "revolute", "base", "a")),
        {},
        {"test.urdf", "joint 'j'", "mass is negative"}},
       {"nan mass",
-       robot(ok_base + link("a", "<inertial><mass value=\"nan\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
-                                 "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
+       robot(ok_base +
+             link("a",
+                  "<inertial><mass value=\"nan\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+                  "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
              joint("j", "revolute", "base", "a")),
        {},
        {"test.urdf:1: link 'a'", "mass 'nan' is not a finite number"}},
       {"non-positive inertia",
-       robot(ok_base + link("a", "<inertial><mass value=\"1\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" "
-                                 "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
+       robot(ok_base +
+             link("a",
+                  "<inertial><mass value=\"1\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" "
+                  "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>") +
              joint("j", "revolute", "base", "a")),
        {},
        {"test.urdf", "joint 'j'", "not positive semi-definite"}},
       {"impossible inertia",
-       robot(ok_base + link("a", "<inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" "
-                                 "iyy=\"0.1\" iyz=\"0\" izz=\"1\"/></inertial>") +
+       robot(ok_base +
+             link("a",
+                  "<inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" "
+                  "iyy=\"0.1\" iyz=\"0\" izz=\"1\"/></inertial>") +
              joint("j", "revolute", "base", "a")),
        {},
        {"joint 'j'", "triangle inequality"}},
-      {"zero axis", robot(ok_base + link("a") + joint("j", "revolute", "base", "a", "0 0 0", "0 0 0")), {},
+      {"zero axis",
+       robot(ok_base + link("a") + joint("j", "revolute", "base", "a", "0 0 0", "0 0 0")),
+       {},
        {"joint 'j'", "axis"}},
-      {"only fixed joints", robot(ok_base + link("a") + joint("j", "fixed", "base", "a")), {},
+      {"only fixed joints",
+       robot(ok_base + link("a") + joint("j", "fixed", "base", "a")),
+       {},
        {"no movable joint"}},
   };
   for (const auto& fc : cases) {
@@ -220,9 +251,21 @@ TEST(ChainValidation, NonSymmetricInertiaIsRejected) {
   EXPECT_EQ(r.error().message, "here: the link moved by joint 'j1': inertia is not symmetric");
 }
 
+TEST(DhTable, Ur5ZeroPoseMatchesItsPublishedGeometry) {
+  const auto c = load_robot(test::examples("robots/ur5_dh.csv"));
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->size(), 6);
+  // At q = 0 the UR5 lies stretched along -x: x = a2 + a3, y = -(d4 + d6), z = d1 - d5.
+  const Pose T = forward_kinematics(*c, std::vector<double>(6, 0.0));
+  EXPECT_NEAR(T.p.x(), -0.425 - 0.39225, 1e-12);
+  EXPECT_NEAR(T.p.y(), -(0.10915 + 0.0823), 1e-12);
+  EXPECT_NEAR(T.p.z(), 0.089159 - 0.09465, 1e-12);
+}
+
 TEST(DhTable, ErrorsNameFileLineAndColumn) {
   const std::string header =
-      "joint,type,theta,d,a,alpha,mass,com_x,com_y,com_z,ixx,ixy,ixz,iyy,iyz,izz,lower,upper,velocity,effort\n";
+      "joint,type,theta,d,a,alpha,mass,com_x,com_y,com_z,ixx,ixy,ixz,iyy,iyz,izz,lower,upper,"
+      "velocity,effort\n";
   const std::string row = "q1,revolute,0,0.4,0.4,0,4,0,0,0,0.1,0,0,0.1,0,0.1,-1,1,2,10\n";
   EXPECT_TRUE(parse_dh_table(header + row, "t.csv"));
   auto err = [](const std::string& text) {
@@ -230,8 +273,9 @@ TEST(DhTable, ErrorsNameFileLineAndColumn) {
     return r ? std::string("(no error)") : r.error().message;
   };
   EXPECT_NE(err("joint,type\n").find("t.csv:1: the header"), std::string::npos);
-  EXPECT_NE(err("# c\n" + header + "q1,revolute,0,0.4\n").find("t.csv:3: expected 20 values, found 4"),
-            std::string::npos);
+  EXPECT_NE(
+      err("# c\n" + header + "q1,revolute,0,0.4\n").find("t.csv:3: expected 20 values, found 4"),
+      std::string::npos);
   EXPECT_NE(err(header + "q1,spherical,0,0.4,0.4,0,4,0,0,0,0.1,0,0,0.1,0,0.1,-1,1,2,10\n")
                 .find("t.csv:2: column 'type' is 'spherical'"),
             std::string::npos);

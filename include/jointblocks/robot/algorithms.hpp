@@ -29,7 +29,7 @@ struct DpOptions {
 /// phase with.
 struct DpWorkspace {
   std::array<JointKinematics, kMaxJoints> joints;
-  Pose base_to_tip;        ///< 0T_n
+  Pose base_to_tip;            ///< 0T_n
   Mat6 V1 = Mat6::Identity();  ///< V_1, in the flange frame F_n (see KinematicsBackwardMessage)
 
   /// V_1 re-expressed in F_0: the map from a reference twist to the residual of one pass.

@@ -24,8 +24,8 @@ struct JointLimits {
 /// Mass properties of the link a joint moves, in that link's frame F_i.
 struct LinkInertial {
   double mass = 0.0;
-  Vec3 com = Vec3::Zero();          ///< centre of mass in F_i
-  Mat3 inertia = Mat3::Zero();      ///< about the centre of mass, axes of F_i
+  Vec3 com = Vec3::Zero();      ///< centre of mass in F_i
+  Mat3 inertia = Mat3::Zero();  ///< about the centre of mass, axes of F_i
 };
 
 /// One joint and the link it moves. The joint's own transform is

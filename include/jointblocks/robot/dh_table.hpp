@@ -19,7 +19,8 @@ namespace jb {
 Result<Chain> load_dh_table(const std::string& path);
 Result<Chain> parse_dh_table(const std::string& text, const std::string& where);
 
-/// Loads a robot by file name: `.urdf` through load_urdf_chain (with base/tip), `.csv` as a DH table.
+/// Loads a robot by file name: `.urdf` through load_urdf_chain (with base/tip), `.csv` as a DH
+/// table.
 Result<Chain> load_robot(const std::string& path, const std::string& base_link = {},
                          const std::string& tip_link = {});
 

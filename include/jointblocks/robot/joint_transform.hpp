@@ -15,7 +15,7 @@ inline Pose joint_transform(const JointModel& j, double q) {
     double s = 0.0;
     double c = 0.0;
     ::sincos(q, &s, &c);  // one call for both: the largest cost of a step otherwise
-    Mat3 RbZ;  // before.R * Rz(q), column by column
+    Mat3 RbZ;             // before.R * Rz(q), column by column
     RbZ.col(0) = c * Rb.col(0) + s * Rb.col(1);
     RbZ.col(1) = c * Rb.col(1) - s * Rb.col(0);
     RbZ.col(2) = Rb.col(2);

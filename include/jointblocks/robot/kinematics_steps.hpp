@@ -30,11 +30,11 @@ struct KinematicsBackwardMessage {
 
 /// What joint i keeps from its backward step for its forward steps (all in F_(i-1)).
 struct JointKinematics {
-  Mat3 R = Mat3::Identity();     ///< rotation of A_i: F_i -> F_(i-1)
-  Twist h = Twist::Zero();       ///< Jacobian column at the flange point
+  Pose A;                   ///< A_i(q_i): F_i -> F_(i-1) (the Dynamics step of the joint reuses it)
+  Twist h = Twist::Zero();  ///< Jacobian column at the flange point
   RowVec6 zeta = RowVec6::Zero();
-  double s = 0.0;                ///< ||V_(i+1) h||, the damping's argument
-  double damping = 0.0;          ///< p_i
+  double s = 0.0;        ///< ||V_(i+1) h||, the damping's argument
+  double damping = 0.0;  ///< p_i
   /// The forward step as one linear map, eps -> diag(R^T, R^T) (I - h zeta) eps, formed by
   /// prepare_forward_map() when the joint will run many forward steps (ring mode): each is then
   /// one 6x6 product instead of two rotations and an update.
@@ -44,9 +44,9 @@ struct JointKinematics {
 
 /// Backward step of joint i: from A_i(q_i) and joint i+1's message, the message to joint i-1
 /// ((i-1)T_n in F_(i-1), V_i in F_n) and the joint's own state for the forward phase.
-void kinematics_backward_step(const JointModel& joint, const Pose& A,
-                              const DampingParams& damping, const KinematicsBackwardMessage& in,
-                              KinematicsBackwardMessage& out, JointKinematics& state);
+void kinematics_backward_step(const JointModel& joint, const Pose& A, const DampingParams& damping,
+                              const KinematicsBackwardMessage& in, KinematicsBackwardMessage& out,
+                              JointKinematics& state);
 
 /// Forward step of joint i: eps arrives in F_(i-1); the joint adds u = zeta eps to its rate and
 /// returns the residual eps - h u rotated into F_i, for joint i+1.
@@ -56,7 +56,7 @@ inline Twist kinematics_forward_step(const JointKinematics& state, const Twist& 
   qdot += u;
   if (state.has_pass_map) return state.pass * eps;
   const Twist residual = eps - state.h * u;
-  return rotate_twist_back(state.R, residual);
+  return rotate_twist_back(state.A.R, residual);
 }
 
 /// Forms JointKinematics::pass after the backward step (worth it for more than a few passes).

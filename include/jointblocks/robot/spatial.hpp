@@ -37,7 +37,9 @@ struct Pose {
     m.topRightCorner<3, 1>() = p;
     return m;
   }
-  static Pose from_matrix(const Mat4& m) { return {m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()}; }
+  static Pose from_matrix(const Mat4& m) {
+    return {m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()};
+  }
 };
 
 /// Rotates both halves of a twist: [R v; R w] (the same point, another frame).
@@ -73,9 +75,15 @@ inline Mat3 skew(const Vec3& v) {
   return s;
 }
 
-inline Mat3 rot_x(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-inline Mat3 rot_y(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-inline Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+inline Mat3 rot_x(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix();
+}
+inline Mat3 rot_y(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
+}
+inline Mat3 rot_z(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+}
 
 /// URDF's roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll).
 inline Mat3 rpy_to_matrix(double roll, double pitch, double yaw) {
