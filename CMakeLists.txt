@@ -42,6 +42,7 @@ target_link_directories(jb_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_
 target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
 
 add_subdirectory(src)
+add_subdirectory(runtime)
 add_subdirectory(apps)
 
 if(JB_BUILD_TESTS)

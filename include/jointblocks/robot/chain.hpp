@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "jointblocks/robot/result.hpp"
+#include "jointblocks/common/result.hpp"
 #include "jointblocks/robot/spatial.hpp"
 
 namespace jb {

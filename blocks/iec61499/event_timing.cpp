@@ -1,0 +1,112 @@
+// IEC 61499-1 Annex A timed and lifecycle blocks: E_DELAY, E_CYCLE, E_RESTART. The timers are the
+// device's TimerService: real time when running, virtual time in the harness.
+#include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/device.hpp"
+#include "jointblocks/runtime/type_registry.hpp"
+
+namespace jb::rt {
+namespace {
+
+/// Shared timer plumbing: one pending timer whose expiry arrives as internal event 0.
+class TimedBlock : public BasicBlock {
+ protected:
+  TimerService* timers() const {
+    return resource() && resource()->device() ? &resource()->device()->timers() : nullptr;
+  }
+  void arm(Time at) {
+    if (TimerService* t = timers()) {
+      pending_ = t->schedule_at(at, resource(), EventTarget{this, internal_event_base()});
+      active_ = true;
+      deadline_ = at;
+    }
+  }
+  void disarm() {
+    if (active_) {
+      if (TimerService* t = timers()) t->cancel(pending_);
+    }
+    active_ = false;
+  }
+  void on_stop() override { disarm(); }
+
+  bool active_ = false;
+  Time deadline_{};
+  TimerService::Handle pending_ = 0;
+};
+
+/// EO once, DT after START; a START while pending is ignored; STOP cancels.
+class E_DELAY final : public TimedBlock {
+ public:
+  In<Time> DT{*this, "DT"};
+  EventIn START{*this, "START", {&DT}};
+  EventIn STOP{*this, "STOP"};
+  EventOut EO{*this, "EO"};
+  void on(const EventIn& e) override {
+    if (&e == &START) {
+      if (!active_ && timers()) arm(Time{timers()->now().ns + DT->ns});
+    } else {
+      disarm();
+    }
+  }
+  void on_internal(int) override {
+    if (!active_) return;  // cancelled after it was posted
+    active_ = false;
+    EO();
+  }
+};
+
+/// EO every DT after START until STOP; periods are counted from the first deadline, no drift.
+class E_CYCLE final : public TimedBlock {
+ public:
+  In<Time> DT{*this, "DT"};
+  EventIn START{*this, "START", {&DT}};
+  EventIn STOP{*this, "STOP"};
+  EventOut EO{*this, "EO"};
+  void on(const EventIn& e) override {
+    if (&e == &START) {
+      if (!active_ && timers() && DT->ns > 0) {
+        period_ = *DT;
+        arm(Time{timers()->now().ns + period_.ns});
+      }
+    } else {
+      disarm();
+    }
+  }
+  void on_internal(int) override {
+    if (!active_) return;
+    arm(Time{deadline_.ns + period_.ns});
+    EO();
+  }
+
+ private:
+  Time period_{};
+};
+
+/// COLD when its resource starts, STOP when it stops (WARM is never emitted: no warm restart).
+class E_RESTART final : public BasicBlock {
+ public:
+  EventOut COLD{*this, "COLD"};
+  EventOut WARM{*this, "WARM"};
+  EventOut STOP{*this, "STOP"};
+  void on(const EventIn&) override {}
+  void on_start() override { COLD(); }
+  void on_stop() override { STOP(); }
+};
+
+}  // namespace
+
+void register_event_timing_blocks(TypeRegistry& r) {
+  r.add<E_DELAY>("E_DELAY", "delayed propagation of an event");
+  r.add<E_CYCLE>("E_CYCLE", "periodic event");
+  r.add<E_RESTART>("E_RESTART", "events at the start (COLD) and stop (STOP) of its resource");
+}
+
+void register_event_routing_blocks(TypeRegistry& r);
+void register_event_state_blocks(TypeRegistry& r);
+
+void register_standard_event_blocks(TypeRegistry& r) {
+  register_event_routing_blocks(r);
+  register_event_state_blocks(r);
+  register_event_timing_blocks(r);
+}
+
+}  // namespace jb::rt

@@ -1,0 +1,201 @@
+// Basic blocks authored in C++: ports are members, declared once with their names; WITH lists
+// name the member ports. No macros, no generated code.
+//
+//   class E_PERMIT final : public BasicBlock {
+//    public:
+//     In<bool> PERMIT{*this, "PERMIT"};
+//     EventIn EI{*this, "EI", {&PERMIT}};
+//     EventOut EO{*this, "EO"};
+//     void on(const EventIn&) override { if (*PERMIT) EO(); }
+//   };
+#pragma once
+
+#include <cassert>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "jointblocks/runtime/resource.hpp"
+
+namespace jb::rt {
+
+class BasicBlock;
+
+/// Common base of data input members (for WITH lists).
+class InPort {
+ public:
+  int index() const { return index_; }
+
+ protected:
+  int index_ = -1;
+};
+class OutPort {
+ public:
+  int index() const { return index_; }
+
+ protected:
+  int index_ = -1;
+};
+
+class EventIn {
+ public:
+  EventIn(BasicBlock& block, std::string name, std::initializer_list<const InPort*> with = {});
+  int index() const { return index_; }
+
+ private:
+  friend class BasicBlock;
+  int index_;
+  std::vector<const InPort*> with_;
+};
+
+class EventOut {
+ public:
+  EventOut(BasicBlock& block, std::string name, std::initializer_list<const OutPort*> with = {});
+  int index() const { return index_; }
+  /// Emits the event: publishes the WITH'd outputs, enqueues the connected inputs.
+  void operator()() const;
+
+ private:
+  friend class BasicBlock;
+  BasicBlock& block_;
+  int index_;
+  std::vector<const OutPort*> with_;
+};
+
+template <class T>
+class In : public InPort {
+ public:
+  In(BasicBlock& block, std::string name, std::string initial = {});
+  const T& operator*() const { return value_; }
+  const T* operator->() const { return &value_; }
+  operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
+
+ private:
+  T value_{};
+};
+
+template <class T>
+class Out : public OutPort {
+ public:
+  Out(BasicBlock& block, std::string name, std::string initial = {});
+  Out& operator=(const T& v) {
+    value_ = v;
+    return *this;
+  }
+  T& operator*() { return value_; }
+  const T& operator*() const { return value_; }
+  T* operator->() { return &value_; }
+  operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
+
+ private:
+  T value_{};
+};
+
+/// A generic data port (IEC ANY): its type is that of the connection; the value is a Value.
+class AnyIn : public InPort {
+ public:
+  AnyIn(BasicBlock& block, std::string name, const DataType& generic);
+  const Value& value() const { return value_; }
+
+ private:
+  friend class BasicBlock;
+  Value value_;
+};
+
+class AnyOut : public OutPort {
+ public:
+  AnyOut(BasicBlock& block, std::string name, const DataType& generic);
+  Value& value() { return value_; }
+  const Value& value() const { return value_; }
+
+ private:
+  friend class BasicBlock;
+  Value value_;
+};
+
+class BasicBlock : public Block {
+ public:
+  /// Called once by the type registry after construction: resolves WITH lists and parses the
+  /// declared initial values. Returns a message for a bad declaration (a programming error).
+  std::string complete_declaration();
+  bool resolve_generic_input(int i, const DataType& type) override;
+  bool resolve_generic_output(int i, const DataType& type) override;
+
+ protected:
+  /// The reaction to an event input (data already sampled).
+  virtual void on(const EventIn& event) = 0;
+  /// Internal events (timers, transports) numbered from internal_event_base().
+  virtual void on_internal(int /*id*/) {}
+  std::uint32_t internal_event_base() const {
+    return static_cast<std::uint32_t>(event_inputs_.size());
+  }
+
+ private:
+  template <class T>
+  friend class In;
+  template <class T>
+  friend class Out;
+  friend class EventIn;
+  friend class EventOut;
+  friend class AnyIn;
+  friend class AnyOut;
+
+  void on_event(int event) final {
+    if (event < static_cast<int>(event_inputs_.size())) {
+      on(*event_inputs_[static_cast<std::size_t>(event)]);
+    } else {
+      on_internal(event - static_cast<int>(event_inputs_.size()));
+    }
+  }
+
+  std::vector<EventIn*> event_inputs_;
+  std::vector<EventOut*> event_outputs_;
+  std::vector<AnyIn*> any_inputs_;  ///< by data input index (null if not generic)
+  std::vector<AnyOut*> any_outputs_;
+  std::vector<std::pair<int, std::string>> initial_inputs_;
+  std::vector<std::pair<int, std::string>> initial_outputs_;
+};
+
+// ---- definitions ------------------------------------------------------------------------------
+
+inline EventIn::EventIn(BasicBlock& block, std::string name,
+                        std::initializer_list<const InPort*> with)
+    : index_(block.declare_event_input(std::move(name))), with_(with) {
+  block.event_inputs_.push_back(this);
+}
+
+inline EventOut::EventOut(BasicBlock& block, std::string name,
+                          std::initializer_list<const OutPort*> with)
+    : block_(block), index_(block.declare_event_output(std::move(name))), with_(with) {
+  block.event_outputs_.push_back(this);
+}
+
+inline void EventOut::operator()() const {
+  static_cast<Block&>(block_).emit(index_);
+}
+
+template <class T>
+In<T>::In(BasicBlock& block, std::string name, std::string initial) {
+  index_ = block.declare_data_input(std::move(name), type_of<T>(), &value_);
+  block.any_inputs_.push_back(nullptr);
+  if (!initial.empty()) block.initial_inputs_.emplace_back(index_, std::move(initial));
+}
+
+template <class T>
+Out<T>::Out(BasicBlock& block, std::string name, std::string initial) {
+  index_ = block.declare_data_output(std::move(name), type_of<T>(), &value_);
+  block.any_outputs_.push_back(nullptr);
+  if (!initial.empty()) block.initial_outputs_.emplace_back(index_, std::move(initial));
+}
+
+inline AnyIn::AnyIn(BasicBlock& block, std::string name, const DataType& generic) {
+  index_ = block.declare_data_input(std::move(name), generic, nullptr);
+  block.any_inputs_.push_back(this);
+}
+
+inline AnyOut::AnyOut(BasicBlock& block, std::string name, const DataType& generic) {
+  index_ = block.declare_data_output(std::move(name), generic, nullptr);
+  block.any_outputs_.push_back(this);
+}
+
+}  // namespace jb::rt

@@ -1,0 +1,215 @@
+// A function block instance: its interface (event and data ports, WITH associations, adapters)
+// and the runtime wiring the loader resolves to indices at connect time.
+//
+// Semantics (IEC 61499-1 as FORTE runs it, DESIGN.md): an event input arriving samples the data
+// inputs WITH'd to it from their connections, then the block reacts; an event output emitted
+// publishes the data outputs WITH'd to it into their connections and enqueues every connected
+// event input in the receiving resource's FIFO. Connections hold values: a block never reads
+// another block's memory.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "jointblocks/runtime/data_type.hpp"
+#include "jointblocks/runtime/value.hpp"
+
+namespace jb::rt {
+
+class Block;
+class Resource;
+class DataChannel;
+
+/// One entry of a resource's event queue: an event input of a block.
+struct EventTarget {
+  Block* block = nullptr;
+  std::uint32_t event = 0;
+};
+
+/// Receives what crosses a connection when the far end is elsewhere (another resource's thread,
+/// another process): the one narrow interface the distribution layer implements.
+class ConnectionSink {
+ public:
+  virtual ~ConnectionSink() = default;
+  /// An event for `target`, with the data channels of the event's WITH'd inputs already written.
+  virtual void deliver(const EventTarget& target) = 0;
+};
+
+/// The value of one data connection (one per connected data output, shared by its fan-out).
+/// The source writes it when it emits an event WITH the output; each destination copies it into
+/// its input when an event WITH that input arrives.
+class DataChannel {
+ public:
+  explicit DataChannel(const DataType& type) : value_(type) {}
+  const DataType& type() const { return *value_.type(); }
+  void* data() { return value_.data(); }
+  const void* data() const { return value_.data(); }
+  Value& value() { return value_; }
+
+  /// A copy of this channel read on another thread: each publish is carried there as a value
+  /// (posted to that resource ahead of the event it goes with), never shared.
+  void add_mirror(Resource* resource, DataChannel* mirror) {
+    mirrors_.push_back({resource, mirror});
+  }
+  bool has_mirrors() const { return !mirrors_.empty(); }
+  void forward_to_mirrors() const;
+
+ private:
+  struct Mirror {
+    Resource* resource;
+    DataChannel* channel;
+  };
+  Value value_;
+  std::vector<Mirror> mirrors_;
+};
+
+/// Declared ports (shared by the interface export, the loader and the harness).
+struct EventPortInfo {
+  std::string name;
+  std::vector<int>
+      with;  ///< indices of the data inputs (for inputs) or outputs it samples/publishes
+  std::string type = "Event";
+};
+
+struct DataPortInfo {
+  std::string name;
+  const DataType* type = nullptr;  ///< ANY for a generic port until connected
+  std::string initial;             ///< initial value literal (empty: the type's zero)
+  int array_size = 0;  ///< >0: the port is an ARRAY of `type` (IEC VarDeclaration ArraySize)
+};
+
+/// A plug or socket: a named group of the block's ports, `Name.Port`, typed by an adapter type.
+struct AdapterPortInfo {
+  std::string name;
+  std::string adapter_type;
+  bool plug = true;
+};
+
+struct BlockInterface {
+  std::vector<EventPortInfo> event_inputs;
+  std::vector<EventPortInfo> event_outputs;
+  std::vector<DataPortInfo> data_inputs;
+  std::vector<DataPortInfo> data_outputs;
+  std::vector<AdapterPortInfo> plugs;
+  std::vector<AdapterPortInfo> sockets;
+
+  int find_event_input(std::string_view name) const;
+  int find_event_output(std::string_view name) const;
+  int find_data_input(std::string_view name) const;
+  int find_data_output(std::string_view name) const;
+};
+
+class Block {
+ public:
+  Block() = default;
+  virtual ~Block();
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& type_name() const { return type_name_; }
+  const BlockInterface& interface() const { return interface_; }
+  Resource* resource() const { return resource_; }
+
+  // ---- the hot path -------------------------------------------------------------------------
+  /// An event arrives (the resource's dispatch calls this): sample WITH'd inputs, then react.
+  void receive_event(std::uint32_t event) {
+    if (event < sampling_.size()) {
+      for (const Sample& s : sampling_[event]) s.type->copy(s.storage, s.channel->data());
+    }
+    on_event(static_cast<int>(event));
+  }
+
+  // ---- wiring, done once by the loader --------------------------------------------------------
+  void set_identity(std::string name, std::string type_name);
+  void set_resource(Resource* r) { resource_ = r; }
+  /// Connects data input `i` to a channel (fan-in is an error the loader reports before this).
+  void connect_data_input(int i, DataChannel* channel);
+  /// The channel of data output `i`, created on first use.
+  DataChannel* data_output_channel(int i);
+  void add_event_target(int event_output, const EventTarget& target, ConnectionSink* remote);
+  /// Fixes the type of a generic (ANY) data port from what it is connected to.
+  virtual bool resolve_generic_input(int i, const DataType& type);
+  virtual bool resolve_generic_output(int i, const DataType& type);
+  /// Builds the sampling tables; called once after all connections are made.
+  void finish_wiring();
+  bool input_connected(int i) const {
+    return inputs_[static_cast<std::size_t>(i)].channel != nullptr;
+  }
+  int event_output_fanout(int i) const;
+
+  /// Raw access for the loader (parameters) and the harness.
+  void* data_input_storage(int i) const { return inputs_[static_cast<std::size_t>(i)].storage; }
+  void* data_output_storage(int i) const { return outputs_[static_cast<std::size_t>(i)].storage; }
+  const DataType& data_input_type(int i) const {
+    return *inputs_[static_cast<std::size_t>(i)].type;
+  }
+  const DataType& data_output_type(int i) const {
+    return *outputs_[static_cast<std::size_t>(i)].type;
+  }
+
+  /// Called once when the resource starts (before any event) and when it stops.
+  virtual void on_start() {}
+  virtual void on_stop() {}
+
+ protected:
+  /// The block's reaction to event input `event` (its data inputs already sampled).
+  virtual void on_event(int event) = 0;
+  /// Emits event output `event`: publishes its WITH'd outputs and enqueues its connections.
+  void emit(int event);
+
+  // Interface declaration, used by the constructors of block types.
+  int declare_event_input(std::string name, std::vector<int> with = {});
+  int declare_event_output(std::string name, std::vector<int> with = {});
+  int declare_data_input(std::string name, const DataType& type, void* storage,
+                         std::string initial = {});
+  int declare_data_output(std::string name, const DataType& type, void* storage,
+                          std::string initial = {});
+  void declare_adapter(std::string name, std::string adapter_type, bool plug);
+  void set_input_storage(int i, const DataType& type, void* storage);
+  void set_output_storage(int i, const DataType& type, void* storage);
+  BlockInterface& mutable_interface() { return interface_; }
+
+ private:
+  friend class Resource;
+  friend class EventOut;
+  struct InputSlot {
+    const DataType* type = nullptr;
+    void* storage = nullptr;
+    DataChannel* channel = nullptr;
+  };
+  struct OutputSlot {
+    const DataType* type = nullptr;
+    void* storage = nullptr;
+    std::unique_ptr<DataChannel> channel;
+  };
+  struct Sample {
+    const DataType* type;
+    void* storage;
+    const DataChannel* channel;
+  };
+  struct Publish {
+    const DataType* type;
+    const void* storage;
+    DataChannel* channel;
+  };
+  struct Target {
+    EventTarget target;
+    ConnectionSink* remote;  ///< null: the same resource's queue
+  };
+
+  std::string name_;
+  std::string type_name_;
+  BlockInterface interface_;
+  Resource* resource_ = nullptr;
+  std::vector<InputSlot> inputs_;
+  std::vector<OutputSlot> outputs_;
+  std::vector<std::vector<Sample>> sampling_;     ///< per event input
+  std::vector<std::vector<Publish>> publishing_;  ///< per event output
+  std::vector<std::vector<Target>> targets_;      ///< per event output
+};
+
+}  // namespace jb::rt

@@ -1,0 +1,137 @@
+// IEC 61131-3 data types as the runtime sees them: a descriptor per type that knows the size,
+// alignment and the operations on a value in raw storage. Block code uses plain C++ types
+// (bool, int16_t, double, std::string, Eigen vectors); the runtime moves values through the
+// descriptor, so a connection never needs to know the C++ type.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace jb::rt {
+
+enum class TypeKind : std::uint8_t {
+  Bool,
+  Sint,
+  Int,
+  Dint,
+  Lint,
+  Usint,
+  Uint,
+  Udint,
+  Ulint,
+  Byte,
+  Word,
+  Dword,
+  Lword,
+  Real,
+  Lreal,
+  Time,
+  String,
+  Wstring,
+  Array,
+  Struct,
+  Any,  ///< a generic port: takes the type of what it is connected to
+};
+
+/// IEC bit strings are distinct types from unsigned integers.
+struct Byte {
+  std::uint8_t bits = 0;
+  bool operator==(const Byte&) const = default;
+};
+struct Word {
+  std::uint16_t bits = 0;
+  bool operator==(const Word&) const = default;
+};
+struct Dword {
+  std::uint32_t bits = 0;
+  bool operator==(const Dword&) const = default;
+};
+struct Lword {
+  std::uint64_t bits = 0;
+  bool operator==(const Lword&) const = default;
+};
+/// TIME, in nanoseconds.
+struct Time {
+  std::int64_t ns = 0;
+  bool operator==(const Time&) const = default;
+  auto operator<=>(const Time&) const = default;
+};
+
+/// The robot types: named arrays of LREAL laid out exactly as the Eigen fixed-size types.
+using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< VEC6  = ARRAY [0..5] OF LREAL
+using Mat4 = Eigen::Matrix4d;              ///< POSE  = ARRAY [0..15] OF LREAL, column-major
+using Mat6 = Eigen::Matrix<double, 6, 6>;  ///< MAT6  = ARRAY [0..35] OF LREAL, column-major
+
+class DataType {
+ public:
+  struct Field {
+    std::string name;
+    const DataType* type;
+    std::size_t offset;
+  };
+
+  const std::string& name() const { return name_; }
+  TypeKind kind() const { return kind_; }
+  std::size_t size() const { return size_; }
+  std::size_t align() const { return align_; }
+  bool is_any() const { return kind_ == TypeKind::Any; }
+  bool is_elementary() const { return kind_ < TypeKind::Array; }
+  bool is_numeric() const;
+  bool is_integer() const;
+  const DataType* element() const { return element_; }  ///< arrays
+  int length() const { return length_; }                ///< arrays
+  int lower_bound() const { return lower_; }            ///< arrays: ARRAY [lower..lower+length-1]
+  const std::vector<Field>& fields() const { return fields_; }  ///< structs
+
+  void construct(void* p) const;  ///< default (zero) value
+  void destroy(void* p) const;
+  /// Copies a value of this type. Plain types are a memcpy: the event path's only data cost.
+  void copy(void* dst, const void* src) const {
+    if (trivial_) {
+      std::memcpy(dst, src, size_);
+    } else {
+      copy_slow(dst, src);
+    }
+  }
+  bool equal(const void* a, const void* b) const;
+  /// The value in IEC literal syntax (e.g. `T#1s500ms`, `'text'`, `[1.0, 2.0]`).
+  std::string format(const void* p) const;
+  /// Parses an IEC literal into `p` (constructed); returns an empty string or the reason.
+  std::string parse(std::string_view literal, void* p) const;
+
+  // Built by the type table below.
+  DataType(std::string name, TypeKind kind, std::size_t size, std::size_t align, bool trivial);
+  static std::unique_ptr<DataType> make_array(std::string name, const DataType* element, int lower,
+                                              int length);
+  static std::unique_ptr<DataType> make_struct(std::string name, std::vector<Field> fields);
+
+ private:
+  void copy_slow(void* dst, const void* src) const;
+
+  std::string name_;
+  TypeKind kind_;
+  std::size_t size_;
+  std::size_t align_;
+  bool trivial_;
+  const DataType* element_ = nullptr;
+  int lower_ = 0;
+  int length_ = 0;
+  std::vector<Field> fields_;
+};
+
+/// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
+const DataType* find_builtin_type(std::string_view name);
+/// All built-in types (for `jb types --export`).
+std::vector<const DataType*> builtin_types();
+
+/// The descriptor of a C++ type used by block code.
+template <class T>
+const DataType& type_of();
+
+}  // namespace jb::rt

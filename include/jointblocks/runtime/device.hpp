@@ -1,0 +1,68 @@
+// A device: one process's resources and the clock its timed blocks (E_DELAY, E_CYCLE) use.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jointblocks/runtime/resource.hpp"
+
+namespace jb::rt {
+
+/// Posts events to resources at points in time. Real mode runs a thread on the steady clock;
+/// manual mode (tests, the harness) moves only when advance() is called, deterministically.
+class TimerService {
+ public:
+  using Handle = std::uint64_t;
+  explicit TimerService(bool manual);
+  ~TimerService();
+
+  Time now() const;
+  /// Posts `target` to `resource` at `when` (absolute, on this service's clock).
+  Handle schedule_at(Time when, Resource* resource, const EventTarget& target);
+  void cancel(Handle h);
+  /// Manual mode: moves the clock by `dt`, posting every timer that falls due, in time order.
+  void advance(Time dt);
+  bool manual() const { return manual_; }
+
+ private:
+  void thread_main();
+  struct Entry {
+    Handle handle;
+    Resource* resource;
+    EventTarget target;
+  };
+  bool manual_;
+  std::chrono::steady_clock::time_point epoch_;
+  Time manual_now_{};
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::multimap<std::int64_t, Entry> entries_;
+  Handle next_handle_ = 1;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+class Device {
+ public:
+  explicit Device(std::string name, bool manual_clock = false);
+  ~Device();
+
+  const std::string& name() const { return name_; }
+  Resource& add_resource(const std::string& name);
+  Resource* find_resource(const std::string& name) const;
+  const std::vector<std::unique_ptr<Resource>>& resources() const { return resources_; }
+  TimerService& timers() { return timers_; }
+
+ private:
+  std::string name_;
+  TimerService timers_;
+  std::vector<std::unique_ptr<Resource>> resources_;
+};
+
+}  // namespace jb::rt

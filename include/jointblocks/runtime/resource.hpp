@@ -1,0 +1,107 @@
+// A resource: one event-dispatch thread with a FIFO queue, run to completion, deterministic.
+// Events emitted inside the resource go to its own queue (no lock, no allocation); events from
+// other threads (another resource, a timer, the network) arrive through a locked inbox.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jointblocks/runtime/block.hpp"
+#include "jointblocks/runtime/event_queue.hpp"
+
+namespace jb::rt {
+
+class Device;
+
+/// Observes dispatch (`jb run --trace`); called on the resource thread.
+class DispatchObserver {
+ public:
+  virtual ~DispatchObserver() = default;
+  virtual void dispatched(const Resource& r, const EventTarget& t) = 0;
+};
+
+class Resource {
+ public:
+  explicit Resource(std::string name, Device* device = nullptr);
+  ~Resource();
+  Resource(const Resource&) = delete;
+  Resource& operator=(const Resource&) = delete;
+
+  const std::string& name() const { return name_; }
+  Device* device() const { return device_; }
+
+  /// Same-thread enqueue (an emitting block of this resource): the hot path.
+  void enqueue(const EventTarget& t) { queue_.push(t); }
+  /// From any thread: `action` runs on this resource's thread, then its events are dispatched.
+  /// (Used for events from other resources, timers and transports.)
+  void post(std::function<void()> action);
+  void post(const EventTarget& t);
+
+  /// Blocks owned by this resource, in creation order (the loader adds them).
+  void adopt(std::unique_ptr<Block> block);
+  const std::vector<std::unique_ptr<Block>>& blocks() const { return blocks_; }
+
+  /// Starts the dispatch thread: on_start() of every block, then `initial` events (e.g. the
+  /// START block's COLD), then whatever they cause.
+  void start(std::vector<EventTarget> initial = {});
+  /// Stops the thread after the event being dispatched; events still queued are dropped and
+  /// counted in dropped_at_stop(). Then on_stop() of every block runs on the resource thread and
+  /// up to kShutdownEvents events it causes (E_RESTART.STOP and its consequences) are dispatched.
+  void stop();
+  static constexpr std::size_t kShutdownEvents = 10000;
+  bool running() const { return running_.load(); }
+
+  /// Without a thread (tests, the harness): dispatches until the queue and the inbox are empty
+  /// or `max_events` were dispatched. Returns the number dispatched.
+  std::size_t run_until_idle(std::size_t max_events = SIZE_MAX);
+  /// Manual mode: on_start() of every block (the thread does this itself).
+  void start_manual();
+
+  std::uint64_t dispatched() const { return dispatched_.load(std::memory_order_relaxed); }
+  std::size_t dropped_at_stop() const { return dropped_at_stop_; }
+  std::size_t queue_growths() const { return queue_.growths(); }
+  void set_observer(DispatchObserver* o) { observer_ = o; }
+
+ private:
+  void thread_main(std::vector<EventTarget> initial);
+  bool drain_inbox();
+  std::size_t dispatch_some(std::size_t max_events);
+
+  std::string name_;
+  Device* device_;
+  EventQueue queue_;
+  std::vector<std::unique_ptr<Block>> blocks_;
+  std::mutex inbox_mutex_;
+  std::condition_variable inbox_cv_;
+  std::vector<std::function<void()>> inbox_;
+  std::atomic<bool> inbox_pending_{false};
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> dispatched_{0};
+  std::size_t dropped_at_stop_ = 0;
+  DispatchObserver* observer_ = nullptr;
+  std::thread thread_;
+};
+
+// Emitting is on the hot path: inline, here where Resource is complete.
+inline void Block::emit(int event) {
+  const auto e = static_cast<std::size_t>(event);
+  for (const Publish& p : publishing_[e]) {
+    p.type->copy(p.channel->data(), p.storage);
+    if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
+  }
+  for (const Target& t : targets_[e]) {
+    if (t.remote == nullptr) {
+      resource_->enqueue(t.target);
+    } else {
+      t.remote->deliver(t.target);
+    }
+  }
+}
+
+}  // namespace jb::rt

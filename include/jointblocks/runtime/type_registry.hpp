@@ -1,0 +1,57 @@
+// Block types by name: C++ block types register a factory; generic types (PUBLISH_3 and the
+// like) register a family matched by prefix and number; composite types and adapter types come
+// from .fbt / .adp files (see xml) or from C++ definitions.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/block.hpp"
+
+namespace jb::rt {
+
+class BasicBlock;
+
+/// Makes a block of a registered type. `type_name` is the full name (e.g. "PUBLISH_3").
+using BlockFactory = std::function<std::unique_ptr<Block>(const std::string& type_name)>;
+
+struct BlockTypeInfo {
+  std::string name;
+  std::string comment;
+  BlockFactory factory;
+  bool generic = false;  ///< a family: name is a prefix followed by a number
+};
+
+class TypeRegistry {
+ public:
+  /// Registers a C++ block type.
+  template <class T>
+  void add(const std::string& name, std::string comment = {}) {
+    add_factory(
+        name, [](const std::string&) { return std::unique_ptr<Block>(new T()); },
+        std::move(comment));
+  }
+  void add_factory(const std::string& name, BlockFactory factory, std::string comment = {});
+  /// Registers a family of generic types `PREFIX_n` (n = 0, 1, 2, ...).
+  void add_generic(const std::string& prefix, BlockFactory factory, std::string comment = {});
+
+  bool contains(std::string_view name) const;
+  /// A new block of type `name`, with its declaration completed; Error if the name is unknown.
+  Result<std::unique_ptr<Block>> create(const std::string& name) const;
+  std::vector<const BlockTypeInfo*> types() const;
+
+ private:
+  const BlockTypeInfo* find(std::string_view name) const;
+  std::map<std::string, BlockTypeInfo, std::less<>> types_;
+  std::map<std::string, BlockTypeInfo, std::less<>> generics_;
+};
+
+/// The registry with every built-in type (standard event blocks and the project's blocks).
+TypeRegistry& builtin_registry();
+
+}  // namespace jb::rt

@@ -1,0 +1,17 @@
+# The function-block runtime and the IEC 61499 standard blocks.
+add_library(jb_runtime
+  data_type.cpp
+  value.cpp
+  block.cpp
+  basic_block.cpp
+  resource.cpp
+  device.cpp
+  type_registry.cpp
+  harness.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp
+)
+target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2 jb_warnings)

@@ -1,0 +1,682 @@
+#include "jointblocks/runtime/data_type.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <new>
+
+namespace jb::rt {
+
+namespace {
+
+std::string upper(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+/// Strips a typed-literal prefix such as `INT#` or `LREAL#` (case-insensitive).
+std::string_view strip_type_prefix(std::string_view s) {
+  const auto hash = s.find('#');
+  if (hash == std::string_view::npos) return s;
+  const std::string prefix = upper(s.substr(0, hash));
+  // Radix prefixes (16#, 8#, 2#) are not type prefixes.
+  if (prefix == "16" || prefix == "8" || prefix == "2") return s;
+  if (find_builtin_type(prefix) != nullptr) return s.substr(hash + 1);
+  return s;
+}
+
+bool parse_integer(std::string_view s, long double& out) {
+  s = trim(strip_type_prefix(trim(s)));
+  std::string digits;
+  int base = 10;
+  if (const auto hash = s.find('#'); hash != std::string_view::npos) {
+    const std::string_view b = s.substr(0, hash);
+    if (b == "16")
+      base = 16;
+    else if (b == "8")
+      base = 8;
+    else if (b == "2")
+      base = 2;
+    else
+      return false;
+    s = s.substr(hash + 1);
+  }
+  bool negative = false;
+  if (!s.empty() && (s.front() == '-' || s.front() == '+')) {
+    negative = s.front() == '-';
+    s.remove_prefix(1);
+  }
+  for (char c : s) {
+    if (c != '_') digits += c;
+  }
+  if (digits.empty()) return false;
+  unsigned long long v = 0;
+  auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v, base);
+  if (ec != std::errc() || ptr != digits.data() + digits.size()) return false;
+  out = negative ? -static_cast<long double>(v) : static_cast<long double>(v);
+  return true;
+}
+
+bool parse_real(std::string_view s, double& out) {
+  s = trim(strip_type_prefix(trim(s)));
+  std::string digits;
+  for (char c : s) {
+    if (c != '_') digits += c;
+  }
+  if (digits.empty()) return false;
+  const char* begin = digits.data();
+  if (*begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, digits.data() + digits.size(), out);
+  return ec == std::errc() && ptr == digits.data() + digits.size() && std::isfinite(out);
+}
+
+/// `T#1h2m3s4ms5us6ns`, `TIME#1.5s`, `t#-10ms`, `T#100` (plain number: milliseconds, as FORTE).
+bool parse_time(std::string_view s, std::int64_t& ns) {
+  s = trim(s);
+  const auto hash = s.find('#');
+  if (hash != std::string_view::npos) {
+    const std::string prefix = upper(s.substr(0, hash));
+    if (prefix != "T" && prefix != "TIME" && prefix != "LT" && prefix != "LTIME") return false;
+    s = s.substr(hash + 1);
+  }
+  bool negative = false;
+  if (!s.empty() && s.front() == '-') {
+    negative = true;
+    s.remove_prefix(1);
+  }
+  if (s.empty()) return false;
+  long double total = 0;
+  bool any = false;
+  while (!s.empty()) {
+    std::size_t i = 0;
+    while (i < s.size() &&
+           (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.' || s[i] == '_'))
+      ++i;
+    if (i == 0) return false;
+    std::string num;
+    for (char c : s.substr(0, i)) {
+      if (c != '_') num += c;
+    }
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
+    if (ec != std::errc() || ptr != num.data() + num.size()) return false;
+    s.remove_prefix(i);
+    std::size_t j = 0;
+    while (j < s.size() && std::isalpha(static_cast<unsigned char>(s[j]))) ++j;
+    const std::string unit = upper(s.substr(0, j));
+    s.remove_prefix(j);
+    while (!s.empty() && s.front() == '_') s.remove_prefix(1);
+    long double scale = 0;
+    if (unit == "D")
+      scale = 86400e9L;
+    else if (unit == "H")
+      scale = 3600e9L;
+    else if (unit == "M")
+      scale = 60e9L;
+    else if (unit == "S")
+      scale = 1e9L;
+    else if (unit == "MS" || unit.empty())
+      scale = 1e6L;
+    else if (unit == "US")
+      scale = 1e3L;
+    else if (unit == "NS")
+      scale = 1.0L;
+    else
+      return false;
+    total += v * scale;
+    any = true;
+    if (unit.empty() && !s.empty()) return false;
+  }
+  if (!any) return false;
+  ns = static_cast<std::int64_t>(std::llround(static_cast<double>(negative ? -total : total)));
+  return true;
+}
+
+std::string format_time(std::int64_t ns) {
+  std::string out = "T#";
+  if (ns < 0) {
+    out += '-';
+    ns = -ns;
+  }
+  if (ns == 0) return out + "0ms";
+  struct Unit {
+    std::int64_t ns;
+    const char* name;
+  };
+  static constexpr Unit units[] = {
+      {86400000000000LL, "d"}, {3600000000000LL, "h"}, {60000000000LL, "m"}, {1000000000LL, "s"},
+      {1000000LL, "ms"},       {1000LL, "us"},         {1LL, "ns"}};
+  for (const auto& u : units) {
+    if (ns >= u.ns) {
+      out += std::to_string(ns / u.ns) + u.name;
+      ns %= u.ns;
+    }
+  }
+  return out;
+}
+
+/// IEC string literal: 'text' with $ escapes ($$, $', $L, $N, $P, $R, $T, $hh).
+bool parse_string(std::string_view s, std::string& out, char quote) {
+  s = trim(strip_type_prefix(trim(s)));
+  if (s.size() < 2 || s.front() != quote || s.back() != quote) {
+    // FORTE accepts an unquoted parameter value as the text itself.
+    out.assign(s);
+    return true;
+  }
+  s = s.substr(1, s.size() - 2);
+  out.clear();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '$') {
+      out += s[i];
+      continue;
+    }
+    if (++i >= s.size()) return false;
+    switch (std::toupper(static_cast<unsigned char>(s[i]))) {
+      case '$':
+        out += '$';
+        break;
+      case '\'':
+        out += '\'';
+        break;
+      case '"':
+        out += '"';
+        break;
+      case 'L':
+      case 'N':
+        out += '\n';
+        break;
+      case 'P':
+        out += '\f';
+        break;
+      case 'R':
+        out += '\r';
+        break;
+      case 'T':
+        out += '\t';
+        break;
+      default: {
+        if (i + 1 >= s.size()) return false;
+        unsigned v = 0;
+        auto [p, ec] = std::from_chars(s.data() + i, s.data() + i + 2, v, 16);
+        if (ec != std::errc() || p != s.data() + i + 2) return false;
+        out += static_cast<char>(v);
+        ++i;
+      }
+    }
+  }
+  return true;
+}
+
+std::string format_string(const std::string& s, char quote) {
+  std::string out(1, quote);
+  for (char c : s) {
+    if (c == '$')
+      out += "$$";
+    else if (c == quote)
+      out += std::string("$") + quote;
+    else if (c == '\n')
+      out += "$N";
+    else if (c == '\r')
+      out += "$R";
+    else if (c == '\t')
+      out += "$T";
+    else
+      out += c;
+  }
+  return out + quote;
+}
+
+std::string format_real(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+/// Splits `[a, b, (c, d)]` or `(x := 1, y := 2)` at top-level commas.
+bool split_aggregate(std::string_view s, char open, char close,
+                     std::vector<std::string_view>& parts) {
+  s = trim(s);
+  if (s.size() < 2 || s.front() != open || s.back() != close) return false;
+  s = s.substr(1, s.size() - 2);
+  parts.clear();
+  if (trim(s).empty()) return true;
+  int depth = 0;
+  bool in_string = false;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '\'' && (i == 0 || s[i - 1] != '$')) in_string = !in_string;
+    if (in_string) continue;
+    if (c == '[' || c == '(') ++depth;
+    if (c == ']' || c == ')') --depth;
+    if (c == ',' && depth == 0) {
+      parts.push_back(trim(s.substr(start, i - start)));
+      start = i + 1;
+    }
+  }
+  parts.push_back(trim(s.substr(start)));
+  return depth == 0 && !in_string;
+}
+
+template <class T>
+bool parse_int_into(std::string_view s, void* p) {
+  long double v = 0;
+  if (!parse_integer(s, v)) return false;
+  if (v < static_cast<long double>(std::numeric_limits<T>::min()) ||
+      v > static_cast<long double>(std::numeric_limits<T>::max())) {
+    return false;
+  }
+  *static_cast<T*>(p) = static_cast<T>(v);
+  return true;
+}
+
+template <class T>
+std::string int_to_string(const void* p) {
+  return std::to_string(*static_cast<const T*>(p));
+}
+
+struct TypeTable {
+  std::map<std::string, std::unique_ptr<DataType>> types;
+  std::vector<const DataType*> ordered;
+
+  const DataType* add(std::unique_ptr<DataType> t) {
+    const DataType* raw = t.get();
+    ordered.push_back(raw);
+    types.emplace(upper(raw->name()), std::move(t));
+    return raw;
+  }
+  const DataType* add(const char* name, TypeKind kind, std::size_t size, std::size_t align,
+                      bool trivial) {
+    return add(std::make_unique<DataType>(name, kind, size, align, trivial));
+  }
+
+  TypeTable() {
+    add("BOOL", TypeKind::Bool, sizeof(bool), alignof(bool), true);
+    add("SINT", TypeKind::Sint, 1, 1, true);
+    add("INT", TypeKind::Int, 2, 2, true);
+    add("DINT", TypeKind::Dint, 4, 4, true);
+    add("LINT", TypeKind::Lint, 8, 8, true);
+    add("USINT", TypeKind::Usint, 1, 1, true);
+    add("UINT", TypeKind::Uint, 2, 2, true);
+    add("UDINT", TypeKind::Udint, 4, 4, true);
+    add("ULINT", TypeKind::Ulint, 8, 8, true);
+    add("BYTE", TypeKind::Byte, 1, 1, true);
+    add("WORD", TypeKind::Word, 2, 2, true);
+    add("DWORD", TypeKind::Dword, 4, 4, true);
+    add("LWORD", TypeKind::Lword, 8, 8, true);
+    add("REAL", TypeKind::Real, 4, 4, true);
+    const DataType* lreal = add("LREAL", TypeKind::Lreal, 8, 8, true);
+    add("TIME", TypeKind::Time, 8, 8, true);
+    add("STRING", TypeKind::String, sizeof(std::string), alignof(std::string), false);
+    add("WSTRING", TypeKind::Wstring, sizeof(std::string), alignof(std::string), false);
+    add("ANY", TypeKind::Any, 0, 1, true);
+    add(DataType::make_array("VEC6", lreal, 0, 6));
+    add(DataType::make_array("POSE", lreal, 0, 16));
+    add(DataType::make_array("MAT6", lreal, 0, 36));
+    // 4diac's generic type names, resolved at connect time like ANY.
+    for (const char* any : {"ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT",
+                            "ANY_BIT", "ANY_STRING", "ANY_DATE", "ANY_DERIVED"}) {
+      add(any, TypeKind::Any, 0, 1, true);
+    }
+  }
+};
+
+TypeTable& table() {
+  static TypeTable t;
+  return t;
+}
+
+}  // namespace
+
+DataType::DataType(std::string name, TypeKind kind, std::size_t size, std::size_t align,
+                   bool trivial)
+    : name_(std::move(name)), kind_(kind), size_(size), align_(align), trivial_(trivial) {}
+
+std::unique_ptr<DataType> DataType::make_array(std::string name, const DataType* element, int lower,
+                                               int length) {
+  auto t = std::make_unique<DataType>(std::move(name), TypeKind::Array,
+                                      element->size() * static_cast<std::size_t>(length),
+                                      element->align(), element->trivial_);
+  t->element_ = element;
+  t->lower_ = lower;
+  t->length_ = length;
+  return t;
+}
+
+std::unique_ptr<DataType> DataType::make_struct(std::string name, std::vector<Field> fields) {
+  std::size_t offset = 0;
+  std::size_t align = 1;
+  bool trivial = true;
+  for (auto& f : fields) {
+    offset = (offset + f.type->align() - 1) / f.type->align() * f.type->align();
+    f.offset = offset;
+    offset += f.type->size();
+    align = std::max(align, f.type->align());
+    trivial = trivial && f.type->trivial_;
+  }
+  const std::size_t size = (offset + align - 1) / align * align;
+  auto t = std::make_unique<DataType>(std::move(name), TypeKind::Struct, size, align, trivial);
+  t->fields_ = std::move(fields);
+  return t;
+}
+
+bool DataType::is_numeric() const {
+  return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Lreal &&
+         !(kind_ >= TypeKind::Byte && kind_ <= TypeKind::Lword);
+}
+bool DataType::is_integer() const {
+  return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Ulint;
+}
+
+void DataType::construct(void* p) const {
+  switch (kind_) {
+    case TypeKind::String:
+    case TypeKind::Wstring:
+      new (p) std::string();
+      return;
+    case TypeKind::Array:
+      for (int i = 0; i < length_; ++i)
+        element_->construct(static_cast<char*>(p) + i * element_->size());
+      return;
+    case TypeKind::Struct:
+      for (const auto& f : fields_) f.type->construct(static_cast<char*>(p) + f.offset);
+      return;
+    default:
+      std::memset(p, 0, size_);
+  }
+}
+
+void DataType::destroy(void* p) const {
+  switch (kind_) {
+    case TypeKind::String:
+    case TypeKind::Wstring:
+      static_cast<std::string*>(p)->~basic_string();
+      return;
+    case TypeKind::Array:
+      if (!trivial_) {
+        for (int i = 0; i < length_; ++i)
+          element_->destroy(static_cast<char*>(p) + i * element_->size());
+      }
+      return;
+    case TypeKind::Struct:
+      for (const auto& f : fields_) f.type->destroy(static_cast<char*>(p) + f.offset);
+      return;
+    default:
+      return;
+  }
+}
+
+void DataType::copy_slow(void* dst, const void* src) const {
+  switch (kind_) {
+    case TypeKind::String:
+    case TypeKind::Wstring:
+      // Assignment reuses the destination's capacity: no allocation once it is large enough.
+      *static_cast<std::string*>(dst) = *static_cast<const std::string*>(src);
+      return;
+    case TypeKind::Array:
+      for (int i = 0; i < length_; ++i) {
+        const std::size_t off = static_cast<std::size_t>(i) * element_->size();
+        element_->copy(static_cast<char*>(dst) + off, static_cast<const char*>(src) + off);
+      }
+      return;
+    case TypeKind::Struct:
+      for (const auto& f : fields_) {
+        f.type->copy(static_cast<char*>(dst) + f.offset, static_cast<const char*>(src) + f.offset);
+      }
+      return;
+    default:
+      std::memcpy(dst, src, size_);
+  }
+}
+
+bool DataType::equal(const void* a, const void* b) const {
+  switch (kind_) {
+    case TypeKind::String:
+    case TypeKind::Wstring:
+      return *static_cast<const std::string*>(a) == *static_cast<const std::string*>(b);
+    case TypeKind::Real:
+      return *static_cast<const float*>(a) == *static_cast<const float*>(b);
+    case TypeKind::Lreal:
+      return *static_cast<const double*>(a) == *static_cast<const double*>(b);
+    case TypeKind::Bool:
+      return *static_cast<const bool*>(a) == *static_cast<const bool*>(b);
+    case TypeKind::Array:
+      for (int i = 0; i < length_; ++i) {
+        const std::size_t off = static_cast<std::size_t>(i) * element_->size();
+        if (!element_->equal(static_cast<const char*>(a) + off, static_cast<const char*>(b) + off))
+          return false;
+      }
+      return true;
+    case TypeKind::Struct:
+      for (const auto& f : fields_) {
+        if (!f.type->equal(static_cast<const char*>(a) + f.offset,
+                           static_cast<const char*>(b) + f.offset)) {
+          return false;
+        }
+      }
+      return true;
+    default:
+      return std::memcmp(a, b, size_) == 0;
+  }
+}
+
+std::string DataType::format(const void* p) const {
+  char buf[32];
+  switch (kind_) {
+    case TypeKind::Bool:
+      return *static_cast<const bool*>(p) ? "TRUE" : "FALSE";
+    case TypeKind::Sint:
+      return int_to_string<std::int8_t>(p);
+    case TypeKind::Int:
+      return int_to_string<std::int16_t>(p);
+    case TypeKind::Dint:
+      return int_to_string<std::int32_t>(p);
+    case TypeKind::Lint:
+      return int_to_string<std::int64_t>(p);
+    case TypeKind::Usint:
+      return int_to_string<std::uint8_t>(p);
+    case TypeKind::Uint:
+      return int_to_string<std::uint16_t>(p);
+    case TypeKind::Udint:
+      return int_to_string<std::uint32_t>(p);
+    case TypeKind::Ulint:
+      return int_to_string<std::uint64_t>(p);
+    case TypeKind::Byte:
+      std::snprintf(buf, sizeof buf, "16#%X", static_cast<const Byte*>(p)->bits);
+      return buf;
+    case TypeKind::Word:
+      std::snprintf(buf, sizeof buf, "16#%X", static_cast<const Word*>(p)->bits);
+      return buf;
+    case TypeKind::Dword:
+      std::snprintf(buf, sizeof buf, "16#%X",
+                    static_cast<unsigned>(static_cast<const Dword*>(p)->bits));
+      return buf;
+    case TypeKind::Lword:
+      std::snprintf(buf, sizeof buf, "16#%llX",
+                    static_cast<unsigned long long>(static_cast<const Lword*>(p)->bits));
+      return buf;
+    case TypeKind::Real:
+      return format_real(*static_cast<const float*>(p));
+    case TypeKind::Lreal:
+      return format_real(*static_cast<const double*>(p));
+    case TypeKind::Time:
+      return format_time(static_cast<const Time*>(p)->ns);
+    case TypeKind::String:
+      return format_string(*static_cast<const std::string*>(p), '\'');
+    case TypeKind::Wstring:
+      return format_string(*static_cast<const std::string*>(p), '"');
+    case TypeKind::Array: {
+      std::string out = "[";
+      for (int i = 0; i < length_; ++i) {
+        if (i) out += ", ";
+        out += element_->format(static_cast<const char*>(p) +
+                                static_cast<std::size_t>(i) * element_->size());
+      }
+      return out + "]";
+    }
+    case TypeKind::Struct: {
+      std::string out = "(";
+      for (std::size_t i = 0; i < fields_.size(); ++i) {
+        if (i) out += ", ";
+        out += fields_[i].name +
+               " := " + fields_[i].type->format(static_cast<const char*>(p) + fields_[i].offset);
+      }
+      return out + ")";
+    }
+    case TypeKind::Any:
+      return "";
+  }
+  return "";
+}
+
+std::string DataType::parse(std::string_view literal, void* p) const {
+  const std::string bad = "'" + std::string(literal) + "' is not a valid " + name_ + " literal";
+  const std::string_view s = trim(literal);
+  switch (kind_) {
+    case TypeKind::Bool: {
+      const std::string u = upper(strip_type_prefix(s));
+      if (u == "TRUE" || u == "1")
+        *static_cast<bool*>(p) = true;
+      else if (u == "FALSE" || u == "0")
+        *static_cast<bool*>(p) = false;
+      else
+        return bad;
+      return {};
+    }
+    case TypeKind::Sint:
+      return parse_int_into<std::int8_t>(s, p) ? "" : bad;
+    case TypeKind::Int:
+      return parse_int_into<std::int16_t>(s, p) ? "" : bad;
+    case TypeKind::Dint:
+      return parse_int_into<std::int32_t>(s, p) ? "" : bad;
+    case TypeKind::Lint:
+      return parse_int_into<std::int64_t>(s, p) ? "" : bad;
+    case TypeKind::Usint:
+      return parse_int_into<std::uint8_t>(s, p) ? "" : bad;
+    case TypeKind::Uint:
+      return parse_int_into<std::uint16_t>(s, p) ? "" : bad;
+    case TypeKind::Udint:
+      return parse_int_into<std::uint32_t>(s, p) ? "" : bad;
+    case TypeKind::Ulint:
+      return parse_int_into<std::uint64_t>(s, p) ? "" : bad;
+    case TypeKind::Byte:
+      return parse_int_into<std::uint8_t>(s, p) ? "" : bad;
+    case TypeKind::Word:
+      return parse_int_into<std::uint16_t>(s, p) ? "" : bad;
+    case TypeKind::Dword:
+      return parse_int_into<std::uint32_t>(s, p) ? "" : bad;
+    case TypeKind::Lword:
+      return parse_int_into<std::uint64_t>(s, p) ? "" : bad;
+    case TypeKind::Real: {
+      double v = 0;
+      if (!parse_real(s, v)) return bad;
+      *static_cast<float*>(p) = static_cast<float>(v);
+      return {};
+    }
+    case TypeKind::Lreal: {
+      double v = 0;
+      if (!parse_real(s, v)) return bad;
+      *static_cast<double*>(p) = v;
+      return {};
+    }
+    case TypeKind::Time: {
+      std::int64_t ns = 0;
+      if (!parse_time(s, ns)) return bad;
+      static_cast<Time*>(p)->ns = ns;
+      return {};
+    }
+    case TypeKind::String:
+      return parse_string(s, *static_cast<std::string*>(p), '\'') ? "" : bad;
+    case TypeKind::Wstring:
+      return parse_string(s, *static_cast<std::string*>(p), '"') ? "" : bad;
+    case TypeKind::Array: {
+      std::vector<std::string_view> parts;
+      if (!split_aggregate(s, '[', ']', parts)) return bad + " (expected [v1, v2, ...])";
+      if (static_cast<int>(parts.size()) > length_) {
+        return bad + " (" + std::to_string(parts.size()) + " values for " +
+               std::to_string(length_) + ")";
+      }
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        if (auto e = element_->parse(parts[i], static_cast<char*>(p) + i * element_->size());
+            !e.empty()) {
+          return bad + ": element " + std::to_string(i) + ": " + e;
+        }
+      }
+      return {};
+    }
+    case TypeKind::Struct: {
+      std::vector<std::string_view> parts;
+      if (!split_aggregate(s, '(', ')', parts)) return bad + " (expected (field := value, ...))";
+      for (auto part : parts) {
+        const auto assign = part.find(":=");
+        if (assign == std::string_view::npos) return bad + " (expected field := value)";
+        const std::string field = upper(trim(part.substr(0, assign)));
+        auto it = std::find_if(fields_.begin(), fields_.end(),
+                               [&](const Field& f) { return upper(f.name) == field; });
+        if (it == fields_.end())
+          return bad + " (no field " + std::string(trim(part.substr(0, assign))) + ")";
+        if (auto e = it->type->parse(part.substr(assign + 2), static_cast<char*>(p) + it->offset);
+            !e.empty()) {
+          return bad + ": " + e;
+        }
+      }
+      return {};
+    }
+    case TypeKind::Any:
+      return "a value for a generic (ANY) port needs a connection to give it a type";
+  }
+  return bad;
+}
+
+const DataType* find_builtin_type(std::string_view name) {
+  auto& t = table().types;
+  auto it = t.find(upper(name));
+  return it == t.end() ? nullptr : it->second.get();
+}
+
+std::vector<const DataType*> builtin_types() {
+  return table().ordered;
+}
+
+#define JB_TYPE_OF(CPP, NAME)                           \
+  template <>                                           \
+  const DataType& type_of<CPP>() {                      \
+    static const DataType* t = find_builtin_type(NAME); \
+    return *t;                                          \
+  }
+JB_TYPE_OF(bool, "BOOL")
+JB_TYPE_OF(std::int8_t, "SINT")
+JB_TYPE_OF(std::int16_t, "INT")
+JB_TYPE_OF(std::int32_t, "DINT")
+JB_TYPE_OF(std::int64_t, "LINT")
+JB_TYPE_OF(std::uint8_t, "USINT")
+JB_TYPE_OF(std::uint16_t, "UINT")
+JB_TYPE_OF(std::uint32_t, "UDINT")
+JB_TYPE_OF(std::uint64_t, "ULINT")
+JB_TYPE_OF(Byte, "BYTE")
+JB_TYPE_OF(Word, "WORD")
+JB_TYPE_OF(Dword, "DWORD")
+JB_TYPE_OF(Lword, "LWORD")
+JB_TYPE_OF(float, "REAL")
+JB_TYPE_OF(double, "LREAL")
+JB_TYPE_OF(Time, "TIME")
+JB_TYPE_OF(std::string, "STRING")
+JB_TYPE_OF(Vec6, "VEC6")
+JB_TYPE_OF(Mat4, "POSE")
+JB_TYPE_OF(Mat6, "MAT6")
+#undef JB_TYPE_OF
+
+}  // namespace jb::rt

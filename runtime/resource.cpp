@@ -1,0 +1,111 @@
+#include "jointblocks/runtime/resource.hpp"
+
+namespace jb::rt {
+
+Resource::Resource(std::string name, Device* device) : name_(std::move(name)), device_(device) {}
+
+Resource::~Resource() {
+  stop();
+}
+
+void Resource::adopt(std::unique_ptr<Block> block) {
+  block->set_resource(this);
+  blocks_.push_back(std::move(block));
+}
+
+void Resource::post(std::function<void()> action) {
+  {
+    std::lock_guard lock(inbox_mutex_);
+    inbox_.push_back(std::move(action));
+    inbox_pending_.store(true, std::memory_order_release);
+  }
+  inbox_cv_.notify_one();
+}
+
+void Resource::post(const EventTarget& t) {
+  post([this, t] { enqueue(t); });
+}
+
+bool Resource::drain_inbox() {
+  if (!inbox_pending_.load(std::memory_order_acquire)) return false;
+  std::vector<std::function<void()>> actions;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    actions.swap(inbox_);
+    inbox_pending_.store(false, std::memory_order_relaxed);
+  }
+  for (auto& a : actions) a();
+  return !actions.empty();
+}
+
+std::size_t Resource::dispatch_some(std::size_t max_events) {
+  std::size_t n = 0;
+  EventTarget t;
+  while (n < max_events && queue_.pop(t)) {
+    if (observer_) observer_->dispatched(*this, t);
+    t.block->receive_event(t.event);
+    ++n;
+    // Let events from other threads in now and then, and honour stop().
+    if ((n & 255) == 0) {
+      if (stop_requested_.load(std::memory_order_relaxed)) break;
+      drain_inbox();
+    }
+  }
+  dispatched_.fetch_add(n, std::memory_order_relaxed);
+  return n;
+}
+
+void Resource::start_manual() {
+  for (auto& b : blocks_) b->on_start();
+}
+
+std::size_t Resource::run_until_idle(std::size_t max_events) {
+  std::size_t total = 0;
+  do {
+    drain_inbox();
+    total += dispatch_some(max_events - total);
+  } while (total < max_events && (!queue_.empty() || inbox_pending_.load()));
+  return total;
+}
+
+void Resource::start(std::vector<EventTarget> initial) {
+  if (running_.exchange(true)) return;
+  stop_requested_.store(false);
+  thread_ = std::thread(
+      [this, initial = std::move(initial)]() mutable { thread_main(std::move(initial)); });
+}
+
+void Resource::thread_main(std::vector<EventTarget> initial) {
+  for (auto& b : blocks_) b->on_start();
+  for (const auto& t : initial) enqueue(t);
+  while (!stop_requested_.load(std::memory_order_relaxed)) {
+    drain_inbox();
+    dispatch_some(SIZE_MAX);
+    if (stop_requested_.load(std::memory_order_relaxed)) break;
+    if (queue_.empty()) {
+      std::unique_lock lock(inbox_mutex_);
+      inbox_cv_.wait(lock, [&] { return !inbox_.empty() || stop_requested_.load(); });
+    }
+  }
+  // Shutdown: what is still queued is dropped (and counted); then every block hears on_stop()
+  // (E_RESTART emits STOP) and what that causes is dispatched, bounded, so shutdown logic runs.
+  dropped_at_stop_ = queue_.size();
+  queue_.clear();
+  for (auto& b : blocks_) b->on_stop();
+  stop_requested_.store(false);
+  dispatch_some(kShutdownEvents);
+  queue_.clear();
+}
+
+void Resource::stop() {
+  if (!running_.load()) return;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    stop_requested_.store(true);
+  }
+  inbox_cv_.notify_one();
+  if (thread_.joinable() && thread_.get_id() != std::this_thread::get_id()) thread_.join();
+  running_.store(false);
+}
+
+}  // namespace jb::rt

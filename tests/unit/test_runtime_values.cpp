@@ -1,0 +1,101 @@
+// IEC 61131-3 literals and values: parse, format, copy.
+#include <gtest/gtest.h>
+
+#include "jointblocks/runtime/value.hpp"
+
+namespace jb::rt {
+namespace {
+
+Value parse(const char* type, const char* literal) {
+  std::string err;
+  Value v = Value::parse(*find_builtin_type(type), literal, err);
+  EXPECT_EQ(err, "") << type << " " << literal;
+  return v;
+}
+
+std::string error_of(const char* type, const char* literal) {
+  std::string err;
+  (void)Value::parse(*find_builtin_type(type), literal, err);
+  return err;
+}
+
+TEST(Literals, Elementary) {
+  EXPECT_TRUE(parse("BOOL", "TRUE").as<bool>());
+  EXPECT_FALSE(parse("BOOL", "false").as<bool>());
+  EXPECT_TRUE(parse("BOOL", "BOOL#1").as<bool>());
+  EXPECT_EQ(parse("INT", "-1234").as<std::int16_t>(), -1234);
+  EXPECT_EQ(parse("INT", "INT#1_000").as<std::int16_t>(), 1000);
+  EXPECT_EQ(parse("UINT", "16#FFFF").as<std::uint16_t>(), 65535);
+  EXPECT_EQ(parse("USINT", "2#1010").as<std::uint8_t>(), 10);
+  EXPECT_EQ(parse("DINT", "8#777").as<std::int32_t>(), 511);
+  EXPECT_EQ(parse("LINT", "-9223372036854775807").as<std::int64_t>(), -9223372036854775807LL);
+  EXPECT_EQ(parse("ULINT", "18446744073709551615").as<std::uint64_t>(), 18446744073709551615ULL);
+  EXPECT_EQ(parse("BYTE", "16#A5").as<Byte>().bits, 0xA5);
+  EXPECT_DOUBLE_EQ(parse("LREAL", "LREAL#0.5").as<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(parse("LREAL", "-1.5E3").as<double>(), -1500.0);
+  EXPECT_FLOAT_EQ(parse("REAL", "3.25").as<float>(), 3.25f);
+  EXPECT_EQ(parse("STRING", "'it$'s $$5$N'").as<std::string>(), "it's $5\n");
+  EXPECT_EQ(parse("STRING", "unquoted").as<std::string>(), "unquoted");
+  EXPECT_EQ(parse("WSTRING", "\"wide\"").as<std::string>(), "wide");
+}
+
+TEST(Literals, Time) {
+  EXPECT_EQ(parse("TIME", "T#1ms").as<Time>().ns, 1'000'000);
+  EXPECT_EQ(parse("TIME", "TIME#1.5s").as<Time>().ns, 1'500'000'000);
+  EXPECT_EQ(parse("TIME", "t#1h2m3s4ms5us6ns").as<Time>().ns,
+            3600'000'000'000LL + 120'000'000'000LL + 3'000'000'000LL + 4'000'000 + 5'000 + 6);
+  EXPECT_EQ(parse("TIME", "T#-10ms").as<Time>().ns, -10'000'000);
+  EXPECT_EQ(parse("TIME", "T#1d").as<Time>().ns, 86400'000'000'000LL);
+  EXPECT_EQ(parse("TIME", "T#1s_500ms").as<Time>().ns, 1'500'000'000);
+  EXPECT_EQ(Value::of(Time{1'500'000'000}).to_string(), "T#1s500ms");
+}
+
+TEST(Literals, ArraysAndRobotTypes) {
+  const Value v = parse("VEC6", "[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]");
+  EXPECT_EQ(v.as<Vec6>()(5), 6.0);
+  const Value partial = parse("VEC6", "[1.0, 2.0]");
+  EXPECT_EQ(partial.as<Vec6>()(1), 2.0);
+  EXPECT_EQ(partial.as<Vec6>()(2), 0.0);
+  EXPECT_EQ(find_builtin_type("POSE")->size(), sizeof(Mat4));
+  EXPECT_EQ(find_builtin_type("MAT6")->size(), sizeof(Mat6));
+  EXPECT_EQ(Value::of(Vec6::Ones().eval()).to_string(), "[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]");
+}
+
+TEST(Literals, StructuredTypes) {
+  auto t = DataType::make_struct("POINT", {{"x", find_builtin_type("LREAL"), 0},
+                                           {"ok", find_builtin_type("BOOL"), 0},
+                                           {"label", find_builtin_type("STRING"), 0}});
+  std::string err;
+  Value v = Value::parse(*t, "(x := 2.5, ok := TRUE, label := 'a')", err);
+  ASSERT_EQ(err, "");
+  EXPECT_EQ(v.to_string(), "(x := 2.5, ok := TRUE, label := 'a')");
+  Value w = v;
+  EXPECT_TRUE(w == v);
+  EXPECT_NE(t->parse("(y := 1)", w.data()).find("no field y"), std::string::npos);
+}
+
+TEST(Literals, BadOnesSayWhy) {
+  EXPECT_EQ(error_of("INT", "40000"), "'40000' is not a valid INT literal");
+  EXPECT_EQ(error_of("BOOL", "maybe"), "'maybe' is not a valid BOOL literal");
+  EXPECT_EQ(error_of("TIME", "T#1parsec"), "'T#1parsec' is not a valid TIME literal");
+  EXPECT_EQ(error_of("LREAL", "1.0.0"), "'1.0.0' is not a valid LREAL literal");
+  EXPECT_NE(error_of("VEC6", "[1,2,3,4,5,6,7]").find("7 values for 6"), std::string::npos);
+  EXPECT_NE(error_of("VEC6", "[1, x]").find("element 1"), std::string::npos);
+}
+
+TEST(Values, FormatRoundTrips) {
+  for (auto [type, lit] : std::vector<std::pair<const char*, const char*>>{{"BOOL", "TRUE"},
+                                                                           {"SINT", "-5"},
+                                                                           {"UDINT", "4000000000"},
+                                                                           {"LREAL", "0.1"},
+                                                                           {"TIME", "T#2m3s"},
+                                                                           {"STRING", "'a$'b'"},
+                                                                           {"WORD", "16#BEEF"}}) {
+    const Value v = parse(type, lit);
+    const Value w = parse(type, v.to_string().c_str());
+    EXPECT_TRUE(v == w) << type << " " << lit << " -> " << v.to_string();
+  }
+}
+
+}  // namespace
+}  // namespace jb::rt
