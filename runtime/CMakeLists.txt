@@ -8,6 +8,7 @@ add_library(jb_runtime
   device.cpp
   type_registry.cpp
   harness.cpp
+  network.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp

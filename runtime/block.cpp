@@ -116,11 +116,11 @@ int Block::event_output_fanout(int i) const {
 }
 
 void Block::finish_wiring() {
-  sampling_.assign(interface_.event_inputs.size(), {});
+  std::vector<std::vector<Sample>> sampling(interface_.event_inputs.size());
   for (std::size_t e = 0; e < interface_.event_inputs.size(); ++e) {
     for (int d : interface_.event_inputs[e].with) {
       const InputSlot& in = inputs_[static_cast<std::size_t>(d)];
-      if (in.channel) sampling_[e].push_back({in.type, in.storage, in.channel});
+      if (in.channel) sampling[e].push_back({in.type, in.storage, in.channel});
     }
   }
   // An output WITH'd to no event is published with every event the block emits, so that
@@ -129,7 +129,7 @@ void Block::finish_wiring() {
   for (const auto& eo : interface_.event_outputs) {
     for (int d : eo.with) associated[static_cast<std::size_t>(d)] = true;
   }
-  publishing_.assign(interface_.event_outputs.size(), {});
+  std::vector<std::vector<Publish>> publishing(interface_.event_outputs.size());
   for (std::size_t e = 0; e < interface_.event_outputs.size(); ++e) {
     std::vector<int> list = interface_.event_outputs[e].with;
     for (std::size_t d = 0; d < outputs_.size(); ++d) {
@@ -137,9 +137,38 @@ void Block::finish_wiring() {
     }
     for (int d : list) {
       OutputSlot& out = outputs_[static_cast<std::size_t>(d)];
-      if (out.channel) publishing_[e].push_back({out.type, out.storage, out.channel.get()});
+      if (out.channel) publishing[e].push_back({out.type, out.storage, out.channel.get()});
     }
   }
+  // Flatten: reserve first so that the pointers taken below stay valid.
+  samples_.clear();
+  publishes_.clear();
+  flat_targets_.clear();
+  std::size_t ns = 0, np = 0, nt = 0;
+  for (const auto& v : sampling) ns += v.size();
+  for (const auto& v : publishing) np += v.size();
+  for (const auto& v : targets_) nt += v.size();
+  samples_.reserve(ns);
+  publishes_.reserve(np);
+  flat_targets_.reserve(nt);
+  in_wiring_.clear();
+  for (const auto& v : sampling) {
+    in_wiring_.push_back({samples_.data() + samples_.size(), static_cast<std::uint32_t>(v.size()),
+                          event_user(static_cast<int>(in_wiring_.size()))});
+    samples_.insert(samples_.end(), v.begin(), v.end());
+  }
+  out_wiring_.clear();
+  for (std::size_t e = 0; e < publishing.size(); ++e) {
+    out_wiring_.push_back({publishes_.data() + publishes_.size(),
+                           static_cast<std::uint32_t>(publishing[e].size()),
+                           static_cast<std::uint32_t>(targets_[e].size()),
+                           flat_targets_.data() + flat_targets_.size()});
+    publishes_.insert(publishes_.end(), publishing[e].begin(), publishing[e].end());
+    flat_targets_.insert(flat_targets_.end(), targets_[e].begin(), targets_[e].end());
+  }
+  in_hot_ = in_wiring_.data();
+  in_count_ = static_cast<std::uint32_t>(in_wiring_.size());
+  out_hot_ = out_wiring_.data();
 }
 
 }  // namespace jb::rt

@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/resource.hpp"
 
+#include <algorithm>
+
 namespace jb::rt {
 
 Resource::Resource(std::string name, Device* device) : name_(std::move(name)), device_(device) {}
@@ -34,24 +36,35 @@ bool Resource::drain_inbox() {
     actions.swap(inbox_);
     inbox_pending_.store(false, std::memory_order_relaxed);
   }
-  for (auto& a : actions) a();
+  // One action at a time, each followed by what it caused: a mirrored value posted before an
+  // event must be the value that event samples, not one posted after it.
+  for (auto& a : actions) {
+    a();
+    dispatch_queue(SIZE_MAX);
+  }
   return !actions.empty();
 }
 
-std::size_t Resource::dispatch_some(std::size_t max_events) {
+std::size_t Resource::dispatch_queue(std::size_t max_events) {
   std::size_t n = 0;
   EventTarget t;
   while (n < max_events && queue_.pop(t)) {
     if (observer_) observer_->dispatched(*this, t);
     t.block->receive_event(t.event);
     ++n;
-    // Let events from other threads in now and then, and honour stop().
-    if ((n & 255) == 0) {
-      if (stop_requested_.load(std::memory_order_relaxed)) break;
-      drain_inbox();
-    }
   }
   dispatched_.fetch_add(n, std::memory_order_relaxed);
+  return n;
+}
+
+std::size_t Resource::dispatch_some(std::size_t max_events) {
+  std::size_t n = 0;
+  while (n < max_events && !queue_.empty()) {
+    // In slices, letting events from other threads in between and honouring stop().
+    n += dispatch_queue(std::min<std::size_t>(256, max_events - n));
+    if (stop_requested_.load(std::memory_order_relaxed)) break;
+    drain_inbox();
+  }
   return n;
 }
 

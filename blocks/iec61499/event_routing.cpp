@@ -6,7 +6,7 @@
 namespace jb::rt {
 namespace {
 
-class E_SPLIT final : public BasicBlock {
+class E_SPLIT final : public Basic<E_SPLIT> {
  public:
   EventIn EI{*this, "EI"};
   EventOut EO1{*this, "EO1"};
@@ -17,7 +17,7 @@ class E_SPLIT final : public BasicBlock {
   }
 };
 
-class E_MERGE final : public BasicBlock {
+class E_MERGE final : public Basic<E_MERGE> {
  public:
   EventIn EI1{*this, "EI1"};
   EventIn EI2{*this, "EI2"};
@@ -26,7 +26,7 @@ class E_MERGE final : public BasicBlock {
 };
 
 /// Rendezvous: EO once both EI1 and EI2 have arrived; R forgets them.
-class E_REND final : public BasicBlock {
+class E_REND final : public Basic<E_REND> {
  public:
   EventIn EI1{*this, "EI1"};
   EventIn EI2{*this, "EI2"};
@@ -49,7 +49,7 @@ class E_REND final : public BasicBlock {
   bool got2_ = false;
 };
 
-class E_PERMIT final : public BasicBlock {
+class E_PERMIT final : public Basic<E_PERMIT> {
  public:
   In<bool> PERMIT{*this, "PERMIT"};
   EventIn EI{*this, "EI", {&PERMIT}};
@@ -59,7 +59,7 @@ class E_PERMIT final : public BasicBlock {
   }
 };
 
-class E_SWITCH final : public BasicBlock {
+class E_SWITCH final : public Basic<E_SWITCH> {
  public:
   In<bool> G{*this, "G"};
   EventIn EI{*this, "EI", {&G}};
@@ -68,7 +68,7 @@ class E_SWITCH final : public BasicBlock {
   void on(const EventIn&) override { *G ? EO1() : EO0(); }
 };
 
-class E_SELECT final : public BasicBlock {
+class E_SELECT final : public Basic<E_SELECT> {
  public:
   In<bool> G{*this, "G"};
   EventIn EI0{*this, "EI0", {&G}};

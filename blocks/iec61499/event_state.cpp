@@ -8,7 +8,7 @@ namespace jb::rt {
 namespace {
 
 /// Set-dominant bistable: EO with Q whenever Q changes.
-class E_SR final : public BasicBlock {
+class E_SR final : public Basic<E_SR> {
  public:
   EventIn S{*this, "S"};
   EventIn R{*this, "R"};
@@ -24,7 +24,7 @@ class E_SR final : public BasicBlock {
 };
 
 /// Reset-dominant bistable (events arrive one at a time, so it behaves as E_SR).
-class E_RS final : public BasicBlock {
+class E_RS final : public Basic<E_RS> {
  public:
   EventIn R{*this, "R"};
   EventIn S{*this, "S"};
@@ -40,7 +40,7 @@ class E_RS final : public BasicBlock {
 };
 
 /// D flip-flop: on CLK, Q takes D; EO when Q changes.
-class E_D_FF final : public BasicBlock {
+class E_D_FF final : public Basic<E_D_FF> {
  public:
   In<bool> D{*this, "D"};
   EventIn CLK{*this, "CLK", {&D}};
@@ -54,7 +54,7 @@ class E_D_FF final : public BasicBlock {
   }
 };
 
-class E_R_TRIG final : public BasicBlock {
+class E_R_TRIG final : public Basic<E_R_TRIG> {
  public:
   In<bool> QI{*this, "QI"};
   EventIn EI{*this, "EI", {&QI}};
@@ -69,7 +69,7 @@ class E_R_TRIG final : public BasicBlock {
   bool last_ = false;
 };
 
-class E_F_TRIG final : public BasicBlock {
+class E_F_TRIG final : public Basic<E_F_TRIG> {
  public:
   In<bool> QI{*this, "QI"};
   EventIn EI{*this, "EI", {&QI}};
@@ -85,7 +85,7 @@ class E_F_TRIG final : public BasicBlock {
 };
 
 /// Up counter: CU counts up to 65535 (no wrap), Q = CV >= PV; R resets.
-class E_CTU final : public BasicBlock {
+class E_CTU final : public Basic<E_CTU> {
  public:
   In<std::uint16_t> PV{*this, "PV"};
   EventIn CU{*this, "CU", {&PV}};

@@ -7,3 +7,6 @@ if(DART_FOUND)
   target_link_libraries(bench_robot PRIVATE jb_dart_support)
   target_compile_definitions(bench_robot PRIVATE JB_HAVE_DART)
 endif()
+
+add_executable(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE jb_runtime benchmark::benchmark jb_warnings)

@@ -9,6 +9,7 @@
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
+#include "jointblocks/runtime/network.hpp"
 #include "test_chains.hpp"
 
 namespace {
@@ -98,6 +99,39 @@ TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {
   }
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(NoAllocation, EventDispatchOnceRunning) {
+  // A ring of 100 blocks with data (E_CTU counting itself, E_SWITCH sampling its Q) and a
+  // MAT6-free but WITH-heavy path: once built and started, dispatching allocates nothing.
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  for (int i = 0; i < 100; ++i) {
+    s.blocks.push_back({"C" + std::to_string(i), "E_CTU", {{"PV", "3", {}}}, {}, {}});
+    s.blocks.push_back({"S" + std::to_string(i), "E_SWITCH", {}, {}, {}});
+  }
+  for (int i = 0; i < 100; ++i) {
+    const std::string c = "C" + std::to_string(i), sw = "S" + std::to_string(i);
+    const std::string next = "C" + std::to_string((i + 1) % 100);
+    s.connections.push_back({ConnectionKind::Event, c + ".CUO", sw + ".EI", {}});
+    s.connections.push_back({ConnectionKind::Data, c + ".Q", sw + ".G", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO0", next + ".CU", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO1", next + ".CU", {}});
+  }
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  res.start_manual();
+  res.enqueue(EventTarget{built->find("C0"), 0});
+  res.run_until_idle(1000);  // warm up
+  AllocationCounter counter;
+  const std::size_t n = res.run_until_idle(200000);
+  EXPECT_EQ(n, 200000u);
+  EXPECT_EQ(counter.count(), 0);
 }
 
 }  // namespace

@@ -140,7 +140,11 @@ class BasicBlock : public Block {
   friend class AnyIn;
   friend class AnyOut;
 
-  void on_event(int event) final {
+  template <class Derived>
+  friend class Basic;
+  void* event_user(int event) override { return event_inputs_[static_cast<std::size_t>(event)]; }
+
+  void on_event(int event) override {
     if (event < static_cast<int>(event_inputs_.size())) {
       on(*event_inputs_[static_cast<std::size_t>(event)]);
     } else {
@@ -154,6 +158,21 @@ class BasicBlock : public Block {
   std::vector<AnyOut*> any_outputs_;
   std::vector<std::pair<int, std::string>> initial_inputs_;
   std::vector<std::pair<int, std::string>> initial_outputs_;
+};
+
+/// The same with one virtual call less per event: `class E_SPLIT final : public Basic<E_SPLIT>`
+/// calls E_SPLIT::on directly (the event hot path's choice; BasicBlock works as well).
+template <class Derived>
+class Basic : public BasicBlock {
+ private:
+  void on_event(int event) final {
+    if (event < static_cast<int>(event_inputs_.size())) [[likely]] {
+      static_cast<Derived*>(this)->Derived::on(
+          *static_cast<const EventIn*>(event_input_user(event)));
+    } else {
+      on_internal(event - static_cast<int>(event_inputs_.size()));
+    }
+  }
 };
 
 // ---- definitions ------------------------------------------------------------------------------

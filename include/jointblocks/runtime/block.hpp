@@ -117,8 +117,12 @@ class Block {
   // ---- the hot path -------------------------------------------------------------------------
   /// An event arrives (the resource's dispatch calls this): sample WITH'd inputs, then react.
   void receive_event(std::uint32_t event) {
-    if (event < sampling_.size()) {
-      for (const Sample& s : sampling_[event]) s.type->copy(s.storage, s.channel->data());
+    if (event < in_count_) {
+      const InWiring& w = in_hot_[event];
+      for (std::uint32_t k = 0; k < w.count; ++k) {
+        const Sample& s = w.samples[k];
+        s.type->copy(s.storage, s.channel->data());
+      }
     }
     on_event(static_cast<int>(event));
   }
@@ -173,9 +177,22 @@ class Block {
   void set_output_storage(int i, const DataType& type, void* storage);
   BlockInterface& mutable_interface() { return interface_; }
 
+ protected:
+  /// Per event input, what the block type wants back with it on the hot path.
+  virtual void* event_user(int /*event*/) { return nullptr; }
+  void* event_input_user(int event) const { return in_hot_[event].user; }
+
  private:
   friend class Resource;
   friend class EventOut;
+  struct InWiring;
+  struct OutWiring;
+  // The fields every event touches, first, on one cache line with the vtable pointer.
+  Resource* resource_ = nullptr;
+  const InWiring* in_hot_ = nullptr;
+  std::uint32_t in_count_ = 0;
+  const OutWiring* out_hot_ = nullptr;
+
   struct InputSlot {
     const DataType* type = nullptr;
     void* storage = nullptr;
@@ -204,12 +221,27 @@ class Block {
   std::string name_;
   std::string type_name_;
   BlockInterface interface_;
-  Resource* resource_ = nullptr;
   std::vector<InputSlot> inputs_;
   std::vector<OutputSlot> outputs_;
-  std::vector<std::vector<Sample>> sampling_;     ///< per event input
-  std::vector<std::vector<Publish>> publishing_;  ///< per event output
-  std::vector<std::vector<Target>> targets_;      ///< per event output
+  // Wiring as the loader declares it (per event output), then flattened by finish_wiring() into
+  // contiguous tables so that an event touches as few cache lines as possible.
+  std::vector<std::vector<Target>> targets_;  ///< per event output, while wiring
+  struct InWiring {
+    const Sample* samples;
+    std::uint32_t count;
+    void* user;  ///< what the block type keeps per event input (BasicBlock: its EventIn)
+  };
+  struct OutWiring {
+    const Publish* publishes;
+    std::uint32_t publish_count;
+    std::uint32_t target_count;
+    const Target* targets;
+  };
+  std::vector<InWiring> in_wiring_;
+  std::vector<OutWiring> out_wiring_;
+  std::vector<Sample> samples_;
+  std::vector<Publish> publishes_;
+  std::vector<Target> flat_targets_;
 };
 
 }  // namespace jb::rt

@@ -20,7 +20,7 @@ class EventQueue {
   std::size_t growths() const { return growths_; }
 
   void push(const EventTarget& t) {
-    if (tail_ - head_ == slots_.size()) grow();
+    if (tail_ - head_ == capacity_) grow();
     slots_[tail_ & mask_] = t;
     ++tail_;
   }
@@ -46,11 +46,13 @@ class EventQueue {
     head_ = 0;
     slots_.swap(bigger);
     mask_ = slots_.size() - 1;
+    capacity_ = slots_.size();
     ++growths_;
   }
 
   std::vector<EventTarget> slots_;
   std::size_t mask_;
+  std::size_t capacity_;
   std::size_t head_ = 0;
   std::size_t tail_ = 0;
   std::size_t growths_ = 0;

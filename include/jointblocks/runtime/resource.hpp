@@ -44,6 +44,12 @@ class Resource {
 
   /// Blocks owned by this resource, in creation order (the loader adds them).
   void adopt(std::unique_ptr<Block> block);
+  /// A channel read by this resource's blocks that mirrors one written on another thread.
+  void adopt_channel(std::unique_ptr<DataChannel> channel) {
+    channels_.push_back(std::move(channel));
+  }
+  /// The sink other resources' blocks use to send events here (posts them to the inbox).
+  ConnectionSink* inbox_sink() { return &inbox_sink_; }
   const std::vector<std::unique_ptr<Block>>& blocks() const { return blocks_; }
 
   /// Starts the dispatch thread: on_start() of every block, then `initial` events (e.g. the
@@ -71,10 +77,22 @@ class Resource {
   void thread_main(std::vector<EventTarget> initial);
   bool drain_inbox();
   std::size_t dispatch_some(std::size_t max_events);
+  std::size_t dispatch_queue(std::size_t max_events);
+
+  class InboxSink : public ConnectionSink {
+   public:
+    explicit InboxSink(Resource& r) : r_(r) {}
+    void deliver(const EventTarget& t) override { r_.post(t); }
+
+   private:
+    Resource& r_;
+  };
 
   std::string name_;
   Device* device_;
   EventQueue queue_;
+  InboxSink inbox_sink_{*this};
+  std::vector<std::unique_ptr<DataChannel>> channels_;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::mutex inbox_mutex_;
   std::condition_variable inbox_cv_;
@@ -90,12 +108,14 @@ class Resource {
 
 // Emitting is on the hot path: inline, here where Resource is complete.
 inline void Block::emit(int event) {
-  const auto e = static_cast<std::size_t>(event);
-  for (const Publish& p : publishing_[e]) {
+  const OutWiring& w = out_hot_[event];
+  for (std::uint32_t k = 0; k < w.publish_count; ++k) {
+    const Publish& p = w.publishes[k];
     p.type->copy(p.channel->data(), p.storage);
     if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
   }
-  for (const Target& t : targets_[e]) {
+  for (std::uint32_t k = 0; k < w.target_count; ++k) {
+    const Target& t = w.targets[k];
     if (t.remote == nullptr) {
       resource_->enqueue(t.target);
     } else {

@@ -1,0 +1,109 @@
+// Event dispatch speed of the runtime (one resource, no thread: the dispatch loop itself).
+//
+//   build/bin/bench_runtime --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/network.hpp"
+
+namespace jb::rt {
+namespace {
+
+/// A ring of n E_MERGE blocks (EO -> next EI1): one event circulates forever.
+NetworkSpec merge_ring(int n) {
+  NetworkSpec s;
+  for (int i = 0; i < n; ++i) s.blocks.push_back({"B" + std::to_string(i), "E_MERGE", {}, {}, {}});
+  for (int i = 0; i < n; ++i) {
+    s.connections.push_back({ConnectionKind::Event,
+                             "B" + std::to_string(i) + ".EO",
+                             "B" + std::to_string((i + 1) % n) + ".EI1",
+                             {}});
+  }
+  return s;
+}
+
+void BM_DispatchPassThroughChain(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  Device device("bench", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  Placement placement;
+  placement.default_resource = &res;
+  auto built = build_network(merge_ring(n), types, placement);
+  if (!built) {
+    st.SkipWithError(built.error().message.c_str());
+    return;
+  }
+  res.enqueue(EventTarget{built->find("B0"), 0});
+  constexpr std::size_t kBatch = 100000;
+  for (auto _ : st) res.run_until_idle(kBatch);
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kBatch));
+  st.counters["ns_per_event"] =
+      benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DispatchPassThroughChain)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+/// Two blocks passing a MAT6 back and forth: each event publishes and samples 288 bytes.
+class MatrixRelay final : public BasicBlock {
+ public:
+  In<Mat6> IN{*this, "IN"};
+  EventIn REQ{*this, "REQ", {&IN}};
+  Out<Mat6> OUT{*this, "OUT"};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  void on(const EventIn&) override {
+    *OUT = *IN;
+    (*OUT)(0, 0) += 1.0;
+    CNF();
+  }
+};
+
+void BM_DispatchWithMat6Sample(benchmark::State& st) {
+  TypeRegistry reg = builtin_registry();
+  reg.add<MatrixRelay>("MATRIX_RELAY");
+  TypeLibrary types;
+  types.registry = &reg;
+  Device device("bench", true);
+  Resource& res = device.add_resource("RES");
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  s.blocks = {{"A", "MATRIX_RELAY", {}, {}, {}}, {"B", "MATRIX_RELAY", {}, {}, {}}};
+  s.connections = {{ConnectionKind::Event, "A.CNF", "B.REQ", {}},
+                   {ConnectionKind::Event, "B.CNF", "A.REQ", {}},
+                   {ConnectionKind::Data, "A.OUT", "B.IN", {}},
+                   {ConnectionKind::Data, "B.OUT", "A.IN", {}}};
+  auto built = build_network(s, types, placement);
+  if (!built) {
+    st.SkipWithError(built.error().message.c_str());
+    return;
+  }
+  res.enqueue(EventTarget{built->find("A"), 0});
+  constexpr std::size_t kBatch = 100000;
+  for (auto _ : st) res.run_until_idle(kBatch);
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kBatch));
+  st.counters["ns_per_event"] =
+      benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DispatchWithMat6Sample)->Unit(benchmark::kMicrosecond);
+
+void BM_BuildNetwork(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const NetworkSpec spec = merge_ring(n);
+  for (auto _ : st) {
+    Device device("bench", true);
+    Resource& res = device.add_resource("RES");
+    TypeLibrary types;
+    Placement placement;
+    placement.default_resource = &res;
+    auto built = build_network(spec, types, placement);
+    benchmark::DoNotOptimize(built);
+  }
+}
+BENCHMARK(BM_BuildNetwork)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace jb::rt
+
+BENCHMARK_MAIN();

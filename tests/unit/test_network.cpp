@@ -1,0 +1,264 @@
+// Networks built from specs: resolution through composites and adapters, resources, and every
+// wiring error with its location. Nothing is built when something is wrong.
+#include <gtest/gtest.h>
+
+#include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/network.hpp"
+
+namespace jb::rt {
+namespace {
+
+BlockSpec fb(std::string name, std::string type, std::vector<ParameterSpec> params = {},
+             std::string res = {}) {
+  return BlockSpec{
+      std::move(name), std::move(type), std::move(params), {"app.sys", 7, "FB"}, std::move(res)};
+}
+ConnectionSpec ev(std::string s, std::string d) {
+  return {ConnectionKind::Event, std::move(s), std::move(d), {"app.sys", 12, "Connection"}};
+}
+ConnectionSpec da(std::string s, std::string d) {
+  return {ConnectionKind::Data, std::move(s), std::move(d), {"app.sys", 13, "Connection"}};
+}
+ConnectionSpec ad(std::string s, std::string d) {
+  return {ConnectionKind::Adapter, std::move(s), std::move(d), {"app.sys", 14, "Connection"}};
+}
+
+struct Rig {
+  Device device{"dev", true};
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  Placement placement;
+  Rig() {
+    placement.default_resource = &res;
+    placement.resources["dev.RES"] = &res;
+  }
+  Result<BuiltNetwork> build(const NetworkSpec& spec) {
+    return build_network(spec, types, placement);
+  }
+};
+
+Value output(Block* b, const char* port) {
+  const int o = b->interface().find_data_output(port);
+  Value v(b->data_output_type(o));
+  v.type()->copy(v.data(), b->data_output_storage(o));
+  return v;
+}
+
+TEST(Network, EventsAndDataFlowWithWithSampling) {
+  // RESTART.COLD -> SPLIT; SPLIT.EO1 -> C1.CU, SPLIT.EO2 -> C1.CU; C1.CUO -> C2.CU; C1.CV is not
+  // connected anywhere, C1.Q -> SW.G, C1.CUO -> SW.EI.
+  Rig rig;
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART"),
+              fb("SPLIT", "E_SPLIT"),
+              fb("C1", "E_CTU", {{"PV", "2", {}}}),
+              fb("C2", "E_CTU", {{"PV", "10", {}}}),
+              fb("SW", "E_SWITCH"),
+              fb("HIT", "E_CTU")};
+  s.connections = {ev("START.COLD", "SPLIT.EI"),
+                   ev("SPLIT.EO1", "C1.CU"),
+                   ev("SPLIT.EO2", "C1.CU"),
+                   ev("C1.CUO", "C2.CU"),
+                   ev("C1.CUO", "SW.EI"),
+                   ev("SW.EO1", "HIT.CU"),
+                   da("C1.Q", "SW.G")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  rig.res.start_manual();
+  rig.res.run_until_idle();
+  EXPECT_EQ(output(built->find("C1"), "CV").as<std::uint16_t>(), 2);
+  EXPECT_EQ(output(built->find("C2"), "CV").as<std::uint16_t>(), 2);
+  // FIFO: both C1.CU ran before either SW.EI, and SW samples G when its event is dispatched
+  // (as FORTE does), so both SW events see Q = TRUE: two hits.
+  EXPECT_EQ(output(built->find("HIT"), "CV").as<std::uint16_t>(), 2);
+}
+
+std::shared_ptr<CompositeType> counter_pair() {
+  // A composite: event input GO, output DONE WITH CNT; two counters in series.
+  auto c = std::make_shared<CompositeType>();
+  c->name = "COUNTER_PAIR";
+  c->interface.event_inputs = {{"GO", {0}}};
+  c->interface.event_outputs = {{"DONE", {0}}};
+  c->interface.data_inputs = {{"LIMIT", find_builtin_type("UINT"), "3"}};
+  c->interface.data_outputs = {{"CNT", find_builtin_type("UINT"), ""}};
+  c->body.blocks = {fb("A", "E_CTU"), fb("B", "E_CTU")};
+  c->body.connections = {ev("GO", "A.CU"), ev("A.CUO", "B.CU"), ev("B.CUO", "DONE"),
+                         da("LIMIT", "A.PV"), da("B.CV", "CNT")};
+  return c;
+}
+
+TEST(Network, CompositesFlattenAndNest) {
+  Rig rig;
+  rig.types.composites["COUNTER_PAIR"] = counter_pair();
+  auto outer = std::make_shared<CompositeType>();  // a composite holding a composite
+  outer->name = "OUTER";
+  outer->interface.event_inputs = {{"GO", {}}};
+  outer->interface.event_outputs = {{"DONE", {}}};
+  outer->body.blocks = {fb("P", "COUNTER_PAIR", {{"LIMIT", "1", {}}})};
+  outer->body.connections = {ev("GO", "P.GO"), ev("P.DONE", "DONE")};
+  rig.types.composites["OUTER"] = outer;
+
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART"), fb("X", "OUTER"), fb("AFTER", "E_CTU")};
+  s.connections = {ev("START.COLD", "X.GO"), ev("X.DONE", "AFTER.CU")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  ASSERT_NE(built->find("X.P.A"), nullptr);
+  rig.res.start_manual();
+  rig.res.run_until_idle();
+  EXPECT_EQ(output(built->find("X.P.B"), "CV").as<std::uint16_t>(), 1);
+  EXPECT_EQ(output(built->find("AFTER"), "CV").as<std::uint16_t>(), 1);
+  // The composite's parameter LIMIT = 1 reached the inner counter's PV through the interface.
+  EXPECT_TRUE(output(built->find("X.P.A"), "Q").as<bool>());
+}
+
+/// A block with a plug: REQ out, CNF in, VAL out (plug view).
+class PingPlug final : public BasicBlock {
+ public:
+  EventIn GO{*this, "GO"};
+  Out<double> VAL{*this, "P.VAL"};
+  EventOut REQ{*this, "P.REQ", {&VAL}};
+  In<double> ECHO{*this, "P.ECHO"};
+  EventIn CNF{*this, "P.CNF", {&ECHO}};
+  Out<double> GOT{*this, "GOT"};
+  EventOut DONE{*this, "DONE", {&GOT}};
+  PingPlug() { declare_adapter("P", "PING", true); }
+  void on(const EventIn& e) override {
+    if (&e == &GO) {
+      VAL = 21.0;
+      REQ();
+    } else {
+      GOT = *ECHO;
+      DONE();
+    }
+  }
+};
+
+class PingSocket final : public BasicBlock {
+ public:
+  In<double> VAL{*this, "S.VAL"};
+  EventIn REQ{*this, "S.REQ", {&VAL}};
+  Out<double> ECHO{*this, "S.ECHO"};
+  EventOut CNF{*this, "S.CNF", {&ECHO}};
+  PingSocket() { declare_adapter("S", "PING", false); }
+  void on(const EventIn&) override {
+    ECHO = 2.0 * *VAL;
+    CNF();
+  }
+};
+
+TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
+  Rig rig;
+  TypeRegistry reg = builtin_registry();
+  reg.add<PingPlug>("PING_PLUG");
+  reg.add<PingSocket>("PING_SOCKET");
+  rig.types.registry = &reg;
+  auto ping = std::make_shared<AdapterType>();
+  ping->name = "PING";
+  ping->interface.event_outputs = {{"REQ", {0}}};
+  ping->interface.data_outputs = {{"VAL", find_builtin_type("LREAL"), ""}};
+  ping->interface.event_inputs = {{"CNF", {0}}};
+  ping->interface.data_inputs = {{"ECHO", find_builtin_type("LREAL"), ""}};
+  rig.types.adapters["PING"] = ping;
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART"), fb("A", "PING_PLUG"), fb("B", "PING_SOCKET")};
+  s.connections = {ev("START.COLD", "A.GO"), ad("A.P", "B.S")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  rig.res.start_manual();
+  rig.res.run_until_idle();
+  EXPECT_EQ(output(built->find("A"), "GOT").as<double>(), 42.0);
+}
+
+TEST(Network, ResourcesOnTheirOwnThreads) {
+  Device device("dev");
+  Resource& r1 = device.add_resource("R1");
+  Resource& r2 = device.add_resource("R2");
+  Placement placement;
+  placement.resources = {{"dev.R1", &r1}, {"dev.R2", &r2}};
+  TypeLibrary types;
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART", {}, "dev.R1"),
+              fb("C1", "E_CTU", {{"PV", "3", {}}}, "dev.R1"), fb("SW", "E_SWITCH", {}, "dev.R2"),
+              fb("C2", "E_CTU", {}, "dev.R2")};
+  s.connections = {ev("START.COLD", "C1.CU"), ev("C1.CUO", "C1.CU"), ev("C1.CUO", "SW.EI"),
+                   da("C1.Q", "SW.G"), ev("SW.EO1", "C2.CU")};
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  r2.start();
+  r1.start();
+  // C1 counts until 65535 feeding itself; every CUO crosses to R2 with its Q value.
+  for (int i = 0; i < 2000 && output(built->find("C2"), "CV").as<std::uint16_t>() < 65533; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  r1.stop();
+  r2.stop();
+  // Q was TRUE from CV = 3 on: SW.EO1 for CV = 3 .. 65535.
+  EXPECT_EQ(output(built->find("C2"), "CV").as<std::uint16_t>(), 65533);
+}
+
+struct BadCase {
+  const char* what;
+  NetworkSpec spec;
+  std::string expected;
+};
+
+TEST(Network, EveryWiringErrorNamesWhereAndBuildsNothing) {
+  std::vector<BadCase> cases = {
+      {"unknown type",
+       {{fb("A", "NO_SUCH")}, {}},
+       "app.sys:7: FB: block 'A': unknown block type 'NO_SUCH'"},
+      {"duplicate",
+       {{fb("A", "E_SPLIT"), fb("A", "E_MERGE")}, {}},
+       "app.sys:7: FB: a block named 'A' already exists here"},
+      {"unknown block",
+       {{fb("A", "E_SPLIT")}, {ev("A.EO1", "B.EI")}},
+       "app.sys:12: Connection: no block named 'B'"},
+      {"unknown port",
+       {{fb("A", "E_SPLIT"), fb("B", "E_SPLIT")}, {ev("A.EO9", "B.EI")}},
+       "no event port 'EO9' on A (E_SPLIT)"},
+      {"event to data",
+       {{fb("A", "E_SPLIT"), fb("B", "E_PERMIT")}, {ev("A.EO1", "B.PERMIT")}},
+       "event connection to data port B.PERMIT"},
+      {"data to event",
+       {{fb("A", "E_SR"), fb("B", "E_PERMIT")}, {da("A.Q", "B.EI")}},
+       "data connection to event port B.EI"},
+      {"wrong direction",
+       {{fb("A", "E_SPLIT"), fb("B", "E_SPLIT")}, {ev("A.EI", "B.EI")}},
+       "A.EI cannot be a connection's source"},
+      {"type mismatch",
+       {{fb("A", "E_CTU"), fb("B", "E_PERMIT")}, {da("A.CV", "B.PERMIT")}},
+       "type mismatch: A.CV is UINT, B.PERMIT is BOOL"},
+      {"fan-in",
+       {{fb("A", "E_SR"), fb("B", "E_SR"), fb("C", "E_PERMIT")},
+        {da("A.Q", "C.PERMIT"), da("B.Q", "C.PERMIT")}},
+       "data input C.PERMIT already has a connection (from A.Q)"},
+      {"bad literal",
+       {{fb("A", "E_CTU", {{"PV", "seven", {"app.sys", 8, "Parameter"}}})}, {}},
+       "app.sys:8: Parameter: parameter A.PV: 'seven' is not a valid UINT literal"},
+      {"unknown parameter",
+       {{fb("A", "E_CTU", {{"XX", "1", {"app.sys", 8, "Parameter"}}})}, {}},
+       "has no data input 'XX'"},
+      {"bad mapping",
+       {{fb("A", "E_CTU", {}, "dev.NOPE")}, {}},
+       "mapped to 'dev.NOPE', which is not a resource here"},
+  };
+  for (auto& c : cases) {
+    Rig rig;
+    auto r = rig.build(c.spec);
+    ASSERT_FALSE(r) << c.what;
+    EXPECT_NE(r.error().message.find(c.expected), std::string::npos)
+        << c.what << ": " << r.error().message;
+    EXPECT_TRUE(rig.res.blocks().empty()) << c.what << ": something was built";
+  }
+  // Unmapped, with no default resource.
+  Device d("dev", true);
+  Placement p;
+  TypeLibrary t;
+  auto r = build_network({{fb("A", "E_CTU")}, {}}, t, p);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("not mapped to any resource"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace jb::rt
