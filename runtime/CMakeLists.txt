@@ -9,9 +9,12 @@ add_library(jb_runtime
   type_registry.cpp
   harness.cpp
   network.cpp
+  xml_loader.cpp
+  system.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/console.cpp
 )
 target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

@@ -320,6 +320,16 @@ struct TypeTable {
     add("REAL", TypeKind::Real, 4, 4, true);
     const DataType* lreal = add("LREAL", TypeKind::Lreal, 8, 8, true);
     add("TIME", TypeKind::Time, 8, 8, true);
+    // Dates and times of day: nanoseconds since 1970-01-01 (DATE_AND_TIME), since midnight
+    // (TIME_OF_DAY), or the midnight of the day (DATE), as FORTE keeps them; parsed and printed
+    // as integers for now (no D#/TOD#/DT# literals yet).
+    for (const char* dt :
+         {"DATE", "TIME_OF_DAY", "TOD", "DATE_AND_TIME", "DT", "LDATE", "LTOD", "LDT"}) {
+      add(dt, TypeKind::Ulint, 8, 8, true);
+    }
+    add("LTIME", TypeKind::Time, 8, 8, true);
+    add("CHAR", TypeKind::Usint, 1, 1, true);
+    add("WCHAR", TypeKind::Uint, 2, 2, true);
     add("STRING", TypeKind::String, sizeof(std::string), alignof(std::string), false);
     add("WSTRING", TypeKind::Wstring, sizeof(std::string), alignof(std::string), false);
     add("ANY", TypeKind::Any, 0, 1, true);

@@ -92,7 +92,7 @@ class Builder {
   Result<bool> instantiate(const NetworkSpec& net, Node* scope_owner, Resource* inherited) {
     std::map<std::string, Node*, std::less<>>& names = scope_owner->children;
     for (const BlockSpec& b : net.blocks) {
-      if (b.name.empty() || b.name.find('.') != std::string::npos) {
+      if (b.name.empty() || (scope_owner != top_.get() && b.name.find('.') != std::string::npos)) {
         return error(b.where, "block name '" + b.name + "' is not a valid identifier");
       }
       if (names.count(b.name))
@@ -159,31 +159,20 @@ class Builder {
   }
 
   /// "A.P" -> node A, port P; "P" -> the scope owner's own interface port (inside a composite).
+  /// Block names may hold dots at the top level ("App.FB" in a system), ports too ("Plug.EV"):
+  /// the longest block name that prefixes the text wins.
   Result<End> parse_end(const std::string& text, Node* owner, const SourceLocation& where) {
-    const auto dot = text.find('.');
-    if (dot == std::string::npos || owner == top_.get()) {
-      if (dot != std::string::npos) {
-        auto it = owner->children.find(std::string_view(text).substr(0, dot));
-        if (it == owner->children.end())
-          return error(where, "no block named '" + text.substr(0, dot) + "'");
-        return End{it->second, text.substr(dot + 1), false};
-      }
-      if (owner == top_.get())
-        return error(where, "'" + text + "' names no block (expected Block.Port)");
-      return End{owner, text, true};
+    for (auto pos = text.rfind('.'); pos != std::string::npos;
+         pos = pos == 0 ? std::string::npos : text.rfind('.', pos - 1)) {
+      auto it = owner->children.find(std::string_view(text).substr(0, pos));
+      if (it != owner->children.end()) return End{it->second, text.substr(pos + 1), false};
+      if (pos == 0) break;
     }
-    auto it = owner->children.find(std::string_view(text).substr(0, dot));
-    if (it != owner->children.end()) return End{it->second, text.substr(dot + 1), false};
-    // "Socket.Event" on the composite's own adapter interface.
-    if (owner->composite && owner->composite->interface.find_event_input(text) >= 0)
-      return End{owner, text, true};
-    if (owner->composite && owner->composite->interface.find_event_output(text) >= 0)
-      return End{owner, text, true};
-    if (owner->composite && owner->composite->interface.find_data_input(text) >= 0)
-      return End{owner, text, true};
-    if (owner->composite && owner->composite->interface.find_data_output(text) >= 0)
-      return End{owner, text, true};
-    return error(where, "no block named '" + text.substr(0, dot) + "'");
+    if (owner != top_.get()) return End{owner, text, true};  // the composite's own interface port
+    const auto dot = text.find('.');
+    if (dot == std::string::npos)
+      return error(where, "'" + text + "' names no block (expected Block.Port)");
+    return error(where, "no block named '" + text.substr(0, text.rfind('.')) + "'");
   }
 
   /// The adapter type and role of an adapter port at an end.

@@ -3,12 +3,14 @@
 #include <iostream>
 
 #include "robot_command.hpp"
+#include "run_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"jointblocks: an IEC 61499 function-block runtime and distributable joint modules"};
   app.require_subcommand(1);
   int exit_code = 0;
   jb::cli::add_robot_command(app, exit_code);
+  jb::cli::add_run_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

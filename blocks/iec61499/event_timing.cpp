@@ -102,11 +102,13 @@ void register_event_timing_blocks(TypeRegistry& r) {
 
 void register_event_routing_blocks(TypeRegistry& r);
 void register_event_state_blocks(TypeRegistry& r);
+void register_console_blocks(TypeRegistry& r);
 
 void register_standard_event_blocks(TypeRegistry& r) {
   register_event_routing_blocks(r);
   register_event_state_blocks(r);
   register_event_timing_blocks(r);
+  register_console_blocks(r);
 }
 
 }  // namespace jb::rt

@@ -1,0 +1,269 @@
+#include "run_command.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "jointblocks/runtime/system.hpp"
+
+namespace jb::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace jb::rt;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+struct RunArgs {
+  std::string file;
+  std::string device;
+  std::string app;
+  std::string duration;
+  bool trace = false;
+  std::vector<std::string> type_dirs;
+  std::string export_dir;
+};
+
+/// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
+class TracePrinter : public DispatchObserver {
+ public:
+  void dispatched(const Resource& r, const EventTarget& t) override {
+    const auto& iface = t.block->interface();
+    const char* ev = t.event < iface.event_inputs.size() ? iface.event_inputs[t.event].name.c_str()
+                                                         : "(internal)";
+    std::printf("[%s] %s.%s\n", r.name().c_str(), t.block->name().c_str(), ev);
+  }
+};
+
+Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock) {
+  SystemOptions opt;
+  opt.application = a.app;
+  opt.device = a.device;
+  for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  opt.manual_clock = manual_clock;
+  return System::load(a.file, opt);
+}
+
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
+  Value v(*find_builtin_type("TIME"));
+  std::string literal = text;
+  if (literal.find('#') == std::string::npos) literal = "T#" + literal;
+  if (!v.type()->parse(literal, v.data()).empty()) return std::nullopt;
+  return std::chrono::nanoseconds(v.as<Time>().ns);
+}
+
+int run(const RunArgs& a) {
+  std::optional<std::chrono::nanoseconds> limit;
+  if (!a.duration.empty()) {
+    limit = parse_duration(a.duration);
+    if (!limit) {
+      std::cerr << "jb run: --for '" << a.duration
+                << "' is not a duration (e.g. 2s, 500ms, T#1m)\n";
+      return 2;
+    }
+  }
+  auto sys = load(a, false);
+  if (!sys) {
+    std::cerr << "jb run: " << sys.error().message << '\n';
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  TracePrinter trace;
+  for (Resource* r : (*sys)->resources()) {
+    if (a.trace) r->set_observer(&trace);
+  }
+  for (Resource* r : (*sys)->resources()) r->start();
+  const auto start = std::chrono::steady_clock::now();
+  while (!g_stop.load() && (!limit || std::chrono::steady_clock::now() - start < *limit)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::uint64_t events = 0;
+  std::size_t dropped = 0;
+  for (Resource* r : (*sys)->resources()) {
+    r->stop();
+    events += r->dispatched();
+    dropped += r->dropped_at_stop();
+  }
+  std::fprintf(stderr,
+               "jb run: stopped after %.3f s: %llu events in %zu resources, %zu queued events "
+               "dropped at stop\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+               static_cast<unsigned long long>(events), (*sys)->resources().size(), dropped);
+  return 0;
+}
+
+int check(const RunArgs& a) {
+  auto sys = load(a, true);
+  if (!sys) {
+    std::cerr << "jb check: " << sys.error().message << '\n';
+    return 2;
+  }
+  std::cout << a.file << ": ok (" << (*sys)->block_count() << " blocks in "
+            << (*sys)->resources().size() << " resources)\n";
+  return 0;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+void write_interface(std::ostream& os, const BlockInterface& iface) {
+  auto events = [&](const char* tag, const std::vector<EventPortInfo>& evs,
+                    const std::vector<DataPortInfo>& data) {
+    if (evs.empty()) return;
+    os << "    <" << tag << ">\n";
+    for (const auto& e : evs) {
+      os << "      <Event Name=\"" << xml_escape(e.name) << "\" Type=\"Event\">\n";
+      for (int w : e.with)
+        os << "        <With Var=\"" << xml_escape(data[static_cast<std::size_t>(w)].name)
+           << "\"/>\n";
+      os << "      </Event>\n";
+    }
+    os << "    </" << tag << ">\n";
+  };
+  auto vars = [&](const char* tag, const std::vector<DataPortInfo>& data) {
+    if (data.empty()) return;
+    os << "    <" << tag << ">\n";
+    for (const auto& d : data) {
+      os << "      <VarDeclaration Name=\"" << xml_escape(d.name) << "\" Type=\""
+         << xml_escape(d.type->name()) << "\"";
+      if (!d.initial.empty()) os << " InitialValue=\"" << xml_escape(d.initial) << "\"";
+      os << "/>\n";
+    }
+    os << "    </" << tag << ">\n";
+  };
+  os << "  <InterfaceList>\n";
+  // Adapter ports are written as Plugs/Sockets, not as their flattened events and data.
+  auto not_adapter = [&](const std::string& n) {
+    const auto dot = n.find('.');
+    return dot == std::string::npos;
+  };
+  BlockInterface plain;
+  for (const auto& e : iface.event_inputs)
+    if (not_adapter(e.name)) plain.event_inputs.push_back(e);
+  for (const auto& e : iface.event_outputs)
+    if (not_adapter(e.name)) plain.event_outputs.push_back(e);
+  events("EventInputs", plain.event_inputs, iface.data_inputs);
+  events("EventOutputs", plain.event_outputs, iface.data_outputs);
+  std::vector<DataPortInfo> ins, outs;
+  for (const auto& d : iface.data_inputs)
+    if (not_adapter(d.name)) ins.push_back(d);
+  for (const auto& d : iface.data_outputs)
+    if (not_adapter(d.name)) outs.push_back(d);
+  vars("InputVars", ins);
+  vars("OutputVars", outs);
+  auto adapters = [&](const char* tag, const std::vector<AdapterPortInfo>& a) {
+    if (a.empty()) return;
+    os << "    <" << tag << ">\n";
+    for (const auto& p : a) {
+      os << "      <AdapterDeclaration Name=\"" << xml_escape(p.name) << "\" Type=\""
+         << xml_escape(p.adapter_type) << "\"/>\n";
+    }
+    os << "    </" << tag << ">\n";
+  };
+  adapters("Plugs", iface.plugs);
+  adapters("Sockets", iface.sockets);
+  os << "  </InterfaceList>\n";
+}
+
+int export_types(const RunArgs& a) {
+  std::error_code ec;
+  fs::create_directories(a.export_dir, ec);
+  if (ec) {
+    std::cerr << "jb types: cannot create " << a.export_dir << ": " << ec.message() << '\n';
+    return 2;
+  }
+  int n = 0;
+  for (const BlockTypeInfo* t : builtin_registry().types()) {
+    if (t->generic) continue;  // a family (PUBLISH_n): the IDE has its own generic types
+    auto b = builtin_registry().create(t->name);
+    if (!b) continue;
+    std::ofstream os(fs::path(a.export_dir) / (t->name + ".fbt"));
+    os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << xml_escape(t->name)
+       << "\" Comment=\"" << xml_escape(t->comment)
+       << "\">\n  <Identification Standard=\"61499-2\"/>\n"
+       << "  <VersionInfo Organization=\"jointblocks\" Version=\"1.0\" Author=\"jb types "
+          "--export\"/>\n";
+    write_interface(os, (*b)->interface());
+    os << "  <Service Comment=\"implemented in C++ by the jointblocks runtime\"/>\n</FBType>\n";
+    ++n;
+  }
+  for (const char* name : {"VEC6", "POSE", "MAT6"}) {
+    const DataType* t = find_builtin_type(name);
+    std::ofstream os(fs::path(a.export_dir) / (std::string(name) + ".dtp"));
+    os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"" << name
+       << "\" Comment=\"jointblocks robot type, "
+       << "column-major as Eigen\">\n  <Identification Standard=\"61499-2\"/>\n  <ArrayType "
+          "BaseType=\"LREAL\">\n"
+       << "    <Subrange LowerLimit=\"0\" UpperLimit=\"" << t->length() - 1
+       << "\"/>\n  </ArrayType>\n</DataType>\n";
+    ++n;
+  }
+  std::cout << "wrote " << n << " type files to " << a.export_dir << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run_cmd = app.add_subcommand("run", "load and run an IEC 61499 system (.sys)");
+  run_cmd->add_option("file", args->file, "system file (.sys)")->required();
+  run_cmd->add_option("--device", args->device, "run only this device");
+  run_cmd->add_option("--app", args->app,
+                      "run only this application (on the devices it is mapped to)");
+  run_cmd->add_option("--for", args->duration,
+                      "stop after this long (e.g. 2s, 500ms); default: until SIGINT/SIGTERM");
+  run_cmd->add_flag("--trace", args->trace, "print every event as it is dispatched");
+  run_cmd->add_option("--types", args->type_dirs,
+                      "more directories to search for .fbt/.adp/.dtp files");
+  run_cmd->callback([&exit_code, args] { exit_code = run(*args); });
+
+  CLI::App* check_cmd = app.add_subcommand("check", "validate a system without running it");
+  check_cmd->add_option("file", args->file, "system file (.sys)")->required();
+  check_cmd->add_option("--device", args->device, "check only this device");
+  check_cmd->add_option("--app", args->app, "check only this application");
+  check_cmd->add_option("--types", args->type_dirs,
+                        "more directories to search for .fbt/.adp/.dtp files");
+  check_cmd->callback([&exit_code, args] { exit_code = check(*args); });
+
+  CLI::App* types_cmd = app.add_subcommand("types", "the built-in block types");
+  types_cmd
+      ->add_option("--export", args->export_dir,
+                   "write .fbt/.dtp interface files here for the 4diac IDE")
+      ->required();
+  types_cmd->callback([&exit_code, args] { exit_code = export_types(*args); });
+}
+
+}  // namespace jb::cli

@@ -1,0 +1,48 @@
+// A loaded IEC 61499 system, built into devices and resources in this process: what `jb run`
+// and `jb check` use, and what tests load. Nothing is built if the files have an error.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jointblocks/runtime/xml_loader.hpp"
+
+namespace jb::rt {
+
+struct SystemOptions {
+  std::string application;  ///< run only this application (empty: all deployed ones)
+  std::string device;       ///< run only this device (empty: all, in this process)
+  std::vector<std::filesystem::path> type_path;  ///< beside the file's own directory
+  bool manual_clock = false;  ///< virtual time (tests): advance with Device::timers().advance()
+  const TypeRegistry* registry = &builtin_registry();
+};
+
+class System {
+ public:
+  static Result<std::unique_ptr<System>> load(const std::filesystem::path& file,
+                                              const SystemOptions& options = {});
+
+  const std::vector<std::unique_ptr<Device>>& devices() const { return devices_; }
+  const std::vector<Resource*>& resources() const { return resources_; }
+  /// A block by instance path: "App.FB" for application blocks, "Device.Resource.FB" for a
+  /// resource's own.
+  Block* find(std::string_view path) const { return network_.find(path); }
+  std::size_t block_count() const { return network_.blocks.size(); }
+
+  /// Starts every resource's thread (E_RESTART blocks emit COLD).
+  void start();
+  /// Stops every resource (see Resource::stop for what happens to queued events).
+  void stop();
+  /// Manual mode: starts every resource without threads and runs them until idle.
+  void start_manual();
+  void run_until_idle();
+
+ private:
+  std::vector<std::unique_ptr<Device>> devices_;
+  std::vector<Resource*> resources_;
+  BuiltNetwork network_;
+};
+
+}  // namespace jb::rt

@@ -1,0 +1,99 @@
+// IEC 61499-2 XML as the Eclipse 4diac IDE writes it: type files (.fbt, .adp, .dtp) and system
+// files (.sys). Both generations of IDE files are accepted; attributes and elements the runtime
+// has no use for (x, y, Comment, Attribute, VersionInfo, Identification, ECC, algorithms,
+// Segment, Link) are ignored. Every error names the file, the line and the element.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/network.hpp"
+
+namespace jb::rt {
+
+/// What a type file declares.
+struct TypeFile {
+  enum class Kind : std::uint8_t { Composite, Basic, Simple, Service, Adapter, Data, SubApp };
+  Kind kind = Kind::Basic;
+  std::string name;
+  BlockInterface interface;                  ///< blocks and adapters
+  std::shared_ptr<CompositeType> composite;  ///< Kind::Composite
+  std::shared_ptr<AdapterType> adapter;      ///< Kind::Adapter
+  std::shared_ptr<DataType> data_type;       ///< Kind::Data
+  SourceLocation where;
+};
+
+/// Parses one .fbt / .adp / .dtp file; data types it names are looked up in `types`.
+Result<TypeFile> load_type_file(const std::filesystem::path& path, const TypeLibrary& types);
+
+/// Finds type files on a search path: `NAME.fbt` / `.adp` / `.dtp` in the directories (and
+/// their subdirectories), loading composites, adapters and data types into `types` on demand.
+class TypeLoader {
+ public:
+  explicit TypeLoader(std::vector<std::filesystem::path> search_path);
+  /// Makes sure every type `spec` (and, recursively, the composites it uses) needs is known:
+  /// a C++ type, or a composite/adapter found on the path. Errors name the block and file.
+  Result<bool> resolve(const NetworkSpec& spec, TypeLibrary& types);
+  Result<bool> resolve_adapter(const std::string& name, const SourceLocation& where,
+                               TypeLibrary& types);
+  Result<bool> resolve_data_type(const std::string& name, const SourceLocation& where,
+                                 TypeLibrary& types);
+  /// Parses a type file, finding the data types it names on the path.
+  Result<TypeFile> load_file(const std::filesystem::path& file, TypeLibrary& types);
+
+ private:
+  std::filesystem::path find(const std::string& name, const char* extension) const;
+  std::vector<std::filesystem::path> search_path_;
+  std::map<std::string, std::filesystem::path> index_;  ///< lower-case file name -> path
+};
+
+struct ResourceSpec {
+  std::string name;
+  std::string type;
+  NetworkSpec network;  ///< the resource's own FBNetwork: local blocks and connections
+  std::vector<ParameterSpec> parameters;
+  SourceLocation where;
+};
+
+struct DeviceSpec {
+  std::string name;
+  std::string type;
+  std::vector<ResourceSpec> resources;
+  std::vector<ParameterSpec> parameters;
+  SourceLocation where;
+};
+
+struct ApplicationSpec {
+  std::string name;
+  NetworkSpec network;
+  SourceLocation where;
+};
+
+struct MappingSpec {
+  std::string from;  ///< "App.FB" (or "App.SubApp.FB")
+  std::string to;    ///< "Device.Resource.FB"
+  SourceLocation where;
+};
+
+struct SystemSpec {
+  std::string name;
+  std::filesystem::path file;
+  std::vector<ApplicationSpec> applications;
+  std::vector<DeviceSpec> devices;
+  std::vector<MappingSpec> mappings;
+  /// SubApps of the applications, as composite types named "App.SubAppPath" (flattened on build).
+  std::map<std::string, std::shared_ptr<CompositeType>> subapps;
+};
+
+/// Parses a .sys file (structure only; types are resolved when it is built).
+Result<SystemSpec> load_system_file(const std::filesystem::path& path, const TypeLibrary& types);
+
+/// The one network a system runs: every selected application's blocks under "App.FB", every
+/// resource's own blocks under "Device.Resource.FB", each mapped to its "Device.Resource".
+/// `application` (empty: all) and `device` (empty: all) select what runs.
+Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& application,
+                                   const std::string& device);
+
+}  // namespace jb::rt

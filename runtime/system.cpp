@@ -1,0 +1,67 @@
+#include "jointblocks/runtime/system.hpp"
+
+#include <set>
+
+namespace jb::rt {
+
+Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
+                                             const SystemOptions& options) {
+  TypeLibrary types;
+  types.registry = options.registry;
+  auto sys = load_system_file(file, types);
+  if (!sys) return sys.error();
+  for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
+  auto net = system_network(*sys, options.application, options.device);
+  if (!net) return net.error();
+  std::vector<std::filesystem::path> path = {file.parent_path().empty() ? std::filesystem::path(".")
+                                                                        : file.parent_path()};
+  path.insert(path.end(), options.type_path.begin(), options.type_path.end());
+  TypeLoader loader(path);
+  if (auto r = loader.resolve(*net, types); !r) return r.error();
+
+  auto out = std::unique_ptr<System>(new System());
+  Placement placement;
+  std::set<std::string> used;
+  for (const auto& b : net->blocks) used.insert(b.resource);
+  for (const DeviceSpec& d : sys->devices) {
+    bool any = false;
+    for (const ResourceSpec& r : d.resources) any = any || used.count(d.name + "." + r.name);
+    if (!any) continue;
+    auto dev = std::make_unique<Device>(d.name, options.manual_clock);
+    for (const ResourceSpec& r : d.resources) {
+      const std::string key = d.name + "." + r.name;
+      if (!used.count(key)) continue;
+      Resource& res = dev->add_resource(key);
+      placement.resources[key] = &res;
+      out->resources_.push_back(&res);
+    }
+    out->devices_.push_back(std::move(dev));
+  }
+  auto built = build_network(*net, types, placement);
+  if (!built) return built.error();
+  out->network_ = std::move(built).value();
+  return out;
+}
+
+void System::start() {
+  for (Resource* r : resources_) r->start();
+}
+
+void System::stop() {
+  for (Resource* r : resources_) r->stop();
+}
+
+void System::start_manual() {
+  for (Resource* r : resources_) r->start_manual();
+  run_until_idle();
+}
+
+void System::run_until_idle() {
+  bool busy = true;
+  while (busy) {
+    busy = false;
+    for (Resource* r : resources_) busy = r->run_until_idle() > 0 || busy;
+  }
+}
+
+}  // namespace jb::rt

@@ -1,0 +1,630 @@
+#include "jointblocks/runtime/xml_loader.hpp"
+
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cctype>
+#include <functional>
+#include <set>
+
+namespace jb::rt {
+
+namespace fs = std::filesystem;
+using tinyxml2::XMLElement;
+
+namespace {
+
+using DataTypeLookup = std::function<const DataType*(
+    const std::string& name, const SourceLocation& where, std::string& error)>;
+
+std::string attr(const XMLElement* e, const char* name) {
+  const char* v = e->Attribute(name);
+  return v ? v : "";
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+class Parser {
+ public:
+  Parser(std::string file, DataTypeLookup lookup)
+      : file_(std::move(file)), lookup_(std::move(lookup)) {}
+
+  SourceLocation at(const XMLElement* e, const std::string& what = {}) const {
+    std::string element = e->Name();
+    if (const char* n = e->Attribute("Name")) element += " \"" + std::string(n) + "\"";
+    if (!what.empty()) element = what;
+    return SourceLocation{file_, e->GetLineNum(), element};
+  }
+  Error error(const XMLElement* e, const std::string& msg, const std::string& what = {}) const {
+    return Error{at(e, what).str() + ": " + msg};
+  }
+
+  Result<bool> require_name(const XMLElement* e, std::string& out) const {
+    out = attr(e, "Name");
+    if (out.empty()) return error(e, "missing attribute Name");
+    return true;
+  }
+
+  Result<const DataType*> data_type(const XMLElement* var) {
+    const std::string type = attr(var, "Type");
+    if (type.empty()) return error(var, "missing attribute Type");
+    std::string err;
+    const DataType* t = lookup_(type, at(var), err);
+    if (!t) return error(var, err.empty() ? "unknown data type '" + type + "'" : err);
+    const std::string size = attr(var, "ArraySize");
+    if (size.empty()) return t;
+    int n = 0;
+    try {
+      n = std::stoi(size);
+    } catch (...) {
+      n = 0;
+    }
+    if (n <= 0) return error(var, "ArraySize '" + size + "' is not a positive number");
+    const std::string key = "ARRAY [0.." + std::to_string(n - 1) + "] OF " + t->name();
+    auto it = arrays_.find(key);
+    if (it == arrays_.end())
+      it =
+          arrays_.emplace(key, std::shared_ptr<DataType>(DataType::make_array(key, t, 0, n))).first;
+    return static_cast<const DataType*>(it->second.get());
+  }
+
+  /// InterfaceList (FBType, AdapterType) or SubAppInterfaceList.
+  Result<BlockInterface> interface(const XMLElement* list, bool subapp) {
+    BlockInterface iface;
+    if (!list) return iface;
+    auto vars = [&](const char* section, std::vector<DataPortInfo>& out) -> Result<bool> {
+      for (auto* sec = list->FirstChildElement(section); sec;
+           sec = sec->NextSiblingElement(section)) {
+        for (auto* v = sec->FirstChildElement("VarDeclaration"); v;
+             v = v->NextSiblingElement("VarDeclaration")) {
+          DataPortInfo p;
+          if (auto r = require_name(v, p.name); !r) return r;
+          auto t = data_type(v);
+          if (!t) return t.error();
+          p.type = *t;
+          p.initial = attr(v, "InitialValue");
+          if (!p.initial.empty() && !p.type->is_any()) {
+            Value probe(*p.type);
+            if (auto err = p.type->parse(p.initial, probe.data()); !err.empty())
+              return error(v, "InitialValue: " + err);
+          }
+          out.push_back(std::move(p));
+        }
+      }
+      return true;
+    };
+    if (auto r = vars("InputVars", iface.data_inputs); !r) return r.error();
+    if (auto r = vars("OutputVars", iface.data_outputs); !r) return r.error();
+    auto events = [&](const char* section, const char* element, std::vector<EventPortInfo>& out,
+                      const std::vector<DataPortInfo>& data) -> Result<bool> {
+      for (auto* sec = list->FirstChildElement(section); sec;
+           sec = sec->NextSiblingElement(section)) {
+        for (auto* ev = sec->FirstChildElement(element); ev; ev = ev->NextSiblingElement(element)) {
+          EventPortInfo p;
+          if (auto r = require_name(ev, p.name); !r) return r;
+          for (auto* w = ev->FirstChildElement("With"); w; w = w->NextSiblingElement("With")) {
+            const std::string var = attr(w, "Var");
+            auto it = std::find_if(data.begin(), data.end(),
+                                   [&](const DataPortInfo& d) { return d.name == var; });
+            if (it == data.end()) {
+              return error(w, "event " + p.name + " is WITH '" + var + "', which is not a " +
+                                  (&data == &iface.data_inputs ? "data input" : "data output"));
+            }
+            p.with.push_back(static_cast<int>(it - data.begin()));
+          }
+          out.push_back(std::move(p));
+        }
+      }
+      return true;
+    };
+    if (auto r = events(subapp ? "SubAppEventInputs" : "EventInputs",
+                        subapp ? "SubAppEvent" : "Event", iface.event_inputs, iface.data_inputs);
+        !r) {
+      return r.error();
+    }
+    if (auto r = events(subapp ? "SubAppEventOutputs" : "EventOutputs",
+                        subapp ? "SubAppEvent" : "Event", iface.event_outputs, iface.data_outputs);
+        !r) {
+      return r.error();
+    }
+    auto adapters = [&](const char* section, bool plug,
+                        std::vector<AdapterPortInfo>& out) -> Result<bool> {
+      for (auto* sec = list->FirstChildElement(section); sec;
+           sec = sec->NextSiblingElement(section)) {
+        for (auto* a = sec->FirstChildElement("AdapterDeclaration"); a;
+             a = a->NextSiblingElement("AdapterDeclaration")) {
+          AdapterPortInfo p;
+          if (auto r = require_name(a, p.name); !r) return r;
+          p.adapter_type = attr(a, "Type");
+          p.plug = plug;
+          if (p.adapter_type.empty()) return error(a, "missing attribute Type");
+          out.push_back(std::move(p));
+        }
+      }
+      return true;
+    };
+    if (auto r = adapters("Plugs", true, iface.plugs); !r) return r.error();
+    if (auto r = adapters("Sockets", false, iface.sockets); !r) return r.error();
+    return iface;
+  }
+
+  /// FBNetwork / SubAppNetwork. SubApps become composite types named `prefix.Name`.
+  Result<NetworkSpec> network(const XMLElement* net, const std::string& prefix,
+                              std::map<std::string, std::shared_ptr<CompositeType>>* subapps) {
+    NetworkSpec spec;
+    if (!net) return spec;
+    for (auto* e = net->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string tag = e->Name();
+      if (tag == "FB" || tag == "SubApp") {
+        BlockSpec b;
+        if (auto r = require_name(e, b.name); !r) return r.error();
+        b.where = at(e);
+        if (tag == "FB") {
+          b.type = attr(e, "Type");
+          if (b.type.empty()) return error(e, "missing attribute Type");
+        } else if (!attr(e, "Type").empty() && !e->FirstChildElement("SubAppNetwork")) {
+          b.type = attr(e, "Type");  // an instance of a subapplication type (.sub file)
+        } else {
+          if (!subapps) return error(e, "a SubApp is not allowed here");
+          auto sub = std::make_shared<CompositeType>();
+          sub->name = prefix + "." + b.name;
+          sub->where = b.where;
+          auto iface = interface(e->FirstChildElement("SubAppInterfaceList"), true);
+          if (!iface) return iface.error();
+          sub->interface = std::move(iface).value();
+          auto body = network(e->FirstChildElement("SubAppNetwork"), sub->name, subapps);
+          if (!body) return body.error();
+          sub->body = std::move(body).value();
+          b.type = sub->name;
+          (*subapps)[sub->name] = sub;
+        }
+        for (auto* p = e->FirstChildElement("Parameter"); p;
+             p = p->NextSiblingElement("Parameter")) {
+          ParameterSpec ps;
+          if (auto r = require_name(p, ps.port); !r) return r.error();
+          if (!p->Attribute("Value")) return error(p, "missing attribute Value");
+          ps.value = attr(p, "Value");
+          ps.where = at(p, "Parameter \"" + b.name + "." + ps.port + "\"");
+          b.parameters.push_back(std::move(ps));
+        }
+        spec.blocks.push_back(std::move(b));
+      } else if (tag == "EventConnections" || tag == "DataConnections" ||
+                 tag == "AdapterConnections") {
+        const ConnectionKind kind = tag == "EventConnections"  ? ConnectionKind::Event
+                                    : tag == "DataConnections" ? ConnectionKind::Data
+                                                               : ConnectionKind::Adapter;
+        for (auto* c = e->FirstChildElement("Connection"); c;
+             c = c->NextSiblingElement("Connection")) {
+          ConnectionSpec cs;
+          cs.kind = kind;
+          cs.source = attr(c, "Source");
+          cs.destination = attr(c, "Destination");
+          cs.where = at(c, "Connection \"" + cs.source + "\" -> \"" + cs.destination + "\"");
+          if (cs.source.empty() || cs.destination.empty())
+            return error(c, "a Connection needs Source and Destination");
+          spec.connections.push_back(std::move(cs));
+        }
+      }
+      // Attribute, Comment, Group, ... : the runtime has no use for them.
+    }
+    return spec;
+  }
+
+  Result<TypeFile> type_file(const XMLElement* root) {
+    TypeFile tf;
+    tf.where = at(root);
+    const std::string tag = root->Name();
+    if (auto r = require_name(root, tf.name); !r) return r.error();
+    if (tag == "DataType") {
+      tf.kind = TypeFile::Kind::Data;
+      const XMLElement* st = root->FirstChildElement("StructuredType");
+      if (!st) return error(root, "only structured data types (StructuredType) are supported");
+      std::vector<DataType::Field> fields;
+      for (auto* v = st->FirstChildElement("VarDeclaration"); v;
+           v = v->NextSiblingElement("VarDeclaration")) {
+        auto t = data_type(v);
+        if (!t) return t.error();
+        fields.push_back({attr(v, "Name"), *t, 0});
+      }
+      tf.data_type = std::shared_ptr<DataType>(DataType::make_struct(tf.name, std::move(fields)));
+      return tf;
+    }
+    if (tag != "FBType" && tag != "AdapterType" && tag != "SubAppType") {
+      return error(root,
+                   "expected FBType, AdapterType, SubAppType or DataType, found <" + tag + ">");
+    }
+    auto iface = interface(
+        root->FirstChildElement(tag == "SubAppType" ? "SubAppInterfaceList" : "InterfaceList"),
+        tag == "SubAppType");
+    if (!iface) return iface.error();
+    tf.interface = std::move(iface).value();
+    if (tag == "AdapterType") {
+      tf.kind = TypeFile::Kind::Adapter;
+      tf.adapter = std::make_shared<AdapterType>(AdapterType{tf.name, tf.interface});
+      return tf;
+    }
+    const XMLElement* net =
+        root->FirstChildElement(tag == "SubAppType" ? "SubAppNetwork" : "FBNetwork");
+    if (net) {
+      tf.kind = tag == "SubAppType" ? TypeFile::Kind::SubApp : TypeFile::Kind::Composite;
+      std::map<std::string, std::shared_ptr<CompositeType>> nested;
+      auto body = network(net, tf.name, &nested);
+      if (!body) return body.error();
+      if (!nested.empty()) return error(net, "SubApps inside a type are not supported");
+      tf.composite = std::make_shared<CompositeType>();
+      tf.composite->name = tf.name;
+      tf.composite->interface = tf.interface;
+      tf.composite->body = std::move(body).value();
+      tf.composite->where = tf.where;
+    } else if (root->FirstChildElement("BasicFB")) {
+      tf.kind = TypeFile::Kind::Basic;
+    } else if (root->FirstChildElement("SimpleFB")) {
+      tf.kind = TypeFile::Kind::Simple;
+    } else {
+      tf.kind = TypeFile::Kind::Service;
+    }
+    return tf;
+  }
+
+  std::map<std::string, std::shared_ptr<DataType>> arrays_;
+
+ private:
+  std::string file_;
+  DataTypeLookup lookup_;
+};
+
+Result<const XMLElement*> open(tinyxml2::XMLDocument& doc, const fs::path& path) {
+  const tinyxml2::XMLError e = doc.LoadFile(path.string().c_str());
+  if (e == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
+      e == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED) {
+    return Error{path.string() + ": cannot open the file"};
+  }
+  if (e != tinyxml2::XML_SUCCESS) {
+    return Error{path.string() + ":" + std::to_string(doc.ErrorLineNum()) +
+                 ": not well-formed XML (" + doc.ErrorStr() + ")"};
+  }
+  const XMLElement* root = doc.RootElement();
+  if (!root) return Error{path.string() + ": empty document"};
+  return root;
+}
+
+DataTypeLookup library_lookup(const TypeLibrary& types) {
+  return [&types](const std::string& name, const SourceLocation&, std::string&) {
+    return types.find_data_type(name);
+  };
+}
+
+}  // namespace
+
+Result<TypeFile> load_type_file(const fs::path& path, const TypeLibrary& types) {
+  tinyxml2::XMLDocument doc;
+  auto root = open(doc, path);
+  if (!root) return root.error();
+  Parser p(path.string(), library_lookup(types));
+  return p.type_file(*root);
+}
+
+// ---- TypeLoader ---------------------------------------------------------------------------------
+
+TypeLoader::TypeLoader(std::vector<fs::path> search_path) : search_path_(std::move(search_path)) {
+  for (const auto& dir : search_path_) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    for (auto it = fs::recursive_directory_iterator(
+             dir, fs::directory_options::skip_permission_denied, ec);
+         it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (ec) break;
+      if (it->is_regular_file(ec))
+        index_.emplace(lower(it->path().filename().string()), it->path());
+    }
+  }
+}
+
+fs::path TypeLoader::find(const std::string& name, const char* extension) const {
+  auto it = index_.find(lower(name + extension));
+  return it == index_.end() ? fs::path() : it->second;
+}
+
+Result<bool> TypeLoader::resolve_data_type(const std::string& name, const SourceLocation& where,
+                                           TypeLibrary& types) {
+  if (types.find_data_type(name)) return true;
+  const fs::path file = find(name, ".dtp");
+  if (file.empty()) return Error{where.str() + ": unknown data type '" + name + "'"};
+  tinyxml2::XMLDocument doc;
+  auto root = open(doc, file);
+  if (!root) return root.error();
+  Parser p(file.string(),
+           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+             if (auto r = resolve_data_type(n, w, types); !r) {
+               err = r.error().message;
+               return nullptr;
+             }
+             return types.find_data_type(n);
+           });
+  auto tf = p.type_file(*root);
+  if (!tf) return tf.error();
+  if (!tf->data_type) return Error{file.string() + ": not a data type"};
+  types.data_types[name] = tf->data_type;
+  return true;
+}
+
+Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types) {
+  tinyxml2::XMLDocument doc;
+  auto root = open(doc, file);
+  if (!root) return root.error();
+  Parser p(file.string(),
+           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+             if (auto r = resolve_data_type(n, w, types); !r) {
+               err = r.error().message;
+               return nullptr;
+             }
+             return types.find_data_type(n);
+           });
+  return p.type_file(*root);
+}
+
+Result<bool> TypeLoader::resolve_adapter(const std::string& name, const SourceLocation& where,
+                                         TypeLibrary& types) {
+  if (types.adapters.count(name)) return true;
+  const fs::path file = find(name, ".adp");
+  if (file.empty())
+    return Error{where.str() + ": unknown adapter type '" + name + "' (no " + name +
+                 ".adp on the type path)"};
+  tinyxml2::XMLDocument doc;
+  auto root = open(doc, file);
+  if (!root) return root.error();
+  Parser p(file.string(),
+           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+             if (auto r = resolve_data_type(n, w, types); !r) {
+               err = r.error().message;
+               return nullptr;
+             }
+             return types.find_data_type(n);
+           });
+  auto tf = p.type_file(*root);
+  if (!tf) return tf.error();
+  if (!tf->adapter) return Error{file.string() + ": not an adapter type"};
+  types.adapters[name] = tf->adapter;
+  return true;
+}
+
+Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
+  for (const BlockSpec& b : spec.blocks) {
+    if (types.composites.count(b.type)) {
+      const CompositeType& c = *types.composites.at(b.type);
+      for (const auto& a : c.interface.plugs) {
+        if (auto r = resolve_adapter(a.adapter_type, c.where, types); !r) return r;
+      }
+      for (const auto& a : c.interface.sockets) {
+        if (auto r = resolve_adapter(a.adapter_type, c.where, types); !r) return r;
+      }
+      if (auto r = resolve(c.body, types); !r) return r;
+      continue;
+    }
+    if (types.registry->contains(b.type)) {
+      // Adapters a C++ block declares.
+      auto made = types.registry->create(b.type);
+      if (made) {
+        for (const auto& a : (*made)->interface().plugs) {
+          if (auto r = resolve_adapter(a.adapter_type, b.where, types); !r) return r;
+        }
+        for (const auto& a : (*made)->interface().sockets) {
+          if (auto r = resolve_adapter(a.adapter_type, b.where, types); !r) return r;
+        }
+      }
+      continue;
+    }
+    fs::path file = find(b.type, ".fbt");
+    if (file.empty()) file = find(b.type, ".sub");
+    if (file.empty()) {
+      return Error{b.where.str() + ": block '" + b.name + "': unknown block type '" + b.type +
+                   "' (not built in, and no " + b.type + ".fbt or .sub on the type path)"};
+    }
+    tinyxml2::XMLDocument doc;
+    auto root = open(doc, file);
+    if (!root) return root.error();
+    Parser p(
+        file.string(),
+        [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+          if (auto r = resolve_data_type(n, w, types); !r) {
+            err = r.error().message;
+            return nullptr;
+          }
+          return types.find_data_type(n);
+        });
+    auto tf = p.type_file(*root);
+    if (!tf) return tf.error();
+    if (!tf->composite) {
+      const char* kind = tf->kind == TypeFile::Kind::Basic    ? "a basic FB"
+                         : tf->kind == TypeFile::Kind::Simple ? "a simple FB"
+                                                              : "a service interface FB";
+      return Error{b.where.str() + ": block '" + b.name + "': type '" + b.type + "' (" +
+                   file.string() + ") is " + kind + " with no C++ implementation in this runtime"};
+    }
+    types.composites[b.type] = tf->composite;
+    if (auto r = resolve(spec, types); !r) return r;  // the composite's own body, and the rest
+    return true;
+  }
+  return true;
+}
+
+// ---- systems ------------------------------------------------------------------------------------
+
+Result<SystemSpec> load_system_file(const fs::path& path, const TypeLibrary& types) {
+  tinyxml2::XMLDocument doc;
+  auto root_r = open(doc, path);
+  if (!root_r) return root_r.error();
+  const XMLElement* root = *root_r;
+  Parser p(path.string(), [&types](const std::string& n, const SourceLocation&, std::string&) {
+    return types.find_data_type(n);
+  });
+  if (std::string(root->Name()) != "System") {
+    return p.error(root, "expected a <System> element, found <" + std::string(root->Name()) + ">");
+  }
+  SystemSpec sys;
+  sys.file = path;
+  sys.name = attr(root, "Name");
+  std::set<std::string> app_names, device_names;
+  for (auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag == "Application") {
+      ApplicationSpec app;
+      if (auto r = p.require_name(e, app.name); !r) return r.error();
+      if (!app_names.insert(app.name).second)
+        return p.error(e, "a second application named '" + app.name + "'");
+      app.where = p.at(e);
+      auto net = p.network(e->FirstChildElement("SubAppNetwork"), app.name, &sys.subapps);
+      if (!net) return net.error();
+      app.network = std::move(net).value();
+      sys.applications.push_back(std::move(app));
+    } else if (tag == "Device") {
+      DeviceSpec dev;
+      if (auto r = p.require_name(e, dev.name); !r) return r.error();
+      if (!device_names.insert(dev.name).second)
+        return p.error(e, "a second device named '" + dev.name + "'");
+      dev.type = attr(e, "Type");
+      dev.where = p.at(e);
+      for (auto* prm = e->FirstChildElement("Parameter"); prm;
+           prm = prm->NextSiblingElement("Parameter")) {
+        dev.parameters.push_back({attr(prm, "Name"), attr(prm, "Value"), p.at(prm)});
+      }
+      std::set<std::string> res_names;
+      for (auto* r = e->FirstChildElement("Resource"); r; r = r->NextSiblingElement("Resource")) {
+        ResourceSpec res;
+        if (auto rr = p.require_name(r, res.name); !rr) return rr.error();
+        if (!res_names.insert(res.name).second)
+          return p.error(r, "a second resource named '" + res.name + "' in device " + dev.name);
+        res.type = attr(r, "Type");
+        res.where = p.at(r);
+        auto net =
+            p.network(r->FirstChildElement("FBNetwork"), dev.name + "." + res.name, &sys.subapps);
+        if (!net) return net.error();
+        res.network = std::move(net).value();
+        dev.resources.push_back(std::move(res));
+      }
+      sys.devices.push_back(std::move(dev));
+    } else if (tag == "Mapping") {
+      MappingSpec m{attr(e, "From"), attr(e, "To"),
+                    p.at(e, "Mapping \"" + attr(e, "From") + "\" -> \"" + attr(e, "To") + "\"")};
+      if (m.from.empty() || m.to.empty()) return p.error(e, "a Mapping needs From and To");
+      sys.mappings.push_back(std::move(m));
+    }
+    // VersionInfo, Segment, Link, Attribute: not needed to run.
+  }
+  return sys;
+}
+
+Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& application,
+                                   const std::string& device) {
+  NetworkSpec out;
+  // Mapped application blocks: "App.FB" -> "Dev.Res".
+  std::map<std::string, std::string> placed;       // "App.FB" -> "Dev.Res"
+  std::map<std::string, std::string> mapped_name;  // "Dev.Res.FB" -> "App.FB"
+  for (const MappingSpec& m : sys.mappings) {
+    const auto d1 = m.to.find('.');
+    const auto d2 = d1 == std::string::npos ? std::string::npos : m.to.find('.', d1 + 1);
+    if (d2 == std::string::npos) return Error{m.where.str() + ": To must be Device.Resource.FB"};
+    placed[m.from] = m.to.substr(0, d2);
+    mapped_name[m.to] = m.from;
+  }
+  bool found_app = application.empty();
+  bool found_dev = device.empty();
+  for (const DeviceSpec& d : sys.devices) found_dev = found_dev || d.name == device;
+  if (!found_dev) return Error{sys.file.string() + ": no device named '" + device + "'"};
+  for (const ApplicationSpec& app : sys.applications) {
+    if (!application.empty() && app.name != application) continue;
+    found_app = true;
+    // An application none of whose blocks is mapped is not deployed (as in the 4diac IDE);
+    // one that is partly mapped is an error.
+    bool any_mapped = false;
+    for (const BlockSpec& b : app.network.blocks)
+      any_mapped = any_mapped || placed.count(app.name + "." + b.name);
+    if (!any_mapped && application.empty()) continue;
+    for (const BlockSpec& b : app.network.blocks) {
+      BlockSpec q = b;
+      q.name = app.name + "." + b.name;
+      auto it = placed.find(q.name);
+      if (it == placed.end()) {
+        return Error{b.where.str() + ": block '" + q.name +
+                     "' is not mapped to a resource (add a Mapping)"};
+      }
+      q.resource = it->second;
+      if (!device.empty() && q.resource.substr(0, q.resource.find('.')) != device) continue;
+      out.blocks.push_back(std::move(q));
+    }
+    for (const ConnectionSpec& c : app.network.connections) {
+      ConnectionSpec q = c;
+      q.source = app.name + "." + c.source;
+      q.destination = app.name + "." + c.destination;
+      out.connections.push_back(std::move(q));
+    }
+  }
+  if (!found_app) return Error{sys.file.string() + ": no application named '" + application + "'"};
+  std::set<std::string> present;
+  for (const auto& b : out.blocks) present.insert(b.name);
+  for (const DeviceSpec& d : sys.devices) {
+    if (!device.empty() && d.name != device) continue;
+    for (const ResourceSpec& r : d.resources) {
+      const std::string prefix = d.name + "." + r.name;
+      // Resource-local blocks are those the mapping did not put there.
+      bool any_app_block = false;
+      for (const BlockSpec& b : r.network.blocks) {
+        if (mapped_name.count(prefix + "." + b.name)) {
+          any_app_block = any_app_block || present.count(mapped_name.at(prefix + "." + b.name));
+          continue;
+        }
+      }
+      // With --app, a resource that holds none of the app's blocks does not run.
+      if (!application.empty() && !any_app_block) continue;
+      auto qualify = [&](const std::string& end) -> std::string {
+        const auto dot = end.find('.');
+        const std::string fb = dot == std::string::npos ? end : end.substr(0, dot);
+        const std::string rest = dot == std::string::npos ? "" : end.substr(dot);
+        if (auto it = mapped_name.find(prefix + "." + fb); it != mapped_name.end())
+          return it->second + rest;
+        return prefix + "." + end;
+      };
+      for (const BlockSpec& b : r.network.blocks) {
+        if (mapped_name.count(prefix + "." + b.name)) continue;
+        BlockSpec q = b;
+        q.name = prefix + "." + b.name;
+        q.resource = prefix;
+        out.blocks.push_back(std::move(q));
+        present.insert(prefix + "." + b.name);
+      }
+      for (const ConnectionSpec& c : r.network.connections) {
+        ConnectionSpec q = c;
+        q.source = qualify(c.source);
+        q.destination = qualify(c.destination);
+        out.connections.push_back(std::move(q));
+      }
+    }
+  }
+  // Drop connections whose ends are not running (another application or device).
+  auto block_of = [&](const std::string& end) -> bool {
+    for (auto pos = end.rfind('.'); pos != std::string::npos && pos > 0;
+         pos = end.rfind('.', pos - 1)) {
+      if (present.count(end.substr(0, pos))) return true;
+      if (pos == 0) break;
+    }
+    return false;
+  };
+  std::vector<ConnectionSpec> kept;
+  for (auto& c : out.connections) {
+    const bool s_here = block_of(c.source), d_here = block_of(c.destination);
+    if (s_here && d_here) {
+      kept.push_back(std::move(c));
+    } else if (!device.empty() && (s_here || d_here)) {
+      // Never silently: a connection to another device needs a transport between processes.
+      return Error{c.where.str() + ": crosses from device '" + device +
+                   "' to another device; running one device alone needs the DDS transport for it"};
+    }
+  }
+  out.connections = std::move(kept);
+  return out;
+}
+
+}  // namespace jb::rt

@@ -1,0 +1,235 @@
+// The XML loader against real files written by the 4diac IDE (../shared/iec61499) and the
+// project's own test systems: parsing, interfaces, composites, systems, and every error.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+
+namespace jb::rt {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kShared = fs::path(JB_SHARED_DIR) / "iec61499";
+const fs::path kData = fs::path(JB_TESTS_DIR) / "data";
+
+Value output(Block* b, const char* port) {
+  const int o = b->interface().find_data_output(port);
+  Value v(b->data_output_type(o));
+  v.type()->copy(v.data(), b->data_output_storage(o));
+  return v;
+}
+
+TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
+  TypeLoader loader({kShared});
+  int parsed = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kShared)) {
+    const auto ext = entry.path().extension();
+    if (ext != ".fbt" && ext != ".adp" && ext != ".dtp") continue;
+    TypeLibrary types;
+    auto tf = loader.load_file(entry.path(), types);
+    if (entry.path().filename() == "E_LDU.fbt") {
+      // Its ports use VSTYLE, a data type no file here defines: the one expected failure.
+      ASSERT_FALSE(tf);
+      EXPECT_NE(tf.error().message.find("E_LDU.fbt:29: VarDeclaration \"S1\""), std::string::npos)
+          << tf.error().message;
+      EXPECT_NE(tf.error().message.find("unknown data type 'VSTYLE'"), std::string::npos);
+      continue;
+    }
+    EXPECT_TRUE(tf) << entry.path() << ": " << (tf ? "" : tf.error().message);
+    ++parsed;
+  }
+  EXPECT_GT(parsed, 100);
+}
+
+TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
+  // The IDE's own .fbt files for the standard event blocks are the reference for names, types
+  // and WITH associations.
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(kShared / "SystemTests" / "events")) {
+    if (entry.path().extension() != ".fbt") continue;
+    const std::string name = entry.path().stem().string();
+    if (!builtin_registry().contains(name)) continue;
+    TypeLibrary types;
+    auto tf = load_type_file(entry.path(), types);
+    ASSERT_TRUE(tf) << tf.error().message;
+    auto made = builtin_registry().create(name);
+    ASSERT_TRUE(made);
+    const BlockInterface& ours = (*made)->interface();
+    const BlockInterface& ref = tf->interface;
+    auto names = [](const auto& ports) {
+      std::vector<std::string> out;
+      for (const auto& p : ports) out.push_back(p.name);
+      return out;
+    };
+    EXPECT_EQ(names(ours.event_inputs), names(ref.event_inputs)) << name;
+    EXPECT_EQ(names(ours.event_outputs), names(ref.event_outputs)) << name;
+    EXPECT_EQ(names(ours.data_inputs), names(ref.data_inputs)) << name;
+    EXPECT_EQ(names(ours.data_outputs), names(ref.data_outputs)) << name;
+    for (std::size_t i = 0; i < std::min(ours.data_inputs.size(), ref.data_inputs.size()); ++i) {
+      EXPECT_EQ(ours.data_inputs[i].type->name(), ref.data_inputs[i].type->name()) << name;
+    }
+    for (std::size_t i = 0; i < std::min(ours.event_inputs.size(), ref.event_inputs.size()); ++i) {
+      EXPECT_EQ(ours.event_inputs[i].with, ref.event_inputs[i].with)
+          << name << "." << ours.event_inputs[i].name;
+    }
+    for (std::size_t i = 0; i < std::min(ours.event_outputs.size(), ref.event_outputs.size());
+         ++i) {
+      EXPECT_EQ(ours.event_outputs[i].with, ref.event_outputs[i].with)
+          << name << "." << ours.event_outputs[i].name;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 14);
+}
+
+TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
+  SystemOptions opt;
+  opt.manual_clock = true;
+  opt.type_path = {kShared};  // E_TRAIN.fbt
+  auto sys = System::load(kData / "train.sys", opt);
+  ASSERT_TRUE(sys) << sys.error().message;
+  (*sys)->start_manual();
+  (*sys)->devices()[0]->timers().advance(Time{100'000'000});
+  (*sys)->run_until_idle();
+  EXPECT_EQ(output((*sys)->find("App.Count"), "CV").as<std::uint16_t>(), 3);
+  EXPECT_EQ(output((*sys)->find("App.Twice.Ctr"), "CV").as<std::uint16_t>(), 6);
+}
+
+TEST(XmlLoader, SeveralResourcesAndDevicesInOneProcess) {
+  auto sys = System::load(kData / "two_devices.sys");
+  ASSERT_TRUE(sys) << sys.error().message;
+  EXPECT_EQ((*sys)->resources().size(), 3u);
+  (*sys)->start();
+  for (int i = 0; i < 400 && output((*sys)->find("App.Hits"), "CV").as<std::uint16_t>() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  (*sys)->stop();
+  EXPECT_EQ(output((*sys)->find("App.Src"), "CV").as<std::uint16_t>(), 10);
+  EXPECT_EQ(output((*sys)->find("App.Hits"), "CV").as<std::uint16_t>(), 1);
+  EXPECT_EQ(output((*sys)->find("App.Far"), "CV").as<std::uint16_t>(), 10);
+}
+
+TEST(XmlLoader, SkillsSysNamesTheTypeItCannotRun) {
+  auto sys = System::load(kShared / "Skills.sys");
+  ASSERT_FALSE(sys);
+  EXPECT_NE(sys.error().message.find("Skills.sys:8: FB \"IAS_Skill_Full\""), std::string::npos)
+      << sys.error().message;
+  EXPECT_NE(sys.error().message.find("unknown block type 'IAS_Skill_Full'"), std::string::npos);
+}
+
+/// Writes a system around an application body and loads it.
+Result<std::unique_ptr<System>> load_app(const std::string& body,
+                                         const std::string& mapping_extra = "") {
+  const fs::path dir = fs::temp_directory_path() / "jb_xml_tests";
+  fs::create_directories(dir);
+  const fs::path file = dir / "t.sys";
+  std::ofstream(file)
+      << "<?xml version=\"1.0\"?>\n<System Name=\"T\">\n<Application Name=\"A\"><SubAppNetwork>\n"
+      << body
+      << "\n</SubAppNetwork></Application>\n<Device Name=\"D\" Type=\"FORTE_PC\"><Resource "
+         "Name=\"R\" "
+         "Type=\"EMB_RES\"><FBNetwork/></Resource></Device>\n"
+      << mapping_extra << "\n</System>\n";
+  SystemOptions opt;
+  opt.manual_clock = true;
+  return System::load(file, opt);
+}
+
+std::string map(std::initializer_list<const char*> fbs) {
+  std::string m;
+  for (const char* fb : fbs)
+    m += std::string("<Mapping From=\"A.") + fb + "\" To=\"D.R." + fb + "\"/>\n";
+  return m;
+}
+
+TEST(XmlLoader, EveryErrorNamesFileLineAndElement) {
+  struct Case {
+    const char* what;
+    std::string body;
+    std::string mapping;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"malformed", "<FB Name=\"X\" Type=\"E_SR\">", map({"X"}), "t.sys:4: not well-formed XML"},
+      {"unknown type", "<FB Name=\"X\" Type=\"NOPE\"/>", map({"X"}),
+       "t.sys:4: FB \"X\": block 'A.X': unknown block type 'NOPE'"},
+      {"unknown port",
+       "<FB Name=\"X\" Type=\"E_SR\"/><FB Name=\"Y\" "
+       "Type=\"E_SR\"/>\n<EventConnections><Connection Source=\"X.EO\" "
+       "Destination=\"Y.SET\"/></EventConnections>",
+       map({"X", "Y"}),
+       "t.sys:5: Connection \"X.EO\" -> \"Y.SET\": no event port 'SET' on A.Y (E_SR)"},
+      {"event to data",
+       "<FB Name=\"X\" Type=\"E_SR\"/><FB Name=\"Y\" "
+       "Type=\"E_PERMIT\"/>\n<EventConnections><Connection Source=\"X.EO\" "
+       "Destination=\"Y.PERMIT\"/></EventConnections>",
+       map({"X", "Y"}),
+       "t.sys:5: Connection \"X.EO\" -> \"Y.PERMIT\": event connection to data port A.Y.PERMIT"},
+      {"type mismatch",
+       "<FB Name=\"X\" Type=\"E_CTU\"/><FB Name=\"Y\" "
+       "Type=\"E_PERMIT\"/>\n<DataConnections><Connection Source=\"X.CV\" "
+       "Destination=\"Y.PERMIT\"/></DataConnections>",
+       map({"X", "Y"}),
+       "t.sys:5: Connection \"X.CV\" -> \"Y.PERMIT\": type mismatch: A.X.CV is UINT, A.Y.PERMIT is "
+       "BOOL"},
+      {"fan-in",
+       "<FB Name=\"X\" Type=\"E_SR\"/><FB Name=\"Z\" Type=\"E_SR\"/><FB Name=\"Y\" "
+       "Type=\"E_PERMIT\"/>\n<DataConnections><Connection Source=\"X.Q\" "
+       "Destination=\"Y.PERMIT\"/>\n<Connection Source=\"Z.Q\" "
+       "Destination=\"Y.PERMIT\"/></DataConnections>",
+       map({"X", "Y", "Z"}),
+       "t.sys:6: Connection \"Z.Q\" -> \"Y.PERMIT\": data input A.Y.PERMIT already has a "
+       "connection"},
+      {"missing mapping", "<FB Name=\"X\" Type=\"E_SR\"/>\n<FB Name=\"Y\" Type=\"E_SR\"/>",
+       map({"X"}), "t.sys:5: FB \"Y\": block 'A.Y' is not mapped to a resource"},
+      {"duplicate", "<FB Name=\"X\" Type=\"E_SR\"/>\n<FB Name=\"X\" Type=\"E_RS\"/>", map({"X"}),
+       "t.sys:5: FB \"X\": a block named 'A.X' already exists"},
+      {"bad literal",
+       "<FB Name=\"X\" Type=\"E_CTU\">\n<Parameter Name=\"PV\" Value=\"lots\"/></FB>", map({"X"}),
+       "t.sys:5: Parameter \"X.PV\": parameter A.X.PV: 'lots' is not a valid UINT literal"},
+      {"missing attribute", "<FB Name=\"X\"/>", map({"X"}),
+       "t.sys:4: FB \"X\": missing attribute Type"},
+  };
+  for (const auto& c : cases) {
+    auto sys = load_app(c.body, c.mapping);
+    ASSERT_FALSE(sys) << c.what;
+    EXPECT_NE(sys.error().message.find(c.expected), std::string::npos)
+        << c.what << ":\n  got " << sys.error().message;
+  }
+}
+
+TEST(XmlLoader, TypeFileErrors) {
+  const fs::path dir = fs::temp_directory_path() / "jb_xml_types";
+  fs::create_directories(dir);
+  std::ofstream(dir / "BAD_WITH.fbt")
+      << "<FBType Name=\"BAD_WITH\"><InterfaceList><EventInputs>\n<Event Name=\"E\"><With "
+         "Var=\"NOPE\"/></Event>"
+         "</EventInputs></InterfaceList><FBNetwork/></FBType>";
+  std::ofstream(dir / "BAD_TYPE.fbt")
+      << "<FBType Name=\"BAD_TYPE\"><InterfaceList><InputVars>\n<VarDeclaration Name=\"X\" "
+         "Type=\"FLOAT99\"/>"
+         "</InputVars></InterfaceList><FBNetwork/></FBType>";
+  TypeLibrary types;
+  auto a = load_type_file(dir / "BAD_WITH.fbt", types);
+  ASSERT_FALSE(a);
+  EXPECT_NE(a.error().message.find(
+                "BAD_WITH.fbt:2: With: event E is WITH 'NOPE', which is not a data input"),
+            std::string::npos)
+      << a.error().message;
+  auto b = load_type_file(dir / "BAD_TYPE.fbt", types);
+  ASSERT_FALSE(b);
+  EXPECT_NE(
+      b.error().message.find("BAD_TYPE.fbt:2: VarDeclaration \"X\": unknown data type 'FLOAT99'"),
+      std::string::npos)
+      << b.error().message;
+  EXPECT_NE(load_type_file(dir / "missing.fbt", types).error().message.find("cannot open the file"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace jb::rt
