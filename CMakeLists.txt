@@ -16,6 +16,7 @@ option(JB_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 option(JB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(JB_BUILD_TESTS "Build the tests" ON)
 option(JB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(JB_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_library(jb_warnings INTERFACE)
 target_compile_options(jb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
@@ -44,6 +45,13 @@ target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision
 add_subdirectory(src)
 add_subdirectory(runtime)
 add_subdirectory(apps)
+
+if(JB_FUZZ)
+  # Everything instrumented for coverage and checked by ASan/UBSan; the targets add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(JB_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 #include "jointblocks/runtime/block.hpp"
 
 #include <algorithm>
+#include <new>
 
 #include "jointblocks/runtime/resource.hpp"
 
@@ -115,6 +116,19 @@ int Block::event_output_fanout(int i) const {
   return static_cast<int>(targets_[static_cast<std::size_t>(i)].size());
 }
 
+void Block::publish_outputs(const OutWiring& w) {
+  for (std::uint32_t k = 0; k < w.publish_count; ++k) {
+    const Publish& p = w.publishes[k];
+    p.type->copy(p.channel->data(), p.storage);
+    if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
+  }
+}
+
+void Block::deliver_remote(const OutWiring& w) {
+  for (std::uint32_t k = 0; k < w.remote_count; ++k)
+    w.remote[k].remote->deliver(w.remote[k].target);
+}
+
 void Block::finish_wiring() {
   std::vector<std::vector<Sample>> sampling(interface_.event_inputs.size());
   for (std::size_t e = 0; e < interface_.event_inputs.size(); ++e) {
@@ -140,35 +154,57 @@ void Block::finish_wiring() {
       if (out.channel) publishing[e].push_back({out.type, out.storage, out.channel.get()});
     }
   }
-  // Flatten: reserve first so that the pointers taken below stay valid.
-  samples_.clear();
-  publishes_.clear();
-  flat_targets_.clear();
-  std::size_t ns = 0, np = 0, nt = 0;
+  // Flatten into one buffer.
+  std::size_t ns = 0, np = 0, nl = 0, nr = 0;
   for (const auto& v : sampling) ns += v.size();
   for (const auto& v : publishing) np += v.size();
-  for (const auto& v : targets_) nt += v.size();
-  samples_.reserve(ns);
-  publishes_.reserve(np);
-  flat_targets_.reserve(nt);
-  in_wiring_.clear();
-  for (const auto& v : sampling) {
-    in_wiring_.push_back({samples_.data() + samples_.size(), static_cast<std::uint32_t>(v.size()),
-                          event_user(static_cast<int>(in_wiring_.size()))});
-    samples_.insert(samples_.end(), v.begin(), v.end());
+  for (const auto& v : targets_) {
+    for (const Target& t : v) (t.remote ? nr : nl) += 1;
   }
-  out_wiring_.clear();
-  for (std::size_t e = 0; e < publishing.size(); ++e) {
-    out_wiring_.push_back({publishes_.data() + publishes_.size(),
-                           static_cast<std::uint32_t>(publishing[e].size()),
-                           static_cast<std::uint32_t>(targets_[e].size()),
-                           flat_targets_.data() + flat_targets_.size()});
-    publishes_.insert(publishes_.end(), publishing[e].begin(), publishing[e].end());
-    flat_targets_.insert(flat_targets_.end(), targets_[e].begin(), targets_[e].end());
+  const std::size_t nin = sampling.size(), nout = publishing.size();
+  static_assert(sizeof(InWiring) % alignof(Sample) == 0 &&
+                sizeof(OutWiring) % alignof(Sample) == 0);
+  static_assert(sizeof(EventTarget) % alignof(Target) == 0);
+  const std::size_t bytes = nin * sizeof(InWiring) + nout * sizeof(OutWiring) +
+                            ns * sizeof(Sample) + np * sizeof(Publish) + nl * sizeof(EventTarget) +
+                            nr * sizeof(Target);
+  wiring_ = std::make_unique<std::byte[]>(std::max<std::size_t>(bytes, 1));
+  std::byte* p = wiring_.get();
+  auto* in = reinterpret_cast<InWiring*>(p);
+  p += nin * sizeof(InWiring);
+  auto* out = reinterpret_cast<OutWiring*>(p);
+  p += nout * sizeof(OutWiring);
+  auto* samples = reinterpret_cast<Sample*>(p);
+  p += ns * sizeof(Sample);
+  auto* publishes = reinterpret_cast<Publish*>(p);
+  p += np * sizeof(Publish);
+  auto* locals = reinterpret_cast<EventTarget*>(p);
+  p += nl * sizeof(EventTarget);
+  auto* remotes = reinterpret_cast<Target*>(p);
+  for (std::size_t e = 0; e < nin; ++e) {
+    new (&in[e]) InWiring{samples, static_cast<std::uint32_t>(sampling[e].size()),
+                          event_user(static_cast<int>(e))};
+    for (const Sample& x : sampling[e]) new (samples++) Sample(x);
   }
-  in_hot_ = in_wiring_.data();
-  in_count_ = static_cast<std::uint32_t>(in_wiring_.size());
-  out_hot_ = out_wiring_.data();
+  for (std::size_t e = 0; e < nout; ++e) {
+    std::uint32_t l = 0, r = 0;
+    for (const Target& t : targets_[e]) (t.remote ? r : l) += 1;
+    new (&out[e]) OutWiring{
+        publishes, static_cast<std::uint32_t>(publishing[e].size()), l, locals, remotes, r};
+    for (const Publish& x : publishing[e]) new (publishes++) Publish(x);
+    // Local and remote targets keep their relative order within each group; the loader adds a
+    // block's connections in file order, and the two groups go to different queues anyway.
+    for (const Target& t : targets_[e]) {
+      if (t.remote) {
+        new (remotes++) Target(t);
+      } else {
+        new (locals++) EventTarget(t.target);
+      }
+    }
+  }
+  in_hot_ = in;
+  in_count_ = static_cast<std::uint32_t>(nin);
+  out_hot_ = out;
 }
 
 }  // namespace jb::rt

@@ -291,6 +291,17 @@ Result<const XMLElement*> open(tinyxml2::XMLDocument& doc, const fs::path& path)
   return root;
 }
 
+Result<const XMLElement*> open_text(tinyxml2::XMLDocument& doc, std::string_view xml,
+                                    const std::string& name) {
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    return Error{name + ":" + std::to_string(doc.ErrorLineNum()) + ": not well-formed XML (" +
+                 doc.ErrorStr() + ")"};
+  }
+  const XMLElement* root = doc.RootElement();
+  if (!root) return Error{name + ": empty document"};
+  return root;
+}
+
 DataTypeLookup library_lookup(const TypeLibrary& types) {
   return [&types](const std::string& name, const SourceLocation&, std::string&) {
     return types.find_data_type(name);
@@ -453,11 +464,35 @@ Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
 
 // ---- systems ------------------------------------------------------------------------------------
 
+Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& path,
+                                     const TypeLibrary& types);
+
 Result<SystemSpec> load_system_file(const fs::path& path, const TypeLibrary& types) {
   tinyxml2::XMLDocument doc;
   auto root_r = open(doc, path);
   if (!root_r) return root_r.error();
-  const XMLElement* root = *root_r;
+  return parse_system_root(*root_r, path, types);
+}
+
+Result<SystemSpec> parse_system(std::string_view xml, const fs::path& name,
+                                const TypeLibrary& types) {
+  tinyxml2::XMLDocument doc;
+  auto root_r = open_text(doc, xml, name.string());
+  if (!root_r) return root_r.error();
+  return parse_system_root(*root_r, name, types);
+}
+
+Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
+                                 const TypeLibrary& types) {
+  tinyxml2::XMLDocument doc;
+  auto root = open_text(doc, xml, name);
+  if (!root) return root.error();
+  Parser p(name, library_lookup(types));
+  return p.type_file(*root);
+}
+
+Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& path,
+                                     const TypeLibrary& types) {
   Parser p(path.string(), [&types](const std::string& n, const SourceLocation&, std::string&) {
     return types.find_data_type(n);
   });

@@ -166,7 +166,7 @@ template <class Derived>
 class Basic : public BasicBlock {
  private:
   void on_event(int event) final {
-    if (event < static_cast<int>(event_inputs_.size())) [[likely]] {
+    if (static_cast<std::uint32_t>(event) < event_input_count()) [[likely]] {
       static_cast<Derived*>(this)->Derived::on(
           *static_cast<const EventIn*>(event_input_user(event)));
     } else {

@@ -181,6 +181,7 @@ class Block {
   /// Per event input, what the block type wants back with it on the hot path.
   virtual void* event_user(int /*event*/) { return nullptr; }
   void* event_input_user(int event) const { return in_hot_[event].user; }
+  std::uint32_t event_input_count() const { return in_count_; }
 
  private:
   friend class Resource;
@@ -234,14 +235,17 @@ class Block {
   struct OutWiring {
     const Publish* publishes;
     std::uint32_t publish_count;
-    std::uint32_t target_count;
-    const Target* targets;
+    std::uint32_t local_count;  ///< targets in this block's resource: straight into its queue
+    const EventTarget* local;
+    const Target* remote;  ///< targets elsewhere, through their sinks
+    std::uint32_t remote_count;
   };
-  std::vector<InWiring> in_wiring_;
-  std::vector<OutWiring> out_wiring_;
-  std::vector<Sample> samples_;
-  std::vector<Publish> publishes_;
-  std::vector<Target> flat_targets_;
+  void publish_outputs(const OutWiring& w);
+  void deliver_remote(const OutWiring& w);
+  /// One allocation holding, in this order: InWiring[inputs], OutWiring[outputs], then the
+  /// Sample, Publish and Target arrays they point into (a small block's fit in a cache line or
+  /// two).
+  std::unique_ptr<std::byte[]> wiring_;
 };
 
 }  // namespace jb::rt

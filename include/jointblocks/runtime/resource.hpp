@@ -74,6 +74,7 @@ class Resource {
   void set_observer(DispatchObserver* o) { observer_ = o; }
 
  private:
+  friend class Block;  // Block::emit pushes into queue_ directly: the hot path
   void thread_main(std::vector<EventTarget> initial);
   bool drain_inbox();
   std::size_t dispatch_some(std::size_t max_events);
@@ -109,19 +110,10 @@ class Resource {
 // Emitting is on the hot path: inline, here where Resource is complete.
 inline void Block::emit(int event) {
   const OutWiring& w = out_hot_[event];
-  for (std::uint32_t k = 0; k < w.publish_count; ++k) {
-    const Publish& p = w.publishes[k];
-    p.type->copy(p.channel->data(), p.storage);
-    if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
-  }
-  for (std::uint32_t k = 0; k < w.target_count; ++k) {
-    const Target& t = w.targets[k];
-    if (t.remote == nullptr) {
-      resource_->enqueue(t.target);
-    } else {
-      t.remote->deliver(t.target);
-    }
-  }
+  if (w.publish_count != 0) publish_outputs(w);
+  EventQueue& q = resource_->queue_;
+  for (std::uint32_t k = 0; k < w.local_count; ++k) q.push(w.local[k]);
+  if (w.remote_count != 0) deliver_remote(w);
 }
 
 }  // namespace jb::rt

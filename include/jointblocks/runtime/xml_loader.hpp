@@ -89,6 +89,12 @@ struct SystemSpec {
 
 /// Parses a .sys file (structure only; types are resolved when it is built).
 Result<SystemSpec> load_system_file(const std::filesystem::path& path, const TypeLibrary& types);
+/// The same from text; `name` stands for the file in messages.
+Result<SystemSpec> parse_system(std::string_view xml, const std::filesystem::path& name,
+                                const TypeLibrary& types);
+/// A type file from text.
+Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
+                                 const TypeLibrary& types);
 
 /// The one network a system runs: every selected application's blocks under "App.FB", every
 /// resource's own blocks under "Device.Resource.FB", each mapped to its "Device.Resource".
