@@ -5,6 +5,10 @@
 
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/runtime/system.hpp"
+
+#include <filesystem>
+#include <fstream>
 
 namespace jb::rt {
 namespace {
@@ -102,6 +106,38 @@ void BM_BuildNetwork(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_BuildNetwork)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+/// Load (parse the XML, resolve types, build) and start a 1000-block system file.
+void BM_LoadAndStartSystemFile(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const auto file = std::filesystem::temp_directory_path() / "jb_bench_1000.sys";
+  {
+    std::ofstream os(file);
+    os << "<?xml version=\"1.0\"?>\n<System Name=\"Bench\"><Application Name=\"A\"><SubAppNetwork>\n";
+    for (int i = 0; i < n; ++i) os << "<FB Name=\"B" << i << "\" Type=\"E_MERGE\" x=\"0\" y=\"0\"/>\n";
+    os << "<EventConnections>\n";
+    for (int i = 0; i + 1 < n; ++i) {
+      os << "<Connection Source=\"B" << i << ".EO\" Destination=\"B" << i + 1 << ".EI1\"/>\n";
+    }
+    os << "</EventConnections></SubAppNetwork></Application>\n<Device Name=\"D\" Type=\"FORTE_PC\"><Resource Name=\"R\" "
+          "Type=\"EMB_RES\"><FBNetwork><FB Name=\"START\" Type=\"E_RESTART\"/><EventConnections><Connection "
+          "Source=\"START.COLD\" Destination=\"B0.EI1\"/></EventConnections></FBNetwork></Resource></Device>\n";
+    for (int i = 0; i < n; ++i) os << "<Mapping From=\"A.B" << i << "\" To=\"D.R.B" << i << "\"/>\n";
+    os << "</System>\n";
+  }
+  SystemOptions opt;
+  opt.manual_clock = true;
+  for (auto _ : st) {
+    auto sys = System::load(file, opt);
+    if (!sys) {
+      st.SkipWithError(sys.error().message.c_str());
+      return;
+    }
+    (*sys)->start_manual();  // COLD runs through all n blocks
+    benchmark::DoNotOptimize(sys);
+  }
+}
+BENCHMARK(BM_LoadAndStartSystemFile)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace jb::rt
