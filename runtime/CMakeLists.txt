@@ -15,6 +15,9 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/console.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/system_test_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/conversion_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/function_blocks.cpp
 )
 target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

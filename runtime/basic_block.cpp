@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/basic_block.hpp"
 
+#include <algorithm>
+
 namespace jb::rt {
 
 std::string BasicBlock::complete_declaration() {
@@ -36,6 +38,35 @@ std::string BasicBlock::complete_declaration() {
   return {};
 }
 
+void BasicBlock::same_type(std::initializer_list<const InPort*> inputs,
+                           std::initializer_list<const OutPort*> outputs) {
+  TypeGroup g;
+  for (const InPort* p : inputs) g.inputs.push_back(p->index());
+  for (const OutPort* p : outputs) g.outputs.push_back(p->index());
+  type_groups_.push_back(std::move(g));
+}
+
+void BasicBlock::propagate_type(const DataType& type, int input, int output) {
+  for (const TypeGroup& g : type_groups_) {
+    const bool member =
+        (input >= 0 && std::find(g.inputs.begin(), g.inputs.end(), input) != g.inputs.end()) ||
+        (output >= 0 && std::find(g.outputs.begin(), g.outputs.end(), output) != g.outputs.end());
+    if (!member) continue;
+    for (int i : g.inputs) {
+      if (i != input && any_inputs_[static_cast<std::size_t>(i)] &&
+          any_inputs_[static_cast<std::size_t>(i)]->value_.empty()) {
+        resolve_generic_input(i, type);
+      }
+    }
+    for (int o : g.outputs) {
+      if (o != output && any_outputs_[static_cast<std::size_t>(o)] &&
+          any_outputs_[static_cast<std::size_t>(o)]->value_.empty()) {
+        resolve_generic_output(o, type);
+      }
+    }
+  }
+}
+
 bool BasicBlock::resolve_generic_input(int i, const DataType& type) {
   AnyIn* any = any_inputs_[static_cast<std::size_t>(i)];
   if (any == nullptr) return Block::resolve_generic_input(i, type);
@@ -43,6 +74,7 @@ bool BasicBlock::resolve_generic_input(int i, const DataType& type) {
   if (!any->value_.empty()) return false;  // already fixed by another connection
   any->value_ = Value(type);
   set_input_storage(i, type, any->value_.data());
+  propagate_type(type, i, -1);
   return true;
 }
 
@@ -53,6 +85,7 @@ bool BasicBlock::resolve_generic_output(int i, const DataType& type) {
   if (!any->value_.empty()) return false;
   any->value_ = Value(type);
   set_output_storage(i, type, any->value_.data());
+  propagate_type(type, -1, i);
   return true;
 }
 

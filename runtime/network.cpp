@@ -150,7 +150,21 @@ class Builder {
         return error(p->where, "block '" + n.path + "' (" + n.leaf->type_name() +
                                    ") has no data input '" + p->port + "'");
       const DataType& t = n.leaf->data_input_type(i);
-      if (t.is_any()) continue;  // typed later by its connection; applied then
+      if (t.is_any()) {
+        // A typed literal (DINT#26) gives a generic input its type; otherwise its connection will.
+        const auto hash = p->value.find('#');
+        const DataType* lt =
+            hash == std::string::npos ? nullptr : find_builtin_type(p->value.substr(0, hash));
+        if (lt == nullptr || lt->is_any()) continue;
+        if (!n.leaf->resolve_generic_input(i, *lt)) {
+          return error(p->where, "parameter " + n.path + "." + p->port + ": a " + lt->name() +
+                                     " does not fit this generic input");
+        }
+        if (auto err = lt->parse(p->value, n.leaf->data_input_storage(i)); !err.empty()) {
+          return error(p->where, "parameter " + n.path + "." + p->port + ": " + err);
+        }
+        continue;
+      }
       if (auto err = t.parse(p->value, n.leaf->data_input_storage(i)); !err.empty()) {
         return error(p->where, "parameter " + n.path + "." + p->port + ": " + err);
       }
@@ -193,6 +207,13 @@ class Builder {
       if (!s) return s.error();
       auto d = parse_end(c.destination, owner, c.where);
       if (!d) return d.error();
+      if (c.kind == ConnectionKind::Auto) {
+        const ConnectionKind k = port_index(*s, ConnectionKind::Event, true) >= 0
+                                     ? ConnectionKind::Event
+                                     : ConnectionKind::Data;
+        connections_.push_back({k, *s, *d, &c.where});
+        continue;
+      }
       if (c.kind != ConnectionKind::Adapter) {
         connections_.push_back({c.kind, *s, *d, &c.where});
         continue;
@@ -455,6 +476,15 @@ class Builder {
   std::vector<ScopedConnection> connections_;
   std::vector<std::pair<Resource*, std::unique_ptr<DataChannel>>> mirrors_;
   int depth_ = 0;
+  struct Deferred {
+    const ScopedConnection* c;
+    Node* src;
+    std::string port;
+    Node* dst;
+    int input;
+  };
+  bool deferring_ = true;
+  std::vector<Deferred> deferred_;
 };
 
 }  // namespace

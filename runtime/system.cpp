@@ -8,11 +8,21 @@ Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
                                              const SystemOptions& options) {
   TypeLibrary types;
   types.registry = options.registry;
-  auto sys = load_system_file(file, types);
+  auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);
   if (!sys) return sys.error();
   for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
   auto net = system_network(*sys, options.application, options.device);
   if (!net) return net.error();
+  // %NAME% in parameter values: the 4diac IDE's virtual DNS beside the system file.
+  const auto dns_file = file.parent_path() / "virtualDNS.dns";
+  if (std::filesystem::exists(dns_file)) {
+    auto dns = load_virtual_dns(dns_file);
+    if (!dns) return dns.error();
+    if (auto r = substitute_dns(*net, *dns); !r) return r.error();
+    for (auto& [name, sub] : sys->subapps) {
+      if (auto r = substitute_dns(sub->body, *dns); !r) return r.error();
+    }
+  }
   std::vector<std::filesystem::path> path = {file.parent_path().empty() ? std::filesystem::path(".")
                                                                         : file.parent_path()};
   path.insert(path.end(), options.type_path.begin(), options.type_path.end());

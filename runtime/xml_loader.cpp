@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <functional>
 #include <set>
+#include <tuple>
 
 namespace jb::rt {
 
@@ -538,6 +540,12 @@ Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& pat
             p.network(r->FirstChildElement("FBNetwork"), dev.name + "." + res.name, &sys.subapps);
         if (!net) return net.error();
         res.network = std::move(net).value();
+        // An EMB_RES has a START block (E_RESTART) whether or not the file lists it.
+        if (res.type == "EMB_RES" &&
+            std::none_of(res.network.blocks.begin(), res.network.blocks.end(),
+                         [](const BlockSpec& b) { return b.name == "START"; })) {
+          res.network.blocks.push_back(BlockSpec{"START", "E_RESTART", {}, res.where, {}});
+        }
         dev.resources.push_back(std::move(res));
       }
       sys.devices.push_back(std::move(dev));
@@ -549,6 +557,136 @@ Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& pat
     }
     // VersionInfo, Segment, Link, Attribute: not needed to run.
   }
+  return sys;
+}
+
+Result<std::map<std::string, std::string>> load_virtual_dns(const fs::path& path) {
+  tinyxml2::XMLDocument doc;
+  auto root = open(doc, path);
+  if (!root) return root.error();
+  // activeVirtualDNS="//@availableDNSCollections.N" selects the collection (default: the first).
+  int active = 0;
+  const std::string sel = attr(*root, "activeVirtualDNS");
+  if (const auto dot = sel.rfind('.'); dot != std::string::npos) {
+    try {
+      active = std::stoi(sel.substr(dot + 1));
+    } catch (...) {
+      active = 0;
+    }
+  }
+  std::map<std::string, std::string> out;
+  int index = 0;
+  for (auto* c = (*root)->FirstChildElement("availableDNSCollections"); c;
+       c = c->NextSiblingElement("availableDNSCollections"), ++index) {
+    if (index != active) continue;
+    for (auto* e = c->FirstChildElement("virtualDNSEntries"); e;
+         e = e->NextSiblingElement("virtualDNSEntries")) {
+      out[attr(e, "name")] = attr(e, "value");
+    }
+  }
+  return out;
+}
+
+Result<bool> substitute_dns(NetworkSpec& spec, const std::map<std::string, std::string>& dns) {
+  for (auto& b : spec.blocks) {
+    for (auto& p : b.parameters) {
+      std::string v = p.value;
+      for (std::size_t start = v.find('%'); start != std::string::npos; start = v.find('%')) {
+        const auto end = v.find('%', start + 1);
+        if (end == std::string::npos) break;
+        const std::string name = v.substr(start + 1, end - start - 1);
+        auto it = dns.find(name);
+        if (it == dns.end())
+          return Error{p.where.str() + ": %" + name + "% is not in the virtual DNS"};
+        v.replace(start, end - start + 1, it->second);
+      }
+      p.value = v;
+    }
+  }
+  return true;
+}
+
+Result<SystemSpec> load_boot_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return Error{path.string() + ": cannot open the file"};
+  SystemSpec sys;
+  sys.file = path;
+  sys.name = path.stem().string();
+  DeviceSpec dev;
+  dev.name = path.stem().string();
+  dev.where = SourceLocation{path.string(), 0, "device"};
+  std::string line;
+  int line_no = 0;
+  auto find_resource = [&](const std::string& name) -> ResourceSpec* {
+    for (auto& r : dev.resources) {
+      if (r.name == name) return &r;
+    }
+    return nullptr;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto semi = line.find(';');
+    const std::string at = path.string() + ":" + std::to_string(line_no);
+    if (semi == std::string::npos) return Error{at + ": expected 'destination;<Request ...>'"};
+    const std::string dest = line.substr(0, semi);
+    tinyxml2::XMLDocument doc;
+    const std::string xml = line.substr(semi + 1);
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement() ||
+        std::string(doc.RootElement()->Name()) != "Request") {
+      return Error{at + ": not a <Request> element"};
+    }
+    const XMLElement* req = doc.RootElement();
+    const std::string action = attr(req, "Action");
+    const XMLElement* fb = req->FirstChildElement("FB");
+    const XMLElement* conn = req->FirstChildElement("Connection");
+    const SourceLocation where{path.string(), line_no, "Request " + attr(req, "ID") + " " + action};
+    if (action == "START") continue;  // everything starts together once built
+    if (dest.empty()) {
+      if (action != "CREATE" || !fb)
+        return Error{where.str() + ": the device takes only CREATE FB (a resource)"};
+      ResourceSpec r;
+      r.name = attr(fb, "Name");
+      r.type = attr(fb, "Type");
+      r.where = where;
+      if (r.name.empty()) return Error{where.str() + ": missing attribute Name"};
+      if (find_resource(r.name))
+        return Error{where.str() + ": a second resource named '" + r.name + "'"};
+      if (r.type == "EMB_RES")
+        r.network.blocks.push_back(BlockSpec{"START", "E_RESTART", {}, where, {}});
+      dev.resources.push_back(std::move(r));
+      continue;
+    }
+    ResourceSpec* res = find_resource(dest);
+    if (!res) return Error{where.str() + ": no resource named '" + dest + "' (create it first)"};
+    if (action == "CREATE" && fb) {
+      BlockSpec b{attr(fb, "Name"), attr(fb, "Type"), {}, where, {}};
+      if (b.name.empty() || b.type.empty()) return Error{where.str() + ": FB needs Name and Type"};
+      res->network.blocks.push_back(std::move(b));
+    } else if (action == "CREATE" && conn) {
+      res->network.connections.push_back(ConnectionSpec{ConnectionKind::Auto, attr(conn, "Source"),
+                                                        attr(conn, "Destination"), where});
+    } else if (action == "WRITE" && conn) {
+      const std::string d = attr(conn, "Destination");
+      const auto dot = d.find('.');
+      if (dot == std::string::npos) return Error{where.str() + ": WRITE needs Destination FB.PORT"};
+      bool found = false;
+      for (auto& b : res->network.blocks) {
+        if (b.name == d.substr(0, dot)) {
+          b.parameters.push_back(ParameterSpec{d.substr(dot + 1), attr(conn, "Source"), where});
+          found = true;
+        }
+      }
+      if (!found)
+        return Error{where.str() + ": no block named '" + d.substr(0, dot) + "' in resource " +
+                     dest};
+    } else {
+      return Error{where.str() + ": management command '" + action +
+                   "' is not supported (CREATE, WRITE, START are)"};
+    }
+  }
+  sys.devices.push_back(std::move(dev));
   return sys;
 }
 
@@ -600,6 +738,8 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
   if (!found_app) return Error{sys.file.string() + ": no application named '" + application + "'"};
   std::set<std::string> present;
   for (const auto& b : out.blocks) present.insert(b.name);
+  std::set<std::tuple<ConnectionKind, std::string, std::string>> seen;
+  for (const auto& c : out.connections) seen.insert({c.kind, c.source, c.destination});
   for (const DeviceSpec& d : sys.devices) {
     if (!device.empty() && d.name != device) continue;
     for (const ResourceSpec& r : d.resources) {
@@ -634,6 +774,10 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
         ConnectionSpec q = c;
         q.source = qualify(c.source);
         q.destination = qualify(c.destination);
+        // The IDE repeats an application's connection in the resource view when both ends are
+        // mapped there: it is the same connection, not a second one.
+        if (seen.count({q.kind, q.source, q.destination})) continue;
+        seen.insert({q.kind, q.source, q.destination});
         out.connections.push_back(std::move(q));
       }
     }
@@ -647,6 +791,8 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
     return false;
   };
+  if (application.empty() && device.empty())
+    return out;  // nothing filtered: the builder checks every end
   std::vector<ConnectionSpec> kept;
   for (auto& c : out.connections) {
     const bool s_here = block_of(c.source), d_here = block_of(c.destination);

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/test_report.hpp"
 
 namespace jb::cli {
 
@@ -86,7 +87,8 @@ int run(const RunArgs& a) {
   }
   for (Resource* r : (*sys)->resources()) r->start();
   const auto start = std::chrono::steady_clock::now();
-  while (!g_stop.load() && (!limit || std::chrono::steady_clock::now() - start < *limit)) {
+  while (!g_stop.load() && !test_report().end_requested.load() &&
+         (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::uint64_t events = 0;
@@ -101,6 +103,11 @@ int run(const RunArgs& a) {
                "dropped at stop\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                static_cast<unsigned long long>(events), (*sys)->resources().size(), dropped);
+  const TestReport& tests = test_report();
+  if (tests.total() > 0) {
+    std::printf("%d passed, %d failed\n", tests.passed.load(), tests.failed.load());
+    return tests.failed.load() > 0 ? 1 : 0;
+  }
   return 0;
 }
 
@@ -238,8 +245,10 @@ int export_types(const RunArgs& a) {
 
 void add_run_commands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* run_cmd = app.add_subcommand("run", "load and run an IEC 61499 system (.sys)");
-  run_cmd->add_option("file", args->file, "system file (.sys)")->required();
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "load and run an IEC 61499 system (.sys) or a FORTE boot file (.fboot)");
+  run_cmd->add_option("file", args->file, "system file (.sys) or FORTE boot file (.fboot)")
+      ->required();
   run_cmd->add_option("--device", args->device, "run only this device");
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");
@@ -251,7 +260,8 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd->callback([&exit_code, args] { exit_code = run(*args); });
 
   CLI::App* check_cmd = app.add_subcommand("check", "validate a system without running it");
-  check_cmd->add_option("file", args->file, "system file (.sys)")->required();
+  check_cmd->add_option("file", args->file, "system file (.sys) or FORTE boot file (.fboot)")
+      ->required();
   check_cmd->add_option("--device", args->device, "check only this device");
   check_cmd->add_option("--app", args->app, "check only this application");
   check_cmd->add_option("--types", args->type_dirs,

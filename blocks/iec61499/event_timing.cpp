@@ -103,12 +103,18 @@ void register_event_timing_blocks(TypeRegistry& r) {
 void register_event_routing_blocks(TypeRegistry& r);
 void register_event_state_blocks(TypeRegistry& r);
 void register_console_blocks(TypeRegistry& r);
+void register_system_test_blocks(TypeRegistry& r);
+void register_conversion_blocks(TypeRegistry& r);
+void register_function_blocks(TypeRegistry& r);
 
 void register_standard_event_blocks(TypeRegistry& r) {
   register_event_routing_blocks(r);
   register_event_state_blocks(r);
   register_event_timing_blocks(r);
   register_console_blocks(r);
+  register_system_test_blocks(r);
+  register_conversion_blocks(r);
+  register_function_blocks(r);
 }
 
 }  // namespace jb::rt

@@ -113,16 +113,22 @@ void BM_LoadAndStartSystemFile(benchmark::State& st) {
   const auto file = std::filesystem::temp_directory_path() / "jb_bench_1000.sys";
   {
     std::ofstream os(file);
-    os << "<?xml version=\"1.0\"?>\n<System Name=\"Bench\"><Application Name=\"A\"><SubAppNetwork>\n";
-    for (int i = 0; i < n; ++i) os << "<FB Name=\"B" << i << "\" Type=\"E_MERGE\" x=\"0\" y=\"0\"/>\n";
+    os << "<?xml version=\"1.0\"?>\n<System Name=\"Bench\"><Application "
+          "Name=\"A\"><SubAppNetwork>\n";
+    for (int i = 0; i < n; ++i)
+      os << "<FB Name=\"B" << i << "\" Type=\"E_MERGE\" x=\"0\" y=\"0\"/>\n";
     os << "<EventConnections>\n";
     for (int i = 0; i + 1 < n; ++i) {
       os << "<Connection Source=\"B" << i << ".EO\" Destination=\"B" << i + 1 << ".EI1\"/>\n";
     }
-    os << "</EventConnections></SubAppNetwork></Application>\n<Device Name=\"D\" Type=\"FORTE_PC\"><Resource Name=\"R\" "
-          "Type=\"EMB_RES\"><FBNetwork><FB Name=\"START\" Type=\"E_RESTART\"/><EventConnections><Connection "
-          "Source=\"START.COLD\" Destination=\"B0.EI1\"/></EventConnections></FBNetwork></Resource></Device>\n";
-    for (int i = 0; i < n; ++i) os << "<Mapping From=\"A.B" << i << "\" To=\"D.R.B" << i << "\"/>\n";
+    os << "</EventConnections></SubAppNetwork></Application>\n<Device Name=\"D\" "
+          "Type=\"FORTE_PC\"><Resource Name=\"R\" "
+          "Type=\"EMB_RES\"><FBNetwork><FB Name=\"START\" "
+          "Type=\"E_RESTART\"/><EventConnections><Connection "
+          "Source=\"START.COLD\" "
+          "Destination=\"B0.EI1\"/></EventConnections></FBNetwork></Resource></Device>\n";
+    for (int i = 0; i < n; ++i)
+      os << "<Mapping From=\"A.B" << i << "\" To=\"D.R.B" << i << "\"/>\n";
     os << "</System>\n";
   }
   SystemOptions opt;

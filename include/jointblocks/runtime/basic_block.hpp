@@ -124,6 +124,9 @@ class BasicBlock : public Block {
  protected:
   /// The reaction to an event input (data already sampled).
   virtual void on(const EventIn& event) = 0;
+  /// Generic ports that always have one type (F_EQ's IN1 and IN2): typing one types all.
+  void same_type(std::initializer_list<const InPort*> inputs,
+                 std::initializer_list<const OutPort*> outputs = {});
   /// Internal events (timers, transports) numbered from internal_event_base().
   virtual void on_internal(int /*id*/) {}
   std::uint32_t internal_event_base() const {
@@ -156,6 +159,12 @@ class BasicBlock : public Block {
   std::vector<EventOut*> event_outputs_;
   std::vector<AnyIn*> any_inputs_;  ///< by data input index (null if not generic)
   std::vector<AnyOut*> any_outputs_;
+  struct TypeGroup {
+    std::vector<int> inputs;
+    std::vector<int> outputs;
+  };
+  std::vector<TypeGroup> type_groups_;
+  void propagate_type(const DataType& type, int input, int output);
   std::vector<std::pair<int, std::string>> initial_inputs_;
   std::vector<std::pair<int, std::string>> initial_outputs_;
 };

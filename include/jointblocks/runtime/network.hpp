@@ -26,7 +26,12 @@ struct SourceLocation {
   std::string str() const;
 };
 
-enum class ConnectionKind : std::uint8_t { Event, Data, Adapter };
+enum class ConnectionKind : std::uint8_t {
+  Event,
+  Data,
+  Adapter,
+  Auto,  ///< event or data, decided by the source port (FORTE boot files do not say)
+};
 
 struct ParameterSpec {
   std::string port;

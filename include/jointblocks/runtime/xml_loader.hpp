@@ -96,6 +96,19 @@ Result<SystemSpec> parse_system(std::string_view xml, const std::filesystem::pat
 Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
                                  const TypeLibrary& types);
 
+/// A FORTE boot file (.fboot): one device's management commands, one per line,
+/// `Resource;<Request ID=".." Action="CREATE|WRITE|START">...</Request>` (an empty resource names
+/// the device). CREATE FB makes a resource (device level) or a block; WRITE Connection sets a
+/// parameter; CREATE Connection connects (event or data, from the source port); START starts.
+/// A resource of type EMB_RES holds a START block (E_RESTART), as in FORTE. The device is named
+/// after the file.
+Result<SystemSpec> load_boot_file(const std::filesystem::path& path);
+
+/// The 4diac IDE's virtual DNS (virtualDNS.dns): the entries of its active collection.
+Result<std::map<std::string, std::string>> load_virtual_dns(const std::filesystem::path& path);
+/// Replaces every %NAME% in parameter values; an unknown name is an error naming the parameter.
+Result<bool> substitute_dns(NetworkSpec& spec, const std::map<std::string, std::string>& dns);
+
 /// The one network a system runs: every selected application's blocks under "App.FB", every
 /// resource's own blocks under "Device.Resource.FB", each mapped to its "Device.Resource".
 /// `application` (empty: all) and `device` (empty: all) select what runs.

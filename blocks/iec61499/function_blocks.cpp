@@ -1,0 +1,116 @@
+// IEC 61131-3 functions as 4diac's function blocks (REQ -> CNF): F_EQ, F_NOT, F_MUX_2. Their
+// ports are generic: they take the type of their connections (or of a typed literal).
+#include <optional>
+
+#include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/type_registry.hpp"
+
+namespace jb::rt {
+namespace {
+
+const DataType& generic(const char* name) {
+  return *find_builtin_type(name);
+}
+
+std::optional<long long> as_integer(const Value& v) {
+  if (v.empty()) return std::nullopt;
+  switch (v.type()->kind()) {
+    case TypeKind::Sint:
+      return v.as<std::int8_t>();
+    case TypeKind::Int:
+      return v.as<std::int16_t>();
+    case TypeKind::Dint:
+      return v.as<std::int32_t>();
+    case TypeKind::Lint:
+      return v.as<std::int64_t>();
+    case TypeKind::Usint:
+      return v.as<std::uint8_t>();
+    case TypeKind::Uint:
+      return v.as<std::uint16_t>();
+    case TypeKind::Udint:
+      return v.as<std::uint32_t>();
+    case TypeKind::Ulint:
+      return static_cast<long long>(v.as<std::uint64_t>());
+    default:
+      return std::nullopt;
+  }
+}
+
+class F_EQ final : public Basic<F_EQ> {
+ public:
+  AnyIn IN1{*this, "IN1", generic("ANY_ELEMENTARY")};
+  AnyIn IN2{*this, "IN2", generic("ANY_ELEMENTARY")};
+  EventIn REQ{*this, "REQ", {&IN1, &IN2}};
+  Out<bool> OUT{*this, "OUT"};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  F_EQ() { same_type({&IN1, &IN2}); }
+  void on(const EventIn&) override {
+    OUT = IN1.value() == IN2.value();
+    CNF();
+  }
+};
+
+class F_NOT final : public Basic<F_NOT> {
+ public:
+  AnyIn IN{*this, "IN", generic("ANY_BIT")};
+  EventIn REQ{*this, "REQ", {&IN}};
+  AnyOut OUT{*this, "OUT", generic("ANY_BIT")};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  F_NOT() { same_type({&IN}, {&OUT}); }
+  void on(const EventIn&) override {
+    const Value& in = IN.value();
+    Value& out = OUT.value();
+    if (!in.empty() && !out.empty()) {
+      switch (in.type()->kind()) {
+        case TypeKind::Bool:
+          out.as<bool>() = !in.as<bool>();
+          break;
+        case TypeKind::Byte:
+          out.as<Byte>().bits = static_cast<std::uint8_t>(~in.as<Byte>().bits);
+          break;
+        case TypeKind::Word:
+          out.as<Word>().bits = static_cast<std::uint16_t>(~in.as<Word>().bits);
+          break;
+        case TypeKind::Dword:
+          out.as<Dword>().bits = ~in.as<Dword>().bits;
+          break;
+        case TypeKind::Lword:
+          out.as<Lword>().bits = ~in.as<Lword>().bits;
+          break;
+        default:
+          break;
+      }
+    }
+    CNF();
+  }
+};
+
+/// OUT := IN1 when K = 0, IN2 when K = 1 (FORTE's numbering); other K leave OUT unchanged.
+class F_MUX_2 final : public Basic<F_MUX_2> {
+ public:
+  AnyIn K{*this, "K", generic("ANY_INT")};
+  AnyIn IN1{*this, "IN1", generic("ANY")};
+  AnyIn IN2{*this, "IN2", generic("ANY")};
+  EventIn REQ{*this, "REQ", {&IN1, &IN2, &K}};
+  AnyOut OUT{*this, "OUT", generic("ANY")};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  F_MUX_2() { same_type({&IN1, &IN2}, {&OUT}); }
+  void on(const EventIn&) override {
+    const auto k = as_integer(K.value());
+    if (k && (*k == 0 || *k == 1) && !OUT.value().empty()) {
+      const Value& pick = *k == 0 ? IN1.value() : IN2.value();
+      if (pick.type() == OUT.value().type()) OUT.value() = pick;
+    }
+    CNF();
+  }
+};
+
+}  // namespace
+
+void register_function_blocks(TypeRegistry& r) {
+  r.add<F_EQ>("F_EQ", "OUT := IN1 = IN2");
+  r.add<F_NOT>("F_NOT", "OUT := NOT IN");
+  r.add<F_MUX_2>("F_MUX_2", "OUT := IN1 (K = 0) or IN2 (K = 1)");
+}
+
+}  // namespace jb::rt
