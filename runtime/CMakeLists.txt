@@ -18,6 +18,8 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/system_test_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/conversion_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/function_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
 )
 target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

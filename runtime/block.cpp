@@ -110,6 +110,7 @@ DataChannel* Block::data_output_channel(int i) {
 
 void Block::add_event_target(int event_output, const EventTarget& target, ConnectionSink* remote) {
   targets_[static_cast<std::size_t>(event_output)].push_back({target, remote});
+  ++target.block->incoming_events_;
 }
 
 int Block::event_output_fanout(int i) const {

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "jointblocks/runtime/test_report.hpp"
+
 namespace jb::rt {
 
 Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
@@ -50,6 +52,13 @@ Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
   auto built = build_network(*net, types, placement);
   if (!built) return built.error();
   out->network_ = std::move(built).value();
+  int ends = 0;
+  // STEST_END blocks no event can reach (left over in a test) are not waited for.
+  for (const auto& entry : out->network_.blocks) {
+    const Block* b = entry.second;
+    ends += b->type_name() == "STEST_END" && b->incoming_event_connections() > 0 ? 1 : 0;
+  }
+  test_report().ends_expected.store(ends);
   return out;
 }
 

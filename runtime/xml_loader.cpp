@@ -791,6 +791,37 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
     return false;
   };
+  // An application connection between blocks in different resources whose destination the
+  // resources wire explicitly (a SUBSCRIBE or SERVER in the resource, as 4diac users do) is
+  // carried by that wiring: the IDE does not deploy such a connection, and neither do we.
+  {
+    std::set<std::string> resource_destinations;
+    std::size_t app_connections = 0;
+    for (const ApplicationSpec& app : sys.applications) {
+      if (application.empty() || app.name == application)
+        app_connections += app.network.connections.size();
+    }
+    for (std::size_t i = app_connections; i < out.connections.size(); ++i) {
+      resource_destinations.insert(out.connections[i].destination);
+    }
+    auto resource_of = [&](const std::string& end) -> std::string {
+      for (auto pos = end.rfind('.'); pos != std::string::npos && pos > 0;
+           pos = end.rfind('.', pos - 1)) {
+        if (auto it = placed.find(end.substr(0, pos)); it != placed.end()) return it->second;
+      }
+      return {};
+    };
+    std::vector<ConnectionSpec> kept;
+    for (std::size_t i = 0; i < out.connections.size(); ++i) {
+      const ConnectionSpec& c = out.connections[i];
+      if (i < app_connections && resource_destinations.count(c.destination)) {
+        const std::string rs = resource_of(c.source), rd = resource_of(c.destination);
+        if (!rs.empty() && !rd.empty() && rs != rd) continue;
+      }
+      kept.push_back(c);
+    }
+    out.connections = std::move(kept);
+  }
   if (application.empty() && device.empty())
     return out;  // nothing filtered: the builder checks every end
   std::vector<ConnectionSpec> kept;

@@ -104,6 +104,10 @@ int run(const RunArgs& a) {
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                static_cast<unsigned long long>(events), (*sys)->resources().size(), dropped);
   const TestReport& tests = test_report();
+  if (tests.ends_expected.load() > 0) {
+    std::fprintf(stderr, "jb run: %d of %d STEST_END blocks fired\n", tests.ends_fired.load(),
+                 tests.ends_expected.load());
+  }
   if (tests.total() > 0) {
     std::printf("%d passed, %d failed\n", tests.passed.load(), tests.failed.load());
     return tests.failed.load() > 0 ? 1 : 0;

@@ -106,6 +106,8 @@ void register_console_blocks(TypeRegistry& r);
 void register_system_test_blocks(TypeRegistry& r);
 void register_conversion_blocks(TypeRegistry& r);
 void register_function_blocks(TypeRegistry& r);
+void register_local_comm_blocks(TypeRegistry& r);
+void register_csv_writer(TypeRegistry& r);
 
 void register_standard_event_blocks(TypeRegistry& r) {
   register_event_routing_blocks(r);
@@ -115,6 +117,8 @@ void register_standard_event_blocks(TypeRegistry& r) {
   register_system_test_blocks(r);
   register_conversion_blocks(r);
   register_function_blocks(r);
+  register_local_comm_blocks(r);
+  register_csv_writer(r);
 }
 
 }  // namespace jb::rt

@@ -23,6 +23,7 @@ class TEST_CONDITION final : public Basic<TEST_CONDITION> {
   EventOut CNF{*this, "CNF"};
   void on(const EventIn&) override {
     // A test block reports to the person running the tests: this line is its purpose.
+    test_report().record(name(), *check);
     if (*check) {
       test_report().passed.fetch_add(1);
       std::printf("[TEST_CONDITION_PASSED] %s passed\n", name().c_str());
@@ -39,7 +40,13 @@ class TEST_CONDITION final : public Basic<TEST_CONDITION> {
 class STEST_END final : public Basic<STEST_END> {
  public:
   EventIn REQ{*this, "REQ"};
-  void on(const EventIn&) override { test_report().end_requested.store(true); }
+  void on(const EventIn&) override {
+    if (!fired_) test_report().end_fired();
+    fired_ = true;
+  }
+
+ private:
+  bool fired_ = false;
 };
 
 /// TD = the time from START to STOP, on the device's clock.

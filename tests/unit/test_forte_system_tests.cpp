@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include "jointblocks/runtime/harness.hpp"
@@ -16,49 +17,86 @@ namespace fs = std::filesystem;
 const fs::path kShared = fs::path(JB_SHARED_DIR) / "iec61499";
 
 struct Outcome {
-  int passed = -1;
-  int failed = -1;
+  std::map<std::string, bool> conditions;  ///< TEST_CONDITION instance -> passed every time
   bool ended = false;
 };
 
-Outcome run(const fs::path& file, const std::string& app = {}) {
+Outcome run(const fs::path& file, const std::string& app = {}, int max_seconds = 20) {
   test_report().reset();
   SystemOptions opt;
   opt.application = app;
-  auto sys = System::load(file, opt);
+  auto sys = System::load(file, opt);  // counts the STEST_END blocks the run waits for
   EXPECT_TRUE(sys) << (sys ? "" : sys.error().message);
   if (!sys) return {};
   (*sys)->start();
-  for (int i = 0; i < 1000 && !test_report().end_requested.load(); ++i) {
+  for (int i = 0; i < max_seconds * 200 && !test_report().end_requested.load(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   (*sys)->stop();
-  return {test_report().passed.load(), test_report().failed.load(),
-          test_report().end_requested.load()};
+  return {test_report().snapshot(), test_report().end_requested.load()};
 }
+
+using Conditions = std::map<std::string, bool>;
 
 TEST(ForteSystemTests, HardPassExampleBootFile) {
   const Outcome o = run(kShared / "hard_pass_example.fboot");
   EXPECT_TRUE(o.ended);
-  EXPECT_EQ(o.passed, 1);
-  EXPECT_EQ(o.failed, 0);
+  EXPECT_EQ(o.conditions,
+            (Conditions{{"hard_pass_example.Hard_Pass_Example.SHOULD_NOT_FAIL", true}}));
 }
 
-TEST(ForteSystemTests, PassAndFailExamplesOfSystemTestsSys) {
-  const fs::path sys = kShared / "SystemTests" / "SystemTests.sys";
-  Outcome hard = run(sys, "Hard_Pass_Example");
-  EXPECT_TRUE(hard.ended);
-  EXPECT_EQ(hard.passed, 1);
-  EXPECT_EQ(hard.failed, 0);
-  Outcome soft = run(sys, "Soft_Pass_Example");
-  EXPECT_TRUE(soft.ended);
-  EXPECT_EQ(soft.passed, 1);
-  EXPECT_EQ(soft.failed, 0);
-  // FORTE's negative test: SHOULD_FAIL_1 and SHOULD_FAIL_2 fail, SHOULD_NOT_FAIL passes.
-  Outcome fail = run(sys, "Fail_Example");
-  EXPECT_TRUE(fail.ended);
-  EXPECT_EQ(fail.passed, 1);
-  EXPECT_EQ(fail.failed, 2);
+const fs::path kSystemTests = kShared / "SystemTests" / "SystemTests.sys";
+
+// The seven applications with TEST_CONDITIONs (24 + the negative test's 3 = 25 blocks), each run
+// alone as FORTE runs them: every condition must report, with exactly these outcomes.
+TEST(ForteSystemTests, EverySystemTestApplicationButTiming) {
+  const std::vector<std::pair<std::string, Conditions>> apps = {
+      {"Hard_Pass_Example", {{"Hard_Pass_Example.SHOULD_NOT_FAIL", true}}},
+      {"Soft_Pass_Example", {{"Soft_Pass_Example.NOT_ZERO", true}}},
+      // FORTE's negative test: SHOULD_FAIL_1 and SHOULD_FAIL_2 fail, SHOULD_NOT_FAIL passes.
+      {"Fail_Example",
+       {{"Fail_Example.SHOULD_FAIL_1", false},
+        {"Fail_Example.SHOULD_FAIL_2", false},
+        {"Fail_Example.SHOULD_NOT_FAIL", true}}},
+      {"DeInitCommFB", {}},
+      {"simpleCommunicationTest",
+       {{"simpleCommunicationTest.ReceivedDINTOK", true},
+        {"simpleCommunicationTest.ReturnetValueOK", true}}},
+      {"MultiDevice",
+       {{"MultiDevice.Device1", true},
+        {"MultiDevice.Device2", true},
+        {"MultiDevice.Device3", true}}},
+      {"CSVWriterTests",
+       {{"CSVWriterTests.NormalExecution.writeNormal", true},
+        {"CSVWriterTests.NormalExecution.InitTest", true},
+        {"CSVWriterTests.NormalExecution.DeInitTest", true},
+        {"CSVWriterTests.DoubleInit.DoubleInit1", true},
+        {"CSVWriterTests.DoubleInit.DoubleInit2", true},
+        {"CSVWriterTests.InitDeinitNoWrite.InitTest", true},
+        {"CSVWriterTests.InitDeinitNoWrite.DeInitTest", true},
+        {"CSVWriterTests.closeNotOpenedFile.DeInitTest", true},
+        {"CSVWriterTests.writeWithoutInit.DeInitTest", true},
+        {"CSVWriterTests.writeQIFalse.InitTest", true},
+        {"CSVWriterTests.writeQIFalse.writeQIFalse", true},
+        {"CSVWriterTests.NormalExecutionMultiple.writeNormal", true},
+        {"CSVWriterTests.NormalExecutionMultiple.InitTest", true},
+        {"CSVWriterTests.NormalExecutionMultiple.DeInitTest", true},
+        {"CSVWriterTests.noNameFile.InitTest", true}}},
+  };
+  // The CSV writers write into the working directory, as in FORTE.
+  const fs::path work = fs::temp_directory_path() / "jb_forte_system_tests";
+  fs::create_directories(work);
+  const fs::path here = fs::current_path();
+  fs::current_path(work);
+  std::size_t conditions = 0;
+  for (const auto& [app, expected] : apps) {
+    const Outcome o = run(kSystemTests, app);
+    EXPECT_TRUE(o.ended) << app << ": STEST_END did not end the run";
+    EXPECT_EQ(o.conditions, expected) << app;
+    conditions += expected.size();
+  }
+  fs::current_path(here);
+  EXPECT_EQ(conditions, 25u);
 }
 
 TEST(FunctionBlocks, F_EQ_TypedByItsInputs) {

@@ -40,6 +40,7 @@ class OutPort {
 class EventIn {
  public:
   EventIn(BasicBlock& block, std::string name, std::initializer_list<const InPort*> with = {});
+  EventIn(BasicBlock& block, std::string name, std::vector<const InPort*> with);
   int index() const { return index_; }
 
  private:
@@ -51,6 +52,7 @@ class EventIn {
 class EventOut {
  public:
   EventOut(BasicBlock& block, std::string name, std::initializer_list<const OutPort*> with = {});
+  EventOut(BasicBlock& block, std::string name, std::vector<const OutPort*> with);
   int index() const { return index_; }
   /// Emits the event: publishes the WITH'd outputs, enqueues the connected inputs.
   void operator()() const;
@@ -66,6 +68,8 @@ template <class T>
 class In : public InPort {
  public:
   In(BasicBlock& block, std::string name, std::string initial = {});
+  /// With an IEC type other than T's own (WSTRING in a std::string, say).
+  In(BasicBlock& block, std::string name, const DataType& type, std::string initial);
   const T& operator*() const { return value_; }
   const T* operator->() const { return &value_; }
   operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
@@ -78,6 +82,7 @@ template <class T>
 class Out : public OutPort {
  public:
   Out(BasicBlock& block, std::string name, std::string initial = {});
+  Out(BasicBlock& block, std::string name, const DataType& type, std::string initial);
   Out& operator=(const T& v) {
     value_ = v;
     return *this;
@@ -192,6 +197,16 @@ inline EventIn::EventIn(BasicBlock& block, std::string name,
   block.event_inputs_.push_back(this);
 }
 
+inline EventIn::EventIn(BasicBlock& block, std::string name, std::vector<const InPort*> with)
+    : index_(block.declare_event_input(std::move(name))), with_(std::move(with)) {
+  block.event_inputs_.push_back(this);
+}
+
+inline EventOut::EventOut(BasicBlock& block, std::string name, std::vector<const OutPort*> with)
+    : block_(block), index_(block.declare_event_output(std::move(name))), with_(std::move(with)) {
+  block.event_outputs_.push_back(this);
+}
+
 inline EventOut::EventOut(BasicBlock& block, std::string name,
                           std::initializer_list<const OutPort*> with)
     : block_(block), index_(block.declare_event_output(std::move(name))), with_(with) {
@@ -212,6 +227,20 @@ In<T>::In(BasicBlock& block, std::string name, std::string initial) {
 template <class T>
 Out<T>::Out(BasicBlock& block, std::string name, std::string initial) {
   index_ = block.declare_data_output(std::move(name), type_of<T>(), &value_);
+  block.any_outputs_.push_back(nullptr);
+  if (!initial.empty()) block.initial_outputs_.emplace_back(index_, std::move(initial));
+}
+
+template <class T>
+In<T>::In(BasicBlock& block, std::string name, const DataType& type, std::string initial) {
+  index_ = block.declare_data_input(std::move(name), type, &value_);
+  block.any_inputs_.push_back(nullptr);
+  if (!initial.empty()) block.initial_inputs_.emplace_back(index_, std::move(initial));
+}
+
+template <class T>
+Out<T>::Out(BasicBlock& block, std::string name, const DataType& type, std::string initial) {
+  index_ = block.declare_data_output(std::move(name), type, &value_);
   block.any_outputs_.push_back(nullptr);
   if (!initial.empty()) block.initial_outputs_.emplace_back(index_, std::move(initial));
 }

@@ -144,6 +144,8 @@ class Block {
     return inputs_[static_cast<std::size_t>(i)].channel != nullptr;
   }
   int event_output_fanout(int i) const;
+  /// How many event connections arrive at this block (a block no event reaches never runs).
+  int incoming_event_connections() const { return incoming_events_; }
 
   /// Raw access for the loader (parameters) and the harness.
   void* data_input_storage(int i) const { return inputs_[static_cast<std::size_t>(i)].storage; }
@@ -222,6 +224,7 @@ class Block {
   std::string name_;
   std::string type_name_;
   BlockInterface interface_;
+  int incoming_events_ = 0;
   std::vector<InputSlot> inputs_;
   std::vector<OutputSlot> outputs_;
   // Wiring as the loader declares it (per event output), then flattened by finish_wiring() into
