@@ -802,7 +802,15 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
         app_connections += app.network.connections.size();
     }
     for (std::size_t i = app_connections; i < out.connections.size(); ++i) {
-      resource_destinations.insert(out.connections[i].destination);
+      const ConnectionSpec& c = out.connections[i];
+      // A data input takes one source, so resource wiring into it always wins. An event input
+      // may have several: only an event from a resource-local block (a SUBSCRIBE, a SERVER; not
+      // the START block) stands for the application's cross-resource event.
+      const bool from_local = present.count(c.source.substr(0, c.source.rfind('.'))) &&
+                              !placed.count(c.source.substr(0, c.source.rfind('.')));
+      const bool from_start = c.source.size() > 6 && c.source.find(".START.") != std::string::npos;
+      if (c.kind == ConnectionKind::Data || (from_local && !from_start))
+        resource_destinations.insert(c.destination);
     }
     auto resource_of = [&](const std::string& end) -> std::string {
       for (auto pos = end.rfind('.'); pos != std::string::npos && pos > 0;
