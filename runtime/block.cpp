@@ -117,15 +117,14 @@ int Block::event_output_fanout(int i) const {
   return static_cast<int>(targets_[static_cast<std::size_t>(i)].size());
 }
 
-void Block::publish_outputs(const OutWiring& w) {
+void Block::emit_with_data_or_remote(const OutWiring& w) {
   for (std::uint32_t k = 0; k < w.publish_count; ++k) {
     const Publish& p = w.publishes[k];
     p.type->copy(p.channel->data(), p.storage);
     if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
   }
-}
-
-void Block::deliver_remote(const OutWiring& w) {
+  EventQueue& q = resource_->queue_;
+  for (std::uint32_t k = 0; k < w.local_count; ++k) q.push(w.local[k]);
   for (std::uint32_t k = 0; k < w.remote_count; ++k)
     w.remote[k].remote->deliver(w.remote[k].target);
 }

@@ -47,11 +47,20 @@ bool Resource::drain_inbox() {
 
 std::size_t Resource::dispatch_queue(std::size_t max_events) {
   std::size_t n = 0;
-  EventTarget t;
-  while (n < max_events && queue_.pop(t)) {
-    if (observer_) observer_->dispatched(*this, t);
-    t.block->receive_event(t.event);
-    ++n;
+  if (observer_ != nullptr) {
+    EventTarget t;
+    while (n < max_events && queue_.pop(t)) {
+      observer_->dispatched(*this, t);
+      t.block->receive_event(t.event);
+      ++n;
+    }
+  } else {
+    // The hot loop: no observer check, the target kept in registers.
+    while (n < max_events && !queue_.empty()) {
+      const EventTarget t = queue_.pop_front();
+      t.block->receive_event(t.event);
+      ++n;
+    }
   }
   dispatched_.fetch_add(n, std::memory_order_relaxed);
   return n;

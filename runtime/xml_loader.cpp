@@ -346,18 +346,7 @@ Result<bool> TypeLoader::resolve_data_type(const std::string& name, const Source
   if (types.find_data_type(name)) return true;
   const fs::path file = find(name, ".dtp");
   if (file.empty()) return Error{where.str() + ": unknown data type '" + name + "'"};
-  tinyxml2::XMLDocument doc;
-  auto root = open(doc, file);
-  if (!root) return root.error();
-  Parser p(file.string(),
-           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
-             if (auto r = resolve_data_type(n, w, types); !r) {
-               err = r.error().message;
-               return nullptr;
-             }
-             return types.find_data_type(n);
-           });
-  auto tf = p.type_file(*root);
+  auto tf = load_file(file, types);
   if (!tf) return tf.error();
   if (!tf->data_type) return Error{file.string() + ": not a data type"};
   types.data_types[name] = tf->data_type;
@@ -386,18 +375,7 @@ Result<bool> TypeLoader::resolve_adapter(const std::string& name, const SourceLo
   if (file.empty())
     return Error{where.str() + ": unknown adapter type '" + name + "' (no " + name +
                  ".adp on the type path)"};
-  tinyxml2::XMLDocument doc;
-  auto root = open(doc, file);
-  if (!root) return root.error();
-  Parser p(file.string(),
-           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
-             if (auto r = resolve_data_type(n, w, types); !r) {
-               err = r.error().message;
-               return nullptr;
-             }
-             return types.find_data_type(n);
-           });
-  auto tf = p.type_file(*root);
+  auto tf = load_file(file, types);
   if (!tf) return tf.error();
   if (!tf->adapter) return Error{file.string() + ": not an adapter type"};
   types.adapters[name] = tf->adapter;
@@ -436,19 +414,7 @@ Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
       return Error{b.where.str() + ": block '" + b.name + "': unknown block type '" + b.type +
                    "' (not built in, and no " + b.type + ".fbt or .sub on the type path)"};
     }
-    tinyxml2::XMLDocument doc;
-    auto root = open(doc, file);
-    if (!root) return root.error();
-    Parser p(
-        file.string(),
-        [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
-          if (auto r = resolve_data_type(n, w, types); !r) {
-            err = r.error().message;
-            return nullptr;
-          }
-          return types.find_data_type(n);
-        });
-    auto tf = p.type_file(*root);
+    auto tf = load_file(file, types);
     if (!tf) return tf.error();
     if (!tf->composite) {
       const char* kind = tf->kind == TypeFile::Kind::Basic    ? "a basic FB"

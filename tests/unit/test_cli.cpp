@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "jointblocks/robot/algorithms.hpp"
@@ -101,6 +102,35 @@ TEST(Cli, BadInputExitsWithCode2AndOneLine) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
+}
+
+TEST(Cli, RunAndCheckSystems) {
+  const std::string blinky = test::examples("blinky.sys");
+  const CommandResult check = run("check " + blinky);
+  EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(check.out.find("ok (5 blocks in 1 resources)"), std::string::npos) << check.out;
+  const CommandResult r = run("run " + blinky + " --for 600ms");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("lamp TRUE\nlamp FALSE"), std::string::npos) << r.out;
+  // FORTE's negative system test: the run ends at STEST_END, prints the tally, exits 1.
+  const CommandResult fail = run("run " + test::shared("iec61499/SystemTests/SystemTests.sys") +
+                                 " --app Fail_Example --for 10s");
+  EXPECT_EQ(fail.code, 1) << fail.out;
+  EXPECT_NE(fail.out.find("[TEST_CONDITION_FAILED] Fail_Example.SHOULD_FAIL_1 failed"),
+            std::string::npos)
+      << fail.out;
+  EXPECT_NE(fail.out.find("\n1 passed, 2 failed\n"), std::string::npos) << fail.out;
+  const CommandResult pass =
+      run("run " + test::shared("iec61499/hard_pass_example.fboot") + " --for 10s");
+  EXPECT_EQ(pass.code, 0) << pass.out;
+  EXPECT_NE(pass.out.find("1 passed, 0 failed"), std::string::npos) << pass.out;
+  // Bad input: a precise one-line message, exit code 2.
+  const CommandResult bad = run("check " + test::shared("iec61499/Skills.sys"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("unknown block type 'IAS_Skill_Full'"), std::string::npos) << bad.out;
+  const CommandResult export_types = run("types --export /tmp/jb_cli_types");
+  EXPECT_EQ(export_types.code, 0) << export_types.out;
+  EXPECT_TRUE(std::filesystem::exists("/tmp/jb_cli_types/E_CTU.fbt"));
 }
 
 TEST(Cli, HelpForEachSubcommand) {

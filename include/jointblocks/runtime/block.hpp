@@ -243,8 +243,7 @@ class Block {
     const Target* remote;  ///< targets elsewhere, through their sinks
     std::uint32_t remote_count;
   };
-  void publish_outputs(const OutWiring& w);
-  void deliver_remote(const OutWiring& w);
+  void emit_with_data_or_remote(const OutWiring& w);
   /// One allocation holding, in this order: InWiring[inputs], OutWiring[outputs], then the
   /// Sample, Publish and Target arrays they point into (a small block's fit in a cache line or
   /// two).

@@ -30,6 +30,8 @@ class EventQueue {
     ++head_;
     return true;
   }
+  /// The oldest entry; the queue must not be empty.
+  EventTarget pop_front() { return slots_[head_++ & mask_]; }
   void clear() { head_ = tail_ = 0; }
 
  private:
@@ -38,7 +40,8 @@ class EventQueue {
     while (c < n) c <<= 1;
     return c;
   }
-  void grow() {
+  // Out of line and cold: inlined, its registers would cost every emit a longer prologue.
+  [[gnu::noinline, gnu::cold]] void grow() {
     // Outside the steady state: a queue that overflows doubles rather than drops (FORTE drops).
     std::vector<EventTarget> bigger(slots_.size() * 2);
     for (std::size_t i = 0; i < size(); ++i) bigger[i] = slots_[(head_ + i) & mask_];

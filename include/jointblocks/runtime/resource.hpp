@@ -110,10 +110,12 @@ class Resource {
 // Emitting is on the hot path: inline, here where Resource is complete.
 inline void Block::emit(int event) {
   const OutWiring& w = out_hot_[event];
-  if (w.publish_count != 0) publish_outputs(w);
+  if ((w.publish_count | w.remote_count) != 0) [[unlikely]] {
+    emit_with_data_or_remote(w);  // out of line: the event-only path makes no call
+    return;
+  }
   EventQueue& q = resource_->queue_;
   for (std::uint32_t k = 0; k < w.local_count; ++k) q.push(w.local[k]);
-  if (w.remote_count != 0) deliver_remote(w);
 }
 
 }  // namespace jb::rt
