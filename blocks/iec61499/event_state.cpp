@@ -7,6 +7,14 @@
 namespace jb::rt {
 namespace {
 
+/// The reaction both bistables share: Q takes the new state; EO only when it changes.
+void bistable_step(bool set, Out<bool>& Q, const EventOut& EO) {
+  if (set != *Q) {
+    Q = set;
+    EO();
+  }
+}
+
 /// Set-dominant bistable: EO with Q whenever Q changes.
 class E_SR final : public Basic<E_SR> {
  public:
@@ -14,29 +22,18 @@ class E_SR final : public Basic<E_SR> {
   EventIn R{*this, "R"};
   Out<bool> Q{*this, "Q"};
   EventOut EO{*this, "EO", {&Q}};
-  void on(const EventIn& e) override {
-    const bool next = &e == &S;
-    if (next != *Q) {
-      Q = next;
-      EO();
-    }
-  }
+  void on(const EventIn& e) override { bistable_step(&e == &S, Q, EO); }
 };
 
-/// Reset-dominant bistable (events arrive one at a time, so it behaves as E_SR).
+/// Reset-dominant bistable (its ports in the other order; events arrive one at a time, so it
+/// reacts as E_SR).
 class E_RS final : public Basic<E_RS> {
  public:
   EventIn R{*this, "R"};
   EventIn S{*this, "S"};
   Out<bool> Q{*this, "Q"};
   EventOut EO{*this, "EO", {&Q}};
-  void on(const EventIn& e) override {
-    const bool next = &e == &S;
-    if (next != *Q) {
-      Q = next;
-      EO();
-    }
-  }
+  void on(const EventIn& e) override { bistable_step(&e == &S, Q, EO); }
 };
 
 /// D flip-flop: on CLK, Q takes D; EO when Q changes.
