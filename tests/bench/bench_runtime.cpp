@@ -46,7 +46,7 @@ void BM_DispatchPassThroughChain(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_DispatchPassThroughChain)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DispatchPassThroughChain)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 /// Two blocks passing a MAT6 back and forth: each event publishes and samples 288 bytes.
 class MatrixRelay final : public BasicBlock {
