@@ -383,6 +383,12 @@ std::unique_ptr<DataType> DataType::make_struct(std::string name, std::vector<Fi
   return t;
 }
 
+std::unique_ptr<DataType> DataType::make_unresolved(std::string name) {
+  auto t = make_struct(std::move(name), {});
+  t->unresolved_ = true;
+  return t;
+}
+
 bool DataType::is_numeric() const {
   return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Lreal &&
          !(kind_ >= TypeKind::Byte && kind_ <= TypeKind::Lword);
@@ -553,6 +559,8 @@ std::string DataType::format(const void* p) const {
 }
 
 std::string DataType::parse(std::string_view literal, void* p) const {
+  if (unresolved_)
+    return "data type '" + name_ + "' is not defined (no " + name_ + ".dtp on the type path)";
   const std::string bad = "'" + std::string(literal) + "' is not a valid " + name_ + " literal";
   const std::string_view s = trim(literal);
   switch (kind_) {

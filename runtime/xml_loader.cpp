@@ -358,10 +358,11 @@ Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types)
   auto root = open(doc, file);
   if (!root) return root.error();
   Parser p(file.string(),
-           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
-             if (auto r = resolve_data_type(n, w, types); !r) {
-               err = r.error().message;
-               return nullptr;
+           [&](const std::string& n, const SourceLocation& w, std::string&) -> const DataType* {
+             if (!resolve_data_type(n, w, types)) {
+               // Defined nowhere on the path: the interface loads with a placeholder; using the
+               // port (a value, a connection) is the error, reported where it happens.
+               types.data_types[n] = std::shared_ptr<DataType>(DataType::make_unresolved(n));
              }
              return types.find_data_type(n);
            });

@@ -31,15 +31,16 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
     if (ext != ".fbt" && ext != ".adp" && ext != ".dtp") continue;
     TypeLibrary types;
     auto tf = loader.load_file(entry.path(), types);
-    if (entry.path().filename() == "E_LDU.fbt") {
-      // Its ports use VSTYLE, a data type no file here defines: the one expected failure.
-      ASSERT_FALSE(tf);
-      EXPECT_NE(tf.error().message.find("E_LDU.fbt:29: VarDeclaration \"S1\""), std::string::npos)
-          << tf.error().message;
-      EXPECT_NE(tf.error().message.find("unknown data type 'VSTYLE'"), std::string::npos);
-      continue;
-    }
     EXPECT_TRUE(tf) << entry.path() << ": " << (tf ? "" : tf.error().message);
+    if (tf && entry.path().filename() == "E_LDU.fbt") {
+      // Its ports use VSTYLE, a data type no file here defines: the interface loads with a
+      // placeholder that refuses values.
+      const DataType* vstyle = types.find_data_type("VSTYLE");
+      ASSERT_NE(vstyle, nullptr);
+      EXPECT_TRUE(vstyle->unresolved());
+      EXPECT_NE(vstyle->parse("1", nullptr).find("data type 'VSTYLE' is not defined"),
+                std::string::npos);
+    }
     ++parsed;
   }
   EXPECT_GT(parsed, 100);

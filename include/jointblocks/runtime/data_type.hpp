@@ -110,6 +110,10 @@ class DataType {
   static std::unique_ptr<DataType> make_array(std::string name, const DataType* element, int lower,
                                               int length);
   static std::unique_ptr<DataType> make_struct(std::string name, std::vector<Field> fields);
+  /// A type a file names but nothing defines (no .dtp): its interface still loads; giving such a
+  /// port a value or a connection is an error.
+  static std::unique_ptr<DataType> make_unresolved(std::string name);
+  bool unresolved() const { return unresolved_; }
 
  private:
   void copy_slow(void* dst, const void* src) const;
@@ -123,6 +127,7 @@ class DataType {
   int lower_ = 0;
   int length_ = 0;
   std::vector<Field> fields_;
+  bool unresolved_ = false;
 };
 
 /// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
