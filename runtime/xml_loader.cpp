@@ -360,8 +360,8 @@ Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types)
   Parser p(file.string(),
            [&](const std::string& n, const SourceLocation& w, std::string&) -> const DataType* {
              if (!resolve_data_type(n, w, types)) {
-               // Defined nowhere on the path: the interface loads with a placeholder; using the
-               // port (a value, a connection) is the error, reported where it happens.
+               // Defined nowhere on the path: the port gets a named stand-in type, so the
+               // interface loads; giving that port a value or a connection is the error.
                types.data_types[n] = std::shared_ptr<DataType>(DataType::make_unresolved(n));
              }
              return types.find_data_type(n);

@@ -26,6 +26,16 @@ NetworkSpec merge_ring(int n) {
   return s;
 }
 
+/// Dispatches batches of 100 000 events of a network that loops forever; reports ns per event.
+void dispatch_batches(benchmark::State& st, Resource& res) {
+  constexpr std::size_t kBatch = 100000;
+  for (auto _ : st) res.run_until_idle(kBatch);
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kBatch));
+  st.counters["ns_per_event"] =
+      benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_DispatchPassThroughChain(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
   Device device("bench", true);
@@ -39,12 +49,7 @@ void BM_DispatchPassThroughChain(benchmark::State& st) {
     return;
   }
   res.enqueue(EventTarget{built->find("B0"), 0});
-  constexpr std::size_t kBatch = 100000;
-  for (auto _ : st) res.run_until_idle(kBatch);
-  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kBatch));
-  st.counters["ns_per_event"] =
-      benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  dispatch_batches(st, res);
 }
 BENCHMARK(BM_DispatchPassThroughChain)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
@@ -83,12 +88,7 @@ void BM_DispatchWithMat6Sample(benchmark::State& st) {
     return;
   }
   res.enqueue(EventTarget{built->find("A"), 0});
-  constexpr std::size_t kBatch = 100000;
-  for (auto _ : st) res.run_until_idle(kBatch);
-  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kBatch));
-  st.counters["ns_per_event"] =
-      benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  dispatch_batches(st, res);
 }
 BENCHMARK(BM_DispatchWithMat6Sample)->Unit(benchmark::kMicrosecond);
 

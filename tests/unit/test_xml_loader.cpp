@@ -34,7 +34,7 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
     EXPECT_TRUE(tf) << entry.path() << ": " << (tf ? "" : tf.error().message);
     if (tf && entry.path().filename() == "E_LDU.fbt") {
       // Its ports use VSTYLE, a data type no file here defines: the interface loads with a
-      // placeholder that refuses values.
+      // stand-in type that refuses values.
       const DataType* vstyle = types.find_data_type("VSTYLE");
       ASSERT_NE(vstyle, nullptr);
       EXPECT_TRUE(vstyle->unresolved());
