@@ -44,6 +44,7 @@ target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision
 
 add_subdirectory(src)
 add_subdirectory(runtime)
+add_subdirectory(blocks)
 add_subdirectory(apps)
 
 if(JB_FUZZ)

@@ -333,6 +333,8 @@ struct TypeTable {
     add("STRING", TypeKind::String, sizeof(std::string), alignof(std::string), false);
     add("WSTRING", TypeKind::Wstring, sizeof(std::string), alignof(std::string), false);
     add("ANY", TypeKind::Any, 0, 1, true);
+    add(DataType::make_array("VEC3", lreal, 0, 3));
+    add(DataType::make_array("MAT3", lreal, 0, 9));
     add(DataType::make_array("VEC6", lreal, 0, 6));
     add(DataType::make_array("POSE", lreal, 0, 16));
     add(DataType::make_array("MAT6", lreal, 0, 36));
@@ -692,6 +694,8 @@ JB_TYPE_OF(float, "REAL")
 JB_TYPE_OF(double, "LREAL")
 JB_TYPE_OF(Time, "TIME")
 JB_TYPE_OF(std::string, "STRING")
+JB_TYPE_OF(Vec3, "VEC3")
+JB_TYPE_OF(Mat3, "MAT3")
 JB_TYPE_OF(Vec6, "VEC6")
 JB_TYPE_OF(Mat4, "POSE")
 JB_TYPE_OF(Mat6, "MAT6")

@@ -36,11 +36,43 @@ struct Node {
   const BlockSpec* spec = nullptr;
   std::map<std::string, Node*, std::less<>> children;  ///< composites: the body's blocks
   std::vector<const ParameterSpec*> parameters;
+  /// A composite with plugs or sockets: its interface with each adapter's ports added as
+  /// "Name.Port" (the way a leaf block declares them), so that connections reach them.
+  std::unique_ptr<BlockInterface> expanded;
 
   const BlockInterface& interface() const {
+    if (expanded) return *expanded;
     return composite ? composite->interface : leaf->interface();
   }
 };
+
+/// Adds the ports of an adapter to an interface as "Name.Port": a plug has the adapter's own
+/// directions, a socket the mirror image.
+void add_adapter_ports(BlockInterface& iface, const AdapterPortInfo& port,
+                       const AdapterType& type) {
+  const BlockInterface& a = type.interface;
+  auto& ev_out = port.plug ? iface.event_outputs : iface.event_inputs;
+  auto& ev_in = port.plug ? iface.event_inputs : iface.event_outputs;
+  auto& da_out = port.plug ? iface.data_outputs : iface.data_inputs;
+  auto& da_in = port.plug ? iface.data_inputs : iface.data_outputs;
+  auto add = [&](const std::vector<EventPortInfo>& events, std::vector<EventPortInfo>& to,
+                 const std::vector<DataPortInfo>& data, std::vector<DataPortInfo>& data_to) {
+    const int base = static_cast<int>(data_to.size());
+    for (const auto& d : data) {
+      DataPortInfo q = d;
+      q.name = port.name + "." + d.name;
+      data_to.push_back(std::move(q));
+    }
+    for (const auto& e : events) {
+      EventPortInfo q = e;
+      q.name = port.name + "." + e.name;
+      for (int& w : q.with) w += base;
+      to.push_back(std::move(q));
+    }
+  };
+  add(a.event_outputs, ev_out, a.data_outputs, da_out);
+  add(a.event_inputs, ev_in, a.data_inputs, da_in);
+}
 
 /// One end of a connection: a port of a node, or (inside a composite) the composite's own
 /// interface port, which runs the other way.
@@ -121,6 +153,21 @@ class Builder {
       names[b.name] = n;
       if (auto it = types_.composites.find(b.type); it != types_.composites.end()) {
         n->composite = it->second.get();
+        const BlockInterface& ci = n->composite->interface;
+        if (!ci.plugs.empty() || !ci.sockets.empty()) {
+          n->expanded = std::make_unique<BlockInterface>(ci);
+          for (const auto* list : {&ci.plugs, &ci.sockets}) {
+            for (const AdapterPortInfo& a : *list) {
+              auto at = types_.adapters.find(a.adapter_type);
+              if (at == types_.adapters.end()) {
+                return error(b.where, "block '" + b.name + "' (" + b.type +
+                                          "): unknown adapter type '" + a.adapter_type + "' of " +
+                                          a.name);
+              }
+              add_adapter_ports(*n->expanded, a, *at->second);
+            }
+          }
+        }
         if (depth_ > 64)
           return error(b.where,
                        "composite types nest deeper than 64 levels (a type containing itself?)");

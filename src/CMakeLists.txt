@@ -6,6 +6,8 @@ add_library(jb_robot
   robot/algorithms.cpp
   robot/urdf_import.cpp
   robot/dh_table.cpp
+  robot/cartesian_path.cpp
+  robot/tracking.cpp
 )
 target_include_directories(jb_robot PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(jb_robot PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 jb_warnings)

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "demo_command.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
 
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   jb::cli::add_robot_command(app, exit_code);
   jb::cli::add_run_commands(app, exit_code);
+  jb::cli::add_demo_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

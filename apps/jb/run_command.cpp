@@ -1,5 +1,7 @@
 #include "run_command.hpp"
 
+#include "jointblocks/blocks/joint_blocks.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -52,6 +54,9 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock) {
   opt.application = a.app;
   opt.device = a.device;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  // The joint modules' adapters and composites are always on the path, after the user's own.
+  opt.type_path.push_back(jb::blocks::joint_types_dir());
+  opt.registry = &jb::blocks::joint_block_registry();
   opt.manual_clock = manual_clock;
   return System::load(a.file, opt);
 }
@@ -216,9 +221,10 @@ int export_types(const RunArgs& a) {
     return 2;
   }
   int n = 0;
-  for (const BlockTypeInfo* t : builtin_registry().types()) {
+  const TypeRegistry& registry = jb::blocks::joint_block_registry();
+  for (const BlockTypeInfo* t : registry.types()) {
     if (t->generic) continue;  // a family (PUBLISH_n): the IDE has its own generic types
-    auto b = builtin_registry().create(t->name);
+    auto b = registry.create(t->name);
     if (!b) continue;
     std::ofstream os(fs::path(a.export_dir) / (t->name + ".fbt"));
     os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << xml_escape(t->name)
@@ -230,7 +236,18 @@ int export_types(const RunArgs& a) {
     os << "  <Service Comment=\"implemented in C++ by the jointblocks runtime\"/>\n</FBType>\n";
     ++n;
   }
-  for (const char* name : {"VEC6", "POSE", "MAT6"}) {
+  // The joint modules' adapter and composite types, as they are in the repository.
+  for (const auto& entry : fs::directory_iterator(jb::blocks::joint_types_dir())) {
+    fs::copy_file(entry.path(), fs::path(a.export_dir) / entry.path().filename(),
+                  fs::copy_options::overwrite_existing, ec);
+    if (ec) {
+      std::cerr << "jb types: cannot write " << entry.path().filename() << ": " << ec.message()
+                << '\n';
+      return 2;
+    }
+    ++n;
+  }
+  for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"}) {
     const DataType* t = find_builtin_type(name);
     std::ofstream os(fs::path(a.export_dir) / (std::string(name) + ".dtp"));
     os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"" << name

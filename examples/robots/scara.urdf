@@ -4,7 +4,9 @@
      shoulder 0.4 m above the base, so the flange is at z = 0.4 - q4 (0.16 m on the task's line
      at q4 = 0.24 m). Masses and inertias are those of aluminium box links (0.4 x 0.08 x 0.08 m,
      4 kg and 3 kg), a 0.5 kg wrist and a 1 kg quill rod of 0.3 m (uniform-solid formulas); the
-     same robot as a DH table is scara_dh.csv. -->
+     same robot as a DH table is scara_dh.csv. The limits are those of a fast industrial SCARA
+     (joint rates of 12, 12 and 20 rad/s, 1 m/s for the quill): the paper's task crosses 1.49 m in
+     about 1 s and passes 0.29 m from the base axis, where q1 and q2 turn at about 10 rad/s. -->
 <robot name="scara">
   <link name="base_link">
     <inertial>
@@ -19,7 +21,7 @@
     <child link="upper_arm"/>
     <origin xyz="0 0 0.4" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.9" upper="2.9" velocity="6.0" effort="150.0"/>
+    <limit lower="-2.9" upper="2.9" velocity="12.0" effort="600.0"/>
   </joint>
   <link name="upper_arm">
     <inertial>
@@ -34,7 +36,7 @@
     <child link="forearm"/>
     <origin xyz="0.4 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.6" upper="2.6" velocity="6.0" effort="80.0"/>
+    <limit lower="-2.6" upper="2.6" velocity="12.0" effort="150.0"/>
   </joint>
   <link name="forearm">
     <inertial>
@@ -50,7 +52,7 @@
     <child link="wrist"/>
     <origin xyz="0.4 0 0" rpy="3.141592653589793 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2" upper="6.2" velocity="10.0" effort="20.0"/>
+    <limit lower="-6.2" upper="6.2" velocity="20.0" effort="20.0"/>
   </joint>
   <link name="wrist">
     <inertial>

@@ -1,5 +1,7 @@
 #include "jointblocks/robot/algorithms.hpp"
 
+#include <algorithm>
+
 #include <cassert>
 #include <utility>
 #include <vector>
@@ -147,6 +149,31 @@ double potential_energy(const Chain& chain, std::span<const double> q, const Vec
     U -= j.link.mass * gravity.dot(T * j.link.com);
   }
   return U;
+}
+
+PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const double> seed,
+                        int steps) {
+  const auto n = static_cast<std::size_t>(chain.size());
+  PoseSolution out;
+  out.q.assign(seed.begin(), seed.end());
+  out.q.resize(n, 0.0);
+  std::vector<double> qdot(n, 0.0);
+  DpWorkspace ws;
+  DpOptions options;
+  options.iterations = 20;
+  options.damping = {0.1, 0.05};  // damped steps cross singular seeds
+  for (int k = 0; k < steps; ++k) {
+    const Twist e = pose_error(forward_kinematics(chain, out.q), target);
+    dp_solve(chain, out.q, e, options, qdot, ws);
+    for (std::size_t i = 0; i < n; ++i) {
+      const JointLimits& l = chain.joints[i].limits;
+      out.q[i] = std::clamp(out.q[i] + qdot[i], l.lower, l.upper);
+    }
+  }
+  const Twist e = pose_error(forward_kinematics(chain, out.q), target);
+  out.position_error = e.head<3>().norm();
+  out.orientation_error = e.tail<3>().norm();
+  return out;
 }
 
 }  // namespace jb

@@ -102,6 +102,7 @@ Result<Chain> parse_dh_table(const std::string& text, const std::string& where) 
     link.inertia << v[10], v[11], v[12], v[11], v[13], v[14], v[12], v[14], v[15];
     JointLimits limits{v[16], v[17], v[18], v[19]};
     chain.joints.push_back(joint_from_dh(type, DhParameters{v[2], v[3], v[4], v[5]}, link, limits));
+    chain.dh_rows.push_back(DhParameters{v[2], v[3], v[4], v[5]});
     chain.joint_names.push_back(cells[0]);
     if (auto r = validate_chain(chain, at); !r) return r.error();
   }

@@ -15,7 +15,7 @@ double bell_damping(double s, const DampingParams& params) {
   return l2 * (0.5 * std::cos(std::numbers::pi * s / params.threshold) + 0.5);
 }
 
-void kinematics_backward_step(const JointModel& joint, const Pose& A, const DampingParams& damping,
+void kinematics_backward_step(const JointAxis& joint, const Pose& A, const DampingParams& damping,
                               const KinematicsBackwardMessage& in, KinematicsBackwardMessage& out,
                               JointKinematics& state) {
   // (i-1)T_n = A_i * iT_n.
@@ -25,9 +25,9 @@ void kinematics_backward_step(const JointModel& joint, const Pose& A, const Damp
   const Mat3& Rn = out.tip.R;  // F_n -> F_(i-1)
 
   // Jacobian column of this joint at the flange point, in F_(i-1), and in F_n where V lives.
-  const Vec3 axis = joint.axis();
+  const Vec3& axis = joint.direction;
   if (joint.is_revolute()) {
-    state.h.head<3>() = axis.cross(out.tip.p - joint.axis_point());
+    state.h.head<3>() = axis.cross(out.tip.p - joint.point);
     state.h.tail<3>() = axis;
   } else {
     state.h.head<3>() = axis;

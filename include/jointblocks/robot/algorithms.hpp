@@ -5,6 +5,7 @@
 
 #include <array>
 #include <span>
+#include <vector>
 
 #include "jointblocks/robot/dynamics_steps.hpp"
 #include "jointblocks/robot/kinematics_steps.hpp"
@@ -76,6 +77,17 @@ void inverse_dynamics(const Chain& chain, std::span<const double> q, std::span<c
 
 /// The joint-space mass matrix, one RNE per column (tests and tools; allocates).
 Eigen::MatrixXd mass_matrix(const Chain& chain, std::span<const double> q);
+
+/// A configuration placing the flange at `target`, by repeated DP steps from `seed` (each step
+/// moves by the rates for the twist pose_error(current, target); joints kept within their
+/// limits). Set-up, not the control cycle (allocates). `residual` is the final |position error|.
+struct PoseSolution {
+  std::vector<double> q;
+  double position_error = 0.0;
+  double orientation_error = 0.0;
+};
+PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const double> seed,
+                        int steps = 500);
 
 /// Potential energy of the chain in gravity g (tests: tau_gravity = dU/dq).
 double potential_energy(const Chain& chain, std::span<const double> q, const Vec3& gravity);

@@ -28,6 +28,15 @@ struct LinkInertial {
   Mat3 inertia = Mat3::Zero();  ///< about the centre of mass, axes of F_i
 };
 
+/// What the inverse kinematics needs of a joint: its kind and its axis line in F_(i-1).
+struct JointAxis {
+  JointType type = JointType::Revolute;
+  Vec3 direction = Vec3::UnitZ();  ///< unit
+  Vec3 point = Vec3::Zero();       ///< a point on the axis
+
+  bool is_revolute() const { return type == JointType::Revolute; }
+};
+
 /// One joint and the link it moves. The joint's own transform is
 ///   A_i(q) = before * Z(q) * after  (maps F_i coordinates to F_(i-1)),
 /// where Z(q) is a rotation about, or a translation along, the z axis of the joint frame
@@ -46,6 +55,7 @@ struct JointModel {
   Vec3 axis() const { return before.R.col(2); }
   /// A point on the joint axis, in F_(i-1).
   const Vec3& axis_point() const { return before.p; }
+  JointAxis joint_axis() const { return {type, axis(), axis_point()}; }
 };
 
 /// Standard Denavit-Hartenberg parameters of eq. (2). For a revolute joint q adds to theta,
@@ -73,6 +83,8 @@ struct Chain {
   std::string tip_link;
   std::vector<JointModel> joints;
   std::vector<std::string> joint_names;
+  /// The DH rows the chain was made from (a DH table), one per joint; empty for a URDF.
+  std::vector<DhParameters> dh_rows;
 
   int size() const { return static_cast<int>(joints.size()); }
 };

@@ -44,9 +44,15 @@ struct JointKinematics {
 
 /// Backward step of joint i: from A_i(q_i) and joint i+1's message, the message to joint i-1
 /// ((i-1)T_n in F_(i-1), V_i in F_n) and the joint's own state for the forward phase.
-void kinematics_backward_step(const JointModel& joint, const Pose& A, const DampingParams& damping,
+void kinematics_backward_step(const JointAxis& axis, const Pose& A, const DampingParams& damping,
                               const KinematicsBackwardMessage& in, KinematicsBackwardMessage& out,
                               JointKinematics& state);
+inline void kinematics_backward_step(const JointModel& joint, const Pose& A,
+                                     const DampingParams& damping,
+                                     const KinematicsBackwardMessage& in,
+                                     KinematicsBackwardMessage& out, JointKinematics& state) {
+  kinematics_backward_step(joint.joint_axis(), A, damping, in, out, state);
+}
 
 /// Forward step of joint i: eps arrives in F_(i-1); the joint adds u = zeta eps to its rate and
 /// returns the residual eps - h u rotated into F_i, for joint i+1.

@@ -21,6 +21,16 @@ namespace jb::rt {
 
 class BasicBlock;
 
+/// The zero of a port's C++ type: Eigen's fixed-size types are not zeroed by `T{}`.
+template <class T>
+T zero_value() {
+  if constexpr (requires { T::Zero(); }) {
+    return T::Zero();
+  } else {
+    return T{};
+  }
+}
+
 /// Common base of data input members (for WITH lists).
 class InPort {
  public:
@@ -75,7 +85,7 @@ class In : public InPort {
   operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
 
  private:
-  T value_{};
+  T value_ = zero_value<T>();
 };
 
 template <class T>
@@ -93,7 +103,7 @@ class Out : public OutPort {
   operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
 
  private:
-  T value_{};
+  T value_ = zero_value<T>();
 };
 
 /// A generic data port (IEC ANY): its type is that of the connection; the value is a Value.

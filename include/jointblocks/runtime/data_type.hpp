@@ -64,6 +64,8 @@ struct Time {
 };
 
 /// The robot types: named arrays of LREAL laid out exactly as the Eigen fixed-size types.
+using Vec3 = Eigen::Vector3d;              ///< VEC3  = ARRAY [0..2] OF LREAL
+using Mat3 = Eigen::Matrix3d;              ///< MAT3  = ARRAY [0..8] OF LREAL, column-major
 using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< VEC6  = ARRAY [0..5] OF LREAL
 using Mat4 = Eigen::Matrix4d;              ///< POSE  = ARRAY [0..15] OF LREAL, column-major
 using Mat6 = Eigen::Matrix<double, 6, 6>;  ///< MAT6  = ARRAY [0..35] OF LREAL, column-major

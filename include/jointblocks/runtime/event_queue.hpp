@@ -11,7 +11,7 @@ namespace jb::rt {
 class EventQueue {
  public:
   explicit EventQueue(std::size_t capacity = 1 << 16)
-      : slots_(round_up(capacity)), mask_(slots_.size() - 1) {}
+      : slots_(round_up(capacity)), mask_(slots_.size() - 1), capacity_(slots_.size()) {}
 
   bool empty() const { return head_ == tail_; }
   std::size_t size() const { return tail_ - head_; }

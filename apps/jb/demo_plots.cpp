@@ -1,0 +1,154 @@
+#include "demo_plots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "jointblocks/robot/algorithms.hpp"
+
+namespace jb::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Sum of the joints' damping p_i over the plane of the path's start (its height and the start
+/// orientation), found by a raster of pose solves each seeded with its neighbour's solution.
+void write_damping_map(const fs::path& file, const Chain& chain, const blocks::TrackingRecord& r,
+                       const blocks::TrackingTask& task) {
+  const auto& pts = task.controller.points;
+  Pose target = forward_kinematics(chain, r.q0);
+  // The extent: the path's bounding box grown to the arm's reach in that plane.
+  double reach = 0.0;
+  for (const auto& j : chain.joints) reach += j.before.p.norm() + j.after.p.norm();
+  Vec3 lo = pts.front(), hi = pts.front();
+  for (const Vec3& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double margin = 0.15 * std::max((hi - lo).head<2>().norm(), 0.2);
+  const double x0 = std::max(lo.x() - margin, -reach), x1 = std::min(hi.x() + margin, reach);
+  const double y0 = std::max(lo.y() - margin, -reach), y1 = std::min(hi.y() + margin, reach);
+  const int cells = 70;
+  DpWorkspace ws;
+  const DampingParams damping{task.controller.lambda, task.controller.threshold};
+  std::ofstream out(file);
+  std::vector<double> row_seed = r.q0;
+  for (int iy = 0; iy <= cells; ++iy) {
+    std::vector<double> seed = row_seed;
+    bool first = true;
+    for (int ix = 0; ix <= cells; ++ix) {
+      target.p = Vec3(x0 + (x1 - x0) * ix / cells, y0 + (y1 - y0) * iy / cells, pts.front().z());
+      const PoseSolution s = solve_pose(chain, target, seed, 80);
+      if (s.position_error < 1e-5) {
+        seed = s.q;
+        if (first) row_seed = s.q;
+        first = false;
+        dp_backward(chain, s.q, damping, ws);
+        double p = 0.0;
+        for (int i = 0; i < chain.size(); ++i) p += ws.joints[static_cast<std::size_t>(i)].damping;
+        out << target.p.x() * 1e3 << " " << target.p.y() * 1e3 << " " << p << "\n";
+      } else {
+        out << target.p.x() * 1e3 << " " << target.p.y() * 1e3 << " NaN\n";
+      }
+    }
+    out << "\n";
+  }
+}
+
+std::string shade(double ymax) {
+  return "\"trace.csv\" using \"t\":(column(\"damped\") > 0.5 ? " + std::to_string(ymax) + " : -" +
+         std::to_string(ymax) + ") with filledcurves y1=-" + std::to_string(ymax) +
+         " fs transparent solid 0.18 noborder lc rgb \"red\" title \"damped\"";
+}
+
+}  // namespace
+
+std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
+                         const blocks::TrackingRecord* plain, const Chain& chain,
+                         const blocks::TrackingTask& task) {
+  write_damping_map(dir / "damping_map.dat", chain, r, task);
+  const int n = r.n;
+  const auto nn = static_cast<std::size_t>(n);
+  double rate_max = 0.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    for (std::size_t i = 0; i < nn; ++i) rate_max = std::max(rate_max, std::abs(r.qd[k * nn + i]));
+  rate_max = std::max(1.1 * rate_max, 0.1);
+  double dev_max = 0.0;
+  for (double d : r.deviation) dev_max = std::max(dev_max, d * 1e3);
+  if (plain)
+    for (double d : plain->deviation) dev_max = std::max(dev_max, d * 1e3);
+  dev_max = std::max(1.1 * dev_max, 1e-3);
+  const Vec3 a = task.controller.points.front() * 1e3;
+  const Vec3 b = task.controller.points.back() * 1e3;
+  const Vec3 d = (b - a).normalized();
+
+  std::ofstream g(dir / "plots.gp");
+  g << "# Renders the demo's figures: gnuplot plots.gp (in this directory)\n"
+    << "set datafile separator ','\nset terminal pngcairo size 1100,700 font 'Sans,11'\n"
+    << "set grid\n";
+  // Fig. 3: the path, and its deviation from the line along it, with and without nu.
+  g << "set output 'path.png'\nset multiplot layout 1,2 title 'Path in the plane (Fig. 3): nu = "
+    << task.controller.nu << " against nu = 0'\n"
+    << "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
+    << "plot '< echo \"" << a.x() << "," << a.y() << "\\n"
+    << b.x() << "," << b.y()
+    << "\"' using 1:2 with lines lw 6 lc rgb '#dddddd' title 'desired line', "
+    << "'trace.csv' using (1000*column('x')):(1000*column('y')) with lines lw 2 lc rgb 'blue' "
+       "title 'flange, nu > 0'";
+  if (plain)
+    g << ", 'trace_nu0.csv' using (1000*column('x')):(1000*column('y')) with lines lw 1 lc rgb "
+         "'orange' title 'flange, nu = 0'";
+  g << "\nset size noratio\nset xlabel 'distance along the line (mm)'\n"
+    << "set ylabel 'deviation from the line (mm)'\nset yrange [0:" << dev_max << "]\n"
+    << "along(x,y) = (1000*x - " << a.x() << ")*" << d.x() << " + (1000*y - " << a.y() << ")*"
+    << d.y() << "\n"
+    << "plot 'trace.csv' using (along(column('x'),column('y'))):(1000*column('deviation')) "
+       "with lines lw 2 lc rgb 'blue' title 'nu > 0'";
+  if (plain)
+    g << ", 'trace_nu0.csv' using (along(column('x'),column('y'))):(1000*column('deviation')) with "
+         "lines lw 1 lc rgb 'orange' title 'nu = 0'";
+  g << "\nunset multiplot\nset yrange [*:*]\n";
+  // Fig. 5 b: the damping over the workspace.
+  g << "set output 'damping_map.png'\nset datafile separator whitespace\n"
+    << "set title 'Sum of the damping factors p_i over the reachable plane z = " << a.z()
+    << " mm (Fig. 5b; blue: undamped, white: out of reach), with the path'\nset size ratio -1\nset "
+       "xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
+    << "set view map\nset palette defined (0 '#dce9f7', 0.02 '#fff3a0', 0.4 'orange', 1 'red')\n"
+    << "set datafile missing 'NaN'\nset cbrange [0:*]\nset cblabel 'sum of p_i'\n"
+    << "splot 'damping_map.dat' using 1:2:3 with pm3d notitle, '< echo \"" << a.x() << " " << a.y()
+    << " 0\\n"
+    << b.x() << " " << b.y() << " 0\"' using 1:2:3 with lines lw 2 lc rgb 'blue' title 'path'\n"
+    << "unset view\nset size noratio\nset datafile separator ','\n";
+  // Fig. 6: joint rates with the damped spans.
+  g << "set output 'joint_rates.png'\nset title 'Joint rates with the damped spans shaded (Fig. "
+       "6)'\n"
+    << "set xlabel 't (s)'\nset ylabel 'joint rate (rad/s; m/s for a prismatic joint)'\n"
+    << "set yrange [-" << rate_max << ":" << rate_max << "]\nplot " << shade(rate_max);
+  for (int i = 1; i <= n; ++i)
+    g << ", 'trace.csv' using 't':'qd" << i << "' with lines lw 2 title '"
+      << (static_cast<std::size_t>(i - 1) < r.joint_names.size() ? r.joint_names[i - 1]
+                                                                 : "q" + std::to_string(i))
+      << "'";
+  g << "\nset yrange [*:*]\n";
+  // The tracking error over time.
+  g << "set output 'tracking_error.png'\nset title 'Tracking error'\nset xlabel 't (s)'\n"
+    << "set ylabel 'mm'\nset logscale y\nset yrange [1e-5:*]\n"
+    << "plot 'trace.csv' using 't':(1000*column('deviation')) with lines lw 2 lc rgb 'blue' "
+       "title 'distance from the line', 'trace.csv' using "
+       "'t':(1000*sqrt((column('x')-column('x_des'))**2"
+       " + (column('y')-column('y_des'))**2 + (column('z')-column('z_des'))**2)) with lines lw 1 "
+       "lc rgb 'black' title 'distance from the waypoint'";
+  if (plain)
+    g << ", 'trace_nu0.csv' using 't':(1000*column('deviation')) with lines lw 1 lc rgb 'orange' "
+         "title 'distance from the line, nu = 0'";
+  g << "\n";
+  g.close();
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp 2> gnuplot.log";
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+    return "gnuplot is not installed (the data and plots.gp are written; run scripts/setup.sh)";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see " + (dir / "gnuplot.log").string();
+  return {};
+}
+
+}  // namespace jb::cli

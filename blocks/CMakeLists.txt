@@ -1,0 +1,19 @@
+# The joint-module blocks: thin wrappers over the robot core (src/) in the runtime's block API.
+add_library(jb_joint_blocks
+  joint/joint_blocks.cpp
+  joint/joint_drive.cpp
+  joint/initialize.cpp
+  joint/joint_transform_block.cpp
+  joint/kinematics_blocks.cpp
+  joint/dynamics_blocks.cpp
+  joint/drive_blocks.cpp
+  joint/chain_delimiters.cpp
+  joint/error_val.cpp
+  joint/path_planner.cpp
+  joint/sim_control.cpp
+  joint/controller_system.cpp
+  joint/tracking_run.cpp
+)
+target_include_directories(jb_joint_blocks PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(jb_joint_blocks PRIVATE JB_JOINT_TYPES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/joint/types")
+target_link_libraries(jb_joint_blocks PUBLIC jb_runtime jb_robot jb_sim PRIVATE jb_warnings)

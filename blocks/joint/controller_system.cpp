@@ -1,0 +1,223 @@
+#include "jointblocks/blocks/controller_system.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace jb::blocks {
+
+std::string exact_literal(double v) {
+  if (std::isinf(v)) return v > 0 ? "1.0E300" : "-1.0E300";  // IEC has no infinity literal
+  char buf[40];
+  // The shortest text that reads back to the same bits.
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+namespace {
+
+std::string list(const double* v, int n) {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + exact_literal(v[i]);
+  return s + "]";
+}
+std::string vec3(const Vec3& v) {
+  return list(v.data(), 3);
+}
+std::string pose(const Pose& p) {
+  const Mat4 m = p.matrix();
+  return list(m.data(), 16);
+}
+std::string time_literal(std::int64_t ns) {
+  if (ns % 1'000'000 == 0) return "T#" + std::to_string(ns / 1'000'000) + "ms";
+  if (ns % 1'000 == 0) return "T#" + std::to_string(ns / 1'000) + "us";
+  return "T#" + std::to_string(ns) + "ns";
+}
+std::string quoted(const std::string& s) {
+  return "'" + s + "'";
+}
+
+class Writer {
+ public:
+  void fb(const std::string& name, const std::string& type, int x, int y,
+          const std::vector<std::pair<std::string, std::string>>& params,
+          const std::string& comment = {}) {
+    blocks_ << "      <FB Name=\"" << name << "\" Type=\"" << type << "\"";
+    if (!comment.empty()) blocks_ << " Comment=\"" << comment << "\"";
+    blocks_ << " x=\"" << x << "\" y=\"" << y << "\"";
+    if (params.empty()) {
+      blocks_ << "/>\n";
+    } else {
+      blocks_ << ">\n";
+      for (const auto& [p, v] : params)
+        blocks_ << "        <Parameter Name=\"" << p << "\" Value=\"" << v << "\"/>\n";
+      blocks_ << "      </FB>\n";
+    }
+    names_.emplace_back(name, type);
+  }
+  void event(const std::string& s, const std::string& d) { conn(events_, s, d); }
+  void data(const std::string& s, const std::string& d) { conn(data_, s, d); }
+  void adapter(const std::string& s, const std::string& d) { conn(adapters_, s, d); }
+
+  std::string text(const ControllerSystemOptions& o) const {
+    std::ostringstream x;
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    if (!o.comment.empty()) x << "<!-- " << o.comment << " -->\n";
+    x << "<System Name=\"" << o.system << "\">\n";
+    x << "  <Application Name=\"" << o.application << "\">\n    <SubAppNetwork>\n";
+    x << blocks_.str();
+    section(x, "EventConnections", events_);
+    section(x, "DataConnections", data_);
+    section(x, "AdapterConnections", adapters_);
+    x << "    </SubAppNetwork>\n  </Application>\n";
+    x << "  <Device Name=\"Controller\" Type=\"FORTE_PC\">\n";
+    x << "    <Resource Name=\"RES\" Type=\"EMB_RES\">\n      <FBNetwork>\n";
+    x << "        <FB Name=\"START\" Type=\"E_RESTART\" x=\"100\" y=\"100\"/>\n";
+    for (const auto& [n, t] : names_)
+      x << "        <FB Name=\"" << n << "\" Type=\"" << t << "\"/>\n";
+    x << "        <EventConnections>\n";
+    x << "          <Connection Source=\"START.COLD\" Destination=\"SIM.INIT\"/>\n";
+    x << "        </EventConnections>\n      </FBNetwork>\n    </Resource>\n  </Device>\n";
+    for (const auto& [n, t] : names_)
+      x << "  <Mapping From=\"" << o.application << "." << n << "\" To=\"Controller.RES." << n
+        << "\"/>\n";
+    x << "</System>\n";
+    return x.str();
+  }
+
+ private:
+  static void conn(std::ostringstream& out, const std::string& s, const std::string& d) {
+    out << "        <Connection Source=\"" << s << "\" Destination=\"" << d << "\"/>\n";
+  }
+  static void section(std::ostringstream& x, const char* tag, const std::ostringstream& body) {
+    if (body.str().empty()) return;
+    x << "      <" << tag << ">\n" << body.str() << "      </" << tag << ">\n";
+  }
+  std::ostringstream blocks_, events_, data_, adapters_;
+  std::vector<std::pair<std::string, std::string>> names_;
+};
+
+}  // namespace
+
+std::string controller_system_xml(const Chain& chain, const ControllerSystemOptions& o) {
+  const int n = chain.size();
+  const bool dh = static_cast<int>(chain.dh_rows.size()) == n;
+  Writer w;
+  std::string q0;
+  for (std::size_t i = 0; i < o.q0.size(); ++i) q0 += (i ? " " : "") + exact_literal(o.q0[i]);
+  std::string points;
+  for (std::size_t i = 0; i < o.points.size(); ++i) {
+    const Vec3& p = o.points[i];
+    points += (i ? "; " : "") + exact_literal(p.x()) + " " + exact_literal(p.y()) + " " +
+              exact_literal(p.z());
+  }
+  std::string durations;
+  for (std::size_t i = 0; i < o.durations.size(); ++i)
+    durations += (i ? "; " : "") + exact_literal(o.durations[i]);
+  const std::string dt = time_literal(o.dt_ns);
+
+  w.fb("SIM", "SIM_CONTROL", 300, 100,
+       {{"DRIVE", quoted(o.drive)},
+        {"MODEL", quoted(o.model)},
+        {"Q0", quoted(q0)},
+        {"DT", dt},
+        {"CYCLES", std::to_string(o.cycles)},
+        {"GRAVITY", vec3(o.gravity)}},
+       "the simulated arm, stepped once all torques of a cycle are written");
+  w.fb("PLAN", "PATH_PLANNER", 300, 600,
+       {{"POINTS", quoted(points)},
+        {"DURATIONS", quoted(durations)},
+        {"LAW", quoted(o.law)},
+        {"DT", dt}},
+       "one waypoint per cycle");
+  w.fb("ERR", "ERROR_VAL", 900, 600,
+       {{"PSI", exact_literal(o.psi)},
+        {"NU", exact_literal(o.nu)},
+        {"MAX_SPEED", exact_literal(o.max_speed)}},
+       "reference twist with the orthogonal error");
+  w.fb("FIRST", "FIRST_LINK", 1500, 300,
+       {{"ITERATIONS", std::to_string(o.iterations)},
+        {"MODE", quoted(o.mode)},
+        {"GRAVITY", vec3(o.gravity)}});
+  for (int i = 0; i < n; ++i) {
+    const JointModel& j = chain.joints[static_cast<std::size_t>(i)];
+    const std::string name = "J" + std::to_string(i + 1);
+    std::vector<std::pair<std::string, std::string>> p;
+    p.emplace_back("IS_REVOLUTE", j.is_revolute() ? "TRUE" : "FALSE");
+    if (dh) {
+      const DhParameters& r = chain.dh_rows[static_cast<std::size_t>(i)];
+      p.emplace_back("KIND", "'DH'");
+      p.emplace_back("THETA", exact_literal(r.theta));
+      p.emplace_back("D", exact_literal(r.d));
+      p.emplace_back("A", exact_literal(r.a));
+      p.emplace_back("ALPHA", exact_literal(r.alpha));
+    } else {
+      p.emplace_back("KIND", "'FRAMES'");
+      p.emplace_back("BEFORE", pose(j.before));
+      p.emplace_back("AFTER", pose(j.after));
+    }
+    const Mat3& I = j.link.inertia;
+    const double inertia[6] = {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)};
+    p.emplace_back("MASS", exact_literal(j.link.mass));
+    p.emplace_back("COM", vec3(j.link.com));
+    p.emplace_back("INERTIA", list(inertia, 6));
+    p.emplace_back("Q_MIN", exact_literal(j.limits.lower));
+    p.emplace_back("Q_MAX", exact_literal(j.limits.upper));
+    p.emplace_back("QD_MAX", exact_literal(j.limits.velocity));
+    p.emplace_back("TAU_MAX", exact_literal(j.limits.effort));
+    p.emplace_back("LAMBDA", exact_literal(o.lambda));
+    p.emplace_back("THRESHOLD", exact_literal(o.threshold));
+    p.emplace_back("DRIVE", quoted(o.drive));
+    p.emplace_back("JOINT", std::to_string(i + 1));
+    p.emplace_back("DT", dt);
+    p.emplace_back("KD", exact_literal(o.kd));
+    const std::string joint_name =
+        static_cast<std::size_t>(i) < chain.joint_names.size() ? chain.joint_names[i] : name;
+    w.fb(name, "JOINT_MODULE", 2100 + 700 * i, 300, p, "joint " + joint_name);
+  }
+  w.fb("LAST", "LAST_LINK", 2100 + 700 * n, 300, {});
+
+  // Initialisation, in a chain: each block only if the one before succeeded (QI <- QO).
+  std::string prev = "SIM";
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "J" + std::to_string(i + 1);
+    w.event(prev + ".INITO", name + ".INIT");
+    w.data(prev + ".QO", name + ".QI");
+    prev = name;
+  }
+  w.event(prev + ".INITO", "PLAN.INIT");
+  w.data(prev + ".QO", "PLAN.QI");
+  w.event("PLAN.INITO", "FIRST.INIT");
+  w.data("PLAN.QO", "FIRST.QI");
+  w.event("FIRST.INITO", "SIM.START");
+  w.data("FIRST.QO", "SIM.GO");
+  // The cycle: the simulator's tick starts the backward phase at the tip.
+  w.event("SIM.CYCLE", "LAST.KIN_BW");
+  w.event("FIRST.POSE_REQ", "PLAN.REQ");
+  w.data("FIRST.POSE", "PLAN.POSE");
+  w.data("FIRST.POSE", "ERR.POSE");
+  w.event("PLAN.CNF", "ERR.REQ");
+  for (const char* port : {"XD", "XD_DOT", "LINE_O", "LINE_D"})
+    w.data(std::string("PLAN.") + port, std::string("ERR.") + port);
+  w.event("ERR.CNF", "FIRST.ERR");
+  w.data("ERR.XREF", "FIRST.XREF");
+  w.event("LAST.RING", "FIRST.RING");
+  w.data("LAST.EPS_N", "FIRST.EPS_N");
+  for (int i = 0; i < n; ++i) w.event("J" + std::to_string(i + 1) + ".TORQUE_SET", "SIM.TORQUE");
+  // Neighbours only: one kinematics and one dynamics adapter connection per pair.
+  std::string left = "FIRST";
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "J" + std::to_string(i + 1);
+    w.adapter(left + ".Tip", name + ".Base");
+    w.adapter(left + ".DynTip", name + ".DynBase");
+    left = name;
+  }
+  w.adapter(left + ".Tip", "LAST.Base");
+  w.adapter(left + ".DynTip", "LAST.DynBase");
+  return w.text(o);
+}
+
+}  // namespace jb::blocks

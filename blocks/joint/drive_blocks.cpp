@@ -1,0 +1,158 @@
+// GET_ANGLE and SET_TORQUE: a joint's drive interface (service interface blocks), bound at INIT
+// to a drive of the DriveRegistry by DRIVE (the arm's name) and JOINT (1-based axis number).
+// They are the last line of defence between the controller and the machine:
+//   GET_ANGLE  a reading that is not finite is replaced by the last good position at rest, and
+//              FAULT is set for that cycle (counted in the drive's events);
+//   SET_TORQUE a torque beyond TAU_MAX is clamped (SATURATED); one that is not finite is replaced
+//              by the last torque applied (FAULT). No NaN ever reaches the drive.
+#include <algorithm>
+#include <cmath>
+
+#include "joint_block_registry.hpp"
+#include "jointblocks/blocks/joint_drive.hpp"
+
+namespace jb::blocks {
+namespace {
+
+/// The binding both blocks share: finds the drive and checks the joint number.
+struct DriveBinding {
+  std::shared_ptr<SimulatedArm> arm;
+  int joint = -1;
+  std::string bind(const std::string& drive, unsigned joint_number) {
+    arm = DriveRegistry::instance().find(drive);
+    if (!arm) return "no drive named '" + drive + "' (is SIM_CONTROL initialised first?)";
+    if (joint_number < 1 || static_cast<int>(joint_number) > arm->dof()) {
+      const std::string n = std::to_string(arm->dof());
+      arm.reset();
+      return "JOINT " + std::to_string(joint_number) + " is not an axis of '" + drive + "' (1.." +
+             n + ")";
+    }
+    joint = static_cast<int>(joint_number) - 1;
+    return {};
+  }
+};
+
+class GetAngle final : public rt::Basic<GetAngle> {
+ public:
+  rt::In<bool> QI{*this, "QI", "TRUE"};
+  rt::In<std::string> DRIVE{*this, "DRIVE", "'arm'"};
+  rt::In<std::uint16_t> JOINT{*this, "JOINT", "1"};
+  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &JOINT}};
+  rt::EventIn REQ{*this, "REQ"};
+  rt::Out<bool> QO{*this, "QO"};
+  rt::Out<std::string> STATUS{*this, "STATUS"};
+  rt::Out<double> Q{*this, "Q"};
+  rt::Out<double> QD{*this, "QD"};
+  rt::Out<bool> FAULT{*this, "FAULT"};
+  rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
+  rt::EventOut CNF{*this, "CNF", {&Q, &QD, &FAULT}};
+
+  void on(const rt::EventIn& e) override {
+    if (&e == &INIT) {
+      const std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
+      QO = err.empty();
+      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      if (drive_.arm) {
+        double q = 0.0, qd = 0.0;
+        drive_.arm->read(drive_.joint, q, qd);
+        last_q_ = std::isfinite(q) ? q : 0.0;
+      }
+      INITO();
+      return;
+    }
+    if (!drive_.arm) {  // not initialised: report, do not invent a reading
+      FAULT = true;
+      Q = last_q_;
+      QD = 0.0;
+      CNF();
+      return;
+    }
+    double q = 0.0, qd = 0.0;
+    drive_.arm->read(drive_.joint, q, qd);
+    if (std::isfinite(q) && std::isfinite(qd)) {
+      Q = q;
+      QD = qd;
+      last_q_ = q;
+      FAULT = false;
+    } else {
+      Q = last_q_;
+      QD = 0.0;
+      FAULT = true;
+      ++drive_.arm->events().nonfinite_readings[static_cast<std::size_t>(drive_.joint)];
+    }
+    CNF();
+  }
+
+ private:
+  DriveBinding drive_;
+  double last_q_ = 0.0;
+};
+
+class SetTorque final : public rt::Basic<SetTorque> {
+ public:
+  rt::In<bool> QI{*this, "QI", "TRUE"};
+  rt::In<std::string> DRIVE{*this, "DRIVE", "'arm'"};
+  rt::In<std::uint16_t> JOINT{*this, "JOINT", "1"};
+  rt::In<double> TAU_MAX{*this, "TAU_MAX", "1.0E300"};
+  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &JOINT, &TAU_MAX}};
+  rt::In<double> TAU{*this, "TAU"};
+  rt::EventIn REQ{*this, "REQ", {&TAU}};
+  rt::Out<bool> QO{*this, "QO"};
+  rt::Out<std::string> STATUS{*this, "STATUS"};
+  rt::Out<double> TAU_APPLIED{*this, "TAU_APPLIED"};
+  rt::Out<bool> SATURATED{*this, "SATURATED"};
+  rt::Out<bool> FAULT{*this, "FAULT"};
+  rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
+  rt::EventOut CNF{*this, "CNF", {&TAU_APPLIED, &SATURATED, &FAULT}};
+
+  void on(const rt::EventIn& e) override {
+    if (&e == &INIT) {
+      std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
+      if (err.empty() && !(*TAU_MAX > 0.0)) {
+        err = "TAU_MAX must be positive";
+        drive_.arm.reset();
+      }
+      QO = err.empty();
+      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      last_ = 0.0;
+      INITO();
+      return;
+    }
+    double tau = *TAU;
+    bool fault = false;
+    bool saturated = false;
+    if (!std::isfinite(tau)) {
+      tau = last_;
+      fault = true;
+    } else if (std::abs(tau) > *TAU_MAX) {
+      tau = std::clamp(tau, -*TAU_MAX, *TAU_MAX);
+      saturated = true;
+    }
+    if (drive_.arm) {
+      const auto j = static_cast<std::size_t>(drive_.joint);
+      if (fault) ++drive_.arm->events().nonfinite_torques[j];
+      if (saturated) ++drive_.arm->events().torque_saturations[j];
+      drive_.arm->write(drive_.joint, tau);
+    } else {
+      fault = true;
+    }
+    last_ = tau;
+    TAU_APPLIED = tau;
+    SATURATED = saturated;
+    FAULT = fault;
+    CNF();
+  }
+
+ private:
+  DriveBinding drive_;
+  double last_ = 0.0;
+};
+
+}  // namespace
+
+void register_drive_blocks(rt::TypeRegistry& r) {
+  r.add<GetAngle>("GET_ANGLE", "reads a joint's position and rate from its drive (guarded)");
+  r.add<SetTorque>("SET_TORQUE", "writes a joint's torque to its drive (clamped, never NaN)");
+}
+
+}  // namespace jb::blocks

@@ -1,0 +1,36 @@
+#include "jointblocks/blocks/joint_blocks.hpp"
+
+#include "joint_block_registry.hpp"
+
+#ifndef JB_JOINT_TYPES_DIR
+#error "JB_JOINT_TYPES_DIR must name blocks/joint/types"
+#endif
+
+namespace jb::blocks {
+
+void register_joint_blocks(rt::TypeRegistry& r) {
+  register_initialize(r);
+  register_joint_transform(r);
+  register_kinematics_steps(r);
+  register_dynamics_steps(r);
+  register_drive_blocks(r);
+  register_chain_delimiters(r);
+  register_error_val(r);
+  register_path_planner(r);
+  register_sim_control(r);
+}
+
+const rt::TypeRegistry& joint_block_registry() {
+  static const rt::TypeRegistry* r = [] {
+    auto* reg = new rt::TypeRegistry(rt::builtin_registry());
+    register_joint_blocks(*reg);
+    return reg;
+  }();
+  return *r;
+}
+
+std::filesystem::path joint_types_dir() {
+  return JB_JOINT_TYPES_DIR;
+}
+
+}  // namespace jb::blocks

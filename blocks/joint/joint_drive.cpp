@@ -1,0 +1,103 @@
+#include "jointblocks/blocks/joint_drive.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace jb::blocks {
+
+Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
+                                                           std::span<const double> q0,
+                                                           const BulletArmOptions& options) {
+  auto arm = BulletArm::create(chain, options);
+  if (!arm) return arm.error();
+  auto s = std::shared_ptr<SimulatedArm>(new SimulatedArm());
+  s->chain_ = chain;
+  s->arm_ = std::move(arm).value();
+  s->n_ = chain.size();
+  const auto n = static_cast<std::size_t>(s->n_);
+  if (!q0.empty() && q0.size() != n) {
+    return Error{"the initial configuration has " + std::to_string(q0.size()) +
+                 " values for a robot of " + std::to_string(n) + " joints"};
+  }
+  s->q_.assign(n, 0.0);
+  s->qd_.assign(n, 0.0);
+  s->tau_.assign(n, 0.0);
+  s->applied_.assign(n, 0.0);
+  s->has_tau_.assign(n, 0);
+  for (std::size_t i = 0; i < q0.size(); ++i) s->q_[i] = q0[i];
+  s->arm_->set_state(s->q_, s->qd_);
+  s->arm_->get_state(s->q_, s->qd_);
+  for (auto* v : {&s->events_.torque_saturations, &s->events_.nonfinite_torques,
+                  &s->events_.nonfinite_readings, &s->events_.rate_limited}) {
+    v->assign(n, 0);
+  }
+  return s;
+}
+
+void SimulatedArm::read(int joint, double& q, double& qd) const {
+  const auto i = static_cast<std::size_t>(joint);
+  if (joint == fault_joint_ && steps_ >= fault_from_ && steps_ < fault_from_ + fault_count_) {
+    q = std::numeric_limits<double>::quiet_NaN();
+    qd = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  q = q_[i];
+  qd = qd_[i];
+}
+
+void SimulatedArm::write(int joint, double tau) {
+  const auto i = static_cast<std::size_t>(joint);
+  tau_[i] = tau;
+  if (!has_tau_[i]) {
+    has_tau_[i] = 1;
+    ++written_;
+  }
+}
+
+void SimulatedArm::step() {
+  applied_ = tau_;
+  if (observer_) observer_(*this);
+  arm_->set_torques(tau_);
+  arm_->step();
+  ++steps_;
+  arm_->get_state(q_, qd_);
+  for (auto& h : has_tau_) h = 0;
+  written_ = 0;
+}
+
+void SimulatedArm::inject_reading_fault(int joint, long from, long count) {
+  fault_joint_ = joint;
+  fault_from_ = from;
+  fault_count_ = count;
+}
+
+DriveRegistry& DriveRegistry::instance() {
+  static DriveRegistry r;
+  return r;
+}
+
+void DriveRegistry::add(const std::string& name, std::shared_ptr<SimulatedArm> arm) {
+  std::lock_guard lock(mutex_);
+  for (auto& [n, a] : drives_) {
+    if (n == name) {
+      a = std::move(arm);
+      return;
+    }
+  }
+  drives_.emplace_back(name, std::move(arm));
+}
+
+std::shared_ptr<SimulatedArm> DriveRegistry::find(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [n, a] : drives_) {
+    if (n == name) return a;
+  }
+  return nullptr;
+}
+
+void DriveRegistry::remove(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  std::erase_if(drives_, [&](const auto& e) { return e.first == name; });
+}
+
+}  // namespace jb::blocks

@@ -1,0 +1,155 @@
+// PATH_PLANNER: the Cartesian waypoints of a path of straight segments, one per REQ (one per
+// control cycle, DT apart). POINTS lists the corners in metres, "x y z; x y z; ..." (at least
+// two); DURATIONS the seconds of each segment, "1.0; 0.5" (one value serves all); LAW the time
+// law of every segment, 'QUINTIC' (default), 'COSINE' or 'LINEAR'. The orientation is held at the
+// flange's orientation at the first REQ. Errors at INIT name the port and the value.
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "joint_block_registry.hpp"
+#include "jointblocks/robot/cartesian_path.hpp"
+
+namespace jb::blocks {
+namespace {
+
+Result<std::vector<std::vector<double>>> parse_groups(const std::string& text, const char* port,
+                                                      std::size_t width) {
+  std::vector<std::vector<double>> out;
+  std::stringstream groups(text);
+  std::string group;
+  while (std::getline(groups, group, ';')) {
+    std::stringstream numbers(group);
+    std::vector<double> g;
+    std::string tok;
+    while (numbers >> tok) {
+      for (char& c : tok) c = c == ',' ? ' ' : c;
+      std::stringstream parts(tok);
+      std::string part;
+      while (parts >> part) {
+        char* end = nullptr;
+        const double v = std::strtod(part.c_str(), &end);
+        if (end == part.c_str() || *end != '\0' || !std::isfinite(v))
+          return Error{std::string(port) + ": '" + part + "' is not a finite number"};
+        g.push_back(v);
+      }
+    }
+    if (g.empty()) continue;
+    if (g.size() != width)
+      return Error{std::string(port) + ": '" + group + "' has " + std::to_string(g.size()) +
+                   " numbers, expected " + std::to_string(width)};
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+class PathPlanner final : public rt::Basic<PathPlanner> {
+ public:
+  rt::In<bool> QI{*this, "QI", "TRUE"};
+  rt::In<std::string> POINTS{*this, "POINTS"};
+  rt::In<std::string> DURATIONS{*this, "DURATIONS", "'1.0'"};
+  rt::In<std::string> LAW{*this, "LAW", "'QUINTIC'"};
+  rt::In<rt::Time> DT{*this, "DT", "T#1ms"};
+  rt::EventIn INIT{*this, "INIT", {&QI, &POINTS, &DURATIONS, &LAW, &DT}};
+  rt::Out<bool> QO{*this, "QO"};
+  rt::Out<std::string> STATUS{*this, "STATUS"};
+  rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
+  rt::In<Mat4> POSE{*this, "POSE"};
+  rt::EventIn REQ{*this, "REQ", {&POSE}};
+  rt::Out<Mat4> XD{*this, "XD"};
+  rt::Out<Vec6> XD_DOT{*this, "XD_DOT"};
+  rt::Out<Vec3> LINE_O{*this, "LINE_O"};
+  rt::Out<Vec3> LINE_D{*this, "LINE_D"};
+  rt::Out<double> T{*this, "T"};
+  rt::Out<bool> FINISHED{*this, "FINISHED"};
+  rt::EventOut CNF{*this, "CNF", {&XD, &XD_DOT, &LINE_O, &LINE_D, &T, &FINISHED}};
+
+  void on(const rt::EventIn& e) override {
+    if (&e == &INIT) {
+      auto err = configure();
+      QO = err.empty();
+      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      INITO();
+      return;
+    }
+    if (!path_) {
+      if (segments_.empty()) {  // not initialised: hold where the flange is
+        XD = *POSE;
+        XD_DOT = Twist::Zero();
+        FINISHED = true;
+        CNF();
+        return;
+      }
+      // The first request fixes the orientation to hold (set-up, once).
+      for (auto& s : segments_) s.from.R = s.to.R = Pose::from_matrix(*POSE).R;
+      path_ = CartesianPath::create(segments_).value();
+      cycle_ = 0;
+    }
+    const double t = static_cast<double>(cycle_) * dt_;
+    const Waypoint w = path_->at(t);
+    ++cycle_;
+    XD = w.pose.matrix();
+    XD_DOT = w.twist;
+    LINE_O = w.line_origin;
+    LINE_D = w.line_direction;
+    T = t;
+    FINISHED = w.finished;
+    CNF();
+  }
+
+ private:
+  std::string configure() {
+    path_.reset();
+    segments_.clear();
+    if (!*QI) return "QI is FALSE";
+    if (DT->ns <= 0) return "DT must be positive";
+    dt_ = static_cast<double>(DT->ns) / 1e9;
+    auto points = parse_groups(*POINTS, "POINTS", 3);
+    if (!points) return points.error().message;
+    if (points->size() < 2) return "POINTS needs at least two points (\"x y z; x y z\", metres)";
+    auto durations = parse_groups(*DURATIONS, "DURATIONS", 1);
+    if (!durations) return durations.error().message;
+    const std::size_t n = points->size() - 1;
+    if (durations->size() != 1 && durations->size() != n)
+      return "DURATIONS has " + std::to_string(durations->size()) + " values for " +
+             std::to_string(n) + " segments";
+    TimeLaw law;
+    if (*LAW == "QUINTIC")
+      law = TimeLaw::Quintic;
+    else if (*LAW == "COSINE")
+      law = TimeLaw::Cosine;
+    else if (*LAW == "LINEAR")
+      law = TimeLaw::Linear;
+    else
+      return "LAW is '" + *LAW + "'; expected 'QUINTIC', 'COSINE' or 'LINEAR'";
+    for (std::size_t i = 0; i < n; ++i) {
+      PathSegment s;
+      const auto& a = (*points)[i];
+      const auto& b = (*points)[i + 1];
+      s.from.p = Vec3(a[0], a[1], a[2]);
+      s.to.p = Vec3(b[0], b[1], b[2]);
+      s.duration = (*durations)[durations->size() == 1 ? 0 : i][0];
+      s.law = law;
+      segments_.push_back(s);
+    }
+    // Validate now (durations, geometry) with the identity orientation.
+    auto check = CartesianPath::create(segments_);
+    if (!check) return check.error().message;
+    return {};
+  }
+
+  std::vector<PathSegment> segments_;
+  std::optional<CartesianPath> path_;
+  double dt_ = 1e-3;
+  long cycle_ = 0;
+};
+
+}  // namespace
+
+void register_path_planner(rt::TypeRegistry& r) {
+  r.add<PathPlanner>("PATH_PLANNER",
+                     "waypoints of straight Cartesian segments with a smooth time law, one per "
+                     "cycle");
+}
+
+}  // namespace jb::blocks

@@ -1,0 +1,136 @@
+// SIM_CONTROL: the simulator's control block (Section V.A of the paper). INIT makes the simulated
+// arm DRIVE available to the GetAngle/SetTorque blocks: the one a host program registered under
+// that name, or a new one from MODEL (a URDF or DH table) at rest at Q0 ("q1 q2 ..."; empty:
+// zeros). START (GO = TRUE) begins the first cycle; TORQUE, fanned in from every joint's
+// SetTorque, steps the simulation once every joint of the arm has written its torque for the
+// cycle (lockstep), then CYCLE starts the next one, or DONE after CYCLES cycles (0: no end).
+// The controller's compute time of each cycle (CYCLE to the last torque) is recorded in the arm.
+#include <chrono>
+#include <sstream>
+
+#include "joint_block_registry.hpp"
+#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+
+namespace jb::blocks {
+namespace {
+
+class SimControl final : public rt::Basic<SimControl> {
+ public:
+  rt::In<bool> QI{*this, "QI", "TRUE"};
+  rt::In<std::string> DRIVE{*this, "DRIVE", "'arm'"};
+  rt::In<std::string> MODEL{*this, "MODEL"};
+  rt::In<std::string> Q0{*this, "Q0"};
+  rt::In<rt::Time> DT{*this, "DT", "T#1ms"};
+  rt::In<std::uint32_t> CYCLES{*this, "CYCLES", "0"};
+  rt::In<Vec3> GRAVITY{*this, "GRAVITY", "[0.0, 0.0, -9.81]"};
+  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &MODEL, &Q0, &DT, &CYCLES, &GRAVITY}};
+  rt::In<bool> GO{*this, "GO", "TRUE"};
+  rt::EventIn START{*this, "START", {&GO}};
+  rt::EventIn TORQUE{*this, "TORQUE"};
+  rt::Out<bool> QO{*this, "QO"};
+  rt::Out<std::string> STATUS{*this, "STATUS"};
+  rt::Out<double> T{*this, "T"};
+  rt::Out<std::uint32_t> K{*this, "K"};
+  rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
+  rt::EventOut CYCLE{*this, "CYCLE", {&T, &K}};
+  rt::EventOut DONE{*this, "DONE", {&T, &K, &STATUS}};
+
+  void on(const rt::EventIn& e) override {
+    if (&e == &INIT) {
+      const std::string err = *QI ? bind() : "QI is FALSE";
+      QO = err.empty();
+      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      INITO();
+      return;
+    }
+    if (&e == &START) {
+      if (!arm_ || !*GO) {
+        STATUS = name() + ": not started: " +
+                 (arm_ ? std::string("GO is FALSE (a block failed to initialise)")
+                       : std::string("no simulated arm"));
+        DONE();
+        return;
+      }
+      running_ = true;
+      next_cycle();
+      return;
+    }
+    // TORQUE: one joint's torque is written.
+    if (!running_ || !arm_->all_torques_written()) return;
+    const auto t1 = std::chrono::steady_clock::now();
+    auto& times = arm_->cycle_times();
+    if (times.size() < times.capacity())
+      times.push_back(std::chrono::duration<double>(t1 - t0_).count());
+    arm_->step();
+    ++k_;
+    if (*CYCLES != 0 && k_ >= *CYCLES) {
+      running_ = false;
+      T = arm_->time();
+      K = k_;
+      STATUS = "OK";
+      DONE();
+      return;
+    }
+    next_cycle();
+  }
+
+ private:
+  void next_cycle() {
+    T = arm_->time();
+    K = k_;
+    t0_ = std::chrono::steady_clock::now();
+    CYCLE();
+  }
+
+  std::string bind() {
+    running_ = false;
+    k_ = 0;
+    arm_ = DriveRegistry::instance().find(*DRIVE);
+    if (!arm_) {
+      if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
+      auto chain = load_robot(*MODEL);
+      if (!chain) return "MODEL: " + chain.error().message;
+      std::vector<double> q0;
+      std::stringstream in(*Q0);
+      std::string tok;
+      while (in >> tok) {
+        for (char& c : tok) c = c == ',' ? ' ' : c;
+        std::stringstream parts(tok);
+        std::string part;
+        while (parts >> part) {
+          char* end = nullptr;
+          q0.push_back(std::strtod(part.c_str(), &end));
+          if (end == part.c_str() || *end != '\0' || !std::isfinite(q0.back()))
+            return "Q0: '" + part + "' is not a finite number";
+        }
+      }
+      if (DT->ns <= 0) return "DT must be positive";
+      BulletArmOptions options;
+      options.time_step = static_cast<double>(DT->ns) / 1e9;
+      options.gravity = *GRAVITY;
+      auto arm = SimulatedArm::create(*chain, q0, options);
+      if (!arm) return "Q0: " + arm.error().message;
+      arm_ = *arm;
+      DriveRegistry::instance().add(*DRIVE, arm_);
+    }
+    arm_->cycle_times().clear();
+    arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
+    return {};
+  }
+
+  std::shared_ptr<SimulatedArm> arm_;
+  bool running_ = false;
+  std::uint32_t k_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
+
+void register_sim_control(rt::TypeRegistry& r) {
+  r.add<SimControl>("SIM_CONTROL",
+                    "steps the simulated arm once all joints' torques of a cycle are written "
+                    "(lockstep)");
+}
+
+}  // namespace jb::blocks

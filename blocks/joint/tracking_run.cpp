@@ -1,0 +1,202 @@
+#include "jointblocks/blocks/tracking_run.hpp"
+
+#include <fstream>
+
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/robot/tracking.hpp"
+#include "jointblocks/runtime/system.hpp"
+
+namespace jb::blocks {
+namespace {
+
+/// Read access to one data output of a built block (the recorder's view; no copies).
+template <class T>
+Result<const T*> output_of(const rt::System& sys, const std::string& path, const char* port) {
+  rt::Block* b = sys.find(path);
+  if (!b) return Error{"the controller has no block '" + path + "'"};
+  const int i = b->interface().find_data_output(port);
+  if (i < 0) return Error{"block '" + path + "' has no output " + port};
+  return static_cast<const T*>(b->data_output_storage(i));
+}
+
+/// Every STATUS output that is neither empty nor OK: why a controller did not start.
+std::string failed_statuses(const rt::System& sys, const std::vector<std::string>& paths) {
+  std::string out;
+  for (const auto& path : paths) {
+    rt::Block* b = sys.find(path);
+    if (!b) continue;
+    const int i = b->interface().find_data_output("STATUS");
+    if (i < 0) continue;
+    const auto& s = *static_cast<const std::string*>(b->data_output_storage(i));
+    if (s.empty() || s == "OK" || s.find("QI is FALSE") != std::string::npos) continue;
+    out += (out.empty() ? "" : "; ") + s;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<TrackingRecord> run_tracking(const TrackingTask& task,
+                                    const std::filesystem::path& system_file,
+                                    const std::function<void(long, long)>& progress) {
+  auto controller_chain = load_robot(task.controller_model);
+  if (!controller_chain) return controller_chain.error();
+  auto sim_chain = load_robot(task.sim_model);
+  if (!sim_chain) return sim_chain.error();
+  const int n = sim_chain->size();
+  if (controller_chain->size() != n) {
+    return Error{task.controller_model + " has " + std::to_string(controller_chain->size()) +
+                 " joints, " + task.sim_model + " has " + std::to_string(n)};
+  }
+  const ControllerSystemOptions& c = task.controller;
+  if (c.points.size() < 2) return Error{"the path needs at least two points"};
+  double duration = 0.0;
+  for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
+    duration += c.durations.size() == 1 ? c.durations[0] : c.durations.at(s);
+
+  // The start: the first point, in the orientation of the seed, at rest.
+  Pose start = forward_kinematics(*sim_chain, task.seed);
+  start.p = c.points.front();
+  const PoseSolution q0 = solve_pose(*sim_chain, start, task.seed);
+  if (!(q0.position_error < 1e-6)) {
+    return Error{"the path's first point is out of reach (closest " +
+                 std::to_string(q0.position_error * 1e3) + " mm away from the seed " +
+                 "configuration); choose another start or --seed"};
+  }
+
+  ControllerSystemOptions options = c;
+  options.q0 = q0.q;
+  options.model = task.model_parameter.empty() ? task.sim_model : task.model_parameter;
+  const long cycles = static_cast<long>(
+      std::llround((duration + task.settle) * 1e9 / static_cast<double>(c.dt_ns)));
+  options.cycles = static_cast<std::uint32_t>(cycles);
+  TrackingRecord rec;
+  rec.system_text = controller_system_xml(*controller_chain, options);
+  {
+    std::ofstream out(system_file);
+    out << rec.system_text;
+    if (!out) return Error{"cannot write " + system_file.string()};
+  }
+
+  BulletArmOptions arm_options;
+  arm_options.time_step = static_cast<double>(c.dt_ns) / 1e9;
+  arm_options.gravity = c.gravity;
+  auto arm = SimulatedArm::create(*sim_chain, q0.q, arm_options);
+  if (!arm) return Error{task.sim_model + ": " + arm.error().message};
+  DriveRegistry::instance().add(c.drive, *arm);
+  struct Unregister {
+    std::string name;
+    ~Unregister() { DriveRegistry::instance().remove(name); }
+  } unregister{c.drive};
+
+  rt::SystemOptions so;
+  so.registry = &joint_block_registry();
+  so.type_path = {joint_types_dir()};
+  auto sys = rt::System::load(system_file, so);
+  if (!sys) return sys.error();
+
+  const std::string app = c.application + ".";
+  auto xd = output_of<Mat4>(**sys, app + "PLAN", "XD");
+  auto line_o = output_of<Vec3>(**sys, app + "PLAN", "LINE_O");
+  auto line_d = output_of<Vec3>(**sys, app + "PLAN", "LINE_D");
+  auto sat = output_of<bool>(**sys, app + "ERR", "SATURATED");
+  if (!xd) return xd.error();
+  if (!line_o) return line_o.error();
+  if (!line_d) return line_d.error();
+  if (!sat) return sat.error();
+  std::vector<const double*> qd_des, damping;
+  std::vector<std::string> status_blocks = {app + "SIM", app + "PLAN", app + "FIRST"};
+  for (int i = 0; i < n; ++i) {
+    const std::string j = app + "J" + std::to_string(i + 1);
+    auto a = output_of<double>(**sys, j + ".DYN.RL", "QD_CMD");
+    auto b = output_of<double>(**sys, j + ".KIN.BW", "P");
+    if (!a) return a.error();
+    if (!b) return b.error();
+    qd_des.push_back(*a);
+    damping.push_back(*b);
+    for (const char* part : {".GET", ".PRM", ".SET"}) status_blocks.push_back(j + part);
+  }
+
+  rec.n = n;
+  rec.joint_names = sim_chain->joint_names;
+  rec.q0 = q0.q;
+  rec.start_error = q0.position_error;
+  for (const auto& j : sim_chain->joints) rec.limits.push_back(j.limits);
+  const auto N = static_cast<std::size_t>(cycles);
+  const auto nn = static_cast<std::size_t>(n);
+  for (auto* v : {&rec.t, &rec.deviation}) v->reserve(N);
+  for (auto* v : {&rec.q, &rec.qd, &rec.qd_des, &rec.tau, &rec.p}) v->reserve(N * nn);
+  rec.x.reserve(N);
+  rec.x_des.reserve(N);
+  rec.damped.reserve(N);
+  rec.saturated.reserve(N);
+  (*arm)->set_observer([&](const SimulatedArm& a) {
+    rec.t.push_back(a.time());
+    bool damped = false;
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      rec.q.push_back(a.q()[k]);
+      rec.qd.push_back(a.qd()[k]);
+      rec.qd_des.push_back(*qd_des[k]);
+      rec.tau.push_back(a.applied_torques()[k]);
+      rec.p.push_back(*damping[k]);
+      damped = damped || *damping[k] > 0.0;
+    }
+    const Vec3 x = a.flange_pose().p;
+    rec.x.push_back(x);
+    rec.x_des.push_back((**xd).topRightCorner<3, 1>());
+    Waypoint w;
+    w.line_origin = **line_o;
+    w.line_direction = **line_d;
+    rec.deviation.push_back(distance_from_line(x, w));
+    rec.damped.push_back(damped ? 1 : 0);
+    rec.saturated.push_back(**sat ? 1 : 0);
+    const long k = a.steps() + 1;
+    if (progress && k % 100 == 0) progress(k, cycles);
+  });
+
+  (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
+  (*arm)->set_observer({});
+  (*sys)->stop();
+
+  if ((*arm)->steps() != cycles) {
+    std::string why = failed_statuses(**sys, status_blocks);
+    return Error{"the controller ran " + std::to_string((*arm)->steps()) + " of " +
+                 std::to_string(cycles) + " cycles" + (why.empty() ? "" : ": " + why)};
+  }
+  rec.events = (*arm)->events();
+  rec.cycle_times = (*arm)->cycle_times();
+  rec.final_position = (*arm)->flange_pose().p;
+  rec.final_error = (rec.final_position - c.points.back()).norm();
+  return rec;
+}
+
+}  // namespace jb::blocks
+
+namespace jb::blocks {
+
+TrackingTask paper_scara_task(const std::filesystem::path& examples) {
+  TrackingTask t;
+  t.controller_model = (examples / "robots" / "scara_dh.csv").string();
+  t.sim_model = (examples / "robots" / "scara.urdf").string();
+  t.model_parameter = "examples/robots/scara.urdf";
+  t.seed = {0.3, 0.5, 0.0, 0.2};  // elbow bent one way: the start is 0.7 mm inside the reach
+  ControllerSystemOptions& c = t.controller;
+  c.system = "ScaraLine";
+  c.application = "ScaraLine";
+  c.comment =
+      "The SCARA line-tracking controller of the paper (Sec. V, Fig. 4), in one device:\n"
+      "     four JOINT_MODULEs between FIRST_LINK and LAST_LINK, each given only its own DH row,\n"
+      "     mass properties and limits; PATH_PLANNER and ERROR_VAL at the base; SIM_CONTROL steps\n"
+      "     the Bullet simulation once all four torques of a cycle are written.\n"
+      "     Generated by `jb demo scara` (which runs exactly this file by default); run it alone,\n"
+      "     from the repository root, with  jb run examples/scara_line.sys --for 10s";
+  c.points = {Vec3(0.738, 0.307, 0.160), Vec3(-0.338, -0.728, 0.160)};
+  c.durations = {1.0};
+  c.law = "QUINTIC";
+  return t;
+}
+
+}  // namespace jb::blocks

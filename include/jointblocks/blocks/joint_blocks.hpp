@@ -1,0 +1,21 @@
+// The joint-module block types (blocks/joint) and where their type files live.
+#pragma once
+
+#include <filesystem>
+
+#include "jointblocks/runtime/type_registry.hpp"
+
+namespace jb::blocks {
+
+/// Adds INITIALIZE, JOINT_TRANSFORM, KIN_BACKWARD, KIN_FORWARD, RATE_LAW, RNE_STEP, GET_ANGLE,
+/// SET_TORQUE, FIRST_LINK, LAST_LINK, ERROR_VAL, PATH_PLANNER and SIM_CONTROL.
+void register_joint_blocks(rt::TypeRegistry& registry);
+
+/// The standard blocks and the joint-module blocks: what `jb` runs networks with.
+const rt::TypeRegistry& joint_block_registry();
+
+/// The directory of the joint modules' type files (the adapters JOINT_PARAMS, KIN_LINK,
+/// DYN_LINK and the composites KINEMATICS, DYNAMICS, JOINT_MODULE): put it on a type path.
+std::filesystem::path joint_types_dir();
+
+}  // namespace jb::blocks

@@ -1,0 +1,114 @@
+// The drives the joint modules' service blocks talk to (GetAngle reads one, SetTorque writes
+// one), and the simulated arm that provides them here: a BulletArm in torque mode that SimControl
+// steps once every joint's torque of a cycle has arrived (lockstep).
+//
+// Drives are found by name, as a fieldbus node is by address: a block's DRIVE parameter names
+// the arm, its JOINT parameter the axis (1-based). A host program (`jb demo`) may register an arm
+// before the network starts; otherwise SimControl creates it from its MODEL parameter.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/robot/chain.hpp"
+#include "jointblocks/sim/bullet_arm.hpp"
+
+namespace jb::blocks {
+
+/// One robot's joint drives. Reads may return non-finite values (a failed sensor); the blocks
+/// guard against them. Writes take torques already checked finite and within the effort limit.
+class JointDrive {
+ public:
+  virtual ~JointDrive() = default;
+  virtual int dof() const = 0;
+  virtual void read(int joint, double& q, double& qd) const = 0;
+  virtual void write(int joint, double tau) = 0;
+};
+
+/// What the safety checks of the drive blocks counted (reported in the demo's summary).
+struct DriveEvents {
+  std::vector<int> torque_saturations;  ///< per joint: torques clamped to the effort limit
+  std::vector<int> nonfinite_torques;   ///< per joint: torques held because they were not finite
+  std::vector<int> nonfinite_readings;  ///< per joint: readings held because they were not finite
+  std::vector<int> rate_limited;  ///< per joint: desired rates clamped (rate or position limit)
+};
+
+class SimulatedArm final : public JointDrive {
+ public:
+  /// An arm at rest at q0 (empty: all zero).
+  static Result<std::shared_ptr<SimulatedArm>> create(const Chain& chain,
+                                                      std::span<const double> q0,
+                                                      const BulletArmOptions& options = {});
+
+  int dof() const override { return n_; }
+  void read(int joint, double& q, double& qd) const override;
+  void write(int joint, double tau) override;
+
+  const Chain& chain() const { return chain_; }
+  double time_step() const { return arm_->time_step(); }
+  double time() const { return static_cast<double>(steps_) * arm_->time_step(); }
+  long steps() const { return steps_; }
+  /// True when every joint has a torque for this step.
+  bool all_torques_written() const { return written_ == n_; }
+  /// Steps the simulation with the torques written (then clears them) and refreshes the state.
+  void step();
+
+  std::span<const double> q() const { return q_; }
+  std::span<const double> qd() const { return qd_; }
+  /// The torques of the current step (written by SetTorque), once step() has begun.
+  std::span<const double> applied_torques() const { return applied_; }
+  Pose flange_pose() const { return arm_->flange_pose(); }
+
+  /// Called by step() before the physics advances, with the state the controller read and the
+  /// torques it wrote (the demo's recorder); must not throw or allocate.
+  void set_observer(std::function<void(const SimulatedArm&)> observer) {
+    observer_ = std::move(observer);
+  }
+  /// Fault injection for tests: readings of `joint` are NaN for `count` steps from step `from`.
+  void inject_reading_fault(int joint, long from, long count);
+
+  DriveEvents& events() { return events_; }
+  const DriveEvents& events() const { return events_; }
+
+  /// Controller compute time per cycle, as SimControl measured it (seconds).
+  std::vector<double>& cycle_times() { return cycle_times_; }
+  const std::vector<double>& cycle_times() const { return cycle_times_; }
+
+ private:
+  SimulatedArm() = default;
+  Chain chain_;
+  std::unique_ptr<BulletArm> arm_;
+  int n_ = 0;
+  long steps_ = 0;
+  int written_ = 0;
+  std::vector<double> q_, qd_, tau_, applied_;
+  std::vector<char> has_tau_;
+  std::function<void(const SimulatedArm&)> observer_;
+  int fault_joint_ = -1;
+  long fault_from_ = 0;
+  long fault_count_ = 0;
+  DriveEvents events_;
+  std::vector<double> cycle_times_;
+};
+
+/// The process's drives by name. Registration happens before a network runs (set-up, not the
+/// control cycle); lookups at INIT.
+class DriveRegistry {
+ public:
+  static DriveRegistry& instance();
+  void add(const std::string& name, std::shared_ptr<SimulatedArm> arm);
+  std::shared_ptr<SimulatedArm> find(const std::string& name) const;
+  void remove(const std::string& name);
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::pair<std::string, std::shared_ptr<SimulatedArm>>> drives_;
+};
+
+}  // namespace jb::blocks

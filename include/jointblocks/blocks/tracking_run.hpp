@@ -1,0 +1,62 @@
+// One run of the line-tracking task: a robot, a path, a controller generated as an IEC 61499
+// system file and run through the loader, driving the simulated arm in torque mode, with every
+// cycle recorded. What `jb demo` runs and what the integration tests check.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "jointblocks/blocks/controller_system.hpp"
+#include "jointblocks/blocks/joint_drive.hpp"
+
+namespace jb::blocks {
+
+struct TrackingTask {
+  std::string controller_model;  ///< the robot file the controller's parameters come from
+  std::string sim_model;         ///< the robot file the simulator builds (usually a URDF)
+  std::string model_parameter;   ///< SIM_CONTROL.MODEL as written in the file (empty: sim_model)
+  std::vector<double> seed;      ///< where the start configuration's search begins
+  double settle = 0.5;           ///< seconds simulated after the path's end
+  ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
+};
+
+/// Everything recorded, one entry per cycle (per-joint columns are cycle-major: [k * n + i]).
+struct TrackingRecord {
+  int n = 0;
+  std::vector<std::string> joint_names;
+  std::vector<double> t;
+  std::vector<double> q, qd, qd_des, tau, p;
+  std::vector<Vec3> x, x_des;
+  std::vector<double> deviation;  ///< distance of the flange from the path's line, m
+  std::vector<char> damped;       ///< some joint was damped this cycle
+  std::vector<char> saturated;    ///< ErrorVal limited the correction this cycle
+  std::vector<double> cycle_times;
+  DriveEvents events;
+  std::vector<double> q0;
+  double start_error = 0.0;  ///< |flange - first point| at rest at q0, m
+  Vec3 final_position = Vec3::Zero();
+  double final_error = 0.0;  ///< |flange - last point| after the run, m
+  std::vector<JointLimits> limits;
+  std::string system_text;
+};
+
+/// Generates the controller (written to `system_file`), loads it, runs it for the path's
+/// duration plus `settle`, and returns the record. Errors (a bad model, a block that failed to
+/// initialise, a run that stopped early) come back with the block's own message.
+/// `progress` is called every 100 cycles with (cycle, cycles).
+Result<TrackingRecord> run_tracking(const TrackingTask& task,
+                                    const std::filesystem::path& system_file,
+                                    const std::function<void(long, long)>& progress = {});
+
+}  // namespace jb::blocks
+
+namespace jb::blocks {
+
+/// The paper's SCARA task (Sec. V; DESIGN.md "The SCARA"): from (738, 307, 160) mm to
+/// (-338, -728, 160) mm in 1 s with a quintic time law, M = 20, the controller's parameters from
+/// the DH table and the simulator from the URDF. `examples` is the examples/ directory.
+TrackingTask paper_scara_task(const std::filesystem::path& examples);
+
+}  // namespace jb::blocks
