@@ -301,6 +301,10 @@ int run_demo(const DemoArgs& a) {
                                                       r.events.nonfinite_readings.end());
                                 return v;
                               }()))
+                         .raw("rate_limited_cycles", json_array([&] {
+                           std::vector<double> v(r.rate_limited.begin(), r.rate_limited.end());
+                           return v;
+                         }()))
                          .number("correction_saturated_cycles", s.saturated_cycles)
                          .str());
   if (plain) {

@@ -28,7 +28,7 @@ Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
   s->arm_->set_state(s->q_, s->qd_);
   s->arm_->get_state(s->q_, s->qd_);
   for (auto* v : {&s->events_.torque_saturations, &s->events_.nonfinite_torques,
-                  &s->events_.nonfinite_readings, &s->events_.rate_limited}) {
+                  &s->events_.nonfinite_readings}) {
     v->assign(n, 0);
   }
   return s;

@@ -107,6 +107,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   if (!line_d) return line_d.error();
   if (!sat) return sat.error();
   std::vector<const double*> qd_des, damping;
+  std::vector<const bool*> limited;
   std::vector<std::string> status_blocks = {app + "SIM", app + "PLAN", app + "FIRST"};
   for (int i = 0; i < n; ++i) {
     const std::string j = app + "J" + std::to_string(i + 1);
@@ -114,12 +115,17 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     auto b = output_of<double>(**sys, j + ".KIN.BW", "P");
     if (!a) return a.error();
     if (!b) return b.error();
+    auto l = output_of<bool>(**sys, j + ".DYN.RL", "LIMITED");
+    if (!l) return l.error();
     qd_des.push_back(*a);
     damping.push_back(*b);
+    limited.push_back(*l);
     for (const char* part : {".GET", ".PRM", ".SET"}) status_blocks.push_back(j + part);
   }
 
+  if (task.prepare) task.prepare(**arm);
   rec.n = n;
+  rec.rate_limited.assign(static_cast<std::size_t>(n), 0);
   rec.joint_names = sim_chain->joint_names;
   rec.q0 = q0.q;
   rec.start_error = q0.position_error;
@@ -143,6 +149,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
       rec.tau.push_back(a.applied_torques()[k]);
       rec.p.push_back(*damping[k]);
       damped = damped || *damping[k] > 0.0;
+      rec.rate_limited[k] += *limited[k] ? 1 : 0;
     }
     const Vec3 x = a.flange_pose().p;
     rec.x.push_back(x);

@@ -36,7 +36,6 @@ struct DriveEvents {
   std::vector<int> torque_saturations;  ///< per joint: torques clamped to the effort limit
   std::vector<int> nonfinite_torques;   ///< per joint: torques held because they were not finite
   std::vector<int> nonfinite_readings;  ///< per joint: readings held because they were not finite
-  std::vector<int> rate_limited;  ///< per joint: desired rates clamped (rate or position limit)
 };
 
 class SimulatedArm final : public JointDrive {

@@ -20,6 +20,8 @@ struct TrackingTask {
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
+  /// Called with the simulated arm before the run (tests inject sensor faults here).
+  std::function<void(SimulatedArm&)> prepare;
 };
 
 /// Everything recorded, one entry per cycle (per-joint columns are cycle-major: [k * n + i]).
@@ -32,6 +34,7 @@ struct TrackingRecord {
   std::vector<double> deviation;  ///< distance of the flange from the path's line, m
   std::vector<char> damped;       ///< some joint was damped this cycle
   std::vector<char> saturated;    ///< ErrorVal limited the correction this cycle
+  std::vector<int> rate_limited;  ///< per joint: cycles its RATE_LAW clamped the desired rate
   std::vector<double> cycle_times;
   DriveEvents events;
   std::vector<double> q0;

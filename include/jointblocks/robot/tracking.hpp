@@ -6,6 +6,8 @@
 #include "jointblocks/robot/cartesian_path.hpp"
 #include "jointblocks/robot/chain.hpp"
 
+#include <algorithm>
+
 namespace jb {
 
 struct TrackingGains {
@@ -42,17 +44,20 @@ inline double commanded_acceleration(double qd_des, double qd_des_prev, double q
 
 namespace jb {
 
-/// A desired joint rate made safe for the joint: clamped to the rate limit, and to zero where it
-/// would drive the joint further past a position limit it has reached.
+/// A desired joint rate made safe for the joint: clamped to the rate limit, and near a position
+/// limit to the rate that would reach the limit in `horizon` seconds (zero at the limit, and
+/// only outward motion is restricted), so that the joint brakes before it gets there.
 struct LimitedRate {
   double rate = 0.0;
   bool limited = false;
 };
-inline LimitedRate limit_joint_rate(double qd_des, double q, const JointLimits& limits) {
+inline LimitedRate limit_joint_rate(double qd_des, double q, const JointLimits& limits,
+                                    double horizon = 0.02) {
   LimitedRate r{qd_des, false};
-  if (r.rate > limits.velocity) r = {limits.velocity, true};
-  if (r.rate < -limits.velocity) r = {-limits.velocity, true};
-  if ((q >= limits.upper && r.rate > 0.0) || (q <= limits.lower && r.rate < 0.0)) r = {0.0, true};
+  const double up = std::min(limits.velocity, std::max(0.0, limits.upper - q) / horizon);
+  const double down = std::max(-limits.velocity, std::min(0.0, limits.lower - q) / horizon);
+  if (r.rate > up) r = {up, true};
+  if (r.rate < down) r = {down, true};
   return r;
 }
 
