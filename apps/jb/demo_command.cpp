@@ -41,7 +41,7 @@ struct DemoArgs {
   double settle = 0.5;
   std::string mode = "folded";
   std::string law = "quintic";
-  std::string from, to, seed;
+  std::string from, to, seed, tip;
   std::string out = "out/scara";
   bool plots = true;
   bool compare = true;
@@ -73,17 +73,11 @@ Result<TrackingTask> make_task(const DemoArgs& a) {
   } else {
     t.controller_model = a.robot;
     t.sim_model = a.sim_model.empty() ? a.robot : a.sim_model;
-    auto chain = load_robot(t.controller_model);
+    t.tip_link = a.tip;
+    auto chain = load_robot(t.controller_model, {}, a.tip);
     if (!chain) return chain.error();
     if (a.from.empty() || a.to.empty())
       return Error{"--from and --to are required for a robot other than 'scara'"};
-    // The default seed: every joint a little off its limits' middle (away from the straight,
-    // singular pose most arms have at zero).
-    for (const auto& j : chain->joints) {
-      const bool bounded = std::isfinite(j.limits.lower) && std::isfinite(j.limits.upper);
-      t.seed.push_back((bounded ? 0.5 * (j.limits.lower + j.limits.upper) : 0.0) +
-                       (j.is_revolute() ? 0.4 : 0.0));
-    }
     fs::path stem = fs::path(a.robot).stem();
     t.controller.system = t.controller.application = "Line_" + stem.string();
     for (char& c : t.controller.system) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -128,7 +122,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 struct Stats {
-  double max_dev = 0.0, max_dev_undamped = 0.0, rms_dev = 0.0;
+  double max_dev = 0.0, max_dev_undamped = std::nan(""), rms_dev = 0.0;
   std::vector<double> max_rate, max_tau, damped_fraction, max_rate_ratio;
   int saturated_cycles = 0;
 };
@@ -143,7 +137,9 @@ Stats statistics(const TrackingRecord& r) {
   const std::size_t N = r.t.size();
   for (std::size_t k = 0; k < N; ++k) {
     s.max_dev = std::max(s.max_dev, r.deviation[k]);
-    if (!r.damped[k]) s.max_dev_undamped = std::max(s.max_dev_undamped, r.deviation[k]);
+    // NaN until a cycle without damping is seen (a redundant arm may have none).
+    if (!r.damped[k] && !(s.max_dev_undamped >= r.deviation[k]))
+      s.max_dev_undamped = r.deviation[k];
     sum2 += r.deviation[k] * r.deviation[k];
     s.saturated_cycles += r.saturated[k];
     for (std::size_t i = 0; i < n; ++i) {
@@ -302,9 +298,9 @@ int run_demo(const DemoArgs& a) {
                                 return v;
                               }()))
                          .raw("rate_limited_cycles", json_array([&] {
-                           std::vector<double> v(r.rate_limited.begin(), r.rate_limited.end());
-                           return v;
-                         }()))
+                                std::vector<double> v(r.rate_limited.begin(), r.rate_limited.end());
+                                return v;
+                              }()))
                          .number("correction_saturated_cycles", s.saturated_cycles)
                          .str());
   if (plain) {
@@ -319,13 +315,18 @@ int run_demo(const DemoArgs& a) {
     out << j.str() << "\n";
   }
 
-  std::printf("  max path deviation      %.4f mm (undamped part %.4f mm, rms %.4f mm)\n",
-              s.max_dev * 1e3, s.max_dev_undamped * 1e3, s.rms_dev * 1e3);
+  auto undamped = [](double v) {
+    if (std::isnan(v)) return std::string("no cycle without a damped joint");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "undamped part %.4f mm", v * 1e3);
+    return std::string(buf);
+  };
+  std::printf("  max path deviation      %.4f mm (%s, rms %.4f mm)\n", s.max_dev * 1e3,
+              undamped(s.max_dev_undamped).c_str(), s.rms_dev * 1e3);
   if (plain) {
     const Stats s0 = statistics(*plain);
-    std::printf("  with nu = 0             %.4f mm (undamped part %.4f mm): %.1fx larger\n",
-                s0.max_dev * 1e3, s0.max_dev_undamped * 1e3,
-                s0.max_dev / std::max(s.max_dev, 1e-15));
+    std::printf("  with nu = 0             %.4f mm (%s): %.1fx larger\n", s0.max_dev * 1e3,
+                undamped(s0.max_dev_undamped).c_str(), s0.max_dev / std::max(s.max_dev, 1e-15));
   }
   std::printf("  final error             %.4f mm\n", r.final_error * 1e3);
   std::printf("  joint rates (max/limit) ");
@@ -340,7 +341,7 @@ int run_demo(const DemoArgs& a) {
               percentile(r.cycle_times, 0.5) * 1e6, percentile(r.cycle_times, 0.99) * 1e6,
               r.cycle_times.size());
   if (a.plots) {
-    auto chain = load_robot(task->sim_model);
+    auto chain = load_robot(task->sim_model, {}, task->tip_link);
     const std::string err = render_plots(dir, r, plain ? &*plain : nullptr, *chain, *task);
     if (!err.empty()) std::cerr << "jb demo: plots: " << err << "\n";
   }
@@ -385,6 +386,7 @@ void add_demo_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--from", args->from, "start point x,y,z in metres");
   cmd->add_option("--to", args->to, "end point x,y,z in metres");
+  cmd->add_option("--tip", args->tip, "the tip link of a branching URDF tree");
   cmd->add_option("--seed", args->seed,
                   "joint values the search for the start configuration begins at");
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();

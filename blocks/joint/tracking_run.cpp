@@ -1,6 +1,10 @@
 #include "jointblocks/blocks/tracking_run.hpp"
 
+#include <Eigen/SVD>
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <random>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/robot/algorithms.hpp"
@@ -36,14 +40,44 @@ std::string failed_statuses(const rt::System& sys, const std::vector<std::string
   return out;
 }
 
+/// The largest position error of a kinematic rehearsal of the path from q0 (the same DP,
+/// tracking law and rate limits, integrated without dynamics): how well a start suits the path.
+double rehearse(const Chain& chain, std::span<const double> q0, const ControllerSystemOptions& c,
+                double duration) {
+  const auto n = static_cast<std::size_t>(chain.size());
+  std::vector<double> q(q0.begin(), q0.end()), qdot(n);
+  const Mat3 R = forward_kinematics(chain, q).R;
+  std::vector<PathSegment> segments;
+  for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
+    segments.push_back({{R, c.points[s]},
+                        {R, c.points[s + 1]},
+                        c.durations.size() == 1 ? c.durations[0] : c.durations[s],
+                        TimeLaw::Quintic});
+  auto path = CartesianPath::create(segments);
+  if (!path) return std::numeric_limits<double>::infinity();
+  DpWorkspace ws;
+  const double dt = static_cast<double>(c.dt_ns) / 1e9;
+  double worst = 0.0;
+  for (double t = 0.0; t <= duration; t += dt) {
+    dp_backward(chain, q, {c.lambda, c.threshold}, ws);
+    const Waypoint w = path->at(t);
+    worst = std::max(worst, (ws.base_to_tip.p - w.pose.p).norm());
+    const Twist xref = tracking_reference(ws.base_to_tip, w, {c.psi, c.nu, c.max_speed}).xref;
+    dp_forward(chain, ws, xref, c.iterations, IterationMode::Folded, qdot);
+    for (std::size_t i = 0; i < n; ++i)
+      q[i] += dt * limit_joint_rate(qdot[i], q[i], chain.joints[i].limits).rate;
+  }
+  return worst;
+}
+
 }  // namespace
 
 Result<TrackingRecord> run_tracking(const TrackingTask& task,
                                     const std::filesystem::path& system_file,
                                     const std::function<void(long, long)>& progress) {
-  auto controller_chain = load_robot(task.controller_model);
+  auto controller_chain = load_robot(task.controller_model, {}, task.tip_link);
   if (!controller_chain) return controller_chain.error();
-  auto sim_chain = load_robot(task.sim_model);
+  auto sim_chain = load_robot(task.sim_model, {}, task.tip_link);
   if (!sim_chain) return sim_chain.error();
   const int n = sim_chain->size();
   if (controller_chain->size() != n) {
@@ -56,14 +90,50 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
     duration += c.durations.size() == 1 ? c.durations[0] : c.durations.at(s);
 
-  // The start: the first point, in the orientation of the seed, at rest.
-  Pose start = forward_kinematics(*sim_chain, task.seed);
-  start.p = c.points.front();
-  const PoseSolution q0 = solve_pose(*sim_chain, start, task.seed);
+  // The start: the first point, at rest; in the orientation of the seed if it can be, else in
+  // whatever orientation reaches it.
+  auto start_at = [&](std::span<const double> seed) {
+    Pose start = forward_kinematics(*sim_chain, seed);
+    start.p = c.points.front();
+    PoseSolution s = solve_pose(*sim_chain, start, seed);
+    if (!(s.position_error < 1e-6 && s.orientation_error < 1e-6))
+      s = solve_pose(*sim_chain, start, seed, 500, /*position_only=*/true);
+    return s;
+  };
+  PoseSolution q0;
+  if (!task.seed.empty()) {
+    q0 = start_at(task.seed);
+  } else {
+    // No seed: among starts found from spread-out seeds, the one whose kinematic rehearsal of
+    // the path tracks it best (then the one farthest from a singularity).
+    std::mt19937 random(7);
+    double best = -1.0;
+    double best_error = std::numeric_limits<double>::infinity();
+    for (int trial = 0; trial < 32; ++trial) {
+      std::vector<double> seed;
+      for (const auto& j : sim_chain->joints) {
+        const double lo = std::isfinite(j.limits.lower) ? j.limits.lower : -3.14;
+        const double hi = std::isfinite(j.limits.upper) ? j.limits.upper : 3.14;
+        seed.push_back(std::uniform_real_distribution<double>(lo, hi)(random));
+      }
+      PoseSolution s = start_at(seed);
+      if (!(s.position_error < 1e-6)) continue;
+      const double error = rehearse(*sim_chain, s.q, c, duration);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian(*sim_chain, s.q));
+      const double sigma = svd.singularValues().minCoeff();
+      if (error < best_error - 1e-6 || (error < best_error + 1e-6 && sigma > best)) {
+        best = sigma;
+        best_error = std::min(best_error, error);
+        q0 = std::move(s);
+      }
+    }
+    if (best < 0.0) q0.position_error = std::numeric_limits<double>::infinity();
+  }
   if (!(q0.position_error < 1e-6)) {
-    return Error{"the path's first point is out of reach (closest " +
-                 std::to_string(q0.position_error * 1e3) + " mm away from the seed " +
-                 "configuration); choose another start or --seed"};
+    return Error{
+        "the path's first point is out of reach (no configuration places the flange "
+        "there; closest " +
+        std::to_string(q0.position_error * 1e3) + " mm); choose another start or --seed"};
   }
 
   ControllerSystemOptions options = c;

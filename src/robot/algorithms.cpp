@@ -1,5 +1,6 @@
 #include "jointblocks/robot/algorithms.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 
 #include <cassert>
@@ -152,7 +153,7 @@ double potential_energy(const Chain& chain, std::span<const double> q, const Vec
 }
 
 PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const double> seed,
-                        int steps) {
+                        int steps, bool position_only) {
   const auto n = static_cast<std::size_t>(chain.size());
   PoseSolution out;
   out.q.assign(seed.begin(), seed.end());
@@ -164,7 +165,15 @@ PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const 
   options.damping = {0.1, 0.05};  // damped steps cross singular seeds
   for (int k = 0; k < steps; ++k) {
     const Twist e = pose_error(forward_kinematics(chain, out.q), target);
-    dp_solve(chain, out.q, e, options, qdot, ws);
+    if (position_only) {
+      // The position rows alone, by damped least squares (set-up code: dense Eigen is fine).
+      const Eigen::Matrix<double, 3, Eigen::Dynamic> Jp = jacobian(chain, out.q).topRows<3>();
+      const Mat3 JJt = Jp * Jp.transpose() + 1e-4 * Mat3::Identity();
+      const Eigen::VectorXd step = Jp.transpose() * JJt.ldlt().solve(Vec3(e.head<3>()));
+      for (std::size_t i = 0; i < n; ++i) qdot[i] = step(static_cast<Eigen::Index>(i));
+    } else {
+      dp_solve(chain, out.q, e, options, qdot, ws);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const JointLimits& l = chain.joints[i].limits;
       out.q[i] = std::clamp(out.q[i] + qdot[i], l.lower, l.upper);
@@ -172,7 +181,7 @@ PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const 
   }
   const Twist e = pose_error(forward_kinematics(chain, out.q), target);
   out.position_error = e.head<3>().norm();
-  out.orientation_error = e.tail<3>().norm();
+  out.orientation_error = position_only ? 0.0 : e.tail<3>().norm();
   return out;
 }
 

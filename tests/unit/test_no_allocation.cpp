@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "jointblocks/blocks/tracking_run.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
@@ -132,6 +133,22 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   const std::size_t n = res.run_until_idle(200000);
   EXPECT_EQ(n, 200000u);
   EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(NoAllocation, TheWholeControlCycleOfTheScaraNetwork) {
+  // The SCARA application from its XML, against Bullet: every event of every cycle (GetAngle,
+  // the backward phase, ErrorVal, the forward pass, the Newton-Euler recursions, SetTorque,
+  // SimControl's step) runs between two samples of the counter, 1200 cycles apart.
+  long at_200 = -1, at_1400 = -1;
+  auto progress = [&](long k, long) {
+    if (k == 200) at_200 = g_allocations.load();
+    if (k == 1400) at_1400 = g_allocations.load();
+  };
+  const auto file = std::filesystem::temp_directory_path() / "jb_no_allocation_scara.sys";
+  auto r = blocks::run_tracking(blocks::paper_scara_task(JB_EXAMPLES_DIR), file, progress);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_GE(at_200, 0);
+  EXPECT_EQ(at_1400, at_200) << "allocations in 1200 control cycles";
 }
 
 }  // namespace

@@ -252,7 +252,7 @@ TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   // front of it (FRAMES parameters from the URDF).
   TrackingTask task;
   task.controller_model = task.sim_model = JB_SHARED_DIR "/robots/kuka_iiwa/model.urdf";
-  task.seed = {0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0};
+  // No seed: the start is searched for (the configuration whose rehearsal tracks best).
   task.controller.application = task.controller.system = "Iiwa";
   task.controller.points = {Vec3(0.55, -0.3, 0.45), Vec3(0.45, 0.35, 0.6)};
   task.controller.durations = {1.0};
@@ -260,7 +260,9 @@ TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->n, 7);
   EXPECT_NE(r->system_text.find("KIND\" Value=\"'FRAMES'\""), std::string::npos);
-  EXPECT_LT(max_of(r->deviation, &r->damped, false), 0.1e-3);
+  // Its first joint is damped throughout: joints 2-7 already span the task space, which leaves
+  // joint 1's column nothing to add (s_1 = 0). So the whole path is held to 0.1 mm.
+  EXPECT_LT(max_of(r->deviation), 0.1e-3);
   EXPECT_LT(r->final_error, 0.1e-3);
   for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));
 }

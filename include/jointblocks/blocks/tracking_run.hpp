@@ -17,6 +17,7 @@ struct TrackingTask {
   std::string controller_model;  ///< the robot file the controller's parameters come from
   std::string sim_model;         ///< the robot file the simulator builds (usually a URDF)
   std::string model_parameter;   ///< SIM_CONTROL.MODEL as written in the file (empty: sim_model)
+  std::string tip_link;          ///< a URDF tree's tip link (empty: its only leaf)
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...

@@ -86,8 +86,9 @@ struct PoseSolution {
   double position_error = 0.0;
   double orientation_error = 0.0;
 };
+/// `position_only`: the orientation is free (the steps ask for no rotation, as far as they can).
 PoseSolution solve_pose(const Chain& chain, const Pose& target, std::span<const double> seed,
-                        int steps = 500);
+                        int steps = 500, bool position_only = false);
 
 /// Potential energy of the chain in gravity g (tests: tau_gravity = dU/dq).
 double potential_energy(const Chain& chain, std::span<const double> q, const Vec3& gravity);
