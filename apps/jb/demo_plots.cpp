@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 
 #include "jointblocks/robot/algorithms.hpp"
 
@@ -34,12 +35,23 @@ void write_damping_map(const fs::path& file, const Chain& chain, const blocks::T
   const DampingParams damping{task.controller.lambda, task.controller.threshold};
   std::ofstream out(file);
   std::vector<double> row_seed = r.q0;
+  std::mt19937 random(11);
   for (int iy = 0; iy <= cells; ++iy) {
     std::vector<double> seed = row_seed;
     bool first = true;
     for (int ix = 0; ix <= cells; ++ix) {
       target.p = Vec3(x0 + (x1 - x0) * ix / cells, y0 + (y1 - y0) * iy / cells, pts.front().z());
-      const PoseSolution s = solve_pose(chain, target, seed, 80);
+      PoseSolution s = solve_pose(chain, target, seed, 80);
+      // Another branch (the other elbow, a joint limit in the way): retry from spread seeds.
+      for (int retry = 0; retry < 6 && !(s.position_error < 1e-5); ++retry) {
+        std::vector<double> other;
+        for (const auto& j : chain.joints) {
+          const double l = std::isfinite(j.limits.lower) ? j.limits.lower : -3.14;
+          const double u = std::isfinite(j.limits.upper) ? j.limits.upper : 3.14;
+          other.push_back(std::uniform_real_distribution<double>(l, u)(random));
+        }
+        s = solve_pose(chain, target, other, 150);
+      }
       if (s.position_error < 1e-5) {
         seed = s.q;
         if (first) row_seed = s.q;
@@ -111,8 +123,8 @@ std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
   g << "\nunset multiplot\nset yrange [*:*]\n";
   // Fig. 5 b: the damping over the workspace.
   g << "set output 'damping_map.png'\nset datafile separator whitespace\n"
-    << "set title 'Sum of the damping factors p_i over the reachable plane z = " << a.z()
-    << " mm (Fig. 5b; blue: undamped, white: out of reach), with the path'\nset size ratio -1\nset "
+    << "set title 'Damping over the workspace (Fig. 5b): sum of p_i at z = " << a.z()
+    << " mm; blue: none, white: out of reach'\nset size ratio -1\nset "
        "xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
     << "set view map\nset palette defined (0 '#dce9f7', 0.02 '#fff3a0', 0.4 'orange', 1 'red')\n"
     << "set datafile missing 'NaN'\nset cbrange [0:*]\nset cblabel 'sum of p_i'\n"

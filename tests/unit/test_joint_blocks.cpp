@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -12,6 +13,7 @@
 #include "jointblocks/robot/joint_transform.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::blocks {
 namespace {
@@ -475,6 +477,54 @@ TEST(SimControl, MakesTheArmFromItsModel) {
             std::string::npos)
       << bad[0]["STATUS"].as<std::string>();
   DriveRegistry::instance().remove("from_model");
+}
+
+}  // namespace
+}  // namespace jb::blocks
+
+namespace jb::blocks {
+namespace {
+
+TEST(JointBlockTypes, TheTypeFilesInTheRepositoryAreTheBlocksInterfaces) {
+  // blocks/joint/types holds an .fbt per C++ block (what `jb types --export` writes, for the
+  // 4diac IDE): each must still be the block's interface, with the adapters declared.
+  int compared = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(joint_types_dir())) {
+    const std::string name = entry.path().stem().string();
+    if (entry.path().extension() != ".fbt" || !joint_block_registry().contains(name)) continue;
+    rt::TypeLibrary types;
+    auto tf = rt::load_type_file(entry.path(), types);
+    ASSERT_TRUE(tf) << tf.error().message;
+    auto made = joint_block_registry().create(name);
+    ASSERT_TRUE(made);
+    const rt::BlockInterface& ours = (*made)->interface();
+    const rt::BlockInterface& file = tf->interface;
+    // The adapters' own ports (Plug.Port) are not listed in a type file.
+    auto own = [](const auto& ports) {
+      std::vector<std::string> out;
+      for (const auto& p : ports)
+        if (p.name.find('.') == std::string::npos) out.push_back(p.name);
+      return out;
+    };
+    EXPECT_EQ(own(ours.event_inputs), own(file.event_inputs)) << name;
+    EXPECT_EQ(own(ours.event_outputs), own(file.event_outputs)) << name;
+    EXPECT_EQ(own(ours.data_inputs), own(file.data_inputs)) << name;
+    EXPECT_EQ(own(ours.data_outputs), own(file.data_outputs)) << name;
+    for (std::size_t i = 0; i < std::min(ours.data_inputs.size(), file.data_inputs.size()); ++i) {
+      if (ours.data_inputs[i].name.find('.') != std::string::npos) break;
+      EXPECT_EQ(ours.data_inputs[i].type->name(), file.data_inputs[i].type->name()) << name;
+      EXPECT_EQ(ours.data_inputs[i].initial, file.data_inputs[i].initial) << name;
+    }
+    auto adapters = [](const auto& list) {
+      std::vector<std::string> out;
+      for (const auto& a : list) out.push_back(a.name + ":" + a.adapter_type);
+      return out;
+    };
+    EXPECT_EQ(adapters(ours.plugs), adapters(file.plugs)) << name;
+    EXPECT_EQ(adapters(ours.sockets), adapters(file.sockets)) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 13);
 }
 
 }  // namespace
