@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "jointblocks/robot/algorithms.hpp"
@@ -139,6 +140,42 @@ TEST(Cli, HelpForEachSubcommand) {
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
   }
+}
+
+TEST(JbDemo, WritesTheSummaryTheTraceAndTheController) {
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_demo";
+  std::filesystem::remove_all(dir);
+  const CommandResult r = run("demo scara --no-plots --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("torque control: cycle 1500 / 1500"), std::string::npos) << r.out;
+  std::ifstream summary(dir / "summary.json");
+  std::stringstream json;
+  json << summary.rdbuf();
+  for (const char* key :
+       {"max_path_deviation_mm", "max_path_deviation_undamped_mm", "rms_path_deviation_mm",
+        "final_error_mm", "max_joint_rate", "max_torque", "damped_fraction", "cycles",
+        "cycle_time_us", "sim_time_s", "max_path_deviation_nu0_mm"})
+    EXPECT_NE(json.str().find(std::string("\"") + key + "\""), std::string::npos) << key;
+  EXPECT_EQ(numbers_after(json.str(), "max_joint_rate").size(), 4u);
+  std::ifstream trace(dir / "trace.csv");
+  std::string header;
+  std::getline(trace, header);
+  EXPECT_EQ(header.rfind("t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,qd_des1,", 0), 0u) << header;
+  EXPECT_NE(header.find(",tau4,x,y,z,x_des,y_des,z_des,p1,p2,p3,p4"), std::string::npos) << header;
+  int rows = 0;
+  for (std::string line; std::getline(trace, line);) ++rows;
+  EXPECT_EQ(rows, 1500);
+  EXPECT_TRUE(std::filesystem::exists(dir / "controller.sys"));
+}
+
+TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
+  EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
+  const CommandResult r = run("demo no_such_robot.urdf --from 0,0,0 --to 1,0,0 --no-plots");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no_such_robot.urdf"), std::string::npos) << r.out;
+  EXPECT_NE(
+      run("demo " JB_EXAMPLES_DIR "/robots/ur5_dh.csv --no-plots").out.find("--from and --to"),
+      std::string::npos);
 }
 
 }  // namespace
