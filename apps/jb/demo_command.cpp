@@ -184,6 +184,17 @@ void write_trace(const TrackingRecord& r, const fs::path& file) {
   }
 }
 
+/// One number per joint, picked from its limits.
+std::string per_joint(const std::vector<JointLimits>& limits, double JointLimits::*field) {
+  std::vector<double> v;
+  for (const auto& l : limits) v.push_back(l.*field);
+  return json_array(v);
+}
+
+std::string counts(const std::vector<int>& v) {
+  return json_array(std::vector<double>(v.begin(), v.end()));
+}
+
 int run_demo(const DemoArgs& a) {
   auto task = make_task(a);
   if (!task) {
@@ -258,19 +269,9 @@ int run_demo(const DemoArgs& a) {
       .number("rms_path_deviation_mm", s.rms_dev * 1e3)
       .number("final_error_mm", r.final_error * 1e3)
       .raw("max_joint_rate", json_array(s.max_rate))
-      .raw("joint_rate_limit",
-           [&] {
-             std::vector<double> v;
-             for (const auto& l : r.limits) v.push_back(l.velocity);
-             return json_array(v);
-           }())
+      .raw("joint_rate_limit", per_joint(r.limits, &JointLimits::velocity))
       .raw("max_torque", json_array(s.max_tau))
-      .raw("torque_limit",
-           [&] {
-             std::vector<double> v;
-             for (const auto& l : r.limits) v.push_back(l.effort);
-             return json_array(v);
-           }())
+      .raw("torque_limit", per_joint(r.limits, &JointLimits::effort))
       .raw("damped_fraction", json_array(s.damped_fraction))
       .number("cycles", static_cast<double>(r.t.size()))
       .raw("cycle_time_us", JsonObject()
@@ -282,25 +283,10 @@ int run_demo(const DemoArgs& a) {
       .number("control_period_s", static_cast<double>(c.dt_ns) / 1e9)
       .raw("q0", json_array(r.q0))
       .raw("safety", JsonObject()
-                         .raw("torque_saturations", json_array([&] {
-                                std::vector<double> v(r.events.torque_saturations.begin(),
-                                                      r.events.torque_saturations.end());
-                                return v;
-                              }()))
-                         .raw("nonfinite_torques_held", json_array([&] {
-                                std::vector<double> v(r.events.nonfinite_torques.begin(),
-                                                      r.events.nonfinite_torques.end());
-                                return v;
-                              }()))
-                         .raw("nonfinite_readings_held", json_array([&] {
-                                std::vector<double> v(r.events.nonfinite_readings.begin(),
-                                                      r.events.nonfinite_readings.end());
-                                return v;
-                              }()))
-                         .raw("rate_limited_cycles", json_array([&] {
-                                std::vector<double> v(r.rate_limited.begin(), r.rate_limited.end());
-                                return v;
-                              }()))
+                         .raw("torque_saturations", counts(r.events.torque_saturations))
+                         .raw("nonfinite_torques_held", counts(r.events.nonfinite_torques))
+                         .raw("nonfinite_readings_held", counts(r.events.nonfinite_readings))
+                         .raw("rate_limited_cycles", counts(r.rate_limited))
                          .number("correction_saturated_cycles", s.saturated_cycles)
                          .str());
   if (plain) {

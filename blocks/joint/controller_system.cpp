@@ -180,18 +180,17 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   }
   w.fb("LAST", "LAST_LINK", 2100 + 700 * n, 300, {});
 
-  // Initialisation, in a chain: each block only if the one before succeeded (QI <- QO).
-  std::string prev = "SIM";
-  for (int i = 0; i < n; ++i) {
-    const std::string name = "J" + std::to_string(i + 1);
-    w.event(prev + ".INITO", name + ".INIT");
-    w.data(prev + ".QO", name + ".QI");
-    prev = name;
+  std::vector<std::string> joints;
+  for (int i = 0; i < n; ++i) joints.push_back("J" + std::to_string(i + 1));
+  // Initialisation, in a chain: each block only if the one before succeeded (QI <- QO); the
+  // last one's QO lets the simulator start.
+  std::vector<std::string> init = {"SIM"};
+  init.insert(init.end(), joints.begin(), joints.end());
+  init.insert(init.end(), {"PLAN", "FIRST"});
+  for (std::size_t k = 0; k + 1 < init.size(); ++k) {
+    w.event(init[k] + ".INITO", init[k + 1] + ".INIT");
+    w.data(init[k] + ".QO", init[k + 1] + ".QI");
   }
-  w.event(prev + ".INITO", "PLAN.INIT");
-  w.data(prev + ".QO", "PLAN.QI");
-  w.event("PLAN.INITO", "FIRST.INIT");
-  w.data("PLAN.QO", "FIRST.QI");
   w.event("FIRST.INITO", "SIM.START");
   w.data("FIRST.QO", "SIM.GO");
   // The cycle: the simulator's tick starts the backward phase at the tip.
@@ -206,17 +205,15 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   w.data("ERR.XREF", "FIRST.XREF");
   w.event("LAST.RING", "FIRST.RING");
   w.data("LAST.EPS_N", "FIRST.EPS_N");
-  for (int i = 0; i < n; ++i) w.event("J" + std::to_string(i + 1) + ".TORQUE_SET", "SIM.TORQUE");
+  for (const auto& j : joints) w.event(j + ".TORQUE_SET", "SIM.TORQUE");
   // Neighbours only: one kinematics and one dynamics adapter connection per pair.
-  std::string left = "FIRST";
-  for (int i = 0; i < n; ++i) {
-    const std::string name = "J" + std::to_string(i + 1);
-    w.adapter(left + ".Tip", name + ".Base");
-    w.adapter(left + ".DynTip", name + ".DynBase");
-    left = name;
+  std::vector<std::string> chain_order = {"FIRST"};
+  chain_order.insert(chain_order.end(), joints.begin(), joints.end());
+  chain_order.push_back("LAST");
+  for (std::size_t k = 0; k + 1 < chain_order.size(); ++k) {
+    w.adapter(chain_order[k] + ".Tip", chain_order[k + 1] + ".Base");
+    w.adapter(chain_order[k] + ".DynTip", chain_order[k + 1] + ".DynBase");
   }
-  w.adapter(left + ".Tip", "LAST.Base");
-  w.adapter(left + ".DynTip", "LAST.DynBase");
   return w.text(o);
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
 
 #include "jointblocks/robot/chain.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
@@ -13,9 +14,16 @@ namespace jb::blocks {
 
 inline constexpr const char* kJointParamsAdapter = "JOINT_PARAMS";
 
-/// The plug side (Initialize): data outputs with the PARAMS event, ACK back.
-struct JointParamsPlug {
-  JointParamsPlug(rt::BasicBlock& b, const std::string& name)
+/// One side of the adapter as block members: the plug (Initialize) has the data as outputs
+/// with PARAMS and takes ACK; the socket mirrors it. One declaration serves both.
+template <bool kPlug>
+struct JointParamsPort {
+  template <class T>
+  using Data = std::conditional_t<kPlug, rt::Out<T>, rt::In<T>>;
+  using Forward = std::conditional_t<kPlug, rt::EventOut, rt::EventIn>;
+  using Back = std::conditional_t<kPlug, rt::EventIn, rt::EventOut>;
+
+  JointParamsPort(rt::BasicBlock& b, const std::string& name)
       : REVOLUTE{b, name + ".REVOLUTE"},
         BEFORE{b, name + ".BEFORE"},
         AFTER{b, name + ".AFTER"},
@@ -32,7 +40,8 @@ struct JointParamsPlug {
             {&REVOLUTE, &BEFORE, &AFTER, &MASS, &COM, &INERTIA, &Q_MIN, &Q_MAX, &QD_MAX, &TAU_MAX}},
         ACK{b, name + ".ACK"} {}
 
-  void send(const JointModel& j) {
+  /// Plug: publishes the joint model with PARAMS.
+  void send(const JointModel& j) requires kPlug {
     REVOLUTE = j.is_revolute();
     BEFORE = j.before.matrix();
     AFTER = j.after.matrix();
@@ -46,40 +55,8 @@ struct JointParamsPlug {
     PARAMS();
   }
 
-  rt::Out<bool> REVOLUTE;
-  rt::Out<Mat4> BEFORE;
-  rt::Out<Mat4> AFTER;
-  rt::Out<double> MASS;
-  rt::Out<Vec3> COM;
-  rt::Out<Mat3> INERTIA;
-  rt::Out<double> Q_MIN;
-  rt::Out<double> Q_MAX;
-  rt::Out<double> QD_MAX;
-  rt::Out<double> TAU_MAX;
-  rt::EventOut PARAMS;
-  rt::EventIn ACK;
-};
-
-/// The socket side: the joint model arrives with PARAMS; the block answers ACK.
-struct JointParamsSocket {
-  JointParamsSocket(rt::BasicBlock& b, const std::string& name)
-      : REVOLUTE{b, name + ".REVOLUTE"},
-        BEFORE{b, name + ".BEFORE"},
-        AFTER{b, name + ".AFTER"},
-        MASS{b, name + ".MASS"},
-        COM{b, name + ".COM"},
-        INERTIA{b, name + ".INERTIA"},
-        Q_MIN{b, name + ".Q_MIN"},
-        Q_MAX{b, name + ".Q_MAX"},
-        QD_MAX{b, name + ".QD_MAX"},
-        TAU_MAX{b, name + ".TAU_MAX"},
-        PARAMS{
-            b,
-            name + ".PARAMS",
-            {&REVOLUTE, &BEFORE, &AFTER, &MASS, &COM, &INERTIA, &Q_MIN, &Q_MAX, &QD_MAX, &TAU_MAX}},
-        ACK{b, name + ".ACK"} {}
-
-  JointModel model() const {
+  /// Socket: the joint model that arrived with PARAMS.
+  JointModel model() const requires(!kPlug) {
     JointModel j;
     j.type = *REVOLUTE ? JointType::Revolute : JointType::Prismatic;
     j.before = Pose::from_matrix(*BEFORE);
@@ -91,18 +68,21 @@ struct JointParamsSocket {
     return j;
   }
 
-  rt::In<bool> REVOLUTE;
-  rt::In<Mat4> BEFORE;
-  rt::In<Mat4> AFTER;
-  rt::In<double> MASS;
-  rt::In<Vec3> COM;
-  rt::In<Mat3> INERTIA;
-  rt::In<double> Q_MIN;
-  rt::In<double> Q_MAX;
-  rt::In<double> QD_MAX;
-  rt::In<double> TAU_MAX;
-  rt::EventIn PARAMS;
-  rt::EventOut ACK;
+  Data<bool> REVOLUTE;
+  Data<Mat4> BEFORE;
+  Data<Mat4> AFTER;
+  Data<double> MASS;
+  Data<Vec3> COM;
+  Data<Mat3> INERTIA;
+  Data<double> Q_MIN;
+  Data<double> Q_MAX;
+  Data<double> QD_MAX;
+  Data<double> TAU_MAX;
+  Forward PARAMS;
+  Back ACK;
 };
+
+using JointParamsPlug = JointParamsPort<true>;
+using JointParamsSocket = JointParamsPort<false>;
 
 }  // namespace jb::blocks

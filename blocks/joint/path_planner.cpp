@@ -5,43 +5,13 @@
 // flange's orientation at the first REQ. Errors at INIT name the port and the value.
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include "joint_block_registry.hpp"
 #include "jointblocks/robot/cartesian_path.hpp"
+#include "number_list.hpp"
 
 namespace jb::blocks {
 namespace {
-
-Result<std::vector<std::vector<double>>> parse_groups(const std::string& text, const char* port,
-                                                      std::size_t width) {
-  std::vector<std::vector<double>> out;
-  std::stringstream groups(text);
-  std::string group;
-  while (std::getline(groups, group, ';')) {
-    std::stringstream numbers(group);
-    std::vector<double> g;
-    std::string tok;
-    while (numbers >> tok) {
-      for (char& c : tok) c = c == ',' ? ' ' : c;
-      std::stringstream parts(tok);
-      std::string part;
-      while (parts >> part) {
-        char* end = nullptr;
-        const double v = std::strtod(part.c_str(), &end);
-        if (end == part.c_str() || *end != '\0' || !std::isfinite(v))
-          return Error{std::string(port) + ": '" + part + "' is not a finite number"};
-        g.push_back(v);
-      }
-    }
-    if (g.empty()) continue;
-    if (g.size() != width)
-      return Error{std::string(port) + ": '" + group + "' has " + std::to_string(g.size()) +
-                   " numbers, expected " + std::to_string(width)};
-    out.push_back(std::move(g));
-  }
-  return out;
-}
 
 class PathPlanner final : public rt::Basic<PathPlanner> {
  public:
@@ -104,10 +74,10 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
     if (!*QI) return "QI is FALSE";
     if (DT->ns <= 0) return "DT must be positive";
     dt_ = static_cast<double>(DT->ns) / 1e9;
-    auto points = parse_groups(*POINTS, "POINTS", 3);
+    auto points = parse_number_groups(*POINTS, "POINTS", 3);
     if (!points) return points.error().message;
     if (points->size() < 2) return "POINTS needs at least two points (\"x y z; x y z\", metres)";
-    auto durations = parse_groups(*DURATIONS, "DURATIONS", 1);
+    auto durations = parse_number_groups(*DURATIONS, "DURATIONS", 1);
     if (!durations) return durations.error().message;
     const std::size_t n = points->size() - 1;
     if (durations->size() != 1 && durations->size() != n)

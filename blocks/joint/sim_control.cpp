@@ -6,11 +6,11 @@
 // cycle (lockstep), then CYCLE starts the next one, or DONE after CYCLES cycles (0: no end).
 // The controller's compute time of each cycle (CYCLE to the last torque) is recorded in the arm.
 #include <chrono>
-#include <sstream>
 
 #include "joint_block_registry.hpp"
 #include "jointblocks/blocks/joint_drive.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "number_list.hpp"
 
 namespace jb::blocks {
 namespace {
@@ -91,20 +91,10 @@ class SimControl final : public rt::Basic<SimControl> {
       if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
       auto chain = load_robot(*MODEL);
       if (!chain) return "MODEL: " + chain.error().message;
+      auto groups = parse_number_groups(*Q0, "Q0", 0);
+      if (!groups) return groups.error().message;
       std::vector<double> q0;
-      std::stringstream in(*Q0);
-      std::string tok;
-      while (in >> tok) {
-        for (char& c : tok) c = c == ',' ? ' ' : c;
-        std::stringstream parts(tok);
-        std::string part;
-        while (parts >> part) {
-          char* end = nullptr;
-          q0.push_back(std::strtod(part.c_str(), &end));
-          if (end == part.c_str() || *end != '\0' || !std::isfinite(q0.back()))
-            return "Q0: '" + part + "' is not a finite number";
-        }
-      }
+      for (const auto& g : *groups) q0.insert(q0.end(), g.begin(), g.end());
       if (DT->ns <= 0) return "DT must be positive";
       BulletArmOptions options;
       options.time_step = static_cast<double>(DT->ns) / 1e9;

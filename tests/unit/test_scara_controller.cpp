@@ -47,6 +47,18 @@ const TrackingRecord& paper_run(double nu) {
   return runs[nu] = r ? std::move(*r) : TrackingRecord{};
 }
 
+/// The SCARA's DH table with one row's limits changed, written to a temporary file.
+fs::path scara_table_with(const std::string& limits, const std::string& replacement,
+                          const std::string& name) {
+  std::string table = read(JB_EXAMPLES_DIR "/robots/scara_dh.csv");
+  const auto at = table.find(limits);
+  EXPECT_NE(at, std::string::npos) << limits;
+  if (at != std::string::npos) table.replace(at, limits.size(), replacement);
+  const fs::path file = temp_file(name);
+  std::ofstream(file) << table;
+  return file;
+}
+
 double max_of(const std::vector<double>& v, const std::vector<char>* mask = nullptr,
               bool when = false) {
   double m = 0.0;
@@ -163,14 +175,9 @@ TEST(ScaraController, ANanFromASensorIsHeldAndNeverReachesTheDrive) {
 
 TEST(ScaraController, TorquesBeyondTheEffortLimitAreClamped) {
   // The same robot with a weak shoulder drive (25 N m instead of 600).
-  std::string table = read(JB_EXAMPLES_DIR "/robots/scara_dh.csv");
-  const std::string strong = "-2.9,2.9,12.0,600.0";
-  ASSERT_NE(table.find(strong), std::string::npos);
-  table.replace(table.find(strong), strong.size(), "-2.9,2.9,12.0,25.0");
-  const fs::path weak = temp_file("scara_weak.csv");
-  std::ofstream(weak) << table;
   TrackingTask task = paper_scara_task(JB_EXAMPLES_DIR);
-  task.controller_model = weak.string();
+  task.controller_model =
+      scara_table_with("-2.9,2.9,12.0,600.0", "-2.9,2.9,12.0,25.0", "scara_weak.csv").string();
   auto r = run_tracking(task, temp_file("scara_weak.sys"));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_GT(r->events.torque_saturations[0], 0);
@@ -180,14 +187,9 @@ TEST(ScaraController, TorquesBeyondTheEffortLimitAreClamped) {
 
 TEST(ScaraController, AJointAtItsLimitIsHeldThere) {
   // The path needs the elbow at up to 2.39 rad; this one stops at 1.5.
-  std::string table = read(JB_EXAMPLES_DIR "/robots/scara_dh.csv");
-  const std::string elbow = "-2.6,2.6,12.0,150.0";
-  ASSERT_NE(table.find(elbow), std::string::npos);
-  table.replace(table.find(elbow), elbow.size(), "-1.5,1.5,12.0,150.0");
-  const fs::path limited = temp_file("scara_limited.csv");
-  std::ofstream(limited) << table;
   TrackingTask task = paper_scara_task(JB_EXAMPLES_DIR);
-  task.controller_model = limited.string();
+  task.controller_model =
+      scara_table_with("-2.6,2.6,12.0,150.0", "-1.5,1.5,12.0,150.0", "scara_limited.csv").string();
   auto r = run_tracking(task, temp_file("scara_limited.sys"));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_GT(r->rate_limited[1], 0);
