@@ -170,6 +170,66 @@ TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
   EXPECT_EQ(output(built->find("A"), "GOT").as<double>(), 42.0);
 }
 
+std::shared_ptr<AdapterType> ping_adapter() {
+  auto ping = std::make_shared<AdapterType>();
+  ping->name = "PING";
+  ping->interface.event_outputs = {{"REQ", {0}}};
+  ping->interface.data_outputs = {{"VAL", find_builtin_type("LREAL"), ""}};
+  ping->interface.event_inputs = {{"CNF", {0}}};
+  ping->interface.data_inputs = {{"ECHO", find_builtin_type("LREAL"), ""}};
+  return ping;
+}
+
+TEST(Network, CompositesPassTheirPlugsAndSocketsThrough) {
+  // A composite with a socket of its own: outside, a plug connects to it; inside, the socket
+  // reaches an inner block's socket by an adapter connection (WRAP) or port by port (SPLIT).
+  Rig rig;
+  TypeRegistry reg = builtin_registry();
+  reg.add<PingPlug>("PING_PLUG");
+  reg.add<PingSocket>("PING_SOCKET");
+  rig.types.registry = &reg;
+  rig.types.adapters["PING"] = ping_adapter();
+  auto wrap = std::make_shared<CompositeType>();
+  wrap->name = "WRAP";
+  wrap->interface.sockets = {{"S", "PING", false}};
+  wrap->body.blocks = {fb("B", "PING_SOCKET")};
+  wrap->body.connections = {ad("S", "B.S")};
+  rig.types.composites["WRAP"] = wrap;
+  auto split = std::make_shared<CompositeType>();
+  split->name = "SPLIT_WRAP";
+  split->interface.sockets = {{"S", "PING", false}};
+  split->body.blocks = {fb("B", "PING_SOCKET")};
+  split->body.connections = {ev("S.REQ", "B.S.REQ"), da("S.VAL", "B.S.VAL"), ev("B.S.CNF", "S.CNF"),
+                             da("B.S.ECHO", "S.ECHO")};
+  rig.types.composites["SPLIT_WRAP"] = split;
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART"), fb("A", "PING_PLUG"), fb("W", "WRAP"), fb("C", "PING_PLUG"),
+              fb("X", "SPLIT_WRAP")};
+  s.connections = {ev("START.COLD", "A.GO"), ev("START.COLD", "C.GO"), ad("A.P", "W.S"),
+                   ad("C.P", "X.S")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  rig.res.start_manual();
+  rig.res.run_until_idle();
+  EXPECT_EQ(output(built->find("A"), "GOT").as<double>(), 42.0);
+  EXPECT_EQ(output(built->find("C"), "GOT").as<double>(), 42.0);
+}
+
+TEST(Network, ACompositesUnknownAdapterTypeIsNamed) {
+  Rig rig;
+  auto wrap = std::make_shared<CompositeType>();
+  wrap->name = "WRAP";
+  wrap->interface.plugs = {{"P", "NO_SUCH_ADAPTER", true}};
+  rig.types.composites["WRAP"] = wrap;
+  NetworkSpec s;
+  s.blocks = {fb("W", "WRAP")};
+  auto built = rig.build(s);
+  ASSERT_FALSE(built);
+  EXPECT_NE(built.error().message.find("unknown adapter type 'NO_SUCH_ADAPTER' of P"),
+            std::string::npos)
+      << built.error().message;
+}
+
 TEST(Network, ResourcesOnTheirOwnThreads) {
   Device device("dev");
   Resource& r1 = device.add_resource("R1");
