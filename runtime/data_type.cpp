@@ -143,6 +143,167 @@ bool parse_time(std::string_view s, std::int64_t& ns) {
   return true;
 }
 
+template <class T>
+bool parse_int_into(std::string_view s, void* p);
+
+// ---- DATE, TIME_OF_DAY, DATE_AND_TIME --------------------------------------------------------
+
+constexpr std::int64_t kNsPerDay = 86'400'000'000'000;
+
+/// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
+std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const auto yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
+}
+
+void civil_from_days(std::int64_t z, std::int64_t& y, unsigned& m, unsigned& d) {
+  z += 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const auto doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  d = doy - (153 * mp + 2) / 5 + 1;
+  m = mp < 10 ? mp + 3 : mp - 9;
+  y = static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2);
+}
+
+/// Reads an unsigned decimal of at most `max_digits` digits; advances `s`.
+bool read_number(std::string_view& s, unsigned max_digits, std::uint64_t& v) {
+  std::size_t n = 0;
+  v = 0;
+  while (n < s.size() && n < max_digits && s[n] >= '0' && s[n] <= '9') v = v * 10 + (s[n++] - '0');
+  s.remove_prefix(n);
+  return n > 0;
+}
+
+bool read_char(std::string_view& s, char c) {
+  if (s.empty() || s[0] != c) return false;
+  s.remove_prefix(1);
+  return true;
+}
+
+bool parse_date_part(std::string_view& s, std::int64_t& days) {
+  std::uint64_t y = 0, m = 0, d = 0;
+  if (!read_number(s, 4, y) || !read_char(s, '-') || !read_number(s, 2, m) || !read_char(s, '-') ||
+      !read_number(s, 2, d))
+    return false;
+  if (m < 1 || m > 12 || d < 1 || y < 1970) return false;
+  static constexpr unsigned kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  if (d > kDays[m - 1] || (m == 2 && d == 29 && !leap)) return false;
+  days = days_from_civil(static_cast<std::int64_t>(y), static_cast<unsigned>(m),
+                         static_cast<unsigned>(d));
+  return true;
+}
+
+bool parse_time_of_day_part(std::string_view& s, std::int64_t& ns) {
+  std::uint64_t h = 0, mi = 0, sec = 0;
+  if (!read_number(s, 2, h) || !read_char(s, ':') || !read_number(s, 2, mi) || !read_char(s, ':') ||
+      !read_number(s, 2, sec))
+    return false;
+  if (h > 23 || mi > 59 || sec > 59) return false;
+  std::int64_t frac = 0;
+  if (read_char(s, '.')) {
+    std::int64_t scale = 100'000'000;
+    std::size_t n = 0;
+    while (!s.empty() && s[0] >= '0' && s[0] <= '9') {
+      if (n++ < 9) {
+        frac += (s[0] - '0') * scale;
+        scale /= 10;
+      }
+      s.remove_prefix(1);
+    }
+    if (n == 0) return false;
+  }
+  ns = ((static_cast<std::int64_t>(h) * 60 + static_cast<std::int64_t>(mi)) * 60 +
+        static_cast<std::int64_t>(sec)) *
+           1'000'000'000 +
+       frac;
+  return true;
+}
+
+bool parse_calendar(DataType::Calendar c, std::string_view s, void* p) {
+  using C = DataType::Calendar;
+  // The type prefix (D#, DATE#, LD#, LDATE#, TOD#, ..., DT#, DATE_AND_TIME#, LDT#), if any.
+  if (const auto hash = s.find('#'); hash != std::string_view::npos) {
+    const std::string prefix = upper(s.substr(0, hash));
+    static const std::pair<const char*, C> kPrefixes[] = {
+        {"D", C::Date},          {"DATE", C::Date},
+        {"LD", C::Date},         {"LDATE", C::Date},
+        {"TOD", C::TimeOfDay},   {"TIME_OF_DAY", C::TimeOfDay},
+        {"LTOD", C::TimeOfDay},  {"LTIME_OF_DAY", C::TimeOfDay},
+        {"DT", C::DateAndTime},  {"DATE_AND_TIME", C::DateAndTime},
+        {"LDT", C::DateAndTime}, {"LDATE_AND_TIME", C::DateAndTime}};
+    bool known = false;
+    for (const auto& [name, kind] : kPrefixes) known = known || (prefix == name && kind == c);
+    if (!known) return false;
+    s.remove_prefix(hash + 1);
+  }
+  // A bare integer: the nanoseconds themselves (what FORTE boot files may carry).
+  if (!s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos)
+    return parse_int_into<std::uint64_t>(s, p);
+  std::int64_t days = 0, ns = 0;
+  switch (c) {
+    case C::Date:
+      if (!parse_date_part(s, days)) return false;
+      break;
+    case C::TimeOfDay:
+      if (!parse_time_of_day_part(s, ns)) return false;
+      break;
+    case C::DateAndTime:
+      if (!parse_date_part(s, days) || !read_char(s, '-') || !parse_time_of_day_part(s, ns))
+        return false;
+      break;
+    case C::None:
+      return false;
+  }
+  if (!s.empty()) return false;
+  *static_cast<std::uint64_t*>(p) = static_cast<std::uint64_t>(days * kNsPerDay + ns);
+  return true;
+}
+
+std::string format_calendar(DataType::Calendar c, const void* p) {
+  using C = DataType::Calendar;
+  const auto v = static_cast<std::int64_t>(*static_cast<const std::uint64_t*>(p));
+  const std::int64_t days = v / kNsPerDay;
+  const std::int64_t ns = v % kNsPerDay;
+  char buf[64];
+  std::string date;
+  if (c != C::TimeOfDay) {
+    std::int64_t y = 0;
+    unsigned m = 0, d = 0;
+    civil_from_days(days, y, m, d);
+    std::snprintf(buf, sizeof buf, "%04lld-%02u-%02u", static_cast<long long>(y), m, d);
+    date = buf;
+  }
+  std::string tod;
+  if (c != C::Date) {
+    const std::int64_t sec = ns / 1'000'000'000;
+    std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", static_cast<long long>(sec / 3600),
+                  static_cast<long long>(sec / 60 % 60), static_cast<long long>(sec % 60));
+    tod = buf;
+    if (const std::int64_t frac = ns % 1'000'000'000; frac != 0) {
+      std::snprintf(buf, sizeof buf, ".%09lld", static_cast<long long>(frac));
+      std::string f = buf;
+      while (f.back() == '0') f.pop_back();
+      tod += f;
+    }
+  }
+  switch (c) {
+    case C::Date:
+      return "D#" + date;
+    case C::TimeOfDay:
+      return "TOD#" + tod;
+    default:
+      return "DT#" + date + "-" + tod;
+  }
+}
+
 std::string format_time(std::int64_t ns) {
   std::string out = "T#";
   if (ns < 0) {
@@ -321,11 +482,18 @@ struct TypeTable {
     const DataType* lreal = add("LREAL", TypeKind::Lreal, 8, 8, true);
     add("TIME", TypeKind::Time, 8, 8, true);
     // Dates and times of day: nanoseconds since 1970-01-01 (DATE_AND_TIME), since midnight
-    // (TIME_OF_DAY), or the midnight of the day (DATE), as FORTE keeps them; parsed and printed
-    // as integers for now (no D#/TOD#/DT# literals yet).
-    for (const char* dt :
-         {"DATE", "TIME_OF_DAY", "TOD", "DATE_AND_TIME", "DT", "LDATE", "LTOD", "LDT"}) {
-      add(dt, TypeKind::Ulint, 8, 8, true);
+    // (TIME_OF_DAY), or the midnight of the day (DATE), as FORTE keeps them.
+    using C = DataType::Calendar;
+    for (const auto& [dt, c] :
+         std::initializer_list<std::pair<const char*, C>>{{"DATE", C::Date},
+                                                          {"LDATE", C::Date},
+                                                          {"TIME_OF_DAY", C::TimeOfDay},
+                                                          {"TOD", C::TimeOfDay},
+                                                          {"LTOD", C::TimeOfDay},
+                                                          {"DATE_AND_TIME", C::DateAndTime},
+                                                          {"DT", C::DateAndTime},
+                                                          {"LDT", C::DateAndTime}}) {
+      add(DataType::make_calendar(dt, c));
     }
     add("LTIME", TypeKind::Time, 8, 8, true);
     add("CHAR", TypeKind::Usint, 1, 1, true);
@@ -382,6 +550,12 @@ std::unique_ptr<DataType> DataType::make_struct(std::string name, std::vector<Fi
   const std::size_t size = (offset + align - 1) / align * align;
   auto t = std::make_unique<DataType>(std::move(name), TypeKind::Struct, size, align, trivial);
   t->fields_ = std::move(fields);
+  return t;
+}
+
+std::unique_ptr<DataType> DataType::make_calendar(std::string name, Calendar calendar) {
+  auto t = std::make_unique<DataType>(std::move(name), TypeKind::Ulint, 8, 8, true);
+  t->calendar_ = calendar;
   return t;
 }
 
@@ -511,6 +685,7 @@ std::string DataType::format(const void* p) const {
     case TypeKind::Udint:
       return int_to_string<std::uint32_t>(p);
     case TypeKind::Ulint:
+      if (calendar_ != Calendar::None) return format_calendar(calendar_, p);
       return int_to_string<std::uint64_t>(p);
     case TypeKind::Byte:
       std::snprintf(buf, sizeof buf, "16#%X", static_cast<const Byte*>(p)->bits);
@@ -591,6 +766,7 @@ std::string DataType::parse(std::string_view literal, void* p) const {
     case TypeKind::Udint:
       return parse_int_into<std::uint32_t>(s, p) ? "" : bad;
     case TypeKind::Ulint:
+      if (calendar_ != Calendar::None) return parse_calendar(calendar_, s, p) ? "" : bad;
       return parse_int_into<std::uint64_t>(s, p) ? "" : bad;
     case TypeKind::Byte:
       return parse_int_into<std::uint8_t>(s, p) ? "" : bad;

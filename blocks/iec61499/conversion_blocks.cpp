@@ -20,6 +20,19 @@ class Identity final : public Basic<Identity<T>> {
   }
 };
 
+/// WSTRING is held in a std::string (UTF-8) like STRING, so its ports name their IEC type.
+class WstringIdentity final : public Basic<WstringIdentity> {
+ public:
+  In<std::string> IN{*this, "IN", *find_builtin_type("WSTRING"), ""};
+  EventIn REQ{*this, "REQ", {&IN}};
+  Out<std::string> OUT{*this, "OUT", *find_builtin_type("WSTRING"), ""};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  void on(const EventIn&) override {
+    OUT = *IN;
+    CNF();
+  }
+};
+
 template <class T>
 void add(TypeRegistry& r, const char* iec) {
   r.add<Identity<T>>(std::string(iec) + "2" + iec, std::string("OUT := IN (") + iec + ")");
@@ -45,6 +58,7 @@ void register_conversion_blocks(TypeRegistry& r) {
   add<double>(r, "LREAL");
   add<Time>(r, "TIME");
   add<std::string>(r, "STRING");
+  r.add<WstringIdentity>("WSTRING2WSTRING", "OUT := IN (WSTRING)");
 }
 
 }  // namespace jb::rt

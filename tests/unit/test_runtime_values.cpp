@@ -50,6 +50,43 @@ TEST(Literals, Time) {
   EXPECT_EQ(Value::of(Time{1'500'000'000}).to_string(), "T#1s500ms");
 }
 
+TEST(Literals, DatesAndTimesOfDay) {
+  auto ns = [](const char* type, const char* literal) {
+    const DataType* t = find_builtin_type(type);
+    std::uint64_t v = 0;
+    const std::string err = t->parse(literal, &v);
+    EXPECT_EQ(err, "") << type << " " << literal;
+    return v;
+  };
+  constexpr std::uint64_t kDay = 86'400'000'000'000ULL;
+  EXPECT_EQ(ns("DATE", "D#1970-01-02"), kDay);
+  // 2024-02-29 is day 19782 of the epoch (a leap day).
+  EXPECT_EQ(ns("DATE", "DATE#2024-02-29"), 19782 * kDay);
+  EXPECT_EQ(ns("LDATE", "LD#2024-02-29"), 19782 * kDay);
+  EXPECT_EQ(ns("TIME_OF_DAY", "TOD#12:30:15.25"),
+            ((12ULL * 60 + 30) * 60 + 15) * 1'000'000'000 + 250'000'000);
+  EXPECT_EQ(ns("TOD", "TIME_OF_DAY#00:00:00"), 0u);
+  EXPECT_EQ(ns("DT", "DT#2024-02-29-12:30:15.25"),
+            19782 * kDay + ((12ULL * 60 + 30) * 60 + 15) * 1'000'000'000 + 250'000'000);
+  EXPECT_EQ(ns("DATE_AND_TIME", "1000"), 1000u);  // nanoseconds, as boot files may carry them
+  for (const char* type : {"DATE", "TOD", "DT"}) {
+    const DataType* t = find_builtin_type(type);
+    Value v(*t);
+    const char* literal = std::string(type) == "DATE"  ? "D#1999-12-31"
+                          : std::string(type) == "TOD" ? "TOD#23:59:59.000000001"
+                                                       : "DT#2038-01-19-03:14:08.5";
+    ASSERT_EQ(t->parse(literal, v.data()), "");
+    EXPECT_EQ(t->format(v.data()), literal);  // and back
+  }
+  std::uint64_t v = 0;
+  for (const char* bad : {"D#2023-02-29", "D#2024-13-01", "TOD#24:00:00", "TOD#12:60:00",
+                          "DT#2024-01-01", "D#2024-01-01x", "TOD#1:2"}) {
+    const char* type = bad[0] == 'D' && bad[1] == '#' ? "DATE" : bad[1] == 'O' ? "TOD" : "DT";
+    EXPECT_NE(find_builtin_type(type)->parse(bad, &v), "") << bad;
+  }
+  EXPECT_NE(find_builtin_type("DATE")->parse("TOD#12:00:00", &v), "");  // the wrong type's prefix
+}
+
 TEST(Literals, ArraysAndRobotTypes) {
   const Value v = parse("VEC6", "[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]");
   EXPECT_EQ(v.as<Vec6>()(5), 6.0);

@@ -112,6 +112,12 @@ class DataType {
   static std::unique_ptr<DataType> make_array(std::string name, const DataType* element, int lower,
                                               int length);
   static std::unique_ptr<DataType> make_struct(std::string name, std::vector<Field> fields);
+  /// DATE, TIME_OF_DAY and DATE_AND_TIME (and their L- forms): nanoseconds in a ULINT, since
+  /// 1970-01-01 (DATE: its midnight) or since midnight (TIME_OF_DAY), written as IEC literals
+  /// D#2024-01-31, TOD#12:30:15.25, DT#2024-01-31-12:30:15.25.
+  enum class Calendar : std::uint8_t { None, Date, TimeOfDay, DateAndTime };
+  static std::unique_ptr<DataType> make_calendar(std::string name, Calendar calendar);
+  Calendar calendar() const { return calendar_; }
   /// A type a file names but nothing defines (no .dtp): its interface still loads; giving such a
   /// port a value or a connection is an error.
   static std::unique_ptr<DataType> make_unresolved(std::string name);
@@ -130,6 +136,7 @@ class DataType {
   int length_ = 0;
   std::vector<Field> fields_;
   bool unresolved_ = false;
+  Calendar calendar_ = Calendar::None;
 };
 
 /// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
