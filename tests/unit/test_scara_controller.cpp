@@ -167,6 +167,9 @@ TEST(ScaraController, ANanFromASensorIsHeldAndNeverReachesTheDrive) {
   auto r = run_tracking(task, temp_file("scara_nan.sys"));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->events.nonfinite_readings[1], 5);
+  // Not even SET_TORQUE's input saw a NaN (it counts every one it replaces), so none reached
+  // the drive either.
+  for (int held : r->events.nonfinite_torques) EXPECT_EQ(held, 0);
   for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));
   for (const Vec3& x : r->x) ASSERT_TRUE(x.allFinite());
   // Five cycles with the elbow's reading frozen disturb the path, briefly.
