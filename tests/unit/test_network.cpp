@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/event_queue.hpp"
 #include "jointblocks/runtime/network.hpp"
 
 namespace jb::rt {
@@ -228,6 +229,38 @@ TEST(Network, ACompositesUnknownAdapterTypeIsNamed) {
   EXPECT_NE(built.error().message.find("unknown adapter type 'NO_SUCH_ADAPTER' of P"),
             std::string::npos)
       << built.error().message;
+}
+
+TEST(EventQueue, IsFirstInFirstOutThroughItsFrontSlotAndItsGrowth) {
+  std::vector<std::unique_ptr<Block>> blocks;
+  for (int i = 0; i < 8; ++i)
+    blocks.push_back(std::move(builtin_registry().create("E_MERGE")).value());
+  auto target = [&](int i) { return EventTarget{blocks[static_cast<std::size_t>(i)].get(), 0}; };
+  EventQueue q(4);
+  EXPECT_TRUE(q.empty());
+  for (int i = 0; i < 7; ++i) q.push(target(i));  // the front slot, 4 in the ring, then it grows
+  EXPECT_EQ(q.size(), 7u);
+  EXPECT_EQ(q.growths(), 1u);
+  for (int i = 0; i < 7; ++i) {
+    ASSERT_FALSE(q.empty());
+    EXPECT_EQ(q.pop_front().block, blocks[static_cast<std::size_t>(i)].get()) << i;
+  }
+  EXPECT_TRUE(q.empty());
+  // Interleaved: an event pushed while older ones wait goes behind them.
+  q.push(target(0));
+  q.push(target(1));
+  EXPECT_EQ(q.pop_front().block, blocks[0].get());
+  q.push(target(2));  // the front slot is free but the ring is not: into the ring
+  EXPECT_EQ(q.pop_front().block, blocks[1].get());
+  q.push(target(3));
+  EXPECT_EQ(q.pop_front().block, blocks[2].get());
+  EXPECT_EQ(q.pop_front().block, blocks[3].get());
+  EXPECT_TRUE(q.empty());
+  EventTarget t;
+  EXPECT_FALSE(q.pop(t));
+  q.push(target(4));
+  q.clear();
+  EXPECT_TRUE(q.empty());
 }
 
 TEST(Network, ResourcesOnTheirOwnThreads) {

@@ -13,26 +13,42 @@ class EventQueue {
   explicit EventQueue(std::size_t capacity = 1 << 16)
       : slots_(round_up(capacity)), mask_(slots_.size() - 1), capacity_(slots_.size()) {}
 
-  bool empty() const { return head_ == tail_; }
-  std::size_t size() const { return tail_ - head_; }
+  bool empty() const { return front_.block == nullptr && head_ == tail_; }
+  std::size_t size() const { return (front_.block != nullptr ? 1 : 0) + tail_ - head_; }
   std::size_t capacity() const { return slots_.size(); }
   /// How often the queue had to grow: a network that floods its resource. It never drops.
   std::size_t growths() const { return growths_; }
 
+  // An event pushed into an empty queue waits in `front_`, not in the ring: a chain of events
+  // (one emitted per event dispatched, the common case) never touches the ring. `front_` is
+  // filled only when everything else is empty, so it is always the oldest entry: FIFO holds.
   void push(const EventTarget& t) {
+    if (front_.block == nullptr && head_ == tail_) {
+      front_ = t;
+      return;
+    }
     if (tail_ - head_ == capacity_) grow();
     slots_[tail_ & mask_] = t;
     ++tail_;
   }
   bool pop(EventTarget& t) {
-    if (head_ == tail_) return false;
-    t = slots_[head_ & mask_];
-    ++head_;
+    if (empty()) return false;
+    t = pop_front();
     return true;
   }
   /// The oldest entry; the queue must not be empty.
-  EventTarget pop_front() { return slots_[head_++ & mask_]; }
-  void clear() { head_ = tail_ = 0; }
+  EventTarget pop_front() {
+    if (front_.block != nullptr) {
+      const EventTarget t = front_;
+      front_.block = nullptr;
+      return t;
+    }
+    return slots_[head_++ & mask_];
+  }
+  void clear() {
+    front_.block = nullptr;
+    head_ = tail_ = 0;
+  }
 
  private:
   static std::size_t round_up(std::size_t n) {
@@ -44,8 +60,9 @@ class EventQueue {
   [[gnu::noinline, gnu::cold]] void grow() {
     // Outside the steady state: a queue that overflows doubles rather than drops (FORTE drops).
     std::vector<EventTarget> bigger(slots_.size() * 2);
-    for (std::size_t i = 0; i < size(); ++i) bigger[i] = slots_[(head_ + i) & mask_];
-    tail_ = size();
+    const std::size_t in_ring = tail_ - head_;  // front_ stays where it is
+    for (std::size_t i = 0; i < in_ring; ++i) bigger[i] = slots_[(head_ + i) & mask_];
+    tail_ = in_ring;
     head_ = 0;
     slots_.swap(bigger);
     mask_ = slots_.size() - 1;
@@ -53,6 +70,7 @@ class EventQueue {
     ++growths_;
   }
 
+  EventTarget front_;
   std::vector<EventTarget> slots_;
   std::size_t mask_;
   std::size_t capacity_;
