@@ -148,29 +148,6 @@ class PingSocket final : public BasicBlock {
   }
 };
 
-TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
-  Rig rig;
-  TypeRegistry reg = builtin_registry();
-  reg.add<PingPlug>("PING_PLUG");
-  reg.add<PingSocket>("PING_SOCKET");
-  rig.types.registry = &reg;
-  auto ping = std::make_shared<AdapterType>();
-  ping->name = "PING";
-  ping->interface.event_outputs = {{"REQ", {0}}};
-  ping->interface.data_outputs = {{"VAL", find_builtin_type("LREAL"), ""}};
-  ping->interface.event_inputs = {{"CNF", {0}}};
-  ping->interface.data_inputs = {{"ECHO", find_builtin_type("LREAL"), ""}};
-  rig.types.adapters["PING"] = ping;
-  NetworkSpec s;
-  s.blocks = {fb("START", "E_RESTART"), fb("A", "PING_PLUG"), fb("B", "PING_SOCKET")};
-  s.connections = {ev("START.COLD", "A.GO"), ad("A.P", "B.S")};
-  auto built = rig.build(s);
-  ASSERT_TRUE(built) << built.error().message;
-  rig.res.start_manual();
-  rig.res.run_until_idle();
-  EXPECT_EQ(output(built->find("A"), "GOT").as<double>(), 42.0);
-}
-
 std::shared_ptr<AdapterType> ping_adapter() {
   auto ping = std::make_shared<AdapterType>();
   ping->name = "PING";
@@ -179,6 +156,23 @@ std::shared_ptr<AdapterType> ping_adapter() {
   ping->interface.event_inputs = {{"CNF", {0}}};
   ping->interface.data_inputs = {{"ECHO", find_builtin_type("LREAL"), ""}};
   return ping;
+}
+
+TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
+  Rig rig;
+  TypeRegistry reg = builtin_registry();
+  reg.add<PingPlug>("PING_PLUG");
+  reg.add<PingSocket>("PING_SOCKET");
+  rig.types.registry = &reg;
+  rig.types.adapters["PING"] = ping_adapter();
+  NetworkSpec s;
+  s.blocks = {fb("START", "E_RESTART"), fb("A", "PING_PLUG"), fb("B", "PING_SOCKET")};
+  s.connections = {ev("START.COLD", "A.GO"), ad("A.P", "B.S")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  rig.res.start_manual();
+  rig.res.run_until_idle();
+  EXPECT_EQ(output(built->find("A"), "GOT").as<double>(), 42.0);
 }
 
 TEST(Network, CompositesPassTheirPlugsAndSocketsThrough) {
