@@ -192,7 +192,8 @@ bool parse_date_part(std::string_view& s, std::int64_t& days) {
   if (!read_number(s, 4, y) || !read_char(s, '-') || !read_number(s, 2, m) || !read_char(s, '-') ||
       !read_number(s, 2, d))
     return false;
-  if (m < 1 || m > 12 || d < 1 || y < 1970) return false;
+  // Nanoseconds since 1970 in 64 bits reach 2262-04-11: later dates do not fit.
+  if (m < 1 || m > 12 || d < 1 || y < 1970 || y > 2261) return false;
   static constexpr unsigned kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
   if (d > kDays[m - 1] || (m == 2 && d == 29 && !leap)) return false;
@@ -269,9 +270,9 @@ bool parse_calendar(DataType::Calendar c, std::string_view s, void* p) {
 
 std::string format_calendar(DataType::Calendar c, const void* p) {
   using C = DataType::Calendar;
-  const auto v = static_cast<std::int64_t>(*static_cast<const std::uint64_t*>(p));
-  const std::int64_t days = v / kNsPerDay;
-  const std::int64_t ns = v % kNsPerDay;
+  const std::uint64_t v = *static_cast<const std::uint64_t*>(p);
+  const auto days = static_cast<std::int64_t>(v / static_cast<std::uint64_t>(kNsPerDay));
+  const auto ns = static_cast<std::int64_t>(v % static_cast<std::uint64_t>(kNsPerDay));
   char buf[64];
   std::string date;
   if (c != C::TimeOfDay) {

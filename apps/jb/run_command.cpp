@@ -238,6 +238,8 @@ int export_types(const RunArgs& a) {
   }
   // The joint modules' adapter and composite types, as they are in the repository.
   for (const auto& entry : fs::directory_iterator(jb::blocks::joint_types_dir())) {
+    // The C++ blocks' own files were just written from their interfaces; copy the rest.
+    if (registry.contains(entry.path().stem().string())) continue;
     fs::copy_file(entry.path(), fs::path(a.export_dir) / entry.path().filename(),
                   fs::copy_options::overwrite_existing, ec);
     if (ec) {

@@ -65,7 +65,13 @@ class Writer {
   std::string text(const ControllerSystemOptions& o) const {
     std::ostringstream x;
     x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    if (!o.comment.empty()) x << "<!-- " << o.comment << " -->\n";
+    if (!o.comment.empty()) {
+      // XML forbids "--" inside a comment (strict parsers, the 4diac IDE's among them, refuse it).
+      std::string text = o.comment;
+      for (auto at = text.find("--"); at != std::string::npos; at = text.find("--", at))
+        text.replace(at, 2, "- -");
+      x << "<!-- " << text << " -->\n";
+    }
     x << "<System Name=\"" << o.system << "\">\n";
     x << "  <Application Name=\"" << o.application << "\">\n    <SubAppNetwork>\n";
     x << blocks_.str();

@@ -19,7 +19,7 @@ struct DriveBinding {
   std::shared_ptr<SimulatedArm> arm;
   int joint = -1;
   std::string bind(const std::string& drive, unsigned joint_number) {
-    arm = DriveRegistry::instance().find(drive);
+    arm = DriveRegistry::instance().find(drive);  // (a failed INIT leaves no binding behind)
     if (!arm) return "no drive named '" + drive + "' (is SIM_CONTROL initialised first?)";
     if (joint_number < 1 || static_cast<int>(joint_number) > arm->dof()) {
       const std::string n = std::to_string(arm->dof());
@@ -49,6 +49,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
+      drive_.arm.reset();
       const std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
       QO = err.empty();
       STATUS = err.empty() ? "OK" : name() + ": " + err;
@@ -107,6 +108,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
+      drive_.arm.reset();
       std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
       if (err.empty() && !(*TAU_MAX > 0.0)) {
         err = "TAU_MAX must be positive";

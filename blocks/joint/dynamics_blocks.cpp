@@ -1,11 +1,14 @@
 // The two blocks of a joint's Dynamics composite (Section III of the paper, DESIGN.md step 5):
-//   RATE_LAW  the computed-torque law: the desired rate from Kinematics, made safe for the joint
+//   RATE_LAW  (INIT checks DT and KD: QO, STATUS) the computed-torque law: the desired rate from
+//   Kinematics, made safe for the joint
 //             (rate and position limits), and the acceleration to command,
 //             qdd = (qd_des - qd_des_prev) / DT + KD (qd_des - qd);
 //   RNE_STEP  the joint's recursive Newton-Euler steps: FWD takes the motion of F_(i-1) and sends
 //             that of F_i; BWD takes the wrench of link i+1 and sends its own with the torque.
+#include <cmath>
 #include "joint_block_registry.hpp"
 #include "joint_params_port.hpp"
+
 #include "jointblocks/robot/dynamics_steps.hpp"
 #include "jointblocks/robot/tracking.hpp"
 
@@ -31,13 +34,22 @@ class RateLaw final : public rt::Basic<RateLaw> {
   rt::Out<double> QD_CMD{*this, "QD_CMD"};
   rt::Out<double> QDD{*this, "QDD"};
   rt::Out<bool> LIMITED{*this, "LIMITED"};
-  rt::EventOut INITO{*this, "INITO"};
+  rt::Out<bool> QO{*this, "QO"};
+  rt::Out<std::string> STATUS{*this, "STATUS"};
+  rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
   rt::EventOut CNF{*this, "CNF", {&QD_CMD, &QDD, &LIMITED}};
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
       limits_ = {*Q_MIN, *Q_MAX, *QD_MAX, 0.0};
       previous_ = 0.0;
+      std::string err;
+      if (DT->ns <= 0)
+        err = "DT must be positive";
+      else if (!(std::isfinite(*KD) && *KD >= 0.0))
+        err = "KD must be finite and not negative";
+      QO = err.empty();
+      STATUS = err.empty() ? "OK" : name() + ": " + err;
       INITO();
       return;
     }

@@ -52,7 +52,17 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
       }
       // The first request fixes the orientation to hold (set-up, once).
       for (auto& s : segments_) s.from.R = s.to.R = Pose::from_matrix(*POSE).R;
-      path_ = CartesianPath::create(segments_).value();
+      auto path = CartesianPath::create(segments_);
+      if (!path) {  // the flange's orientation is not a rotation: hold where it is
+        segments_.clear();
+        STATUS = name() + ": " + path.error().message;
+        XD = *POSE;
+        XD_DOT = Twist::Zero();
+        FINISHED = true;
+        CNF();
+        return;
+      }
+      path_ = std::move(path).value();
       cycle_ = 0;
     }
     const double t = static_cast<double>(cycle_) * dt_;

@@ -86,6 +86,7 @@ class SimControl final : public rt::Basic<SimControl> {
   std::string bind() {
     running_ = false;
     k_ = 0;
+    release();  // an arm this block made at an earlier INIT is not reused
     arm_ = DriveRegistry::instance().find(*DRIVE);
     if (!arm_) {
       if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
@@ -96,6 +97,7 @@ class SimControl final : public rt::Basic<SimControl> {
       std::vector<double> q0;
       for (const auto& g : *groups) q0.insert(q0.end(), g.begin(), g.end());
       if (DT->ns <= 0) return "DT must be positive";
+      if (!GRAVITY->allFinite()) return "GRAVITY is not finite";
       BulletArmOptions options;
       options.time_step = static_cast<double>(DT->ns) / 1e9;
       options.gravity = *GRAVITY;
@@ -103,13 +105,26 @@ class SimControl final : public rt::Basic<SimControl> {
       if (!arm) return "Q0: " + arm.error().message;
       arm_ = *arm;
       DriveRegistry::instance().add(*DRIVE, arm_);
+      created_ = *DRIVE;
     }
     arm_->cycle_times().clear();
     arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
     return {};
   }
 
+  /// Unregisters the arm this block made (the registry must not outlive the network with it).
+  void release() {
+    if (!created_.empty()) DriveRegistry::instance().remove(created_);
+    created_.clear();
+    arm_.reset();
+  }
+
+ public:
+  ~SimControl() override { release(); }
+
+ private:
   std::shared_ptr<SimulatedArm> arm_;
+  std::string created_;  ///< the name of the arm this block registered, if it made one
   bool running_ = false;
   std::uint32_t k_ = 0;
   std::chrono::steady_clock::time_point t0_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <tuple>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/joint_drive.hpp"
@@ -225,6 +226,20 @@ TEST(RateLaw, AppliesTheLimitsAndTheLaw) {
   h->set("Q", "1.0");  // at the upper limit: no further
   auto c = h->fire("REQ");
   EXPECT_EQ(c[0]["QD_CMD"].as<double>(), 0.0);
+}
+
+TEST(RateLaw, RefusesABadPeriodOrGain) {
+  for (const auto& [port, value, message] :
+       {std::tuple{"DT", "T#0ms", "DT must be positive"},
+        std::tuple{"KD", "-1.0", "KD must be finite and not negative"}}) {
+    auto h = harness("RATE_LAW");
+    h->set(port, value);
+    auto out = h->fire("INIT");
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_FALSE(out[0]["QO"].as<bool>()) << port;
+    EXPECT_NE(out[0]["STATUS"].as<std::string>().find(message), std::string::npos)
+        << out[0]["STATUS"].as<std::string>();
+  }
 }
 
 class DriveBlocks : public ::testing::Test {
