@@ -18,8 +18,13 @@ namespace {
 struct DriveBinding {
   std::shared_ptr<SimulatedArm> arm;
   int joint = -1;
+  /// At INIT: a new binding (or none, with the reason); a failed INIT leaves no binding behind.
+  std::string init(bool qi, const std::string& drive, unsigned joint_number) {
+    arm.reset();
+    return qi ? bind(drive, joint_number) : "QI is FALSE";
+  }
   std::string bind(const std::string& drive, unsigned joint_number) {
-    arm = DriveRegistry::instance().find(drive);  // (a failed INIT leaves no binding behind)
+    arm = DriveRegistry::instance().find(drive);
     if (!arm) return "no drive named '" + drive + "' (is SIM_CONTROL initialised first?)";
     if (joint_number < 1 || static_cast<int>(joint_number) > arm->dof()) {
       const std::string n = std::to_string(arm->dof());
@@ -49,8 +54,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      drive_.arm.reset();
-      const std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
+      const std::string err = drive_.init(*QI, *DRIVE, *JOINT);
       QO = err.empty();
       STATUS = err.empty() ? "OK" : name() + ": " + err;
       if (drive_.arm) {
@@ -108,8 +112,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      drive_.arm.reset();
-      std::string err = *QI ? drive_.bind(*DRIVE, *JOINT) : "QI is FALSE";
+      std::string err = drive_.init(*QI, *DRIVE, *JOINT);
       if (err.empty() && !(*TAU_MAX > 0.0)) {
         err = "TAU_MAX must be positive";
         drive_.arm.reset();

@@ -158,13 +158,19 @@ std::shared_ptr<AdapterType> ping_adapter() {
   return ping;
 }
 
-TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
-  Rig rig;
+/// A rig that knows the PING adapter and its two blocks.
+struct PingRig : Rig {
   TypeRegistry reg = builtin_registry();
-  reg.add<PingPlug>("PING_PLUG");
-  reg.add<PingSocket>("PING_SOCKET");
-  rig.types.registry = &reg;
-  rig.types.adapters["PING"] = ping_adapter();
+  PingRig() {
+    reg.add<PingPlug>("PING_PLUG");
+    reg.add<PingSocket>("PING_SOCKET");
+    types.registry = &reg;
+    types.adapters["PING"] = ping_adapter();
+  }
+};
+
+TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
+  PingRig rig;
   NetworkSpec s;
   s.blocks = {fb("START", "E_RESTART"), fb("A", "PING_PLUG"), fb("B", "PING_SOCKET")};
   s.connections = {ev("START.COLD", "A.GO"), ad("A.P", "B.S")};
@@ -178,12 +184,7 @@ TEST(Network, AdapterConnectionsCarryEventsAndDataBothWays) {
 TEST(Network, CompositesPassTheirPlugsAndSocketsThrough) {
   // A composite with a socket of its own: outside, a plug connects to it; inside, the socket
   // reaches an inner block's socket by an adapter connection (WRAP) or port by port (SPLIT).
-  Rig rig;
-  TypeRegistry reg = builtin_registry();
-  reg.add<PingPlug>("PING_PLUG");
-  reg.add<PingSocket>("PING_SOCKET");
-  rig.types.registry = &reg;
-  rig.types.adapters["PING"] = ping_adapter();
+  PingRig rig;
   auto wrap = std::make_shared<CompositeType>();
   wrap->name = "WRAP";
   wrap->interface.sockets = {{"S", "PING", false}};
