@@ -4,32 +4,45 @@
 
 namespace jb::rt {
 
+BasicBlock::BasicBlock() : decl_(std::make_unique<Declaration>()) {}
+BasicBlock::~BasicBlock() = default;
+
+void BasicBlock::routes_changed() {
+  for (EventOut* e : decl_->event_outputs) {
+    const DirectRoute r = direct_route(static_cast<int>(e->index_));
+    e->queue_ = r.queue;
+    e->target_block_ = r.target.block;
+    e->target_event_ = r.target.event;
+    e->silent_ = r.silent;
+  }
+}
+
 std::string BasicBlock::complete_declaration() {
-  for (EventIn* e : event_inputs_) {
+  for (EventIn* e : decl_->event_inputs) {
     auto& with = mutable_interface().event_inputs[static_cast<std::size_t>(e->index_)].with;
-    for (const InPort* p : e->with_) {
+    for (const InPort* p : decl_->input_with[e->index_]) {
       if (p->index() < 0)
         return "event " + interface().event_inputs[static_cast<std::size_t>(e->index_)].name +
                ": WITH names an undeclared input";
       with.push_back(p->index());
     }
   }
-  for (EventOut* e : event_outputs_) {
+  for (EventOut* e : decl_->event_outputs) {
     auto& with = mutable_interface().event_outputs[static_cast<std::size_t>(e->index_)].with;
-    for (const OutPort* p : e->with_) {
+    for (const OutPort* p : decl_->output_with[e->index_]) {
       if (p->index() < 0)
         return "event " + interface().event_outputs[static_cast<std::size_t>(e->index_)].name +
                ": WITH names an undeclared output";
       with.push_back(p->index());
     }
   }
-  for (auto& [i, literal] : initial_inputs_) {
+  for (auto& [i, literal] : decl_->initial_inputs) {
     mutable_interface().data_inputs[static_cast<std::size_t>(i)].initial = literal;
     if (auto err = data_input_type(i).parse(literal, data_input_storage(i)); !err.empty()) {
       return "input " + interface().data_inputs[static_cast<std::size_t>(i)].name + ": " + err;
     }
   }
-  for (auto& [i, literal] : initial_outputs_) {
+  for (auto& [i, literal] : decl_->initial_outputs) {
     mutable_interface().data_outputs[static_cast<std::size_t>(i)].initial = literal;
     if (auto err = data_output_type(i).parse(literal, data_output_storage(i)); !err.empty()) {
       return "output " + interface().data_outputs[static_cast<std::size_t>(i)].name + ": " + err;
@@ -40,27 +53,27 @@ std::string BasicBlock::complete_declaration() {
 
 void BasicBlock::same_type(std::initializer_list<const InPort*> inputs,
                            std::initializer_list<const OutPort*> outputs) {
-  TypeGroup g;
+  Declaration::TypeGroup g;
   for (const InPort* p : inputs) g.inputs.push_back(p->index());
   for (const OutPort* p : outputs) g.outputs.push_back(p->index());
-  type_groups_.push_back(std::move(g));
+  decl_->type_groups.push_back(std::move(g));
 }
 
 void BasicBlock::propagate_type(const DataType& type, int input, int output) {
-  for (const TypeGroup& g : type_groups_) {
+  for (const Declaration::TypeGroup& g : decl_->type_groups) {
     const bool member =
         (input >= 0 && std::find(g.inputs.begin(), g.inputs.end(), input) != g.inputs.end()) ||
         (output >= 0 && std::find(g.outputs.begin(), g.outputs.end(), output) != g.outputs.end());
     if (!member) continue;
     for (int i : g.inputs) {
-      if (i != input && any_inputs_[static_cast<std::size_t>(i)] &&
-          any_inputs_[static_cast<std::size_t>(i)]->value_.empty()) {
+      if (i != input && decl_->any_inputs[static_cast<std::size_t>(i)] &&
+          decl_->any_inputs[static_cast<std::size_t>(i)]->value_.empty()) {
         resolve_generic_input(i, type);
       }
     }
     for (int o : g.outputs) {
-      if (o != output && any_outputs_[static_cast<std::size_t>(o)] &&
-          any_outputs_[static_cast<std::size_t>(o)]->value_.empty()) {
+      if (o != output && decl_->any_outputs[static_cast<std::size_t>(o)] &&
+          decl_->any_outputs[static_cast<std::size_t>(o)]->value_.empty()) {
         resolve_generic_output(o, type);
       }
     }
@@ -68,7 +81,7 @@ void BasicBlock::propagate_type(const DataType& type, int input, int output) {
 }
 
 bool BasicBlock::resolve_generic_input(int i, const DataType& type) {
-  AnyIn* any = any_inputs_[static_cast<std::size_t>(i)];
+  AnyIn* any = decl_->any_inputs[static_cast<std::size_t>(i)];
   if (any == nullptr) return Block::resolve_generic_input(i, type);
   if (any->value_.type() == &type) return true;
   if (!any->value_.empty()) return false;  // already fixed by another connection
@@ -79,7 +92,7 @@ bool BasicBlock::resolve_generic_input(int i, const DataType& type) {
 }
 
 bool BasicBlock::resolve_generic_output(int i, const DataType& type) {
-  AnyOut* any = any_outputs_[static_cast<std::size_t>(i)];
+  AnyOut* any = decl_->any_outputs[static_cast<std::size_t>(i)];
   if (any == nullptr) return Block::resolve_generic_output(i, type);
   if (any->value_.type() == &type) return true;
   if (!any->value_.empty()) return false;

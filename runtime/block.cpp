@@ -38,68 +38,88 @@ void DataChannel::forward_to_mirrors() const {
   }
 }
 
+Block::Block() : cold_(std::make_unique<Cold>()) {}
 Block::~Block() = default;
 
+void Block::set_resource(Resource* r) {
+  resource_ = r;
+  routes_changed();
+}
+
+Block::DirectRoute Block::direct_route(int event_output) const {
+  DirectRoute r;
+  if (out_hot_ == nullptr || resource_ == nullptr) return r;
+  const OutWiring& w = out_hot_[event_output];
+  if (w.publish_count != 0 || w.remote_count != 0) return r;
+  if (w.local_count == 0) {
+    r.silent = true;
+  } else if (w.local_count == 1) {
+    r.queue = &resource_->queue_;
+    r.target = w.local[0];
+  }
+  return r;
+}
+
 void Block::set_identity(std::string name, std::string type_name) {
-  name_ = std::move(name);
-  type_name_ = std::move(type_name);
+  cold_->name = std::move(name);
+  cold_->type_name = std::move(type_name);
 }
 
 int Block::declare_event_input(std::string name, std::vector<int> with) {
-  interface_.event_inputs.push_back({std::move(name), std::move(with)});
-  return static_cast<int>(interface_.event_inputs.size()) - 1;
+  cold_->interface.event_inputs.push_back({std::move(name), std::move(with)});
+  return static_cast<int>(cold_->interface.event_inputs.size()) - 1;
 }
 
 int Block::declare_event_output(std::string name, std::vector<int> with) {
-  interface_.event_outputs.push_back({std::move(name), std::move(with)});
-  targets_.emplace_back();
-  return static_cast<int>(interface_.event_outputs.size()) - 1;
+  cold_->interface.event_outputs.push_back({std::move(name), std::move(with)});
+  cold_->targets.emplace_back();
+  return static_cast<int>(cold_->interface.event_outputs.size()) - 1;
 }
 
 int Block::declare_data_input(std::string name, const DataType& type, void* storage,
                               std::string initial) {
-  interface_.data_inputs.push_back({std::move(name), &type, std::move(initial)});
-  inputs_.push_back({&type, storage, nullptr});
-  return static_cast<int>(inputs_.size()) - 1;
+  cold_->interface.data_inputs.push_back({std::move(name), &type, std::move(initial)});
+  cold_->inputs.push_back({&type, storage, nullptr});
+  return static_cast<int>(cold_->inputs.size()) - 1;
 }
 
 int Block::declare_data_output(std::string name, const DataType& type, void* storage,
                                std::string initial) {
-  interface_.data_outputs.push_back({std::move(name), &type, std::move(initial)});
-  outputs_.push_back({&type, storage, nullptr});
-  return static_cast<int>(outputs_.size()) - 1;
+  cold_->interface.data_outputs.push_back({std::move(name), &type, std::move(initial)});
+  cold_->outputs.push_back({&type, storage, nullptr});
+  return static_cast<int>(cold_->outputs.size()) - 1;
 }
 
 void Block::declare_adapter(std::string name, std::string adapter_type, bool plug) {
-  (plug ? interface_.plugs : interface_.sockets)
+  (plug ? cold_->interface.plugs : cold_->interface.sockets)
       .push_back({std::move(name), std::move(adapter_type), plug});
 }
 
 void Block::set_input_storage(int i, const DataType& type, void* storage) {
-  inputs_[static_cast<std::size_t>(i)].type = &type;
-  inputs_[static_cast<std::size_t>(i)].storage = storage;
-  interface_.data_inputs[static_cast<std::size_t>(i)].type = &type;
+  cold_->inputs[static_cast<std::size_t>(i)].type = &type;
+  cold_->inputs[static_cast<std::size_t>(i)].storage = storage;
+  cold_->interface.data_inputs[static_cast<std::size_t>(i)].type = &type;
 }
 
 void Block::set_output_storage(int i, const DataType& type, void* storage) {
-  outputs_[static_cast<std::size_t>(i)].type = &type;
-  outputs_[static_cast<std::size_t>(i)].storage = storage;
-  interface_.data_outputs[static_cast<std::size_t>(i)].type = &type;
+  cold_->outputs[static_cast<std::size_t>(i)].type = &type;
+  cold_->outputs[static_cast<std::size_t>(i)].storage = storage;
+  cold_->interface.data_outputs[static_cast<std::size_t>(i)].type = &type;
 }
 
 bool Block::resolve_generic_input(int i, const DataType& type) {
-  return inputs_[static_cast<std::size_t>(i)].type == &type;
+  return cold_->inputs[static_cast<std::size_t>(i)].type == &type;
 }
 bool Block::resolve_generic_output(int i, const DataType& type) {
-  return outputs_[static_cast<std::size_t>(i)].type == &type;
+  return cold_->outputs[static_cast<std::size_t>(i)].type == &type;
 }
 
 void Block::connect_data_input(int i, DataChannel* channel) {
-  inputs_[static_cast<std::size_t>(i)].channel = channel;
+  cold_->inputs[static_cast<std::size_t>(i)].channel = channel;
 }
 
 DataChannel* Block::data_output_channel(int i) {
-  OutputSlot& o = outputs_[static_cast<std::size_t>(i)];
+  OutputSlot& o = cold_->outputs[static_cast<std::size_t>(i)];
   if (!o.channel) {
     o.channel = std::make_unique<DataChannel>(*o.type);
     // A destination that samples before the first publish sees the output's initial value.
@@ -109,12 +129,12 @@ DataChannel* Block::data_output_channel(int i) {
 }
 
 void Block::add_event_target(int event_output, const EventTarget& target, ConnectionSink* remote) {
-  targets_[static_cast<std::size_t>(event_output)].push_back({target, remote});
-  ++target.block->incoming_events_;
+  cold_->targets[static_cast<std::size_t>(event_output)].push_back({target, remote});
+  ++target.block->cold_->incoming_events;
 }
 
 int Block::event_output_fanout(int i) const {
-  return static_cast<int>(targets_[static_cast<std::size_t>(i)].size());
+  return static_cast<int>(cold_->targets[static_cast<std::size_t>(i)].size());
 }
 
 void Block::emit_with_data_or_remote(const OutWiring& w) {
@@ -130,27 +150,27 @@ void Block::emit_with_data_or_remote(const OutWiring& w) {
 }
 
 void Block::finish_wiring() {
-  std::vector<std::vector<Sample>> sampling(interface_.event_inputs.size());
-  for (std::size_t e = 0; e < interface_.event_inputs.size(); ++e) {
-    for (int d : interface_.event_inputs[e].with) {
-      const InputSlot& in = inputs_[static_cast<std::size_t>(d)];
+  std::vector<std::vector<Sample>> sampling(cold_->interface.event_inputs.size());
+  for (std::size_t e = 0; e < cold_->interface.event_inputs.size(); ++e) {
+    for (int d : cold_->interface.event_inputs[e].with) {
+      const InputSlot& in = cold_->inputs[static_cast<std::size_t>(d)];
       if (in.channel) sampling[e].push_back({in.type, in.storage, in.channel});
     }
   }
   // An output WITH'd to no event is published with every event the block emits, so that
   // unassociated outputs (common in IDE-drawn networks) still reach their connections.
-  std::vector<bool> associated(outputs_.size(), false);
-  for (const auto& eo : interface_.event_outputs) {
+  std::vector<bool> associated(cold_->outputs.size(), false);
+  for (const auto& eo : cold_->interface.event_outputs) {
     for (int d : eo.with) associated[static_cast<std::size_t>(d)] = true;
   }
-  std::vector<std::vector<Publish>> publishing(interface_.event_outputs.size());
-  for (std::size_t e = 0; e < interface_.event_outputs.size(); ++e) {
-    std::vector<int> list = interface_.event_outputs[e].with;
-    for (std::size_t d = 0; d < outputs_.size(); ++d) {
+  std::vector<std::vector<Publish>> publishing(cold_->interface.event_outputs.size());
+  for (std::size_t e = 0; e < cold_->interface.event_outputs.size(); ++e) {
+    std::vector<int> list = cold_->interface.event_outputs[e].with;
+    for (std::size_t d = 0; d < cold_->outputs.size(); ++d) {
       if (!associated[d]) list.push_back(static_cast<int>(d));
     }
     for (int d : list) {
-      OutputSlot& out = outputs_[static_cast<std::size_t>(d)];
+      OutputSlot& out = cold_->outputs[static_cast<std::size_t>(d)];
       if (out.channel) publishing[e].push_back({out.type, out.storage, out.channel.get()});
     }
   }
@@ -158,7 +178,7 @@ void Block::finish_wiring() {
   std::size_t ns = 0, np = 0, nl = 0, nr = 0;
   for (const auto& v : sampling) ns += v.size();
   for (const auto& v : publishing) np += v.size();
-  for (const auto& v : targets_) {
+  for (const auto& v : cold_->targets) {
     for (const Target& t : v) (t.remote ? nr : nl) += 1;
   }
   const std::size_t nin = sampling.size(), nout = publishing.size();
@@ -168,8 +188,8 @@ void Block::finish_wiring() {
   const std::size_t bytes = nin * sizeof(InWiring) + nout * sizeof(OutWiring) +
                             ns * sizeof(Sample) + np * sizeof(Publish) + nl * sizeof(EventTarget) +
                             nr * sizeof(Target);
-  wiring_ = std::make_unique<std::byte[]>(std::max<std::size_t>(bytes, 1));
-  std::byte* p = wiring_.get();
+  cold_->wiring = std::make_unique<std::byte[]>(std::max<std::size_t>(bytes, 1));
+  std::byte* p = cold_->wiring.get();
   auto* in = reinterpret_cast<InWiring*>(p);
   p += nin * sizeof(InWiring);
   auto* out = reinterpret_cast<OutWiring*>(p);
@@ -188,13 +208,13 @@ void Block::finish_wiring() {
   }
   for (std::size_t e = 0; e < nout; ++e) {
     std::uint32_t l = 0, r = 0;
-    for (const Target& t : targets_[e]) (t.remote ? r : l) += 1;
+    for (const Target& t : cold_->targets[e]) (t.remote ? r : l) += 1;
     new (&out[e]) OutWiring{
         publishes, static_cast<std::uint32_t>(publishing[e].size()), l, locals, remotes, r};
     for (const Publish& x : publishing[e]) new (publishes++) Publish(x);
     // Local and remote targets keep their relative order within each group; the loader adds a
     // block's connections in file order, and the two groups go to different queues anyway.
-    for (const Target& t : targets_[e]) {
+    for (const Target& t : cold_->targets[e]) {
       if (t.remote) {
         new (remotes++) Target(t);
       } else {
@@ -205,6 +225,8 @@ void Block::finish_wiring() {
   in_hot_ = in;
   in_count_ = static_cast<std::uint32_t>(nin);
   out_hot_ = out;
+  samples_ = ns != 0;
+  routes_changed();
 }
 
 }  // namespace jb::rt

@@ -6,12 +6,17 @@
 namespace jb::rt {
 
 namespace {
+// A value of a cache line or more starts on one: a matrix copied between a block and a channel
+// then moves whole lines (and vector copies of equal alignment forward from store to load).
+std::size_t alignment(const DataType& t) {
+  return std::max<std::size_t>({t.align(), alignof(double), t.size() >= 64 ? 64 : 0});
+}
 void* allocate(const DataType& t) {
   const std::size_t size = t.size() == 0 ? 1 : t.size();
-  return ::operator new(size, std::align_val_t(std::max<std::size_t>(t.align(), alignof(double))));
+  return ::operator new(size, std::align_val_t(alignment(t)));
 }
 void deallocate(const DataType& t, void* p) {
-  ::operator delete(p, std::align_val_t(std::max<std::size_t>(t.align(), alignof(double))));
+  ::operator delete(p, std::align_val_t(alignment(t)));
 }
 }  // namespace
 

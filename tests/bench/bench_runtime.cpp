@@ -7,20 +7,28 @@
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/system.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <random>
 
 namespace jb::rt {
 namespace {
 
-/// A ring of n E_MERGE blocks (EO -> next EI1): one event circulates forever.
-NetworkSpec merge_ring(int n) {
+/// A ring of n E_MERGE blocks (EO -> next EI1): one event circulates forever. The event visits
+/// the blocks in the order they were created (and lie in memory), or, `shuffled`, in a random
+/// order: every block then is a cache miss the prefetcher cannot foresee.
+NetworkSpec merge_ring(int n, bool shuffled = false) {
   NetworkSpec s;
   for (int i = 0; i < n; ++i) s.blocks.push_back({"B" + std::to_string(i), "E_MERGE", {}, {}, {}});
-  for (int i = 0; i < n; ++i) {
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  if (shuffled) std::shuffle(order.begin() + 1, order.end(), std::mt19937(42));
+  for (std::size_t i = 0; i < order.size(); ++i) {
     s.connections.push_back({ConnectionKind::Event,
-                             "B" + std::to_string(i) + ".EO",
-                             "B" + std::to_string((i + 1) % n) + ".EI1",
+                             "B" + std::to_string(order[i]) + ".EO",
+                             "B" + std::to_string(order[(i + 1) % order.size()]) + ".EI1",
                              {}});
   }
   return s;
@@ -36,14 +44,14 @@ void dispatch_batches(benchmark::State& st, Resource& res) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_DispatchPassThroughChain(benchmark::State& st) {
+void dispatch_ring(benchmark::State& st, bool shuffled) {
   const int n = static_cast<int>(st.range(0));
   Device device("bench", true);
   Resource& res = device.add_resource("RES");
   TypeLibrary types;
   Placement placement;
   placement.default_resource = &res;
-  auto built = build_network(merge_ring(n), types, placement);
+  auto built = build_network(merge_ring(n, shuffled), types, placement);
   if (!built) {
     st.SkipWithError(built.error().message.c_str());
     return;
@@ -51,7 +59,19 @@ void BM_DispatchPassThroughChain(benchmark::State& st) {
   res.enqueue(EventTarget{built->find("B0"), 0});
   dispatch_batches(st, res);
 }
+
+void BM_DispatchPassThroughChain(benchmark::State& st) {
+  dispatch_ring(st, false);
+}
 BENCHMARK(BM_DispatchPassThroughChain)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+void BM_DispatchPassThroughChainShuffled(benchmark::State& st) {
+  dispatch_ring(st, true);
+}
+BENCHMARK(BM_DispatchPassThroughChainShuffled)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond);
 
 /// Two blocks passing a MAT6 back and forth: each event publishes and samples 288 bytes.
 class MatrixRelay final : public BasicBlock {

@@ -258,6 +258,69 @@ TEST(EventQueue, IsFirstInFirstOutThroughItsFrontSlotAndItsGrowth) {
   EXPECT_TRUE(q.empty());
 }
 
+/// Emits A, B, C and D on GO: A goes to one block (the direct route), B to two (fan-out), C to
+/// nothing, D with a data output; BasicBlock's EventOut takes its inline route only for A.
+class FourWays final : public Basic<FourWays> {
+ public:
+  Out<bool> ODD{*this, "ODD"};
+  EventIn GO{*this, "GO"};
+  EventOut A{*this, "A"};
+  EventOut B{*this, "B"};
+  EventOut C{*this, "C"};
+  EventOut D{*this, "D", {&ODD}};
+  void on(const EventIn&) override {
+    *ODD = !*ODD;
+    A();
+    B();
+    C();
+    D();
+  }
+  DirectRoute route(const EventOut& e) const { return direct_route(e.index()); }
+};
+
+class DispatchLog final : public DispatchObserver {
+ public:
+  void dispatched(const Resource&, const EventTarget& t) override {
+    names.push_back(t.block->name() + "." + t.block->interface().event_inputs[t.event].name);
+  }
+  std::vector<std::string> names;
+};
+
+TEST(Network, EveryKindOfEventOutputKeepsTheQueueInOrder) {
+  Rig rig;
+  TypeRegistry reg = builtin_registry();
+  reg.add<FourWays>("FOUR_WAYS");
+  rig.types.registry = &reg;
+  NetworkSpec s;
+  s.blocks = {fb("F", "FOUR_WAYS"), fb("X", "E_MERGE"),  fb("Y1", "E_MERGE"),
+              fb("Y2", "E_MERGE"),  fb("Z", "E_SWITCH"), fb("HIT", "E_CTU")};
+  s.connections = {ev("F.A", "X.EI1"), ev("F.B", "Y1.EI1"), ev("F.B", "Y2.EI2"),
+                   ev("F.D", "Z.EI"),  da("F.ODD", "Z.G"),  ev("Z.EO1", "HIT.CU")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  auto* f = static_cast<FourWays*>(built->find("F"));
+  EXPECT_NE(f->route(f->A).queue, nullptr);
+  EXPECT_EQ(f->route(f->A).target.block, built->find("X"));
+  EXPECT_EQ(f->route(f->B).queue, nullptr);
+  EXPECT_FALSE(f->route(f->B).silent);
+  EXPECT_TRUE(f->route(f->C).silent);
+  EXPECT_EQ(f->route(f->D).queue, nullptr);
+  EXPECT_FALSE(f->route(f->D).silent);
+
+  DispatchLog log;
+  rig.res.set_observer(&log);
+  rig.res.start_manual();
+  for (int round = 0; round < 2; ++round) {
+    rig.res.enqueue(EventTarget{f, 0});
+    rig.res.run_until_idle();
+  }
+  // In emission order whatever the route; Z saw ODD = TRUE (published by D) in round one only.
+  const std::vector<std::string> expected = {"F.GO", "X.EI1", "Y1.EI1", "Y2.EI2", "Z.EI", "HIT.CU",
+                                             "F.GO", "X.EI1", "Y1.EI1", "Y2.EI2", "Z.EI"};
+  EXPECT_EQ(log.names, expected);
+  EXPECT_EQ(output(built->find("HIT"), "CV").as<std::uint16_t>(), 1);
+}
+
 TEST(Network, ResourcesOnTheirOwnThreads) {
   Device device("dev");
   Resource& r1 = device.add_resource("R1");

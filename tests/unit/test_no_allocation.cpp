@@ -42,6 +42,29 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+// The over-aligned forms (blocks are cache-line aligned, so are values of a line or more): the
+// library's own versions do not go through operator new(size_t), so they are counted here too.
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return operator new(size, align);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
 #pragma GCC diagnostic pop
 
 namespace jb {
@@ -57,10 +80,19 @@ class AllocationCounter {
 };
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
+  const rt::DataType& mat6_type = rt::type_of<rt::Mat6>();  // builds the type table first
   AllocationCounter c;
   auto* p = new int(3);
   EXPECT_EQ(c.count(), 1);
   delete p;
+  struct alignas(64) Line {
+    double x[8];
+  };
+  Line* volatile line = new Line;  // volatile: the compiler may not elide the pair
+  EXPECT_EQ(c.count(), 2);
+  delete line;
+  rt::Value mat6(mat6_type);  // a value of more than a line: over-aligned storage
+  EXPECT_EQ(c.count(), 3);
 }
 
 TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {

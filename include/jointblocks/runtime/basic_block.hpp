@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "jointblocks/runtime/event_queue.hpp"
 #include "jointblocks/runtime/resource.hpp"
 
 namespace jb::rt {
@@ -22,6 +23,11 @@ namespace jb::rt {
 class BasicBlock;
 
 /// The zero of a port's C++ type: Eigen's fixed-size types are not zeroed by `T{}`.
+/// A port value of a cache line or more starts on one (as a channel's value does): copies between
+/// the two then move whole, equally aligned lines.
+template <class T>
+inline constexpr std::size_t port_alignment = sizeof(T) >= 64 ? 64 : alignof(T);
+
 template <class T>
 T zero_value() {
   if constexpr (requires { T::Zero(); }) {
@@ -51,27 +57,41 @@ class EventIn {
  public:
   EventIn(BasicBlock& block, std::string name, std::initializer_list<const InPort*> with = {});
   EventIn(BasicBlock& block, std::string name, std::vector<const InPort*> with);
-  int index() const { return index_; }
+  int index() const { return static_cast<int>(index_); }
 
  private:
   friend class BasicBlock;
-  int index_;
-  std::vector<const InPort*> with_;
+  // Only the index: an EventIn lies among the block's hot members, its WITH list is kept with
+  // the block's declaration.
+  std::uint32_t index_;
 };
 
 class EventOut {
  public:
   EventOut(BasicBlock& block, std::string name, std::initializer_list<const OutPort*> with = {});
   EventOut(BasicBlock& block, std::string name, std::vector<const OutPort*> with);
-  int index() const { return index_; }
+  int index() const { return static_cast<int>(index_); }
   /// Emits the event: publishes the WITH'd outputs, enqueues the connected inputs.
-  void operator()() const;
+  void operator()() const {
+    // The common case (one connection in this resource, no data) is one push into the queue;
+    // the rest (data, fan-out, other resources, nothing connected) goes through Block::emit.
+    if (queue_ != nullptr) [[likely]] {
+      queue_->push(EventTarget{target_block_, target_event_});
+    } else if (!silent_) {
+      emit_general();
+    }
+  }
 
  private:
   friend class BasicBlock;
-  BasicBlock& block_;
-  int index_;
-  std::vector<const OutPort*> with_;
+  void emit_general() const;
+  // The direct route (Block::DirectRoute), refreshed by BasicBlock::routes_changed().
+  Block* target_block_ = nullptr;
+  std::uint32_t target_event_ = 0;
+  std::uint32_t index_;
+  EventQueue* queue_ = nullptr;
+  BasicBlock* block_;
+  bool silent_ = false;
 };
 
 template <class T>
@@ -85,7 +105,7 @@ class In : public InPort {
   operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
 
  private:
-  T value_ = zero_value<T>();
+  alignas(port_alignment<T>) T value_ = zero_value<T>();
 };
 
 template <class T>
@@ -103,7 +123,7 @@ class Out : public OutPort {
   operator const T&() const { return value_; }  // NOLINT(google-explicit-constructor)
 
  private:
-  T value_ = zero_value<T>();
+  alignas(port_alignment<T>) T value_ = zero_value<T>();
 };
 
 /// A generic data port (IEC ANY): its type is that of the connection; the value is a Value.
@@ -130,6 +150,8 @@ class AnyOut : public OutPort {
 
 class BasicBlock : public Block {
  public:
+  BasicBlock();
+  ~BasicBlock() override;
   /// Called once by the type registry after construction: resolves WITH lists and parses the
   /// declared initial values. Returns a message for a bad declaration (a programming error).
   std::string complete_declaration();
@@ -145,7 +167,7 @@ class BasicBlock : public Block {
   /// Internal events (timers, transports) numbered from internal_event_base().
   virtual void on_internal(int /*id*/) {}
   std::uint32_t internal_event_base() const {
-    return static_cast<std::uint32_t>(event_inputs_.size());
+    return static_cast<std::uint32_t>(decl_->event_inputs.size());
   }
 
  private:
@@ -160,28 +182,37 @@ class BasicBlock : public Block {
 
   template <class Derived>
   friend class Basic;
-  void* event_user(int event) override { return event_inputs_[static_cast<std::size_t>(event)]; }
+  void* event_user(int event) override {
+    return decl_->event_inputs[static_cast<std::size_t>(event)];
+  }
+  void routes_changed() override;
 
   void on_event(int event) override {
-    if (event < static_cast<int>(event_inputs_.size())) {
-      on(*event_inputs_[static_cast<std::size_t>(event)]);
+    if (static_cast<std::uint32_t>(event) < event_input_count()) {
+      on(*static_cast<const EventIn*>(event_input_user(event)));
     } else {
-      on_internal(event - static_cast<int>(event_inputs_.size()));
+      on_internal(event - static_cast<int>(event_input_count()));
     }
   }
 
-  std::vector<EventIn*> event_inputs_;
-  std::vector<EventOut*> event_outputs_;
-  std::vector<AnyIn*> any_inputs_;  ///< by data input index (null if not generic)
-  std::vector<AnyOut*> any_outputs_;
-  struct TypeGroup {
-    std::vector<int> inputs;
-    std::vector<int> outputs;
+  /// The declaration the port members make, read when wiring (not by events).
+  struct Declaration {
+    std::vector<EventIn*> event_inputs;
+    std::vector<std::vector<const InPort*>> input_with;  ///< per event input
+    std::vector<EventOut*> event_outputs;
+    std::vector<std::vector<const OutPort*>> output_with;  ///< per event output
+    std::vector<AnyIn*> any_inputs;  ///< by data input index (null if not generic)
+    std::vector<AnyOut*> any_outputs;
+    struct TypeGroup {
+      std::vector<int> inputs;
+      std::vector<int> outputs;
+    };
+    std::vector<TypeGroup> type_groups;
+    std::vector<std::pair<int, std::string>> initial_inputs;
+    std::vector<std::pair<int, std::string>> initial_outputs;
   };
-  std::vector<TypeGroup> type_groups_;
+  std::unique_ptr<Declaration> decl_;
   void propagate_type(const DataType& type, int input, int output);
-  std::vector<std::pair<int, std::string>> initial_inputs_;
-  std::vector<std::pair<int, std::string>> initial_outputs_;
 };
 
 /// The same with one virtual call less per event: `class E_SPLIT final : public Basic<E_SPLIT>`
@@ -194,7 +225,7 @@ class Basic : public BasicBlock {
       static_cast<Derived*>(this)->Derived::on(
           *static_cast<const EventIn*>(event_input_user(event)));
     } else {
-      on_internal(event - static_cast<int>(event_inputs_.size()));
+      on_internal(event - static_cast<int>(event_input_count()));
     }
   }
 };
@@ -203,66 +234,72 @@ class Basic : public BasicBlock {
 
 inline EventIn::EventIn(BasicBlock& block, std::string name,
                         std::initializer_list<const InPort*> with)
-    : index_(block.declare_event_input(std::move(name))), with_(with) {
-  block.event_inputs_.push_back(this);
+    : index_(static_cast<std::uint32_t>(block.declare_event_input(std::move(name)))) {
+  block.decl_->event_inputs.push_back(this);
+  block.decl_->input_with.emplace_back(with);
 }
 
 inline EventIn::EventIn(BasicBlock& block, std::string name, std::vector<const InPort*> with)
-    : index_(block.declare_event_input(std::move(name))), with_(std::move(with)) {
-  block.event_inputs_.push_back(this);
+    : index_(static_cast<std::uint32_t>(block.declare_event_input(std::move(name)))) {
+  block.decl_->event_inputs.push_back(this);
+  block.decl_->input_with.push_back(std::move(with));
 }
 
 inline EventOut::EventOut(BasicBlock& block, std::string name, std::vector<const OutPort*> with)
-    : block_(block), index_(block.declare_event_output(std::move(name))), with_(std::move(with)) {
-  block.event_outputs_.push_back(this);
+    : index_(static_cast<std::uint32_t>(block.declare_event_output(std::move(name)))),
+      block_(&block) {
+  block.decl_->event_outputs.push_back(this);
+  block.decl_->output_with.push_back(std::move(with));
 }
 
 inline EventOut::EventOut(BasicBlock& block, std::string name,
                           std::initializer_list<const OutPort*> with)
-    : block_(block), index_(block.declare_event_output(std::move(name))), with_(with) {
-  block.event_outputs_.push_back(this);
+    : index_(static_cast<std::uint32_t>(block.declare_event_output(std::move(name)))),
+      block_(&block) {
+  block.decl_->event_outputs.push_back(this);
+  block.decl_->output_with.emplace_back(with);
 }
 
-inline void EventOut::operator()() const {
-  static_cast<Block&>(block_).emit(index_);
+inline void EventOut::emit_general() const {
+  static_cast<Block*>(block_)->emit(static_cast<int>(index_));
 }
 
 template <class T>
 In<T>::In(BasicBlock& block, std::string name, std::string initial) {
   index_ = block.declare_data_input(std::move(name), type_of<T>(), &value_);
-  block.any_inputs_.push_back(nullptr);
-  if (!initial.empty()) block.initial_inputs_.emplace_back(index_, std::move(initial));
+  block.decl_->any_inputs.push_back(nullptr);
+  if (!initial.empty()) block.decl_->initial_inputs.emplace_back(index_, std::move(initial));
 }
 
 template <class T>
 Out<T>::Out(BasicBlock& block, std::string name, std::string initial) {
   index_ = block.declare_data_output(std::move(name), type_of<T>(), &value_);
-  block.any_outputs_.push_back(nullptr);
-  if (!initial.empty()) block.initial_outputs_.emplace_back(index_, std::move(initial));
+  block.decl_->any_outputs.push_back(nullptr);
+  if (!initial.empty()) block.decl_->initial_outputs.emplace_back(index_, std::move(initial));
 }
 
 template <class T>
 In<T>::In(BasicBlock& block, std::string name, const DataType& type, std::string initial) {
   index_ = block.declare_data_input(std::move(name), type, &value_);
-  block.any_inputs_.push_back(nullptr);
-  if (!initial.empty()) block.initial_inputs_.emplace_back(index_, std::move(initial));
+  block.decl_->any_inputs.push_back(nullptr);
+  if (!initial.empty()) block.decl_->initial_inputs.emplace_back(index_, std::move(initial));
 }
 
 template <class T>
 Out<T>::Out(BasicBlock& block, std::string name, const DataType& type, std::string initial) {
   index_ = block.declare_data_output(std::move(name), type, &value_);
-  block.any_outputs_.push_back(nullptr);
-  if (!initial.empty()) block.initial_outputs_.emplace_back(index_, std::move(initial));
+  block.decl_->any_outputs.push_back(nullptr);
+  if (!initial.empty()) block.decl_->initial_outputs.emplace_back(index_, std::move(initial));
 }
 
 inline AnyIn::AnyIn(BasicBlock& block, std::string name, const DataType& generic) {
   index_ = block.declare_data_input(std::move(name), generic, nullptr);
-  block.any_inputs_.push_back(this);
+  block.decl_->any_inputs.push_back(this);
 }
 
 inline AnyOut::AnyOut(BasicBlock& block, std::string name, const DataType& generic) {
   index_ = block.declare_data_output(std::move(name), generic, nullptr);
-  block.any_outputs_.push_back(this);
+  block.decl_->any_outputs.push_back(this);
 }
 
 }  // namespace jb::rt

@@ -102,22 +102,26 @@ struct BlockInterface {
   int find_data_output(std::string_view name) const;
 };
 
-class Block {
+class EventQueue;
+
+/// Blocks start on a cache line: an event reads a block's first line or two and nothing else of
+/// it, and blocks created one after another lie at a constant stride the prefetcher follows.
+class alignas(64) Block {
  public:
-  Block() = default;
+  Block();
   virtual ~Block();
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
 
-  const std::string& name() const { return name_; }
-  const std::string& type_name() const { return type_name_; }
-  const BlockInterface& interface() const { return interface_; }
+  const std::string& name() const { return cold_->name; }
+  const std::string& type_name() const { return cold_->type_name; }
+  const BlockInterface& interface() const { return cold_->interface; }
   Resource* resource() const { return resource_; }
 
   // ---- the hot path -------------------------------------------------------------------------
   /// An event arrives (the resource's dispatch calls this): sample WITH'd inputs, then react.
   void receive_event(std::uint32_t event) {
-    if (event < in_count_) {
+    if (samples_ && event < in_count_) {
       const InWiring& w = in_hot_[event];
       for (std::uint32_t k = 0; k < w.count; ++k) {
         const Sample& s = w.samples[k];
@@ -129,7 +133,7 @@ class Block {
 
   // ---- wiring, done once by the loader --------------------------------------------------------
   void set_identity(std::string name, std::string type_name);
-  void set_resource(Resource* r) { resource_ = r; }
+  void set_resource(Resource* r);
   /// Connects data input `i` to a channel (fan-in is an error the loader reports before this).
   void connect_data_input(int i, DataChannel* channel);
   /// The channel of data output `i`, created on first use.
@@ -141,20 +145,24 @@ class Block {
   /// Builds the sampling tables; called once after all connections are made.
   void finish_wiring();
   bool input_connected(int i) const {
-    return inputs_[static_cast<std::size_t>(i)].channel != nullptr;
+    return cold_->inputs[static_cast<std::size_t>(i)].channel != nullptr;
   }
   int event_output_fanout(int i) const;
   /// How many event connections arrive at this block (a block no event reaches never runs).
-  int incoming_event_connections() const { return incoming_events_; }
+  int incoming_event_connections() const { return cold_->incoming_events; }
 
   /// Raw access for the loader (parameters) and the harness.
-  void* data_input_storage(int i) const { return inputs_[static_cast<std::size_t>(i)].storage; }
-  void* data_output_storage(int i) const { return outputs_[static_cast<std::size_t>(i)].storage; }
+  void* data_input_storage(int i) const {
+    return cold_->inputs[static_cast<std::size_t>(i)].storage;
+  }
+  void* data_output_storage(int i) const {
+    return cold_->outputs[static_cast<std::size_t>(i)].storage;
+  }
   const DataType& data_input_type(int i) const {
-    return *inputs_[static_cast<std::size_t>(i)].type;
+    return *cold_->inputs[static_cast<std::size_t>(i)].type;
   }
   const DataType& data_output_type(int i) const {
-    return *outputs_[static_cast<std::size_t>(i)].type;
+    return *cold_->outputs[static_cast<std::size_t>(i)].type;
   }
 
   /// Called once when the resource starts (before any event) and when it stops.
@@ -177,24 +185,39 @@ class Block {
   void declare_adapter(std::string name, std::string adapter_type, bool plug);
   void set_input_storage(int i, const DataType& type, void* storage);
   void set_output_storage(int i, const DataType& type, void* storage);
-  BlockInterface& mutable_interface() { return interface_; }
+  BlockInterface& mutable_interface() { return cold_->interface; }
 
- protected:
   /// Per event input, what the block type wants back with it on the hot path.
   virtual void* event_user(int /*event*/) { return nullptr; }
   void* event_input_user(int event) const { return in_hot_[event].user; }
   std::uint32_t event_input_count() const { return in_count_; }
+
+  /// An event output that publishes nothing and has exactly one connection, in this block's
+  /// resource, can be emitted by pushing one entry into `queue`: a block type may keep that next
+  /// to its port (BasicBlock's EventOut does) instead of going through emit().
+  struct DirectRoute {
+    EventQueue* queue = nullptr;  ///< null: emit() (data, fan-out, other resources) or `silent`
+    EventTarget target;
+    bool silent = false;  ///< connected to nothing and publishing nothing: emitting does nothing
+  };
+  DirectRoute direct_route(int event_output) const;
+  /// Called when the wiring or the resource changes (after finish_wiring(), set_resource()).
+  virtual void routes_changed() {}
 
  private:
   friend class Resource;
   friend class EventOut;
   struct InWiring;
   struct OutWiring;
-  // The fields every event touches, first, on one cache line with the vtable pointer.
+  struct Sample;
+
+  // The fields every event touches, on the first cache line with the vtable pointer; the rest of
+  // the block (names, interface, wiring-time tables) lives behind `cold_`.
   Resource* resource_ = nullptr;
   const InWiring* in_hot_ = nullptr;
-  std::uint32_t in_count_ = 0;
   const OutWiring* out_hot_ = nullptr;
+  std::uint32_t in_count_ = 0;
+  bool samples_ = false;  ///< some event input samples a connected data input
 
   struct InputSlot {
     const DataType* type = nullptr;
@@ -220,16 +243,6 @@ class Block {
     EventTarget target;
     ConnectionSink* remote;  ///< null: the same resource's queue
   };
-
-  std::string name_;
-  std::string type_name_;
-  BlockInterface interface_;
-  int incoming_events_ = 0;
-  std::vector<InputSlot> inputs_;
-  std::vector<OutputSlot> outputs_;
-  // Wiring as the loader declares it (per event output), then flattened by finish_wiring() into
-  // contiguous tables so that an event touches as few cache lines as possible.
-  std::vector<std::vector<Target>> targets_;  ///< per event output, while wiring
   struct InWiring {
     const Sample* samples;
     std::uint32_t count;
@@ -243,11 +256,22 @@ class Block {
     const Target* remote;  ///< targets elsewhere, through their sinks
     std::uint32_t remote_count;
   };
+  /// What no event reads: the declaration, and the wiring as the loader declares it.
+  struct Cold {
+    std::string name;
+    std::string type_name;
+    BlockInterface interface;
+    int incoming_events = 0;
+    std::vector<InputSlot> inputs;
+    std::vector<OutputSlot> outputs;
+    std::vector<std::vector<Target>> targets;  ///< per event output, while wiring
+    /// One allocation holding, in this order: InWiring[inputs], OutWiring[outputs], then the
+    /// Sample, Publish and Target arrays they point into (flattened by finish_wiring()).
+    std::unique_ptr<std::byte[]> wiring;
+  };
+  std::unique_ptr<Cold> cold_;
+
   void emit_with_data_or_remote(const OutWiring& w);
-  /// One allocation holding, in this order: InWiring[inputs], OutWiring[outputs], then the
-  /// Sample, Publish and Target arrays they point into (a small block's fit in a cache line or
-  /// two).
-  std::unique_ptr<std::byte[]> wiring_;
 };
 
 }  // namespace jb::rt
