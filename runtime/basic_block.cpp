@@ -18,18 +18,21 @@ void BasicBlock::routes_changed() {
 }
 
 std::string BasicBlock::complete_declaration() {
-  for (EventIn* e : decl_->event_inputs) {
+  // event_inputs[k] and input_with[k] were pushed together by the k-th EventIn.
+  for (std::size_t k = 0; k < decl_->event_inputs.size(); ++k) {
+    const EventIn* e = decl_->event_inputs[k];
     auto& with = mutable_interface().event_inputs[static_cast<std::size_t>(e->index_)].with;
-    for (const InPort* p : decl_->input_with[e->index_]) {
+    for (const InPort* p : decl_->input_with[k]) {
       if (p->index() < 0)
         return "event " + interface().event_inputs[static_cast<std::size_t>(e->index_)].name +
                ": WITH names an undeclared input";
       with.push_back(p->index());
     }
   }
-  for (EventOut* e : decl_->event_outputs) {
+  for (std::size_t k = 0; k < decl_->event_outputs.size(); ++k) {
+    const EventOut* e = decl_->event_outputs[k];
     auto& with = mutable_interface().event_outputs[static_cast<std::size_t>(e->index_)].with;
-    for (const OutPort* p : decl_->output_with[e->index_]) {
+    for (const OutPort* p : decl_->output_with[k]) {
       if (p->index() < 0)
         return "event " + interface().event_outputs[static_cast<std::size_t>(e->index_)].name +
                ": WITH names an undeclared output";

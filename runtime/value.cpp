@@ -9,7 +9,8 @@ namespace {
 // A value of a cache line or more starts on one: a matrix copied between a block and a channel
 // then moves whole lines (and vector copies of equal alignment forward from store to load).
 std::size_t alignment(const DataType& t) {
-  return std::max<std::size_t>({t.align(), alignof(double), t.size() >= 64 ? 64 : 0});
+  return std::max<std::size_t>(
+      {t.align(), alignof(double), t.size() >= 64 ? std::size_t{64} : std::size_t{0}});
 }
 void* allocate(const DataType& t) {
   const std::size_t size = t.size() == 0 ? 1 : t.size();

@@ -299,6 +299,12 @@ TEST(Network, EveryKindOfEventOutputKeepsTheQueueInOrder) {
   auto built = rig.build(s);
   ASSERT_TRUE(built) << built.error().message;
   auto* f = static_cast<FourWays*>(built->find("F"));
+  // What each EventOut keeps (the builder wires, then hands the block to its resource: both
+  // refresh it) and what the wiring says.
+  EXPECT_TRUE(f->A.direct());
+  EXPECT_FALSE(f->B.direct());
+  EXPECT_FALSE(f->C.direct());
+  EXPECT_FALSE(f->D.direct());
   EXPECT_NE(f->route(f->A).queue, nullptr);
   EXPECT_EQ(f->route(f->A).target.block, built->find("X"));
   EXPECT_EQ(f->route(f->B).queue, nullptr);

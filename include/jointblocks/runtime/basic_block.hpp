@@ -71,6 +71,9 @@ class EventOut {
   EventOut(BasicBlock& block, std::string name, std::initializer_list<const OutPort*> with = {});
   EventOut(BasicBlock& block, std::string name, std::vector<const OutPort*> with);
   int index() const { return static_cast<int>(index_); }
+  /// True when emitting is one push into this resource's queue (one local connection, no data):
+  /// the route the last wiring or resource change gave it.
+  bool direct() const { return queue_ != nullptr; }
   /// Emits the event: publishes the WITH'd outputs, enqueues the connected inputs.
   void operator()() const {
     // The common case (one connection in this resource, no data) is one push into the queue;
@@ -187,11 +190,13 @@ class BasicBlock : public Block {
   }
   void routes_changed() override;
 
+  // The general form reads the declaration (Basic<Derived> reads the per-event table instead).
   void on_event(int event) override {
-    if (static_cast<std::uint32_t>(event) < event_input_count()) {
-      on(*static_cast<const EventIn*>(event_input_user(event)));
+    const auto n = decl_->event_inputs.size();
+    if (static_cast<std::size_t>(event) < n) {
+      on(*decl_->event_inputs[static_cast<std::size_t>(event)]);
     } else {
-      on_internal(event - static_cast<int>(event_input_count()));
+      on_internal(event - static_cast<int>(n));
     }
   }
 
