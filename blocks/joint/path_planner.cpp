@@ -42,27 +42,20 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
       INITO();
       return;
     }
-    if (!path_) {
-      if (segments_.empty()) {  // not initialised: hold where the flange is
+    if (!oriented_) {
+      // The first request fixes the orientation to hold, in place: the path was built at INIT,
+      // so the cycle allocates nothing from its first request on.
+      if (!path_ || !path_->hold_orientation(Pose::from_matrix(*POSE).R)) {
+        // Not initialised, or the flange's orientation is not a rotation: hold where it is.
+        if (path_) STATUS = name() + ": the flange's orientation is not a rotation matrix";
+        path_.reset();
         XD = *POSE;
         XD_DOT = Twist::Zero();
         FINISHED = true;
         CNF();
         return;
       }
-      // The first request fixes the orientation to hold (set-up, once).
-      for (auto& s : segments_) s.from.R = s.to.R = Pose::from_matrix(*POSE).R;
-      auto path = CartesianPath::create(segments_);
-      if (!path) {  // the flange's orientation is not a rotation: hold where it is
-        segments_.clear();
-        STATUS = name() + ": " + path.error().message;
-        XD = *POSE;
-        XD_DOT = Twist::Zero();
-        FINISHED = true;
-        CNF();
-        return;
-      }
-      path_ = std::move(path).value();
+      oriented_ = true;
       cycle_ = 0;
     }
     const double t = static_cast<double>(cycle_) * dt_;
@@ -80,7 +73,7 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
  private:
   std::string configure() {
     path_.reset();
-    segments_.clear();
+    oriented_ = false;
     if (!*QI) return "QI is FALSE";
     if (DT->ns <= 0) return "DT must be positive";
     dt_ = static_cast<double>(DT->ns) / 1e9;
@@ -102,6 +95,7 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
       law = TimeLaw::Linear;
     else
       return "LAW is '" + *LAW + "'; expected 'QUINTIC', 'COSINE' or 'LINEAR'";
+    std::vector<PathSegment> segments;
     for (std::size_t i = 0; i < n; ++i) {
       PathSegment s;
       const auto& a = (*points)[i];
@@ -110,16 +104,18 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
       s.to.p = Vec3(b[0], b[1], b[2]);
       s.duration = (*durations)[durations->size() == 1 ? 0 : i][0];
       s.law = law;
-      segments_.push_back(s);
+      segments.push_back(s);
     }
-    // Validate now (durations, geometry) with the identity orientation.
-    auto check = CartesianPath::create(segments_);
-    if (!check) return check.error().message;
+    // Built and validated now (durations, geometry) with the identity orientation; the first
+    // REQ sets the orientation to hold.
+    auto path = CartesianPath::create(std::move(segments));
+    if (!path) return path.error().message;
+    path_ = std::move(path).value();
     return {};
   }
 
-  std::vector<PathSegment> segments_;
   std::optional<CartesianPath> path_;
+  bool oriented_ = false;
   double dt_ = 1e-3;
   long cycle_ = 0;
 };

@@ -66,6 +66,15 @@ Result<CartesianPath> CartesianPath::create(std::vector<PathSegment> segments) {
   return path;
 }
 
+bool CartesianPath::hold_orientation(const Mat3& R) {
+  if (!proper_rotation(R)) return false;
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    segments_[k].from.R = segments_[k].to.R = R;
+    rotation_vectors_[k] = rotation_log(R.transpose() * R);  // as create() computes it
+  }
+  return true;
+}
+
 Result<CartesianPath> CartesianPath::line(const Pose& from, const Pose& to, double duration,
                                           TimeLaw law) {
   return create({PathSegment{from, to, duration, law}});

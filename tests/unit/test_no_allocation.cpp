@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/tracking_run.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
@@ -166,6 +167,48 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   const std::size_t n = res.run_until_idle(200000);
   EXPECT_EQ(n, 200000u);
   EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(NoAllocation, ThePathPlannerFromItsFirstRequest) {
+  // The path is built at INIT; the first REQ only sets the orientation to hold, in place.
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  types.registry = &blocks::joint_block_registry();
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  s.blocks.push_back({"P",
+                      "PATH_PLANNER",
+                      {{"POINTS", "'0.7 0.3 0.16; -0.3 -0.7 0.16'", {}},
+                       {"POSE",
+                        "[0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.7, 0.3, "
+                        "0.16, 1.0]",
+                        {}}},
+                      {},
+                      {}});
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  Block* p = built->find("P");
+  const auto& iface = p->interface();
+  const auto init = static_cast<std::uint32_t>(iface.find_event_input("INIT"));
+  const auto req = static_cast<std::uint32_t>(iface.find_event_input("REQ"));
+  res.start_manual();
+  res.enqueue(EventTarget{p, init});
+  res.run_until_idle();
+  ASSERT_TRUE(*static_cast<const bool*>(p->data_output_storage(iface.find_data_output("QO"))));
+  AllocationCounter counter;
+  for (int k = 0; k < 3; ++k) {
+    res.enqueue(EventTarget{p, req});
+    res.run_until_idle();
+  }
+  EXPECT_EQ(counter.count(), 0);
+  // And it is following the path (not holding where the flange is): T advanced to 2 ms.
+  EXPECT_DOUBLE_EQ(*static_cast<const double*>(p->data_output_storage(iface.find_data_output("T"))),
+                   2e-3);
+  EXPECT_FALSE(
+      *static_cast<const bool*>(p->data_output_storage(iface.find_data_output("FINISHED"))));
 }
 
 TEST(NoAllocation, TheWholeControlCycleOfTheScaraNetwork) {

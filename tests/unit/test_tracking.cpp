@@ -87,6 +87,30 @@ TEST(CartesianPath, BadSegmentsAreNamed) {
   EXPECT_FALSE(CartesianPath::create({{a, bad, 1.0, TimeLaw::Quintic}}));
 }
 
+TEST(CartesianPath, HoldingAnOrientationInPlaceEqualsCreatingWithIt) {
+  // PATH_PLANNER builds its path at INIT and sets the flange's orientation at the first request:
+  // the result must be the path created with that orientation, bit for bit.
+  const Mat3 R = rpy_to_matrix(3.14159, 0.0, 0.3);
+  const Vec3 p0(0.7, 0.3, 0.16), p1(0.2, -0.4, 0.16), p2(-0.3, -0.7, 0.2);
+  auto held = CartesianPath::create(
+      {{pose_at(p0, Mat3::Identity()), pose_at(p1, Mat3::Identity()), 0.6, TimeLaw::Quintic},
+       {pose_at(p1, Mat3::Identity()), pose_at(p2, Mat3::Identity()), 0.4, TimeLaw::Cosine}});
+  auto made = CartesianPath::create({{pose_at(p0, R), pose_at(p1, R), 0.6, TimeLaw::Quintic},
+                                     {pose_at(p1, R), pose_at(p2, R), 0.4, TimeLaw::Cosine}});
+  ASSERT_TRUE(held && made);
+  ASSERT_TRUE(held->hold_orientation(R));
+  for (double t = -0.01; t < 1.02; t += 0.01) {
+    const Waypoint a = held->at(t), b = made->at(t);
+    EXPECT_EQ(a.pose.matrix(), b.pose.matrix()) << t;
+    EXPECT_EQ(a.twist, b.twist) << t;
+    EXPECT_EQ(a.line_direction, b.line_direction) << t;
+  }
+  Mat3 sheared = R;
+  sheared(0, 1) += 0.1;
+  EXPECT_FALSE(held->hold_orientation(sheared));
+  EXPECT_EQ(held->at(0.5).pose.matrix(), made->at(0.5).pose.matrix());  // unchanged
+}
+
 TEST(Tracking, OrthogonalErrorIsTheOffsetAcrossTheLine) {
   Waypoint w;
   w.pose.p = Vec3(0.5, 0.0, 0.0);

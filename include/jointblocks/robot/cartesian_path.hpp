@@ -58,6 +58,10 @@ class CartesianPath {
   /// The waypoint at time t (before 0: the start at rest; after the end: the end at rest).
   /// Allocation-free.
   Waypoint at(double t) const;
+  /// Makes every segment hold orientation R (positions and timing unchanged), in place and
+  /// without allocating: the path then equals create() of the same segments with R. False (and
+  /// nothing changed) if R is not a rotation matrix.
+  bool hold_orientation(const Mat3& R);
 
  private:
   std::vector<PathSegment> segments_;
