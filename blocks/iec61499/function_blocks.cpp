@@ -1,5 +1,6 @@
-// IEC 61131-3 functions as 4diac's function blocks (REQ -> CNF): F_EQ, F_NOT, F_MUX_2. Their
-// ports are generic: they take the type of their connections (or of a typed literal).
+// IEC 61131-3 functions as 4diac's function blocks (REQ -> CNF): F_EQ, F_NOT, F_AND, F_OR, F_XOR,
+// F_MUX_2. Their ports are generic: they take the type of their connections (or of a typed
+// literal).
 #include <optional>
 
 #include "jointblocks/runtime/basic_block.hpp"
@@ -85,6 +86,71 @@ class F_NOT final : public Basic<F_NOT> {
   }
 };
 
+/// The bitwise functions of two inputs (4diac's F_AND, F_OR, F_XOR: IN1, IN2, OUT of one ANY_BIT
+/// type). `Op` is the operation on the unsigned bits.
+template <class Self, class Op>
+class BitwiseOf2 : public Basic<Self> {
+ public:
+  AnyIn IN1{*this, "IN1", generic("ANY_BIT")};
+  AnyIn IN2{*this, "IN2", generic("ANY_BIT")};
+  EventIn REQ{*this, "REQ", {&IN1, &IN2}};
+  AnyOut OUT{*this, "OUT", generic("ANY_BIT")};
+  EventOut CNF{*this, "CNF", {&OUT}};
+  BitwiseOf2() { this->same_type({&IN1, &IN2}, {&OUT}); }
+  void on(const EventIn&) override {
+    const Value& a = IN1.value();
+    const Value& b = IN2.value();
+    Value& out = OUT.value();
+    if (!a.empty() && !b.empty() && !out.empty()) {
+      constexpr Op op{};
+      switch (a.type()->kind()) {
+        case TypeKind::Bool:
+          out.as<bool>() = op(a.as<bool>(), b.as<bool>());
+          break;
+        case TypeKind::Byte:
+          out.as<Byte>().bits = static_cast<std::uint8_t>(op(a.as<Byte>().bits, b.as<Byte>().bits));
+          break;
+        case TypeKind::Word:
+          out.as<Word>().bits =
+              static_cast<std::uint16_t>(op(a.as<Word>().bits, b.as<Word>().bits));
+          break;
+        case TypeKind::Dword:
+          out.as<Dword>().bits = op(a.as<Dword>().bits, b.as<Dword>().bits);
+          break;
+        case TypeKind::Lword:
+          out.as<Lword>().bits = op(a.as<Lword>().bits, b.as<Lword>().bits);
+          break;
+        default:
+          break;
+      }
+    }
+    CNF();
+  }
+};
+
+struct BitAnd {
+  template <class T>
+  constexpr T operator()(T a, T b) const {
+    return static_cast<T>(a & b);
+  }
+};
+struct BitOr {
+  template <class T>
+  constexpr T operator()(T a, T b) const {
+    return static_cast<T>(a | b);
+  }
+};
+struct BitXor {
+  template <class T>
+  constexpr T operator()(T a, T b) const {
+    return static_cast<T>(a ^ b);
+  }
+};
+
+class F_AND final : public BitwiseOf2<F_AND, BitAnd> {};
+class F_OR final : public BitwiseOf2<F_OR, BitOr> {};
+class F_XOR final : public BitwiseOf2<F_XOR, BitXor> {};
+
 /// OUT := IN1 when K = 0, IN2 when K = 1 (FORTE's numbering); other K leave OUT unchanged.
 class F_MUX_2 final : public Basic<F_MUX_2> {
  public:
@@ -110,6 +176,9 @@ class F_MUX_2 final : public Basic<F_MUX_2> {
 void register_function_blocks(TypeRegistry& r) {
   r.add<F_EQ>("F_EQ", "OUT := IN1 = IN2");
   r.add<F_NOT>("F_NOT", "OUT := NOT IN");
+  r.add<F_AND>("F_AND", "OUT := IN1 AND IN2");
+  r.add<F_OR>("F_OR", "OUT := IN1 OR IN2");
+  r.add<F_XOR>("F_XOR", "OUT := IN1 XOR IN2");
   r.add<F_MUX_2>("F_MUX_2", "OUT := IN1 (K = 0) or IN2 (K = 1)");
 }
 

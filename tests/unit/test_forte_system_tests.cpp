@@ -124,6 +124,30 @@ TEST(FunctionBlocks, F_NOT_and_F_MUX_2) {
   EXPECT_EQ(m->fire("REQ")[0]["OUT"].as<double>(), 2.5);
 }
 
+TEST(FunctionBlocks, F_AND_F_OR_F_XOR_OnBoolAndOnBits) {
+  struct Case {
+    const char* type;
+    bool tt, tf, ff;
+    std::uint16_t word;  ///< of 0x00FF with 0x0FF0
+  };
+  for (const Case& c :
+       {Case{"F_AND", true, false, false, 0x00F0}, Case{"F_OR", true, true, false, 0x0FFF},
+        Case{"F_XOR", false, true, false, 0x0F0F}}) {
+    auto b = BlockHarness::create(c.type).value();
+    b->set("IN1", Value::of(true));
+    b->set("IN2", Value::of(true));
+    EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.tt) << c.type;
+    b->set("IN2", Value::of(false));
+    EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.tf) << c.type;
+    b->set("IN1", Value::of(false));
+    EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.ff) << c.type;
+    auto w = BlockHarness::create(c.type).value();  // typed WORD by its inputs
+    w->set("IN1", Value::of(Word{0x00FF}));
+    w->set("IN2", Value::of(Word{0x0FF0}));
+    EXPECT_EQ(w->fire("REQ")[0]["OUT"].as<Word>().bits, c.word) << c.type;
+  }
+}
+
 TEST(FunctionBlocks, ConversionsAndStopwatch) {
   auto c = BlockHarness::create("DINT2DINT").value();
   c->set("IN", "DINT#-7");

@@ -14,6 +14,7 @@
 #include "jointblocks/robot/joint_transform.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::blocks {
@@ -309,6 +310,49 @@ TEST_F(DriveBlocks, SetTorqueNeverPassesANanAndClampsToTheEffortLimit) {
   EXPECT_EQ(arm->events().nonfinite_torques[0], 2);
   EXPECT_EQ(arm->events().torque_saturations[0], 1);
   EXPECT_FALSE(arm->all_torques_written());  // joints 2-4 have not written
+}
+
+TEST_F(DriveBlocks, AJointModuleThatFailsASecondInitLeavesItsDriveUnbound) {
+  // JOINT_MODULE's INIT chain: GET -> PRM (INITIALIZE) -> READY (F_AND of PRM.QO and DYN.QO) ->
+  // SET. A second INIT whose parameters fail must not leave SET bound to the first INIT's model.
+  rt::TypeLibrary types;
+  types.registry = &joint_block_registry();
+  rt::TypeLoader loader({joint_types_dir()});
+  rt::NetworkSpec s;
+  s.blocks.push_back({"J",
+                      "JOINT_MODULE",
+                      {{"DRIVE", "'test_arm'", {}}, {"JOINT", "1", {}}, {"MASS", "1.5", {}}},
+                      {},
+                      {}});
+  auto resolved = loader.resolve(s, types);
+  ASSERT_TRUE(resolved) << resolved.error().message;
+  rt::Device device("dev", true);
+  rt::Resource& res = device.add_resource("RES");
+  rt::Placement placement;
+  placement.default_resource = &res;
+  auto built = rt::build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  rt::Block* get = built->find("J.GET");
+  rt::Block* prm = built->find("J.PRM");
+  rt::Block* set = built->find("J.SET");
+  ASSERT_TRUE(get && prm && set);
+  auto output = [](rt::Block* b, const char* port) -> const void* {
+    return b->data_output_storage(b->interface().find_data_output(port));
+  };
+  auto init = [&] {
+    res.enqueue({get, static_cast<std::uint32_t>(get->interface().find_event_input("INIT"))});
+    res.run_until_idle();
+    return *static_cast<const bool*>(output(set, "QO"));
+  };
+  res.start_manual();
+  EXPECT_TRUE(init()) << *static_cast<const std::string*>(output(set, "STATUS"));
+  // The same module, its mass now negative (a parameter written where the loader puts it).
+  *static_cast<double*>(prm->data_input_storage(prm->interface().find_data_input("MASS"))) = -1.0;
+  EXPECT_FALSE(init());
+  EXPECT_FALSE(*static_cast<const bool*>(output(prm, "QO")));
+  EXPECT_NE(static_cast<const std::string*>(output(prm, "STATUS"))->find("mass is negative"),
+            std::string::npos)
+      << *static_cast<const std::string*>(output(prm, "STATUS"));
 }
 
 TEST(FirstLink, CountsTheRingIterationsThenStartsTheDynamics) {

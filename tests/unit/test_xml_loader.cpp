@@ -2,6 +2,7 @@
 // project's own test systems: parsing, interfaces, composites, systems, and every error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -47,15 +48,22 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
 }
 
 TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
-  // The IDE's own .fbt files for the standard event blocks are the reference for names, types
-  // and WITH associations.
+  // The IDE's own .fbt files for the standard event blocks and IEC 61131-3 functions are the
+  // reference for names, types and WITH associations.
   int compared = 0;
-  for (const auto& entry : fs::directory_iterator(kShared / "SystemTests" / "events")) {
-    if (entry.path().extension() != ".fbt") continue;
-    const std::string name = entry.path().stem().string();
+  std::vector<fs::path> files;
+  for (const char* dir : {"events", "iec61131-3"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(kShared / "SystemTests" / dir))
+      files.push_back(entry.path());
+  }
+  std::vector<std::string> names_compared;
+  for (const fs::path& path : files) {
+    if (path.extension() != ".fbt") continue;
+    const std::string name = path.stem().string();
     if (!builtin_registry().contains(name)) continue;
+    names_compared.push_back(name);
     TypeLibrary types;
-    auto tf = load_type_file(entry.path(), types);
+    auto tf = load_type_file(path, types);
     ASSERT_TRUE(tf) << tf.error().message;
     auto made = builtin_registry().create(name);
     ASSERT_TRUE(made);
@@ -84,7 +92,11 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
     }
     ++compared;
   }
-  EXPECT_GE(compared, 14);
+  EXPECT_GE(compared, 20);
+  for (const char* name : {"E_CTU", "F_EQ", "F_NOT", "F_AND", "F_OR", "F_XOR", "F_MUX_2"}) {
+    EXPECT_NE(std::find(names_compared.begin(), names_compared.end(), name), names_compared.end())
+        << name;
+  }
 }
 
 TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
