@@ -87,7 +87,8 @@ bool BasicBlock::resolve_generic_input(int i, const DataType& type) {
   AnyIn* any = decl_->any_inputs[static_cast<std::size_t>(i)];
   if (any == nullptr) return Block::resolve_generic_input(i, type);
   if (any->value_.type() == &type) return true;
-  if (!any->value_.empty()) return false;  // already fixed by another connection
+  if (!any->value_.empty()) return false;           // already fixed by another connection
+  if (!any->generic_->accepts(type)) return false;  // an INT on F_AND's ANY_BIT, say
   any->value_ = Value(type);
   set_input_storage(i, type, any->value_.data());
   propagate_type(type, i, -1);
@@ -99,6 +100,7 @@ bool BasicBlock::resolve_generic_output(int i, const DataType& type) {
   if (any == nullptr) return Block::resolve_generic_output(i, type);
   if (any->value_.type() == &type) return true;
   if (!any->value_.empty()) return false;
+  if (!any->generic_->accepts(type)) return false;
   any->value_ = Value(type);
   set_output_storage(i, type, any->value_.data());
   propagate_type(type, -1, i);

@@ -104,6 +104,7 @@ class Builder {
       if (auto r = collect_connections(*c, owner); !r) return r.error();
     }
     if (auto r = wire_data(); !r) return r.error();
+    if (auto r = apply_deferred_parameters(); !r) return r.error();
     if (auto r = wire_events(); !r) return r.error();
     for (Node* n : leaves_) n->leaf->finish_wiring();
     // Success: hand everything to the resources.
@@ -202,10 +203,13 @@ class Builder {
         const auto hash = p->value.find('#');
         const DataType* lt =
             hash == std::string::npos ? nullptr : find_builtin_type(p->value.substr(0, hash));
-        if (lt == nullptr || lt->is_any()) continue;
+        if (lt == nullptr || lt->is_any()) {
+          deferred_parameters_.push_back({&n, i, p});  // typed later: by a connection or sibling
+          continue;
+        }
         if (!n.leaf->resolve_generic_input(i, *lt)) {
           return error(p->where, "parameter " + n.path + "." + p->port + ": a " + lt->name() +
-                                     " does not fit this generic input");
+                                     " does not fit this generic input (" + t.name() + ")");
         }
         if (auto err = lt->parse(p->value, n.leaf->data_input_storage(i)); !err.empty()) {
           return error(p->where, "parameter " + n.path + "." + p->port + ": " + err);
@@ -400,6 +404,21 @@ class Builder {
     return true;
   }
 
+  /// Untyped literals on generic inputs, once wiring has typed the inputs (a sibling of F_AND's
+  /// IN1 connected to a BOOL types IN2 too). One still generic stays empty, as it would unset.
+  Result<bool> apply_deferred_parameters() {
+    for (const DeferredParameter& d : deferred_parameters_) {
+      const DataType& t = d.node->leaf->data_input_type(d.input);
+      if (t.is_any()) continue;
+      if (auto err = t.parse(d.parameter->value, d.node->leaf->data_input_storage(d.input));
+          !err.empty()) {
+        return error(d.parameter->where,
+                     "parameter " + d.node->path + "." + d.parameter->port + ": " + err);
+      }
+    }
+    return true;
+  }
+
   Result<bool> apply_composite_parameter(Node& composite, const std::string& port, Node& leaf,
                                          int input, const ScopedConnection& c) {
     for (const ParameterSpec* p : composite.parameters) {
@@ -431,16 +450,21 @@ class Builder {
     const DataType* dt = &dst.leaf->data_input_type(input);
     if (st->is_any() && !dt->is_any()) {
       if (!src.leaf->resolve_generic_output(o, *dt))
-        return error(*c.where,
-                     "generic output " + src.path + "." + out_port + " cannot be " + dt->name());
+        return error(*c.where, "generic output " + src.path + "." + out_port + " (" + st->name() +
+                                   ") cannot be " + dt->name());
       st = dt;
     }
     if (dt->is_any() && !st->is_any()) {
       if (!dst.leaf->resolve_generic_input(input, *st)) {
+        const std::string port =
+            dst.path + "." +
+            dst.leaf->interface().data_inputs[static_cast<std::size_t>(input)].name;
+        if (!dt->accepts(*st)) {
+          return error(*c.where, "generic input " + port + " (" + dt->name() + ") cannot take " +
+                                     src.path + "." + out_port + "'s " + st->name());
+        }
         return error(*c.where,
-                     "generic input " + dst.path + "." +
-                         dst.leaf->interface().data_inputs[static_cast<std::size_t>(input)].name +
-                         " already has another type than " + st->name());
+                     "generic input " + port + " already has another type than " + st->name());
       }
       dt = st;
       // A parameter on a generic input applies now that it has a type.
@@ -519,6 +543,12 @@ class Builder {
   std::unique_ptr<Node> top_;
   std::vector<std::unique_ptr<Node>> nodes_;
   std::vector<Node*> leaves_;
+  struct DeferredParameter {
+    Node* node;
+    int input;
+    const ParameterSpec* parameter;
+  };
+  std::vector<DeferredParameter> deferred_parameters_;
   std::vector<std::pair<const NetworkSpec*, Node*>> pending_scopes_;
   std::vector<ScopedConnection> connections_;
   std::vector<std::pair<Resource*, std::unique_ptr<DataChannel>>> mirrors_;

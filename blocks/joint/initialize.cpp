@@ -53,7 +53,8 @@ class Initialize final : public rt::BasicBlock {
  private:
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      acks_ = 0;
+      // A new INIT supersedes one still waiting for its answers.
+      pending_ = false;
       if (!*QI) {
         fail("not initialised: QI is FALSE (an earlier block failed)");
         return;
@@ -63,12 +64,22 @@ class Initialize final : public rt::BasicBlock {
         fail(joint.error().message);
         return;
       }
+      pending_ = true;
+      ++kin_sent_;
+      ++dyn_sent_;
       KIN.send(*joint);
       DYN.send(*joint);
       return;
     }
-    // An ACK from Kinematics or Dynamics: done when both have the parameters.
-    if (++acks_ == 2) {
+    // An ACK from Kinematics or Dynamics. Done when both have answered the parameters sent last
+    // (each connection is FIFO: its last ACK answers its last PARAMS), so an INIT that overlaps
+    // an earlier one completes only once its own parameters have arrived, and the ACKs of an
+    // INIT that a failed one superseded complete nothing.
+    const bool kin = &e == &KIN.ACK;
+    long& acked = kin ? kin_acked_ : dyn_acked_;
+    if (acked < (kin ? kin_sent_ : dyn_sent_)) ++acked;  // an ACK nothing asked for: ignored
+    if (pending_ && kin_acked_ == kin_sent_ && dyn_acked_ == dyn_sent_) {
+      pending_ = false;
       QO = true;
       STATUS = "OK";
       INITO();
@@ -126,7 +137,9 @@ class Initialize final : public rt::BasicBlock {
 
   static constexpr const char* kIdentityPose =
       "[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]";
-  int acks_ = 0;
+  bool pending_ = false;               ///< parameters sent, waiting for both ACKs
+  long kin_sent_ = 0, kin_acked_ = 0;  ///< PARAMS sent and ACKs received, per plug
+  long dyn_sent_ = 0, dyn_acked_ = 0;
 };
 
 }  // namespace

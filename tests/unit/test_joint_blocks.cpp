@@ -59,6 +59,29 @@ TEST(Initialize, SendsTheDhJointToKinematicsAndDynamics) {
   EXPECT_TRUE(done[0]["QO"].as<bool>());
 }
 
+TEST(Initialize, CompletesOnlyTheLatestInitAndIgnoresStrayAcks) {
+  auto h = harness("INITIALIZE");
+  h->set("MASS", "1.0");
+  EXPECT_TRUE(h->fire("KIN.ACK").empty());  // nothing asked for: ignored, counts for nothing
+  EXPECT_EQ(h->fire("INIT").size(), 2u);    // PARAMS on KIN and DYN
+  EXPECT_EQ(h->fire("INIT").size(), 2u);    // again, before the first INIT's answers
+  EXPECT_TRUE(h->fire("KIN.ACK").empty());  // the first INIT's answers complete nothing
+  EXPECT_TRUE(h->fire("DYN.ACK").empty());
+  EXPECT_TRUE(h->fire("KIN.ACK").empty());
+  auto done = h->fire("DYN.ACK");  // the second INIT's: now both have its parameters
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].event, "INITO");
+  EXPECT_TRUE(done[0]["QO"].as<bool>());
+  // A good INIT overtaken by a failing one: its late answers do not turn the failure into OK.
+  EXPECT_EQ(h->fire("INIT").size(), 2u);
+  h->set("MASS", "-1.0");
+  auto failed = h->fire("INIT");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_FALSE(failed[0]["QO"].as<bool>());
+  EXPECT_TRUE(h->fire("KIN.ACK").empty());
+  EXPECT_TRUE(h->fire("DYN.ACK").empty());
+}
+
 TEST(Initialize, UrdfJointEqualsTheImportersJoint) {
   auto h = harness("INITIALIZE");
   h->set("KIND", "'URDF'");

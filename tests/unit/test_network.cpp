@@ -327,6 +327,22 @@ TEST(Network, EveryKindOfEventOutputKeepsTheQueueInOrder) {
   EXPECT_EQ(output(built->find("HIT"), "CV").as<std::uint16_t>(), 1);
 }
 
+TEST(Network, AnUntypedLiteralOnAGenericInputTakesTheTypeItsSiblingGets) {
+  // F_AND's IN1 is connected to a BOOL; IN2 has the parameter TRUE: typed BOOL through IN1.
+  Rig rig;
+  NetworkSpec s;
+  s.blocks = {fb("SR", "E_SR"), fb("AND", "F_AND", {{"IN2", "TRUE", {}}})};
+  s.connections = {da("SR.Q", "AND.IN1"), ev("SR.EO", "AND.REQ")};
+  auto built = rig.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  rig.res.start_manual();
+  Block* sr = built->find("SR");
+  rig.res.enqueue(
+      EventTarget{sr, static_cast<std::uint32_t>(sr->interface().find_event_input("S"))});
+  rig.res.run_until_idle();
+  EXPECT_TRUE(output(built->find("AND"), "OUT").as<bool>());  // TRUE AND TRUE
+}
+
 TEST(Network, ResourcesOnTheirOwnThreads) {
   Device device("dev");
   Resource& r1 = device.add_resource("R1");
@@ -386,6 +402,12 @@ TEST(Network, EveryWiringErrorNamesWhereAndBuildsNothing) {
       {"type mismatch",
        {{fb("A", "E_CTU"), fb("B", "E_PERMIT")}, {da("A.CV", "B.PERMIT")}},
        "type mismatch: A.CV is UINT, B.PERMIT is BOOL"},
+      {"a type outside a generic input's class",
+       {{fb("A", "E_CTU"), fb("B", "F_AND")}, {da("A.CV", "B.IN1")}},
+       "generic input B.IN1 (ANY_BIT) cannot take A.CV's UINT"},
+      {"a typed literal outside a generic input's class",
+       {{fb("B", "F_NOT", {{"IN", "LREAL#1.5", {"app.sys", 8, "Parameter"}}})}, {}},
+       "app.sys:8: Parameter: parameter B.IN: a LREAL does not fit this generic input (ANY_BIT)"},
       {"fan-in",
        {{fb("A", "E_SR"), fb("B", "E_SR"), fb("C", "E_PERMIT")},
         {da("A.Q", "C.PERMIT"), da("B.Q", "C.PERMIT")}},

@@ -137,6 +137,7 @@ class AnyIn : public InPort {
 
  private:
   friend class BasicBlock;
+  const DataType* generic_;  ///< what it may become (ANY_BIT, ANY_NUM, ...)
   Value value_;
 };
 
@@ -148,6 +149,7 @@ class AnyOut : public OutPort {
 
  private:
   friend class BasicBlock;
+  const DataType* generic_;
   Value value_;
 };
 
@@ -297,12 +299,14 @@ Out<T>::Out(BasicBlock& block, std::string name, const DataType& type, std::stri
   if (!initial.empty()) block.decl_->initial_outputs.emplace_back(index_, std::move(initial));
 }
 
-inline AnyIn::AnyIn(BasicBlock& block, std::string name, const DataType& generic) {
+inline AnyIn::AnyIn(BasicBlock& block, std::string name, const DataType& generic)
+    : generic_(&generic) {
   index_ = block.declare_data_input(std::move(name), generic, nullptr);
   block.decl_->any_inputs.push_back(this);
 }
 
-inline AnyOut::AnyOut(BasicBlock& block, std::string name, const DataType& generic) {
+inline AnyOut::AnyOut(BasicBlock& block, std::string name, const DataType& generic)
+    : generic_(&generic) {
   index_ = block.declare_data_output(std::move(name), generic, nullptr);
   block.decl_->any_outputs.push_back(this);
 }

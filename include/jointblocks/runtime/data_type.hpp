@@ -83,6 +83,9 @@ class DataType {
   std::size_t size() const { return size_; }
   std::size_t align() const { return align_; }
   bool is_any() const { return kind_ == TypeKind::Any; }
+  /// For a generic type (ANY, ANY_BIT, ANY_NUM, ...): whether a port of it may take type `t`, as
+  /// IEC 61131-3's hierarchy of generic types has it. A concrete type accepts only itself.
+  bool accepts(const DataType& t) const;
   bool is_elementary() const { return kind_ < TypeKind::Array; }
   bool is_numeric() const;
   bool is_integer() const;
