@@ -578,18 +578,16 @@ bool DataType::accepts(const DataType& t) const {
   if (kind_ != TypeKind::Any) return &t == this;
   if (t.is_any()) return false;
   const TypeKind k = t.kind();
-  const bool derived = k == TypeKind::Array || k == TypeKind::Struct;
-  const bool date = t.calendar() != Calendar::None;
-  const bool integer = k >= TypeKind::Sint && k <= TypeKind::Ulint && !date;
-  const bool real = k == TypeKind::Real || k == TypeKind::Lreal;
+  const bool date = t.calendar() != Calendar::None;  // kept in an integer, but not ANY_INT
+  const bool number = t.is_numeric() && !date;
   const bool bits = k == TypeKind::Bool || (k >= TypeKind::Byte && k <= TypeKind::Lword);
   if (name_ == "ANY") return true;
-  if (name_ == "ANY_DERIVED") return derived;
-  if (name_ == "ANY_ELEMENTARY") return !derived;
-  if (name_ == "ANY_MAGNITUDE") return integer || real || k == TypeKind::Time;
-  if (name_ == "ANY_NUM") return integer || real;
-  if (name_ == "ANY_REAL") return real;
-  if (name_ == "ANY_INT") return integer;
+  if (name_ == "ANY_DERIVED") return !t.is_elementary();
+  if (name_ == "ANY_ELEMENTARY") return t.is_elementary();
+  if (name_ == "ANY_MAGNITUDE") return number || k == TypeKind::Time;
+  if (name_ == "ANY_NUM") return number;
+  if (name_ == "ANY_REAL") return number && !t.is_integer();
+  if (name_ == "ANY_INT") return number && t.is_integer();
   if (name_ == "ANY_BIT") return bits;
   if (name_ == "ANY_STRING") return k == TypeKind::String || k == TypeKind::Wstring;
   if (name_ == "ANY_DATE") return date;

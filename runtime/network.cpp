@@ -404,8 +404,9 @@ class Builder {
     return true;
   }
 
-  /// Untyped literals on generic inputs, once wiring has typed the inputs (a sibling of F_AND's
-  /// IN1 connected to a BOOL types IN2 too). One still generic stays empty, as it would unset.
+  /// Untyped literals on generic inputs, once wiring has typed the inputs, by their own
+  /// connection or a sibling's (F_AND's IN1 connected to a BOOL types IN2 too). One still generic
+  /// stays empty, as it would unset.
   Result<bool> apply_deferred_parameters() {
     for (const DeferredParameter& d : deferred_parameters_) {
       const DataType& t = d.node->leaf->data_input_type(d.input);
@@ -466,14 +467,7 @@ class Builder {
         return error(*c.where,
                      "generic input " + port + " already has another type than " + st->name());
       }
-      dt = st;
-      // A parameter on a generic input applies now that it has a type.
-      for (const ParameterSpec* p : dst.parameters) {
-        if (p->port == dst.leaf->interface().data_inputs[static_cast<std::size_t>(input)].name) {
-          if (auto err = dt->parse(p->value, dst.leaf->data_input_storage(input)); !err.empty())
-            return error(p->where, err);
-        }
-      }
+      dt = st;  // an untyped parameter on it is applied by apply_deferred_parameters()
     }
     if (st->is_any() && dt->is_any()) {
       return error(*c.where, "both ends are generic (ANY): " + src.path + "." + out_port + " -> " +

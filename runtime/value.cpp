@@ -6,11 +6,10 @@
 namespace jb::rt {
 
 namespace {
-// A value of a cache line or more starts on one: a matrix copied between a block and a channel
-// then moves whole lines (and vector copies of equal alignment forward from store to load).
+// A value of a cache line or more starts on one (kCacheLine).
 std::size_t alignment(const DataType& t) {
   return std::max<std::size_t>(
-      {t.align(), alignof(double), t.size() >= 64 ? std::size_t{64} : std::size_t{0}});
+      {t.align(), alignof(double), t.size() >= kCacheLine ? kCacheLine : std::size_t{0}});
 }
 void* allocate(const DataType& t) {
   const std::size_t size = t.size() == 0 ? 1 : t.size();

@@ -1,7 +1,9 @@
 // IEC 61131-3 functions as 4diac's function blocks (REQ -> CNF): F_EQ, F_NOT, F_AND, F_OR, F_XOR,
 // F_MUX_2. Their ports are generic: they take the type of their connections (or of a typed
 // literal).
+#include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
@@ -51,6 +53,42 @@ class F_EQ final : public Basic<F_EQ> {
   }
 };
 
+/// The bits of an ANY_BIT value (a Value or a const one): BOOL itself, or the integer inside
+/// BYTE ... LWORD.
+template <class T, class V>
+decltype(auto) bits_of(V& v) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return v.template as<bool>();
+  } else {
+    return (v.template as<T>().bits);
+  }
+}
+
+/// Calls f(std::type_identity<T>) with the C++ type of an ANY_BIT kind; false for other kinds.
+template <class F>
+bool visit_bit_string(TypeKind kind, F&& f) {
+  switch (kind) {
+    case TypeKind::Bool:
+      f(std::type_identity<bool>{});
+      return true;
+    case TypeKind::Byte:
+      f(std::type_identity<Byte>{});
+      return true;
+    case TypeKind::Word:
+      f(std::type_identity<Word>{});
+      return true;
+    case TypeKind::Dword:
+      f(std::type_identity<Dword>{});
+      return true;
+    case TypeKind::Lword:
+      f(std::type_identity<Lword>{});
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// OUT := NOT IN, bitwise (for BOOL: logical).
 class F_NOT final : public Basic<F_NOT> {
  public:
   AnyIn IN{*this, "IN", generic("ANY_BIT")};
@@ -62,32 +100,19 @@ class F_NOT final : public Basic<F_NOT> {
     const Value& in = IN.value();
     Value& out = OUT.value();
     if (!in.empty() && !out.empty()) {
-      switch (in.type()->kind()) {
-        case TypeKind::Bool:
-          out.as<bool>() = !in.as<bool>();
-          break;
-        case TypeKind::Byte:
-          out.as<Byte>().bits = static_cast<std::uint8_t>(~in.as<Byte>().bits);
-          break;
-        case TypeKind::Word:
-          out.as<Word>().bits = static_cast<std::uint16_t>(~in.as<Word>().bits);
-          break;
-        case TypeKind::Dword:
-          out.as<Dword>().bits = ~in.as<Dword>().bits;
-          break;
-        case TypeKind::Lword:
-          out.as<Lword>().bits = ~in.as<Lword>().bits;
-          break;
-        default:
-          break;
-      }
+      visit_bit_string(in.type()->kind(), [&](auto t) {
+        using T = typename decltype(t)::type;
+        using B = std::remove_cvref_t<decltype(bits_of<T>(out))>;
+        // XOR with all ones (numeric_limits<bool>::max() is TRUE): NOT for BOOL and the strings.
+        bits_of<T>(out) = static_cast<B>(bits_of<T>(in) ^ std::numeric_limits<B>::max());
+      });
     }
     CNF();
   }
 };
 
 /// The bitwise functions of two inputs (4diac's F_AND, F_OR, F_XOR: IN1, IN2, OUT of one ANY_BIT
-/// type). `Op` is the operation on the unsigned bits.
+/// type). `Op` is the operation on the bits.
 template <class Self, class Op>
 class BitwiseOf2 : public Basic<Self> {
  public:
@@ -102,27 +127,11 @@ class BitwiseOf2 : public Basic<Self> {
     const Value& b = IN2.value();
     Value& out = OUT.value();
     if (!a.empty() && !b.empty() && !out.empty()) {
-      constexpr Op op{};
-      switch (a.type()->kind()) {
-        case TypeKind::Bool:
-          out.as<bool>() = op(a.as<bool>(), b.as<bool>());
-          break;
-        case TypeKind::Byte:
-          out.as<Byte>().bits = static_cast<std::uint8_t>(op(a.as<Byte>().bits, b.as<Byte>().bits));
-          break;
-        case TypeKind::Word:
-          out.as<Word>().bits =
-              static_cast<std::uint16_t>(op(a.as<Word>().bits, b.as<Word>().bits));
-          break;
-        case TypeKind::Dword:
-          out.as<Dword>().bits = op(a.as<Dword>().bits, b.as<Dword>().bits);
-          break;
-        case TypeKind::Lword:
-          out.as<Lword>().bits = op(a.as<Lword>().bits, b.as<Lword>().bits);
-          break;
-        default:
-          break;
-      }
+      visit_bit_string(a.type()->kind(), [&](auto t) {
+        using T = typename decltype(t)::type;
+        using B = std::remove_cvref_t<decltype(bits_of<T>(out))>;
+        bits_of<T>(out) = static_cast<B>(Op{}(bits_of<T>(a), bits_of<T>(b)));
+      });
     }
     CNF();
   }
@@ -130,20 +139,20 @@ class BitwiseOf2 : public Basic<Self> {
 
 struct BitAnd {
   template <class T>
-  constexpr T operator()(T a, T b) const {
-    return static_cast<T>(a & b);
+  constexpr auto operator()(T a, T b) const {
+    return a & b;
   }
 };
 struct BitOr {
   template <class T>
-  constexpr T operator()(T a, T b) const {
-    return static_cast<T>(a | b);
+  constexpr auto operator()(T a, T b) const {
+    return a | b;
   }
 };
 struct BitXor {
   template <class T>
-  constexpr T operator()(T a, T b) const {
-    return static_cast<T>(a ^ b);
+  constexpr auto operator()(T a, T b) const {
+    return a ^ b;
   }
 };
 

@@ -114,6 +114,9 @@ TEST(FunctionBlocks, F_NOT_and_F_MUX_2) {
   EXPECT_FALSE(n->fire("REQ")[0]["OUT"].as<bool>());
   n->set("IN", Value::of(false));
   EXPECT_TRUE(n->fire("REQ")[0]["OUT"].as<bool>());
+  auto w = BlockHarness::create("F_NOT").value();
+  w->set("IN", Value::of(Word{0x00FF}));
+  EXPECT_EQ(w->fire("REQ")[0]["OUT"].as<Word>().bits, 0xFF00);
 
   auto m = BlockHarness::create("F_MUX_2").value();
   m->set("IN1", Value::of(1.5));

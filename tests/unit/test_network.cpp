@@ -226,6 +226,24 @@ TEST(Network, ACompositesUnknownAdapterTypeIsNamed) {
       << built.error().message;
 }
 
+/// E_MERGE's members exactly (two event inputs, one event output): what an event reads of it.
+class PassThrough final : public Basic<PassThrough> {
+ public:
+  EventIn EI1{*this, "EI1"};
+  EventIn EI2{*this, "EI2"};
+  EventOut EO{*this, "EO"};
+  void on(const EventIn&) override { EO(); }
+};
+
+TEST(BlockLayout, APassThroughBlockIsTwoCacheLinesStartingOnOne) {
+  // The hot fields, the EventIns and the EventOut's inline route; the rest lies behind cold_.
+  EXPECT_EQ(alignof(PassThrough), kCacheLine);
+  EXPECT_EQ(sizeof(PassThrough), 2 * kCacheLine);
+  auto merge = builtin_registry().create("E_MERGE");
+  ASSERT_TRUE(merge);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(merge->get()) % kCacheLine, 0u);
+}
+
 TEST(EventQueue, IsFirstInFirstOutThroughItsFrontSlotAndItsGrowth) {
   std::vector<std::unique_ptr<Block>> blocks;
   for (int i = 0; i < 8; ++i)

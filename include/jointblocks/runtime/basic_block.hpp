@@ -22,12 +22,11 @@ namespace jb::rt {
 
 class BasicBlock;
 
-/// The zero of a port's C++ type: Eigen's fixed-size types are not zeroed by `T{}`.
-/// A port value of a cache line or more starts on one (as a channel's value does): copies between
-/// the two then move whole, equally aligned lines.
+/// A port value of a cache line or more starts on one (as a channel's value does).
 template <class T>
-inline constexpr std::size_t port_alignment = sizeof(T) >= 64 ? 64 : alignof(T);
+inline constexpr std::size_t port_alignment = sizeof(T) >= kCacheLine ? kCacheLine : alignof(T);
 
+/// The zero of a port's C++ type: Eigen's fixed-size types are not zeroed by `T{}`.
 template <class T>
 T zero_value() {
   if constexpr (requires { T::Zero(); }) {

@@ -106,7 +106,7 @@ class EventQueue;
 
 /// Blocks start on a cache line: an event reads a block's first line or two and nothing else of
 /// it, and blocks created one after another lie at a constant stride the prefetcher follows.
-class alignas(64) Block {
+class alignas(kCacheLine) Block {
  public:
   Block();
   virtual ~Block();

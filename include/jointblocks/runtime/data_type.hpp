@@ -15,6 +15,10 @@
 
 namespace jb::rt {
 
+/// The cache line: blocks start on one, and so does a value (a port's, a connection's) of this
+/// size or more, so that an event reads whole lines and copies move equally aligned ones.
+inline constexpr std::size_t kCacheLine = 64;
+
 enum class TypeKind : std::uint8_t {
   Bool,
   Sint,
