@@ -130,6 +130,10 @@ class Builder {
       }
       if (names.count(b.name))
         return error(b.where, "a block named '" + b.name + "' already exists here");
+      if (nodes_.size() >= kMaxBlocks)
+        return error(b.where, "the network expands to more than " + std::to_string(kMaxBlocks) +
+                                  " blocks (composites inside composites), the most this runtime "
+                                  "builds");
       auto node = std::make_unique<Node>();
       Node* n = node.get();
       n->path = scope_owner == top_.get() ? b.name : scope_owner->path + "." + b.name;
@@ -169,9 +173,10 @@ class Builder {
             }
           }
         }
-        if (depth_ > 64)
-          return error(b.where,
-                       "composite types nest deeper than 64 levels (a type containing itself?)");
+        if (depth_ > kMaxCompositeDepth)
+          return error(b.where, "composite types nest deeper than " +
+                                    std::to_string(kMaxCompositeDepth) +
+                                    " levels (a type containing itself?)");
         ++depth_;
         auto r = instantiate(n->composite->body, n, n->resource);
         --depth_;

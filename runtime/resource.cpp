@@ -28,8 +28,8 @@ void Resource::post(const EventTarget& t) {
   post([this, t] { enqueue(t); });
 }
 
-bool Resource::drain_inbox() {
-  if (!inbox_pending_.load(std::memory_order_acquire)) return false;
+std::size_t Resource::drain_inbox() {
+  if (!inbox_pending_.load(std::memory_order_acquire)) return 0;
   std::vector<std::function<void()>> actions;
   {
     std::lock_guard lock(inbox_mutex_);
@@ -38,11 +38,12 @@ bool Resource::drain_inbox() {
   }
   // One action at a time, each followed by what it caused: a mirrored value posted before an
   // event must be the value that event samples, not one posted after it.
+  std::size_t work = 0;
   for (auto& a : actions) {
     a();
-    dispatch_queue(SIZE_MAX);
+    work += 1 + dispatch_queue(SIZE_MAX);
   }
-  return !actions.empty();
+  return work;
 }
 
 std::size_t Resource::dispatch_queue(std::size_t max_events) {
@@ -84,7 +85,9 @@ void Resource::start_manual() {
 std::size_t Resource::run_until_idle(std::size_t max_events) {
   std::size_t total = 0;
   do {
-    drain_inbox();
+    // What the inbox caused counts too: a caller that runs several resources until all are idle
+    // must see that this one worked (and may have posted to another).
+    total += drain_inbox();
     total += dispatch_some(max_events - total);
   } while (total < max_events && (!queue_.empty() || inbox_pending_.load()));
   return total;

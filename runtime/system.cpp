@@ -8,6 +8,17 @@ namespace jb::rt {
 
 Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
                                              const SystemOptions& options) {
+  // The load boundary: every error below is a value; an exception that still escapes (a bug, or
+  // memory exhausted) becomes one too, so nothing half-built runs and the caller gets a message.
+  try {
+    return load_checked(file, options);
+  } catch (const std::exception& e) {
+    return Error{file.string() + ": cannot load (" + e.what() + ")"};
+  }
+}
+
+Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path& file,
+                                                     const SystemOptions& options) {
   TypeLibrary types;
   types.registry = options.registry;
   auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);

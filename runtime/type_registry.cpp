@@ -1,6 +1,8 @@
 #include "jointblocks/runtime/type_registry.hpp"
 
 #include <cctype>
+#include <charconv>
+#include <optional>
 
 #include "jointblocks/runtime/basic_block.hpp"
 
@@ -9,37 +11,91 @@ namespace jb::rt {
 void register_standard_event_blocks(TypeRegistry& r);  // blocks/iec61499
 
 void TypeRegistry::add_factory(const std::string& name, BlockFactory factory, std::string comment) {
-  types_[name] = BlockTypeInfo{name, std::move(comment), std::move(factory), false};
+  types_[name] = BlockTypeInfo{name, std::move(comment), std::move(factory), false, 0, {}};
 }
 
-void TypeRegistry::add_generic(const std::string& prefix, BlockFactory factory,
+void TypeRegistry::add_generic(const std::string& prefix, int numbers, GenericFactory factory,
                                std::string comment) {
-  generics_[prefix] = BlockTypeInfo{prefix, std::move(comment), std::move(factory), true};
+  std::string shown = prefix;
+  for (int i = 0; i < numbers; ++i) shown += numbers == 1 ? "_n" : i == 0 ? "_m" : "_n";
+  auto range = generics_.equal_range(prefix);
+  for (auto it = range.first; it != range.second; ++it) {
+    if (it->second.numbers == numbers) {
+      generics_.erase(it);
+      break;
+    }
+  }
+  generics_.emplace(
+      prefix, BlockTypeInfo{shown, std::move(comment), {}, true, numbers, std::move(factory)});
 }
 
-const BlockTypeInfo* TypeRegistry::find(std::string_view name) const {
+namespace {
+
+/// "_3" -> {3}, "_1_2" -> {1, 2}; nullopt if `rest` is not only "_digits" groups. A number past
+/// kMaxGenericPorts is kept as kMaxGenericPorts + 1 (and refused by the caller).
+std::optional<std::vector<int>> generic_numbers(std::string_view rest) {
+  std::vector<int> found;
+  while (!rest.empty()) {
+    std::size_t end = 1;
+    while (end < rest.size() && std::isdigit(static_cast<unsigned char>(rest[end]))) ++end;
+    if (rest[0] != '_' || end == 1) return std::nullopt;
+    int v = 0;
+    const auto [ptr, ec] = std::from_chars(rest.data() + 1, rest.data() + end, v);
+    found.push_back(ec != std::errc() || v > kMaxGenericPorts ? kMaxGenericPorts + 1 : v);
+    rest.remove_prefix(end);
+  }
+  return found;
+}
+
+}  // namespace
+
+const BlockTypeInfo* TypeRegistry::find(std::string_view name, std::vector<int>* counts,
+                                        std::string* error) const {
   if (auto it = types_.find(name); it != types_.end()) return &it->second;
-  // PREFIX_n: strip the trailing number.
-  const auto us = name.rfind('_');
-  if (us != std::string_view::npos && us + 1 < name.size()) {
-    bool digits = true;
-    for (char c : name.substr(us + 1))
-      digits = digits && std::isdigit(static_cast<unsigned char>(c));
-    if (digits) {
-      if (auto it = generics_.find(name.substr(0, us)); it != generics_.end()) return &it->second;
+  // PREFIX_n or PREFIX_m_n: a registered prefix followed only by "_digits" groups, as many as
+  // one of its families takes.
+  for (auto us = name.find('_'); us != std::string_view::npos; us = name.find('_', us + 1)) {
+    auto range = generics_.equal_range(name.substr(0, us));
+    if (range.first == range.second) continue;
+    const auto numbers = generic_numbers(name.substr(us));
+    if (!numbers) continue;
+    for (auto it = range.first; it != range.second; ++it) {
+      if (static_cast<int>(numbers->size()) != it->second.numbers) continue;
+      for (int v : *numbers) {
+        if (v > kMaxGenericPorts) {
+          if (error)
+            *error = "'" + std::string(name) + "' asks for more than " +
+                     std::to_string(kMaxGenericPorts) +
+                     " ports, the most a generic block may have in this runtime";
+          return nullptr;
+        }
+      }
+      if (counts) *counts = *numbers;
+      return &it->second;
     }
+    if (error) {
+      std::string shapes;
+      for (auto it = range.first; it != range.second; ++it)
+        shapes += (shapes.empty() ? "" : " or ") + it->second.name;
+      *error = "'" + std::string(name) + "' does not fit " + shapes;
+    }
+    return nullptr;
   }
   return nullptr;
 }
 
 bool TypeRegistry::contains(std::string_view name) const {
-  return find(name) != nullptr;
+  // A generic family's name with numbers that do not fit still belongs here: create() says why.
+  std::string why;
+  return find(name, nullptr, &why) != nullptr || !why.empty();
 }
 
 Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name) const {
-  const BlockTypeInfo* info = find(name);
-  if (!info) return Error{"unknown block type '" + name + "'"};
-  std::unique_ptr<Block> b = info->factory(name);
+  std::vector<int> counts;
+  std::string why;
+  const BlockTypeInfo* info = find(name, &counts, &why);
+  if (!info) return Error{why.empty() ? "unknown block type '" + name + "'" : why};
+  std::unique_ptr<Block> b = info->generic ? info->generic_factory(counts) : info->factory(name);
   if (!b) return Error{"block type '" + name + "' could not be created"};
   b->set_identity(name, name);
   if (auto* basic = dynamic_cast<BasicBlock*>(b.get())) {

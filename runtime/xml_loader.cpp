@@ -2,10 +2,14 @@
 
 #include <tinyxml2.h>
 
+#include "jointblocks/runtime/limits.hpp"
+
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -27,6 +31,39 @@ std::string attr(const XMLElement* e, const char* name) {
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
+}
+
+/// An int from the whole of `text` (no sign other than '-', no spaces, no trailing text).
+std::optional<long long> whole_number(std::string_view text) {
+  long long v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) return std::nullopt;
+  return v;
+}
+
+/// ArraySize as the IDE writes it: "10" (old files) or "0..9" / "[0..9]" (newer ones): the
+/// lower bound and the number of elements, each checked against kMaxArrayElements.
+Result<std::pair<int, int>> array_bounds(std::string_view size) {
+  if (size.size() >= 2 && size.front() == '[' && size.back() == ']')
+    size = size.substr(1, size.size() - 2);
+  long long lower = 0, count = 0;
+  if (const auto dots = size.find(".."); dots != std::string_view::npos) {
+    const auto lo = whole_number(size.substr(0, dots));
+    const auto hi = whole_number(size.substr(dots + 2));
+    if (!lo || !hi) return Error{"expected a count (10) or bounds (0..9)"};
+    if (*hi < *lo) return Error{"the upper bound is below the lower bound"};
+    lower = *lo;
+    count = *hi - *lo + 1;
+  } else {
+    const auto n = whole_number(size);
+    if (!n || *n <= 0) return Error{"is not a positive number"};
+    count = *n;
+  }
+  if (count > kMaxArrayElements || lower < -kMaxArrayElements || lower > kMaxArrayElements)
+    return Error{"more than " + std::to_string(kMaxArrayElements) +
+                 " elements or bounds beyond +-" + std::to_string(kMaxArrayElements) +
+                 ", the most this runtime allows"};
+  return std::pair<int, int>{static_cast<int>(lower), static_cast<int>(count)};
 }
 
 class Parser {
@@ -58,18 +95,19 @@ class Parser {
     if (!t) return error(var, err.empty() ? "unknown data type '" + type + "'" : err);
     const std::string size = attr(var, "ArraySize");
     if (size.empty()) return t;
-    int n = 0;
-    try {
-      n = std::stoi(size);
-    } catch (...) {
-      n = 0;
-    }
-    if (n <= 0) return error(var, "ArraySize '" + size + "' is not a positive number");
-    const std::string key = "ARRAY [0.." + std::to_string(n - 1) + "] OF " + t->name();
+    auto bounds = array_bounds(size);
+    if (!bounds) return error(var, "ArraySize '" + size + "': " + bounds.error().message);
+    const auto [lower, n] = *bounds;
+    if (t->size() * static_cast<std::size_t>(n) > kMaxValueBytes)
+      return error(var, "ArraySize '" + size + "': " + std::to_string(n) + " x " + t->name() +
+                            " is more than " + std::to_string(kMaxValueBytes) +
+                            " bytes, the most a value may hold");
+    const std::string key = "ARRAY [" + std::to_string(lower) + ".." +
+                            std::to_string(lower + n - 1) + "] OF " + t->name();
     auto it = arrays_.find(key);
     if (it == arrays_.end())
-      it =
-          arrays_.emplace(key, std::shared_ptr<DataType>(DataType::make_array(key, t, 0, n))).first;
+      it = arrays_.emplace(key, std::shared_ptr<DataType>(DataType::make_array(key, t, lower, n)))
+               .first;
     return static_cast<const DataType*>(it->second.get());
   }
 
@@ -346,7 +384,9 @@ Result<bool> TypeLoader::resolve_data_type(const std::string& name, const Source
   if (types.find_data_type(name)) return true;
   const fs::path file = find(name, ".dtp");
   if (file.empty()) return Error{where.str() + ": unknown data type '" + name + "'"};
+  data_stack_.push_back(name);
   auto tf = load_file(file, types);
+  data_stack_.pop_back();
   if (!tf) return tf.error();
   if (!tf->data_type) return Error{file.string() + ": not a data type"};
   types.data_types[name] = tf->data_type;
@@ -358,8 +398,16 @@ Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types)
   auto root = open(doc, file);
   if (!root) return root.error();
   Parser p(file.string(),
-           [&](const std::string& n, const SourceLocation& w, std::string&) -> const DataType* {
-             if (!resolve_data_type(n, w, types)) {
+           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+             if (std::find(data_stack_.begin(), data_stack_.end(), n) != data_stack_.end()) {
+               err = "data type '" + n + "' contains itself";
+               return nullptr;
+             }
+             if (auto r = resolve_data_type(n, w, types); !r) {
+               if (!find(n, ".dtp").empty()) {
+                 err = r.error().message;  // its file is there but wrong: that is the error
+                 return nullptr;
+               }
                // Defined nowhere on the path: the port gets a named stand-in type, so the
                // interface loads; giving that port a value or a connection is the error.
                types.data_types[n] = std::shared_ptr<DataType>(DataType::make_unresolved(n));
@@ -385,29 +433,24 @@ Result<bool> TypeLoader::resolve_adapter(const std::string& name, const SourceLo
 
 Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
   for (const BlockSpec& b : spec.blocks) {
-    if (types.composites.count(b.type)) {
-      const CompositeType& c = *types.composites.at(b.type);
-      for (const auto& a : c.interface.plugs) {
-        if (auto r = resolve_adapter(a.adapter_type, c.where, types); !r) return r;
-      }
-      for (const auto& a : c.interface.sockets) {
-        if (auto r = resolve_adapter(a.adapter_type, c.where, types); !r) return r;
-      }
-      if (auto r = resolve(c.body, types); !r) return r;
-      continue;
-    }
+    if (auto r = resolve_block(b, types); !r) return r;
+  }
+  return true;
+}
+
+Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
+  auto composite = types.composites.find(b.type);
+  if (composite == types.composites.end()) {
     if (types.registry->contains(b.type)) {
       // Adapters a C++ block declares.
       auto made = types.registry->create(b.type);
-      if (made) {
-        for (const auto& a : (*made)->interface().plugs) {
-          if (auto r = resolve_adapter(a.adapter_type, b.where, types); !r) return r;
-        }
-        for (const auto& a : (*made)->interface().sockets) {
+      if (!made) return Error{b.where.str() + ": block '" + b.name + "': " + made.error().message};
+      for (const auto* list : {&(*made)->interface().plugs, &(*made)->interface().sockets}) {
+        for (const auto& a : *list) {
           if (auto r = resolve_adapter(a.adapter_type, b.where, types); !r) return r;
         }
       }
-      continue;
+      return true;
     }
     fs::path file = find(b.type, ".fbt");
     if (file.empty()) file = find(b.type, ".sub");
@@ -424,10 +467,33 @@ Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
       return Error{b.where.str() + ": block '" + b.name + "': type '" + b.type + "' (" +
                    file.string() + ") is " + kind + " with no C++ implementation in this runtime"};
     }
-    types.composites[b.type] = tf->composite;
-    if (auto r = resolve(spec, types); !r) return r;  // the composite's own body, and the rest
-    return true;
+    composite = types.composites.emplace(b.type, tf->composite).first;
   }
+  // A composite's adapters and body, once per type; a type inside itself is an error (it would
+  // expand forever).
+  if (resolved_.count(b.type)) return true;
+  if (auto it = std::find(composite_stack_.begin(), composite_stack_.end(), b.type);
+      it != composite_stack_.end() || composite_stack_.size() >= kMaxCompositeDepth) {
+    std::string chain;
+    for (auto i = it == composite_stack_.end() ? composite_stack_.begin() : it;
+         i != composite_stack_.end(); ++i)
+      chain += *i + " -> ";
+    return Error{b.where.str() + ": block '" + b.name + "': composite type '" + b.type +
+                 (it != composite_stack_.end()
+                      ? "' contains itself (" + chain + b.type + ")"
+                      : "' nests deeper than " + std::to_string(kMaxCompositeDepth) + " levels")};
+  }
+  const CompositeType& c = *composite->second;
+  for (const auto* list : {&c.interface.plugs, &c.interface.sockets}) {
+    for (const auto& a : *list) {
+      if (auto r = resolve_adapter(a.adapter_type, c.where, types); !r) return r;
+    }
+  }
+  composite_stack_.push_back(b.type);
+  auto r = resolve(c.body, types);
+  composite_stack_.pop_back();
+  if (!r) return r;
+  resolved_.insert(b.type);
   return true;
 }
 
@@ -535,11 +601,10 @@ Result<std::map<std::string, std::string>> load_virtual_dns(const fs::path& path
   int active = 0;
   const std::string sel = attr(*root, "activeVirtualDNS");
   if (const auto dot = sel.rfind('.'); dot != std::string::npos) {
-    try {
-      active = std::stoi(sel.substr(dot + 1));
-    } catch (...) {
-      active = 0;
-    }
+    const auto n = whole_number(std::string_view(sel).substr(dot + 1));
+    if (!n || *n < 0)
+      return Error{path.string() + ": activeVirtualDNS '" + sel + "' names no collection"};
+    active = *n > 1'000'000 ? -1 : static_cast<int>(*n);  // beyond any file: selects none
   }
   std::map<std::string, std::string> out;
   int index = 0;

@@ -1,15 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Real robot files from outside the project (../shared/robots) and the project's examples.
-set(JB_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "the shared/ folder beside the repo")
+# Files from outside the project (the 4diac IDE's and FORTE's, public robot descriptions): the
+# folder's default; the environment variable JB_EXTERNAL_DATA overrides it when the tests run
+# (tests/README.md says where the files come from).
+set(JB_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "default folder of the external test files (iec61499/, robots/)")
 
 function(jb_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE jb_robot GTest::gtest GTest::gtest_main jb_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_definitions(${name} PRIVATE
-    JB_SHARED_DIR="${JB_SHARED_DIR}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    JB_EXTERNAL_DATA_DEFAULT="${JB_EXTERNAL_DATA}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -81,10 +81,8 @@ class CsvWriter final : public BasicBlock {
 
 void register_csv_writer(TypeRegistry& r) {
   r.add_generic(
-      "CSV_WRITER",
-      [](const std::string& t) {
-        return std::unique_ptr<Block>(new CsvWriter(std::stoi(t.substr(t.rfind('_') + 1))));
-      },
+      "CSV_WRITER", 1,
+      [](std::span<const int> n) { return std::unique_ptr<Block>(new CsvWriter(n[0])); },
       "CSV_WRITER_n: one line of SD_1..SD_n per REQ into FILE_NAME");
 }
 

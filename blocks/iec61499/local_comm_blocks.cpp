@@ -20,19 +20,6 @@ const DataType& any() {
   return *find_builtin_type("ANY");
 }
 
-int count_after(const std::string& type, const std::string& prefix, int which) {
-  // "PUBLISH_3" -> 3; "CLIENT_1_2" -> 1 (which = 0) or 2 (which = 1).
-  std::vector<int> numbers;
-  std::size_t pos = prefix.size();
-  while (pos < type.size() && type[pos] == '_') {
-    std::size_t end = pos + 1;
-    while (end < type.size() && std::isdigit(static_cast<unsigned char>(type[end]))) ++end;
-    numbers.push_back(std::stoi(type.substr(pos + 1, end - pos - 1)));
-    pos = end;
-  }
-  return which < static_cast<int>(numbers.size()) ? numbers[static_cast<std::size_t>(which)] : 0;
-}
-
 /// Common shape: QI/ID in, QO/STATUS out, INIT/INITO, and n generic data ports each way.
 class CommBlock : public BasicBlock {
  public:
@@ -201,11 +188,13 @@ class Publisher final : public CommBlock {
 
 class Client;
 
+/// SERVER_m_n (4diac's naming, as CLIENT_m_n): m SD inputs (the response), n RD outputs (what
+/// a client sent); SERVER_n has n of each.
 class Server final : public CommBlock {
  public:
   Server(int m, int n) {
-    make_outputs(m);  // what clients send arrives on RD
-    make_inputs(n);   // the response is sent from SD
+    make_inputs(m);
+    make_outputs(n);
     INIT = std::make_unique<EventIn>(*this, "INIT", std::vector<const InPort*>{&QI, &ID});
     RSP = std::make_unique<EventIn>(*this, "RSP", with_qi_and_sd());
     INITO = std::make_unique<EventOut>(*this, "INITO", std::vector<const OutPort*>{&QO, &STATUS});
@@ -238,6 +227,7 @@ class Server final : public CommBlock {
   std::vector<Client*> pending_;
 };
 
+/// CLIENT_m_n: m SD inputs (the request), n RD outputs (the response); CLIENT_n has n of each.
 class Client final : public CommBlock {
  public:
   Client(int m, int n) {
@@ -314,25 +304,24 @@ std::unique_ptr<Block> make(T* b) {
 
 void register_local_comm_blocks(TypeRegistry& r) {
   r.add_generic(
-      "PUBLISH",
-      [](const std::string& t) { return make(new Publisher(count_after(t, "PUBLISH", 0))); },
+      "PUBLISH", 1, [](std::span<const int> n) { return make(new Publisher(n[0])); },
       "publishes SD_1..SD_n to every SUBSCRIBE_n with the same ID");
   r.add_generic(
-      "SUBSCRIBE",
-      [](const std::string& t) { return make(new Subscriber(count_after(t, "SUBSCRIBE", 0))); },
+      "SUBSCRIBE", 1, [](std::span<const int> n) { return make(new Subscriber(n[0])); },
       "receives what PUBLISH_n with the same ID publishes");
+  // CLIENT_n / SERVER_n are CLIENT_n_n / SERVER_n_n, as in the 4diac IDE's library.
   r.add_generic(
-      "CLIENT",
-      [](const std::string& t) {
-        return make(new Client(count_after(t, "CLIENT", 0), count_after(t, "CLIENT", 1)));
-      },
+      "CLIENT", 1, [](std::span<const int> n) { return make(new Client(n[0], n[0])); },
+      "CLIENT_n: sends n values to the SERVER with its ID, receives n");
+  r.add_generic(
+      "CLIENT", 2, [](std::span<const int> n) { return make(new Client(n[0], n[1])); },
       "CLIENT_m_n: sends m values to the SERVER with its ID, receives n");
   r.add_generic(
-      "SERVER",
-      [](const std::string& t) {
-        return make(new Server(count_after(t, "SERVER", 0), count_after(t, "SERVER", 1)));
-      },
-      "SERVER_m_n: receives m values from a CLIENT, responds with n");
+      "SERVER", 1, [](std::span<const int> n) { return make(new Server(n[0], n[0])); },
+      "SERVER_n: receives n values from a CLIENT, responds with n");
+  r.add_generic(
+      "SERVER", 2, [](std::span<const int> n) { return make(new Server(n[0], n[1])); },
+      "SERVER_m_n: responds with m values to a CLIENT that sent n");
 }
 
 }  // namespace jb::rt

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_robot bench_robot.cpp)
 target_link_libraries(bench_robot PRIVATE jb_robot benchmark::benchmark jb_warnings)
 target_compile_definitions(bench_robot PRIVATE
-  JB_SHARED_DIR="${JB_SHARED_DIR}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 if(DART_FOUND)
   target_link_libraries(bench_robot PRIVATE jb_dart_support)
   target_compile_definitions(bench_robot PRIVATE JB_HAVE_DART)

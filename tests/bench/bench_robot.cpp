@@ -1,5 +1,6 @@
 // Speed of the robot core's per-joint steps and of the whole torque cycle, for the SCARA and a
-// 7-DOF arm (KUKA iiwa), next to DART's inverse dynamics measured in the same run.
+// 7-DOF arm (the KUKA iiwa 14 of examples/robots/iiwa14_dh.csv), next to DART's inverse dynamics
+// measured in the same run.
 //
 //   build/bin/bench_robot --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -19,12 +20,11 @@ namespace {
 
 const Chain& robot(int which) {
   static const Chain scara = *load_robot(std::string(JB_EXAMPLES_DIR) + "/robots/scara.urdf");
-  static const Chain iiwa =
-      *load_robot(std::string(JB_SHARED_DIR) + "/robots/kuka_iiwa/model.urdf");
+  static const Chain iiwa = *load_robot(std::string(JB_EXAMPLES_DIR) + "/robots/iiwa14_dh.csv");
   return which == 0 ? scara : iiwa;
 }
 const char* robot_name(int which) {
-  return which == 0 ? "scara" : "iiwa7";
+  return which == 0 ? "scara" : "iiwa14";
 }
 
 struct State {

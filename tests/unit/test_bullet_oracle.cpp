@@ -3,6 +3,7 @@
 // acceleration, applied in Bullet, must produce that acceleration.
 #include <gtest/gtest.h>
 
+#include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/sim/bullet_arm.hpp"
@@ -15,23 +16,28 @@ struct Arm {
   const char* name;
   std::string path;
   std::string tip;
+  std::string external;  ///< the file under JB_EXTERNAL_DATA, for an arm this project did not write
 };
 
 class BulletOracle : public ::testing::TestWithParam<int> {};
 
 const std::vector<Arm>& arms() {
   static const std::vector<Arm> a = {
-      {"scara (URDF)", test::examples("robots/scara.urdf"), ""},
-      {"scara (DH)", test::examples("robots/scara_dh.csv"), ""},
-      {"kuka iiwa", test::shared("robots/kuka_iiwa/model.urdf"), ""},
-      {"franka panda", test::shared("robots/franka_panda/panda.urdf"), "panda_hand"},
-      {"ur5 (DH)", test::examples("robots/ur5_dh.csv"), ""},
+      {"scara (URDF)", test::examples("robots/scara.urdf"), "", ""},
+      {"scara (DH)", test::examples("robots/scara_dh.csv"), "", ""},
+      {"kuka iiwa", test::external("robots/kuka_iiwa/model.urdf"), "",
+       "robots/kuka_iiwa/model.urdf"},
+      {"franka panda", test::external("robots/franka_panda/panda.urdf"), "panda_hand",
+       "robots/franka_panda/panda.urdf"},
+      {"ur5 (DH)", test::examples("robots/ur5_dh.csv"), "", ""},
+      {"iiwa 14 (DH)", test::examples("robots/iiwa14_dh.csv"), "", ""},
   };
   return a;
 }
 
 TEST_P(BulletOracle, FlangePoseAgreesWithForwardKinematics) {
   const Arm& arm = arms()[GetParam()];
+  if (!arm.external.empty()) JB_REQUIRE_EXTERNAL(arm.external);
   const auto c = load_robot(arm.path, "", arm.tip);
   ASSERT_TRUE(c) << c.error().message;
   auto sim = BulletArm::create(*c);
@@ -47,6 +53,7 @@ TEST_P(BulletOracle, FlangePoseAgreesWithForwardKinematics) {
 
 TEST_P(BulletOracle, RneTorquesProduceTheRequestedAccelerations) {
   const Arm& arm = arms()[GetParam()];
+  if (!arm.external.empty()) JB_REQUIRE_EXTERNAL(arm.external);
   const auto c = load_robot(arm.path, "", arm.tip);
   ASSERT_TRUE(c) << c.error().message;
   const double dt = 1e-3;
@@ -76,6 +83,7 @@ TEST_P(BulletOracle, RneTorquesProduceTheRequestedAccelerations) {
 
 TEST_P(BulletOracle, GravityAloneMatchesZeroAccelerationTorques) {
   const Arm& arm = arms()[GetParam()];
+  if (!arm.external.empty()) JB_REQUIRE_EXTERNAL(arm.external);
   const auto c = load_robot(arm.path, "", arm.tip);
   ASSERT_TRUE(c);
   auto sim = BulletArm::create(*c);
@@ -94,7 +102,7 @@ TEST_P(BulletOracle, GravityAloneMatchesZeroAccelerationTorques) {
   for (int i = 0; i < n; ++i) EXPECT_NEAR(qd1[i], 0.0, 1e-10) << arm.name << " joint " << i + 1;
 }
 
-INSTANTIATE_TEST_SUITE_P(Arms, BulletOracle, ::testing::Range(0, 5));
+INSTANTIATE_TEST_SUITE_P(Arms, BulletOracle, ::testing::Range(0, 6));
 
 TEST(BulletArm, RejectsAMasslessLink) {
   Chain c;

@@ -70,8 +70,5 @@ inline Twist random_twist(std::mt19937& rng) {
 inline std::string examples(const std::string& rel) {
   return std::string(JB_EXAMPLES_DIR) + "/" + rel;
 }
-inline std::string shared(const std::string& rel) {
-  return std::string(JB_SHARED_DIR) + "/" + rel;
-}
 
 }  // namespace jb::test

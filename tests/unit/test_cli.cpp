@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "test_chains.hpp"
@@ -79,7 +80,8 @@ TEST(Cli, InverseKinematicsAndForwardKinematics) {
 }
 
 TEST(Cli, InfoListsTheJoints) {
-  const CommandResult r = run("robot info " + test::shared("robots/franka_panda/panda.urdf") +
+  JB_REQUIRE_EXTERNAL("robots/franka_panda/panda.urdf");
+  const CommandResult r = run("robot info " + test::external("robots/franka_panda/panda.urdf") +
                               " --tip panda_hand --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"dof\": 7"), std::string::npos);
@@ -93,7 +95,6 @@ TEST(Cli, BadInputExitsWithCode2AndOneLine) {
       {"robot ik " + kScara + " --q 0,0,0,0 --xdot 1,2", "--xdot has 2 values"},
       {"robot ik " + kScara + " --q 0,0,0,0 --xdot 1,0,0,0,0,0 --mode spiral", "--mode"},
       {"robot info /nonexistent.urdf", "/nonexistent.urdf: cannot open the file"},
-      {"robot info " + test::shared("robots/franka_panda/panda.urdf"), "not a chain"},
       {"robot fk " + kScara, "--q"},
       {"robot frobnicate", "frobnicate"},
   };
@@ -113,8 +114,15 @@ TEST(Cli, RunAndCheckSystems) {
   const CommandResult r = run("run " + blinky + " --for 600ms");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("lamp TRUE\nlamp FALSE"), std::string::npos) << r.out;
+  const CommandResult export_types = run("types --export /tmp/jb_cli_types");
+  EXPECT_EQ(export_types.code, 0) << export_types.out;
+  EXPECT_TRUE(std::filesystem::exists("/tmp/jb_cli_types/E_CTU.fbt"));
+}
+
+TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
+  JB_REQUIRE_EXTERNAL("iec61499");
   // FORTE's negative system test: the run ends at STEST_END, prints the tally, exits 1.
-  const CommandResult fail = run("run " + test::shared("iec61499/SystemTests/SystemTests.sys") +
+  const CommandResult fail = run("run " + test::external("iec61499/SystemTests/SystemTests.sys") +
                                  " --app Fail_Example --for 10s");
   EXPECT_EQ(fail.code, 1) << fail.out;
   EXPECT_NE(fail.out.find("[TEST_CONDITION_FAILED] Fail_Example.SHOULD_FAIL_1 failed"),
@@ -122,16 +130,17 @@ TEST(Cli, RunAndCheckSystems) {
       << fail.out;
   EXPECT_NE(fail.out.find("\n1 passed, 2 failed\n"), std::string::npos) << fail.out;
   const CommandResult pass =
-      run("run " + test::shared("iec61499/hard_pass_example.fboot") + " --for 10s");
+      run("run " + test::external("iec61499/hard_pass_example.fboot") + " --for 10s");
   EXPECT_EQ(pass.code, 0) << pass.out;
   EXPECT_NE(pass.out.find("1 passed, 0 failed"), std::string::npos) << pass.out;
   // Bad input: a precise one-line message, exit code 2.
-  const CommandResult bad = run("check " + test::shared("iec61499/Skills.sys"));
+  const CommandResult bad = run("check " + test::external("iec61499/Skills.sys"));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("unknown block type 'IAS_Skill_Full'"), std::string::npos) << bad.out;
-  const CommandResult export_types = run("types --export /tmp/jb_cli_types");
-  EXPECT_EQ(export_types.code, 0) << export_types.out;
-  EXPECT_TRUE(std::filesystem::exists("/tmp/jb_cli_types/E_CTU.fbt"));
+  // A tree that is not a chain.
+  const CommandResult panda = run("robot info " + test::external("robots/franka_panda/panda.urdf"));
+  EXPECT_EQ(panda.code, 2) << panda.out;
+  EXPECT_NE(panda.out.find("not a chain"), std::string::npos) << panda.out;
 }
 
 TEST(Cli, HelpForEachSubcommand) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "dart_chain.hpp"
+#include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "test_chains.hpp"
@@ -38,8 +39,16 @@ TEST(DartOracle, RandomChainsScaraAndSevenDofArms) {
     for (int n = 1; n <= 9; ++n) compare(test::random_chain(n, kind, rng), rng, "random chain");
   }
   compare(*load_robot(test::examples("robots/scara.urdf")), rng, "scara");
-  compare(*load_robot(test::shared("robots/kuka_iiwa/model.urdf")), rng, "iiwa");
-  compare(*load_robot(test::shared("robots/franka_panda/panda.urdf"), "", "panda_hand"), rng,
+  compare(*load_robot(test::examples("robots/ur5_dh.csv")), rng, "ur5");
+  compare(*load_robot(test::examples("robots/iiwa14_dh.csv")), rng, "iiwa 14 (DH)");
+}
+
+TEST(DartOracle, TheIiwaAndThePandaFromTheirUrdfs) {
+  JB_REQUIRE_EXTERNAL("robots/kuka_iiwa/model.urdf");
+  JB_REQUIRE_EXTERNAL("robots/franka_panda/panda.urdf");
+  std::mt19937 rng(32);
+  compare(*load_robot(test::external("robots/kuka_iiwa/model.urdf")), rng, "iiwa");
+  compare(*load_robot(test::external("robots/franka_panda/panda.urdf"), "", "panda_hand"), rng,
           "panda");
 }
 

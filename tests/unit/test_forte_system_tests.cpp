@@ -6,6 +6,7 @@
 #include <map>
 #include <thread>
 
+#include "external_data.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
@@ -14,7 +15,7 @@ namespace jb::rt {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kShared = fs::path(JB_SHARED_DIR) / "iec61499";
+const fs::path kShared = test::external("iec61499");
 
 struct Outcome {
   std::map<std::string, bool> conditions;  ///< TEST_CONDITION instance -> passed every time
@@ -39,6 +40,7 @@ Outcome run(const fs::path& file, const std::string& app = {}, int max_seconds =
 using Conditions = std::map<std::string, bool>;
 
 TEST(ForteSystemTests, HardPassExampleBootFile) {
+  JB_REQUIRE_EXTERNAL("iec61499/hard_pass_example.fboot");
   const Outcome o = run(kShared / "hard_pass_example.fboot");
   EXPECT_TRUE(o.ended);
   EXPECT_EQ(o.conditions,
@@ -50,6 +52,7 @@ const fs::path kSystemTests = kShared / "SystemTests" / "SystemTests.sys";
 // The seven applications with TEST_CONDITIONs (24 + the negative test's 3 = 25 blocks), each run
 // alone as FORTE runs them: every condition must report, with exactly these outcomes.
 TEST(ForteSystemTests, EverySystemTestApplicationButTiming) {
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/SystemTests.sys");
   const std::vector<std::pair<std::string, Conditions>> apps = {
       {"Hard_Pass_Example", {{"Hard_Pass_Example.SHOULD_NOT_FAIL", true}}},
       {"Soft_Pass_Example", {{"Soft_Pass_Example.NOT_ZERO", true}}},

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/urdf_import.hpp"
@@ -40,7 +41,8 @@ std::string error_of(const std::string& xml, const UrdfChainOptions& opt = {}) {
 }
 
 TEST(UrdfImport, KukaIiwaSevenRevoluteJoints) {
-  const auto c = load_urdf_chain(test::shared("robots/kuka_iiwa/model.urdf"));
+  JB_REQUIRE_EXTERNAL("robots/kuka_iiwa/model.urdf");
+  const auto c = load_urdf_chain(test::external("robots/kuka_iiwa/model.urdf"));
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_EQ(c->size(), 7);
   EXPECT_EQ(c->base_link, "lbr_iiwa_link_0");
@@ -55,7 +57,8 @@ TEST(UrdfImport, KukaIiwaSevenRevoluteJoints) {
 }
 
 TEST(UrdfImport, PandaBranchesAtTheHand) {
-  const std::string path = test::shared("robots/franka_panda/panda.urdf");
+  JB_REQUIRE_EXTERNAL("robots/franka_panda/panda.urdf");
+  const std::string path = test::external("robots/franka_panda/panda.urdf");
   const auto no_tip = load_urdf_chain(path);
   ASSERT_FALSE(no_tip);
   EXPECT_NE(no_tip.error().message.find("panda.urdf"), std::string::npos);

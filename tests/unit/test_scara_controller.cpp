@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "external_data.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/tracking_run.hpp"
 #include "jointblocks/robot/algorithms.hpp"
@@ -255,8 +256,9 @@ TEST(ScaraController, ABadParameterStopsTheStartAndNamesTheBlock) {
 TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   // The same blocks and generator, nothing specific to the arm: the KUKA iiwa along a line in
   // front of it (FRAMES parameters from the URDF).
+  JB_REQUIRE_EXTERNAL("robots/kuka_iiwa/model.urdf");
   TrackingTask task;
-  task.controller_model = task.sim_model = JB_SHARED_DIR "/robots/kuka_iiwa/model.urdf";
+  task.controller_model = task.sim_model = test::external("robots/kuka_iiwa/model.urdf");
   // No seed: the start is searched for (the configuration whose rehearsal tracks best).
   task.controller.application = task.controller.system = "Iiwa";
   task.controller.points = {Vec3(0.55, -0.3, 0.45), Vec3(0.45, 0.35, 0.6)};
@@ -269,6 +271,24 @@ TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   // joint 1's column nothing to add (s_1 = 0). So the whole path is held to 0.1 mm.
   EXPECT_LT(max_of(r->deviation), 0.1e-3);
   EXPECT_LT(r->final_error, 0.1e-3);
+  for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));
+}
+
+TEST(ScaraController, TheSevenAxisArmOfTheReadmeFromItsDhTable) {
+  // The README's 7-axis example: the project's own iiwa 14 (examples/robots/iiwa14_dh.csv, data
+  // sheet limits of 75-135 deg/s), its line in 2 s.
+  TrackingTask task;
+  task.controller_model = task.sim_model = JB_EXAMPLES_DIR "/robots/iiwa14_dh.csv";
+  task.controller.application = task.controller.system = "Iiwa14";
+  task.controller.points = {Vec3(0.55, -0.3, 0.45), Vec3(0.45, 0.35, 0.6)};
+  task.controller.durations = {2.0};
+  auto r = run_tracking(task, temp_file("iiwa14.sys"));
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->n, 7);
+  // docs/results.md: 0.0009 mm from the line, final error 0.0000 mm; bounds with margin.
+  EXPECT_LT(max_of(r->deviation), 0.005e-3);
+  EXPECT_LT(r->final_error, 0.01e-3);
+  for (int limited : r->rate_limited) EXPECT_EQ(limited, 0);
   for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <thread>
 
+#include "external_data.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
@@ -14,7 +15,7 @@ namespace jb::rt {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kShared = fs::path(JB_SHARED_DIR) / "iec61499";
+const fs::path kShared = test::external("iec61499");
 const fs::path kData = fs::path(JB_TESTS_DIR) / "data";
 
 Value output(Block* b, const char* port) {
@@ -25,6 +26,7 @@ Value output(Block* b, const char* port) {
 }
 
 TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
+  JB_REQUIRE_EXTERNAL("iec61499");
   TypeLoader loader({kShared});
   int parsed = 0;
   for (const auto& entry : fs::recursive_directory_iterator(kShared)) {
@@ -48,11 +50,12 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
 }
 
 TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests");
   // The IDE's own .fbt files for the standard event blocks and IEC 61131-3 functions are the
   // reference for names, types and WITH associations.
   int compared = 0;
   std::vector<fs::path> files;
-  for (const char* dir : {"events", "iec61131-3"}) {
+  for (const char* dir : {"events", "iec61131-3", "net"}) {
     for (const auto& entry : fs::recursive_directory_iterator(kShared / "SystemTests" / dir))
       files.push_back(entry.path());
   }
@@ -93,13 +96,18 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
     ++compared;
   }
   EXPECT_GE(compared, 20);
-  for (const char* name : {"E_CTU", "F_EQ", "F_NOT", "F_AND", "F_OR", "F_XOR", "F_MUX_2"}) {
+  // The generic communication blocks of every shape the IDE ships: PUBLISH_n, SUBSCRIBE_n,
+  // CLIENT_n / SERVER_n (n each way), CLIENT_m_n / SERVER_m_n (m SD inputs, n RD outputs).
+  for (const char* name : {"E_CTU", "F_EQ", "F_NOT", "F_AND", "F_OR", "F_XOR", "F_MUX_2",
+                           "PUBLISH_3", "SUBSCRIBE_21", "CLIENT_0", "CLIENT_3", "CLIENT_3_2",
+                           "CLIENT_0_21", "SERVER_1", "SERVER_3_5", "SERVER_4_1"}) {
     EXPECT_NE(std::find(names_compared.begin(), names_compared.end(), name), names_compared.end())
         << name;
   }
 }
 
 TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
+  JB_REQUIRE_EXTERNAL("iec61499/E_TRAIN.fbt");
   SystemOptions opt;
   opt.manual_clock = true;
   opt.type_path = {kShared};  // E_TRAIN.fbt
@@ -127,7 +135,28 @@ TEST(XmlLoader, SeveralResourcesAndDevicesInOneProcess) {
   EXPECT_EQ(output((*sys)->find("App.Far"), "CV").as<std::uint16_t>(), 10);
 }
 
+TEST(XmlLoader, ClientAndServerCarryDataBothWays) {
+  // CLIENT_2_1 -> SERVER_1_2 across two devices: two values there, one back, twice.
+  SystemOptions opt;
+  opt.manual_clock = true;
+  auto sys = System::load(kData / "client_server.sys", opt);
+  ASSERT_TRUE(sys) << sys.error().message;
+  (*sys)->start_manual();
+  Block* server = (*sys)->find("App.Server");
+  Block* client = (*sys)->find("App.Client");
+  ASSERT_EQ(server->interface().data_inputs.size(), 3u);   // QI, ID, SD_1
+  ASSERT_EQ(server->interface().data_outputs.size(), 4u);  // QO, STATUS, RD_1, RD_2
+  EXPECT_EQ(output(server, "RD_1").as<std::uint16_t>(), 5);
+  EXPECT_EQ(output(server, "RD_2").as<std::uint16_t>(), 9);
+  EXPECT_EQ(output((*sys)->find("App.Answered"), "CV").as<std::uint16_t>(), 2);
+  // The second reply carries the server's count after the second request.
+  EXPECT_EQ(output(client, "RD_1").as<std::uint16_t>(), 2);
+  EXPECT_TRUE(output(client, "QO").as<bool>());
+  EXPECT_EQ(output((*sys)->find("App.Replies"), "CV").as<std::uint16_t>(), 2);
+}
+
 TEST(XmlLoader, SkillsSysNamesTheTypeItCannotRun) {
+  JB_REQUIRE_EXTERNAL("iec61499/Skills.sys");
   auto sys = System::load(kShared / "Skills.sys");
   ASSERT_FALSE(sys);
   EXPECT_NE(sys.error().message.find("Skills.sys:8: FB \"IAS_Skill_Full\""), std::string::npos)
@@ -214,6 +243,85 @@ TEST(XmlLoader, EveryErrorNamesFileLineAndElement) {
     EXPECT_NE(sys.error().message.find(c.expected), std::string::npos)
         << c.what << ":\n  got " << sys.error().message;
   }
+}
+
+TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
+  // Every number that sizes something is bounded and parsed strictly; a type that contains
+  // itself, or expands without end, is refused. Each of these crashed, hung or exhausted memory
+  // before (an uncaught std::out_of_range from stoi; 10^8 ports; endless recursion).
+  const fs::path dir = fs::temp_directory_path() / "jb_xml_tests";
+  fs::create_directories(dir);
+  std::ofstream(dir / "SELF.fbt") << "<FBType Name=\"SELF\"><InterfaceList/><FBNetwork>\n"
+                                     "<FB Name=\"x\" Type=\"SELF\"/></FBNetwork></FBType>";
+  std::ofstream(dir / "PING.fbt") << "<FBType Name=\"PING\"><InterfaceList/><FBNetwork>\n"
+                                     "<FB Name=\"x\" Type=\"PONG\"/></FBNetwork></FBType>";
+  std::ofstream(dir / "PONG.fbt") << "<FBType Name=\"PONG\"><InterfaceList/><FBNetwork>\n"
+                                     "<FB Name=\"x\" Type=\"PING\"/></FBNetwork></FBType>";
+  // WIDE5 holds 16 WIDE4, ... WIDE1 holds 16 E_SR: 16^5 = 1 048 576 blocks, past kMaxBlocks.
+  for (int level = 1; level <= 5; ++level) {
+    const std::string inner = level == 1 ? "E_SR" : "WIDE" + std::to_string(level - 1);
+    std::ofstream f(dir / ("WIDE" + std::to_string(level) + ".fbt"));
+    f << "<FBType Name=\"WIDE" << level << "\"><InterfaceList/><FBNetwork>\n";
+    for (int i = 0; i < 16; ++i) f << "<FB Name=\"b" << i << "\" Type=\"" << inner << "\"/>";
+    f << "</FBNetwork></FBType>";
+  }
+  std::ofstream(dir / "LOOP_T.dtp")
+      << "<DataType Name=\"LOOP_T\"><StructuredType>\n<VarDeclaration Name=\"next\" "
+         "Type=\"LOOP_T\"/></StructuredType></DataType>";
+  auto array_type = [&](const std::string& name, const std::string& size) {
+    std::ofstream(dir / (name + ".fbt"))
+        << "<FBType Name=\"" << name << "\"><InterfaceList><InputVars>\n<VarDeclaration "
+        << "Name=\"A\" Type=\"LREAL\" ArraySize=\"" << size << "\"/></InputVars>"
+        << "</InterfaceList><FBNetwork/></FBType>";
+  };
+  array_type("HUGE_ARRAY", "2000000000");
+  array_type("BIG_VALUE", "1000000");  // 8 MB in one value
+  array_type("BAD_ARRAY", "12abc");
+  array_type("BACKWARDS", "5..2");
+  array_type("OVERFLOW", "99999999999999999999999");
+  std::ofstream(dir / "USES_LOOP.fbt")
+      << "<FBType Name=\"USES_LOOP\"><InterfaceList><InputVars>\n<VarDeclaration Name=\"L\" "
+         "Type=\"LOOP_T\"/></InputVars></InterfaceList><FBNetwork/></FBType>";
+
+  struct Case {
+    std::string type;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"PUBLISH_99999999999", "'PUBLISH_99999999999' asks for more than 256 ports"},
+      {"PUBLISH_100000000", "'PUBLISH_100000000' asks for more than 256 ports"},
+      {"CSV_WRITER_99999999999", "asks for more than 256 ports"},
+      {"SUBSCRIBE_1_2", "'SUBSCRIBE_1_2' does not fit SUBSCRIBE_n"},
+      {"CLIENT_1_2_3", "'CLIENT_1_2_3' does not fit CLIENT_n or CLIENT_m_n"},
+      {"SELF", "composite type 'SELF' contains itself (SELF -> SELF)"},
+      {"PING", "composite type 'PING' contains itself (PING -> PONG -> PING)"},
+      {"WIDE5", "the network expands to more than 262144 blocks"},
+      {"HUGE_ARRAY", "HUGE_ARRAY.fbt:2: VarDeclaration \"A\": ArraySize '2000000000': more than"},
+      {"BIG_VALUE", "ArraySize '1000000': 1000000 x LREAL is more than 1048576 bytes"},
+      {"BAD_ARRAY", "ArraySize '12abc': is not a positive number"},
+      {"BACKWARDS", "ArraySize '5..2': the upper bound is below the lower bound"},
+      {"OVERFLOW", "ArraySize '99999999999999999999999': is not a positive number"},
+      {"USES_LOOP", "LOOP_T.dtp:2: VarDeclaration \"next\": data type 'LOOP_T' contains itself"},
+  };
+  for (const auto& c : cases) {
+    const fs::path file = dir / "t.sys";
+    std::ofstream(file) << "<System Name=\"T\"><Application Name=\"A\"><SubAppNetwork>\n<FB "
+                           "Name=\"X\" Type=\""
+                        << c.type
+                        << "\"/></SubAppNetwork></Application><Device Name=\"D\"><Resource "
+                           "Name=\"R\"/></Device><Mapping From=\"A.X\" To=\"D.R.X\"/></System>";
+    auto sys = System::load(file);
+    ASSERT_FALSE(sys) << c.type;
+    EXPECT_NE(sys.error().message.find(c.expected), std::string::npos)
+        << c.type << ":\n  got " << sys.error().message;
+  }
+  // The IDE's other ArraySize forms load.
+  array_type("RANGED", "[1..3]");
+  TypeLibrary types;
+  auto ranged = TypeLoader({dir}).load_file(dir / "RANGED.fbt", types);
+  ASSERT_TRUE(ranged) << ranged.error().message;
+  EXPECT_EQ(ranged->interface.data_inputs[0].type->length(), 3);
+  EXPECT_EQ(ranged->interface.data_inputs[0].type->lower_bound(), 1);
 }
 
 TEST(XmlLoader, TypeFileErrors) {

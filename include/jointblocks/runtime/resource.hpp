@@ -76,7 +76,7 @@ class Resource {
  private:
   friend class Block;  // Block::emit pushes into queue_ directly: the hot path
   void thread_main(std::vector<EventTarget> initial);
-  bool drain_inbox();
+  std::size_t drain_inbox();  ///< actions run plus the events they caused
   std::size_t dispatch_some(std::size_t max_events);
   std::size_t dispatch_queue(std::size_t max_events);
 

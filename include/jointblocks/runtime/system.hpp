@@ -40,6 +40,8 @@ class System {
   void run_until_idle();
 
  private:
+  static Result<std::unique_ptr<System>> load_checked(const std::filesystem::path& file,
+                                                      const SystemOptions& options);
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<Resource*> resources_;
   BuiltNetwork network_;

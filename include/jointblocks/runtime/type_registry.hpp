@@ -6,12 +6,14 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/block.hpp"
+#include "jointblocks/runtime/limits.hpp"
 
 namespace jb::rt {
 
@@ -19,12 +21,17 @@ class BasicBlock;
 
 /// Makes a block of a registered type. `type_name` is the full name (e.g. "PUBLISH_3").
 using BlockFactory = std::function<std::unique_ptr<Block>(const std::string& type_name)>;
+/// Makes a block of a generic family from the numbers in its name: PUBLISH_3 -> {3},
+/// CLIENT_1_2 -> {1, 2}. The registry has checked how many there are and their range.
+using GenericFactory = std::function<std::unique_ptr<Block>(std::span<const int> counts)>;
 
 struct BlockTypeInfo {
   std::string name;
   std::string comment;
   BlockFactory factory;
-  bool generic = false;  ///< a family: name is a prefix followed by a number
+  bool generic = false;  ///< a family: name is a prefix followed by `numbers` numbers
+  int numbers = 0;       ///< generic: how many `_n` follow the prefix
+  GenericFactory generic_factory;
 };
 
 class TypeRegistry {
@@ -37,8 +44,10 @@ class TypeRegistry {
         std::move(comment));
   }
   void add_factory(const std::string& name, BlockFactory factory, std::string comment = {});
-  /// Registers a family of generic types `PREFIX_n` (n = 0, 1, 2, ...).
-  void add_generic(const std::string& prefix, BlockFactory factory, std::string comment = {});
+  /// Registers a family of generic types `PREFIX_n` (numbers = 1) or `PREFIX_m_n` (numbers =
+  /// 2), each number 0..kMaxGenericPorts.
+  void add_generic(const std::string& prefix, int numbers, GenericFactory factory,
+                   std::string comment = {});
 
   bool contains(std::string_view name) const;
   /// A new block of type `name`, with its declaration completed; Error if the name is unknown.
@@ -46,9 +55,12 @@ class TypeRegistry {
   std::vector<const BlockTypeInfo*> types() const;
 
  private:
-  const BlockTypeInfo* find(std::string_view name) const;
+  /// The type of that name; for a generic family also the numbers of the name (or, in
+  /// `error`, why they do not fit).
+  const BlockTypeInfo* find(std::string_view name, std::vector<int>* counts = nullptr,
+                            std::string* error = nullptr) const;
   std::map<std::string, BlockTypeInfo, std::less<>> types_;
-  std::map<std::string, BlockTypeInfo, std::less<>> generics_;
+  std::multimap<std::string, BlockTypeInfo, std::less<>> generics_;  ///< by prefix
 };
 
 /// The registry with every built-in type (standard event blocks and the project's blocks).

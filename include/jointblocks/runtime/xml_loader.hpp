@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,11 @@ class TypeLoader {
 
  private:
   std::filesystem::path find(const std::string& name, const char* extension) const;
+  Result<bool> resolve_block(const BlockSpec& block, TypeLibrary& types);
   std::vector<std::filesystem::path> search_path_;
+  std::vector<std::string> composite_stack_;  ///< composites whose bodies are being resolved
+  std::set<std::string> resolved_;            ///< composites whose bodies are resolved
+  std::vector<std::string> data_stack_;       ///< data types being loaded
   std::map<std::string, std::filesystem::path> index_;  ///< lower-case file name -> path
 };
 
