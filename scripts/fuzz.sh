@@ -1,15 +1,30 @@
 #!/usr/bin/env bash
-# Builds the XML loader's libFuzzer target with clang (build-fuzz/) and runs it.
-# Usage: scripts/fuzz.sh [SECONDS]   (default 60; crashes land in build-fuzz/crashes/)
+# Builds a libFuzzer target with clang (build-fuzz/) and runs it on a corpus seeded from the
+# project's files, the seeds of tests/fuzz/seeds and, where present, the external test files.
+# Usage: scripts/fuzz.sh [xml|robot] [SECONDS]   (default: xml, 60 s; crashes in build-fuzz/crashes/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${1:-60}
+target=${1:-xml}
+seconds=${2:-60}
+case "$target" in
+  xml) binary=fuzz_xml_loader ;;
+  robot) binary=fuzz_robot_import ;;
+  *) echo "usage: scripts/fuzz.sh [xml|robot] [SECONDS]" >&2; exit 2 ;;
+esac
+external=${JB_EXTERNAL_DATA:-../shared}
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DJB_FUZZ=ON -DJB_BUILD_TESTS=OFF -DJB_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz --target fuzz_xml_loader
-corpus=build-fuzz/corpus
+cmake --build build-fuzz --target "$binary"
+corpus=build-fuzz/corpus-$target
 mkdir -p "$corpus" build-fuzz/crashes
-cp -n examples/*.sys tests/data/*.sys tests/data/types/*.fbt "$corpus"/ 2>/dev/null || true
-cp -n ../shared/iec61499/*.fbt ../shared/iec61499/*.adp "$corpus"/ 2>/dev/null || true
-build-fuzz/bin/fuzz_xml_loader "$corpus" -max_total_time="$seconds" -max_len=16384 -timeout=10 \
-  -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1
+if [ "$target" = xml ]; then
+  cp -n examples/*.sys tests/data/*.sys tests/data/types/*.fbt blocks/joint/types/* \
+    tests/fuzz/seeds/xml/* "$corpus"/ 2>/dev/null || true
+  cp -n "$external"/iec61499/*.fbt "$external"/iec61499/*.adp "$external"/iec61499/*.sys \
+    "$corpus"/ 2>/dev/null || true
+else
+  cp -n examples/robots/* tests/fuzz/seeds/robot/* "$corpus"/ 2>/dev/null || true
+  cp -n "$external"/robots/*/*.urdf "$corpus"/ 2>/dev/null || true
+fi
+build-fuzz/bin/"$binary" "$corpus" -max_total_time="$seconds" -max_len=16384 -timeout=10 \
+  -rss_limit_mb=2048 -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1

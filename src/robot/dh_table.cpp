@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/urdf_import.hpp"
 
 namespace jb {
@@ -81,6 +82,10 @@ Result<Chain> parse_dh_table(const std::string& text, const std::string& where) 
       return Error{at + ": expected " + std::to_string(kColumns.size()) + " values, found " +
                    std::to_string(cells.size())};
     }
+    if (chain.size() >= kMaxJoints) {
+      return Error{at + ": more than " + std::to_string(kMaxJoints) +
+                   " joints; at most that many are supported"};
+    }
     JointType type;
     if (cells[1] == "revolute") {
       type = JointType::Revolute;
@@ -126,13 +131,19 @@ Result<Chain> load_robot(const std::string& path, const std::string& base_link,
     return path.size() >= suffix.size() &&
            path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
-  if (ends_with(".csv")) {
-    if (!base_link.empty() || !tip_link.empty()) {
-      return Error{path + ": --base and --tip apply to URDF files only"};
+  // The load boundary: errors are values; an exception from a library below (urdfdom, memory)
+  // becomes one too.
+  try {
+    if (ends_with(".csv")) {
+      if (!base_link.empty() || !tip_link.empty()) {
+        return Error{path + ": --base and --tip apply to URDF files only"};
+      }
+      return load_dh_table(path);
     }
-    return load_dh_table(path);
+    return load_urdf_chain(path, UrdfChainOptions{base_link, tip_link});
+  } catch (const std::exception& e) {
+    return Error{path + ": cannot load (" + e.what() + ")"};
   }
-  return load_urdf_chain(path, UrdfChainOptions{base_link, tip_link});
 }
 
 }  // namespace jb

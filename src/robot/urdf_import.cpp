@@ -9,12 +9,16 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <sstream>
 
 namespace jb {
 
 namespace {
+
+/// Links and joints of one URDF (a bound on the work a file can ask for; real arms have tens).
+constexpr int kMaxUrdfElements = 10000;
 
 /// Collects what urdfdom reports through console_bridge while one parse runs, so that its
 /// reason for rejecting a file reaches our message instead of stderr.
@@ -102,6 +106,39 @@ std::string check_inertial_numbers(const std::string& xml, const std::string& wh
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) return where + ": not a valid URDF (no <robot> element)";
+  int elements = 0;
+  for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    if (++elements > kMaxUrdfElements)
+      return where + ":" + std::to_string(e->GetLineNum()) + ": more than " +
+             std::to_string(kMaxUrdfElements) + " links and joints, the most this importer reads";
+  }
+  // The joints must form a tree: urdfdom leaks the links of a cycle (they own each other), so a
+  // link with two parents, or a loop of joints, is refused here, before it sees the file.
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (auto* joint = robot->FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
+    const auto* parent = joint->FirstChildElement("parent");
+    const auto* child = joint->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom names what is missing
+    const char* jn = joint->Attribute("name");
+    const std::string at =
+        where + ":" + std::to_string(joint->GetLineNum()) + ": joint '" + (jn ? jn : "?") + "': ";
+    if (!parent_of.emplace(c, p).second)
+      return at + "link '" + std::string(c) +
+             "' already has a parent joint (the links must form "
+             "a tree)";
+  }
+  for (const auto& [child, parent] : parent_of) {
+    std::string at = parent;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      at = parent_of.at(at);
+      if (at == child || steps > parent_of.size())
+        return where + ": the joints form a loop through link '" + child +
+               "' (the links must form a tree)";
+    }
+  }
   auto finite = [](const char* text) {
     if (!text) return false;
     char* end = nullptr;

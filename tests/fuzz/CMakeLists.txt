@@ -1,5 +1,10 @@
 # Built only with clang and -DJB_FUZZ=ON (scripts/fuzz.sh).
-add_executable(fuzz_xml_loader fuzz_xml_loader.cpp)
-target_compile_options(fuzz_xml_loader PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_xml_loader PRIVATE -fsanitize=fuzzer)
-target_link_libraries(fuzz_xml_loader PRIVATE jb_runtime)
+function(jb_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+jb_fuzz_target(fuzz_xml_loader jb_runtime)
+jb_fuzz_target(fuzz_robot_import jb_robot)

@@ -227,6 +227,17 @@ TEST(UrdfImport, EveryFailureNamesTheFileAndTheCulprit) {
        robot(ok_base + link("a") + joint("j", "fixed", "base", "a")),
        {},
        {"no movable joint"}},
+      // urdfdom leaks the links of a cycle (found by the fuzzer): refused before it parses.
+      {"a loop of joints",
+       robot(ok_base + link("a") + link("b") + joint("j1", "revolute", "base", "a") +
+             joint("j2", "revolute", "a", "b") + joint("j3", "revolute", "b", "a")),
+       {},
+       {"test.urdf:1: joint 'j3'", "link 'a' already has a parent joint"}},
+      {"a cycle without a root",
+       robot(link("a") + link("b") + joint("j1", "revolute", "a", "b") +
+             joint("j2", "revolute", "b", "a")),
+       {},
+       {"test.urdf: the joints form a loop through link"}},
   };
   for (const auto& fc : cases) {
     const std::string msg = error_of(fc.xml, fc.options);

@@ -1,0 +1,2 @@
+<robot name="r"><link name="a"/><link name="b"><inertial><mass value="nan"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="1" upper="-1" velocity="1" effort="1"/></joint></robot>
