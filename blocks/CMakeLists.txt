@@ -16,4 +16,4 @@ add_library(jb_joint_blocks
 )
 target_include_directories(jb_joint_blocks PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(jb_joint_blocks PRIVATE JB_JOINT_TYPES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/joint/types")
-target_link_libraries(jb_joint_blocks PUBLIC jb_runtime jb_robot jb_sim PRIVATE jb_warnings)
+target_link_libraries(jb_joint_blocks PUBLIC jb_runtime jb_robot jb_sim PRIVATE tinyxml2::tinyxml2 jb_warnings)

@@ -39,7 +39,7 @@ jb_test(test_tracking unit/test_tracking.cpp)
 jb_test(test_joint_blocks unit/test_joint_blocks.cpp)
 target_link_libraries(test_joint_blocks PRIVATE jb_joint_blocks)
 jb_test(test_scara_controller unit/test_scara_controller.cpp)
-target_link_libraries(test_scara_controller PRIVATE jb_joint_blocks)
+target_link_libraries(test_scara_controller PRIVATE jb_joint_blocks tinyxml2::tinyxml2)
 add_dependencies(test_cli jb)
 target_compile_definitions(test_cli PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 

@@ -1,9 +1,12 @@
 #include "jointblocks/blocks/controller_system.hpp"
 
+#include <tinyxml2.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+
+#include "jointblocks/runtime/data_type.hpp"
 
 namespace jb::blocks {
 
@@ -36,74 +39,125 @@ std::string time_literal(std::int64_t ns) {
   if (ns % 1'000 == 0) return "T#" + std::to_string(ns / 1'000) + "us";
   return "T#" + std::to_string(ns) + "ns";
 }
+/// An IEC string literal: quoted, with $ escapes for quotes and dollars (the runtime's own).
 std::string quoted(const std::string& s) {
-  return "'" + s + "'";
+  return rt::find_builtin_type("STRING")->format(&s);
 }
 
+/// Two spaces per level, as the 4diac IDE indents (tinyxml2 uses four).
+class Printer : public tinyxml2::XMLPrinter {
+ public:
+  void PrintSpace(int depth) override {
+    for (int i = 0; i < depth; ++i) Print("  ");
+  }
+};
+
+struct Connection {
+  std::string source, destination;
+};
+
+/// Collects the system's blocks and connections, then prints it through tinyxml2, which
+/// escapes every name, comment and value (a joint named a&b"c' comes back as itself).
 class Writer {
  public:
   void fb(const std::string& name, const std::string& type, int x, int y,
           const std::vector<std::pair<std::string, std::string>>& params,
           const std::string& comment = {}) {
-    blocks_ << "      <FB Name=\"" << name << "\" Type=\"" << type << "\"";
-    if (!comment.empty()) blocks_ << " Comment=\"" << comment << "\"";
-    blocks_ << " x=\"" << x << "\" y=\"" << y << "\"";
-    if (params.empty()) {
-      blocks_ << "/>\n";
-    } else {
-      blocks_ << ">\n";
-      for (const auto& [p, v] : params)
-        blocks_ << "        <Parameter Name=\"" << p << "\" Value=\"" << v << "\"/>\n";
-      blocks_ << "      </FB>\n";
-    }
-    names_.emplace_back(name, type);
+    blocks_.push_back({name, type, x, y, params, comment});
   }
-  void event(const std::string& s, const std::string& d) { conn(events_, s, d); }
-  void data(const std::string& s, const std::string& d) { conn(data_, s, d); }
-  void adapter(const std::string& s, const std::string& d) { conn(adapters_, s, d); }
+  void event(const std::string& s, const std::string& d) { events_.push_back({s, d}); }
+  void data(const std::string& s, const std::string& d) { data_.push_back({s, d}); }
+  void adapter(const std::string& s, const std::string& d) { adapters_.push_back({s, d}); }
 
   std::string text(const ControllerSystemOptions& o) const {
-    std::ostringstream x;
-    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    Printer x;
+    x.PushDeclaration("xml version=\"1.0\" encoding=\"UTF-8\"");
     if (!o.comment.empty()) {
       // XML forbids "--" inside a comment (strict parsers, the 4diac IDE's among them, refuse it).
       std::string text = o.comment;
       for (auto at = text.find("--"); at != std::string::npos; at = text.find("--", at))
         text.replace(at, 2, "- -");
-      x << "<!-- " << text << " -->\n";
+      if (!text.empty() && text.back() == '-') text += ' ';
+      x.PushComment((" " + text + " ").c_str());
     }
-    x << "<System Name=\"" << o.system << "\">\n";
-    x << "  <Application Name=\"" << o.application << "\">\n    <SubAppNetwork>\n";
-    x << blocks_.str();
+    x.OpenElement("System");
+    x.PushAttribute("Name", o.system.c_str());
+    x.OpenElement("Application");
+    x.PushAttribute("Name", o.application.c_str());
+    x.OpenElement("SubAppNetwork");
+    for (const Fb& b : blocks_) {
+      x.OpenElement("FB");
+      x.PushAttribute("Name", b.name.c_str());
+      x.PushAttribute("Type", b.type.c_str());
+      if (!b.comment.empty()) x.PushAttribute("Comment", b.comment.c_str());
+      x.PushAttribute("x", b.x);
+      x.PushAttribute("y", b.y);
+      for (const auto& [p, v] : b.params) {
+        x.OpenElement("Parameter");
+        x.PushAttribute("Name", p.c_str());
+        x.PushAttribute("Value", v.c_str());
+        x.CloseElement();
+      }
+      x.CloseElement();
+    }
     section(x, "EventConnections", events_);
     section(x, "DataConnections", data_);
     section(x, "AdapterConnections", adapters_);
-    x << "    </SubAppNetwork>\n  </Application>\n";
-    x << "  <Device Name=\"Controller\" Type=\"FORTE_PC\">\n";
-    x << "    <Resource Name=\"RES\" Type=\"EMB_RES\">\n      <FBNetwork>\n";
-    x << "        <FB Name=\"START\" Type=\"E_RESTART\" x=\"100\" y=\"100\"/>\n";
-    for (const auto& [n, t] : names_)
-      x << "        <FB Name=\"" << n << "\" Type=\"" << t << "\"/>\n";
-    x << "        <EventConnections>\n";
-    x << "          <Connection Source=\"START.COLD\" Destination=\"SIM.INIT\"/>\n";
-    x << "        </EventConnections>\n      </FBNetwork>\n    </Resource>\n  </Device>\n";
-    for (const auto& [n, t] : names_)
-      x << "  <Mapping From=\"" << o.application << "." << n << "\" To=\"Controller.RES." << n
-        << "\"/>\n";
-    x << "</System>\n";
-    return x.str();
+    x.CloseElement();  // SubAppNetwork
+    x.CloseElement();  // Application
+    x.OpenElement("Device");
+    x.PushAttribute("Name", "Controller");
+    x.PushAttribute("Type", "FORTE_PC");
+    x.OpenElement("Resource");
+    x.PushAttribute("Name", "RES");
+    x.PushAttribute("Type", "EMB_RES");
+    x.OpenElement("FBNetwork");
+    x.OpenElement("FB");
+    x.PushAttribute("Name", "START");
+    x.PushAttribute("Type", "E_RESTART");
+    x.PushAttribute("x", 100);
+    x.PushAttribute("y", 100);
+    x.CloseElement();
+    for (const Fb& b : blocks_) {
+      x.OpenElement("FB");
+      x.PushAttribute("Name", b.name.c_str());
+      x.PushAttribute("Type", b.type.c_str());
+      x.CloseElement();
+    }
+    section(x, "EventConnections", {{"START.COLD", "SIM.INIT"}});
+    x.CloseElement();  // FBNetwork
+    x.CloseElement();  // Resource
+    x.CloseElement();  // Device
+    for (const Fb& b : blocks_) {
+      x.OpenElement("Mapping");
+      x.PushAttribute("From", (o.application + "." + b.name).c_str());
+      x.PushAttribute("To", ("Controller.RES." + b.name).c_str());
+      x.CloseElement();
+    }
+    x.CloseElement();  // System
+    return x.CStr();
   }
 
  private:
-  static void conn(std::ostringstream& out, const std::string& s, const std::string& d) {
-    out << "        <Connection Source=\"" << s << "\" Destination=\"" << d << "\"/>\n";
+  struct Fb {
+    std::string name, type;
+    int x, y;
+    std::vector<std::pair<std::string, std::string>> params;
+    std::string comment;
+  };
+  static void section(Printer& x, const char* tag, const std::vector<Connection>& list) {
+    if (list.empty()) return;
+    x.OpenElement(tag);
+    for (const Connection& c : list) {
+      x.OpenElement("Connection");
+      x.PushAttribute("Source", c.source.c_str());
+      x.PushAttribute("Destination", c.destination.c_str());
+      x.CloseElement();
+    }
+    x.CloseElement();
   }
-  static void section(std::ostringstream& x, const char* tag, const std::ostringstream& body) {
-    if (body.str().empty()) return;
-    x << "      <" << tag << ">\n" << body.str() << "      </" << tag << ">\n";
-  }
-  std::ostringstream blocks_, events_, data_, adapters_;
-  std::vector<std::pair<std::string, std::string>> names_;
+  std::vector<Fb> blocks_;
+  std::vector<Connection> events_, data_, adapters_;
 };
 
 }  // namespace
@@ -192,7 +246,7 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   // last one's QO lets the simulator start.
   std::vector<std::string> init = {"SIM"};
   init.insert(init.end(), joints.begin(), joints.end());
-  init.insert(init.end(), {"PLAN", "FIRST"});
+  init.insert(init.end(), {"PLAN", "ERR", "FIRST"});
   for (std::size_t k = 0; k + 1 < init.size(); ++k) {
     w.event(init[k] + ".INITO", init[k + 1] + ".INIT");
     w.data(init[k] + ".QO", init[k + 1] + ".QI");

@@ -41,19 +41,18 @@ class RateLaw final : public rt::Basic<RateLaw> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      limits_ = {*Q_MIN, *Q_MAX, *QD_MAX, 0.0};
       previous_ = 0.0;
-      std::string err;
-      if (DT->ns <= 0)
-        err = "DT must be positive";
-      else if (!(std::isfinite(*KD) && *KD >= 0.0))
-        err = "KD must be finite and not negative";
+      const std::string err = configure();
       QO = err.empty();
       STATUS = err.empty() ? "OK" : name() + ": " + err;
       INITO();
       return;
     }
-    const LimitedRate r = limit_joint_rate(*QD_DES, *Q, limits_);
+    // A desired rate that is not a number (a broken solve upstream) asks the joint to stop: it
+    // never enters the state of the next cycle. Before a good INIT every limit is zero.
+    const double desired = std::isfinite(*QD_DES) ? *QD_DES : 0.0;
+    LimitedRate r = limit_joint_rate(desired, *Q, limits_);
+    r.limited = r.limited || desired != *QD_DES;
     QD_CMD = r.rate;
     LIMITED = r.limited;
     QDD = commanded_acceleration(r.rate, previous_, *QD, seconds(*DT), *KD);
@@ -62,7 +61,23 @@ class RateLaw final : public rt::Basic<RateLaw> {
   }
 
  private:
-  JointLimits limits_;
+  /// The limits and gains the drive depends on: a NaN, a negative limit, an empty range, a
+  /// rate limit <= 0, a period <= 0 or a bad gain is an INIT error, never a disabled limit.
+  std::string configure() {
+    limits_ = {0.0, 0.0, 0.0, 0.0};
+    if (DT->ns <= 0) return "DT must be positive";
+    if (!(std::isfinite(*KD) && *KD >= 0.0)) return "KD must be finite and not negative";
+    if (std::isnan(*Q_MIN) || std::isnan(*Q_MAX))
+      return std::string(std::isnan(*Q_MIN) ? "Q_MIN" : "Q_MAX") + " is not a number";
+    if (!(*Q_MIN <= *Q_MAX))
+      return "Q_MIN (" + std::to_string(*Q_MIN) + ") is above Q_MAX (" + std::to_string(*Q_MAX) +
+             ")";
+    if (!(*QD_MAX > 0.0)) return "QD_MAX must be positive (it is " + std::to_string(*QD_MAX) + ")";
+    limits_ = {*Q_MIN, *Q_MAX, *QD_MAX, 0.0};
+    return {};
+  }
+
+  JointLimits limits_{0.0, 0.0, 0.0, 0.0};  ///< until a good INIT: the joint stays still
   double previous_ = 0.0;  ///< starts at rest: the first cycle's feed-forward is qd_des / DT
 };
 

@@ -2,7 +2,9 @@
 // control cycle, DT apart). POINTS lists the corners in metres, "x y z; x y z; ..." (at least
 // two); DURATIONS the seconds of each segment, "1.0; 0.5" (one value serves all); LAW the time
 // law of every segment, 'QUINTIC' (default), 'COSINE' or 'LINEAR'. The orientation is held at the
-// flange's orientation at the first REQ. Errors at INIT name the port and the value.
+// flange's orientation at the first REQ. Errors at INIT name the port and the value. Where it
+// cannot follow the path (not initialised, a flange orientation that is no rotation) it holds
+// the flange where it was, and CNF carries QO FALSE and the STATUS saying why.
 #include <cmath>
 #include <optional>
 
@@ -32,7 +34,7 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
   rt::Out<Vec3> LINE_D{*this, "LINE_D"};
   rt::Out<double> T{*this, "T"};
   rt::Out<bool> FINISHED{*this, "FINISHED"};
-  rt::EventOut CNF{*this, "CNF", {&XD, &XD_DOT, &LINE_O, &LINE_D, &T, &FINISHED}};
+  rt::EventOut CNF{*this, "CNF", {&XD, &XD_DOT, &LINE_O, &LINE_D, &T, &FINISHED, &QO, &STATUS}};
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
@@ -46,13 +48,14 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
       // The first request fixes the orientation to hold, in place: the path was built at INIT,
       // so the cycle allocates nothing from its first request on.
       if (!path_ || !path_->hold_orientation(Pose::from_matrix(*POSE).R)) {
-        // Not initialised, or the flange's orientation is not a rotation: hold where it is.
-        if (path_) STATUS = name() + ": the flange's orientation is not a rotation matrix";
+        // Not initialised, or the flange's orientation is not a rotation.
+        if (path_)
+          STATUS = name() + ": the flange's orientation is not a rotation matrix; holding";
+        else if (STATUS->empty())
+          STATUS = name() + ": not initialised; holding";
+        QO = false;
         path_.reset();
-        XD = *POSE;
-        XD_DOT = Twist::Zero();
-        FINISHED = true;
-        CNF();
+        hold();
         return;
       }
       oriented_ = true;
@@ -74,6 +77,7 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
   std::string configure() {
     path_.reset();
     oriented_ = false;
+    holding_ = false;
     if (!*QI) return "QI is FALSE";
     if (DT->ns <= 0) return "DT must be positive";
     dt_ = static_cast<double>(DT->ns) / 1e9;
@@ -114,7 +118,26 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
     return {};
   }
 
+  /// Holds where the flange was at the first request that could not follow a path: the
+  /// waypoint is that pose at rest, and the "line" is the point itself (origin there, no
+  /// direction), so ERROR_VAL's orthogonal error is the offset from the held point and pulls
+  /// the flange back to it, not towards the base.
+  void hold() {
+    if (!holding_) {
+      held_ = *POSE;
+      holding_ = true;
+    }
+    XD = held_;
+    XD_DOT = Twist::Zero();
+    LINE_O = Vec3(held_.block<3, 1>(0, 3));
+    LINE_D = Vec3::Zero();
+    FINISHED = true;
+    CNF();
+  }
+
   std::optional<CartesianPath> path_;
+  bool holding_ = false;
+  Mat4 held_ = Mat4::Identity();
   bool oriented_ = false;
   double dt_ = 1e-3;
   long cycle_ = 0;

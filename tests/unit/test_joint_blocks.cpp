@@ -252,18 +252,48 @@ TEST(RateLaw, AppliesTheLimitsAndTheLaw) {
   EXPECT_EQ(c[0]["QD_CMD"].as<double>(), 0.0);
 }
 
-TEST(RateLaw, RefusesABadPeriodOrGain) {
+TEST(RateLaw, RefusesABadLimitPeriodOrGainAndThenHoldsTheJoint) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [port, value, message] :
-       {std::tuple{"DT", "T#0ms", "DT must be positive"},
-        std::tuple{"KD", "-1.0", "KD must be finite and not negative"}}) {
+       {std::tuple{"DT", rt::Value::of(rt::Time{0}), "DT must be positive"},
+        std::tuple{"KD", rt::Value::of(-1.0), "KD must be finite and not negative"},
+        std::tuple{"Q_MIN", rt::Value::of(nan), "Q_MIN is not a number"},
+        std::tuple{"Q_MAX", rt::Value::of(nan), "Q_MAX is not a number"},
+        std::tuple{"Q_MIN", rt::Value::of(2.0), "Q_MIN (2.000000) is above Q_MAX (1.000000)"},
+        std::tuple{"QD_MAX", rt::Value::of(-2.0), "QD_MAX must be positive"},
+        std::tuple{"QD_MAX", rt::Value::of(nan), "QD_MAX must be positive"}}) {
     auto h = harness("RATE_LAW");
+    h->set("Q_MIN", "-1.0");
+    h->set("Q_MAX", "1.0");
     h->set(port, value);
     auto out = h->fire("INIT");
     ASSERT_EQ(out.size(), 1u);
     EXPECT_FALSE(out[0]["QO"].as<bool>()) << port;
     EXPECT_NE(out[0]["STATUS"].as<std::string>().find(message), std::string::npos)
         << out[0]["STATUS"].as<std::string>();
+    // No limit is silently disabled: after a failed INIT the joint is commanded to stay still.
+    h->set("QD_DES", "0.5");
+    auto req = h->fire("REQ");
+    ASSERT_EQ(req.size(), 1u);
+    EXPECT_EQ(req[0]["QD_CMD"].as<double>(), 0.0) << port;
+    EXPECT_TRUE(req[0]["LIMITED"].as<bool>()) << port;
   }
+}
+
+TEST(RateLaw, ANanDesiredRateStopsTheJointAndDoesNotEnterTheNextCycle) {
+  auto h = harness("RATE_LAW");
+  h->set("KD", "100.0");
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  h->set("QD", "0.0");
+  h->set_value("QD_DES", std::numeric_limits<double>::quiet_NaN());
+  auto a = h->fire("REQ");
+  EXPECT_EQ(a[0]["QD_CMD"].as<double>(), 0.0);
+  EXPECT_TRUE(a[0]["LIMITED"].as<bool>());
+  EXPECT_TRUE(std::isfinite(a[0]["QDD"].as<double>()));
+  // The next cycle's feed-forward starts from the stop, not from NaN.
+  h->set("QD_DES", "0.5");
+  auto b = h->fire("REQ");
+  EXPECT_DOUBLE_EQ(b[0]["QDD"].as<double>(), 0.5 / 1e-3 + 100.0 * 0.5);
 }
 
 class DriveBlocks : public ::testing::Test {
@@ -461,6 +491,7 @@ TEST(ErrorVal, IsTheTrackingReference) {
   h->set("PSI", "50.0");
   h->set("NU", "450.0");
   h->set("MAX_SPEED", "100.0");
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());  // the gains are taken at INIT
   auto out = h->fire("REQ");
   Waypoint w;
   w.pose = desired;
@@ -493,6 +524,56 @@ TEST(PathPlanner, OneWaypointPerRequestHoldingTheOrientation) {
     EXPECT_EQ(out[0]["XD"].as<Mat4>(), w.pose.matrix()) << k;
     EXPECT_EQ(out[0]["XD_DOT"].as<Vec6>(), w.twist) << k;
   }
+}
+
+TEST(ErrorVal, RefusesBadGainsAtInitAndThenCommandsNoMotion) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [port, value, message] :
+       {std::tuple{"PSI", nan, "PSI must be finite and not negative"},
+        std::tuple{"PSI", -1.0, "PSI must be finite and not negative"},
+        std::tuple{"NU", nan, "NU must be finite and not negative"},
+        std::tuple{"MAX_SPEED", 0.0, "MAX_SPEED must be finite and positive"},
+        std::tuple{"MAX_SPEED", nan, "MAX_SPEED must be finite and positive"}}) {
+    auto h = harness("ERROR_VAL");
+    h->set(port, rt::Value::of(value));
+    auto out = h->fire("INIT");
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_FALSE(out[0]["QO"].as<bool>()) << port;
+    EXPECT_NE(out[0]["STATUS"].as<std::string>().find(message), std::string::npos)
+        << out[0]["STATUS"].as<std::string>();
+    Pose desired;
+    desired.p = Vec3(0.5, 0, 0.1);
+    h->set_value("XD", desired.matrix());
+    auto req = h->fire("REQ");
+    EXPECT_EQ(req[0]["XREF"].as<Vec6>(), Vec6::Zero()) << port;
+  }
+}
+
+TEST(PathPlanner, AHoldKeepsTheFlangeWhereItWas) {
+  // Not initialised: PATH_PLANNER holds, and ERROR_VAL fed by it commands no motion at the held
+  // point and a pull back to it (not towards the base) once the flange has drifted.
+  auto plan = harness("PATH_PLANNER");
+  auto err = harness("ERROR_VAL");
+  ASSERT_TRUE(err->fire("INIT")[0]["QO"].as<bool>());
+  const Pose at{rpy_to_matrix(3.14159, 0.0, 0.3), Vec3(0.6, 0.3, 0.16)};
+  auto step = [&](const Pose& flange) {
+    plan->set_value("POSE", flange.matrix());
+    auto w = plan->fire("REQ");
+    EXPECT_EQ(w.size(), 1u);
+    EXPECT_FALSE(w[0]["QO"].as<bool>());
+    EXPECT_NE(w[0]["STATUS"].as<std::string>().find("not initialised; holding"), std::string::npos);
+    EXPECT_TRUE(w[0]["FINISHED"].as<bool>());
+    err->set_value("POSE", flange.matrix());
+    for (const char* port : {"XD", "XD_DOT", "LINE_O", "LINE_D"}) err->set(port, w[0][port]);
+    return err->fire("REQ")[0]["XREF"].as<Vec6>();
+  };
+  EXPECT_LT(step(at).norm(), 1e-12);  // at the held point: stay
+  Pose drifted = at;
+  drifted.p += Vec3(0.0002, -0.0004, 0.0);  // small enough not to saturate (MAX_SPEED 0.5)
+  const Vec6 back = step(drifted);
+  const Vec3 to_hold = at.p - drifted.p;
+  // The correction points back at the held point (psi + nu times the offset), nothing else.
+  EXPECT_LT((back.head<3>() - (50.0 + 450.0) * to_hold).norm(), 1e-9) << back.transpose();
 }
 
 TEST(PathPlanner, BadParametersAreNamed) {

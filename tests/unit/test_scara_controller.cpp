@@ -3,6 +3,7 @@
 // Checks the issue's targets, that the block network computes bit for bit what the robot core's
 // functions compute in a plain loop, that RING and FOLDED agree, and the safety behaviour.
 #include <gtest/gtest.h>
+#include <tinyxml2.h>
 
 #include <cmath>
 #include <filesystem>
@@ -68,6 +69,40 @@ double max_of(const std::vector<double>& v, const std::vector<char>* mask = null
   return m;
 }
 
+TEST(ControllerSystem, NamesAndStringsRoundTripThroughTheXml) {
+  // Whatever the model's names and paths hold, the file says exactly that: a joint named
+  // a&b"c' is that joint's comment, a model path with quotes and dollars is that path.
+  auto chain = load_robot(JB_EXAMPLES_DIR "/robots/scara_dh.csv");
+  ASSERT_TRUE(chain);
+  const std::string nasty = "a&b\"c'<d>";
+  chain->joint_names[0] = nasty;
+  ControllerSystemOptions o;
+  o.system = "S";
+  o.application = "App";
+  o.comment = "made by a test -- with & and <tags>-";
+  o.model = "/tmp/it's $5/robot.urdf";
+  o.points = {Vec3(0.7, 0.3, 0.16), Vec3(0.6, 0.2, 0.16)};
+  const std::string text = controller_system_xml(*chain, o);
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(text.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto* net = doc.FirstChildElement("System")
+                        ->FirstChildElement("Application")
+                        ->FirstChildElement("SubAppNetwork");
+  std::string comment, model;
+  for (auto* fb = net->FirstChildElement("FB"); fb; fb = fb->NextSiblingElement("FB")) {
+    if (std::string(fb->Attribute("Name")) == "J1") comment = fb->Attribute("Comment");
+    for (auto* p = fb->FirstChildElement("Parameter"); p; p = p->NextSiblingElement("Parameter"))
+      if (std::string(p->Attribute("Name")) == "MODEL") model = p->Attribute("Value");
+  }
+  EXPECT_EQ(comment, "joint " + nasty);
+  std::string parsed;
+  ASSERT_EQ(rt::find_builtin_type("STRING")->parse(model, &parsed), "") << model;
+  EXPECT_EQ(parsed, o.model);
+  // And the runtime's loader reads the same file.
+  auto spec = rt::parse_system(text, "gen.sys", rt::TypeLibrary{});
+  ASSERT_TRUE(spec) << spec.error().message;
+}
+
 TEST(ScaraController, TheExampleIsExactlyWhatTheDemoRuns) {
   const TrackingRecord& r = paper_run(450.0);
   EXPECT_EQ(r.system_text, read(JB_EXAMPLES_DIR "/scara_line.sys"))
@@ -80,13 +115,17 @@ TEST(ScaraController, MeetsThePapersTargetsInTorqueMode) {
   const TrackingRecord& plain = paper_run(0.0);
   ASSERT_EQ(r.t.size(), 1500u);
   EXPECT_LT(r.start_error, 1e-9);
-  // Where no joint is damped the flange stays within 0.1 mm of the line.
-  EXPECT_LT(max_of(r.deviation, &r.damped, false), 0.1e-3);
-  // The end is 2.6 mm outside the reach: the final error is what the reach allows.
+  // The figures of README.md and docs/results.md, each bound with a margin of about 25 % (the
+  // run is deterministic; the margin covers other compilers and libm): where no joint is damped
+  // the flange stays within 0.027 mm of the line (the paper's target: 0.1 mm); over the whole
+  // run within 0.125 mm.
+  EXPECT_LT(max_of(r.deviation, &r.damped, false), 0.034e-3);
+  EXPECT_LT(max_of(r.deviation), 0.16e-3);
+  // The end is 2.6 mm outside the reach: the final error (2.79 mm) is what the reach allows.
   EXPECT_GT(r.final_error, 2.6e-3);
-  EXPECT_LT(r.final_error, 3.0e-3);
-  // nu > 0 cuts the maximum deviation at least threefold.
-  EXPECT_GT(max_of(plain.deviation), 3.0 * max_of(r.deviation));
+  EXPECT_LT(r.final_error, 2.9e-3);
+  // nu = 450 cuts the maximum deviation 7.7-fold against nu = 0 (the paper's Fig. 3).
+  EXPECT_GT(max_of(plain.deviation), 6.0 * max_of(r.deviation));
   // Joint rates bounded by the limits, torques finite and within the effort limits.
   const auto n = static_cast<std::size_t>(r.n);
   for (std::size_t k = 0; k < r.t.size(); ++k) {
@@ -266,7 +305,7 @@ TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   auto r = run_tracking(task, temp_file("iiwa.sys"));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->n, 7);
-  EXPECT_NE(r->system_text.find("KIND\" Value=\"'FRAMES'\""), std::string::npos);
+  EXPECT_NE(r->system_text.find("KIND\" Value=\"&apos;FRAMES&apos;\""), std::string::npos);
   // Its first joint is damped throughout: joints 2-7 already span the task space, which leaves
   // joint 1's column nothing to add (s_1 = 0). So the whole path is held to 0.1 mm.
   EXPECT_LT(max_of(r->deviation), 0.1e-3);
