@@ -23,4 +23,4 @@ add_library(jb_runtime
 )
 target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
-target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2 jb_warnings)
+target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 jb_warnings)

@@ -73,6 +73,54 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   return out;
 }
 
+Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
+                                            const SystemOptions& options) {
+  try {
+    if (file.extension() == ".fboot") return MappingCheck{};
+    TypeLibrary types;
+    types.registry = options.registry;
+    auto sys = load_system_file(file, types);
+    if (!sys) return sys.error();
+    for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
+    std::set<std::string> mapped;
+    for (const MappingSpec& m : sys->mappings) mapped.insert(m.from.substr(0, m.from.find('.')));
+    std::vector<std::filesystem::path> path = {
+        file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path()};
+    path.insert(path.end(), options.type_path.begin(), options.type_path.end());
+    TypeLoader loader(path);
+    MappingCheck out;
+    for (const ApplicationSpec& app : sys->applications) {
+      if (!options.application.empty() && app.name != options.application) continue;
+      ++out.applications;
+      if (mapped.count(app.name)) continue;
+      NetworkSpec net;
+      for (const BlockSpec& b : app.network.blocks) {
+        BlockSpec q = b;
+        q.name = app.name + "." + b.name;
+        net.blocks.push_back(std::move(q));
+      }
+      for (const ConnectionSpec& c : app.network.connections) {
+        ConnectionSpec q = c;
+        q.source = app.name + "." + c.source;
+        q.destination = app.name + "." + c.destination;
+        net.connections.push_back(std::move(q));
+      }
+      if (auto r = loader.resolve(net, types); !r) return r.error();
+      // Built into a scratch resource that never runs: the types, ports and connections are
+      // checked exactly as a deployment would check them.
+      Device scratch("check", /*manual_clock=*/true);
+      Placement placement;
+      placement.default_resource = &scratch.add_resource("check");
+      auto built = build_network(net, types, placement);
+      if (!built) return built.error();
+      out.unmapped.push_back({app.name, built->blocks.size(), net.connections.size()});
+    }
+    return out;
+  } catch (const std::exception& e) {
+    return Error{file.string() + ": cannot check (" + e.what() + ")"};
+  }
+}
+
 void System::start() {
   for (Resource* r : resources_) r->start();
 }

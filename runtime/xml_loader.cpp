@@ -2,6 +2,7 @@
 
 #include <tinyxml2.h>
 
+#include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/limits.hpp"
 
 #include <algorithm>
@@ -410,6 +411,8 @@ Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types)
                }
                // Defined nowhere on the path: the port gets a named stand-in type, so the
                // interface loads; giving that port a value or a connection is the error.
+               log::warn(w.str() + ": data type '" + n + "' is defined nowhere on the type path " +
+                         "(no " + n + ".dtp); ports of that type refuse values and connections");
                types.data_types[n] = std::shared_ptr<DataType>(DataType::make_unresolved(n));
              }
              return types.find_data_type(n);

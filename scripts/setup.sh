@@ -11,6 +11,7 @@ required=(
   libtinyxml2-dev          # IEC 61499 XML loading
   libfastrtps-dev libfastcdr-dev  # Fast DDS transport between devices
   libcli11-dev libspdlog-dev libfmt-dev
+  nlohmann-json3-dev       # JSON summaries (written and, in tests, read)
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox              # plots of the demo
   clang-format             # the style check of scripts/test.sh

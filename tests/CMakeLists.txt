@@ -40,6 +40,8 @@ jb_test(test_joint_blocks unit/test_joint_blocks.cpp)
 target_link_libraries(test_joint_blocks PRIVATE jb_joint_blocks)
 jb_test(test_scara_controller unit/test_scara_controller.cpp)
 target_link_libraries(test_scara_controller PRIVATE jb_joint_blocks tinyxml2::tinyxml2)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(test_cli PRIVATE jb_runtime nlohmann_json::nlohmann_json)
 add_dependencies(test_cli jb)
 target_compile_definitions(test_cli PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <random>
+#include <sstream>
+
+#include "cli_support.hpp"
+#include "jointblocks/common/log.hpp"
 
 #include "jointblocks/robot/algorithms.hpp"
 
@@ -15,8 +18,8 @@ namespace fs = std::filesystem;
 
 /// Sum of the joints' damping p_i over the plane of the path's start (its height and the start
 /// orientation), found by a raster of pose solves each seeded with its neighbour's solution.
-void write_damping_map(const fs::path& file, const Chain& chain, const blocks::TrackingRecord& r,
-                       const blocks::TrackingTask& task) {
+Result<bool> write_damping_map(const fs::path& file, const Chain& chain,
+                               const blocks::TrackingRecord& r, const blocks::TrackingTask& task) {
   const auto& pts = task.controller.points;
   Pose target = forward_kinematics(chain, r.q0);
   // The extent: the path's bounding box grown to the arm's reach in that plane.
@@ -33,7 +36,7 @@ void write_damping_map(const fs::path& file, const Chain& chain, const blocks::T
   const int cells = 70;
   DpWorkspace ws;
   const DampingParams damping{task.controller.lambda, task.controller.threshold};
-  std::ofstream out(file);
+  std::ostringstream out;
   std::vector<double> row_seed = r.q0;
   std::mt19937 random(11);
   for (int iy = 0; iy <= cells; ++iy) {
@@ -59,13 +62,14 @@ void write_damping_map(const fs::path& file, const Chain& chain, const blocks::T
         dp_backward(chain, s.q, damping, ws);
         double p = 0.0;
         for (int i = 0; i < chain.size(); ++i) p += ws.joints[static_cast<std::size_t>(i)].damping;
-        out << target.p.x() * 1e3 << " " << target.p.y() * 1e3 << " " << p << "\n";
+        out << target.p.x() * 1e3 << "," << target.p.y() * 1e3 << "," << p << "\n";
       } else {
-        out << target.p.x() * 1e3 << " " << target.p.y() * 1e3 << " NaN\n";
+        out << target.p.x() * 1e3 << "," << target.p.y() * 1e3 << ",NaN\n";
       }
     }
     out << "\n";
   }
+  return write_file(file, out.str());
 }
 
 std::string shade(double ymax) {
@@ -76,10 +80,10 @@ std::string shade(double ymax) {
 
 }  // namespace
 
-std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
-                         const blocks::TrackingRecord* plain, const Chain& chain,
-                         const blocks::TrackingTask& task) {
-  write_damping_map(dir / "damping_map.dat", chain, r, task);
+Result<bool> render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
+                          const blocks::TrackingRecord* plain, const Chain& chain,
+                          const blocks::TrackingTask& task) {
+  if (auto w = write_damping_map(dir / "damping_map.dat", chain, r, task); !w) return w;
   const int n = r.n;
   const auto nn = static_cast<std::size_t>(n);
   double rate_max = 0.0;
@@ -95,17 +99,19 @@ std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
   const Vec3 b = task.controller.points.back() * 1e3;
   const Vec3 d = (b - a).normalized();
 
-  std::ofstream g(dir / "plots.gp");
+  std::ostringstream g;
   g << "# Renders the demo's figures: gnuplot plots.gp (in this directory)\n"
     << "set datafile separator ','\nset terminal pngcairo size 1100,700 font 'Sans,11'\n"
     << "set grid\n";
+  // The desired line as inline data (no shell command inside the script).
+  g << "$line << EOD\n"
+    << a.x() << "," << a.y() << "," << a.z() << "\n"
+    << b.x() << "," << b.y() << "," << b.z() << "\nEOD\n";
   // Fig. 3: the path, and its deviation from the line along it, with and without nu.
   g << "set output 'path.png'\nset multiplot layout 1,2 title 'Path in the plane (Fig. 3): nu = "
     << task.controller.nu << " against nu = 0'\n"
     << "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
-    << "plot '< echo \"" << a.x() << "," << a.y() << "\\n"
-    << b.x() << "," << b.y()
-    << "\"' using 1:2 with lines lw 6 lc rgb '#dddddd' title 'desired line', "
+    << "plot $line using 1:2 with lines lw 6 lc rgb '#dddddd' title 'desired line', "
     << "'trace.csv' using (1000*column('x')):(1000*column('y')) with lines lw 2 lc rgb 'blue' "
        "title 'flange, nu > 0'";
   if (plain)
@@ -122,16 +128,15 @@ std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
          "lines lw 1 lc rgb 'orange' title 'nu = 0'";
   g << "\nunset multiplot\nset yrange [*:*]\n";
   // Fig. 5 b: the damping over the workspace.
-  g << "set output 'damping_map.png'\nset datafile separator whitespace\n"
+  g << "set output 'damping_map.png'\n"
     << "set title 'Damping over the workspace (Fig. 5b): sum of p_i at z = " << a.z()
     << " mm; blue: none, white: out of reach'\nset size ratio -1\nset "
        "xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
     << "set view map\nset palette defined (0 '#dce9f7', 0.02 '#fff3a0', 0.4 'orange', 1 'red')\n"
     << "set datafile missing 'NaN'\nset cbrange [0:*]\nset cblabel 'sum of p_i'\n"
-    << "splot 'damping_map.dat' using 1:2:3 with pm3d notitle, '< echo \"" << a.x() << " " << a.y()
-    << " 0\\n"
-    << b.x() << " " << b.y() << " 0\"' using 1:2:3 with lines lw 2 lc rgb 'blue' title 'path'\n"
-    << "unset view\nset size noratio\nset datafile separator ','\n";
+    << "splot 'damping_map.dat' using 1:2:3 with pm3d notitle, $line using 1:2:(0) with lines "
+       "lw 2 lc rgb 'blue' title 'path'\n"
+    << "unset view\nset size noratio\n";
   // Fig. 6: joint rates with the damped spans.
   g << "set output 'joint_rates.png'\nset title 'Joint rates with the damped spans shaded (Fig. "
        "6)'\n"
@@ -155,12 +160,22 @@ std::string render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
     g << ", 'trace_nu0.csv' using 't':(1000*column('deviation')) with lines lw 1 lc rgb 'orange' "
          "title 'distance from the line, nu = 0'";
   g << "\n";
-  g.close();
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp 2> gnuplot.log";
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
-    return "gnuplot is not installed (the data and plots.gp are written; run scripts/setup.sh)";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see " + (dir / "gnuplot.log").string();
-  return {};
+  if (auto w = write_file(dir / "plots.gp", g.str()); !w) return w;
+  if (!on_path("gnuplot")) {
+    log::warn(
+        "gnuplot is not installed: the data and plots.gp are written, the figures are not "
+        "(scripts/setup.sh installs it)");
+    return false;
+  }
+  if (auto run = run_program({"gnuplot", "plots.gp"}, dir, dir / "gnuplot.log"); !run)
+    return Error{run.error().message};
+  for (const char* png : {"path.png", "damping_map.png", "joint_rates.png", "tracking_error.png"}) {
+    std::error_code ec;
+    if (fs::file_size(dir / png, ec) == 0 || ec)
+      return Error{"gnuplot wrote no " + (dir / png).string() + "; see " +
+                   (dir / "gnuplot.log").string()};
+  }
+  return true;
 }
 
 }  // namespace jb::cli

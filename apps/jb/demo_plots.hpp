@@ -10,10 +10,11 @@
 
 namespace jb::cli {
 
-/// Writes the data and gnuplot scripts and runs gnuplot; returns an empty string or what failed.
-/// `plain` is the nu = 0 run (may be null).
-std::string render_plots(const std::filesystem::path& dir, const blocks::TrackingRecord& run,
-                         const blocks::TrackingRecord* plain, const Chain& chain,
-                         const blocks::TrackingTask& task);
+/// Writes the data and the gnuplot script (plots.gp) and runs gnuplot, without a shell: true
+/// when the figures are written, false (with a warning) when gnuplot is not installed, an error
+/// when a file cannot be written or gnuplot fails. `plain` is the nu = 0 run (may be null).
+Result<bool> render_plots(const std::filesystem::path& dir, const blocks::TrackingRecord& run,
+                          const blocks::TrackingRecord* plain, const Chain& chain,
+                          const blocks::TrackingTask& task);
 
 }  // namespace jb::cli

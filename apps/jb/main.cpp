@@ -3,12 +3,20 @@
 #include <iostream>
 
 #include "demo_command.hpp"
+#include "jointblocks/common/log.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"jointblocks: an IEC 61499 function-block runtime and distributable joint modules"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("jb (jointblocks) ") + JB_VERSION);
+  std::string level = "warn";
+  app.add_option("--log-level", level,
+                 "what the log (stderr) shows: trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  app.parse_complete_callback([&level] { jb::log::set_level(*jb::log::parse_level(level)); });
   int exit_code = 0;
   jb::cli::add_robot_command(app, exit_code);
   jb::cli::add_run_commands(app, exit_code);
@@ -18,6 +26,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, exit code 2, for any malformed command line.

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
-#include "json_writer.hpp"
 
 namespace jb::cli {
 
@@ -27,27 +29,17 @@ struct RobotArgs {
   std::string mode = "folded";
 };
 
+using Json = nlohmann::ordered_json;
+
 /// Thrown inside a subcommand for bad input; caught below and turned into exit code 2.
 struct BadInput {
   std::string message;
 };
 
 std::vector<double> parse_vector(const std::string& text, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(' ');
-    const auto e = cell.find_last_not_of(' ');
-    const std::string c = b == std::string::npos ? "" : cell.substr(b, e - b + 1);
-    double v = 0;
-    auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
-    if (c.empty() || ec != std::errc() || ptr != c.data() + c.size() || !std::isfinite(v)) {
-      throw BadInput{option + ": '" + c + "' is not a finite number (expected e.g. 0.1,0.2,0.3)"};
-    }
-    out.push_back(v);
-  }
-  return out;
+  auto v = parse_numbers(text, option);
+  if (!v) throw BadInput{v.error().message};
+  return std::move(v).value();
 }
 
 std::vector<double> parse_joint_vector(const std::string& text, const std::string& option,
@@ -64,6 +56,11 @@ std::vector<double> parse_joint_vector(const std::string& text, const std::strin
   return v;
 }
 
+/// A limit as JSON: infinite limits (a continuous joint) are null, JSON has no infinity.
+Json finite_or_null(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
 Chain load(const RobotArgs& a) {
   auto chain = load_robot(a.file, a.base, a.tip);
   if (!chain) throw BadInput{chain.error().message};
@@ -74,14 +71,14 @@ std::string type_name(const JointModel& j) {
   return j.is_revolute() ? "revolute" : "prismatic";
 }
 
-std::string pose_json(const Pose& T) {
-  std::string R = "[";
-  for (int r = 0; r < 3; ++r) {
-    const double row[3] = {T.R(r, 0), T.R(r, 1), T.R(r, 2)};
-    R += (r ? ", " : "") + json_array(row);
-  }
-  R += "]";
-  return JsonObject().array("p", std::span<const double>(T.p.data(), 3)).raw("R", R).str();
+Json vec(std::span<const double> v) {
+  return Json(std::vector<double>(v.begin(), v.end()));
+}
+
+Json pose_json(const Pose& T) {
+  Json R = Json::array();
+  for (int r = 0; r < 3; ++r) R.push_back({T.R(r, 0), T.R(r, 1), T.R(r, 2)});
+  return {{"p", vec(std::span<const double>(T.p.data(), 3))}, {"R", R}};
 }
 
 void print_vector(const std::string& name, std::span<const double> v) {
@@ -95,34 +92,25 @@ void run_info(const RobotArgs& a) {
   double total = 0.0;
   for (const auto& j : c.joints) total += j.link.mass;
   if (a.json) {
-    std::string joints = "[";
+    Json joints = Json::array();
     for (int i = 0; i < c.size(); ++i) {
       const JointModel& j = c.joints[static_cast<std::size_t>(i)];
       const Vec3 axis = j.axis();
       const Vec3 point = j.axis_point();
-      JsonObject o;
-      o.string("name", c.joint_names[static_cast<std::size_t>(i)])
-          .string("type", type_name(j))
-          .array("axis", std::span<const double>(axis.data(), 3))
-          .array("axis_point", std::span<const double>(point.data(), 3))
-          .number("lower", j.limits.lower)
-          .number("upper", j.limits.upper)
-          .number("velocity", j.limits.velocity)
-          .number("effort", j.limits.effort)
-          .number("mass", j.link.mass)
-          .array("com", std::span<const double>(j.link.com.data(), 3));
-      joints += (i ? ", " : "") + o.str();
+      joints.push_back(Json{{"name", c.joint_names[static_cast<std::size_t>(i)]},
+                            {"type", type_name(j)},
+                            {"axis", vec(std::span<const double>(axis.data(), 3))},
+                            {"axis_point", vec(std::span<const double>(point.data(), 3))},
+                            {"lower", finite_or_null(j.limits.lower)},
+                            {"upper", finite_or_null(j.limits.upper)},
+                            {"velocity", finite_or_null(j.limits.velocity)},
+                            {"effort", finite_or_null(j.limits.effort)},
+                            {"mass", j.link.mass},
+                            {"com", vec(std::span<const double>(j.link.com.data(), 3))}});
     }
-    joints += "]";
-    std::cout << JsonObject()
-                     .string("name", c.name)
-                     .string("base", c.base_link)
-                     .string("tip", c.tip_link)
-                     .number("dof", c.size())
-                     .number("mass", total)
-                     .raw("joints", joints)
-                     .str()
-              << '\n';
+    const Json out = {{"name", c.name},  {"base", c.base_link}, {"tip", c.tip_link},
+                      {"dof", c.size()}, {"mass", total},       {"joints", joints}};
+    std::cout << out.dump(2) << '\n';
     return;
   }
   std::cout << "robot " << c.name << ": " << c.size() << " joints from '" << c.base_link << "' to '"
@@ -142,7 +130,7 @@ void run_fk(const RobotArgs& a) {
   const auto q = parse_joint_vector(a.q, "--q", c);
   const Pose T = forward_kinematics(c, q);
   if (a.json) {
-    std::cout << JsonObject().raw("pose", pose_json(T)).str() << '\n';
+    std::cout << Json({{"pose", pose_json(T)}}).dump(2) << '\n';
   } else {
     std::cout << "flange position [m]: " << T.p.transpose() << "\nrotation:\n" << T.R << '\n';
   }
@@ -173,12 +161,10 @@ void run_ik(const RobotArgs& a) {
   for (int i = 0; i < c.size(); ++i)
     damping.push_back(ws->joints[static_cast<std::size_t>(i)].damping);
   if (a.json) {
-    std::cout << JsonObject()
-                     .array("qdot", qdot)
-                     .array("residual", std::span<const double>(residual.data(), 6))
-                     .array("damping", damping)
-                     .str()
-              << '\n';
+    const Json out = {{"qdot", qdot},
+                      {"residual", vec(std::span<const double>(residual.data(), 6))},
+                      {"damping", damping}};
+    std::cout << out.dump(2) << '\n';
   } else {
     print_vector("qdot", qdot);
     print_vector("residual", std::span<const double>(residual.data(), 6));
@@ -194,7 +180,7 @@ void run_id(const RobotArgs& a) {
   std::vector<double> tau(static_cast<std::size_t>(c.size()));
   inverse_dynamics(c, q, qd, qdd, Vec3(0, 0, -9.81), tau);
   if (a.json) {
-    std::cout << JsonObject().array("tau", tau).str() << '\n';
+    std::cout << Json({{"tau", tau}}).dump(2) << '\n';
   } else {
     print_vector("tau", tau);
   }

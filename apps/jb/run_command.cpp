@@ -1,7 +1,9 @@
 #include "run_command.hpp"
 
+#include "cli_support.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -11,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "jointblocks/runtime/system.hpp"
@@ -126,8 +129,28 @@ int check(const RunArgs& a) {
     std::cerr << "jb check: " << sys.error().message << '\n';
     return 2;
   }
-  std::cout << a.file << ": ok (" << (*sys)->block_count() << " blocks in "
-            << (*sys)->resources().size() << " resources)\n";
+  SystemOptions opt;
+  opt.application = a.app;
+  for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  opt.type_path.push_back(jb::blocks::joint_types_dir());
+  opt.registry = &jb::blocks::joint_block_registry();
+  auto unmapped =
+      a.device.empty() ? System::check_unmapped(a.file, opt) : Result<MappingCheck>(MappingCheck{});
+  if (!unmapped) {
+    std::cerr << "jb check: " << unmapped.error().message << '\n';
+    return 2;
+  }
+  if (unmapped->applications > 0 && unmapped->unmapped.size() == unmapped->applications) {
+    std::cout << a.file << ": ok, but no application is mapped to a device, so nothing of them "
+              << "would run (add Mapping elements: the 4diac IDE's system configuration does)\n";
+  } else {
+    std::cout << a.file << ": ok (" << (*sys)->block_count() << " blocks in "
+              << (*sys)->resources().size() << " resources)\n";
+  }
+  for (const UnmappedApplication& u : unmapped->unmapped) {
+    std::cout << "  application " << u.name << ": " << u.blocks << " blocks and " << u.connections
+              << " connections check out; mapped to no device\n";
+  }
   return 0;
 }
 
@@ -226,7 +249,7 @@ int export_types(const RunArgs& a) {
     if (t->generic) continue;  // a family (PUBLISH_n): the IDE has its own generic types
     auto b = registry.create(t->name);
     if (!b) continue;
-    std::ofstream os(fs::path(a.export_dir) / (t->name + ".fbt"));
+    std::ostringstream os;
     os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << xml_escape(t->name)
        << "\" Comment=\"" << xml_escape(t->comment)
        << "\">\n  <Identification Standard=\"61499-2\"/>\n"
@@ -234,6 +257,10 @@ int export_types(const RunArgs& a) {
           "--export\"/>\n";
     write_interface(os, (*b)->interface());
     os << "  <Service Comment=\"implemented in C++ by the jointblocks runtime\"/>\n</FBType>\n";
+    if (auto w = write_file(fs::path(a.export_dir) / (t->name + ".fbt"), os.str()); !w) {
+      std::cerr << "jb types: " << w.error().message << '\n';
+      return 1;
+    }
     ++n;
   }
   // The joint modules' adapter and composite types, as they are in the repository.
@@ -251,16 +278,85 @@ int export_types(const RunArgs& a) {
   }
   for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"}) {
     const DataType* t = find_builtin_type(name);
-    std::ofstream os(fs::path(a.export_dir) / (std::string(name) + ".dtp"));
+    std::ostringstream os;
     os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"" << name
        << "\" Comment=\"jointblocks robot type, "
        << "column-major as Eigen\">\n  <Identification Standard=\"61499-2\"/>\n  <ArrayType "
           "BaseType=\"LREAL\">\n"
        << "    <Subrange LowerLimit=\"0\" UpperLimit=\"" << t->length() - 1
        << "\"/>\n  </ArrayType>\n</DataType>\n";
+    if (auto w = write_file(fs::path(a.export_dir) / (std::string(name) + ".dtp"), os.str()); !w) {
+      std::cerr << "jb types: " << w.error().message << '\n';
+      return 1;
+    }
     ++n;
   }
   std::cout << "wrote " << n << " type files to " << a.export_dir << '\n';
+  return 0;
+}
+
+const char* kind_name(TypeFile::Kind k) {
+  switch (k) {
+    case TypeFile::Kind::Composite:
+      return "composite (file)";
+    case TypeFile::Kind::Basic:
+      return "basic FB (file, interface only)";
+    case TypeFile::Kind::Simple:
+      return "simple FB (file, interface only)";
+    case TypeFile::Kind::Service:
+      return "service FB (file, interface only)";
+    case TypeFile::Kind::Adapter:
+      return "adapter (file)";
+    case TypeFile::Kind::Data:
+      return "data type (file)";
+    case TypeFile::Kind::SubApp:
+      return "subapplication (file)";
+  }
+  return "file";
+}
+
+/// `jb types`: every type the runtime knows, with its kind and where it comes from.
+int list_types(const RunArgs& a) {
+  const TypeRegistry& registry = jb::blocks::joint_block_registry();
+  std::set<std::string> standard_names;
+  for (const BlockTypeInfo* t : builtin_registry().types()) standard_names.insert(t->name);
+  std::printf("%-16s %-34s %s\n", "TYPE", "KIND", "FROM");
+  for (const BlockTypeInfo* t : registry.types()) {
+    const bool standard = standard_names.count(t->name) > 0;
+    std::printf("%-16s %-34s %s\n", t->name.c_str(),
+                t->generic ? "C++ block, generic family" : "C++ block",
+                standard ? "built in: IEC 61499 standard and 4diac library blocks"
+                         : "built in: jointblocks joint-module blocks");
+  }
+  for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"})
+    std::printf("%-16s %-34s %s\n", name, "data type (C++)", "built in: jointblocks robot types");
+  std::vector<fs::path> dirs;
+  for (const auto& d : a.type_dirs) dirs.emplace_back(d);
+  dirs.push_back(jb::blocks::joint_types_dir());
+  for (const fs::path& dir : dirs) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (auto it = fs::recursive_directory_iterator(dir, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      const auto ext = it->path().extension();
+      if (ext == ".fbt" || ext == ".adp" || ext == ".dtp" || ext == ".sub")
+        files.push_back(it->path());
+    }
+    if (ec) {
+      std::cerr << "jb types: cannot read " << dir << ": " << ec.message() << '\n';
+      return 2;
+    }
+    std::sort(files.begin(), files.end());
+    TypeLoader loader({dir});
+    for (const fs::path& f : files) {
+      const std::string name = f.stem().string();
+      if (registry.contains(name)) continue;  // its C++ implementation wins (listed above)
+      TypeLibrary types;
+      auto tf = loader.load_file(f, types);
+      std::printf("%-16s %-34s %s\n", name.c_str(), tf ? kind_name(tf->kind) : "unreadable file",
+                  f.string().c_str());
+    }
+  }
   return 0;
 }
 
@@ -291,12 +387,14 @@ void add_run_commands(CLI::App& app, int& exit_code) {
                         "more directories to search for .fbt/.adp/.dtp files");
   check_cmd->callback([&exit_code, args] { exit_code = check(*args); });
 
-  CLI::App* types_cmd = app.add_subcommand("types", "the built-in block types");
-  types_cmd
-      ->add_option("--export", args->export_dir,
-                   "write .fbt/.dtp interface files here for the 4diac IDE")
-      ->required();
-  types_cmd->callback([&exit_code, args] { exit_code = export_types(*args); });
+  CLI::App* types_cmd = app.add_subcommand(
+      "types", "list the types the runtime knows (name, kind, where from), or export them");
+  types_cmd->add_option("--export", args->export_dir,
+                        "write .fbt/.dtp interface files here for the 4diac IDE");
+  types_cmd->add_option("--types", args->type_dirs, "more directories of type files to list");
+  types_cmd->callback([&exit_code, args] {
+    exit_code = args->export_dir.empty() ? list_types(*args) : export_types(*args);
+  });
 }
 
 }  // namespace jb::cli

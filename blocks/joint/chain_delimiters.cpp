@@ -73,8 +73,7 @@ class FirstLink final : public rt::Basic<FirstLink> {
       else if (!GRAVITY->allFinite())
         err = "GRAVITY is not finite";
       ring_ = *MODE == "RING";
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       INITO();
       return;
     }

@@ -55,8 +55,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
       const std::string err = drive_.init(*QI, *DRIVE, *JOINT);
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       if (drive_.arm) {
         double q = 0.0, qd = 0.0;
         drive_.arm->read(drive_.joint, q, qd);
@@ -84,13 +83,23 @@ class GetAngle final : public rt::Basic<GetAngle> {
       QD = 0.0;
       FAULT = true;
       ++drive_.arm->events().nonfinite_readings[static_cast<std::size_t>(drive_.joint)];
+      ++held_;
     }
     CNF();
+  }
+
+  /// What the cycle counted, reported once it is over (the cycle itself never logs).
+  void on_stop() override {
+    if (held_ > 0)
+      log::warn(name() + ": " + std::to_string(held_) +
+                " readings that were not numbers were held at the last good position");
+    held_ = 0;
   }
 
  private:
   DriveBinding drive_;
   double last_q_ = 0.0;
+  long held_ = 0;
 };
 
 class SetTorque final : public rt::Basic<SetTorque> {
@@ -117,8 +126,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
         err = "TAU_MAX must be positive";
         drive_.arm.reset();
       }
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       last_ = 0.0;
       INITO();
       return;
@@ -141,6 +149,8 @@ class SetTorque final : public rt::Basic<SetTorque> {
     } else {
       fault = true;
     }
+    faults_ += fault;
+    saturations_ += saturated;
     last_ = tau;
     TAU_APPLIED = tau;
     SATURATED = saturated;
@@ -148,9 +158,21 @@ class SetTorque final : public rt::Basic<SetTorque> {
     CNF();
   }
 
+  /// What the cycle counted, reported once it is over (the cycle itself never logs).
+  void on_stop() override {
+    if (faults_ > 0)
+      log::warn(name() + ": " + std::to_string(faults_) +
+                " torques that were not numbers (or had no drive) were held at the last good one");
+    if (saturations_ > 0)
+      log::warn(name() + ": " + std::to_string(saturations_) +
+                " torques were clamped to the effort limit");
+    faults_ = saturations_ = 0;
+  }
+
  private:
   DriveBinding drive_;
   double last_ = 0.0;
+  long faults_ = 0, saturations_ = 0;
 };
 
 }  // namespace

@@ -43,8 +43,7 @@ class RateLaw final : public rt::Basic<RateLaw> {
     if (&e == &INIT) {
       previous_ = 0.0;
       const std::string err = configure();
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       INITO();
       return;
     }

@@ -39,8 +39,7 @@ class ErrorVal final : public rt::Basic<ErrorVal> {
     if (&e == &INIT) {
       const std::string err = configure();
       ready_ = err.empty();
-      QO = ready_;
-      STATUS = ready_ ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       INITO();
       return;
     }

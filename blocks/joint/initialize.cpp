@@ -56,7 +56,7 @@ class Initialize final : public rt::BasicBlock {
       // A new INIT supersedes one still waiting for its answers.
       pending_ = false;
       if (!*QI) {
-        fail("not initialised: QI is FALSE (an earlier block failed)");
+        fail("QI is FALSE");
         return;
       }
       auto joint = model();
@@ -86,9 +86,8 @@ class Initialize final : public rt::BasicBlock {
     }
   }
 
-  void fail(std::string why) {
-    QO = false;
-    STATUS = name() + ": " + why;
+  void fail(const std::string& why) {
+    report_init(*this, QO, STATUS, why);
     INITO();
   }
 

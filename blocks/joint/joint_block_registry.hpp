@@ -1,10 +1,26 @@
 // Registration of the joint-module block types (one function per file of blocks/joint).
 #pragma once
 
+#include <string>
+
+#include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::blocks {
+
+/// The outcome of an INIT: QO, and STATUS "OK" or the block's name and the reason. A failure is
+/// logged (INIT is off the control path); one caused by an earlier block's failure (QI FALSE,
+/// passed down the INIT chain) only at debug level, so the log names the block that failed first.
+inline void report_init(const rt::Block& block, rt::Out<bool>& qo, rt::Out<std::string>& status,
+                        const std::string& err) {
+  qo = err.empty();
+  status = err.empty() ? std::string("OK") : block.name() + ": " + err;
+  if (err == "QI is FALSE")
+    log::debug(*status);
+  else if (!err.empty())
+    log::warn("INIT failed: " + *status);
+}
 
 void register_initialize(rt::TypeRegistry& r);
 void register_joint_transform(rt::TypeRegistry& r);

@@ -39,8 +39,7 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
       auto err = configure();
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       INITO();
       return;
     }
@@ -133,6 +132,10 @@ class PathPlanner final : public rt::Basic<PathPlanner> {
     LINE_D = Vec3::Zero();
     FINISHED = true;
     CNF();
+  }
+
+  void on_stop() override {
+    if (holding_) log::warn(*STATUS);
   }
 
   std::optional<CartesianPath> path_;

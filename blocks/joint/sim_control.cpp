@@ -39,8 +39,7 @@ class SimControl final : public rt::Basic<SimControl> {
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
       const std::string err = *QI ? bind() : "QI is FALSE";
-      QO = err.empty();
-      STATUS = err.empty() ? "OK" : name() + ": " + err;
+      report_init(*this, QO, STATUS, err);
       INITO();
       return;
     }

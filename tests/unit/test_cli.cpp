@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 #include "test_chains.hpp"
 
 namespace jb {
@@ -32,17 +34,27 @@ CommandResult run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+/// The JSON document a command printed (or wrote), parsed by a JSON library.
+nlohmann::json parse_json(const std::string& text) {
+  auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  EXPECT_FALSE(j.is_discarded()) << text;
+  return j;
+}
+
 std::vector<double> numbers_after(const std::string& json, const std::string& key) {
-  const auto pos = json.find("\"" + key + "\": [");
-  EXPECT_NE(pos, std::string::npos) << json;
-  if (pos == std::string::npos) return {};
-  const auto end = json.find(']', pos);
-  std::vector<double> out;
-  std::string body = json.substr(pos + key.size() + 5, end - pos - key.size() - 5);
-  std::stringstream ss(body);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(std::stod(cell));
-  return out;
+  const nlohmann::json j = parse_json(json);
+  if (j.is_discarded() || !j.contains(key)) {
+    ADD_FAILURE() << "no '" << key << "' in " << json;
+    return {};
+  }
+  return j.at(key).get<std::vector<double>>();
+}
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 const std::string kScara = test::examples("robots/scara.urdf");
@@ -67,15 +79,19 @@ TEST(Cli, InverseKinematicsAndForwardKinematics) {
   const auto qdot = numbers_after(ik.out, "qdot");
   const auto c = load_robot(kScara);
   const auto J = jacobian(*c, std::vector<double>{0.3, 0.4, 0, 0.2});
+  ASSERT_EQ(qdot.size(), 4u);
   Eigen::Map<const Eigen::Vector4d> v(qdot.data());
-  EXPECT_NEAR((J * v)(0), 0.1, 1e-12);
-  EXPECT_NEAR((J * v)(1), 0.0, 1e-12);
+  // The SCARA controls x, y, z and yaw: the flange moves at 0.1 m/s along x and nothing else.
+  const Twist moved = J * v;
+  for (int row : {0, 1, 2, 5})
+    EXPECT_NEAR(moved(row), row == 0 ? 0.1 : 0.0, 1e-12) << "row " << row;
 
   const CommandResult fk = run("robot fk " + kScara + " --q 0,0,0,0.24 --json");
   ASSERT_EQ(fk.code, 0) << fk.out;
-  const auto p = numbers_after(fk.out, "p");
+  const auto p = parse_json(fk.out)["pose"]["p"].get<std::vector<double>>();
   ASSERT_EQ(p.size(), 3u);
   EXPECT_NEAR(p[0], 0.8, 1e-15);
+  EXPECT_NEAR(p[1], 0.0, 1e-15);
   EXPECT_NEAR(p[2], 0.16, 1e-15);
 }
 
@@ -84,8 +100,10 @@ TEST(Cli, InfoListsTheJoints) {
   const CommandResult r = run("robot info " + test::external("robots/franka_panda/panda.urdf") +
                               " --tip panda_hand --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("\"dof\": 7"), std::string::npos);
-  EXPECT_NE(r.out.find("\"panda_joint7\""), std::string::npos);
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["dof"], 7);
+  ASSERT_EQ(j["joints"].size(), 7u);
+  EXPECT_EQ(j["joints"][6]["name"], "panda_joint7");
 }
 
 TEST(Cli, BadInputExitsWithCode2AndOneLine) {
@@ -114,9 +132,55 @@ TEST(Cli, RunAndCheckSystems) {
   const CommandResult r = run("run " + blinky + " --for 600ms");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("lamp TRUE\nlamp FALSE"), std::string::npos) << r.out;
+  std::filesystem::remove_all("/tmp/jb_cli_types");
   const CommandResult export_types = run("types --export /tmp/jb_cli_types");
   EXPECT_EQ(export_types.code, 0) << export_types.out;
-  EXPECT_TRUE(std::filesystem::exists("/tmp/jb_cli_types/E_CTU.fbt"));
+  // What it wrote is E_CTU's interface, as the loader reads it back.
+  rt::TypeLibrary types;
+  auto ctu = rt::load_type_file("/tmp/jb_cli_types/E_CTU.fbt", types);
+  ASSERT_TRUE(ctu) << ctu.error().message;
+  EXPECT_EQ(ctu->interface.event_inputs.size(), 2u);  // CU, R
+  EXPECT_EQ(ctu->interface.data_outputs.size(), 2u);  // Q, CV
+}
+
+TEST(Cli, CheckSaysWhatIsMappedAndChecksWhatIsNot) {
+  // A file as the IDE's application editor leaves it: an application, a device, no Mapping.
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_unmapped";
+  std::filesystem::create_directories(dir);
+  const std::string app =
+      "<System Name=\"S\"><Application Name=\"A\"><SubAppNetwork><FB Name=\"C\" "
+      "Type=\"E_CTU\"/><FB Name=\"W\" Type=\"E_SWITCH\"/><EventConnections><Connection "
+      "Source=\"C.CUO\" Destination=\"W.EI\"/></EventConnections><DataConnections><Connection "
+      "Source=\"C.OUT\" Destination=\"W.G\"/></DataConnections></SubAppNetwork></Application>"
+      "<Device Name=\"D\" Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+      "</System>";
+  auto write = [&](const std::string& name, const std::string& port) {
+    std::string text = app;
+    text.replace(text.find("C.OUT"), 5, "C." + port);
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const CommandResult ok = run("check " + write("ok.sys", "Q"));
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("no application is mapped to a device"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("application A: 2 blocks and 2 connections check out"), std::string::npos)
+      << ok.out;
+  // Its network is checked all the same: a UINT into a BOOL is the usual located error.
+  const CommandResult bad = run("check " + write("bad.sys", "CV"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("bad.sys:1: Connection \"C.CV\" -> \"W.G\": type mismatch"),
+            std::string::npos)
+      << bad.out;
+}
+
+TEST(Cli, TypesListsWhatTheRuntimeKnows) {
+  const CommandResult r = run("types");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* line :
+       {"E_CTU            C++ block", "CLIENT_m_n       C++ block, generic family",
+        "SET_TORQUE       C++ block", "JOINT_MODULE     composite (file)",
+        "KIN_LINK         adapter (file)"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
 }
 
 TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
@@ -143,6 +207,30 @@ TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
   EXPECT_NE(panda.out.find("not a chain"), std::string::npos) << panda.out;
 }
 
+TEST(Cli, VersionAndLogLevel) {
+  const CommandResult v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("jb (jointblocks) "), std::string::npos) << v.out;
+  EXPECT_EQ(run("--log-level loud robot info " + kScara).code, 2);
+  // A type file naming a data type defined nowhere: a warning by default, nothing when off.
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_log";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ODD.fbt") << "<FBType Name=\"ODD\"><InterfaceList><InputVars>"
+                                    "<VarDeclaration Name=\"X\" Type=\"NO_SUCH_T\"/></InputVars>"
+                                    "</InterfaceList><FBNetwork/></FBType>";
+  std::ofstream(dir / "odd.sys")
+      << "<System Name=\"S\"><Application Name=\"A\"><SubAppNetwork><FB Name=\"O\" "
+         "Type=\"ODD\"/></SubAppNetwork></Application><Device Name=\"D\"><Resource "
+         "Name=\"R\"/></Device><Mapping From=\"A.O\" To=\"D.R.O\"/></System>";
+  const CommandResult warned = run("check " + (dir / "odd.sys").string());
+  EXPECT_EQ(warned.code, 0) << warned.out;
+  EXPECT_NE(warned.out.find("jb: warning: "), std::string::npos) << warned.out;
+  EXPECT_NE(warned.out.find("data type 'NO_SUCH_T' is defined nowhere"), std::string::npos)
+      << warned.out;
+  const CommandResult quiet = run("--log-level off check " + (dir / "odd.sys").string());
+  EXPECT_EQ(quiet.out.find("warning"), std::string::npos) << quiet.out;
+}
+
 TEST(Cli, HelpForEachSubcommand) {
   for (const char* sub : {"robot info", "robot fk", "robot ik", "robot id"}) {
     const CommandResult r = run(std::string(sub) + " --help");
@@ -157,15 +245,26 @@ TEST(JbDemo, WritesTheSummaryTheTraceAndTheController) {
   const CommandResult r = run("demo scara --no-plots --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("torque control: cycle 1500 / 1500"), std::string::npos) << r.out;
-  std::ifstream summary(dir / "summary.json");
-  std::stringstream json;
-  json << summary.rdbuf();
+  const nlohmann::json summary = parse_json(read_file(dir / "summary.json"));
   for (const char* key :
        {"max_path_deviation_mm", "max_path_deviation_undamped_mm", "rms_path_deviation_mm",
         "final_error_mm", "max_joint_rate", "max_torque", "damped_fraction", "cycles",
         "cycle_time_us", "sim_time_s", "max_path_deviation_nu0_mm"})
-    EXPECT_NE(json.str().find(std::string("\"") + key + "\""), std::string::npos) << key;
-  EXPECT_EQ(numbers_after(json.str(), "max_joint_rate").size(), 4u);
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["max_joint_rate"].size(), 4u);
+  EXPECT_EQ(summary["cycles"], 1500);
+  // The figures the README quotes for this run (within rounding of their last digit).
+  EXPECT_NEAR(summary["max_path_deviation_undamped_mm"].get<double>(), 0.0270, 0.00051);
+  EXPECT_NEAR(summary["deviation_reduction_by_nu"].get<double>(), 7.7, 0.051);
+  EXPECT_EQ(summary["sim_model"], std::string(JB_EXAMPLES_DIR) + "/robots/scara.urdf");
+  // Not a terminal: progress as whole lines, at most one per 10 % of each of the two runs.
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  int progress_lines = 0;
+  for (std::size_t at = r.out.find("cycle "); at != std::string::npos;
+       at = r.out.find("cycle ", at + 1))
+    ++progress_lines;
+  EXPECT_GE(progress_lines, 10);
+  EXPECT_LE(progress_lines, 22);
   std::ifstream trace(dir / "trace.csv");
   std::string header;
   std::getline(trace, header);
@@ -177,8 +276,42 @@ TEST(JbDemo, WritesTheSummaryTheTraceAndTheController) {
   EXPECT_TRUE(std::filesystem::exists(dir / "controller.sys"));
 }
 
+TEST(JbDemo, AFileItCannotWriteIsAnError) {
+  // trace.csv is a directory here: the demo cannot write it and must say so, with exit code 1.
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_unwritable";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "trace.csv");
+  const CommandResult r = run("demo scara --no-plots --no-compare --out " + dir.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("cannot write " + (dir / "trace.csv").string()), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+}
+
+TEST(JbDemo, ASimulatorModelIsHonouredOrRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_sim_model";
+  std::filesystem::remove_all(dir);
+  const std::string dh = JB_EXAMPLES_DIR "/robots/scara_dh.csv";
+  const CommandResult r =
+      run("demo scara --sim-model " + dh + " --no-plots --no-compare --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(parse_json(read_file(dir / "summary.json"))["sim_model"], dh);
+  EXPECT_NE(read_file(dir / "controller.sys").find("scara_dh.csv"), std::string::npos);
+  const CommandResult bad =
+      run("demo scara --sim-model " JB_EXAMPLES_DIR "/robots/ur5_dh.csv --no-plots --out " +
+          dir.string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("has 6 joints; the SCARA's controller drives 4"), std::string::npos)
+      << bad.out;
+}
+
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
   EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
+  for (const char* args : {"--from 0.7x,0,0 --to 0,0,0", "--from 0.7,,0 --to 0,0,0",
+                           "--from 0.7,0,0 --to 0,0,nan", "--seed 1,2,three"}) {
+    const CommandResult strict = run(std::string("demo scara ") + args + " --no-plots");
+    EXPECT_EQ(strict.code, 2) << args << "\n" << strict.out;
+    EXPECT_NE(strict.out.find("is not a finite number"), std::string::npos) << strict.out;
+  }
   const CommandResult r = run("demo no_such_robot.urdf --from 0,0,0 --to 1,0,0 --no-plots");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("no_such_robot.urdf"), std::string::npos) << r.out;

@@ -19,10 +19,29 @@ struct SystemOptions {
   const TypeRegistry* registry = &builtin_registry();
 };
 
+/// An application of a system file that no Mapping places on a device (the usual state of a
+/// file fresh from the 4diac IDE's application editor): checked, but nothing of it would run.
+struct UnmappedApplication {
+  std::string name;
+  std::size_t blocks = 0;       ///< leaf blocks, composites expanded
+  std::size_t connections = 0;  ///< as the file lists them (adapter connections count once)
+};
+
+struct MappingCheck {
+  std::size_t applications = 0;  ///< in the file (or the one selected)
+  std::vector<UnmappedApplication> unmapped;
+};
+
 class System {
  public:
   static Result<std::unique_ptr<System>> load(const std::filesystem::path& file,
                                               const SystemOptions& options = {});
+
+  /// The applications of `file` no block of which is mapped, each built into a scratch resource
+  /// that never runs (types, ports and connections checked as a deployment would): an error
+  /// names the file, line and element; nothing runs.
+  static Result<MappingCheck> check_unmapped(const std::filesystem::path& file,
+                                             const SystemOptions& options = {});
 
   const std::vector<std::unique_ptr<Device>>& devices() const { return devices_; }
   const std::vector<Resource*>& resources() const { return resources_; }
