@@ -1,7 +1,8 @@
 // Recursive Newton-Euler against references it does not share code with: the gradient of the
-// potential energy, the power balance of the kinetic energy, the Jacobian transpose and
-// symmetry and definiteness of the mass matrix. (Bullet's forward dynamics is the oracle in
-// test_bullet_oracle.)
+// potential energy, the power balance of the kinetic energy (computed from the links' motion),
+// the Jacobian transpose, and symmetry and definiteness of the mass matrix (built from the
+// recursion, so that one checks its structure, not its values). (Bullet's forward dynamics is the
+// oracle in test_bullet_oracle.)
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -65,8 +66,40 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
   }
 }
 
-// d/dt (1/2 qd^T M qd) = qd^T (tau - g(q)) along any motion: checks every velocity and
-// acceleration term of the recursion at once.
+/// The kinetic energy from the links' own motion: each link's centre-of-mass velocity and
+/// angular velocity from the joint axes placed by forward kinematics (sum of the joints below it),
+/// 1/2 m v.v + 1/2 w.(R I R^T) w. Shares nothing with the recursion (nor with mass_matrix, which
+/// is built from it).
+double kinetic_energy(const Chain& c, const std::vector<double>& q, const std::vector<double>& qd) {
+  const int n = c.size();
+  std::vector<Pose> frames(static_cast<std::size_t>(n));
+  frame_poses(c, q, frames);
+  double k = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Pose& Ti = frames[static_cast<std::size_t>(i)];
+    const JointModel& ji = c.joints[static_cast<std::size_t>(i)];
+    const Vec3 com = Ti.p + Ti.R * ji.link.com;
+    Vec3 v = Vec3::Zero(), w = Vec3::Zero();
+    for (int j = 0; j <= i; ++j) {
+      const JointModel& jj = c.joints[static_cast<std::size_t>(j)];
+      const Pose parent = j == 0 ? Pose{} : frames[static_cast<std::size_t>(j - 1)];
+      const Vec3 z = parent.R * jj.axis();
+      const Vec3 point = parent.p + parent.R * jj.axis_point();
+      const double rate = qd[static_cast<std::size_t>(j)];
+      if (jj.is_revolute()) {
+        w += z * rate;
+        v += z.cross(com - point) * rate;
+      } else {
+        v += z * rate;
+      }
+    }
+    k += 0.5 * ji.link.mass * v.dot(v) + 0.5 * w.dot(Ti.R * ji.link.inertia * Ti.R.transpose() * w);
+  }
+  return k;
+}
+
+// d/dt K = qd^T (tau - g(q)) along any motion, with K from the links' own motion: checks every
+// velocity and acceleration term of the recursion at once.
 TEST(Dynamics, PowerBalanceOfKineticEnergy) {
   std::mt19937 rng(13);
   for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
@@ -82,8 +115,7 @@ TEST(Dynamics, PowerBalanceOfKineticEnergy) {
           qt[i] = q[i] + qd[i] * t + 0.5 * qdd[i] * t * t;
           qdt[i] = qd[i] + qdd[i] * t;
         }
-        const Eigen::VectorXd v = vec(qdt);
-        return 0.5 * v.dot(mass_matrix(c, qt) * v);
+        return kinetic_energy(c, qt, qdt);
       };
       const double h = 1e-5;
       const double dKdt = (kinetic(h) - kinetic(-h)) / (2 * h);

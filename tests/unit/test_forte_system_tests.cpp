@@ -2,7 +2,9 @@
 // time, ended by STEST_END, each TEST_CONDITION printing passed or failed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -91,15 +93,38 @@ TEST(ForteSystemTests, EverySystemTestApplicationButTiming) {
   fs::create_directories(work);
   const fs::path here = fs::current_path();
   fs::current_path(work);
-  std::size_t conditions = 0;
+  std::size_t reported = 0;
   for (const auto& [app, expected] : apps) {
     const Outcome o = run(kSystemTests, app);
     EXPECT_TRUE(o.ended) << app << ": STEST_END did not end the run";
     EXPECT_EQ(o.conditions, expected) << app;
-    conditions += expected.size();
+    reported += o.conditions.size();
   }
   fs::current_path(here);
-  EXPECT_EQ(conditions, 25u);
+  // Every TEST_CONDITION of the file (subapplications included; Timing has none) reported: the
+  // table above leaves no application or condition out.
+  TypeLibrary types;
+  auto sys = load_system_file(kSystemTests, types);
+  ASSERT_TRUE(sys) << sys.error().message;
+  std::function<std::size_t(const NetworkSpec&)> count = [&](const NetworkSpec& net) {
+    std::size_t n = 0;
+    for (const BlockSpec& b : net.blocks) {
+      if (b.type == "TEST_CONDITION") ++n;
+      if (auto it = sys->subapps.find(b.type); it != sys->subapps.end())
+        n += count(it->second->body);
+    }
+    return n;
+  };
+  std::size_t in_file = 0;
+  for (const ApplicationSpec& a : sys->applications) {
+    const std::size_t n = count(a.network);
+    in_file += n;
+    const bool listed = std::any_of(apps.begin(), apps.end(),
+                                    [&](const auto& entry) { return entry.first == a.name; });
+    EXPECT_TRUE(listed || n == 0) << a.name << " has " << n << " TEST_CONDITIONs the table omits";
+  }
+  EXPECT_EQ(reported, in_file);
+  EXPECT_EQ(in_file, 25u);  // tests/README.md: 25 TEST_CONDITION checks in SystemTests.sys
 }
 
 TEST(FunctionBlocks, F_EQ_TypedByItsInputs) {

@@ -133,6 +133,7 @@ TEST(Kinematics, UndampedIterationsDoNotChangeTheLeastSquaresSolution) {
 // and it shrinks geometrically until it reaches 1e-9 of |xref|.
 TEST(Kinematics, RedundantDampedResidualIsV1PowerMAndConverges) {
   std::mt19937 rng(5);
+  int checked = 0;
   for (int n = 7; n <= 12; ++n) {
     for (int trial = 0; trial < 5; ++trial) {
       const Chain c = test::random_chain(n, FrameKind::Urdf, rng, 0.1);
@@ -167,8 +168,10 @@ TEST(Kinematics, RedundantDampedResidualIsV1PowerMAndConverges) {
         }
       }
       EXPECT_GT(reached, 0) << "n = " << n << ": residual " << previous << " after 4000 iterations";
+      ++checked;
     }
   }
+  EXPECT_GE(checked, 20);  // of 30 trials; the rest were near-singular draws, skipped
 }
 
 TEST(Kinematics, RingModeEqualsFoldedModeWithDamping) {

@@ -48,12 +48,13 @@ TEST(UrdfImport, KukaIiwaSevenRevoluteJoints) {
   EXPECT_EQ(c->base_link, "lbr_iiwa_link_0");
   EXPECT_EQ(c->tip_link, "lbr_iiwa_link_7");
   for (const auto& j : c->joints) EXPECT_TRUE(j.is_revolute());
-  // At q = 0 the iiwa stands upright: 0.36 + 0.42 + 0.4 + 0.126 m of links above the base
-  // (values of the URDF's joint origins).
+  // At q = 0 the iiwa stands upright: link 7's frame 1.261 m above the base, the lengths of
+  // the URDF's seven joint origins added up (0.1575, 0.2025, 0.2045, 0.2155, 0.1845, 0.2155,
+  // 0.081). The file ends at link 7; the DH description's flange is 0.045 m beyond it.
   const Pose T = forward_kinematics(*c, std::vector<double>(7, 0.0));
   EXPECT_NEAR(T.p.x(), 0.0, 1e-9);
   EXPECT_NEAR(T.p.y(), 0.0, 1e-9);
-  EXPECT_GT(T.p.z(), 1.0);
+  EXPECT_NEAR(T.p.z(), 1.261, 1e-9);
 }
 
 TEST(UrdfImport, PandaBranchesAtTheHand) {
@@ -82,14 +83,8 @@ TEST(UrdfImport, PandaBranchesAtTheHand) {
 }
 
 TEST(UrdfImport, FixedJointsFoldIntoTheirNeighbours) {
-  // The same two-joint arm, once plain and once with fixed joints and a massive fixed link
-  // between, before and after the movable joints.
-  const std::string plain =
-      robot(link("base") + link("a") + link("b") + joint("j1", "revolute", "base", "a") +
-            joint("j2", "prismatic", "a", "b", "0.3 0.1 0", "1 1 0"));
-  const auto c1 = parse_urdf_chain(plain, "plain");
-  ASSERT_TRUE(c1) << c1.error().message;
-
+  // A two-joint arm with fixed joints and massive fixed links before, between and after the
+  // movable joints, against its link frames and potential energy composed by hand below.
   const std::string heavy =
       "<inertial><origin xyz=\"0 0 0\"/><mass value=\"0.5\"/><inertia ixx=\"0.001\" ixy=\"0\" "
       "ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.001\"/></inertial>";

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -103,6 +105,16 @@ TEST(ControllerSystem, NamesAndStringsRoundTripThroughTheXml) {
   ASSERT_TRUE(spec) << spec.error().message;
 }
 
+/// The flange's distance from the straight line through the task's two points, computed here
+/// and not by the controller (whose PATH_PLANNER's line a wrong planner would move with it).
+std::vector<double> distances_from_the_line(const TrackingRecord& r, const TrackingTask& task) {
+  const Vec3 a = task.controller.points.front();
+  const Vec3 d = (task.controller.points.back() - a).normalized();
+  std::vector<double> out;
+  for (const Vec3& x : r.x) out.push_back((x - a - d * d.dot(x - a)).norm());
+  return out;
+}
+
 TEST(ScaraController, TheExampleIsExactlyWhatTheDemoRuns) {
   const TrackingRecord& r = paper_run(450.0);
   EXPECT_EQ(r.system_text, read(JB_EXAMPLES_DIR "/scara_line.sys"))
@@ -119,8 +131,14 @@ TEST(ScaraController, MeetsThePapersTargetsInTorqueMode) {
   // run is deterministic; the margin covers other compilers and libm): where no joint is damped
   // the flange stays within 0.027 mm of the line (the paper's target: 0.1 mm); over the whole
   // run within 0.125 mm.
-  EXPECT_LT(max_of(r.deviation, &r.damped, false), 0.034e-3);
-  EXPECT_LT(max_of(r.deviation), 0.16e-3);
+  const std::vector<double> deviation =
+      distances_from_the_line(r, paper_scara_task(JB_EXAMPLES_DIR));
+  for (std::size_t k = 0; k < deviation.size(); ++k)
+    ASSERT_NEAR(deviation[k], r.deviation[k], 1e-12) << k;  // the recorded one is this one
+  const auto undamped = std::count(r.damped.begin(), r.damped.end(), 0);
+  EXPECT_GT(undamped, 700);  // 52 % of the cycles (docs/results.md: joint 1 damped 48 %)
+  EXPECT_LT(max_of(deviation, &r.damped, false), 0.034e-3);
+  EXPECT_LT(max_of(deviation), 0.16e-3);
   // The end is 2.6 mm outside the reach: the final error (2.79 mm) is what the reach allows.
   EXPECT_GT(r.final_error, 2.6e-3);
   EXPECT_LT(r.final_error, 2.9e-3);
@@ -201,6 +219,12 @@ TEST(ScaraController, RingModeFollowsTheSamePathAsFoldedMode) {
   EXPECT_LT(dx, 1e-9);
 }
 
+// The disturbance of five frozen readings, as measured (4.58 mm at most, 20 cycles beyond the
+// healthy run's 0.125 mm), with a margin of about 20 % and 2x.
+constexpr std::size_t kRecovery = 100;  // cycles after the fault that may differ from a healthy run
+constexpr double kDisturbance = 5.5e-3;  // m
+constexpr int kDisturbedCycles = 40;
+
 TEST(ScaraController, ANanFromASensorIsHeldAndNeverReachesTheDrive) {
   TrackingTask task = paper_scara_task(JB_EXAMPLES_DIR);
   task.prepare = [](SimulatedArm& arm) { arm.inject_reading_fault(1, 300, 5); };
@@ -212,8 +236,21 @@ TEST(ScaraController, ANanFromASensorIsHeldAndNeverReachesTheDrive) {
   for (int held : r->events.nonfinite_torques) EXPECT_EQ(held, 0);
   for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));
   for (const Vec3& x : r->x) ASSERT_TRUE(x.allFinite());
-  // Five cycles with the elbow's reading frozen disturb the path, briefly.
-  EXPECT_LT(max_of(r->deviation), 5e-3);
+  // Five cycles with the elbow's reading frozen disturb the path, briefly: outside a window
+  // after the fault the flange is as close to the line as in the healthy run.
+  const std::vector<double> deviation = distances_from_the_line(*r, task);
+  const double healthy = max_of(paper_run(450.0).deviation);
+  double before = 0.0, after = 0.0, during = 0.0;
+  int disturbed = 0;
+  for (std::size_t k = 0; k < deviation.size(); ++k) {
+    double& span = k < 300 ? before : k < 300 + kRecovery ? during : after;
+    span = std::max(span, deviation[k]);
+    disturbed += deviation[k] > 1.1 * healthy;
+  }
+  EXPECT_LE(before, healthy * 1.0000001);
+  EXPECT_LT(after, 1.1 * healthy);
+  EXPECT_LT(during, kDisturbance);
+  EXPECT_LT(disturbed, kDisturbedCycles);
 }
 
 TEST(ScaraController, TorquesBeyondTheEffortLimitAreClamped) {
@@ -308,6 +345,7 @@ TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {
   EXPECT_NE(r->system_text.find("KIND\" Value=\"&apos;FRAMES&apos;\""), std::string::npos);
   // Its first joint is damped throughout: joints 2-7 already span the task space, which leaves
   // joint 1's column nothing to add (s_1 = 0). So the whole path is held to 0.1 mm.
+  for (std::size_t k = 0; k < r->t.size(); ++k) ASSERT_GT(r->p[k * 7], 0.0) << "cycle " << k;
   EXPECT_LT(max_of(r->deviation), 0.1e-3);
   EXPECT_LT(r->final_error, 0.1e-3);
   for (double tau : r->tau) ASSERT_TRUE(std::isfinite(tau));

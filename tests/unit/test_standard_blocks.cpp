@@ -1,7 +1,14 @@
 // The IEC 61499-1 Annex A event blocks, each in isolation through the harness.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
 #include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/system.hpp"
 
 namespace jb::rt {
 namespace {
@@ -153,19 +160,55 @@ TEST(StandardBlocks, E_CYCLE) {
   EXPECT_TRUE(h->advance(Time{100 * kMs.ns}).empty());
 }
 
-TEST(StandardBlocks, E_RESTART_EmitsColdAtStart) {
-  // The harness starts the block's resource when it is made; COLD went out then.
-  auto h = harness("E_RESTART");
-  EXPECT_EQ(h->block().interface().event_outputs.size(), 3u);
-  EXPECT_EQ(h->block().interface().event_inputs.size(), 0u);
+TEST(StandardBlocks, E_RESTART_EmitsColdOnceAtStartAndStopAtStop) {
+  // A resource's START block: COLD once when the resource starts, never WARM here, STOP when it
+  // stops. Counted by three E_CTUs.
+  const auto file = std::filesystem::temp_directory_path() / "jb_restart.sys";
+  std::ofstream(file)
+      << "<System Name=\"S\"><Application Name=\"A\"><SubAppNetwork><FB Name=\"Cold\" "
+         "Type=\"E_CTU\"/><FB Name=\"Warm\" Type=\"E_CTU\"/><FB Name=\"Stop\" "
+         "Type=\"E_CTU\"/></SubAppNetwork></Application><Device Name=\"D\"><Resource "
+         "Name=\"R\" Type=\"EMB_RES\"><FBNetwork><FB Name=\"START\" Type=\"E_RESTART\"/>"
+         "<EventConnections><Connection Source=\"START.COLD\" Destination=\"Cold.CU\"/>"
+         "<Connection Source=\"START.WARM\" Destination=\"Warm.CU\"/><Connection "
+         "Source=\"START.STOP\" Destination=\"Stop.CU\"/></EventConnections></FBNetwork>"
+         "</Resource></Device><Mapping From=\"A.Cold\" To=\"D.R.Cold\"/><Mapping "
+         "From=\"A.Warm\" To=\"D.R.Warm\"/><Mapping From=\"A.Stop\" To=\"D.R.Stop\"/>"
+         "</System>";
+  auto sys = System::load(file);
+  ASSERT_TRUE(sys) << sys.error().message;
+  auto cv = [&](const char* block) {
+    Block* b = (*sys)->find(std::string("A.") + block);
+    return *static_cast<const std::uint16_t*>(
+        b->data_output_storage(b->interface().find_data_output("CV")));
+  };
+  (*sys)->start();
+  for (int i = 0; i < 400 && cv("Cold") == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  (*sys)->stop();
+  EXPECT_EQ(cv("Cold"), 1);
+  EXPECT_EQ(cv("Warm"), 0);
+  EXPECT_EQ(cv("Stop"), 1);
 }
 
 TEST(Harness, NamesTheBadPort) {
   auto h = harness("E_CTU");
-  EXPECT_THROW(h->set("NOPE", "1"), std::invalid_argument);
-  EXPECT_THROW(h->set("PV", "-1"), std::invalid_argument);
-  EXPECT_THROW(h->fire("XX"), std::invalid_argument);
-  EXPECT_FALSE(BlockHarness::create("NO_SUCH_TYPE"));
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no exception)");
+  };
+  EXPECT_NE(message([&] { h->set("NOPE", "1"); }).find("NOPE"), std::string::npos);
+  const std::string pv = message([&] { h->set("PV", "-1"); });
+  EXPECT_NE(pv.find("PV"), std::string::npos) << pv;
+  EXPECT_NE(pv.find("-1"), std::string::npos) << pv;
+  EXPECT_NE(message([&] { h->fire("XX"); }).find("XX"), std::string::npos);
+  auto none = BlockHarness::create("NO_SUCH_TYPE");
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("NO_SUCH_TYPE"), std::string::npos);
 }
 
 }  // namespace

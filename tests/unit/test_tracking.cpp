@@ -60,8 +60,16 @@ TEST(CartesianPath, WaypointTwistIsTheRateOfItsPose) {
     const Vec3 omega = rotation_log(w1.pose.R * w0.pose.R.transpose()) / (2 * h);
     EXPECT_NEAR((w.twist.head<3>() - v).norm(), 0.0, 1e-6) << t;
     EXPECT_NEAR((w.twist.tail<3>() - omega).norm(), 0.0, 1e-6) << t;
-    // On the segment's line.
-    EXPECT_NEAR(distance_from_line(w.pose.p, w), 0.0, 1e-12) << t;
+    // On the segment it is in (a to b for t < 1, b to c after), and the line it reports is
+    // that segment's.
+    const Vec3 from = t < 1.0 ? a.p : b.p, to = t < 1.0 ? b.p : c.p;
+    const Vec3 d = (to - from).normalized();
+    const Vec3 off = w.pose.p - from;
+    EXPECT_NEAR((off - d * d.dot(off)).norm(), 0.0, 1e-12) << t;
+    EXPECT_GE(d.dot(off), -1e-12) << t;
+    EXPECT_LE(d.dot(off), (to - from).norm() + 1e-12) << t;
+    EXPECT_NEAR((w.line_origin - from).norm(), 0.0, 1e-15) << t;
+    EXPECT_NEAR((w.line_direction - d).norm(), 0.0, 1e-15) << t;
   }
   EXPECT_NEAR((path->at(0.0).pose.p - a.p).norm(), 0.0, 1e-15);
   EXPECT_NEAR((path->at(1.0).pose.R - b.R).norm(), 0.0, 1e-12);

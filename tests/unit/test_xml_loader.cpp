@@ -29,6 +29,7 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
   JB_REQUIRE_EXTERNAL("iec61499");
   TypeLoader loader({kShared});
   int parsed = 0;
+  bool saw_e_ldu = false;
   for (const auto& entry : fs::recursive_directory_iterator(kShared)) {
     const auto ext = entry.path().extension();
     if (ext != ".fbt" && ext != ".adp" && ext != ".dtp") continue;
@@ -36,6 +37,7 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
     auto tf = loader.load_file(entry.path(), types);
     EXPECT_TRUE(tf) << entry.path() << ": " << (tf ? "" : tf.error().message);
     if (tf && entry.path().filename() == "E_LDU.fbt") {
+      saw_e_ldu = true;
       // Its ports use VSTYLE, a data type no file here defines: the interface loads with a
       // stand-in type that refuses values.
       const DataType* vstyle = types.find_data_type("VSTYLE");
@@ -47,6 +49,7 @@ TEST(XmlLoader, EveryTypeFileOfThe4diacIdeParses) {
     ++parsed;
   }
   EXPECT_GT(parsed, 100);
+  EXPECT_TRUE(saw_e_ldu);
 }
 
 TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
