@@ -1,10 +1,21 @@
-// The control-cycle math allocates nothing: every per-joint step and the whole-chain cycle
-// functions run under a counting global operator new.
+// The control cycle allocates nothing: every per-joint step, the whole-chain functions, event
+// dispatch and the whole SCARA network against Bullet run under a counter of
+//  - every form of the global operator new (plain, array, over-aligned), always, and
+//  - malloc, calloc, realloc, aligned_alloc and posix_memalign, called by anything in the
+//    process (Bullet's btAlignedAlloc, Eigen, the C library), except in the sanitizer build, where
+//    AddressSanitizer owns malloc; there only operator new is counted;
+// and, outside the sanitizer build, under a counter of pthread_mutex_lock and trylock (std::mutex,
+// the logger's sinks): the cycle takes no lock and so cannot be logging either.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+#include <pthread.h>
 #include <algorithm>
 #include <atomic>
+
+#include <cerrno>
 #include <cstdlib>
+#include <mutex>
 #include <new>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -17,7 +28,70 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_locks{0};
+}  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kCountsMalloc = false;
+#else
+constexpr bool kCountsMalloc = true;
+// glibc's own allocator under its internal names: the replacements below count, then forward.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
 }
+void* calloc(std::size_t n, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t align, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(align, size);
+}
+int posix_memalign(void** out, std::size_t align, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(align, size);
+  return *out ? 0 : ENOMEM;
+}
+void free(void* p) {
+  __libc_free(p);
+}
+}
+
+// The C library's own pthread_mutex_lock and trylock, found once before main (one thread).
+namespace {
+using MutexFn = int (*)(pthread_mutex_t*);
+MutexFn real_lock = nullptr;
+MutexFn real_trylock = nullptr;
+[[maybe_unused]] const bool g_found_locks = [] {
+  real_lock = reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, "pthread_mutex_lock"));
+  real_trylock = reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, "pthread_mutex_trylock"));
+  return real_lock != nullptr && real_trylock != nullptr;
+}();
+}  // namespace
+
+extern "C" {
+int pthread_mutex_lock(pthread_mutex_t* m) {
+  g_locks.fetch_add(1, std::memory_order_relaxed);
+  return real_lock(m);
+}
+int pthread_mutex_trylock(pthread_mutex_t* m) {
+  g_locks.fetch_add(1, std::memory_order_relaxed);
+  return real_trylock(m);
+}
+}
+#endif
 
 // These replace the global allocation functions: malloc and free are their matching pair here,
 // which GCC cannot see once it inlines them (-Wmismatched-new-delete under the sanitizer build).
@@ -74,27 +148,41 @@ namespace {
 
 class AllocationCounter {
  public:
-  AllocationCounter() : start_(g_allocations.load()) {}
+  AllocationCounter() : start_(g_allocations.load()), locks_(g_locks.load()) {}
   long count() const { return g_allocations.load() - start_; }
+  long locks() const { return g_locks.load() - locks_; }
 
  private:
   long start_;
+  long locks_;
 };
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
   const rt::DataType& mat6_type = rt::type_of<rt::Mat6>();  // builds the type table first
+  // operator new counts once, and once more where the malloc below it is counted too.
+  const long per_new = kCountsMalloc ? 2 : 1;
   AllocationCounter c;
   auto* p = new int(3);
-  EXPECT_EQ(c.count(), 1);
+  EXPECT_EQ(c.count(), per_new);
   delete p;
   struct alignas(64) Line {
     double x[8];
   };
   Line* volatile line = new Line;  // volatile: the compiler may not elide the pair
-  EXPECT_EQ(c.count(), 2);
+  EXPECT_EQ(c.count(), 2 * per_new);
   delete line;
   rt::Value mat6(mat6_type);  // a value of more than a line: over-aligned storage
-  EXPECT_EQ(c.count(), 3);
+  EXPECT_EQ(c.count(), 3 * per_new);
+  if (kCountsMalloc) {
+    // A C allocation, as Bullet's btAlignedAlloc makes.
+    void* volatile m = std::malloc(24);
+    EXPECT_EQ(c.count(), 3 * per_new + 1);
+    std::free(m);
+    std::mutex mutex;
+    const long locks = c.locks();
+    { std::lock_guard hold(mutex); }
+    EXPECT_EQ(c.locks(), locks + 1);
+  }
 }
 
 TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {
@@ -133,6 +221,7 @@ TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {
     sink += eps(0) + s(0) + e(0) + m.dv(0) + w.f(0) + t + qd_acc + forward_kinematics(c, q).p(0);
   }
   EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
@@ -167,6 +256,7 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   const std::size_t n = res.run_until_idle(200000);
   EXPECT_EQ(n, 200000u);
   EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
 }
 
 TEST(NoAllocation, ThePathPlannerFromItsFirstRequest) {
@@ -204,6 +294,7 @@ TEST(NoAllocation, ThePathPlannerFromItsFirstRequest) {
     res.run_until_idle();
   }
   EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
   // And it is following the path (not holding where the flange is): T advanced to 2 ms.
   EXPECT_DOUBLE_EQ(*static_cast<const double*>(p->data_output_storage(iface.find_data_output("T"))),
                    2e-3);
@@ -215,16 +306,23 @@ TEST(NoAllocation, TheWholeControlCycleOfTheScaraNetwork) {
   // The SCARA application from its XML, against Bullet: every event of every cycle (GetAngle,
   // the backward phase, ErrorVal, the forward pass, the Newton-Euler recursions, SetTorque,
   // SimControl's step) runs between two samples of the counter, 1200 cycles apart.
-  long at_200 = -1, at_1400 = -1;
+  long at_200 = -1, at_1400 = -1, locks_200 = -1, locks_1400 = -1;
   auto progress = [&](long k, long) {
-    if (k == 200) at_200 = g_allocations.load();
-    if (k == 1400) at_1400 = g_allocations.load();
+    if (k == 200) {
+      at_200 = g_allocations.load();
+      locks_200 = g_locks.load();
+    }
+    if (k == 1400) {
+      at_1400 = g_allocations.load();
+      locks_1400 = g_locks.load();
+    }
   };
   const auto file = std::filesystem::temp_directory_path() / "jb_no_allocation_scara.sys";
   auto r = blocks::run_tracking(blocks::paper_scara_task(JB_EXAMPLES_DIR), file, progress);
   ASSERT_TRUE(r) << r.error().message;
   ASSERT_GE(at_200, 0);
   EXPECT_EQ(at_1400, at_200) << "allocations in 1200 control cycles";
+  EXPECT_EQ(locks_1400, locks_200) << "locks taken in 1200 control cycles";
 }
 
 }  // namespace
