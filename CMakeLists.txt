@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 # Every executable of the project lands in build/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -36,8 +39,10 @@ find_package(tinyxml2 REQUIRED)
 
 # Bullet's config exports relative paths and plain library names; wrap them in one target whose
 # headers are SYSTEM (they warn under -Wextra) and whose scalar is double.
+# It is installed with the package (static libraries carry their link dependencies).
 add_library(jb_bullet INTERFACE)
-target_include_directories(jb_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_include_directories(jb_bullet SYSTEM INTERFACE
+  $<BUILD_INTERFACE:${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}>)
 target_compile_definitions(jb_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 target_link_directories(jb_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
@@ -46,6 +51,34 @@ add_subdirectory(src)
 add_subdirectory(runtime)
 add_subdirectory(blocks)
 add_subdirectory(apps)
+
+# The package: libraries, headers, jb, the joint modules' type files, the examples, and a CMake
+# config so that another project writes find_package(jointblocks) and links
+# jointblocks::runtime, jointblocks::robot, jointblocks::joint_blocks (tests/install shows one).
+set(JB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/jointblocks)
+set_target_properties(jb_common PROPERTIES EXPORT_NAME common)
+set_target_properties(jb_robot PROPERTIES EXPORT_NAME robot)
+set_target_properties(jb_sim PROPERTIES EXPORT_NAME sim)
+set_target_properties(jb_runtime PROPERTIES EXPORT_NAME runtime)
+set_target_properties(jb_joint_blocks PROPERTIES EXPORT_NAME joint_blocks)
+set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
+set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
+install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_joint_blocks jb_scenario jb_bullet
+  EXPORT jointblocksTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS jb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/jointblocks DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY blocks/joint/types/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jointblocks/types)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jointblocks/examples)
+install(EXPORT jointblocksTargets NAMESPACE jointblocks:: DESTINATION ${JB_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/jointblocksConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfig.cmake INSTALL_DESTINATION ${JB_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfigVersion.cmake DESTINATION ${JB_INSTALL_CMAKEDIR})
 
 if(JB_FUZZ)
   # Everything instrumented for coverage and checked by ASan/UBSan; the targets add -fsanitize=fuzzer.

@@ -1,1 +1,2 @@
+add_subdirectory(scenario)
 add_subdirectory(jb)

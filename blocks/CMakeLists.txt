@@ -11,9 +11,8 @@ add_library(jb_joint_blocks
   joint/error_val.cpp
   joint/path_planner.cpp
   joint/sim_control.cpp
-  joint/controller_system.cpp
-  joint/tracking_run.cpp
 )
-target_include_directories(jb_joint_blocks PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(jb_joint_blocks PRIVATE JB_JOINT_TYPES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/joint/types")
-target_link_libraries(jb_joint_blocks PUBLIC jb_runtime jb_robot jb_sim PRIVATE tinyxml2::tinyxml2 jb_warnings)
+target_include_directories(jb_joint_blocks PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(jb_joint_blocks PUBLIC jb_runtime jb_robot jb_sim
+  PRIVATE $<BUILD_INTERFACE:jb_warnings>)

@@ -21,6 +21,7 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
 )
-target_include_directories(jb_runtime PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(jb_runtime PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 jb_warnings)
+target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:jb_warnings>)

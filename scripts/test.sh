@@ -1,23 +1,48 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test of jointblocks: the release build with warnings as errors,
-# then the same tests under AddressSanitizer and UBSan, then the formatting check.
+# then the same tests under AddressSanitizer and UBSan, then a small project built against the
+# installed package, then the formatting check.
 # Usage: scripts/test.sh            (JB_SKIP_ASAN=1 to skip the sanitizer build)
+# Tests that need files from outside the repository (the 4diac IDE's, public robot descriptions;
+# tests/README.md) find them under JB_EXTERNAL_DATA (default ../shared) and are skipped, with a
+# line saying what is missing, where they are absent; JB_REQUIRE_EXTERNAL_DATA=1 (CI) makes a
+# missing file a failure instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc)
 
+# Runs one ctest preset and says how many tests were skipped for missing external files.
+external=${JB_EXTERNAL_DATA:-../shared}
+run_tests() {
+  local preset=$1 log status=0 skipped
+  log=$(mktemp)
+  ctest --preset "$preset" -j "$jobs" 2>&1 | tee "$log" || status=$?
+  skipped=$(grep -c '(Skipped)' "$log" || true)
+  if [ "$skipped" -gt 0 ]; then
+    echo "== $preset: $skipped tests skipped: they need files from outside the repository that"
+    echo "   are not in $external (JB_EXTERNAL_DATA); tests/README.md says where they come from"
+  else
+    echo "== $preset: no test skipped"
+  fi
+  rm -f "$log"
+  return $status
+}
+
 echo "== release build (-Wall -Wextra -Werror)"
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$jobs"
-ctest --preset ci -j "$jobs"
+run_tests ci
 
 if [ "${JB_SKIP_ASAN:-0}" != 1 ]; then
   echo "== address + undefined-behaviour sanitizers"
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan -j "$jobs"
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests asan
 fi
+
+echo "== the installed package, used by another project"
+bash scripts/test-install.sh
 
 echo "== clang-format"
 bash scripts/check-format.sh

@@ -14,20 +14,17 @@
 
 #include "cli_support.hpp"
 #include "demo_plots.hpp"
-#include "jointblocks/blocks/tracking_run.hpp"
+#include "jointblocks/common/data_dir.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
-
-#ifndef JB_EXAMPLES_DIR
-#error "JB_EXAMPLES_DIR must name the examples directory"
-#endif
+#include "jointblocks/scenario/tracking_run.hpp"
 
 namespace jb::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using blocks::TrackingRecord;
-using blocks::TrackingTask;
+using scenario::TrackingRecord;
+using scenario::TrackingTask;
 
 struct DemoArgs {
   std::string robot = "scara";
@@ -57,7 +54,7 @@ std::string upper(std::string s) {
 Result<TrackingTask> make_task(const DemoArgs& a) {
   TrackingTask t;
   if (a.robot == "scara") {
-    t = blocks::paper_scara_task(JB_EXAMPLES_DIR);
+    t = scenario::paper_scara_task(data_dir("examples"));
     if (!a.sim_model.empty()) {
       // Another body for the paper's controller (a heavier tool, another URDF of the arm).
       auto sim = load_robot(a.sim_model);
@@ -246,7 +243,7 @@ int run_demo(const DemoArgs& a) {
             << c.points.back().transpose() * 1e3 << ") mm in " << a.duration << " s (" << c.law
             << "), M = " << c.iterations << " (" << c.mode << "), psi = " << c.psi
             << ", nu = " << c.nu << "\n";
-  auto main_run = blocks::run_tracking(*task, dir / "controller.sys", progress("torque control"));
+  auto main_run = scenario::run_tracking(*task, dir / "controller.sys", progress("torque control"));
   if (!main_run) return fail(main_run.error().message);
   const TrackingRecord& r = *main_run;
   const Stats s = statistics(r);
@@ -255,7 +252,7 @@ int run_demo(const DemoArgs& a) {
   if (a.compare && c.nu != 0.0) {
     TrackingTask t0 = *task;
     t0.controller.nu = 0.0;
-    auto p = blocks::run_tracking(t0, dir / "controller_nu0.sys", progress("nu = 0 comparison"));
+    auto p = scenario::run_tracking(t0, dir / "controller_nu0.sys", progress("nu = 0 comparison"));
     if (!p) {
       std::cerr << "jb demo: the nu = 0 comparison run failed: " << p.error().message << "\n";
       return 1;

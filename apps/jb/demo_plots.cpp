@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 /// Sum of the joints' damping p_i over the plane of the path's start (its height and the start
 /// orientation), found by a raster of pose solves each seeded with its neighbour's solution.
 Result<bool> write_damping_map(const fs::path& file, const Chain& chain,
-                               const blocks::TrackingRecord& r, const blocks::TrackingTask& task) {
+                               const scenario::TrackingRecord& r,
+                               const scenario::TrackingTask& task) {
   const auto& pts = task.controller.points;
   Pose target = forward_kinematics(chain, r.q0);
   // The extent: the path's bounding box grown to the arm's reach in that plane.
@@ -80,9 +81,9 @@ std::string shade(double ymax) {
 
 }  // namespace
 
-Result<bool> render_plots(const fs::path& dir, const blocks::TrackingRecord& r,
-                          const blocks::TrackingRecord* plain, const Chain& chain,
-                          const blocks::TrackingTask& task) {
+Result<bool> render_plots(const fs::path& dir, const scenario::TrackingRecord& r,
+                          const scenario::TrackingRecord* plain, const Chain& chain,
+                          const scenario::TrackingTask& task) {
   if (auto w = write_damping_map(dir / "damping_map.dat", chain, r, task); !w) return w;
   const int n = r.n;
   const auto nn = static_cast<std::size_t>(n);

@@ -6,15 +6,15 @@
 #include <filesystem>
 #include <string>
 
-#include "jointblocks/blocks/tracking_run.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
 
 namespace jb::cli {
 
 /// Writes the data and the gnuplot script (plots.gp) and runs gnuplot, without a shell: true
 /// when the figures are written, false (with a warning) when gnuplot is not installed, an error
 /// when a file cannot be written or gnuplot fails. `plain` is the nu = 0 run (may be null).
-Result<bool> render_plots(const std::filesystem::path& dir, const blocks::TrackingRecord& run,
-                          const blocks::TrackingRecord* plain, const Chain& chain,
-                          const blocks::TrackingTask& task);
+Result<bool> render_plots(const std::filesystem::path& dir, const scenario::TrackingRecord& run,
+                          const scenario::TrackingRecord* plain, const Chain& chain,
+                          const scenario::TrackingTask& task);
 
 }  // namespace jb::cli

@@ -2,9 +2,7 @@
 
 #include "joint_block_registry.hpp"
 
-#ifndef JB_JOINT_TYPES_DIR
-#error "JB_JOINT_TYPES_DIR must name blocks/joint/types"
-#endif
+#include "jointblocks/common/data_dir.hpp"
 
 namespace jb::blocks {
 
@@ -30,7 +28,7 @@ const rt::TypeRegistry& joint_block_registry() {
 }
 
 std::filesystem::path joint_types_dir() {
-  return JB_JOINT_TYPES_DIR;
+  return data_dir("types");
 }
 
 }  // namespace jb::blocks

@@ -12,5 +12,5 @@ add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE jb_runtime benchmark::benchmark jb_warnings)
 
 add_executable(bench_controller bench_controller.cpp)
-target_link_libraries(bench_controller PRIVATE jb_joint_blocks benchmark::benchmark jb_warnings)
+target_link_libraries(bench_controller PRIVATE jb_joint_blocks jb_scenario benchmark::benchmark jb_warnings)
 target_compile_definitions(bench_controller PRIVATE JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

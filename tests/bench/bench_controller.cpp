@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "jointblocks/blocks/tracking_run.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
 
 namespace {
 
@@ -19,13 +19,13 @@ double percentile(std::vector<double> v, double p) {
 }
 
 void BM_ScaraNetworkCycle(benchmark::State& state) {
-  auto task = jb::blocks::paper_scara_task(JB_EXAMPLES_DIR);
+  auto task = jb::scenario::paper_scara_task(JB_EXAMPLES_DIR);
   task.controller.iterations = static_cast<int>(state.range(0));
   task.controller.mode = state.range(1) ? "RING" : "FOLDED";
   const auto file = std::filesystem::temp_directory_path() / "jb_bench_scara.sys";
   std::vector<double> times;
   for (auto _ : state) {
-    auto r = jb::blocks::run_tracking(task, file);
+    auto r = jb::scenario::run_tracking(task, file);
     if (!r) {
       state.SkipWithError(r.error().message.c_str());
       return;

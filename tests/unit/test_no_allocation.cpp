@@ -19,11 +19,11 @@
 #include <new>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
-#include "jointblocks/blocks/tracking_run.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
 #include "test_chains.hpp"
 
 namespace {
@@ -318,7 +318,7 @@ TEST(NoAllocation, TheWholeControlCycleOfTheScaraNetwork) {
     }
   };
   const auto file = std::filesystem::temp_directory_path() / "jb_no_allocation_scara.sys";
-  auto r = blocks::run_tracking(blocks::paper_scara_task(JB_EXAMPLES_DIR), file, progress);
+  auto r = scenario::run_tracking(scenario::paper_scara_task(JB_EXAMPLES_DIR), file, progress);
   ASSERT_TRUE(r) << r.error().message;
   ASSERT_GE(at_200, 0);
   EXPECT_EQ(at_1400, at_200) << "allocations in 1200 control cycles";

@@ -14,17 +14,20 @@
 
 #include "external_data.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
-#include "jointblocks/blocks/tracking_run.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
 #include "jointblocks/sim/bullet_arm.hpp"
 
-namespace jb::blocks {
+namespace jb::scenario {
 namespace {
 
 namespace fs = std::filesystem;
+using blocks::DriveRegistry;
+using blocks::joint_block_registry;
+using blocks::joint_types_dir;
 
 fs::path temp_file(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "jb_test_scara";
@@ -370,4 +373,4 @@ TEST(ScaraController, TheSevenAxisArmOfTheReadmeFromItsDhTable) {
 }
 
 }  // namespace
-}  // namespace jb::blocks
+}  // namespace jb::scenario

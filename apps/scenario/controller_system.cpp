@@ -1,4 +1,4 @@
-#include "jointblocks/blocks/controller_system.hpp"
+#include "jointblocks/scenario/controller_system.hpp"
 
 #include <tinyxml2.h>
 
@@ -8,7 +8,7 @@
 
 #include "jointblocks/runtime/data_type.hpp"
 
-namespace jb::blocks {
+namespace jb::scenario {
 
 std::string exact_literal(double v) {
   if (std::isinf(v)) return v > 0 ? "1.0E300" : "-1.0E300";  // IEC has no infinity literal
@@ -277,4 +277,4 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   return w.text(o);
 }
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario

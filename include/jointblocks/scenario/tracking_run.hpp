@@ -1,6 +1,7 @@
-// One run of the line-tracking task: a robot, a path, a controller generated as an IEC 61499
-// system file and run through the loader, driving the simulated arm in torque mode, with every
-// cycle recorded. What `jb demo` runs and what the integration tests check.
+// The scenario layer (not blocks: it composes them). One run of the line-tracking task: a robot, a
+// path, a controller generated as an IEC 61499 system file and run through the loader, driving the
+// simulated arm in torque mode, with every cycle recorded. What `jb demo` runs and what the
+// integration tests check.
 #pragma once
 
 #include <filesystem>
@@ -8,10 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "jointblocks/blocks/controller_system.hpp"
 #include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/scenario/controller_system.hpp"
 
-namespace jb::blocks {
+namespace jb::scenario {
+
+using blocks::DriveEvents;
+using blocks::SimulatedArm;
 
 struct TrackingTask {
   std::string controller_model;  ///< the robot file the controller's parameters come from
@@ -54,13 +58,13 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
                                     const std::filesystem::path& system_file,
                                     const std::function<void(long, long)>& progress = {});
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario
 
-namespace jb::blocks {
+namespace jb::scenario {
 
 /// The paper's SCARA task (Sec. V; DESIGN.md "The SCARA"): from (738, 307, 160) mm to
 /// (-338, -728, 160) mm in 1 s with a quintic time law, M = 20, the controller's parameters from
 /// the DH table and the simulator from the URDF. `examples` is the examples/ directory.
 TrackingTask paper_scara_task(const std::filesystem::path& examples);
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario

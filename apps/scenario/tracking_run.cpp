@@ -1,4 +1,4 @@
-#include "jointblocks/blocks/tracking_run.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
 
 #include <Eigen/SVD>
 #include <cmath>
@@ -12,7 +12,12 @@
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
 
-namespace jb::blocks {
+namespace jb::scenario {
+
+using blocks::DriveRegistry;
+using blocks::joint_block_registry;
+using blocks::joint_types_dir;
+
 namespace {
 
 /// Read access to one data output of a built block (the recorder's view; no copies).
@@ -257,9 +262,9 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   return rec;
 }
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario
 
-namespace jb::blocks {
+namespace jb::scenario {
 
 TrackingTask paper_scara_task(const std::filesystem::path& examples) {
   TrackingTask t;
@@ -283,4 +288,4 @@ TrackingTask paper_scara_task(const std::filesystem::path& examples) {
   return t;
 }
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario

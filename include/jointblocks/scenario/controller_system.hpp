@@ -11,7 +11,7 @@
 
 #include "jointblocks/robot/chain.hpp"
 
-namespace jb::blocks {
+namespace jb::scenario {
 
 struct ControllerSystemOptions {
   std::string system = "Controller";      ///< System name
@@ -43,4 +43,4 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
 /// An IEC literal for a double that reads back to the same bits (e.g. "0.10000000000000001").
 std::string exact_literal(double v);
 
-}  // namespace jb::blocks
+}  // namespace jb::scenario
