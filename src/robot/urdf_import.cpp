@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace jb {
@@ -96,14 +97,10 @@ bool is_leaf(const urdf::Link& link) {
   return link.child_links.empty();
 }
 
-/// urdfdom reads a <mass value="nan"> as 0 without a word: check the numbers of every
-/// <inertial> in the text itself first, which also gives the line.
-std::string check_inertial_numbers(const std::string& xml, const std::string& where) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    return where + ":" + std::to_string(doc.ErrorLineNum()) + ": not a valid URDF (" +
-           doc.ErrorStr() + ")";
-  }
+/// What urdfdom is not trusted with, checked on the parsed file first (which also gives the
+/// line): urdfdom reads a <mass value="nan"> as 0 without a word, and leaks a model whose joints
+/// do not form a tree of the file's links.
+std::string check_before_urdfdom(const tinyxml2::XMLDocument& doc, const std::string& where) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) return where + ": not a valid URDF (no <robot> element)";
   int elements = 0;
@@ -112,8 +109,14 @@ std::string check_inertial_numbers(const std::string& xml, const std::string& wh
       return where + ":" + std::to_string(e->GetLineNum()) + ": more than " +
              std::to_string(kMaxUrdfElements) + " links and joints, the most this importer reads";
   }
-  // The joints must form a tree: urdfdom leaks the links of a cycle (they own each other), so a
-  // link with two parents, or a loop of joints, is refused here, before it sees the file.
+  // The joints must form a tree of the file's links: urdfdom leaks the links of a cycle (they
+  // own each other) and a model whose joint names a link that is not there, so such files are
+  // refused here, before it sees them.
+  std::set<std::string> links;
+  for (auto* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
+    if (const char* n = link->Attribute("name")) links.insert(n);
+  }
   std::map<std::string, std::string> parent_of;  // child link -> parent link
   for (auto* joint = robot->FirstChildElement("joint"); joint;
        joint = joint->NextSiblingElement("joint")) {
@@ -121,14 +124,16 @@ std::string check_inertial_numbers(const std::string& xml, const std::string& wh
     const auto* child = joint->FirstChildElement("child");
     const char* p = parent ? parent->Attribute("link") : nullptr;
     const char* c = child ? child->Attribute("link") : nullptr;
-    if (!p || !c) continue;  // urdfdom names what is missing
     const char* jn = joint->Attribute("name");
     const std::string at =
         where + ":" + std::to_string(joint->GetLineNum()) + ": joint '" + (jn ? jn : "?") + "': ";
+    if (!p || !c) return at + "needs <parent link=\"...\"/> and <child link=\"...\"/>";
+    for (const char* l : {p, c}) {
+      if (!links.count(l)) return at + "link '" + std::string(l) + "' is not defined";
+    }
     if (!parent_of.emplace(c, p).second)
       return at + "link '" + std::string(c) +
-             "' already has a parent joint (the links must form "
-             "a tree)";
+             "' already has a parent joint (the links must form a tree)";
   }
   for (const auto& [child, parent] : parent_of) {
     std::string at = parent;
@@ -175,9 +180,19 @@ std::string check_inertial_numbers(const std::string& xml, const std::string& wh
 
 Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
                                const UrdfChainOptions& options) {
-  if (std::string problem = check_inertial_numbers(xml, where); !problem.empty()) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    return Error{where + ":" + std::to_string(doc.ErrorLineNum()) + ": not a valid URDF (" +
+                 doc.ErrorStr() + ")"};
+  }
+  if (std::string problem = check_before_urdfdom(doc, where); !problem.empty()) {
     return Error{problem};
   }
+  // urdfdom parses with another XML library (TinyXML): give it the document as tinyxml2 read
+  // it, printed again, so that what was checked is what it sees.
+  tinyxml2::XMLPrinter printed;
+  doc.Print(&printed);
+  const std::string normalised = printed.CStr();
   urdf::ModelInterfaceSharedPtr model;
   {
     // console_bridge's handler is process-global: serialise parses.
@@ -186,7 +201,7 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
     CapturedConsole console;
     console_bridge::useOutputHandler(&console);
     try {
-      model = urdf::parseURDF(xml);
+      model = urdf::parseURDF(normalised);
     } catch (const std::exception& e) {
       model.reset();
       console.log(e.what(), console_bridge::CONSOLE_BRIDGE_LOG_ERROR, "", 0);

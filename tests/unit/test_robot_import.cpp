@@ -228,6 +228,11 @@ TEST(UrdfImport, EveryFailureNamesTheFileAndTheCulprit) {
              joint("j2", "revolute", "a", "b") + joint("j3", "revolute", "b", "a")),
        {},
        {"test.urdf:1: joint 'j3'", "link 'a' already has a parent joint"}},
+      {"a joint naming a link that is not there",
+       robot(ok_base + link("a") + joint("j", "revolute", "base", "a") +
+             joint("k", "revolute", "a", "b")),
+       {},
+       {"test.urdf:1: joint 'k'", "link 'b' is not defined"}},
       {"a cycle without a root",
        robot(link("a") + link("b") + joint("j1", "revolute", "a", "b") +
              joint("j2", "revolute", "b", "a")),
