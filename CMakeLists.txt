@@ -47,6 +47,13 @@ target_compile_definitions(jb_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 target_link_directories(jb_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
 
+if(JB_FUZZ)
+  # Every library instrumented for coverage and checked by ASan/UBSan (so set before they are
+  # added); the fuzz targets add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(runtime)
 add_subdirectory(blocks)
@@ -81,9 +88,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/jointblocksConfigVersion.cmake DESTINATION ${JB_INSTALL_CMAKEDIR})
 
 if(JB_FUZZ)
-  # Everything instrumented for coverage and checked by ASan/UBSan; the targets add -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
   add_subdirectory(tests/fuzz)
 endif()
 

@@ -559,7 +559,6 @@ class Builder {
     Node* dst;
     int input;
   };
-  bool deferring_ = true;
   std::vector<Deferred> deferred_;
 };
 
