@@ -2,6 +2,7 @@
 add_library(jb_runtime
   data_type.cpp
   value.cpp
+  wire_format.cpp
   block.cpp
   basic_block.cpp
   resource.cpp
