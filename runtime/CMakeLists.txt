@@ -3,6 +3,7 @@ add_library(jb_runtime
   data_type.cpp
   value.cpp
   wire_format.cpp
+  remote_links.cpp
   block.cpp
   basic_block.cpp
   resource.cpp
@@ -26,3 +27,4 @@ target_include_directories(jb_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
 target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:jb_warnings>)
+add_subdirectory(dds)

@@ -133,6 +133,10 @@ void Block::add_event_target(int event_output, const EventTarget& target, Connec
   ++target.block->cold_->incoming_events;
 }
 
+void Block::add_remote_sink(int event_output, ConnectionSink* sink) {
+  cold_->targets[static_cast<std::size_t>(event_output)].push_back({EventTarget{}, sink});
+}
+
 int Block::event_output_fanout(int i) const {
   return static_cast<int>(cold_->targets[static_cast<std::size_t>(i)].size());
 }

@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/network.hpp"
 
+#include "jointblocks/runtime/remote_links.hpp"
+
 #include <functional>
 #include <set>
 #include <tuple>
@@ -120,6 +122,12 @@ class Builder {
  private:
   Error error(const SourceLocation& where, const std::string& what) const {
     return Error{where.str() + ": " + what};
+  }
+
+  /// The device of a resource that runs in another process, or null.
+  const std::string* remote_device(const Resource* r) const {
+    auto it = placement_.remote_devices.find(r);
+    return it == placement_.remote_devices.end() ? nullptr : &it->second;
   }
 
   Result<bool> instantiate(const NetworkSpec& net, Node* scope_owner, Resource* inherited) {
@@ -485,6 +493,19 @@ class Builder {
                        dst.leaf->interface().data_inputs[static_cast<std::size_t>(input)].name +
                        " is " + dt->name());
     }
+    if (const auto* sd = remote_device(src.resource), *dd = remote_device(dst.resource); sd || dd) {
+      // Another process's device at one end (or both: then that process wires it).
+      if (sd && !dd) {
+        auto mirror = std::make_unique<DataChannel>(*st);
+        placement_.links->local_reader(src.leaf, o, *sd, dst.resource, mirror.get());
+        dst.leaf->connect_data_input(input, mirror.get());
+        mirrors_.emplace_back(dst.resource, std::move(mirror));
+      } else if (dd && !sd) {
+        src.leaf->data_output_channel(o);  // published on every event WITH it
+        placement_.links->remote_reader(src.leaf, o, *dd);
+      }
+      return true;
+    }
     DataChannel* ch = src.leaf->data_output_channel(o);
     if (src.resource == dst.resource) {
       dst.leaf->connect_data_input(input, ch);
@@ -518,6 +539,18 @@ class Builder {
             const End& d = c->destination;
             if (d.node->leaf) {
               const int ei = d.node->leaf->interface().find_event_input(d.port);
+              const auto* sd = remote_device(n->resource);
+              const auto* dd = remote_device(d.node->resource);
+              if (sd && !dd) {
+                placement_.links->local_event(
+                    n->leaf, static_cast<int>(o), *sd, d.node->resource,
+                    EventTarget{d.node->leaf, static_cast<std::uint32_t>(ei)});
+                continue;
+              }
+              if (dd) {
+                if (!sd) placement_.links->remote_event(n->leaf, static_cast<int>(o), *dd);
+                continue;
+              }
               ConnectionSink* remote =
                   d.node->resource == n->resource ? nullptr : d.node->resource->inbox_sink();
               n->leaf->add_event_target(static_cast<int>(o),

@@ -30,19 +30,21 @@ void Resource::post(const EventTarget& t) {
 
 std::size_t Resource::drain_inbox() {
   if (!inbox_pending_.load(std::memory_order_acquire)) return 0;
-  std::vector<std::function<void()>> actions;
   {
+    // The two halves swap: both keep their capacity, so a steady stream of posts allocates
+    // nothing once they have grown to it.
     std::lock_guard lock(inbox_mutex_);
-    actions.swap(inbox_);
+    draining_.swap(inbox_);
     inbox_pending_.store(false, std::memory_order_relaxed);
   }
   // One action at a time, each followed by what it caused: a mirrored value posted before an
   // event must be the value that event samples, not one posted after it.
   std::size_t work = 0;
-  for (auto& a : actions) {
+  for (auto& a : draining_) {
     a();
     work += 1 + dispatch_queue(SIZE_MAX);
   }
+  draining_.clear();
   return work;
 }
 

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "jointblocks/runtime/remote_links.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
 namespace jb::rt {
@@ -24,7 +25,15 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);
   if (!sys) return sys.error();
   for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
-  auto net = system_network(*sys, options.application, options.device);
+  // With a transport, one device runs here and the others in other processes: the whole network
+  // is built (theirs in resources that never run) and what crosses is carried.
+  const bool distributed = options.transport != nullptr && !options.device.empty();
+  if (distributed) {
+    bool found = false;
+    for (const DeviceSpec& d : sys->devices) found = found || d.name == options.device;
+    if (!found) return Error{file.string() + ": no device named '" + options.device + "'"};
+  }
+  auto net = system_network(*sys, options.application, distributed ? "" : options.device);
   if (!net) return net.error();
   // %NAME% in parameter values: the 4diac IDE's virtual DNS beside the system file.
   const auto dns_file = file.parent_path() / "virtualDNS.dns";
@@ -50,23 +59,36 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
     bool any = false;
     for (const ResourceSpec& r : d.resources) any = any || used.count(d.name + "." + r.name);
     if (!any) continue;
+    const bool here = !distributed || d.name == options.device;
     auto dev = std::make_unique<Device>(d.name, options.manual_clock);
     for (const ResourceSpec& r : d.resources) {
       const std::string key = d.name + "." + r.name;
       if (!used.count(key)) continue;
       Resource& res = dev->add_resource(key);
       placement.resources[key] = &res;
-      out->resources_.push_back(&res);
+      if (here)
+        out->resources_.push_back(&res);
+      else
+        placement.remote_devices[&res] = d.name;
     }
-    out->devices_.push_back(std::move(dev));
+    (here ? out->devices_ : out->remote_devices_).push_back(std::move(dev));
+  }
+  if (distributed) {
+    out->links_ = std::make_unique<RemoteLinks>(options.device);
+    placement.links = out->links_.get();
   }
   auto built = build_network(*net, types, placement);
   if (!built) return built.error();
   out->network_ = std::move(built).value();
+  if (out->links_) {
+    if (auto r = out->links_->open(*options.transport); !r) return r.error();
+  }
   int ends = 0;
-  // STEST_END blocks no event can reach (left over in a test) are not waited for.
+  // STEST_END blocks no event can reach (left over in a test) are not waited for; nor are those
+  // of devices in other processes.
   for (const auto& entry : out->network_.blocks) {
     const Block* b = entry.second;
+    if (placement.remote_devices.count(b->resource())) continue;
     ends += b->type_name() == "STEST_END" && b->incoming_event_connections() > 0 ? 1 : 0;
   }
   test_report().ends_expected.store(ends);
@@ -119,6 +141,10 @@ Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
   } catch (const std::exception& e) {
     return Error{file.string() + ": cannot check (" + e.what() + ")"};
   }
+}
+
+System::~System() {
+  stop();
 }
 
 void System::start() {

@@ -284,6 +284,7 @@ int run_demo(const DemoArgs& a) {
   j["max_path_deviation_undamped_mm"] = number(s.max_dev_undamped * 1e3);
   j["rms_path_deviation_mm"] = number(s.rms_dev * 1e3);
   j["final_error_mm"] = number(r.final_error * 1e3);
+  j["final_distance_from_line_mm"] = number(r.deviation.empty() ? 0.0 : r.deviation.back() * 1e3);
   j["max_joint_rate"] = numbers_json(s.max_rate);
   j["joint_rate_limit"] = per_joint(r.limits, &JointLimits::velocity);
   j["max_torque"] = numbers_json(s.max_tau);
@@ -305,7 +306,10 @@ int run_demo(const DemoArgs& a) {
     const Stats s0 = statistics(*plain);
     j["max_path_deviation_nu0_mm"] = number(s0.max_dev * 1e3);
     j["max_path_deviation_undamped_nu0_mm"] = number(s0.max_dev_undamped * 1e3);
+    j["rms_path_deviation_nu0_mm"] = number(s0.rms_dev * 1e3);
     j["final_error_nu0_mm"] = number(plain->final_error * 1e3);
+    j["final_distance_from_line_nu0_mm"] =
+        number(plain->deviation.empty() ? 0.0 : plain->deviation.back() * 1e3);
     j["deviation_reduction_by_nu"] = number(s0.max_dev / std::max(s.max_dev, 1e-15));
   }
   if (auto w = write_file(dir / "summary.json", j.dump(2) + "\n"); !w)

@@ -139,6 +139,9 @@ class alignas(kCacheLine) Block {
   /// The channel of data output `i`, created on first use.
   DataChannel* data_output_channel(int i);
   void add_event_target(int event_output, const EventTarget& target, ConnectionSink* remote);
+  /// A sink called on every emission of `event_output` (after its outputs are published), with
+  /// no target of its own: how a link to another process rides on the block's events.
+  void add_remote_sink(int event_output, ConnectionSink* sink);
   /// Fixes the type of a generic (ANY) data port from what it is connected to.
   virtual bool resolve_generic_input(int i, const DataType& type);
   virtual bool resolve_generic_output(int i, const DataType& type);

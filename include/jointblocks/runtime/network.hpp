@@ -84,9 +84,17 @@ struct TypeLibrary {
 };
 
 /// Where each top-level block runs: a resource per mapping name "Device.Resource".
+class RemoteLinks;
+
 struct Placement {
   std::map<std::string, Resource*, std::less<>> resources;
   Resource* default_resource = nullptr;  ///< for blocks without a mapping (null: an error)
+  /// Resources of devices that run in other processes, by the device's name: their blocks are
+  /// built (so that types and the shape of every message are known) but never run, and each
+  /// connection between one of them and a block of this process is reported to `links` instead
+  /// of being wired. Both null/empty: everything runs here.
+  std::map<const Resource*, std::string> remote_devices;
+  RemoteLinks* links = nullptr;
 };
 
 /// The result of a build: the leaf blocks (owned by their resources) by instance path.

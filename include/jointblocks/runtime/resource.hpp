@@ -69,6 +69,11 @@ class Resource {
   void start_manual();
 
   std::uint64_t dispatched() const { return dispatched_.load(std::memory_order_relaxed); }
+  /// The control cycle this resource is in (0: none): set by the block that starts a cycle
+  /// (SIM_CONTROL) and by messages of a later cycle from other processes; carried by every
+  /// message it sends. Read and written on the resource's thread only.
+  std::uint64_t cycle() const { return cycle_; }
+  void set_cycle(std::uint64_t k) { cycle_ = k; }
   std::size_t dropped_at_stop() const { return dropped_at_stop_; }
   std::size_t queue_growths() const { return queue_.growths(); }
   void set_observer(DispatchObserver* o) { observer_ = o; }
@@ -98,12 +103,14 @@ class Resource {
   std::mutex inbox_mutex_;
   std::condition_variable inbox_cv_;
   std::vector<std::function<void()>> inbox_;
+  std::vector<std::function<void()>> draining_;  ///< the inbox's other half: swapped, kept sized
   std::atomic<bool> inbox_pending_{false};
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> dispatched_{0};
   std::size_t dropped_at_stop_ = 0;
   DispatchObserver* observer_ = nullptr;
+  std::uint64_t cycle_ = 0;
   std::thread thread_;
 };
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "jointblocks/runtime/remote_links.hpp"
+#include "jointblocks/runtime/transport.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::rt {
@@ -17,6 +19,10 @@ struct SystemOptions {
   std::vector<std::filesystem::path> type_path;  ///< beside the file's own directory
   bool manual_clock = false;  ///< virtual time (tests): advance with Device::timers().advance()
   const TypeRegistry* registry = &builtin_registry();
+  /// With `device`: the other devices run in other processes, reached through this (it must
+  /// outlive the system). Null: `device` runs alone and a connection to another device is an
+  /// error.
+  Transport* transport = nullptr;
 };
 
 /// An application of a system file that no Mapping places on a device (the usual state of a
@@ -36,6 +42,8 @@ class System {
  public:
   static Result<std::unique_ptr<System>> load(const std::filesystem::path& file,
                                               const SystemOptions& options = {});
+  /// Stops every resource first (their blocks' on_stop may still send through links).
+  ~System();
 
   /// The applications of `file` no block of which is mapped, each built into a scratch resource
   /// that never runs (types, ports and connections checked as a deployment would): an error
@@ -49,6 +57,8 @@ class System {
   /// resource's own.
   Block* find(std::string_view path) const { return network_.find(path); }
   std::size_t block_count() const { return network_.blocks.size(); }
+  /// The links to devices in other processes (null when everything runs here).
+  const RemoteLinks* links() const { return links_.get(); }
 
   /// Starts every resource's thread (E_RESTART blocks emit COLD).
   void start();
@@ -62,6 +72,8 @@ class System {
   static Result<std::unique_ptr<System>> load_checked(const std::filesystem::path& file,
                                                       const SystemOptions& options);
   std::vector<std::unique_ptr<Device>> devices_;
+  std::vector<std::unique_ptr<Device>> remote_devices_;  ///< built, never run (other processes)
+  std::unique_ptr<RemoteLinks> links_;
   std::vector<Resource*> resources_;
   BuiltNetwork network_;
 };

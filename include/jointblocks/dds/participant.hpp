@@ -1,0 +1,73 @@
+// One Fast DDS participant per process, and the byte-message topics the runtime's transport
+// rides on. QoS from what was measured on this machine (docs/distribution.md): best-effort,
+// keep-last (a depth that covers a burst), volatile, data-sharing off (a dead peer must not take
+// its neighbours down), UDPv4 on loopback only unless interfaces are named, a partition per
+// deployment so that two on one host never see each other. No Fast DDS type leaks out of here.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+
+namespace jb::dds {
+
+struct DdsOptions {
+  int domain = 0;                         ///< DDS domain id (ROS_DOMAIN_ID style), 0..232
+  std::string partition = "jointblocks";  ///< a deployment's own partition
+  /// Network interfaces (addresses) to use; empty: loopback only (127.0.0.1).
+  std::vector<std::string> interfaces;
+  std::size_t history_depth = 64;  ///< keep-last depth of every reader and writer
+};
+
+/// One message as it arrives: the writer's sequence number (1, 2, ...), the cycle it belongs to
+/// (or 0 outside cycles), and its bytes (valid during the callback only).
+struct MessageView {
+  std::uint64_t sequence = 0;
+  std::uint64_t cycle = 0;
+  std::span<const std::byte> bytes;
+};
+
+/// Called on a DDS thread for every message a reader takes.
+using MessageHandler = std::function<void(const MessageView&)>;
+
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  /// Sends `bytes` (at most the topic's capacity) with the next sequence number; false if DDS
+  /// refused it. Allocates nothing once the writer exists.
+  virtual bool write(std::span<const std::byte> bytes, std::uint64_t cycle) = 0;
+  /// Readers of this topic currently matched.
+  virtual int matched() const = 0;
+};
+
+class Participant {
+ public:
+  virtual ~Participant() = default;
+  /// The process's participant (created once; a second create is an error).
+  static Result<std::unique_ptr<Participant>> create(const DdsOptions& options);
+
+  /// A topic of messages of at most `capacity` bytes, written from this process.
+  virtual Result<Writer*> writer(const std::string& topic, std::size_t capacity) = 0;
+  /// Reads `topic`; `on_message` runs on a DDS thread for each message. `on_lost` (may be
+  /// empty) runs when the topic's writer is no longer alive (liveliness lost).
+  virtual Result<bool> reader(const std::string& topic, std::size_t capacity,
+                              MessageHandler on_message, std::function<void()> on_lost = {}) = 0;
+  /// Writers of readers' topics currently matched, over all readers.
+  virtual int matched_writers() const = 0;
+  const DdsOptions& options() const { return options_; }
+
+ protected:
+  explicit Participant(DdsOptions o) : options_(std::move(o)) {}
+  DdsOptions options_;
+};
+
+/// The topic names this project uses: "jb/<system>/<what>" (ROS 2's own topics start "rt/").
+std::string topic_name(const std::string& system, const std::string& what);
+
+}  // namespace jb::dds

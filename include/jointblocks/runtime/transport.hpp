@@ -1,0 +1,46 @@
+// What carries messages between devices that run in different processes. The runtime asks for
+// one ordered channel per pair of devices (everything device A sends device B travels in order
+// on it, as events between two resources of one process keep their order); jb_dds implements it
+// on Fast DDS, tests implement it in memory.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "jointblocks/common/result.hpp"
+
+namespace jb::rt {
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+
+  class Outbound {
+   public:
+    virtual ~Outbound() = default;
+    /// Sends one message (at most the channel's capacity) of `cycle` (0 outside cycles); false if
+    /// it could not be handed to the transport. Allocates nothing.
+    virtual bool send(std::span<const std::byte> message, std::uint64_t cycle) = 0;
+    /// Whether the receiving side is there (matched).
+    virtual bool connected() const = 0;
+  };
+  /// Called on a transport thread for each message: its sequence number on the channel (1, 2, ...
+  /// in the order sent), its cycle, its bytes (valid during the call only).
+  using Receive =
+      std::function<void(std::uint64_t sequence, std::uint64_t cycle, std::span<const std::byte>)>;
+
+  /// The channel from device `from` (this process) to device `to`.
+  virtual Result<Outbound*> outbound(const std::string& from, const std::string& to,
+                                     std::size_t capacity) = 0;
+  /// Receives what device `from` sends device `to` (this process). `on_lost` (may be empty) runs
+  /// when the transport sees the sender go away.
+  virtual Result<bool> inbound(const std::string& from, const std::string& to, std::size_t capacity,
+                               Receive on_message, std::function<void()> on_lost) = 0;
+  /// How many of the inbound channels opened so far have their sender there.
+  virtual int connected_inbound() const = 0;
+};
+
+}  // namespace jb::rt

@@ -1,0 +1,292 @@
+// The Fast DDS side of jb_dds: one DomainParticipant, a byte-message type, writers and readers
+// with the QoS the header describes.
+#include "jointblocks/dds/participant.hpp"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+
+namespace jb::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+std::string topic_name(const std::string& system, const std::string& what) {
+  return "jb/" + system + "/" + what;
+}
+
+namespace {
+
+/// A message in memory: sequence, cycle and up to `capacity` bytes. The buffer is allocated once
+/// (createData), so taking and writing samples allocates nothing.
+struct Bytes {
+  std::uint64_t sequence = 0;
+  std::uint64_t cycle = 0;
+  std::uint32_t length = 0;
+  std::unique_ptr<std::byte[]> data;
+};
+
+/// IDL: struct Bytes { unsigned long long sequence; unsigned long long cycle;
+///                     sequence<octet, N> data; };  in little-endian CDR.
+class BytesType final : public fdds::TopicDataType {
+ public:
+  explicit BytesType(std::size_t capacity) : capacity_(capacity) {
+    setName(("jointblocks::msg::Bytes_" + std::to_string(capacity)).c_str());
+    m_typeSize = static_cast<std::uint32_t>(4 + 8 + 8 + 4 + capacity);
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, SerializedPayload_t* payload) override {
+    const auto* m = static_cast<const Bytes*>(data);
+    const std::size_t n = 4 + 8 + 8 + 4 + m->length;
+    if (m->length > capacity_ || payload->max_size < n) return false;
+    auto* out = payload->data;
+    out[0] = 0x00;  // encapsulation: CDR, little-endian
+    out[1] = 0x01;
+    out[2] = out[3] = 0x00;
+    std::memcpy(out + 4, &m->sequence, 8);
+    std::memcpy(out + 12, &m->cycle, 8);
+    std::memcpy(out + 20, &m->length, 4);
+    std::memcpy(out + 24, m->data.get(), m->length);
+    payload->length = static_cast<std::uint32_t>(n);
+    payload->encapsulation = 1;  // CDR_LE
+    return true;
+  }
+  bool deserialize(SerializedPayload_t* payload, void* data) override {
+    auto* m = static_cast<Bytes*>(data);
+    const auto* in = payload->data;
+    if (payload->length < 24 || in[1] != 0x01) return false;
+    std::memcpy(&m->sequence, in + 4, 8);
+    std::memcpy(&m->cycle, in + 12, 8);
+    std::memcpy(&m->length, in + 20, 4);
+    if (m->length > capacity_ || payload->length < 24 + m->length) return false;
+    std::memcpy(m->data.get(), in + 24, m->length);
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto* m = static_cast<const Bytes*>(data);
+    return [m] { return static_cast<std::uint32_t>(4 + 8 + 8 + 4 + m->length); };
+  }
+  void* createData() override {
+    auto* m = new Bytes();
+    m->data = std::make_unique<std::byte[]>(std::max<std::size_t>(capacity_, 1));
+    return m;
+  }
+  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+  bool is_bounded() const override { return true; }
+
+ private:
+  std::size_t capacity_;
+};
+
+const eprosima::fastrtps::Duration_t kLiveliness{0, 200000000};  // 200 ms
+const eprosima::fastrtps::Duration_t kLivelinessAssert{0, 50000000};
+
+template <class Qos>
+void common_qos(Qos& q, std::size_t depth) {
+  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = static_cast<std::int32_t>(depth);
+  q.data_sharing().off();  // a SIGKILLed peer must not take a survivor with it
+  q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = kLiveliness;
+}
+
+class DdsWriter final : public Writer {
+ public:
+  DdsWriter(fdds::DataWriter* w, fdds::TypeSupport& type) : writer_(w) {
+    sample_.reset(static_cast<Bytes*>(type.create_data()));
+  }
+  bool write(std::span<const std::byte> bytes, std::uint64_t cycle) override {
+    if (bytes.size() > capacity()) return false;
+    sample_->sequence = ++sequence_;
+    sample_->cycle = cycle;
+    sample_->length = static_cast<std::uint32_t>(bytes.size());
+    std::memcpy(sample_->data.get(), bytes.data(), bytes.size());
+    return writer_->write(sample_.get());
+  }
+  int matched() const override {
+    fdds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  std::size_t capacity() const { return writer_->get_type().get()->m_typeSize - 24; }
+
+ private:
+  fdds::DataWriter* writer_;
+  std::unique_ptr<Bytes> sample_;
+  std::uint64_t sequence_ = 0;
+};
+
+class Listener final : public fdds::DataReaderListener {
+ public:
+  Listener(fdds::TypeSupport& type, MessageHandler on_message, std::function<void()> on_lost)
+      : on_message_(std::move(on_message)), on_lost_(std::move(on_lost)) {
+    sample_.reset(static_cast<Bytes*>(type.create_data()));
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      on_message_(MessageView{sample_->sequence, sample_->cycle,
+                              std::span<const std::byte>(sample_->data.get(), sample_->length)});
+    }
+  }
+  void on_liveliness_changed(fdds::DataReader*,
+                             const fdds::LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change > 0 && on_lost_) on_lost_();
+  }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+  int matched() const { return matched_.load(); }
+
+ private:
+  MessageHandler on_message_;
+  std::function<void()> on_lost_;
+  std::unique_ptr<Bytes> sample_;
+  std::atomic<int> matched_{0};
+};
+
+std::atomic<bool> g_created{false};
+
+class DdsParticipant final : public Participant {
+ public:
+  explicit DdsParticipant(DdsOptions o) : Participant(std::move(o)) {}
+  ~DdsParticipant() override {
+    if (participant_) {
+      participant_->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    }
+    g_created.store(false);
+  }
+
+  Result<bool> start() {
+    // No profile file from the working directory (it would change QoS behind the user's back)
+    // unless the user names one.
+    if (std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr)
+      setenv("SKIP_DEFAULT_XML_FILE", "1", 0);
+    fdds::DomainParticipantQos q = fdds::PARTICIPANT_QOS_DEFAULT;
+    q.name("jointblocks");
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    if (options_.interfaces.empty()) {
+      udp->interfaceWhiteList.emplace_back("127.0.0.1");
+      // Discovery by unicast to the loopback ports of the first participants of the domain (one
+      // per process here), so that it does not depend on multicast over lo.
+      eprosima::fastrtps::rtps::Locator_t peer;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
+      q.wire_protocol().builtin.initialPeersList.push_back(peer);
+      q.wire_protocol().builtin.discovery_config.ignoreParticipantFlags =
+          eprosima::fastrtps::rtps::FILTER_DIFFERENT_HOST;
+    } else {
+      for (const auto& i : options_.interfaces) udp->interfaceWhiteList.push_back(i);
+    }
+    q.transport().user_transports.push_back(udp);
+    q.transport().use_builtin_transports = false;
+    q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {0, 200'000'000};
+    q.wire_protocol().builtin.discovery_config.leaseDuration = {2, 0};
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<fdds::DomainId_t>(options_.domain), q);
+    if (!participant_)
+      return Error{"cannot create a DDS participant in domain " + std::to_string(options_.domain)};
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    pq.partition().push_back(options_.partition.c_str());
+    publisher_ = participant_->create_publisher(pq);
+    fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sq.partition().push_back(options_.partition.c_str());
+    subscriber_ = participant_->create_subscriber(sq);
+    if (!publisher_ || !subscriber_) return Error{"cannot create the DDS publisher/subscriber"};
+    return true;
+  }
+
+  Result<Writer*> writer(const std::string& topic, std::size_t capacity) override {
+    std::lock_guard lock(mutex_);
+    auto t = make_topic(topic, capacity);
+    if (!t) return t.error();
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+    common_qos(q, options_.history_depth);
+    q.liveliness().announcement_period = kLivelinessAssert;
+    fdds::DataWriter* w = publisher_->create_datawriter(*t, q);
+    if (!w) return Error{"cannot create a DDS writer for " + topic};
+    writers_.push_back(std::make_unique<DdsWriter>(w, types_.at(capacity)));
+    return writers_.back().get();
+  }
+
+  Result<bool> reader(const std::string& topic, std::size_t capacity, MessageHandler on_message,
+                      std::function<void()> on_lost) override {
+    std::lock_guard lock(mutex_);
+    auto t = make_topic(topic, capacity);
+    if (!t) return t.error();
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+    common_qos(q, options_.history_depth);
+    listeners_.push_back(
+        std::make_unique<Listener>(types_.at(capacity), std::move(on_message), std::move(on_lost)));
+    fdds::DataReader* r =
+        subscriber_->create_datareader(*t, q, listeners_.back().get(), fdds::StatusMask::all());
+    if (!r) return Error{"cannot create a DDS reader for " + topic};
+    return true;
+  }
+
+  int matched_writers() const override {
+    int n = 0;
+    for (const auto& l : listeners_) n += l->matched();
+    return n;
+  }
+
+ private:
+  Result<fdds::Topic*> make_topic(const std::string& name, std::size_t capacity) {
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    auto type = types_.find(capacity);
+    if (type == types_.end()) {
+      type = types_.emplace(capacity, fdds::TypeSupport(new BytesType(capacity))).first;
+      if (type->second.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+        return Error{"cannot register the DDS message type"};
+    }
+    fdds::Topic* t =
+        participant_->create_topic(name, type->second.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (!t) return Error{"cannot create the DDS topic " + name};
+    topics_[name] = t;
+    return t;
+  }
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::size_t, fdds::TypeSupport> types_;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::vector<std::unique_ptr<DdsWriter>> writers_;
+  std::vector<std::unique_ptr<Listener>> listeners_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Participant>> Participant::create(const DdsOptions& options) {
+  if (options.domain < 0 || options.domain > 232)
+    return Error{"DDS domain " + std::to_string(options.domain) + " is not in 0..232"};
+  if (options.partition.empty()) return Error{"the DDS partition may not be empty"};
+  if (g_created.exchange(true)) return Error{"this process already has a DDS participant"};
+  auto p = std::make_unique<DdsParticipant>(options);
+  if (auto r = p->start(); !r) return r.error();
+  return std::unique_ptr<Participant>(std::move(p));
+}
+
+}  // namespace jb::dds

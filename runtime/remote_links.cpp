@@ -1,0 +1,334 @@
+#include "jointblocks/runtime/remote_links.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <set>
+
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/wire_format.hpp"
+
+namespace jb::rt {
+
+namespace {
+constexpr std::size_t kSlots = 64;  ///< messages of one link a receiver holds before applying
+}
+
+/// One direction between this device and another: its transport channel and, inbound, where
+/// the sequence stands.
+struct RemoteLinks::Channel {
+  std::string device;
+  Transport::Outbound* out = nullptr;
+  std::size_t capacity = 4;
+  std::uint64_t last_sequence = 0;  ///< inbound: the transport thread's only state
+  std::vector<Incoming*> links;     ///< inbound, by link number
+};
+
+/// The sending side of a link: a sink the source block's emit() calls after publishing.
+struct RemoteLinks::Outgoing final : ConnectionSink {
+  std::uint32_t id = 0;
+  Block* src = nullptr;
+  Channel* channel = nullptr;
+  LinkCounters* counters = nullptr;
+  std::vector<const DataChannel*> values;
+  std::vector<std::byte> buffer;  ///< sized once: the link's largest message
+
+  void deliver(const EventTarget&) override {
+    std::memcpy(buffer.data(), &id, 4);
+    std::size_t used = 4;
+    for (const DataChannel* v : values) {
+      const std::size_t n =
+          encode_value(v->type(), v->data(), std::span<std::byte>(buffer).subspan(used));
+      if (n == 0) {
+        counters->send_failed.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      used += n;
+    }
+    const bool sent = channel->out->send(std::span<const std::byte>(buffer.data(), used),
+                                         src->resource()->cycle());
+    (sent ? counters->sent : counters->send_failed).fetch_add(1, std::memory_order_relaxed);
+  }
+};
+
+/// The receiving side of a link: validated on the transport thread, applied on each receiving
+/// resource's thread.
+struct RemoteLinks::Incoming {
+  struct Value {
+    const DataType* type;
+    std::vector<std::pair<std::size_t, DataChannel*>> readers;  ///< resource index, mirror
+  };
+  struct Slot {
+    std::vector<std::byte> bytes;
+    std::size_t length = 0;
+    std::uint64_t cycle = 0;
+    std::atomic<int> pending{0};  ///< resources that have not applied it yet
+  };
+  std::vector<Value> values;
+  std::vector<Resource*> resources;
+  std::vector<std::pair<std::size_t, EventTarget>> targets;  ///< resource index, target
+  std::vector<rt::Value> scratch;  ///< where a message is checked before it is used
+  std::array<Slot, kSlots> slots;
+  std::size_t next = 0;
+  LinkCounters* counters = nullptr;
+
+  /// On the transport thread: check the message whole, then hand it to the resources.
+  void receive(std::uint64_t cycle, std::span<const std::byte> bytes) {
+    std::size_t used = 4;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const Decoded d = decode_value(*values[i].type, bytes.subspan(used), scratch[i].data(), true);
+      if (d.error != DecodeError::None) {
+        (d.error == DecodeError::NotANumber ? counters->not_a_number : counters->malformed)
+            .fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      used += d.used;
+    }
+    if (used != bytes.size()) {
+      counters->malformed.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    const std::size_t s = next;
+    Slot& slot = slots[s];
+    if (slot.pending.load(std::memory_order_acquire) != 0 || bytes.size() > slot.bytes.size()) {
+      counters->overflow.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    next = (next + 1) % kSlots;
+    std::memcpy(slot.bytes.data(), bytes.data(), bytes.size());
+    slot.length = bytes.size();
+    slot.cycle = cycle;
+    slot.pending.store(static_cast<int>(resources.size()), std::memory_order_release);
+    for (std::size_t k = 0; k < resources.size(); ++k) {
+      // Three words: the closure fits std::function's own storage, so posting allocates nothing.
+      resources[k]->post([this, s, k] { apply(s, k); });
+    }
+  }
+
+  /// On resource `k`'s thread: write the values its blocks read, then enqueue its events.
+  void apply(std::size_t s, std::size_t k) {
+    Slot& slot = slots[s];
+    Resource& r = *resources[k];
+    bool use = true;
+    if (slot.cycle != 0 && r.cycle() != 0) {
+      if (slot.cycle < r.cycle()) {
+        if (k == 0) counters->stale.fetch_add(1, std::memory_order_relaxed);
+        use = false;
+      } else if (slot.cycle > r.cycle() + 1) {
+        if (k == 0) counters->skipped_cycle.fetch_add(1, std::memory_order_relaxed);
+        use = false;
+      }
+    }
+    if (use) {
+      if (slot.cycle > r.cycle()) r.set_cycle(slot.cycle);
+      const auto bytes = std::span<const std::byte>(slot.bytes.data(), slot.length);
+      std::size_t used = 4;
+      for (const Value& v : values) {
+        std::size_t n = 0;
+        for (const auto& [index, mirror] : v.readers) {
+          if (index == k) n = decode_value(*v.type, bytes.subspan(used), mirror->data()).used;
+        }
+        if (n == 0) n = decode_value(*v.type, bytes.subspan(used), scratch_for(v)).used;
+        used += n;
+      }
+      for (const auto& [index, target] : targets) {
+        if (index == k) r.enqueue(target);
+      }
+      if (k == 0) counters->received.fetch_add(1, std::memory_order_relaxed);
+    }
+    slot.pending.fetch_sub(1, std::memory_order_acq_rel);
+  }
+
+  /// A place to decode a value no blocks of resource k read (to step over it).
+  void* scratch_for(const Value& v) {
+    return scratch[static_cast<std::size_t>(&v - values.data())].data();
+  }
+};
+
+RemoteLinks::RemoteLinks(std::string local_device) : local_(std::move(local_device)) {}
+RemoteLinks::~RemoteLinks() = default;
+
+std::vector<int> RemoteLinks::published_with(const Block& src, int event) {
+  const BlockInterface& iface = src.interface();
+  std::set<int> out(iface.event_outputs[static_cast<std::size_t>(event)].with.begin(),
+                    iface.event_outputs[static_cast<std::size_t>(event)].with.end());
+  std::vector<bool> associated(iface.data_outputs.size(), false);
+  for (const auto& eo : iface.event_outputs)
+    for (int d : eo.with) associated[static_cast<std::size_t>(d)] = true;
+  for (std::size_t d = 0; d < associated.size(); ++d)
+    if (!associated[d]) out.insert(static_cast<int>(d));
+  return {out.begin(), out.end()};
+}
+
+void RemoteLinks::remote_reader(Block* src, int output, const std::string& device) {
+  const auto& outs = src->interface().event_outputs;
+  for (std::size_t e = 0; e < outs.size(); ++e) {
+    const auto with = published_with(*src, static_cast<int>(e));
+    if (std::find(with.begin(), with.end(), output) == with.end()) continue;
+    Pending& p = pending_out_[{src->name(), static_cast<int>(e), device}];
+    p.src = src;
+    if (std::find(p.outputs.begin(), p.outputs.end(), output) == p.outputs.end())
+      p.outputs.push_back(output);
+  }
+}
+
+void RemoteLinks::remote_event(Block* src, int event, const std::string& device) {
+  Pending& p = pending_out_[{src->name(), event, device}];
+  p.src = src;
+  p.event = true;
+}
+
+void RemoteLinks::local_reader(Block* src, int output, const std::string& device, Resource* r,
+                               DataChannel* mirror) {
+  const auto& outs = src->interface().event_outputs;
+  for (std::size_t e = 0; e < outs.size(); ++e) {
+    const auto with = published_with(*src, static_cast<int>(e));
+    if (std::find(with.begin(), with.end(), output) == with.end()) continue;
+    Pending& p = pending_in_[{src->name(), static_cast<int>(e), device}];
+    p.src = src;
+    p.src_device = device;
+    if (std::find(p.outputs.begin(), p.outputs.end(), output) == p.outputs.end())
+      p.outputs.push_back(output);
+    p.readers.emplace_back(output, r, mirror);
+  }
+}
+
+void RemoteLinks::local_event(Block* src, int event, const std::string& device, Resource* r,
+                              const EventTarget& target) {
+  Pending& p = pending_in_[{src->name(), event, device}];
+  p.src = src;
+  p.src_device = device;
+  p.event = true;
+  p.targets.emplace_back(r, target);
+}
+
+Result<bool> RemoteLinks::open(Transport& transport) {
+  // Links numbered per device pair in key order: (source path, event output) within a device.
+  std::map<std::string, std::uint32_t> next_out, next_in;
+  for (auto& [key, p] : pending_out_) {
+    const std::string& device = std::get<2>(key);
+    std::sort(p.outputs.begin(), p.outputs.end());
+    auto o = std::make_unique<Outgoing>();
+    o->id = next_out[device]++;
+    o->src = p.src;
+    o->counters = &counters_;
+    std::size_t bytes = 4;
+    for (int out : p.outputs) {
+      o->values.push_back(p.src->data_output_channel(out));
+      bytes += wire_capacity(p.src->data_output_type(out));
+    }
+    o->buffer.resize(bytes);
+    auto& ch = out_channels_[device];
+    if (!ch) {
+      ch = std::make_unique<Channel>();
+      ch->device = device;
+    }
+    ch->capacity = std::max(ch->capacity, bytes);
+    o->channel = ch.get();
+    p.src->add_remote_sink(std::get<1>(key), o.get());
+    outgoing_.push_back(std::move(o));
+  }
+  for (auto& [key, p] : pending_in_) {
+    const std::string& device = std::get<2>(key);
+    std::sort(p.outputs.begin(), p.outputs.end());
+    auto in = std::make_unique<Incoming>();
+    in->counters = &counters_;
+    auto resource_index = [&](Resource* r) {
+      auto it = std::find(in->resources.begin(), in->resources.end(), r);
+      if (it != in->resources.end()) return static_cast<std::size_t>(it - in->resources.begin());
+      in->resources.push_back(r);
+      return in->resources.size() - 1;
+    };
+    std::size_t bytes = 4;
+    for (int out : p.outputs) {
+      Incoming::Value v{&p.src->data_output_type(out), {}};
+      for (const auto& [o, r, mirror] : p.readers) {
+        if (o == out) v.readers.emplace_back(resource_index(r), mirror);
+      }
+      bytes += wire_capacity(*v.type);
+      in->scratch.emplace_back(*v.type);
+      in->values.push_back(std::move(v));
+    }
+    for (const auto& [r, t] : p.targets) in->targets.emplace_back(resource_index(r), t);
+    if (in->resources.empty()) continue;  // read by nothing that runs here (cannot happen)
+    for (auto& slot : in->slots) slot.bytes.resize(bytes);
+    auto& ch = in_channels_[device];
+    if (!ch) {
+      ch = std::make_unique<Channel>();
+      ch->device = device;
+    }
+    ch->capacity = std::max(ch->capacity, bytes);
+    const std::uint32_t id = next_in[device]++;
+    if (ch->links.size() <= id) ch->links.resize(id + 1, nullptr);
+    ch->links[id] = in.get();
+    incoming_.push_back(std::move(in));
+  }
+  // The sinks were added after the builder flattened the blocks' tables: flatten those again.
+  std::set<Block*> senders;
+  for (const auto& o : outgoing_) senders.insert(o->src);
+  for (Block* b : senders) b->finish_wiring();
+  for (auto& [device, ch] : out_channels_) {
+    auto o = transport.outbound(local_, device, ch->capacity);
+    if (!o) return o.error();
+    ch->out = *o;
+  }
+  for (auto& [device, ch] : in_channels_) {
+    Channel* c = ch.get();
+    LinkCounters* counters = &counters_;
+    auto on_message = [c, counters](std::uint64_t sequence, std::uint64_t cycle,
+                                    std::span<const std::byte> bytes) {
+      if (sequence <= c->last_sequence) {
+        counters->stale.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      if (c->last_sequence != 0 && sequence > c->last_sequence + 1)
+        counters->lost.fetch_add(sequence - c->last_sequence - 1, std::memory_order_relaxed);
+      c->last_sequence = sequence;
+      std::uint32_t id = 0;
+      if (bytes.size() < 4) {
+        counters->malformed.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      std::memcpy(&id, bytes.data(), 4);
+      if (id >= c->links.size() || c->links[id] == nullptr) {
+        counters->malformed.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      c->links[id]->receive(cycle, bytes);
+    };
+    if (auto r = transport.inbound(device, local_, ch->capacity, on_message, {}); !r)
+      return r.error();
+  }
+  return true;
+}
+
+std::vector<std::string> RemoteLinks::peers() const {
+  std::set<std::string> out;
+  for (const auto& [d, ch] : out_channels_) out.insert(d);
+  for (const auto& [d, ch] : in_channels_) out.insert(d);
+  return {out.begin(), out.end()};
+}
+
+bool RemoteLinks::all_connected(const Transport& transport) const {
+  for (const auto& [d, ch] : out_channels_) {
+    if (!ch->out || !ch->out->connected()) return false;
+  }
+  return transport.connected_inbound() >= static_cast<int>(in_channels_.size());
+}
+
+std::vector<std::string> RemoteLinks::describe() const {
+  std::vector<std::string> out;
+  for (const auto& [key, p] : pending_out_) {
+    const auto& [path, event, device] = key;
+    std::string names;
+    for (int o : p.outputs)
+      names += (names.empty() ? "" : ", ") +
+               p.src->interface().data_outputs[static_cast<std::size_t>(o)].name;
+    out.push_back(path + "." +
+                  p.src->interface().event_outputs[static_cast<std::size_t>(event)].name + " -> " +
+                  device + (p.event ? " (event" : " (data only") +
+                  (names.empty() ? "" : "; " + names) + ")");
+  }
+  return out;
+}
+
+}  // namespace jb::rt

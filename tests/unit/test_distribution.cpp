@@ -1,0 +1,180 @@
+// Devices in different processes, without the processes: each device's System runs the whole
+// network's shape and only its own blocks, linked through an in-memory transport (the DDS
+// transport and real processes are tested in test_processes). What crosses must be what an
+// in-process run computes, and a broken message must be refused and counted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "jointblocks/runtime/remote_links.hpp"
+#include "jointblocks/runtime/system.hpp"
+#include "memory_transport.hpp"
+
+namespace jb::rt {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class T>
+T output(const System& s, const char* block, const char* port) {
+  const Block* b = s.find(block);
+  EXPECT_NE(b, nullptr) << block;
+  return *static_cast<const T*>(b->data_output_storage(b->interface().find_data_output(port)));
+}
+
+std::unique_ptr<System> load_device(const fs::path& file, const char* device, Transport& t) {
+  SystemOptions o;
+  o.device = device;
+  o.transport = &t;
+  o.manual_clock = true;
+  auto s = System::load(file, o);
+  EXPECT_TRUE(s) << (s ? "" : s.error().message);
+  return s ? std::move(*s) : nullptr;
+}
+
+/// Runs every system until none has anything left to do.
+void run_all(const std::vector<System*>& systems) {
+  for (int round = 0; round < 1000; ++round) {
+    for (System* s : systems) s->run_until_idle();
+  }
+}
+
+TEST(Distribution, TwoDevicesInTwoSystemsComputeWhatOneProcessComputes) {
+  const fs::path file = fs::path(JB_TESTS_DIR) / "data" / "two_devices.sys";
+  // The reference: both devices in one process.
+  SystemOptions one;
+  one.manual_clock = true;
+  auto whole = System::load(file, one);
+  ASSERT_TRUE(whole) << whole.error().message;
+  (*whole)->start_manual();
+  // The same file as two devices, two systems, one transport between them.
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(file, "PC1", ta);
+  auto b = load_device(file, "PC2", tb);
+  ASSERT_TRUE(a && b);
+  EXPECT_TRUE(a->links()->all_connected(ta));
+  EXPECT_TRUE(b->links()->all_connected(tb));
+  a->start_manual();
+  b->start_manual();
+  run_all({a.get(), b.get()});
+  for (const char* block : {"App.Src", "App.Hits"})
+    EXPECT_EQ(output<std::uint16_t>(*a, block, "CV"), output<std::uint16_t>(**whole, block, "CV"))
+        << block;
+  EXPECT_EQ(output<std::uint16_t>(*b, "App.Far", "CV"),
+            output<std::uint16_t>(**whole, "App.Far", "CV"));
+  EXPECT_EQ(output<std::uint16_t>(*b, "App.Far", "CV"), 10);
+  // Only Src's CUO crosses: ten messages, all applied.
+  EXPECT_EQ(a->links()->counters().sent.load(), 10u);
+  EXPECT_EQ(b->links()->counters().received.load(), 10u);
+  EXPECT_EQ(b->links()->counters().rejected(), 0u);
+}
+
+/// Two devices: A converts 1.5 (LREAL2LREAL) at start and sends it, with its event, to B's
+/// converter.
+fs::path lreal_system() {
+  const fs::path file = fs::temp_directory_path() / "jb_distribution_lreal.sys";
+  std::ofstream(file)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"Src\" Type=\"LREAL2LREAL\"><Parameter Name=\"IN\" Value=\"1.5\"/></FB>"
+         "<FB Name=\"Dst\" Type=\"LREAL2LREAL\"/>"
+         "<EventConnections><Connection Source=\"Src.CNF\" Destination=\"Dst.REQ\"/>"
+         "</EventConnections><DataConnections><Connection Source=\"Src.OUT\" "
+         "Destination=\"Dst.IN\"/></DataConnections></SubAppNetwork></Application>"
+         "<Device Name=\"A\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork><EventConnections>"
+         "<Connection Source=\"START.COLD\" Destination=\"Src.REQ\"/></EventConnections>"
+         "</FBNetwork></Resource></Device><Device Name=\"B\"><Resource Name=\"R\" "
+         "Type=\"EMB_RES\"/></Device><Mapping From=\"App.Src\" To=\"A.R.Src\"/>"
+         "<Mapping From=\"App.Dst\" To=\"B.R.Dst\"/></System>";
+  return file;
+}
+
+TEST(Distribution, ValuesTravelWithTheirEvent) {
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(lreal_system(), "A", ta);
+  auto b = load_device(lreal_system(), "B", tb);
+  ASSERT_TRUE(a && b);
+  a->start_manual();
+  b->start_manual();
+  run_all({a.get(), b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.5);
+  EXPECT_EQ(b->links()->counters().received.load(), 1u);
+  const auto describe = a->links()->describe();
+  ASSERT_EQ(describe.size(), 1u);
+  EXPECT_EQ(describe[0], "App.Src.CNF -> B (event; OUT)");
+}
+
+TEST(Distribution, ABrokenMessageIsRefusedAndCounted) {
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(lreal_system(), "A", ta);
+  auto b = load_device(lreal_system(), "B", tb);
+  ASSERT_TRUE(a && b);
+  a->start_manual();
+  b->start_manual();
+  run_all({a.get(), b.get()});
+  ASSERT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.5);
+  const LinkCounters& c = b->links()->counters();
+  auto message = [](std::uint32_t link, double value) {
+    std::vector<std::byte> m(12);
+    std::memcpy(m.data(), &link, 4);
+    std::memcpy(m.data() + 4, &value, 8);
+    return m;
+  };
+  // A NaN: refused before any block sees it.
+  net.inject("A", "B", message(0, std::numeric_limits<double>::quiet_NaN()), 0);
+  run_all({b.get()});
+  EXPECT_EQ(c.not_a_number.load(), 1u);
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.5);
+  // An old sequence number (a duplicate): refused.
+  net.inject("A", "B", message(0, 2.5), 0, /*sequence=*/1);
+  run_all({b.get()});
+  EXPECT_EQ(c.stale.load(), 1u);
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.5);
+  // No such link; too short: refused.
+  net.inject("A", "B", message(7, 2.5), 0);
+  net.inject("A", "B", std::vector<std::byte>(6), 0);
+  run_all({b.get()});
+  EXPECT_EQ(c.malformed.load(), 2u);
+  // A good one after all that is used.
+  net.inject("A", "B", message(0, 2.5), 0);
+  run_all({b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 2.5);
+  EXPECT_EQ(c.received.load(), 2u);
+}
+
+TEST(Distribution, MessagesOfAnOldOrASkippedCycleAreRefused) {
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(lreal_system(), "A", ta);
+  auto b = load_device(lreal_system(), "B", tb);
+  ASSERT_TRUE(a && b);
+  b->start_manual();
+  auto message = [](double value) {
+    std::vector<std::byte> m(12);
+    const std::uint32_t link = 0;
+    std::memcpy(m.data(), &link, 4);
+    std::memcpy(m.data() + 4, &value, 8);
+    return m;
+  };
+  net.inject("A", "B", message(1.0), 5);  // cycle 5: B follows
+  run_all({b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.0);
+  net.inject("A", "B", message(2.0), 4);  // an old cycle
+  net.inject("A", "B", message(3.0), 7);  // cycle 6 was skipped
+  run_all({b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.0);
+  EXPECT_EQ(b->links()->counters().stale.load(), 1u);
+  EXPECT_EQ(b->links()->counters().skipped_cycle.load(), 1u);
+  net.inject("A", "B", message(4.0), 6);  // the next cycle
+  run_all({b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 4.0);
+}
+
+}  // namespace
+}  // namespace jb::rt
