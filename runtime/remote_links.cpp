@@ -18,6 +18,7 @@ constexpr std::size_t kSlots = 64;  ///< messages of one link a receiver holds b
 struct RemoteLinks::Channel {
   std::string device;
   Transport::Outbound* out = nullptr;
+  Transport::Inbound* in = nullptr;
   std::size_t capacity = 4;
   std::uint64_t last_sequence = 0;  ///< inbound: the transport thread's only state
   std::vector<Incoming*> links;     ///< inbound, by link number
@@ -295,8 +296,9 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       }
       c->links[id]->receive(cycle, bytes);
     };
-    if (auto r = transport.inbound(device, local_, ch->capacity, on_message, {}); !r)
-      return r.error();
+    auto r = transport.inbound(device, local_, ch->capacity, on_message, {});
+    if (!r) return r.error();
+    c->in = *r;
   }
   return true;
 }
@@ -308,11 +310,13 @@ std::vector<std::string> RemoteLinks::peers() const {
   return {out.begin(), out.end()};
 }
 
-bool RemoteLinks::all_connected(const Transport& transport) const {
-  for (const auto& [d, ch] : out_channels_) {
-    if (!ch->out || !ch->out->connected()) return false;
-  }
-  return transport.connected_inbound() >= static_cast<int>(in_channels_.size());
+std::vector<std::string> RemoteLinks::unconnected() const {
+  std::set<std::string> out;
+  for (const auto& [d, ch] : out_channels_)
+    if (!ch->out || !ch->out->connected()) out.insert(d);
+  for (const auto& [d, ch] : in_channels_)
+    if (!ch->in || !ch->in->connected()) out.insert(d);
+  return {out.begin(), out.end()};
 }
 
 std::vector<std::string> RemoteLinks::describe() const {

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "jointblocks/common/log.hpp"
+#include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
@@ -39,6 +41,10 @@ struct RunArgs {
   bool trace = false;
   std::vector<std::string> type_dirs;
   std::string export_dir;
+  int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
+  std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
+  std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
+  std::string wait = "10s";             ///< how long to wait for the other devices
 };
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
@@ -52,8 +58,38 @@ class TracePrinter : public DispatchObserver {
   }
 };
 
-Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock) {
+/// The DDS participant and transport of a process that runs one device of a system.
+struct Distribution {
+  std::unique_ptr<jb::dds::Participant> participant;
+  std::unique_ptr<jb::dds::DdsTransport> transport;
+};
+
+Result<Distribution> open_distribution(const RunArgs& a) {
+  jb::dds::DdsOptions o;
+  o.domain = a.domain;
+  if (o.domain < 0) {
+    const char* env = std::getenv("JB_DDS_DOMAIN");
+    o.domain = env ? std::atoi(env) : 0;
+  }
+  o.partition = a.partition;
+  if (o.partition.empty()) {
+    const char* env = std::getenv("JB_DDS_PARTITION");
+    o.partition = env ? env : "jb-" + fs::path(a.file).stem().string();
+  }
+  o.interfaces = a.interfaces;
+  auto p = jb::dds::Participant::create(o);
+  if (!p) return p.error();
+  Distribution d;
+  d.participant = std::move(*p);
+  d.transport =
+      std::make_unique<jb::dds::DdsTransport>(*d.participant, fs::path(a.file).stem().string());
+  return d;
+}
+
+Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
+                                     Transport* transport = nullptr) {
   SystemOptions opt;
+  opt.transport = transport;
   opt.application = a.app;
   opt.device = a.device;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
@@ -82,10 +118,40 @@ int run(const RunArgs& a) {
       return 2;
     }
   }
-  auto sys = load(a, false);
+  // One device of a system whose other devices run in other processes: linked through DDS.
+  std::optional<Distribution> dds;
+  if (!a.device.empty()) {
+    auto d = open_distribution(a);
+    if (!d) {
+      std::cerr << "jb run: " << d.error().message << '\n';
+      return 2;
+    }
+    dds = std::move(*d);
+  }
+  auto sys = load(a, false, dds ? dds->transport.get() : nullptr);
   if (!sys) {
     std::cerr << "jb run: " << sys.error().message << '\n';
     return 2;
+  }
+  if (const RemoteLinks* links = (*sys)->links(); links && !links->peers().empty()) {
+    // Wait for every device this one talks to before the first event: a message sent before
+    // its reader is matched would be lost.
+    const auto wait = parse_duration(a.wait);
+    if (!wait) {
+      std::cerr << "jb run: --wait '" << a.wait << "' is not a duration\n";
+      return 2;
+    }
+    const auto until = std::chrono::steady_clock::now() + *wait;
+    while (!links->all_connected() && std::chrono::steady_clock::now() < until && !g_stop.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (const auto missing = links->unconnected(); !missing.empty()) {
+      std::string names;
+      for (const auto& m : missing) names += (names.empty() ? "" : ", ") + m;
+      std::cerr << "jb run: device " << a.device << ": no answer from " << names << " after "
+                << a.wait << " (are they running, on the same --domain and --partition?)\n";
+      return 3;
+    }
+    log::info("device " + a.device + ": every peer is there");
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -106,6 +172,22 @@ int run(const RunArgs& a) {
     events += r->dispatched();
     dropped += r->dropped_at_stop();
   }
+  if (const RemoteLinks* links = (*sys)->links()) {
+    const LinkCounters& c = links->counters();
+    std::fprintf(stderr,
+                 "jb run: device %s: %llu messages sent, %llu received, %llu refused (%llu NaN, "
+                 "%llu stale, %llu skipped a cycle, %llu malformed), %llu lost\n",
+                 a.device.c_str(), static_cast<unsigned long long>(c.sent.load()),
+                 static_cast<unsigned long long>(c.received.load()),
+                 static_cast<unsigned long long>(c.rejected()),
+                 static_cast<unsigned long long>(c.not_a_number.load()),
+                 static_cast<unsigned long long>(c.stale.load()),
+                 static_cast<unsigned long long>(c.skipped_cycle.load()),
+                 static_cast<unsigned long long>(c.malformed.load()),
+                 static_cast<unsigned long long>(c.lost.load()));
+  }
+  // The transport goes before the system: no message may arrive for blocks that are gone.
+  if (dds) dds->transport.reset(), dds->participant.reset();
   std::fprintf(stderr,
                "jb run: stopped after %.3f s: %llu events in %zu resources, %zu queued events "
                "dropped at stop\n",
@@ -368,7 +450,15 @@ void add_run_commands(CLI::App& app, int& exit_code) {
       "run", "load and run an IEC 61499 system (.sys) or a FORTE boot file (.fboot)");
   run_cmd->add_option("file", args->file, "system file (.sys) or FORTE boot file (.fboot)")
       ->required();
-  run_cmd->add_option("--device", args->device, "run only this device");
+  run_cmd->add_option("--device", args->device,
+                      "run only this device; connections to the others go over Fast DDS");
+  run_cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
+  run_cmd->add_option("--partition", args->partition,
+                      "DDS partition (default $JB_DDS_PARTITION or jb-<file name>)");
+  run_cmd->add_option("--interface", args->interfaces,
+                      "network address DDS may use (repeatable; default: loopback only)");
+  run_cmd->add_option("--wait", args->wait, "how long to wait for the other devices")
+      ->capture_default_str();
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");
   run_cmd->add_option("--for", args->duration,

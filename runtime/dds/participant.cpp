@@ -135,7 +135,7 @@ class DdsWriter final : public Writer {
   std::uint64_t sequence_ = 0;
 };
 
-class Listener final : public fdds::DataReaderListener {
+class Listener final : public fdds::DataReaderListener, public Reader {
  public:
   Listener(fdds::TypeSupport& type, MessageHandler on_message, std::function<void()> on_lost)
       : on_message_(std::move(on_message)), on_lost_(std::move(on_lost)) {
@@ -157,7 +157,7 @@ class Listener final : public fdds::DataReaderListener {
                                const fdds::SubscriptionMatchedStatus& status) override {
     matched_.store(status.current_count);
   }
-  int matched() const { return matched_.load(); }
+  int matched() const override { return matched_.load(); }
 
  private:
   MessageHandler on_message_;
@@ -230,8 +230,8 @@ class DdsParticipant final : public Participant {
     return writers_.back().get();
   }
 
-  Result<bool> reader(const std::string& topic, std::size_t capacity, MessageHandler on_message,
-                      std::function<void()> on_lost) override {
+  Result<Reader*> reader(const std::string& topic, std::size_t capacity, MessageHandler on_message,
+                         std::function<void()> on_lost) override {
     std::lock_guard lock(mutex_);
     auto t = make_topic(topic, capacity);
     if (!t) return t.error();
@@ -242,7 +242,7 @@ class DdsParticipant final : public Participant {
     fdds::DataReader* r =
         subscriber_->create_datareader(*t, q, listeners_.back().get(), fdds::StatusMask::all());
     if (!r) return Error{"cannot create a DDS reader for " + topic};
-    return true;
+    return static_cast<Reader*>(listeners_.back().get());
   }
 
   int matched_writers() const override {

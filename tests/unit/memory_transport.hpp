@@ -72,29 +72,36 @@ class MemoryTransport final : public rt::Transport {
     outs_.push_back(std::make_unique<Out>(net_, from, to));
     return outs_.back().get();
   }
-  Result<bool> inbound(const std::string& from, const std::string& to, std::size_t,
-                       Receive on_message, std::function<void()>) override {
-    std::lock_guard lock(net_.mutex);
-    auto& r = net_.routes[{from, to}];
-    r.receive = std::move(on_message);
-    r.receiver = true;
-    inbound_.emplace_back(from, to);
-    return true;
-  }
-  int connected_inbound() const override {
-    std::lock_guard lock(net_.mutex);
-    int n = 0;
-    for (const auto& k : inbound_) {
-      auto it = net_.routes.find(k);
-      n += it != net_.routes.end() && it->second.sender ? 1 : 0;
+  class In final : public Inbound {
+   public:
+    In(MemoryNetwork& net, MemoryNetwork::Key key) : net_(net), key_(std::move(key)) {}
+    bool connected() const override {
+      std::lock_guard lock(net_.mutex);
+      auto it = net_.routes.find(key_);
+      return it != net_.routes.end() && it->second.sender;
     }
-    return n;
+
+   private:
+    MemoryNetwork& net_;
+    MemoryNetwork::Key key_;
+  };
+
+  Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t,
+                           Receive on_message, std::function<void()>) override {
+    {
+      std::lock_guard lock(net_.mutex);
+      auto& r = net_.routes[{from, to}];
+      r.receive = std::move(on_message);
+      r.receiver = true;
+    }
+    ins_.push_back(std::make_unique<In>(net_, MemoryNetwork::Key{from, to}));
+    return ins_.back().get();
   }
 
  private:
   MemoryNetwork& net_;
   std::vector<std::unique_ptr<Out>> outs_;
-  std::vector<MemoryNetwork::Key> inbound_;
+  std::vector<std::unique_ptr<In>> ins_;
 };
 
 }  // namespace jb::test

@@ -57,8 +57,8 @@ TEST(Distribution, TwoDevicesInTwoSystemsComputeWhatOneProcessComputes) {
   auto a = load_device(file, "PC1", ta);
   auto b = load_device(file, "PC2", tb);
   ASSERT_TRUE(a && b);
-  EXPECT_TRUE(a->links()->all_connected(ta));
-  EXPECT_TRUE(b->links()->all_connected(tb));
+  EXPECT_TRUE(a->links()->all_connected());
+  EXPECT_TRUE(b->links()->all_connected());
   a->start_manual();
   b->start_manual();
   run_all({a.get(), b.get()});

@@ -46,6 +46,13 @@ class Writer {
   virtual int matched() const = 0;
 };
 
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  /// Writers of this topic currently matched.
+  virtual int matched() const = 0;
+};
+
 class Participant {
  public:
   virtual ~Participant() = default;
@@ -56,8 +63,8 @@ class Participant {
   virtual Result<Writer*> writer(const std::string& topic, std::size_t capacity) = 0;
   /// Reads `topic`; `on_message` runs on a DDS thread for each message. `on_lost` (may be
   /// empty) runs when the topic's writer is no longer alive (liveliness lost).
-  virtual Result<bool> reader(const std::string& topic, std::size_t capacity,
-                              MessageHandler on_message, std::function<void()> on_lost = {}) = 0;
+  virtual Result<Reader*> reader(const std::string& topic, std::size_t capacity,
+                                 MessageHandler on_message, std::function<void()> on_lost = {}) = 0;
   /// Writers of readers' topics currently matched, over all readers.
   virtual int matched_writers() const = 0;
   const DdsOptions& options() const { return options_; }

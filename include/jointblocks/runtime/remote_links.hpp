@@ -77,8 +77,9 @@ class RemoteLinks {
   /// The devices this one sends to and receives from (for waiting on them before the first
   /// cycle).
   std::vector<std::string> peers() const;
-  /// Whether every outbound and inbound channel has its other end.
-  bool all_connected(const Transport& transport) const;
+  /// The devices one of whose channels has no other end yet (empty: all there).
+  std::vector<std::string> unconnected() const;
+  bool all_connected() const { return unconnected().empty(); }
   const LinkCounters& counters() const { return counters_; }
   /// One line per carried connection group, for `jb check`: "A.B.CNF -> D (2 values, 1 event)".
   std::vector<std::string> describe() const;

@@ -35,12 +35,17 @@ class Transport {
   /// The channel from device `from` (this process) to device `to`.
   virtual Result<Outbound*> outbound(const std::string& from, const std::string& to,
                                      std::size_t capacity) = 0;
+  class Inbound {
+   public:
+    virtual ~Inbound() = default;
+    /// Whether the sending side is there (matched).
+    virtual bool connected() const = 0;
+  };
   /// Receives what device `from` sends device `to` (this process). `on_lost` (may be empty) runs
   /// when the transport sees the sender go away.
-  virtual Result<bool> inbound(const std::string& from, const std::string& to, std::size_t capacity,
-                               Receive on_message, std::function<void()> on_lost) = 0;
-  /// How many of the inbound channels opened so far have their sender there.
-  virtual int connected_inbound() const = 0;
+  virtual Result<Inbound*> inbound(const std::string& from, const std::string& to,
+                                   std::size_t capacity, Receive on_message,
+                                   std::function<void()> on_lost) = 0;
 };
 
 }  // namespace jb::rt

@@ -1,0 +1,34 @@
+// The runtime's Transport on Fast DDS: the channel from device A to device B of system S is the
+// topic "jb/S/A/B", written by A's process, read by B's (one writer, so B receives in the order
+// A sent). Messages keep the participant's QoS (participant.hpp).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jointblocks/dds/participant.hpp"
+#include "jointblocks/runtime/transport.hpp"
+
+namespace jb::dds {
+
+class DdsTransport final : public rt::Transport {
+ public:
+  DdsTransport(Participant& participant, std::string system);
+  ~DdsTransport() override;
+
+  Result<Outbound*> outbound(const std::string& from, const std::string& to,
+                             std::size_t capacity) override;
+  Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t capacity,
+                           Receive on_message, std::function<void()> on_lost) override;
+
+ private:
+  class Out;
+  class In;
+  Participant& participant_;
+  std::string system_;
+  std::vector<std::unique_ptr<Out>> outs_;
+  std::vector<std::unique_ptr<In>> ins_;
+};
+
+}  // namespace jb::dds

@@ -1,0 +1,52 @@
+#include "jointblocks/dds/dds_transport.hpp"
+
+namespace jb::dds {
+
+class DdsTransport::Out final : public Outbound {
+ public:
+  explicit Out(Writer* w) : writer_(w) {}
+  bool send(std::span<const std::byte> message, std::uint64_t cycle) override {
+    return writer_->write(message, cycle);
+  }
+  bool connected() const override { return writer_->matched() > 0; }
+
+ private:
+  Writer* writer_;
+};
+
+class DdsTransport::In final : public Inbound {
+ public:
+  explicit In(Reader* r) : reader_(r) {}
+  bool connected() const override { return reader_->matched() > 0; }
+
+ private:
+  Reader* reader_;
+};
+
+DdsTransport::DdsTransport(Participant& participant, std::string system)
+    : participant_(participant), system_(std::move(system)) {}
+DdsTransport::~DdsTransport() = default;
+
+Result<rt::Transport::Outbound*> DdsTransport::outbound(const std::string& from,
+                                                        const std::string& to,
+                                                        std::size_t capacity) {
+  auto w = participant_.writer(topic_name(system_, from + "/" + to), capacity);
+  if (!w) return w.error();
+  outs_.push_back(std::make_unique<Out>(*w));
+  return outs_.back().get();
+}
+
+Result<rt::Transport::Inbound*> DdsTransport::inbound(const std::string& from,
+                                                      const std::string& to, std::size_t capacity,
+                                                      Receive on_message,
+                                                      std::function<void()> on_lost) {
+  auto r = participant_.reader(
+      topic_name(system_, from + "/" + to), capacity,
+      [fn = std::move(on_message)](const MessageView& m) { fn(m.sequence, m.cycle, m.bytes); },
+      std::move(on_lost));
+  if (!r) return r.error();
+  ins_.push_back(std::make_unique<In>(*r));
+  return ins_.back().get();
+}
+
+}  // namespace jb::dds
