@@ -4,6 +4,7 @@ add_library(jb_runtime
   value.cpp
   wire_format.cpp
   remote_links.cpp
+  comm_bus.cpp
   block.cpp
   basic_block.cpp
   resource.cpp
@@ -20,7 +21,7 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/system_test_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/conversion_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/function_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/comm_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
 )
 target_include_directories(jb_runtime PUBLIC

@@ -128,6 +128,8 @@ std::string check_before_urdfdom(const tinyxml2::XMLDocument& doc, const std::st
     const std::string at =
         where + ":" + std::to_string(joint->GetLineNum()) + ": joint '" + (jn ? jn : "?") + "': ";
     if (!p || !c) return at + "needs <parent link=\"...\"/> and <child link=\"...\"/>";
+    if (parent->NextSiblingElement("parent") || child->NextSiblingElement("child"))
+      return at + "has more than one <parent> or <child>";
     for (const char* l : {p, c}) {
       if (!links.count(l)) return at + "link '" + std::string(l) + "' is not defined";
     }

@@ -233,6 +233,13 @@ TEST(UrdfImport, EveryFailureNamesTheFileAndTheCulprit) {
              joint("k", "revolute", "a", "b")),
        {},
        {"test.urdf:1: joint 'k'", "link 'b' is not defined"}},
+      {"a joint with two parents (found by the fuzzer: urdfdom took the second, a loop)",
+       robot(ok_base + link("a") + link("b") +
+             "<joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><parent "
+             "link=\"a\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" "
+             "upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"),
+       {},
+       {"test.urdf:1: joint 'j'", "has more than one <parent> or <child>"}},
       {"a cycle without a root",
        robot(link("a") + link("b") + joint("j1", "revolute", "a", "b") +
              joint("j2", "revolute", "b", "a")),

@@ -1,13 +1,13 @@
-// PUBLISH_n / SUBSCRIBE_n and CLIENT_m_n / SERVER_m_n (4diac's net library), carried inside this
-// process: blocks with the same ID meet on an in-process bus, whatever device or resource they
-// are in. (Between processes the same blocks will ride the DDS transport.) Each delivery is
-// posted to the receiving block's resource as values: no block reads another's memory.
-#include <map>
+// PUBLISH_n / SUBSCRIBE_n and CLIENT_m_n / SERVER_m_n (4diac's net library). Blocks with the same
+// ID meet on the process's CommBus: in one process the in-process bus, with devices in other
+// processes a bus that carries the same messages over DDS (comm_bus.hpp). Each delivery is posted
+// to the receiving block's resource as bytes, into a mailbox the block closes when it leaves, so
+// no block reads another's memory and nothing reaches a block that has gone.
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::rt {
@@ -47,46 +47,27 @@ class CommBlock : public BasicBlock {
     for (const auto& p : rd_) w.push_back(p.get());
     return w;
   }
-  std::vector<Value> snapshot() const {
+  /// SD_1..SD_n as a bus message.
+  std::vector<std::byte> message() const {
     std::vector<Value> v;
     for (const auto& p : sd_) v.push_back(p->value());
-    return v;
+    return encode_values(v);
   }
-  /// Takes received values into RD_i; false (STATUS says why) if they do not fit.
-  bool take(const std::vector<Value>& values) {
-    if (values.size() != rd_.size()) {
-      STATUS = "received " + std::to_string(values.size()) + " values for " +
-               std::to_string(rd_.size()) + " outputs";
-      return false;
-    }
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      if (rd_[i]->value().empty() || rd_[i]->value().type() != values[i].type()) {
-        STATUS = "RD_" + std::to_string(i + 1) + " is " +
-                 (rd_[i]->value().empty() ? "untyped" : rd_[i]->value().type()->name()) +
-                 ", received " + (values[i].empty() ? "nothing" : values[i].type()->name());
-        return false;
-      }
-      rd_[i]->value() = values[i];
-    }
-    return true;
+  /// Takes a message into RD_i; false (STATUS says why) if it does not fit.
+  bool take(std::span<const std::byte> message) {
+    std::vector<Value*> out;
+    for (auto& p : rd_) out.push_back(&p->value());
+    auto r = decode_values(message, out);
+    if (!r) STATUS = r.error().message;
+    return static_cast<bool>(r);
+  }
+  /// A mailbox on this block's resource; `receive` runs on its thread.
+  std::shared_ptr<Mailbox> mailbox(Mailbox::Receive receive) {
+    return std::make_shared<Mailbox>(*resource(), std::move(receive));
   }
 
   std::vector<std::unique_ptr<AnyIn>> sd_;
   std::vector<std::unique_ptr<AnyOut>> rd_;
-};
-
-class Subscriber;
-class Server;
-
-/// Where the blocks of one process find each other, by ID.
-struct LocalBus {
-  std::mutex mutex;
-  std::multimap<std::string, Subscriber*> subscribers;
-  std::map<std::string, Server*> servers;
-  static LocalBus& get() {
-    static LocalBus b;
-    return b;
-  }
 };
 
 class Subscriber final : public CommBlock {
@@ -103,44 +84,32 @@ class Subscriber final : public CommBlock {
   std::unique_ptr<EventOut> INITO, IND;
   ~Subscriber() override { leave(); }
 
-  /// On this block's resource thread.
-  void receive(const std::vector<Value>& values) {
-    if (!joined_) return;
-    QO = take(values);
-    if (*QO) STATUS = "OK";
-    (*IND)();
-  }
-
  private:
   void on(const EventIn& e) override {
-    if (&e == INIT.get()) {
-      leave();
-      if (*QI) {
-        std::lock_guard lock(LocalBus::get().mutex);
-        LocalBus::get().subscribers.emplace(*ID, this);
-        joined_id_ = *ID;
-        joined_ = true;
-      }
-      QO = *QI;
-      STATUS = *QI ? "OK" : "terminated";
-      (*INITO)();
+    if (&e != INIT.get()) return;  // RSP: nothing to acknowledge
+    leave();
+    if (*QI) {
+      box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
+        QO = take(m);
+        if (*QO) STATUS = "OK";
+        (*IND)();
+      });
+      id_ = *ID;
+      comm_bus().subscribe(id_, box_);
     }
+    QO = *QI;
+    STATUS = *QI ? "OK" : "terminated";
+    (*INITO)();
   }
   void on_stop() override { leave(); }
   void leave() {
-    if (!joined_) return;
-    std::lock_guard lock(LocalBus::get().mutex);
-    auto range = LocalBus::get().subscribers.equal_range(joined_id_);
-    for (auto it = range.first; it != range.second; ++it) {
-      if (it->second == this) {
-        LocalBus::get().subscribers.erase(it);
-        break;
-      }
-    }
-    joined_ = false;
+    if (!box_) return;
+    box_->close();
+    comm_bus().unsubscribe(id_, box_.get());
+    box_.reset();
   }
-  bool joined_ = false;
-  std::string joined_id_;
+  std::shared_ptr<Mailbox> box_;
+  std::string id_;
 };
 
 class Publisher final : public CommBlock {
@@ -170,23 +139,20 @@ class Publisher final : public CommBlock {
       (*CNF)();
       return;
     }
-    const std::vector<Value> values = snapshot();
-    {
-      std::lock_guard lock(LocalBus::get().mutex);
-      auto range = LocalBus::get().subscribers.equal_range(*ID);
-      for (auto it = range.first; it != range.second; ++it) {
-        Subscriber* s = it->second;
-        s->resource()->post([s, values] { s->receive(values); });
-      }
+    const std::vector<std::byte> m = message();
+    if (m.empty()) {
+      QO = false;
+      STATUS = "a value too large to send";
+      (*CNF)();
+      return;
     }
+    comm_bus().publish(*ID, m);
     QO = true;
     STATUS = "OK";
     (*CNF)();
   }
   bool ready_ = false;
 };
-
-class Client;
 
 /// SERVER_m_n (4diac's naming, as CLIENT_m_n): m SD inputs (the response), n RD outputs (what
 /// a client sent); SERVER_n has n of each.
@@ -204,27 +170,45 @@ class Server final : public CommBlock {
   std::unique_ptr<EventOut> INITO, IND;
   ~Server() override { leave(); }
 
-  void request(Client* from, const std::vector<Value>& values) {
-    pending_.push_back(from);
-    QO = take(values);
-    if (*QO) STATUS = "OK";
-    (*IND)();
-  }
-
  private:
-  void on(const EventIn& e) override;
+  void on(const EventIn& e) override {
+    if (&e == INIT.get()) {
+      leave();
+      bool joined = false;
+      if (*QI) {
+        auto box = mailbox([this](std::span<const std::byte> m, std::uint64_t token) {
+          pending_.push_back(token);
+          QO = take(m);
+          if (*QO) STATUS = "OK";
+          (*IND)();
+        });
+        joined = comm_bus().serve(*ID, box);
+        if (joined) {
+          box_ = std::move(box);
+          id_ = *ID;
+        }
+      }
+      QO = *QI && joined;
+      STATUS = !*QI ? "terminated" : joined ? "OK" : "another server has ID " + *ID;
+      (*INITO)();
+      return;
+    }
+    if (pending_.empty() || !*QI || !box_) return;  // a response with nobody waiting
+    const std::uint64_t token = pending_.front();
+    pending_.erase(pending_.begin());
+    comm_bus().respond(id_, token, message());
+  }
   void on_stop() override { leave(); }
   void leave() {
-    if (!joined_) return;
-    std::lock_guard lock(LocalBus::get().mutex);
-    auto it = LocalBus::get().servers.find(joined_id_);
-    if (it != LocalBus::get().servers.end() && it->second == this)
-      LocalBus::get().servers.erase(it);
-    joined_ = false;
+    if (!box_) return;
+    box_->close();
+    comm_bus().unserve(id_, box_.get());
+    box_.reset();
+    pending_.clear();
   }
-  bool joined_ = false;
-  std::string joined_id_;
-  std::vector<Client*> pending_;
+  std::shared_ptr<Mailbox> box_;
+  std::string id_;
+  std::vector<std::uint64_t> pending_;
 };
 
 /// CLIENT_m_n: m SD inputs (the request), n RD outputs (the response); CLIENT_n has n of each.
@@ -240,60 +224,40 @@ class Client final : public CommBlock {
   }
   std::unique_ptr<EventIn> INIT, REQ;
   std::unique_ptr<EventOut> INITO, CNF;
-
-  void response(const std::vector<Value>& values) {
-    QO = take(values);
-    if (*QO) STATUS = "OK";
-    (*CNF)();
-  }
+  ~Client() override { leave(); }
 
  private:
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
+      leave();
       ready_ = *QI;
+      if (ready_) {
+        box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
+          QO = take(m);
+          if (*QO) STATUS = "OK";
+          (*CNF)();
+        });
+      }
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
       return;
     }
-    Server* server = nullptr;
-    if (ready_ && *QI) {
-      std::lock_guard lock(LocalBus::get().mutex);
-      auto it = LocalBus::get().servers.find(*ID);
-      if (it != LocalBus::get().servers.end()) server = it->second;
-    }
-    if (!server) {
+    if (!ready_ || !*QI || !comm_bus().request(*ID, message(), box_)) {
       QO = false;
       STATUS = ready_ ? "no server for ID " + *ID : "not initialised";
       (*CNF)();
-      return;
     }
-    const std::vector<Value> values = snapshot();
-    server->resource()->post([server, self = this, values] { server->request(self, values); });
+  }
+  void on_stop() override { leave(); }
+  void leave() {
+    if (box_) box_->close();
+    box_.reset();
+    ready_ = false;
   }
   bool ready_ = false;
+  std::shared_ptr<Mailbox> box_;
 };
-
-void Server::on(const EventIn& e) {
-  if (&e == INIT.get()) {
-    leave();
-    if (*QI) {
-      std::lock_guard lock(LocalBus::get().mutex);
-      auto [it, fresh] = LocalBus::get().servers.emplace(*ID, this);
-      joined_ = fresh;
-      if (fresh) joined_id_ = *ID;
-    }
-    QO = *QI && joined_;
-    STATUS = !*QI ? "terminated" : joined_ ? "OK" : "another server has ID " + *ID;
-    (*INITO)();
-    return;
-  }
-  if (pending_.empty() || !*QI) return;  // a response with nobody waiting
-  Client* c = pending_.front();
-  pending_.erase(pending_.begin());
-  const std::vector<Value> values = snapshot();
-  c->resource()->post([c, values] { c->response(values); });
-}
 
 template <class T>
 std::unique_ptr<Block> make(T* b) {

@@ -1,0 +1,243 @@
+#include "deploy_command.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <optional>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "jointblocks/runtime/xml_loader.hpp"
+
+extern char** environ;
+
+namespace jb::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DeployArgs {
+  std::string file;
+  std::string app;
+  std::string duration;
+  int domain = -1;
+  std::string partition;
+  std::string wait = "10s";
+  std::vector<std::string> extra;  ///< passed on to every `jb run`
+};
+
+std::atomic<int> g_signal{0};
+void on_signal(int s) {
+  g_signal.store(s);
+}
+
+/// One supervised `jb run --device` process.
+struct Child {
+  std::string device;
+  pid_t pid = -1;
+  int out = -1;  ///< its stdout and stderr, one pipe
+  std::string partial;  ///< an unfinished line
+  bool running = true;
+  int status = 0;
+  std::string state = "starting";
+};
+
+/// The devices of `file` that would run (those holding blocks of the selected applications).
+Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
+  rt::TypeLibrary types;
+  auto sys = rt::load_system_file(a.file, types);
+  if (!sys) return sys.error();
+  auto net = rt::system_network(*sys, a.app, "");
+  if (!net) return net.error();
+  std::set<std::string> used;
+  for (const auto& b : net->blocks) used.insert(b.resource.substr(0, b.resource.find('.')));
+  std::vector<std::string> out;
+  for (const auto& d : sys->devices)
+    if (used.count(d.name)) out.push_back(d.name);  // file order
+  if (out.empty()) return Error{a.file + ": no device has anything to run"};
+  return out;
+}
+
+Result<Child> spawn(const std::string& device, const std::vector<std::string>& argv) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return Error{std::string("pipe: ") + std::strerror(errno)};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  std::vector<char*> args;
+  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  if (r != 0) {
+    close(fds[0]);
+    return Error{"cannot start " + argv[0] + ": " + std::strerror(r)};
+  }
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  Child c;
+  c.device = device;
+  c.pid = pid;
+  c.out = fds[0];
+  return c;
+}
+
+/// Prints what a child wrote, line by line, prefixed with its device.
+void drain(Child& c) {
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(c.out, buf, sizeof buf);
+    if (n <= 0) break;
+    c.partial.append(buf, static_cast<std::size_t>(n));
+  }
+  for (auto nl = c.partial.find('\n'); nl != std::string::npos; nl = c.partial.find('\n')) {
+    const std::string line = c.partial.substr(0, nl);
+    c.partial.erase(0, nl + 1);
+    std::printf("[%s] %s\n", c.device.c_str(), line.c_str());
+    if (line.find("every peer is there") != std::string::npos) c.state = "running";
+  }
+  std::fflush(stdout);
+}
+
+std::string how_it_ended(int status) {
+  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by ") + strsignal(WTERMSIG(status));
+  return "ended";
+}
+
+int deploy(const DeployArgs& a) {
+  auto devices = devices_of(a);
+  if (!devices) {
+    std::cerr << "jb deploy: " << devices.error().message << '\n';
+    return 2;
+  }
+  // A partition of its own: two deployments on one host never see each other.
+  const std::string partition =
+      !a.partition.empty()
+          ? a.partition
+          : "jb-" + fs::path(a.file).stem().string() + "-" + std::to_string(getpid()) + "-" +
+                std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+  std::error_code ec;
+  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) {
+    std::cerr << "jb deploy: cannot find the jb executable: " << ec.message() << '\n';
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+  std::vector<Child> children;
+  for (const std::string& d : *devices) {
+    std::vector<std::string> argv = {self, "--log-level", "info", "run", a.file,
+                                     "--device", d, "--partition", partition, "--wait", a.wait};
+    if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
+    if (!a.duration.empty()) argv.insert(argv.end(), {"--for", a.duration});
+    if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
+    argv.insert(argv.end(), a.extra.begin(), a.extra.end());
+    auto c = spawn(d, argv);
+    if (!c) {
+      std::cerr << "jb deploy: " << c.error().message << '\n';
+      for (auto& other : children) kill(other.pid, SIGTERM);
+      return 2;
+    }
+    children.push_back(std::move(*c));
+  }
+  std::printf("jb deploy: %zu devices (", children.size());
+  for (std::size_t i = 0; i < children.size(); ++i)
+    std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(), children[i].pid);
+  std::printf("), partition %s\n", partition.c_str());
+  std::fflush(stdout);
+
+  // Supervise: print, reap; once one has ended, the others get a moment to end on their own
+  // (each runs to its own STEST_END or --for), then they are stopped.
+  std::string failed;  // the first device that failed (not a test's own failure: exit 1)
+  bool tests_failed = false;
+  std::optional<std::chrono::steady_clock::time_point> stop_at;
+  bool stopping = false;
+  for (;;) {
+    std::vector<pollfd> fds;
+    for (auto& c : children)
+      if (c.out >= 0) fds.push_back({c.out, POLLIN, 0});
+    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
+    for (auto& c : children) {
+      if (c.out >= 0) drain(c);
+      if (!c.running) continue;
+      int status = 0;
+      if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+        c.running = false;
+        c.status = status;
+        drain(c);
+        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        const bool test_failure = WIFEXITED(status) && WEXITSTATUS(status) == 1;
+        tests_failed = tests_failed || test_failure;
+        if (!ok && !test_failure && failed.empty() && !stopping) {
+          failed = c.device;
+          std::printf("jb deploy: device %s failed (%s); stopping the others\n",
+                      c.device.c_str(), how_it_ended(status).c_str());
+        }
+        if (!stop_at) stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+        if (!failed.empty()) stop_at = std::chrono::steady_clock::now();
+      }
+    }
+    const bool all_done =
+        std::none_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
+    if (all_done) break;
+    if (!stopping && (g_signal.load() != 0 || (stop_at && std::chrono::steady_clock::now() >= *stop_at))) {
+      stopping = true;
+      for (auto& c : children)
+        if (c.running) kill(c.pid, SIGTERM);
+      stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    } else if (stopping && std::chrono::steady_clock::now() >= *stop_at) {
+      for (auto& c : children)
+        if (c.running) kill(c.pid, SIGKILL);
+    }
+  }
+  for (auto& c : children) {
+    drain(c);
+    if (!c.partial.empty()) std::printf("[%s] %s\n", c.device.c_str(), c.partial.c_str());
+    close(c.out);
+  }
+  std::printf("jb deploy:");
+  for (const auto& c : children)
+    std::printf(" %s %s;", c.device.c_str(), how_it_ended(c.status).c_str());
+  std::printf("\n");
+  if (!failed.empty()) {
+    std::printf("jb deploy: failed: device %s\n", failed.c_str());
+    return 4;
+  }
+  if (g_signal.load() != 0) return 0;
+  return tests_failed ? 1 : 0;
+}
+
+}  // namespace
+
+void add_deploy_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<DeployArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "deploy", "run every device of a system as its own process, linked by Fast DDS, and watch them");
+  cmd->add_option("file", args->file, "system file (.sys)")->required();
+  cmd->add_option("--app", args->app, "run only this application (on the devices it is mapped to)");
+  cmd->add_option("--for", args->duration, "stop after this long (e.g. 2s)");
+  cmd->add_option("--domain", args->domain, "DDS domain id");
+  cmd->add_option("--partition", args->partition, "DDS partition (default: one of its own)");
+  cmd->add_option("--wait", args->wait, "how long each device waits for the others")
+      ->capture_default_str();
+  cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
+}
+
+}  // namespace jb::cli

@@ -1,0 +1,112 @@
+// Where PUBLISH_n / SUBSCRIBE_n and CLIENT_m_n / SERVER_m_n find each other, by ID. A process
+// has one bus: the in-process one by default; a process that runs one device of a distributed
+// system installs one that also carries the same messages to the other processes (jb_dds).
+//
+// What travels is bytes: a value list in the wire format, each value preceded by its type's name
+// (checked by the receiving block against its own ports), so a message means the same in every
+// process. A receiving block owns a Mailbox: the bus delivers into it from any thread, and the
+// block's own thread runs what arrived, unless the block has closed the mailbox (left the bus,
+// re-initialised, stopped) in between: a delivery never reaches a block that has gone.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/value.hpp"
+
+namespace jb::rt {
+
+class Resource;
+
+class Mailbox : public std::enable_shared_from_this<Mailbox> {
+ public:
+  /// `receive` runs on `owner`'s thread with the message and the token a reply goes to (a
+  /// server's requests; zero otherwise).
+  using Receive = std::function<void(std::span<const std::byte> message, std::uint64_t token)>;
+  Mailbox(Resource& owner, Receive receive);
+  /// Any thread: the message is copied and posted to the owner.
+  void deliver(std::span<const std::byte> message, std::uint64_t token = 0);
+  /// The owner's thread: nothing delivered after this runs.
+  void close() { open_.store(false, std::memory_order_release); }
+
+ private:
+  friend struct MailboxDelivery;
+  Resource& owner_;
+  Receive receive_;
+  std::atomic<bool> open_{true};
+};
+
+class CommBus {
+ public:
+  virtual ~CommBus() = default;
+  virtual void subscribe(const std::string& id, std::shared_ptr<Mailbox> box) = 0;
+  virtual void unsubscribe(const std::string& id, const Mailbox* box) = 0;
+  virtual void publish(const std::string& id, std::span<const std::byte> message) = 0;
+  /// False if another server has that ID.
+  virtual bool serve(const std::string& id, std::shared_ptr<Mailbox> requests) = 0;
+  virtual void unserve(const std::string& id, const Mailbox* requests) = 0;
+  /// Sends a request to the server of `id`, whose response comes back to `replies`; false if no
+  /// server is known (in this process, or, for a distributed bus, at all).
+  virtual bool request(const std::string& id, std::span<const std::byte> message,
+                       std::shared_ptr<Mailbox> replies) = 0;
+  /// The server's answer to the request that came with `token`.
+  virtual void respond(const std::string& id, std::uint64_t token,
+                       std::span<const std::byte> message) = 0;
+};
+
+/// Blocks of one process meet here; a bus that reaches other processes builds on it.
+class LocalCommBus : public CommBus {
+ public:
+  void subscribe(const std::string& id, std::shared_ptr<Mailbox> box) override;
+  void unsubscribe(const std::string& id, const Mailbox* box) override;
+  void publish(const std::string& id, std::span<const std::byte> message) override;
+  bool serve(const std::string& id, std::shared_ptr<Mailbox> requests) override;
+  void unserve(const std::string& id, const Mailbox* requests) override;
+  bool request(const std::string& id, std::span<const std::byte> message,
+               std::shared_ptr<Mailbox> replies) override;
+  void respond(const std::string& id, std::uint64_t token,
+               std::span<const std::byte> message) override;
+
+ protected:
+  /// Whether a server of `id` is in this process.
+  bool serves(const std::string& id);
+  /// Remembers where the answer to a request goes; the token to give the server.
+  std::uint64_t await_reply(std::shared_ptr<Mailbox> replies);
+  /// Hands a request to this process's server of `id` with `token`; false if there is none.
+  bool deliver_request(const std::string& id, std::span<const std::byte> message,
+                       std::uint64_t token);
+  /// Delivers to every subscriber of `id` in this process.
+  void deliver_published(const std::string& id, std::span<const std::byte> message);
+
+ private:
+  std::mutex mutex_;
+  std::multimap<std::string, std::shared_ptr<Mailbox>> subscribers_;
+  std::map<std::string, std::shared_ptr<Mailbox>> servers_;
+  std::map<std::uint64_t, std::shared_ptr<Mailbox>> pending_;
+  std::uint64_t next_token_ = 0;
+};
+
+/// The process's bus (the in-process one unless another was installed).
+CommBus& comm_bus();
+/// Installs a bus for the process (null: back to the in-process one). Not thread-safe against
+/// blocks that are running: call before a system starts and after it stopped.
+void set_comm_bus(CommBus* bus);
+/// The in-process bus (what a distributed bus delivers into, too).
+CommBus& local_comm_bus();
+
+/// A value list as a bus message: per value, its type name's length (one byte), the name, the
+/// wire encoding. Empty on failure (a string too long to send).
+std::vector<std::byte> encode_values(std::span<const Value> values);
+/// Reads a message into `out` (already typed: a block's RD ports); an error says what does not
+/// fit ("RD_2 is INT, received DINT").
+Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*> out);
+
+}  // namespace jb::rt

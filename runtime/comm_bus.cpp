@@ -1,0 +1,160 @@
+#include "jointblocks/runtime/comm_bus.hpp"
+
+#include <cstring>
+#include <map>
+#include <mutex>
+
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/wire_format.hpp"
+
+namespace jb::rt {
+
+Mailbox::Mailbox(Resource& owner, Receive receive) : owner_(owner), receive_(std::move(receive)) {}
+
+void Mailbox::deliver(std::span<const std::byte> message, std::uint64_t token) {
+  // The closure keeps the mailbox alive; the owner's thread checks it is still open.
+  owner_.post([self = shared_from_this(), copy = std::vector<std::byte>(message.begin(), message.end()),
+               token] {
+    if (self->open_.load(std::memory_order_acquire)) self->receive_(copy, token);
+  });
+}
+
+void LocalCommBus::subscribe(const std::string& id, std::shared_ptr<Mailbox> box) {
+  std::lock_guard lock(mutex_);
+  subscribers_.emplace(id, std::move(box));
+}
+
+void LocalCommBus::unsubscribe(const std::string& id, const Mailbox* box) {
+  std::lock_guard lock(mutex_);
+  auto range = subscribers_.equal_range(id);
+  for (auto it = range.first; it != range.second; ++it) {
+    if (it->second.get() == box) {
+      subscribers_.erase(it);
+      return;
+    }
+  }
+}
+
+void LocalCommBus::publish(const std::string& id, std::span<const std::byte> message) {
+  deliver_published(id, message);
+}
+
+void LocalCommBus::deliver_published(const std::string& id, std::span<const std::byte> message) {
+  std::lock_guard lock(mutex_);
+  auto range = subscribers_.equal_range(id);
+  for (auto it = range.first; it != range.second; ++it) it->second->deliver(message);
+}
+
+bool LocalCommBus::serve(const std::string& id, std::shared_ptr<Mailbox> requests) {
+  std::lock_guard lock(mutex_);
+  return servers_.emplace(id, std::move(requests)).second;
+}
+
+void LocalCommBus::unserve(const std::string& id, const Mailbox* requests) {
+  std::lock_guard lock(mutex_);
+  auto it = servers_.find(id);
+  if (it != servers_.end() && it->second.get() == requests) servers_.erase(it);
+}
+
+bool LocalCommBus::serves(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  return servers_.count(id) > 0;
+}
+
+std::uint64_t LocalCommBus::await_reply(std::shared_ptr<Mailbox> replies) {
+  std::lock_guard lock(mutex_);
+  const std::uint64_t token = ++next_token_;
+  pending_[token] = std::move(replies);
+  return token;
+}
+
+bool LocalCommBus::deliver_request(const std::string& id, std::span<const std::byte> message,
+                                   std::uint64_t token) {
+  std::lock_guard lock(mutex_);
+  auto it = servers_.find(id);
+  if (it == servers_.end()) return false;
+  it->second->deliver(message, token);
+  return true;
+}
+
+bool LocalCommBus::request(const std::string& id, std::span<const std::byte> message,
+                           std::shared_ptr<Mailbox> replies) {
+  if (!serves(id)) return false;
+  return deliver_request(id, message, await_reply(std::move(replies)));
+}
+
+void LocalCommBus::respond(const std::string&, std::uint64_t token,
+                           std::span<const std::byte> message) {
+  std::shared_ptr<Mailbox> to;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = pending_.find(token);
+    if (it == pending_.end()) return;
+    to = std::move(it->second);
+    pending_.erase(it);
+  }
+  to->deliver(message);
+}
+
+namespace {
+
+std::atomic<CommBus*> g_bus{nullptr};
+
+}  // namespace
+
+CommBus& local_comm_bus() {
+  static LocalCommBus* bus = new LocalCommBus();
+  return *bus;
+}
+
+CommBus& comm_bus() {
+  CommBus* b = g_bus.load(std::memory_order_acquire);
+  return b ? *b : local_comm_bus();
+}
+
+void set_comm_bus(CommBus* bus) {
+  g_bus.store(bus, std::memory_order_release);
+}
+
+std::vector<std::byte> encode_values(std::span<const Value> values) {
+  std::vector<std::byte> out;
+  for (const Value& v : values) {
+    const std::string& name = v.type()->name();
+    if (name.size() > 255) return {};
+    out.push_back(static_cast<std::byte>(name.size()));
+    for (char c : name) out.push_back(static_cast<std::byte>(c));
+    const std::size_t at = out.size();
+    out.resize(at + wire_capacity(*v.type()));
+    const std::size_t n = encode_value(*v.type(), v.data(), std::span<std::byte>(out).subspan(at));
+    if (n == 0) return {};
+    out.resize(at + n);
+  }
+  if (out.empty()) out.push_back(std::byte{0xff});  // no values: a message all the same
+  return out;
+}
+
+Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*> out) {
+  if (out.empty()) return true;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const std::string port = "RD_" + std::to_string(i + 1);
+    if (at >= message.size())
+      return Error{"received " + std::to_string(i) + " values for " + std::to_string(out.size()) +
+                   " outputs"};
+    const auto len = std::to_integer<std::size_t>(message[at]);
+    if (at + 1 + len > message.size()) return Error{"a message that ends early"};
+    const std::string name(reinterpret_cast<const char*>(message.data() + at + 1), len);
+    at += 1 + len;
+    Value& v = *out[i];
+    if (v.empty()) return Error{port + " is untyped, received " + name};
+    if (v.type()->name() != name) return Error{port + " is " + v.type()->name() + ", received " + name};
+    const Decoded d = decode_value(*v.type(), message.subspan(at), v.data());
+    if (d.error != DecodeError::None) return Error{port + ": a value it cannot read"};
+    at += d.used;
+  }
+  if (at != message.size())
+    return Error{"received more values than the " + std::to_string(out.size()) + " outputs"};
+  return true;
+}
+
+}  // namespace jb::rt
