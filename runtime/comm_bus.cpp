@@ -13,8 +13,8 @@ Mailbox::Mailbox(Resource& owner, Receive receive) : owner_(owner), receive_(std
 
 void Mailbox::deliver(std::span<const std::byte> message, std::uint64_t token) {
   // The closure keeps the mailbox alive; the owner's thread checks it is still open.
-  owner_.post([self = shared_from_this(), copy = std::vector<std::byte>(message.begin(), message.end()),
-               token] {
+  owner_.post([self = shared_from_this(),
+               copy = std::vector<std::byte>(message.begin(), message.end()), token] {
     if (self->open_.load(std::memory_order_acquire)) self->receive_(copy, token);
   });
 }
@@ -147,7 +147,8 @@ Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*>
     at += 1 + len;
     Value& v = *out[i];
     if (v.empty()) return Error{port + " is untyped, received " + name};
-    if (v.type()->name() != name) return Error{port + " is " + v.type()->name() + ", received " + name};
+    if (v.type()->name() != name)
+      return Error{port + " is " + v.type()->name() + ", received " + name};
     const Decoded d = decode_value(*v.type(), message.subspan(at), v.data());
     if (d.error != DecodeError::None) return Error{port + ": a value it cannot read"};
     at += d.used;

@@ -9,13 +9,13 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
-#include <optional>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,7 +48,7 @@ void on_signal(int s) {
 struct Child {
   std::string device;
   pid_t pid = -1;
-  int out = -1;  ///< its stdout and stderr, one pipe
+  int out = -1;         ///< its stdout and stderr, one pipe
   std::string partial;  ///< an unfinished line
   bool running = true;
   int status = 0;
@@ -143,8 +143,8 @@ int deploy(const DeployArgs& a) {
   std::signal(SIGPIPE, SIG_IGN);
   std::vector<Child> children;
   for (const std::string& d : *devices) {
-    std::vector<std::string> argv = {self, "--log-level", "info", "run", a.file,
-                                     "--device", d, "--partition", partition, "--wait", a.wait};
+    std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
+                                     d,    "--partition", partition, "--wait", a.wait};
     if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
     if (!a.duration.empty()) argv.insert(argv.end(), {"--for", a.duration});
     if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
@@ -187,8 +187,8 @@ int deploy(const DeployArgs& a) {
         tests_failed = tests_failed || test_failure;
         if (!ok && !test_failure && failed.empty() && !stopping) {
           failed = c.device;
-          std::printf("jb deploy: device %s failed (%s); stopping the others\n",
-                      c.device.c_str(), how_it_ended(status).c_str());
+          std::printf("jb deploy: device %s failed (%s); stopping the others\n", c.device.c_str(),
+                      how_it_ended(status).c_str());
         }
         if (!stop_at) stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(3);
         if (!failed.empty()) stop_at = std::chrono::steady_clock::now();
@@ -197,7 +197,8 @@ int deploy(const DeployArgs& a) {
     const bool all_done =
         std::none_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
     if (all_done) break;
-    if (!stopping && (g_signal.load() != 0 || (stop_at && std::chrono::steady_clock::now() >= *stop_at))) {
+    if (!stopping &&
+        (g_signal.load() != 0 || (stop_at && std::chrono::steady_clock::now() >= *stop_at))) {
       stopping = true;
       for (auto& c : children)
         if (c.running) kill(c.pid, SIGTERM);
@@ -229,7 +230,8 @@ int deploy(const DeployArgs& a) {
 void add_deploy_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<DeployArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "deploy", "run every device of a system as its own process, linked by Fast DDS, and watch them");
+      "deploy",
+      "run every device of a system as its own process, linked by Fast DDS, and watch them");
   cmd->add_option("file", args->file, "system file (.sys)")->required();
   cmd->add_option("--app", args->app, "run only this application (on the devices it is mapped to)");
   cmd->add_option("--for", args->duration, "stop after this long (e.g. 2s)");

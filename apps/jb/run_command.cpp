@@ -17,7 +17,9 @@
 #include <thread>
 
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
+#include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
@@ -62,6 +64,18 @@ class TracePrinter : public DispatchObserver {
 struct Distribution {
   std::unique_ptr<jb::dds::Participant> participant;
   std::unique_ptr<jb::dds::DdsTransport> transport;
+  std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
+  /// In this order: no more messages in (the participant's threads stop), then the bus goes.
+  void close() {
+    if (bus) set_comm_bus(nullptr);
+    transport.reset();
+    participant.reset();
+    bus.reset();
+  }
+  Distribution() = default;
+  Distribution(Distribution&&) = default;
+  Distribution& operator=(Distribution&&) = default;
+  ~Distribution() { close(); }
 };
 
 Result<Distribution> open_distribution(const RunArgs& a) {
@@ -81,8 +95,10 @@ Result<Distribution> open_distribution(const RunArgs& a) {
   if (!p) return p.error();
   Distribution d;
   d.participant = std::move(*p);
-  d.transport =
-      std::make_unique<jb::dds::DdsTransport>(*d.participant, fs::path(a.file).stem().string());
+  const std::string system = fs::path(a.file).stem().string();
+  d.transport = std::make_unique<jb::dds::DdsTransport>(*d.participant, system);
+  d.bus = std::make_unique<jb::dds::DdsCommBus>(*d.participant, system);
+  set_comm_bus(d.bus.get());
   return d;
 }
 
@@ -187,7 +203,7 @@ int run(const RunArgs& a) {
                  static_cast<unsigned long long>(c.lost.load()));
   }
   // The transport goes before the system: no message may arrive for blocks that are gone.
-  if (dds) dds->transport.reset(), dds->participant.reset();
+  if (dds) dds->close();
   std::fprintf(stderr,
                "jb run: stopped after %.3f s: %llu events in %zu resources, %zu queued events "
                "dropped at stop\n",

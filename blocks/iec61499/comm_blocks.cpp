@@ -128,6 +128,7 @@ class Publisher final : public CommBlock {
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
       ready_ = *QI;
+      if (ready_) comm_bus().advertise(*ID);
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
@@ -232,6 +233,7 @@ class Client final : public CommBlock {
       leave();
       ready_ = *QI;
       if (ready_) {
+        comm_bus().advertise_requests(*ID);
         box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
           QO = take(m);
           if (*QO) STATUS = "OK";

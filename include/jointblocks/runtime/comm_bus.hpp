@@ -60,6 +60,10 @@ class CommBus {
   /// The server's answer to the request that came with `token`.
   virtual void respond(const std::string& id, std::uint64_t token,
                        std::span<const std::byte> message) = 0;
+  /// A PUBLISH (or a CLIENT) of `id` is here and will send: a bus that reaches other processes
+  /// prepares its way there now, at INIT, so that the first message is not lost to discovery.
+  virtual void advertise(const std::string& /*id*/) {}
+  virtual void advertise_requests(const std::string& /*id*/) {}
 };
 
 /// Blocks of one process meet here; a bus that reaches other processes builds on it.
