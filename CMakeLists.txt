@@ -70,7 +70,8 @@ set_target_properties(jb_runtime PROPERTIES EXPORT_NAME runtime)
 set_target_properties(jb_joint_blocks PROPERTIES EXPORT_NAME joint_blocks)
 set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
-install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_joint_blocks jb_scenario jb_bullet
+set_target_properties(jb_dds PROPERTIES EXPORT_NAME dds)
+install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_joint_blocks jb_scenario jb_bullet jb_dds
   EXPORT jointblocksTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

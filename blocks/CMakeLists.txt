@@ -2,6 +2,7 @@
 add_library(jb_joint_blocks
   joint/joint_blocks.cpp
   joint/joint_drive.cpp
+  joint/remote_drive.cpp
   joint/initialize.cpp
   joint/joint_transform_block.cpp
   joint/kinematics_blocks.cpp

@@ -112,7 +112,7 @@ struct RemoteLinks::Incoming {
     bool use = true;
     if (slot.cycle != 0 && r.cycle() != 0) {
       if (slot.cycle < r.cycle()) {
-        if (k == 0) counters->stale.fetch_add(1, std::memory_order_relaxed);
+        if (k == 0) counters->old_cycle.fetch_add(1, std::memory_order_relaxed);
         use = false;
       } else if (slot.cycle > r.cycle() + 1) {
         if (k == 0) counters->skipped_cycle.fetch_add(1, std::memory_order_relaxed);

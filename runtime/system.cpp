@@ -1,5 +1,6 @@
 #include "jointblocks/runtime/system.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "jointblocks/runtime/remote_links.hpp"
@@ -20,7 +21,10 @@ Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
 
 Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path& file,
                                                      const SystemOptions& options) {
-  TypeLibrary types;
+  // The types (from .dtp files, arrays from ArraySize) live as long as the system: ports and
+  // connections point to them.
+  auto library = std::make_unique<TypeLibrary>();
+  TypeLibrary& types = *library;
   types.registry = options.registry;
   auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);
   if (!sys) return sys.error();
@@ -52,6 +56,7 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   if (auto r = loader.resolve(*net, types); !r) return r.error();
 
   auto out = std::unique_ptr<System>(new System());
+  types.owned.insert(types.owned.end(), sys->arrays.begin(), sys->arrays.end());
   Placement placement;
   std::set<std::string> used;
   for (const auto& b : net->blocks) used.insert(b.resource);
@@ -80,6 +85,7 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   auto built = build_network(*net, types, placement);
   if (!built) return built.error();
   out->network_ = std::move(built).value();
+  out->types_ = std::move(library);
   if (out->links_) {
     if (auto r = out->links_->open(*options.transport); !r) return r.error();
   }
@@ -141,6 +147,10 @@ Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
   } catch (const std::exception& e) {
     return Error{file.string() + ": cannot check (" + e.what() + ")"};
   }
+}
+
+bool System::runs_here(const Block* b) const {
+  return std::find(resources_.begin(), resources_.end(), b->resource()) != resources_.end();
 }
 
 System::~System() {

@@ -312,6 +312,14 @@ class Parser {
 
   std::map<std::string, std::shared_ptr<DataType>> arrays_;
 
+  /// What the file made, into the TypeFile that keeps it.
+  Result<TypeFile> keep_arrays(Result<TypeFile> tf) {
+    if (tf) {
+      for (auto& [key, t] : arrays_) tf->arrays.push_back(t);
+    }
+    return tf;
+  }
+
  private:
   std::string file_;
   DataTypeLookup lookup_;
@@ -356,7 +364,7 @@ Result<TypeFile> load_type_file(const fs::path& path, const TypeLibrary& types) 
   auto root = open(doc, path);
   if (!root) return root.error();
   Parser p(path.string(), library_lookup(types));
-  return p.type_file(*root);
+  return p.keep_arrays(p.type_file(*root));
 }
 
 // ---- TypeLoader ---------------------------------------------------------------------------------
@@ -417,7 +425,9 @@ Result<TypeFile> TypeLoader::load_file(const fs::path& file, TypeLibrary& types)
              }
              return types.find_data_type(n);
            });
-  return p.type_file(*root);
+  auto tf = p.keep_arrays(p.type_file(*root));
+  if (tf) types.owned.insert(types.owned.end(), tf->arrays.begin(), tf->arrays.end());
+  return tf;
 }
 
 Result<bool> TypeLoader::resolve_adapter(const std::string& name, const SourceLocation& where,
@@ -526,7 +536,7 @@ Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
   auto root = open_text(doc, xml, name);
   if (!root) return root.error();
   Parser p(name, library_lookup(types));
-  return p.type_file(*root);
+  return p.keep_arrays(p.type_file(*root));
 }
 
 Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& path,
@@ -593,6 +603,7 @@ Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& pat
     }
     // VersionInfo, Segment, Link, Attribute: not needed to run.
   }
+  for (auto& [key, t] : p.arrays_) sys.arrays.push_back(t);
   return sys;
 }
 

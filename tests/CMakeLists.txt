@@ -49,6 +49,7 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(test_cli PRIVATE jb_runtime nlohmann_json::nlohmann_json)
 add_dependencies(test_cli jb)
 jb_test(test_processes unit/test_processes.cpp)
+target_link_libraries(test_processes PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_processes jb)
 target_compile_definitions(test_processes PRIVATE JB_BINARY="$<TARGET_FILE:jb>"
   JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -44,6 +44,7 @@ struct DemoArgs {
   std::string out = "out/scara";
   bool plots = true;
   bool compare = true;
+  bool distributed = false;
 };
 
 std::string upper(std::string s) {
@@ -106,6 +107,13 @@ Result<TrackingTask> make_task(const DemoArgs& a) {
   c.mode = upper(a.mode);
   c.law = upper(a.law);
   t.settle = a.settle;
+  if (a.distributed) {
+    std::error_code ec;
+    t.distribution.enabled = true;
+    t.distribution.jb = fs::read_symlink("/proc/self/exe", ec).string();
+    if (ec) return Error{"cannot find the jb executable: " + ec.message()};
+    t.distribution.logs = fs::path(a.out) / "devices";
+  }
   return t;
 }
 
@@ -123,6 +131,8 @@ struct Stats {
 };
 
 Stats statistics(const TrackingRecord& r) {
+  // A distributed run does not see the joints' damping here: no "undamped" figure then.
+  const bool damping_known = !r.distributed;
   Stats s;
   const auto n = static_cast<std::size_t>(r.n);
   s.max_rate.assign(n, 0.0);
@@ -133,7 +143,7 @@ Stats statistics(const TrackingRecord& r) {
   for (std::size_t k = 0; k < N; ++k) {
     s.max_dev = std::max(s.max_dev, r.deviation[k]);
     // NaN until a cycle without damping is seen (a redundant arm may have none).
-    if (!r.damped[k] && !(s.max_dev_undamped >= r.deviation[k]))
+    if (damping_known && !r.damped[k] && !(s.max_dev_undamped >= r.deviation[k]))
       s.max_dev_undamped = r.deviation[k];
     sum2 += r.deviation[k] * r.deviation[k];
     s.saturated_cycles += r.saturated[k];
@@ -297,6 +307,20 @@ int run_demo(const DemoArgs& a) {
   j["sim_time_s"] = r.t.empty() ? 0.0 : r.t.back() + static_cast<double>(c.dt_ns) / 1e9;
   j["control_period_s"] = static_cast<double>(c.dt_ns) / 1e9;
   j["q0"] = numbers_json(r.q0);
+  if (r.distributed) {
+    const auto& d = *r.distributed;
+    j["distributed"] = {{"processes", d.processes},
+                        {"devices", d.devices},
+                        {"cycle_us",
+                         {{"median", number(percentile(r.cycle_times, 0.5) * 1e6)},
+                          {"p99", number(percentile(r.cycle_times, 0.99) * 1e6)},
+                          {"max", number(percentile(r.cycle_times, 1.0) * 1e6)}}},
+                        {"messages_per_cycle", number(d.messages_per_cycle)},
+                        {"missed_cycles", d.missed_cycles},
+                        {"rejected_messages", d.rejected_messages},
+                        {"late_events", d.late_events},
+                        {"not_recorded", "qd_des, damping (they live in the joint processes)"}};
+  }
   j["safety"] = {{"torque_saturations", r.events.torque_saturations},
                  {"nonfinite_torques_held", r.events.nonfinite_torques},
                  {"nonfinite_readings_held", r.events.nonfinite_readings},
@@ -315,8 +339,10 @@ int run_demo(const DemoArgs& a) {
   if (auto w = write_file(dir / "summary.json", j.dump(2) + "\n"); !w)
     return fail(w.error().message);
 
-  auto undamped = [](double v) {
-    if (std::isnan(v)) return std::string("no cycle without a damped joint");
+  auto undamped = [&r](double v) {
+    if (std::isnan(v))
+      return std::string(r.distributed ? "damping seen only by the joints"
+                                       : "no cycle without a damped joint");
     char buf[64];
     std::snprintf(buf, sizeof buf, "undamped part %.4f mm", v * 1e3);
     return std::string(buf);
@@ -395,6 +421,9 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_flag("!--no-plots", args->plots, "do not render plots");
   cmd->add_flag("!--no-compare", args->compare, "do not run the nu = 0 comparison");
+  cmd->add_flag("--distributed", args->distributed,
+                "one process per joint module (and one for the planner), linked by Fast DDS to "
+                "the simulator, which runs here, in lockstep");
   cmd->callback([args, &exit_code] { exit_code = run_demo(*args); });
 }
 

@@ -2,6 +2,7 @@
 
 #include "cli_support.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/remote_drive.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -19,9 +20,11 @@
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
+#include "jointblocks/dds/presence.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::cli {
 
@@ -65,9 +68,11 @@ struct Distribution {
   std::unique_ptr<jb::dds::Participant> participant;
   std::unique_ptr<jb::dds::DdsTransport> transport;
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
+  std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
   void close() {
     if (bus) set_comm_bus(nullptr);
+    presence.reset();
     transport.reset();
     participant.reset();
     bus.reset();
@@ -144,26 +149,42 @@ int run(const RunArgs& a) {
     }
     dds = std::move(*d);
   }
+  // Declared before the system: the drives outlive the blocks bound to them.
+  std::unique_ptr<jb::blocks::DriveLinks> drives;
   auto sys = load(a, false, dds ? dds->transport.get() : nullptr);
   if (!sys) {
     std::cerr << "jb run: " << sys.error().message << '\n';
     return 2;
   }
+  if (dds) {
+    // Joint blocks here whose simulator is elsewhere, or the other way round.
+    auto d = jb::blocks::DriveLinks::open(**sys, *dds->transport, std::chrono::milliseconds(200));
+    if (!d) {
+      std::cerr << "jb run: " << d.error().message << '\n';
+      return 2;
+    }
+    drives = std::move(*d);
+    for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
+  }
   if (const RemoteLinks* links = (*sys)->links(); links && !links->peers().empty()) {
-    // Wait for every device this one talks to before the first event: a message sent before
-    // its reader is matched would be lost.
+    // Wait for every device this one talks to before the first event (scenario/start_barrier).
     const auto wait = parse_duration(a.wait);
     if (!wait) {
       std::cerr << "jb run: --wait '" << a.wait << "' is not a duration\n";
       return 2;
     }
-    const auto until = std::chrono::steady_clock::now() + *wait;
-    while (!links->all_connected() && std::chrono::steady_clock::now() < until && !g_stop.load())
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (const auto missing = links->unconnected(); !missing.empty()) {
-      std::string names;
-      for (const auto& m : missing) names += (names.empty() ? "" : ", ") + m;
-      std::cerr << "jb run: device " << a.device << ": no answer from " << names << " after "
+    auto presence =
+        jb::dds::Presence::create(*dds->participant, fs::path(a.file).stem().string(), a.device);
+    if (!presence) {
+      std::cerr << "jb run: " << presence.error().message << '\n';
+      return 2;
+    }
+    dds->presence = std::move(*presence);
+    auto ready = jb::scenario::start_barrier(
+        *links, drives.get(), *dds->presence,
+        std::chrono::duration_cast<std::chrono::milliseconds>(*wait), &g_stop);
+    if (!ready) {
+      std::cerr << "jb run: device " << a.device << ": " << ready.error().message << " after "
                 << a.wait << " (are they running, on the same --domain and --partition?)\n";
       return 3;
     }
@@ -192,7 +213,8 @@ int run(const RunArgs& a) {
     const LinkCounters& c = links->counters();
     std::fprintf(stderr,
                  "jb run: device %s: %llu messages sent, %llu received, %llu refused (%llu NaN, "
-                 "%llu stale, %llu skipped a cycle, %llu malformed), %llu lost\n",
+                 "%llu stale, %llu skipped a cycle, %llu malformed), %llu lost, %llu of a past "
+                 "cycle\n",
                  a.device.c_str(), static_cast<unsigned long long>(c.sent.load()),
                  static_cast<unsigned long long>(c.received.load()),
                  static_cast<unsigned long long>(c.rejected()),
@@ -200,7 +222,15 @@ int run(const RunArgs& a) {
                  static_cast<unsigned long long>(c.stale.load()),
                  static_cast<unsigned long long>(c.skipped_cycle.load()),
                  static_cast<unsigned long long>(c.malformed.load()),
-                 static_cast<unsigned long long>(c.lost.load()));
+                 static_cast<unsigned long long>(c.lost.load()),
+                 static_cast<unsigned long long>(c.old_cycle.load()));
+    if (drives) {
+      std::uint64_t drive_messages = 0;
+      for (const auto& s : drives->servers()) drive_messages += s->counters().states.load();
+      for (const auto& d : drives->remotes()) drive_messages += d->counters().torques.load();
+      std::fprintf(stderr, "jb run: device %s: %llu drive messages\n", a.device.c_str(),
+                   static_cast<unsigned long long>(drive_messages));
+    }
   }
   // The transport goes before the system: no message may arrive for blocks that are gone.
   if (dds) dds->close();

@@ -2,9 +2,11 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "jointblocks/runtime/data_type.hpp"
 
@@ -68,6 +70,8 @@ class Writer {
   void event(const std::string& s, const std::string& d) { events_.push_back({s, d}); }
   void data(const std::string& s, const std::string& d) { data_.push_back({s, d}); }
   void adapter(const std::string& s, const std::string& d) { adapters_.push_back({s, d}); }
+  /// Places a block on a device (the default: "Controller", one device for everything).
+  void place(const std::string& block, const std::string& device) { device_[block] = device; }
 
   std::string text(const ControllerSystemOptions& o) const {
     Printer x;
@@ -105,33 +109,44 @@ class Writer {
     section(x, "AdapterConnections", adapters_);
     x.CloseElement();  // SubAppNetwork
     x.CloseElement();  // Application
-    x.OpenElement("Device");
-    x.PushAttribute("Name", "Controller");
-    x.PushAttribute("Type", "FORTE_PC");
-    x.OpenElement("Resource");
-    x.PushAttribute("Name", "RES");
-    x.PushAttribute("Type", "EMB_RES");
-    x.OpenElement("FBNetwork");
-    x.OpenElement("FB");
-    x.PushAttribute("Name", "START");
-    x.PushAttribute("Type", "E_RESTART");
-    x.PushAttribute("x", 100);
-    x.PushAttribute("y", 100);
-    x.CloseElement();
+    // Devices in the order their first block was added; each has one resource, RES.
+    std::vector<std::string> devices;
     for (const Fb& b : blocks_) {
-      x.OpenElement("FB");
-      x.PushAttribute("Name", b.name.c_str());
-      x.PushAttribute("Type", b.type.c_str());
-      x.CloseElement();
+      const std::string d = device_of(b.name);
+      if (std::find(devices.begin(), devices.end(), d) == devices.end()) devices.push_back(d);
     }
-    section(x, "EventConnections", {{"START.COLD", "SIM.INIT"}});
-    x.CloseElement();  // FBNetwork
-    x.CloseElement();  // Resource
-    x.CloseElement();  // Device
+    for (const std::string& d : devices) {
+      x.OpenElement("Device");
+      x.PushAttribute("Name", d.c_str());
+      x.PushAttribute("Type", "FORTE_PC");
+      x.OpenElement("Resource");
+      x.PushAttribute("Name", "RES");
+      x.PushAttribute("Type", "EMB_RES");
+      x.OpenElement("FBNetwork");
+      x.OpenElement("FB");
+      x.PushAttribute("Name", "START");
+      x.PushAttribute("Type", "E_RESTART");
+      x.PushAttribute("x", 100);
+      x.PushAttribute("y", 100);
+      x.CloseElement();
+      bool starts = false;
+      for (const Fb& b : blocks_) {
+        if (device_of(b.name) != d) continue;
+        x.OpenElement("FB");
+        x.PushAttribute("Name", b.name.c_str());
+        x.PushAttribute("Type", b.type.c_str());
+        x.CloseElement();
+        starts = starts || b.name == "SIM";
+      }
+      if (starts) section(x, "EventConnections", {{"START.COLD", "SIM.INIT"}});
+      x.CloseElement();  // FBNetwork
+      x.CloseElement();  // Resource
+      x.CloseElement();  // Device
+    }
     for (const Fb& b : blocks_) {
       x.OpenElement("Mapping");
       x.PushAttribute("From", (o.application + "." + b.name).c_str());
-      x.PushAttribute("To", ("Controller.RES." + b.name).c_str());
+      x.PushAttribute("To", (device_of(b.name) + ".RES." + b.name).c_str());
       x.CloseElement();
     }
     x.CloseElement();  // System
@@ -156,8 +171,13 @@ class Writer {
     }
     x.CloseElement();
   }
+  std::string device_of(const std::string& block) const {
+    auto it = device_.find(block);
+    return it == device_.end() ? "Controller" : it->second;
+  }
   std::vector<Fb> blocks_;
   std::vector<Connection> events_, data_, adapters_;
+  std::map<std::string, std::string> device_;
 };
 
 }  // namespace
@@ -239,6 +259,18 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
     w.fb(name, "JOINT_MODULE", 2100 + 700 * i, 300, p, "joint " + joint_name);
   }
   w.fb("LAST", "LAST_LINK", 2100 + 700 * n, 300, {});
+  if (o.devices == DeviceLayout::PerJoint) {
+    // The paper's distribution: every joint module on a device of its own (FIRST_LINK with the
+    // first joint, LAST_LINK with the last), the path planner and the reference on one, the
+    // simulator (the drives) on one.
+    w.place("SIM", "Sim");
+    w.place("PLAN", "Task");
+    w.place("ERR", "Task");
+    for (int i = 0; i < n; ++i)
+      w.place("J" + std::to_string(i + 1), "Joint" + std::to_string(i + 1));
+    w.place("FIRST", "Joint1");
+    w.place("LAST", "Joint" + std::to_string(n));
+  }
 
   std::vector<std::string> joints;
   for (int i = 0; i < n; ++i) joints.push_back("J" + std::to_string(i + 1));

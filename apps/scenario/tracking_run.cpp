@@ -1,16 +1,28 @@
 #include "jointblocks/scenario/tracking_run.hpp"
 
 #include <Eigen/SVD>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <random>
+#include <set>
+#include <thread>
+
+#include <unistd.h>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/common/child_process.hpp"
+#include "jointblocks/dds/dds_transport.hpp"
+#include "jointblocks/dds/presence.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::scenario {
 
@@ -149,6 +161,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   }
 
   ControllerSystemOptions options = c;
+  if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;
   options.q0 = q0.q;
   options.model = task.model_parameter.empty() ? task.sim_model : task.model_parameter;
   const long cycles = static_cast<long>(
@@ -176,8 +189,63 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   rt::SystemOptions so;
   so.registry = &joint_block_registry();
   so.type_path = {joint_types_dir()};
+  // Distributed: this process is the simulator's device; the transport and the drive link live
+  // until the system has stopped (declared first, they go last).
+  const bool distributed = task.distribution.enabled;
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::DdsTransport> transport;
+  std::unique_ptr<blocks::DriveLinks> drive_links;
+  std::unique_ptr<dds::Presence> presence;
+  std::vector<ChildProcess> children;
+  std::vector<std::string> child_devices;
+  std::string partition = task.distribution.partition;
+  if (distributed) {
+    if (partition.empty())
+      partition = "jb-demo-" + std::to_string(::getpid()) + "-" +
+                  std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+    auto p = dds::Participant::create({task.distribution.domain, partition, {}, 64});
+    if (!p) return p.error();
+    participant = std::move(*p);
+    transport = std::make_unique<dds::DdsTransport>(*participant, system_file.stem().string());
+    so.device = "Sim";
+    so.transport = transport.get();
+  }
   auto sys = rt::System::load(system_file, so);
   if (!sys) return sys.error();
+  if (distributed) {
+    auto d = blocks::DriveLinks::open(**sys, *transport, std::chrono::milliseconds(200));
+    if (!d) return d.error();
+    drive_links = std::move(*d);
+    // Every other device: a `jb run --device` of its own, on the same file and partition.
+    std::set<std::string> devices;
+    for (const auto& [path, b] : (*sys)->blocks()) {
+      if (!(*sys)->runs_here(b)) devices.insert(b->resource()->device()->name());
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(task.distribution.logs, ec);
+    const std::string file = std::filesystem::absolute(system_file).string();
+    const std::string wait =
+        std::to_string(static_cast<int>(task.distribution.wait_s * 1000)) + "ms";
+    for (const std::string& device : devices) {
+      auto child = ChildProcess::spawn({task.distribution.jb, "--log-level", "info", "run", file,
+                                        "--device", device, "--partition", partition, "--domain",
+                                        std::to_string(task.distribution.domain), "--wait", wait},
+                                       task.distribution.logs / (device + ".log"));
+      if (!child) return child.error();
+      children.push_back(std::move(*child));
+      child_devices.push_back(device);
+    }
+    auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
+    if (!p) return p.error();
+    presence = std::move(*p);
+    auto ready = start_barrier(
+        *(*sys)->links(), drive_links.get(), *presence,
+        std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
+    if (!ready)
+      return Error{"the simulator's device: " + ready.error().message + " after " +
+                   std::to_string(task.distribution.wait_s) + " s (see " +
+                   task.distribution.logs.string() + ")"};
+  }
 
   const std::string app = c.application + ".";
   auto xd = output_of<Mat4>(**sys, app + "PLAN", "XD");
@@ -204,6 +272,30 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     limited.push_back(*l);
     for (const char* part : {".GET", ".PRM", ".SET"}) status_blocks.push_back(j + part);
   }
+  // In a distributed run the planner, the reference and the joints run elsewhere: the waypoint
+  // and its line come from the same path computed here (the same code and numbers as the
+  // planner's), and what only the joints know (their desired rates and damping) is not
+  // recorded.
+  std::optional<CartesianPath> path;
+  if (distributed) {
+    std::vector<PathSegment> segments;
+    const TimeLaw law = c.law == "COSINE"   ? TimeLaw::Cosine
+                        : c.law == "LINEAR" ? TimeLaw::Linear
+                                            : TimeLaw::Quintic;
+    for (std::size_t s = 0; s + 1 < c.points.size(); ++s) {
+      PathSegment seg;
+      seg.from.p = c.points[s];
+      seg.to.p = c.points[s + 1];
+      seg.duration = c.durations.size() == 1 ? c.durations[0] : c.durations[s];
+      seg.law = law;
+      segments.push_back(seg);
+    }
+    auto made = CartesianPath::create(std::move(segments));
+    if (!made) return made.error();
+    path = std::move(*made);
+    path->hold_orientation(forward_kinematics(*controller_chain, q0.q).R);
+  }
+  const double dt = static_cast<double>(c.dt_ns) / 1e9;
 
   if (task.prepare) task.prepare(**arm);
   rec.n = n;
@@ -220,6 +312,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   rec.x_des.reserve(N);
   rec.damped.reserve(N);
   rec.saturated.reserve(N);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   (*arm)->set_observer([&](const SimulatedArm& a) {
     rec.t.push_back(a.time());
     bool damped = false;
@@ -227,18 +320,25 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
       const auto k = static_cast<std::size_t>(i);
       rec.q.push_back(a.q()[k]);
       rec.qd.push_back(a.qd()[k]);
-      rec.qd_des.push_back(*qd_des[k]);
+      rec.qd_des.push_back(distributed ? nan : *qd_des[k]);
       rec.tau.push_back(a.applied_torques()[k]);
-      rec.p.push_back(*damping[k]);
-      damped = damped || *damping[k] > 0.0;
-      rec.rate_limited[k] += *limited[k] ? 1 : 0;
+      rec.p.push_back(distributed ? nan : *damping[k]);
+      damped = damped || (!distributed && *damping[k] > 0.0);
+      if (!distributed) rec.rate_limited[k] += *limited[k] ? 1 : 0;
     }
     const Vec3 x = a.flange_pose().p;
     rec.x.push_back(x);
-    rec.x_des.push_back((**xd).topRightCorner<3, 1>());
     Waypoint w;
-    w.line_origin = **line_o;
-    w.line_direction = **line_d;
+    if (distributed) {
+      const Waypoint here = path->at(static_cast<double>(a.steps()) * dt);
+      rec.x_des.push_back(here.pose.p);
+      w.line_origin = here.line_origin;
+      w.line_direction = here.line_direction;
+    } else {
+      rec.x_des.push_back((**xd).topRightCorner<3, 1>());
+      w.line_origin = **line_o;
+      w.line_direction = **line_d;
+    }
     rec.deviation.push_back(distance_from_line(x, w));
     rec.damped.push_back(damped ? 1 : 0);
     rec.saturated.push_back(**sat ? 1 : 0);
@@ -246,9 +346,72 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     if (progress && k % 100 == 0) progress(k, cycles);
   });
 
-  (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
-  (*arm)->set_observer({});
+  if (!distributed) {
+    (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
+  } else {
+    // The simulator's resource runs on its thread; every other device in its process. Done
+    // when the arm has made every step, or a device has ended, or nothing moves for long.
+    (*sys)->start();
+    long last = -1;
+    auto quiet_since = std::chrono::steady_clock::now();
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      const long steps = (*arm)->steps();
+      if (steps >= cycles) break;
+      if (steps != last) {
+        last = steps;
+        quiet_since = std::chrono::steady_clock::now();
+      }
+      bool ended = false;
+      for (auto& ch : children) ended = ended || ch.poll().has_value();
+      if (ended ||
+          std::chrono::steady_clock::now() - quiet_since >
+              std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)))
+        break;
+    }
+  }
   (*sys)->stop();
+  (*arm)->set_observer({});
+  if (distributed) {
+    DistributedStats d;
+    d.processes = static_cast<int>(children.size()) + 1;
+    d.devices = child_devices;
+    d.devices.insert(d.devices.begin(), "Sim");
+    for (auto& ch : children) ch.stop();
+    // Each device reported what it sent and refused (its log's last lines).
+    const rt::LinkCounters& own = (*sys)->links()->counters();
+    std::uint64_t messages = own.sent.load();
+    std::uint64_t rejected = own.rejected();
+    d.late_events = own.old_cycle.load();
+    for (const auto& server : drive_links->servers()) {
+      messages += server->counters().states.load();
+      rejected += server->counters().refused.load();
+    }
+    for (const std::string& dev : child_devices) {
+      std::ifstream in(task.distribution.logs / (dev + ".log"));
+      std::string line;
+      while (std::getline(in, line)) {
+        unsigned long long sent = 0, received = 0, refused = 0, drive = 0;
+        if (std::sscanf(line.c_str(),
+                        "jb run: device %*s %llu messages sent, %llu received, %llu refused", &sent,
+                        &received, &refused) == 3) {
+          messages += sent;
+          rejected += refused;
+        }
+        if (const auto at = line.find(" drive messages"); at != std::string::npos) {
+          const auto start = line.rfind(' ', at - 1);
+          drive = std::strtoull(line.c_str() + start + 1, nullptr, 10);
+          messages += drive;
+        }
+      }
+    }
+    d.messages_per_cycle =
+        (*arm)->steps() > 0 ? static_cast<double>(messages) / static_cast<double>((*arm)->steps())
+                            : 0.0;
+    d.missed_cycles = cycles - (*arm)->steps();
+    d.rejected_messages = rejected;
+    rec.distributed = d;
+  }
 
   if ((*arm)->steps() != cycles) {
     std::string why = failed_statuses(**sys, status_blocks);

@@ -16,7 +16,7 @@ namespace {
 
 /// The binding both blocks share: finds the drive and checks the joint number.
 struct DriveBinding {
-  std::shared_ptr<SimulatedArm> arm;
+  std::shared_ptr<JointDrive> arm;
   int joint = -1;
   /// At INIT: a new binding (or none, with the reason); a failed INIT leaves no binding behind.
   std::string init(bool qi, const std::string& drive, unsigned joint_number) {
@@ -58,7 +58,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
       report_init(*this, QO, STATUS, err);
       if (drive_.arm) {
         double q = 0.0, qd = 0.0;
-        drive_.arm->read(drive_.joint, q, qd);
+        drive_.arm->read(drive_.joint, resource()->cycle(), q, qd);
         last_q_ = std::isfinite(q) ? q : 0.0;
       }
       INITO();
@@ -72,7 +72,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
       return;
     }
     double q = 0.0, qd = 0.0;
-    drive_.arm->read(drive_.joint, q, qd);
+    drive_.arm->read(drive_.joint, resource()->cycle(), q, qd);
     if (std::isfinite(q) && std::isfinite(qd)) {
       Q = q;
       QD = qd;
@@ -145,7 +145,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
       const auto j = static_cast<std::size_t>(drive_.joint);
       if (fault) ++drive_.arm->events().nonfinite_torques[j];
       if (saturated) ++drive_.arm->events().torque_saturations[j];
-      drive_.arm->write(drive_.joint, tau);
+      drive_.arm->write(drive_.joint, resource()->cycle(), tau);
     } else {
       fault = true;
     }

@@ -27,14 +27,11 @@ Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
   for (std::size_t i = 0; i < q0.size(); ++i) s->q_[i] = q0[i];
   s->arm_->set_state(s->q_, s->qd_);
   s->arm_->get_state(s->q_, s->qd_);
-  for (auto* v : {&s->events_.torque_saturations, &s->events_.nonfinite_torques,
-                  &s->events_.nonfinite_readings}) {
-    v->assign(n, 0);
-  }
+  s->events_.resize(s->n_);
   return s;
 }
 
-void SimulatedArm::read(int joint, double& q, double& qd) const {
+void SimulatedArm::read(int joint, std::uint64_t, double& q, double& qd) const {
   const auto i = static_cast<std::size_t>(joint);
   if (joint == fault_joint_ && steps_ >= fault_from_ && steps_ < fault_from_ + fault_count_) {
     q = std::numeric_limits<double>::quiet_NaN();
@@ -45,7 +42,7 @@ void SimulatedArm::read(int joint, double& q, double& qd) const {
   qd = qd_[i];
 }
 
-void SimulatedArm::write(int joint, double tau) {
+void SimulatedArm::write(int joint, std::uint64_t, double tau) {
   const auto i = static_cast<std::size_t>(joint);
   tau_[i] = tau;
   if (!has_tau_[i]) {
@@ -76,18 +73,18 @@ DriveRegistry& DriveRegistry::instance() {
   return r;
 }
 
-void DriveRegistry::add(const std::string& name, std::shared_ptr<SimulatedArm> arm) {
+void DriveRegistry::add(const std::string& name, std::shared_ptr<JointDrive> drive) {
   std::lock_guard lock(mutex_);
   for (auto& [n, a] : drives_) {
     if (n == name) {
-      a = std::move(arm);
+      a = std::move(drive);
       return;
     }
   }
-  drives_.emplace_back(name, std::move(arm));
+  drives_.emplace_back(name, std::move(drive));
 }
 
-std::shared_ptr<SimulatedArm> DriveRegistry::find(const std::string& name) const {
+std::shared_ptr<JointDrive> DriveRegistry::find(const std::string& name) const {
   std::lock_guard lock(mutex_);
   for (const auto& [n, a] : drives_) {
     if (n == name) return a;
@@ -95,9 +92,32 @@ std::shared_ptr<SimulatedArm> DriveRegistry::find(const std::string& name) const
   return nullptr;
 }
 
+std::shared_ptr<SimulatedArm> DriveRegistry::find_arm(const std::string& name) const {
+  return std::dynamic_pointer_cast<SimulatedArm>(find(name));
+}
+
 void DriveRegistry::remove(const std::string& name) {
   std::lock_guard lock(mutex_);
   std::erase_if(drives_, [&](const auto& e) { return e.first == name; });
+}
+
+void DriveRegistry::add_server(const std::string& name, DriveServer* server) {
+  std::lock_guard lock(mutex_);
+  std::erase_if(servers_, [&](const auto& e) { return e.first == name; });
+  servers_.emplace_back(name, server);
+}
+
+DriveServer* DriveRegistry::server(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [n, s] : servers_) {
+    if (n == name) return s;
+  }
+  return nullptr;
+}
+
+void DriveRegistry::remove_server(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  std::erase_if(servers_, [&](const auto& e) { return e.first == name; });
 }
 
 }  // namespace jb::blocks

@@ -9,6 +9,7 @@
 
 #include "joint_block_registry.hpp"
 #include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "number_list.hpp"
 
@@ -56,6 +57,12 @@ class SimControl final : public rt::Basic<SimControl> {
       return;
     }
     // TORQUE: one joint's torque is written.
+    torque_written();
+  }
+
+  /// A torque was written (a TORQUE event, or a DriveServer taking one from another process):
+  /// the step, once every joint's is in.
+  void torque_written() {
     if (!running_ || !arm_->all_torques_written()) return;
     const auto t1 = std::chrono::steady_clock::now();
     auto& times = arm_->cycle_times();
@@ -76,6 +83,11 @@ class SimControl final : public rt::Basic<SimControl> {
 
  private:
   void next_cycle() {
+    // Cycle numbers start at 1: every message of the cycle carries it, and a drive in another
+    // process answers with that cycle's state, published here first.
+    const std::uint64_t cycle = k_ + 1;
+    resource()->set_cycle(cycle);
+    if (server_) server_->begin_cycle(cycle);
     T = arm_->time();
     K = k_;
     t0_ = std::chrono::steady_clock::now();
@@ -86,7 +98,7 @@ class SimControl final : public rt::Basic<SimControl> {
     running_ = false;
     k_ = 0;
     release();  // an arm this block made at an earlier INIT is not reused
-    arm_ = DriveRegistry::instance().find(*DRIVE);
+    arm_ = DriveRegistry::instance().find_arm(*DRIVE);
     if (!arm_) {
       if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
       auto chain = load_robot(*MODEL);
@@ -108,11 +120,19 @@ class SimControl final : public rt::Basic<SimControl> {
     }
     arm_->cycle_times().clear();
     arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
+    // Joints in other processes reach this arm through its server (jb run --device made one).
+    server_ = DriveRegistry::instance().server(*DRIVE);
+    if (server_) {
+      if (auto err = server_->attach(arm_, *resource(), [this] { torque_written(); }); !err.empty())
+        return err;
+    }
     return {};
   }
 
   /// Unregisters the arm this block made (the registry must not outlive the network with it).
   void release() {
+    if (server_) server_->detach();
+    server_ = nullptr;
     if (!created_.empty()) DriveRegistry::instance().remove(created_);
     created_.clear();
     arm_.reset();
@@ -123,6 +143,7 @@ class SimControl final : public rt::Basic<SimControl> {
 
  private:
   std::shared_ptr<SimulatedArm> arm_;
+  DriveServer* server_ = nullptr;
   std::string created_;  ///< the name of the arm this block registered, if it made one
   bool running_ = false;
   std::uint32_t k_ = 0;

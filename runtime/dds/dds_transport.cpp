@@ -30,18 +30,29 @@ DdsTransport::~DdsTransport() = default;
 Result<rt::Transport::Outbound*> DdsTransport::outbound(const std::string& from,
                                                         const std::string& to,
                                                         std::size_t capacity) {
-  auto w = participant_.writer(topic_name(system_, from + "/" + to), capacity);
-  if (!w) return w.error();
-  outs_.push_back(std::make_unique<Out>(*w));
-  return outs_.back().get();
+  return topic_writer(from + "/" + to, capacity);
 }
 
 Result<rt::Transport::Inbound*> DdsTransport::inbound(const std::string& from,
                                                       const std::string& to, std::size_t capacity,
                                                       Receive on_message,
                                                       std::function<void()> on_lost) {
+  return topic_reader(from + "/" + to, capacity, std::move(on_message), std::move(on_lost));
+}
+
+Result<rt::Transport::Outbound*> DdsTransport::topic_writer(const std::string& name,
+                                                            std::size_t capacity) {
+  auto w = participant_.writer(topic_name(system_, name), capacity);
+  if (!w) return w.error();
+  outs_.push_back(std::make_unique<Out>(*w));
+  return outs_.back().get();
+}
+
+Result<rt::Transport::Inbound*> DdsTransport::topic_reader(const std::string& name,
+                                                           std::size_t capacity, Receive on_message,
+                                                           std::function<void()> on_lost) {
   auto r = participant_.reader(
-      topic_name(system_, from + "/" + to), capacity,
+      topic_name(system_, name), capacity,
       [fn = std::move(on_message)](const MessageView& m) { fn(m.sequence, m.cycle, m.bytes); },
       std::move(on_lost));
   if (!r) return r.error();

@@ -189,6 +189,10 @@ class DdsParticipant final : public Participant {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     if (options_.interfaces.empty()) {
       udp->interfaceWhiteList.emplace_back("127.0.0.1");
+      // Unicast discovery reaches participants 0..N-1 of the domain on this host: enough for a
+      // process per device of a large arm (the default, 4, leaves the fifth and sixth process of a
+      // SCARA deployment unable to find each other).
+      udp->maxInitialPeersRange = 64;
       // Discovery by unicast to the loopback ports of the first participants of the domain (one
       // per process here), so that it does not depend on multicast over lo.
       eprosima::fastrtps::rtps::Locator_t peer;

@@ -98,6 +98,15 @@ class MemoryTransport final : public rt::Transport {
     return ins_.back().get();
   }
 
+  // Named topics: the route ("topic:" + name, "") with any number of writers.
+  Result<Outbound*> topic_writer(const std::string& name, std::size_t c) override {
+    return outbound("topic:" + name, "", c);
+  }
+  Result<Inbound*> topic_reader(const std::string& name, std::size_t c, Receive on_message,
+                                std::function<void()> lost) override {
+    return inbound("topic:" + name, "", c, std::move(on_message), std::move(lost));
+  }
+
  private:
   MemoryNetwork& net_;
   std::vector<std::unique_ptr<Out>> outs_;

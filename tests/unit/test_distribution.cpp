@@ -169,7 +169,7 @@ TEST(Distribution, MessagesOfAnOldOrASkippedCycleAreRefused) {
   net.inject("A", "B", message(3.0), 7);  // cycle 6 was skipped
   run_all({b.get()});
   EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.0);
-  EXPECT_EQ(b->links()->counters().stale.load(), 1u);
+  EXPECT_EQ(b->links()->counters().old_cycle.load(), 1u);
   EXPECT_EQ(b->links()->counters().skipped_cycle.load(), 1u);
   net.inject("A", "B", message(4.0), 6);  // the next cycle
   run_all({b.get()});

@@ -629,7 +629,7 @@ TEST(SimControl, MakesTheArmFromItsModel) {
   h->set("MODEL", "'" JB_EXAMPLES_DIR "/robots/scara.urdf'");
   h->set("Q0", "'0.1 0.2 0.3 0.1'");
   ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
-  auto arm = DriveRegistry::instance().find("from_model");
+  auto arm = DriveRegistry::instance().find_arm("from_model");
   ASSERT_TRUE(arm);
   EXPECT_DOUBLE_EQ(arm->q()[2], 0.3);
   DriveRegistry::instance().remove("from_model");

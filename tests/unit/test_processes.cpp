@@ -7,10 +7,16 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <future>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "external_data.hpp"
 
@@ -85,6 +91,66 @@ TEST(Processes, TwoDeploymentsOnOneHostNeverSeeEachOther) {
          it != std::sregex_iterator(); ++it)
       EXPECT_EQ(std::stoi((*it)[1]), expected++) << r->out;
   }
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& file,
+                                               std::vector<std::string>& header) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (first) {
+      header = cells;
+      first = false;
+    } else {
+      rows.push_back(cells);
+    }
+  }
+  return rows;
+}
+
+TEST(Processes, TheDistributedScaraComputesWhatOneProcessComputesBitForBit) {
+  // The paper's task in one process, then with every joint module, the planner and the
+  // simulator in processes of their own, linked by Fast DDS in lockstep: every recorded value
+  // of every cycle (time, q, qd, torques, flange, waypoint, distance from the line) is the same
+  // text of the same double. Only the joints' desired rates and damping are not recorded by the
+  // distributed run (they stay in the joint processes).
+  const auto dir = std::filesystem::temp_directory_path() / "jb_processes_scara";
+  std::filesystem::remove_all(dir);
+  const CommandResult one =
+      run("demo scara --no-plots --no-compare --out " + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.out;
+  const CommandResult many =
+      run("demo scara --distributed --no-plots --no-compare --out " + (dir / "many").string());
+  ASSERT_EQ(many.code, 0) << many.out;
+  std::vector<std::string> h1, h2;
+  const auto a = read_csv((dir / "one" / "trace.csv").string(), h1);
+  const auto b = read_csv((dir / "many" / "trace.csv").string(), h2);
+  ASSERT_EQ(h1, h2);
+  ASSERT_EQ(a.size(), 1500u);
+  ASSERT_EQ(b.size(), a.size());
+  int compared = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    for (std::size_t c = 0; c < h1.size(); ++c) {
+      const std::string& col = h1[c];
+      if (col.rfind("qd_des", 0) == 0 || (col[0] == 'p' && col.size() <= 3) || col == "damped")
+        continue;
+      ASSERT_EQ(a[k][c], b[k][c]) << "cycle " << k << ", column " << col;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared,
+            1500 * (1 + 4 * 3 + 6 + 1));  // t, q/qd/tau x4, flange and waypoint, deviation
+  const nlohmann::json summary =
+      nlohmann::json::parse(std::ifstream(dir / "many" / "summary.json"));
+  EXPECT_EQ(summary["distributed"]["processes"], 6);
+  EXPECT_EQ(summary["distributed"]["missed_cycles"], 0);
+  EXPECT_EQ(summary["distributed"]["rejected_messages"], 0);
+  EXPECT_GT(summary["distributed"]["messages_per_cycle"].get<double>(), 20.0);
 }
 
 TEST(Processes, ADeviceThatCannotFindItsPeersSaysWhoIsMissing) {

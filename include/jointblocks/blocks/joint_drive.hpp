@@ -21,22 +21,37 @@
 
 namespace jb::blocks {
 
-/// One robot's joint drives. Reads may return non-finite values (a failed sensor); the blocks
-/// guard against them. Writes take torques already checked finite and within the effort limit.
-class JointDrive {
- public:
-  virtual ~JointDrive() = default;
-  virtual int dof() const = 0;
-  virtual void read(int joint, double& q, double& qd) const = 0;
-  virtual void write(int joint, double tau) = 0;
-};
-
 /// What the safety checks of the drive blocks counted (reported in the demo's summary).
 struct DriveEvents {
   std::vector<int> torque_saturations;  ///< per joint: torques clamped to the effort limit
   std::vector<int> nonfinite_torques;   ///< per joint: torques held because they were not finite
   std::vector<int> nonfinite_readings;  ///< per joint: readings held because they were not finite
+  void resize(int n) {
+    for (auto* v : {&torque_saturations, &nonfinite_torques, &nonfinite_readings})
+      v->assign(static_cast<std::size_t>(n), 0);
+  }
 };
+
+/// One robot's joint drives, for the control cycle `cycle` (the cycle number of the resource
+/// that reads or writes; 0 outside cycles). A drive in this process (the simulated arm) has one
+/// state; a drive reached across processes (RemoteDrive) waits for the state of that cycle.
+/// Reads may return non-finite values (a failed sensor, a state that did not come); the blocks
+/// guard against them. Writes take torques already checked finite and within the effort limit.
+class JointDrive {
+ public:
+  virtual ~JointDrive() = default;
+  virtual int dof() const = 0;
+  virtual void read(int joint, std::uint64_t cycle, double& q, double& qd) const = 0;
+  virtual void write(int joint, std::uint64_t cycle, double tau) = 0;
+  /// What the drive blocks counted against this drive.
+  DriveEvents& events() { return events_; }
+  const DriveEvents& events() const { return events_; }
+
+ protected:
+  DriveEvents events_;
+};
+
+class DriveServer;
 
 class SimulatedArm final : public JointDrive {
  public:
@@ -46,8 +61,11 @@ class SimulatedArm final : public JointDrive {
                                                       const BulletArmOptions& options = {});
 
   int dof() const override { return n_; }
-  void read(int joint, double& q, double& qd) const override;
-  void write(int joint, double tau) override;
+  void read(int joint, std::uint64_t cycle, double& q, double& qd) const override;
+  void write(int joint, std::uint64_t cycle, double tau) override;
+  /// Without a cycle (the simulator's own callers, tests).
+  void read(int joint, double& q, double& qd) const { read(joint, 0, q, qd); }
+  void write(int joint, double tau) { write(joint, 0, tau); }
 
   const Chain& chain() const { return chain_; }
   double time_step() const { return arm_->time_step(); }
@@ -72,9 +90,6 @@ class SimulatedArm final : public JointDrive {
   /// Fault injection for tests: readings of `joint` are NaN for `count` steps from step `from`.
   void inject_reading_fault(int joint, long from, long count);
 
-  DriveEvents& events() { return events_; }
-  const DriveEvents& events() const { return events_; }
-
   /// Controller compute time per cycle, as SimControl measured it (seconds).
   std::vector<double>& cycle_times() { return cycle_times_; }
   const std::vector<double>& cycle_times() const { return cycle_times_; }
@@ -92,22 +107,28 @@ class SimulatedArm final : public JointDrive {
   int fault_joint_ = -1;
   long fault_from_ = 0;
   long fault_count_ = 0;
-  DriveEvents events_;
   std::vector<double> cycle_times_;
 };
 
-/// The process's drives by name. Registration happens before a network runs (set-up, not the
+/// The process's drives by name, and the servers that carry a simulated arm's state to joints in
+/// other processes. Registration happens before a network runs or at INIT (set-up, not the
 /// control cycle); lookups at INIT.
 class DriveRegistry {
  public:
   static DriveRegistry& instance();
-  void add(const std::string& name, std::shared_ptr<SimulatedArm> arm);
-  std::shared_ptr<SimulatedArm> find(const std::string& name) const;
+  void add(const std::string& name, std::shared_ptr<JointDrive> drive);
+  std::shared_ptr<JointDrive> find(const std::string& name) const;
+  /// The drive of that name if it is a simulated arm (SIM_CONTROL's).
+  std::shared_ptr<SimulatedArm> find_arm(const std::string& name) const;
   void remove(const std::string& name);
+  void add_server(const std::string& name, DriveServer* server);
+  DriveServer* server(const std::string& name) const;
+  void remove_server(const std::string& name);
 
  private:
   mutable std::mutex mutex_;
-  std::vector<std::pair<std::string, std::shared_ptr<SimulatedArm>>> drives_;
+  std::vector<std::pair<std::string, std::shared_ptr<JointDrive>>> drives_;
+  std::vector<std::pair<std::string, DriveServer*>> servers_;
 };
 
 }  // namespace jb::blocks

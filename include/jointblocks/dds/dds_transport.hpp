@@ -21,6 +21,9 @@ class DdsTransport final : public rt::Transport {
                              std::size_t capacity) override;
   Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t capacity,
                            Receive on_message, std::function<void()> on_lost) override;
+  Result<Outbound*> topic_writer(const std::string& name, std::size_t capacity) override;
+  Result<Inbound*> topic_reader(const std::string& name, std::size_t capacity, Receive on_message,
+                                std::function<void()> on_lost) override;
 
  private:
   class Out;

@@ -80,6 +80,9 @@ struct TypeLibrary {
   std::map<std::string, std::shared_ptr<const CompositeType>, std::less<>> composites;
   std::map<std::string, std::shared_ptr<const AdapterType>, std::less<>> adapters;
   std::map<std::string, std::shared_ptr<const DataType>, std::less<>> data_types;
+  /// Types the loader made that no name finds (arrays from ArraySize): kept as long as the ports
+  /// that point to them.
+  std::vector<std::shared_ptr<const DataType>> owned;
   const DataType* find_data_type(std::string_view name) const;
 };
 

@@ -36,9 +36,12 @@ class Resource;
 /// What the receiving side counted (all devices sending to this one together).
 struct LinkCounters {
   std::atomic<std::uint64_t> sent{0};
-  std::atomic<std::uint64_t> received{0};       ///< applied
-  std::atomic<std::uint64_t> not_a_number{0};   ///< refused: a NaN or infinite real
-  std::atomic<std::uint64_t> stale{0};          ///< refused: sequence or cycle behind
+  std::atomic<std::uint64_t> received{0};      ///< applied
+  std::atomic<std::uint64_t> not_a_number{0};  ///< refused: a NaN or infinite real
+  std::atomic<std::uint64_t> stale{0};         ///< refused: sequence behind (a duplicate)
+  /// Refused: of a cycle already over. In a lockstep run the joints' TORQUE_SET events that
+  /// arrive after their torques stepped the simulator are these (expected, and harmless).
+  std::atomic<std::uint64_t> old_cycle{0};
   std::atomic<std::uint64_t> skipped_cycle{0};  ///< refused: a cycle ahead of the next one
   std::atomic<std::uint64_t> lost{0};           ///< messages missing from a channel's sequence
   std::atomic<std::uint64_t> malformed{0};      ///< refused: no such link, truncated, bad bytes

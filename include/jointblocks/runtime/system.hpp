@@ -59,6 +59,11 @@ class System {
   std::size_t block_count() const { return network_.blocks.size(); }
   /// The links to devices in other processes (null when everything runs here).
   const RemoteLinks* links() const { return links_.get(); }
+  /// Every block by instance path, those of devices in other processes included (built, never
+  /// run: their parameters say what they would do).
+  const std::map<std::string, Block*, std::less<>>& blocks() const { return network_.blocks; }
+  /// Whether `b` runs in this process.
+  bool runs_here(const Block* b) const;
 
   /// Starts every resource's thread (E_RESTART blocks emit COLD).
   void start();
@@ -71,6 +76,7 @@ class System {
  private:
   static Result<std::unique_ptr<System>> load_checked(const std::filesystem::path& file,
                                                       const SystemOptions& options);
+  std::unique_ptr<TypeLibrary> types_;  ///< first in, last out: everything points into it
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<std::unique_ptr<Device>> remote_devices_;  ///< built, never run (other processes)
   std::unique_ptr<RemoteLinks> links_;

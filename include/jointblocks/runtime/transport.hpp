@@ -46,6 +46,11 @@ class Transport {
   virtual Result<Inbound*> inbound(const std::string& from, const std::string& to,
                                    std::size_t capacity, Receive on_message,
                                    std::function<void()> on_lost) = 0;
+  /// A topic of the system by name ("drive/arm/state"), written from this process (several
+  /// processes may write one topic: a reader then sees each writer's sequence).
+  virtual Result<Outbound*> topic_writer(const std::string& name, std::size_t capacity) = 0;
+  virtual Result<Inbound*> topic_reader(const std::string& name, std::size_t capacity,
+                                        Receive on_message, std::function<void()> on_lost) = 0;
 };
 
 }  // namespace jb::rt

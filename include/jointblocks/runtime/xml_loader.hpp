@@ -23,6 +23,9 @@ struct TypeFile {
   std::shared_ptr<CompositeType> composite;  ///< Kind::Composite
   std::shared_ptr<AdapterType> adapter;      ///< Kind::Adapter
   std::shared_ptr<DataType> data_type;       ///< Kind::Data
+  /// The array types its ports and fields use (ArraySize): the TypeFile's, or the library's once
+  /// a TypeLoader has loaded it.
+  std::vector<std::shared_ptr<const DataType>> arrays;
   SourceLocation where;
 };
 
@@ -90,6 +93,8 @@ struct SystemSpec {
   std::vector<MappingSpec> mappings;
   /// SubApps of the applications, as composite types named "App.SubAppPath" (flattened on build).
   std::map<std::string, std::shared_ptr<CompositeType>> subapps;
+  /// The array types the subapplications' interfaces use (ArraySize).
+  std::vector<std::shared_ptr<const DataType>> arrays;
 };
 
 /// Parses a .sys file (structure only; types are resolved when it is built).

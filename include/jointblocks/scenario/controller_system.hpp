@@ -13,6 +13,10 @@
 
 namespace jb::scenario {
 
+/// Where the blocks run: all in one device, or one device per joint module (the paper's
+/// distribution: Joint1..Jointn, Task for PATH_PLANNER and ERROR_VAL, Sim for SIM_CONTROL).
+enum class DeviceLayout { Single, PerJoint };
+
 struct ControllerSystemOptions {
   std::string system = "Controller";      ///< System name
   std::string application = "Control";    ///< Application name
@@ -34,6 +38,7 @@ struct ControllerSystemOptions {
   std::int64_t dt_ns = 1'000'000;  ///< the control period (and the simulator's step)
   std::uint32_t cycles = 0;        ///< SIM_CONTROL.CYCLES (0: run until stopped)
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  DeviceLayout devices = DeviceLayout::Single;
 };
 
 /// The .sys text. Joints given by DH rows (chain.dh_rows) use KIND 'DH'; others 'FRAMES' with

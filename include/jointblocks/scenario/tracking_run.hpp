@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,30 @@ struct TrackingTask {
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
   /// Called with the simulated arm before the run (tests inject sensor faults here).
   std::function<void(SimulatedArm&)> prepare;
+
+  /// The paper's distribution: every joint module (FIRST_LINK with joint 1, LAST_LINK with
+  /// joint n), the planner and the reference (Task) and the simulator (Sim) on devices of their
+  /// own; this process runs Sim, and every other device runs as a process of its own (`jb run
+  /// --device`), linked by Fast DDS, in lockstep with the simulator.
+  struct Distribution {
+    bool enabled = false;
+    std::string jb;         ///< the jb executable the other devices run in
+    std::string partition;  ///< DDS partition (empty: one of its own)
+    int domain = 0;
+    double wait_s = 30.0;        ///< how long the devices may take to find each other
+    std::filesystem::path logs;  ///< where each device's output goes (<device>.log)
+  } distribution;
+};
+
+/// What a distributed run saw besides the trajectory.
+struct DistributedStats {
+  int processes = 0;                    ///< devices run as processes of their own (and this one)
+  double messages_per_cycle = 0.0;      ///< every device's messages (links and drives) per cycle
+  long missed_cycles = 0;               ///< cycles of the run that did not complete
+  std::uint64_t rejected_messages = 0;  ///< refused by any device (NaN, old, skipped, malformed)
+  /// Events of a cycle already stepped (the joints' TORQUE_SET after their torques): ignored.
+  std::uint64_t late_events = 0;
+  std::vector<std::string> devices;
 };
 
 /// Everything recorded, one entry per cycle (per-joint columns are cycle-major: [k * n + i]).
@@ -48,6 +73,9 @@ struct TrackingRecord {
   double final_error = 0.0;  ///< |flange - last point| after the run, m
   std::vector<JointLimits> limits;
   std::string system_text;
+  /// Set for a distributed run (whose qd_des and damping columns are NaN: those values live in
+  /// the joint processes).
+  std::optional<DistributedStats> distributed;
 };
 
 /// Generates the controller (written to `system_file`), loads it, runs it for the path's

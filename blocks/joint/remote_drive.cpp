@@ -1,0 +1,276 @@
+#include "jointblocks/blocks/remote_drive.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <thread>
+
+namespace jb::blocks {
+
+namespace {
+std::string state_topic(const std::string& name) {
+  return "drive/" + name + "/state";
+}
+std::string torque_topic(const std::string& name) {
+  return "drive/" + name + "/torque";
+}
+constexpr std::size_t kTorqueBytes = 4 + 8;  // joint, torque
+}  // namespace
+
+// ---- the simulator's side -------------------------------------------------------------------
+
+Result<std::unique_ptr<DriveServer>> DriveServer::create(rt::Transport& transport,
+                                                         const std::string& name, int dof) {
+  if (dof < 1) return Error{"drive '" + name + "' has no joints"};
+  auto s = std::unique_ptr<DriveServer>(new DriveServer());
+  s->name_ = name;
+  s->dof_ = dof;
+  s->buffer_.resize(16 * static_cast<std::size_t>(dof));
+  s->pending_ = std::make_unique<Pending[]>(static_cast<std::size_t>(dof));
+  auto w = transport.topic_writer(state_topic(name), s->buffer_.size());
+  if (!w) return w.error();
+  s->state_ = *w;
+  DriveServer* self = s.get();
+  auto r = transport.topic_reader(
+      torque_topic(name), kTorqueBytes,
+      [self](std::uint64_t, std::uint64_t cycle, std::span<const std::byte> bytes) {
+        self->receive(cycle, bytes);
+      },
+      {});
+  if (!r) return r.error();
+  s->torque_ = *r;
+  return s;
+}
+
+DriveServer::~DriveServer() = default;
+
+bool DriveServer::connected() const {
+  return state_->connected() && torque_->connected();
+}
+
+std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource& resource,
+                                std::function<void()> torque_written) {
+  if (arm->dof() != dof_)
+    return "drive '" + name_ + "' has " + std::to_string(arm->dof()) +
+           " joints; the joint modules of the other devices drive " + std::to_string(dof_);
+  arm_ = std::move(arm);
+  resource_ = &resource;
+  torque_written_ = std::move(torque_written);
+  cycle_.store(0);
+  return {};
+}
+
+void DriveServer::detach() {
+  cycle_.store(0);
+  arm_.reset();
+  resource_ = nullptr;
+}
+
+void DriveServer::begin_cycle(std::uint64_t k) {
+  const auto n = static_cast<std::size_t>(dof_);
+  const auto q = arm_->q();
+  const auto qd = arm_->qd();
+  std::memcpy(buffer_.data(), q.data(), 8 * n);
+  std::memcpy(buffer_.data() + 8 * n, qd.data(), 8 * n);
+  cycle_.store(k, std::memory_order_release);
+  if (state_->send(buffer_, k)) counters_.states.fetch_add(1, std::memory_order_relaxed);
+}
+
+void DriveServer::receive(std::uint64_t cycle, std::span<const std::byte> bytes) {
+  std::uint32_t joint = 0;
+  double tau = 0.0;
+  if (bytes.size() == kTorqueBytes) {
+    std::memcpy(&joint, bytes.data(), 4);
+    std::memcpy(&tau, bytes.data() + 4, 8);
+  }
+  const std::uint64_t now = cycle_.load(std::memory_order_acquire);
+  if (bytes.size() != kTorqueBytes || joint >= static_cast<std::uint32_t>(dof_) ||
+      !std::isfinite(tau) || now == 0 || cycle != now) {
+    counters_.refused.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  Pending& p = pending_[joint];
+  p.tau.store(tau, std::memory_order_relaxed);
+  p.cycle.store(cycle, std::memory_order_release);
+  // Two words: the closure fits std::function's own storage (no allocation).
+  resource_->post([this, j = static_cast<std::size_t>(joint)] { apply(j); });
+}
+
+void DriveServer::apply(std::size_t joint) {
+  if (!arm_) return;
+  const Pending& p = pending_[joint];
+  if (p.cycle.load(std::memory_order_acquire) != cycle_.load(std::memory_order_acquire)) {
+    counters_.refused.fetch_add(1, std::memory_order_relaxed);  // overtaken by the next cycle
+    return;
+  }
+  arm_->write(static_cast<int>(joint), p.tau.load(std::memory_order_relaxed));
+  counters_.torques.fetch_add(1, std::memory_order_relaxed);
+  torque_written_();
+}
+
+// ---- a joint's side ---------------------------------------------------------------------------
+
+Result<std::shared_ptr<RemoteDrive>> RemoteDrive::create(rt::Transport& transport,
+                                                         const std::string& name, int dof,
+                                                         std::chrono::microseconds read_timeout) {
+  if (dof < 1) return Error{"drive '" + name + "' has no joints"};
+  auto d = std::shared_ptr<RemoteDrive>(new RemoteDrive());
+  d->name_ = name;
+  d->dof_ = dof;
+  d->timeout_ = read_timeout;
+  d->events_.resize(dof);
+  d->state_ = std::make_unique<State>();
+  d->state_->q = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
+  d->state_->qd = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
+  auto w = transport.topic_writer(torque_topic(name), kTorqueBytes);
+  if (!w) return w.error();
+  d->torque_out_ = *w;
+  RemoteDrive* self = d.get();
+  auto r = transport.topic_reader(
+      state_topic(name), 16 * static_cast<std::size_t>(dof),
+      [self](std::uint64_t, std::uint64_t cycle, std::span<const std::byte> bytes) {
+        self->receive(cycle, bytes);
+      },
+      {});
+  if (!r) return r.error();
+  d->state_in_ = *r;
+  return d;
+}
+
+bool RemoteDrive::connected() const {
+  return state_in_->connected() && torque_out_->connected();
+}
+
+void RemoteDrive::receive(std::uint64_t cycle, std::span<const std::byte> bytes) {
+  const auto n = static_cast<std::size_t>(dof_);
+  State& s = *state_;
+  if (bytes.size() != 16 * n || cycle <= s.cycle.load(std::memory_order_relaxed)) {
+    counters_.refused.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  // A reader that sees an odd version, or a version that changed, reads again.
+  s.version.fetch_add(1, std::memory_order_acq_rel);
+  for (std::size_t i = 0; i < n; ++i) {
+    double q = 0.0, qd = 0.0;
+    std::memcpy(&q, bytes.data() + 8 * i, 8);
+    std::memcpy(&qd, bytes.data() + 8 * (n + i), 8);
+    s.q[i].store(q, std::memory_order_relaxed);
+    s.qd[i].store(qd, std::memory_order_relaxed);
+  }
+  s.cycle.store(cycle, std::memory_order_relaxed);
+  s.version.fetch_add(1, std::memory_order_acq_rel);
+  counters_.states.fetch_add(1, std::memory_order_relaxed);
+}
+
+void RemoteDrive::read(int joint, std::uint64_t cycle, double& q, double& qd) const {
+  const State& s = *state_;
+  const auto i = static_cast<std::size_t>(joint);
+  const auto deadline = std::chrono::steady_clock::now() + timeout_;
+  for (int spins = 0;; ++spins) {
+    const std::uint64_t v0 = s.version.load(std::memory_order_acquire);
+    const std::uint64_t c = s.cycle.load(std::memory_order_relaxed);
+    const double rq = s.q[i].load(std::memory_order_relaxed);
+    const double rqd = s.qd[i].load(std::memory_order_relaxed);
+    const std::uint64_t v1 = s.version.load(std::memory_order_acquire);
+    if (v0 == v1 && (v0 & 1) == 0 && c >= cycle) {
+      q = rq;
+      qd = rqd;
+      return;
+    }
+    // Not there yet: a short spin, then sleep in small steps until the deadline.
+    if (spins > 200) {
+      if (std::chrono::steady_clock::now() >= deadline) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+  }
+  counters_.late.fetch_add(1, std::memory_order_relaxed);
+  q = qd = std::numeric_limits<double>::quiet_NaN();
+}
+
+void RemoteDrive::write(int joint, std::uint64_t cycle, double tau) {
+  std::byte m[kTorqueBytes];
+  const auto j = static_cast<std::uint32_t>(joint);
+  std::memcpy(m, &j, 4);
+  std::memcpy(m + 4, &tau, 8);
+  if (torque_out_->send(m, cycle)) counters_.torques.fetch_add(1, std::memory_order_relaxed);
+}
+
+// ---- what a process needs -----------------------------------------------------------------
+
+namespace {
+
+std::string string_input(const rt::Block& b, const char* port) {
+  const int i = b.interface().find_data_input(port);
+  return i < 0 ? std::string() : *static_cast<const std::string*>(b.data_input_storage(i));
+}
+
+int joint_input(const rt::Block& b) {
+  const int i = b.interface().find_data_input("JOINT");
+  return i < 0 ? 0 : *static_cast<const std::uint16_t*>(b.data_input_storage(i));
+}
+
+struct DriveUse {
+  bool sim_here = false, sim_elsewhere = false, joints_here = false, joints_elsewhere = false;
+  int dof = 0;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
+                                                     rt::Transport& transport,
+                                                     std::chrono::microseconds read_timeout) {
+  std::map<std::string, DriveUse> uses;
+  for (const auto& [path, b] : system.blocks()) {
+    const std::string& type = b->type_name();
+    const bool here = system.runs_here(b);
+    if (type == "SIM_CONTROL") {
+      DriveUse& u = uses[string_input(*b, "DRIVE")];
+      (here ? u.sim_here : u.sim_elsewhere) = true;
+    } else if (type == "GET_ANGLE" || type == "SET_TORQUE") {
+      DriveUse& u = uses[string_input(*b, "DRIVE")];
+      (here ? u.joints_here : u.joints_elsewhere) = true;
+      u.dof = std::max(u.dof, joint_input(*b));
+    }
+  }
+  auto links = std::unique_ptr<DriveLinks>(new DriveLinks());
+  for (const auto& [name, u] : uses) {
+    if (u.sim_here && u.joints_elsewhere) {
+      auto s = DriveServer::create(transport, name, u.dof);
+      if (!s) return s.error();
+      DriveRegistry::instance().add_server(name, s->get());
+      links->servers_.push_back(std::move(*s));
+      links->server_names_.push_back(name);
+      links->descriptions_.push_back("serves drive '" + name + "' (" + std::to_string(u.dof) +
+                                     " joints) to the joint modules of other devices");
+    } else if (u.joints_here && u.sim_elsewhere && !u.sim_here) {
+      auto d = RemoteDrive::create(transport, name, u.dof, read_timeout);
+      if (!d) return d.error();
+      DriveRegistry::instance().add(name, *d);
+      links->remotes_.push_back(*d);
+      links->names_.push_back(name);
+      links->descriptions_.push_back("drives '" + name + "' of another device (" +
+                                     std::to_string(u.dof) + " joints)");
+    }
+  }
+  return links;
+}
+
+DriveLinks::~DriveLinks() {
+  for (const std::string& n : server_names_) DriveRegistry::instance().remove_server(n);
+  for (const std::string& n : names_) DriveRegistry::instance().remove(n);
+}
+
+bool DriveLinks::connected() const {
+  for (const auto& s : servers_)
+    if (!s->connected()) return false;
+  for (const auto& r : remotes_)
+    if (!r->connected()) return false;
+  return true;
+}
+
+std::vector<std::string> DriveLinks::describe() const {
+  return descriptions_;
+}
+
+}  // namespace jb::blocks

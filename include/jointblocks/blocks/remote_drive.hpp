@@ -1,0 +1,139 @@
+// Drives across processes. The simulated arm lives in the simulator's device; a joint module on
+// a device of its own reaches its drive there:
+//
+//   the simulator's DriveServer publishes, at the start of every cycle k, the state of every
+//   joint of the arm with k (topic "drive/<name>/state"), before SIM_CONTROL emits CYCLE;
+//   a joint process's RemoteDrive answers GET_ANGLE's read for cycle k with that state (waiting
+//   for it, bounded), and sends SET_TORQUE's torque with k (topic "drive/<name>/torque");
+//   the DriveServer takes a torque of the current cycle into the arm on SIM_CONTROL's thread and
+//   lets SIM_CONTROL step when the last one is in (lockstep). A torque of another cycle, a NaN
+//   or a joint that does not exist is refused and counted.
+//
+// So a distributed run computes what an in-process run computes, message by message.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/transport.hpp"
+
+namespace jb::blocks {
+
+/// What a drive link counted.
+struct DriveLinkCounters {
+  std::atomic<std::uint64_t> states{0};   ///< published (server) or taken (remote drive)
+  std::atomic<std::uint64_t> torques{0};  ///< taken (server) or sent (remote drive)
+  std::atomic<std::uint64_t> refused{0};  ///< wrong cycle, NaN, unknown joint, malformed
+  std::atomic<std::uint64_t> late{0};     ///< a read that timed out waiting for its cycle
+};
+
+class DriveServer {
+ public:
+  static Result<std::unique_ptr<DriveServer>> create(rt::Transport& transport,
+                                                     const std::string& name, int dof);
+  ~DriveServer();
+
+  /// SIM_CONTROL at INIT, on its thread: the arm served, the resource to apply torques on, and
+  /// what to call when one is applied. An error if the arm does not have `dof` joints.
+  std::string attach(std::shared_ptr<SimulatedArm> arm, rt::Resource& resource,
+                     std::function<void()> torque_written);
+  void detach();
+  /// SIM_CONTROL at the start of cycle `k`, on its thread: publishes the arm's state.
+  void begin_cycle(std::uint64_t k);
+
+  const DriveLinkCounters& counters() const { return counters_; }
+  int dof() const { return dof_; }
+  /// Whether the joints' side of both topics is there.
+  bool connected() const;
+
+ private:
+  DriveServer() = default;
+  void receive(std::uint64_t cycle, std::span<const std::byte> bytes);
+  void apply(std::size_t joint);
+
+  struct Pending {
+    std::atomic<std::uint64_t> cycle{0};
+    std::atomic<double> tau{0.0};
+  };
+  std::string name_;
+  int dof_ = 0;
+  rt::Transport::Outbound* state_ = nullptr;
+  rt::Transport::Inbound* torque_ = nullptr;
+  std::vector<std::byte> buffer_;
+  std::unique_ptr<Pending[]> pending_;
+  std::shared_ptr<SimulatedArm> arm_;
+  rt::Resource* resource_ = nullptr;
+  std::function<void()> torque_written_;
+  std::atomic<std::uint64_t> cycle_{0};  ///< the cycle being computed (0: none)
+  DriveLinkCounters counters_;
+};
+
+class RemoteDrive final : public JointDrive {
+ public:
+  /// `read_timeout`: how long a read waits for its cycle's state before it gives NaN (the first
+  /// cycle may take longer: the start).
+  static Result<std::shared_ptr<RemoteDrive>> create(rt::Transport& transport,
+                                                     const std::string& name, int dof,
+                                                     std::chrono::microseconds read_timeout);
+
+  int dof() const override { return dof_; }
+  void read(int joint, std::uint64_t cycle, double& q, double& qd) const override;
+  void write(int joint, std::uint64_t cycle, double tau) override;
+  const DriveLinkCounters& counters() const { return counters_; }
+  bool connected() const;
+
+ private:
+  RemoteDrive() = default;
+  void receive(std::uint64_t cycle, std::span<const std::byte> bytes);
+
+  /// The latest state, guarded by a sequence count (odd while it is written).
+  struct State {
+    std::atomic<std::uint64_t> version{0};
+    std::atomic<std::uint64_t> cycle{0};
+    std::vector<std::atomic<double>> q, qd;
+  };
+  std::string name_;
+  int dof_ = 0;
+  std::chrono::microseconds timeout_{0};
+  rt::Transport::Inbound* state_in_ = nullptr;
+  rt::Transport::Outbound* torque_out_ = nullptr;
+  std::unique_ptr<State> state_;
+  mutable DriveLinkCounters counters_;
+};
+
+/// The drives of one device's process in a distributed system: for each drive name, a server
+/// where the simulator (SIM_CONTROL) of that drive runs here and joint blocks (GET_ANGLE,
+/// SET_TORQUE) elsewhere use it; a remote drive where those joint blocks run here and the
+/// simulator elsewhere. Found from the blocks' DRIVE and JOINT parameters; registered in the
+/// DriveRegistry for as long as this lives.
+class DriveLinks {
+ public:
+  static Result<std::unique_ptr<DriveLinks>> open(const rt::System& system,
+                                                  rt::Transport& transport,
+                                                  std::chrono::microseconds read_timeout);
+  ~DriveLinks();
+  bool connected() const;
+  /// "serves drive 'arm' (4 joints) to other devices", "reads drive 'arm' of another device".
+  std::vector<std::string> describe() const;
+  const std::vector<std::unique_ptr<DriveServer>>& servers() const { return servers_; }
+  const std::vector<std::shared_ptr<RemoteDrive>>& remotes() const { return remotes_; }
+
+ private:
+  DriveLinks() = default;
+  std::vector<std::unique_ptr<DriveServer>> servers_;
+  std::vector<std::shared_ptr<RemoteDrive>> remotes_;
+  std::vector<std::string> names_;         ///< remote drives registered
+  std::vector<std::string> server_names_;  ///< servers registered
+  std::vector<std::string> descriptions_;
+};
+
+}  // namespace jb::blocks

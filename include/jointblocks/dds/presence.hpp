@@ -1,0 +1,51 @@
+// Who of a distributed system is there. Every process publishes, every 20 ms from a thread of its
+// own, its device's name and state on "jb/<system>/presence"; every process keeps when it last
+// heard of each device and in which state. Two uses:
+//  - the start barrier: a device starts only once every device it talks to reports READY (all
+//    of that device's own channels matched), because a DDS writer can see its reader before the
+//    reader sees it, and best-effort samples sent in between are lost;
+//  - a heartbeat independent of the control flow: a process that is stuck or gone stops beating
+//    (the watchdog of a lockstep run names it).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jointblocks/dds/participant.hpp"
+
+namespace jb::dds {
+
+class Presence {
+ public:
+  enum class State : std::uint8_t { Waiting = 1, Ready = 2, Running = 3, Stopping = 4 };
+
+  static Result<std::unique_ptr<Presence>> create(Participant& participant,
+                                                  const std::string& system,
+                                                  const std::string& device);
+  ~Presence();
+
+  void set_state(State s) { state_.store(s); }
+  /// The devices of `peers` not heard of in a state at least `s`.
+  std::vector<std::string> behind(const std::vector<std::string>& peers, State s) const;
+  /// Time since `device` was last heard of (a large value if never).
+  std::chrono::milliseconds silent_for(const std::string& device) const;
+
+ private:
+  Presence() = default;
+  void beat();
+  Writer* writer_ = nullptr;
+  std::string device_;
+  std::atomic<State> state_{State::Waiting};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::pair<State, std::chrono::steady_clock::time_point>> seen_;
+};
+
+}  // namespace jb::dds

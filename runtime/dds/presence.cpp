@@ -1,0 +1,66 @@
+#include "jointblocks/dds/presence.hpp"
+
+#include <cstring>
+
+namespace jb::dds {
+
+Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
+                                                   const std::string& system,
+                                                   const std::string& device) {
+  auto p = std::unique_ptr<Presence>(new Presence());
+  p->device_ = device;
+  constexpr std::size_t kCapacity = 256;
+  if (device.size() + 1 > kCapacity) return Error{"device name too long: " + device};
+  auto w = participant.writer(topic_name(system, "presence"), kCapacity);
+  if (!w) return w.error();
+  p->writer_ = *w;
+  Presence* self = p.get();
+  auto r =
+      participant.reader(topic_name(system, "presence"), kCapacity, [self](const MessageView& m) {
+        if (m.bytes.size() < 2) return;
+        const auto state = static_cast<State>(m.bytes[0]);
+        const std::string name(reinterpret_cast<const char*>(m.bytes.data() + 1),
+                               m.bytes.size() - 1);
+        std::lock_guard lock(self->mutex_);
+        self->seen_[name] = {state, std::chrono::steady_clock::now()};
+      });
+  if (!r) return r.error();
+  p->thread_ = std::thread([self] { self->beat(); });
+  return p;
+}
+
+Presence::~Presence() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void Presence::beat() {
+  std::vector<std::byte> m(1 + device_.size());
+  std::memcpy(m.data() + 1, device_.data(), device_.size());
+  while (!stop_.load()) {
+    m[0] = static_cast<std::byte>(state_.load());
+    writer_->write(m, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::vector<std::string> Presence::behind(const std::vector<std::string>& peers, State s) const {
+  std::vector<std::string> out;
+  std::lock_guard lock(mutex_);
+  for (const auto& p : peers) {
+    auto it = seen_.find(p);
+    if (it == seen_.end() || static_cast<int>(it->second.first) < static_cast<int>(s))
+      out.push_back(p);
+  }
+  return out;
+}
+
+std::chrono::milliseconds Presence::silent_for(const std::string& device) const {
+  std::lock_guard lock(mutex_);
+  auto it = seen_.find(device);
+  if (it == seen_.end()) return std::chrono::hours(24);
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                               it->second.second);
+}
+
+}  // namespace jb::dds
