@@ -251,6 +251,53 @@ int run(const RunArgs& a) {
   return 0;
 }
 
+/// A transport that carries nothing: what `jb check` builds each device's links on, to list them.
+class ListingTransport final : public Transport {
+ public:
+  struct Out final : Outbound {
+    bool send(std::span<const std::byte>, std::uint64_t) override { return true; }
+    bool connected() const override { return true; }
+  };
+  struct In final : Inbound {
+    bool connected() const override { return true; }
+  };
+  Result<Outbound*> outbound(const std::string&, const std::string&, std::size_t) override {
+    return &out_;
+  }
+  Result<Inbound*> inbound(const std::string&, const std::string&, std::size_t, Receive,
+                           std::function<void()>) override {
+    return &in_;
+  }
+  Result<Outbound*> topic_writer(const std::string&, std::size_t) override { return &out_; }
+  Result<Inbound*> topic_reader(const std::string&, std::size_t, Receive,
+                                std::function<void()>) override {
+    return &in_;
+  }
+
+ private:
+  Out out_;
+  In in_;
+};
+
+/// What crosses between the devices of a file: each device's outgoing links, one line each.
+Result<std::vector<std::string>> carried_connections(const RunArgs& a) {
+  TypeLibrary types;
+  auto spec = load_system_file(a.file, types);
+  if (!spec) return spec.error();
+  std::vector<std::string> out;
+  if (spec->devices.size() < 2) return out;
+  for (const DeviceSpec& d : spec->devices) {
+    ListingTransport t;
+    RunArgs one = a;
+    one.device = d.name;
+    auto sys = load(one, true, &t);
+    if (!sys) return sys.error();
+    if (!(*sys)->links()) continue;
+    for (const auto& line : (*sys)->links()->describe()) out.push_back(d.name + ": " + line);
+  }
+  return out;
+}
+
 int check(const RunArgs& a) {
   auto sys = load(a, true);
   if (!sys) {
@@ -278,6 +325,18 @@ int check(const RunArgs& a) {
   for (const UnmappedApplication& u : unmapped->unmapped) {
     std::cout << "  application " << u.name << ": " << u.blocks << " blocks and " << u.connections
               << " connections check out; mapped to no device\n";
+  }
+  if (a.device.empty() && fs::path(a.file).extension() != ".fboot") {
+    auto carried = carried_connections(a);
+    if (!carried) {
+      std::cerr << "jb check: " << carried.error().message << '\n';
+      return 2;
+    }
+    if (!carried->empty()) {
+      std::cout << "  carried between devices when each runs in its own process ("
+                << carried->size() << " links):\n";
+      for (const auto& line : *carried) std::cout << "    " << line << '\n';
+    }
   }
   return 0;
 }
