@@ -22,6 +22,7 @@ struct RemoteLinks::Channel {
   std::size_t capacity = 4;
   std::uint64_t last_sequence = 0;  ///< inbound: the transport thread's only state
   std::vector<Incoming*> links;     ///< inbound, by link number
+  std::atomic<bool> lost{false};    ///< inbound: the sender's liveliness lapsed (DDS)
 };
 
 /// The sending side of a link: a sink the source block's emit() calls after publishing.
@@ -296,7 +297,8 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       }
       c->links[id]->receive(cycle, bytes);
     };
-    auto r = transport.inbound(device, local_, ch->capacity, on_message, {});
+    auto r = transport.inbound(device, local_, ch->capacity, on_message,
+                               [c] { c->lost.store(true, std::memory_order_release); });
     if (!r) return r.error();
     c->in = *r;
   }
@@ -308,6 +310,13 @@ std::vector<std::string> RemoteLinks::peers() const {
   for (const auto& [d, ch] : out_channels_) out.insert(d);
   for (const auto& [d, ch] : in_channels_) out.insert(d);
   return {out.begin(), out.end()};
+}
+
+std::vector<std::string> RemoteLinks::lost() const {
+  std::vector<std::string> out;
+  for (const auto& [d, ch] : in_channels_)
+    if (ch->lost.load(std::memory_order_acquire)) out.push_back(d);
+  return out;
 }
 
 std::vector<std::string> RemoteLinks::unconnected() const {

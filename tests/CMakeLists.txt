@@ -54,6 +54,9 @@ add_dependencies(test_processes jb)
 target_compile_definitions(test_processes PRIVATE JB_BINARY="$<TARGET_FILE:jb>"
   JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_cli PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
+jb_test(test_faults unit/test_faults.cpp)
+add_dependencies(test_faults jb)
+target_compile_definitions(test_faults PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 
 # DART: an optional second dynamics oracle (and the benchmarks' reference).
 find_package(DART 6 QUIET COMPONENTS dart)

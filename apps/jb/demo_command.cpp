@@ -329,6 +329,9 @@ int run_demo(const DemoArgs& a) {
                         {"missed_cycles", d.missed_cycles},
                         {"rejected_messages", d.rejected_messages},
                         {"late_events", d.late_events},
+                        {"failure", d.failure.empty() ? nlohmann::ordered_json()
+                                                      : nlohmann::ordered_json(d.failure)},
+                        {"ended", d.ended},
                         {"not_recorded", "qd_des, damping (they live in the joint processes)"}};
   }
   j["safety"] = {{"torque_saturations", r.events.torque_saturations},
@@ -386,6 +389,13 @@ int run_demo(const DemoArgs& a) {
   }
   std::printf("  wrote %s/{summary.json, trace.csv, controller.sys%s}\n", dir.string().c_str(),
               plotted ? ", *.png" : "");
+  if (r.distributed && !r.distributed->failure.empty()) {
+    std::string ended;
+    for (const auto& e : r.distributed->ended) ended += (ended.empty() ? "" : "; ") + e;
+    std::cerr << "jb demo: a device failed: " << r.distributed->failure << "; the arm was held "
+              << task->distribution.hold_s << " s (" << ended << ")\n";
+    return 5;
+  }
   return 0;
 }
 

@@ -37,7 +37,12 @@ struct DeployArgs {
   std::string partition;
   std::string wait = "10s";
   std::vector<std::string> extra;  ///< passed on to every `jb run`
+  std::string watchdog, hold;      ///< passed on (empty: jb run's defaults)
 };
+
+/// A device died or stopped answering during the run (jb run --device exits with it when it
+/// sees one).
+constexpr int kExitFault = 5;
 
 std::atomic<int> g_signal{0};
 void on_signal(int s) {
@@ -148,6 +153,8 @@ int deploy(const DeployArgs& a) {
     if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
     if (!a.duration.empty()) argv.insert(argv.end(), {"--for", a.duration});
     if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
+    if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
+    if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
     argv.insert(argv.end(), a.extra.begin(), a.extra.end());
     auto c = spawn(d, argv);
     if (!c) {
@@ -167,6 +174,9 @@ int deploy(const DeployArgs& a) {
   // (each runs to its own STEST_END or --for), then they are stopped.
   std::string failed;  // the first device that failed (not a test's own failure: exit 1)
   bool tests_failed = false;
+  // A device that died during the run (a signal not sent by us) or one that saw a peer fail
+  // (jb run's exit 5): a fault; the others get the time to see it and hold before they stop.
+  bool fault = false;
   std::optional<std::chrono::steady_clock::time_point> stop_at;
   bool stopping = false;
   for (;;) {
@@ -184,14 +194,25 @@ int deploy(const DeployArgs& a) {
         drain(c);
         const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
         const bool test_failure = WIFEXITED(status) && WEXITSTATUS(status) == 1;
+        const bool saw_fault = WIFEXITED(status) && WEXITSTATUS(status) == kExitFault;
+        const bool died = WIFSIGNALED(status) && !stopping;
         tests_failed = tests_failed || test_failure;
-        if (!ok && !test_failure && failed.empty() && !stopping) {
-          failed = c.device;
-          std::printf("jb deploy: device %s failed (%s); stopping the others\n", c.device.c_str(),
-                      how_it_ended(status).c_str());
+        const auto now = std::chrono::steady_clock::now();
+        if (saw_fault || died) {
+          if (!fault) stop_at = now + std::chrono::seconds(3);  // the simulator holds, then ends
+          fault = true;
         }
-        if (!stop_at) stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-        if (!failed.empty()) stop_at = std::chrono::steady_clock::now();
+        if (!ok && !test_failure && !saw_fault && failed.empty() && !stopping) {
+          failed = c.device;
+          std::printf("jb deploy: device %s failed (%s)%s\n", c.device.c_str(),
+                      how_it_ended(status).c_str(),
+                      died ? "; the others hold and stop" : "; stopping the others");
+          if (!died) stop_at = now;
+        } else if (saw_fault && !stopping) {
+          std::printf("jb deploy: device %s saw a device fail and stopped (see its log)\n",
+                      c.device.c_str());
+        }
+        if (!stop_at) stop_at = now + std::chrono::seconds(3);
       }
     }
     const bool all_done =
@@ -217,6 +238,13 @@ int deploy(const DeployArgs& a) {
   for (const auto& c : children)
     std::printf(" %s %s;", c.device.c_str(), how_it_ended(c.status).c_str());
   std::printf("\n");
+  if (fault) {
+    if (failed.empty())
+      std::printf("jb deploy: failed during the run: a device stopped answering (see the logs)\n");
+    else
+      std::printf("jb deploy: failed during the run: device %s\n", failed.c_str());
+    return kExitFault;
+  }
   if (!failed.empty()) {
     std::printf("jb deploy: failed: device %s\n", failed.c_str());
     return 4;
@@ -239,6 +267,10 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--partition", args->partition, "DDS partition (default: one of its own)");
   cmd->add_option("--wait", args->wait, "how long each device waits for the others")
       ->capture_default_str();
+  cmd->add_option("--watchdog", args->watchdog,
+                  "a lockstep cycle whose torques take longer is a fault (jb run's default: 15ms)");
+  cmd->add_option("--hold", args->hold,
+                  "how long the simulator holds the arm after a fault (jb run's default: 1s)");
   cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
 }
 

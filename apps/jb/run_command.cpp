@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -24,6 +25,7 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::cli {
@@ -50,7 +52,13 @@ struct RunArgs {
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
   std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
   std::string wait = "10s";             ///< how long to wait for the other devices
+  std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
+  std::string hold = "1s";              ///< how long the simulator holds the arm after one
 };
+
+/// What `jb run --device` exits with when a device of its system failed during the run (the
+/// simulator held the arm; the others stopped commanding). jb deploy passes it on.
+constexpr int kExitPeerFailed = 5;
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
 class TracePrinter : public DispatchObserver {
@@ -190,6 +198,23 @@ int run(const RunArgs& a) {
     }
     log::info("device " + a.device + ": every peer is there");
   }
+  const auto cycle_limit = parse_duration(a.watchdog);
+  const auto hold_for = parse_duration(a.hold);
+  if (!cycle_limit || *cycle_limit <= std::chrono::nanoseconds(0) || !hold_for) {
+    std::cerr << "jb run: --watchdog '" << a.watchdog << "' or --hold '" << a.hold
+              << "' is not a duration\n";
+    return 2;
+  }
+  jb::scenario::WatchLimits watch;
+  watch.cycle = std::chrono::duration_cast<std::chrono::milliseconds>(*cycle_limit);
+  jb::dds::Presence* presence = dds ? dds->presence.get() : nullptr;
+  if (presence && drives) {
+    // The simulator's watchdog on the cycle numbers, the heartbeat naming whom to blame.
+    for (const auto& server : drives->servers())
+      server->watch(std::chrono::duration_cast<std::chrono::microseconds>(*cycle_limit),
+                    std::chrono::milliseconds(1),
+                    [presence] { return jb::scenario::silent_peer(*presence, 3); });
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   TracePrinter trace;
@@ -198,9 +223,45 @@ int run(const RunArgs& a) {
   }
   for (Resource* r : (*sys)->resources()) r->start();
   const auto start = std::chrono::steady_clock::now();
+  int exit_code = 0;
+  std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until;
   while (!g_stop.load() && !test_report().end_requested.load() &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
+    if (!presence) continue;
+    const auto now = std::chrono::steady_clock::now();
+    if (hold_until) {
+      if (now >= *hold_until) break;
+      continue;
+    }
+    // The simulator: a cycle that did not complete. Reported once the heartbeat has named the
+    // device (or after 100 ms without: a stuck one); the hold has begun already.
+    const jb::blocks::DriveServer* faulted = nullptr;
+    if (drives)
+      for (const auto& server : drives->servers())
+        if (server->faulted()) faulted = server.get();
+    if (faulted) {
+      if (!fault_seen) fault_seen = now;
+      const auto f = faulted->fault();
+      if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
+      log::error("device " + a.device + ": " + jb::scenario::describe(*f, watch.cycle) +
+                 "; holding the arm (gravity compensated, braking) for " + a.hold);
+      std::fprintf(stderr, "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns)\n",
+                   a.device.c_str(), static_cast<long long>(f->detected_ns),
+                   static_cast<long long>(f->cycle_began_ns));
+      exit_code = kExitPeerFailed;
+      hold_until = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*hold_for);
+      continue;
+    }
+    // Any device: a peer that stopped beating, or whose liveliness lapsed.
+    if (const RemoteLinks* links = (*sys)->links(); links && now - start > watch.silence) {
+      if (auto p = jb::scenario::failed_peer(*links, *presence, watch.silence)) {
+        log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
+                   "); this device sends nothing more and stops");
+        exit_code = kExitPeerFailed;
+        break;
+      }
+    }
   }
   std::uint64_t events = 0;
   std::size_t dropped = 0;
@@ -208,6 +269,30 @@ int run(const RunArgs& a) {
     r->stop();
     events += r->dispatched();
     dropped += r->dropped_at_stop();
+  }
+  // The watchdogs ask the presence, which goes with the transport below.
+  if (drives)
+    for (const auto& server : drives->servers()) server->stop_watch();
+  if (hold_until && drives) {
+    // What the hold left: the arm's speed and whether every torque it applied was finite.
+    for (const auto& server : drives->servers()) {
+      const jb::blocks::SimulatedArm* arm = server->arm();
+      if (!arm) continue;
+      double speed = 0.0;
+      bool finite = true;
+      // A torque that was not finite would have left the simulated state not finite.
+      for (double v : arm->qd()) {
+        speed = std::max(speed, std::abs(v));
+        finite = finite && std::isfinite(v);
+      }
+      for (double v : arm->q()) finite = finite && std::isfinite(v);
+      for (double t : arm->applied_torques()) finite = finite && std::isfinite(t);
+      std::fprintf(stderr,
+                   "jb run: device %s: held drive '%s' until step %ld: max |qd| %.6f, state and "
+                   "torques %s\n",
+                   a.device.c_str(), server->name().c_str(), arm->steps(), speed,
+                   finite ? "finite" : "NOT FINITE");
+    }
   }
   if (const RemoteLinks* links = (*sys)->links()) {
     const LinkCounters& c = links->counters();
@@ -246,9 +331,9 @@ int run(const RunArgs& a) {
   }
   if (tests.total() > 0) {
     std::printf("%d passed, %d failed\n", tests.passed.load(), tests.failed.load());
-    return tests.failed.load() > 0 ? 1 : 0;
+    if (tests.failed.load() > 0) return 1;
   }
-  return 0;
+  return exit_code;
 }
 
 /// A transport that carries nothing: what `jb check` builds each device's links on, to list them.
@@ -563,6 +648,14 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd->add_option("--interface", args->interfaces,
                       "network address DDS may use (repeatable; default: loopback only)");
   run_cmd->add_option("--wait", args->wait, "how long to wait for the other devices")
+      ->capture_default_str();
+  run_cmd
+      ->add_option("--watchdog", args->watchdog,
+                   "with --device: a lockstep cycle whose torques take longer is a fault")
+      ->capture_default_str();
+  run_cmd
+      ->add_option("--hold", args->hold,
+                   "with --device: how long the simulator holds the arm after a fault")
       ->capture_default_str();
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
@@ -22,6 +23,7 @@
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::scenario {
@@ -198,6 +200,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   std::unique_ptr<dds::Presence> presence;
   std::vector<ChildProcess> children;
   std::vector<std::string> child_devices;
+  std::string failure;    // a device that failed during the run (the watchdog's report)
+  long failed_cycle = 0;  // the cycle that did not complete
   std::string partition = task.distribution.partition;
   if (distributed) {
     if (partition.empty())
@@ -245,6 +249,13 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
       return Error{"the simulator's device: " + ready.error().message + " after " +
                    std::to_string(task.distribution.wait_s) + " s (see " +
                    task.distribution.logs.string() + ")"};
+    // The watchdog on the cycle numbers (the heartbeat names whom to blame).
+    dds::Presence* heard = presence.get();
+    for (const auto& server : drive_links->servers())
+      server->watch(
+          std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
+          std::chrono::microseconds(static_cast<long>(c.dt_ns / 1000)),
+          [heard] { return silent_peer(*heard, 3); });
   }
 
   const std::string app = c.application + ".";
@@ -314,6 +325,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   rec.saturated.reserve(N);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   (*arm)->set_observer([&](const SimulatedArm& a) {
+    if (rec.t.size() >= N) return;  // a hold after a fault: no more than the run's length
     rec.t.push_back(a.time());
     bool damped = false;
     for (int i = 0; i < n; ++i) {
@@ -353,31 +365,62 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     // when the arm has made every step, or a device has ended, or nothing moves for long.
     (*sys)->start();
     long last = -1;
+    const auto wait = std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000));
     auto quiet_since = std::chrono::steady_clock::now();
+    std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until, child_ended;
+    const blocks::DriveServer& server = *drive_links->servers().front();
     for (;;) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      const auto now = std::chrono::steady_clock::now();
+      // A device failed: the hold is on (the arm keeps stepping); reported once the heartbeat
+      // has named the device (or after 100 ms), ended after the hold.
+      if (server.faulted()) {
+        if (!fault_seen) fault_seen = now;
+        if (!hold_until) {
+          const auto f = server.fault();
+          if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
+          failure = describe(*f, std::chrono::milliseconds(
+                                     static_cast<long>(task.distribution.watchdog_s * 1000)));
+          failed_cycle = static_cast<long>(f->cycle);
+          hold_until =
+              now + std::chrono::milliseconds(static_cast<long>(task.distribution.hold_s * 1000));
+        } else if (now >= *hold_until) {
+          break;
+        }
+        continue;
+      }
       const long steps = (*arm)->steps();
       if (steps >= cycles) break;
       if (steps != last) {
         last = steps;
-        quiet_since = std::chrono::steady_clock::now();
+        quiet_since = now;
       }
-      bool ended = false;
-      for (auto& ch : children) ended = ended || ch.poll().has_value();
-      if (ended ||
-          std::chrono::steady_clock::now() - quiet_since >
-              std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)))
+      // A device that ended: the watchdog has its say first.
+      for (auto& ch : children)
+        if (!child_ended && ch.poll().has_value()) child_ended = now;
+      if ((child_ended && now - *child_ended > std::chrono::milliseconds(500)) ||
+          now - quiet_since > wait)
         break;
     }
   }
   (*sys)->stop();
+  if (drive_links)
+    for (const auto& server : drive_links->servers()) server->stop_watch();
   (*arm)->set_observer({});
   if (distributed) {
     DistributedStats d;
     d.processes = static_cast<int>(children.size()) + 1;
     d.devices = child_devices;
     d.devices.insert(d.devices.begin(), "Sim");
-    for (auto& ch : children) ch.stop();
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      // A device that saw the failure ends by itself; the others are stopped now.
+      const auto grace =
+          std::chrono::steady_clock::now() + std::chrono::milliseconds(failure.empty() ? 0 : 500);
+      while (!children[i].poll() && std::chrono::steady_clock::now() < grace)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const int status = children[i].stop();
+      d.ended.push_back(child_devices[i] + ": " + describe_wait_status(status));
+    }
     // Each device reported what it sent and refused (its log's last lines).
     const rt::LinkCounters& own = (*sys)->links()->counters();
     std::uint64_t messages = own.sent.load();
@@ -405,12 +448,22 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
         }
       }
     }
+    // The cycles the controller completed (after a fault, the hold's steps are not theirs).
+    const long controlled = failure.empty() ? (*arm)->steps() : failed_cycle - 1;
     d.messages_per_cycle =
-        (*arm)->steps() > 0 ? static_cast<double>(messages) / static_cast<double>((*arm)->steps())
-                            : 0.0;
-    d.missed_cycles = cycles - (*arm)->steps();
+        controlled > 0 ? static_cast<double>(messages) / static_cast<double>(controlled) : 0.0;
+    d.missed_cycles = cycles - controlled;
     d.rejected_messages = rejected;
+    d.failure = failure;
     rec.distributed = d;
+  }
+  if (!failure.empty()) {
+    // What was recorded up to the fault and during the hold; the caller reports the failure.
+    rec.events = (*arm)->events();
+    rec.cycle_times = (*arm)->cycle_times();
+    rec.final_position = (*arm)->flange_pose().p;
+    rec.final_error = (rec.final_position - c.points.back()).norm();
+    return rec;
   }
 
   if ((*arm)->steps() != cycles) {

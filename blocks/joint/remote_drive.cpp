@@ -1,5 +1,6 @@
 #include "jointblocks/blocks/remote_drive.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -43,7 +44,74 @@ Result<std::unique_ptr<DriveServer>> DriveServer::create(rt::Transport& transpor
   return s;
 }
 
-DriveServer::~DriveServer() = default;
+DriveServer::~DriveServer() {
+  stop_watch();
+}
+
+namespace {
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microseconds period,
+                        std::function<std::string()> who) {
+  watchdog_ = std::thread([this, limit, period, who = std::move(who)] {
+    const std::int64_t limit_ns = limit.count() * 1000;
+    const std::int64_t period_ns = period.count() * 1000;
+    std::int64_t next_hold = 0;
+    while (!stop_.load()) {
+      // A fraction of the limit: the detection comes at most this much after it.
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      const std::int64_t now = monotonic_ns();
+      if (!faulted()) {
+        const std::uint64_t k = cycle_.load(std::memory_order_acquire);
+        const std::int64_t began = cycle_began_.load(std::memory_order_acquire);
+        // The first cycle waits for every device's first events: the start, not a fault.
+        const std::int64_t allowed =
+            k == 1 ? std::max<std::int64_t>(limit_ns, 1'000'000'000) : limit_ns;
+        if (k == 0 || began == 0 || torques_in_.load() >= dof_) continue;  // none, or stepping
+        // Late past the limit; or late past a third of it with a device that stopped beating
+        // (the heartbeat confirms it: a dead process is seen as soon as it is silent, however
+        // far the cycle it died in had got).
+        std::string silent;
+        if (now - began < allowed) {
+          if (k == 1 || now - began < allowed / 3 || !who) continue;
+          silent = who();
+          if (silent.empty()) continue;
+        }
+        DriveFault f;
+        f.who = silent;
+        f.cycle = k;
+        for (int j = 0; j < dof_; ++j)
+          if (pending_[static_cast<std::size_t>(j)].cycle.load() != k)
+            f.missing_joints.push_back(j);
+        f.detected_ns = now;
+        f.cycle_began_ns = began;
+        f.last_torque_ns = last_torque_.load();
+        {
+          std::lock_guard lock(fault_mutex_);
+          fault_ = std::move(f);
+        }
+        faulted_.store(true, std::memory_order_release);
+        next_hold = now;
+      }
+      if (now < next_hold) continue;
+      next_hold = now + period_ns;
+      // The safe hold, on SIM_CONTROL's thread (its only writer of the arm).
+      if (resource_ && hold_) resource_->post([this] { hold_(); });
+      std::lock_guard lock(fault_mutex_);
+      if (fault_->who.empty() && who) fault_->who = who();
+    }
+  });
+}
+
+std::optional<DriveFault> DriveServer::fault() const {
+  std::lock_guard lock(fault_mutex_);
+  return fault_;
+}
 
 bool DriveServer::connected() const {
   return state_->connected() && torque_->connected();
@@ -61,7 +129,13 @@ std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource&
   return {};
 }
 
+void DriveServer::stop_watch() {
+  stop_.store(true);
+  if (watchdog_.joinable()) watchdog_.join();
+}
+
 void DriveServer::detach() {
+  stop_watch();  // the watchdog posts to the resource: it ends before the resource can
   cycle_.store(0);
   arm_.reset();
   resource_ = nullptr;
@@ -73,6 +147,8 @@ void DriveServer::begin_cycle(std::uint64_t k) {
   const auto qd = arm_->qd();
   std::memcpy(buffer_.data(), q.data(), 8 * n);
   std::memcpy(buffer_.data() + 8 * n, qd.data(), 8 * n);
+  torques_in_.store(0);
+  cycle_began_.store(monotonic_ns(), std::memory_order_release);
   cycle_.store(k, std::memory_order_release);
   if (state_->send(buffer_, k)) counters_.states.fetch_add(1, std::memory_order_relaxed);
 }
@@ -106,6 +182,8 @@ void DriveServer::apply(std::size_t joint) {
   }
   arm_->write(static_cast<int>(joint), p.tau.load(std::memory_order_relaxed));
   counters_.torques.fetch_add(1, std::memory_order_relaxed);
+  torques_in_.fetch_add(1);
+  last_torque_.store(monotonic_ns());
   torque_written_();
 }
 

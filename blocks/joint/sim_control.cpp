@@ -5,11 +5,14 @@
 // SetTorque, steps the simulation once every joint of the arm has written its torque for the
 // cycle (lockstep), then CYCLE starts the next one, or DONE after CYCLES cycles (0: no end).
 // The controller's compute time of each cycle (CYCLE to the last torque) is recorded in the arm.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "joint_block_registry.hpp"
 #include "jointblocks/blocks/joint_drive.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "number_list.hpp"
 
@@ -63,7 +66,7 @@ class SimControl final : public rt::Basic<SimControl> {
   /// A torque was written (a TORQUE event, or a DriveServer taking one from another process):
   /// the step, once every joint's is in.
   void torque_written() {
-    if (!running_ || !arm_->all_torques_written()) return;
+    if (!running_ || holding_ || !arm_->all_torques_written()) return;
     const auto t1 = std::chrono::steady_clock::now();
     auto& times = arm_->cycle_times();
     if (times.size() < times.capacity())
@@ -72,6 +75,7 @@ class SimControl final : public rt::Basic<SimControl> {
     ++k_;
     if (*CYCLES != 0 && k_ >= *CYCLES) {
       running_ = false;
+      if (server_) server_->end_cycles();
       T = arm_->time();
       K = k_;
       STATUS = "OK";
@@ -125,8 +129,43 @@ class SimControl final : public rt::Basic<SimControl> {
     if (server_) {
       if (auto err = server_->attach(arm_, *resource(), [this] { torque_written(); }); !err.empty())
         return err;
+      server_->on_hold([this] { hold_step(); });
     }
+    const auto n = static_cast<std::size_t>(arm_->dof());
+    for (auto* v : {&hold_q_, &hold_qd_, &hold_qdd_, &hold_tau_}) v->assign(n, 0.0);
+    holding_ = false;
     return {};
+  }
+
+  /// The safe hold, once the server's watchdog has seen a joint device fail (run on this
+  /// block's thread every period from then on, in place of the control cycle): every drive
+  /// brakes towards zero speed with gravity compensated, qdd = -kBrake * qd, by the arm's own
+  /// model (a drive's firmware does the same), the torque clamped to the effort limit. No
+  /// allocation: the vectors were sized at INIT.
+  void hold_step() {
+    if (!arm_) return;
+    if (!holding_) {
+      holding_ = true;
+      running_ = false;  // no controller's torque steps the arm any more
+      if (server_) server_->end_cycles();
+    }
+    constexpr double kBrake = 20.0;  // 1/s: speed halves in about 35 ms
+    const Chain& chain = arm_->chain();
+    const int n = arm_->dof();
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      arm_->read(i, hold_q_[k], hold_qd_[k]);
+      hold_qdd_[k] = -kBrake * hold_qd_[k];
+    }
+    inverse_dynamics(chain, hold_q_, hold_qd_, hold_qdd_, *GRAVITY, hold_tau_);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double limit = chain.joints[k].limits.effort;
+      double tau = std::isfinite(hold_tau_[k]) ? hold_tau_[k] : 0.0;  // zero where it cannot
+      tau = std::clamp(tau, -limit, limit);
+      arm_->write(i, tau);
+    }
+    arm_->step();
   }
 
   /// Unregisters the arm this block made (the registry must not outlive the network with it).
@@ -146,6 +185,8 @@ class SimControl final : public rt::Basic<SimControl> {
   DriveServer* server_ = nullptr;
   std::string created_;  ///< the name of the arm this block registered, if it made one
   bool running_ = false;
+  bool holding_ = false;  ///< the safe hold is on (a joint device failed)
+  std::vector<double> hold_q_, hold_qd_, hold_qdd_, hold_tau_;
   std::uint32_t k_ = 0;
   std::chrono::steady_clock::time_point t0_;
 };

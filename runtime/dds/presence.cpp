@@ -30,8 +30,17 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
 }
 
 Presence::~Presence() {
+  // Leaving on purpose: said a few times (best-effort), so that no peer takes it for a failure.
+  state_.store(State::Stopping);
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
+  std::vector<std::byte> m(1 + device_.size());
+  m[0] = static_cast<std::byte>(State::Stopping);
+  std::memcpy(m.data() + 1, device_.data(), device_.size());
+  for (int i = 0; i < 3; ++i) {
+    writer_->write(m, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 void Presence::beat() {
@@ -40,7 +49,7 @@ void Presence::beat() {
   while (!stop_.load()) {
     m[0] = static_cast<std::byte>(state_.load());
     writer_->write(m, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(kBeat);
   }
 }
 
@@ -53,6 +62,20 @@ std::vector<std::string> Presence::behind(const std::vector<std::string>& peers,
       out.push_back(p);
   }
   return out;
+}
+
+std::vector<std::string> Presence::known() const {
+  std::vector<std::string> out;
+  std::lock_guard lock(mutex_);
+  for (const auto& [name, seen] : seen_)
+    if (name != device_) out.push_back(name);
+  return out;
+}
+
+bool Presence::left(const std::string& device) const {
+  std::lock_guard lock(mutex_);
+  auto it = seen_.find(device);
+  return it != seen_.end() && it->second.first == State::Stopping;
 }
 
 std::chrono::milliseconds Presence::silent_for(const std::string& device) const {

@@ -6,12 +6,12 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -38,13 +38,43 @@ CommandResult run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// (No std::regex here: GCC 12's libstdc++ regex trips -Wmaybe-uninitialized under ASan.)
+
+std::vector<std::string> lines_of(const std::string& out) {
+  std::vector<std::string> v;
+  std::stringstream ss(out);
+  for (std::string l; std::getline(ss, l);) v.push_back(l);
+  return v;
+}
+
+/// The number that follows `prefix` in the first line that has it, which must be followed by
+/// `suffix` (-1 if there is none).
+long long number_after(const std::string& out, const std::string& prefix,
+                       const std::string& suffix = "") {
+  for (const std::string& l : lines_of(out)) {
+    const auto at = l.find(prefix);
+    if (at == std::string::npos) continue;
+    std::size_t end = at + prefix.size();
+    while (end < l.size() && std::isdigit(static_cast<unsigned char>(l[end]))) ++end;
+    if (end == at + prefix.size() || l.compare(end, suffix.size(), suffix) != 0) continue;
+    return std::stoll(l.substr(at + prefix.size(), end - at - prefix.size()));
+  }
+  return -1;
+}
+
 /// "[TEST_CONDITION_PASSED] App.X passed" lines: condition -> passed.
 std::map<std::string, bool> conditions(const std::string& out) {
   std::map<std::string, bool> c;
-  const std::regex line(R"(\[TEST_CONDITION_(PASSED|FAILED)\] (\S+) (passed|failed))");
-  for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator();
-       ++it)
-    c[(*it)[2]] = (*it)[1] == "PASSED";
+  for (const std::string& l : lines_of(out)) {
+    const auto at = l.find("[TEST_CONDITION_");
+    if (at == std::string::npos) continue;
+    std::stringstream ss(l.substr(at));
+    std::string tag, name, word;
+    ss >> tag >> name >> word;
+    if (tag != "[TEST_CONDITION_PASSED]" && tag != "[TEST_CONDITION_FAILED]") continue;
+    if (word != "passed" && word != "failed") continue;
+    c[name] = tag == "[TEST_CONDITION_PASSED]";
+  }
   return c;
 }
 
@@ -74,22 +104,21 @@ TEST(Processes, TwoDeploymentsOnOneHostNeverSeeEachOther) {
   const CommandResult ra = a.get(), rb = b.get();
   for (const CommandResult* r : {&ra, &rb}) {
     ASSERT_EQ(r->code, 0) << r->out;
-    const std::regex sent(R"(device A: (\d+) messages sent)");
-    const std::regex received(R"(device B: 0 messages sent, (\d+) received, 0 refused)");
-    std::smatch s, g;
-    ASSERT_TRUE(std::regex_search(r->out, s, sent)) << r->out;
-    ASSERT_TRUE(std::regex_search(r->out, g, received)) << r->out;
+    const long long n_sent = number_after(r->out, "device A: ", " messages sent");
+    const long long n_received =
+        number_after(r->out, "device B: 0 messages sent, ", " received, 0 refused");
+    ASSERT_GE(n_sent, 0) << r->out;
+    ASSERT_GE(n_received, 0) << r->out;
     // B got what its own A sent (its last tick may be in flight at stop), never the other's.
-    const int n_sent = std::stoi(s[1]), n_received = std::stoi(g[1]);
     EXPECT_GE(n_sent, 10) << r->out;
     EXPECT_LE(n_received, n_sent) << r->out;
     EXPECT_GE(n_received, n_sent - 1) << r->out;
     // And printed its counts in order, each once.
     int expected = 1;
-    const std::regex count(R"(\[B\] count (\d+))");
-    for (auto it = std::sregex_iterator(r->out.begin(), r->out.end(), count);
-         it != std::sregex_iterator(); ++it)
-      EXPECT_EQ(std::stoi((*it)[1]), expected++) << r->out;
+    for (const std::string& l : lines_of(r->out))
+      if (l.rfind("[B] count ", 0) == 0) {
+        EXPECT_EQ(l, "[B] count " + std::to_string(expected++));
+      }
   }
 }
 

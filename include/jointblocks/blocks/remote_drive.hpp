@@ -18,7 +18,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "jointblocks/blocks/joint_drive.hpp"
@@ -36,6 +39,16 @@ struct DriveLinkCounters {
   std::atomic<std::uint64_t> late{0};     ///< a read that timed out waiting for its cycle
 };
 
+/// A joint process that stopped answering, as the simulator's watchdog saw it.
+struct DriveFault {
+  std::uint64_t cycle = 0;          ///< the cycle that did not complete
+  std::vector<int> missing_joints;  ///< joints (0-based) whose torque of that cycle is not in
+  std::string who;                  ///< the device named (empty until one is)
+  std::int64_t detected_ns = 0;     ///< CLOCK_MONOTONIC when it was seen
+  std::int64_t cycle_began_ns = 0;
+  std::int64_t last_torque_ns = 0;  ///< the last torque taken before it
+};
+
 class DriveServer {
  public:
   static Result<std::unique_ptr<DriveServer>> create(rt::Transport& transport,
@@ -46,12 +59,33 @@ class DriveServer {
   /// what to call when one is applied. An error if the arm does not have `dof` joints.
   std::string attach(std::shared_ptr<SimulatedArm> arm, rt::Resource& resource,
                      std::function<void()> torque_written);
+  /// SIM_CONTROL when it goes: also ends the watchdog (it posts to SIM_CONTROL's resource).
   void detach();
   /// SIM_CONTROL at the start of cycle `k`, on its thread: publishes the arm's state.
   void begin_cycle(std::uint64_t k);
+  /// SIM_CONTROL when its last cycle is done: no cycle to watch any more.
+  void end_cycles() { cycle_.store(0, std::memory_order_release); }
 
   const DriveLinkCounters& counters() const { return counters_; }
   int dof() const { return dof_; }
+  const std::string& name() const { return name_; }
+  /// The arm served (null before SIM_CONTROL's INIT and after it has gone).
+  const SimulatedArm* arm() const { return arm_.get(); }
+
+  /// The watchdog on the cycle numbers: a cycle whose torques are not all in within `limit`,
+  /// or within a third of it while `who` names a device (one that stopped beating: the
+  /// heartbeat's view, the second line), is a fault. From then on the hold (on_hold) runs on
+  /// SIM_CONTROL's thread every `period` in place of the cycle, and fault() tells; `who` is
+  /// asked again every period until it names the device.
+  void watch(std::chrono::microseconds limit, std::chrono::microseconds period,
+             std::function<std::string()> who);
+  /// Ends the watchdog (before what `who` uses goes). Idempotent; detach() calls it too.
+  void stop_watch();
+  /// Whether the watchdog has seen a fault (lock-free).
+  bool faulted() const { return faulted_.load(std::memory_order_acquire); }
+  /// SIM_CONTROL at INIT: what holding is.
+  void on_hold(std::function<void()> hold) { hold_ = std::move(hold); }
+  std::optional<DriveFault> fault() const;
   /// Whether the joints' side of both topics is there.
   bool connected() const;
 
@@ -74,7 +108,16 @@ class DriveServer {
   rt::Resource* resource_ = nullptr;
   std::function<void()> torque_written_;
   std::atomic<std::uint64_t> cycle_{0};  ///< the cycle being computed (0: none)
+  std::atomic<std::int64_t> cycle_began_{0};
+  std::atomic<std::int64_t> last_torque_{0};
+  std::atomic<int> torques_in_{0};
   DriveLinkCounters counters_;
+  std::function<void()> hold_;
+  std::thread watchdog_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> faulted_{false};
+  mutable std::mutex fault_mutex_;
+  std::optional<DriveFault> fault_;
 };
 
 class RemoteDrive final : public JointDrive {

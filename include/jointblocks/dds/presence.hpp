@@ -1,11 +1,11 @@
-// Who of a distributed system is there. Every process publishes, every 20 ms from a thread of its
-// own, its device's name and state on "jb/<system>/presence"; every process keeps when it last
-// heard of each device and in which state. Two uses:
+// Who of a distributed system is there. Every process publishes, every 5 ms (kBeat) from a thread
+// of its own, its device's name and state on "jb/<system>/presence"; every process keeps when it
+// last heard of each device and in which state. Two uses:
 //  - the start barrier: a device starts only once every device it talks to reports READY (all
 //    of that device's own channels matched), because a DDS writer can see its reader before the
 //    reader sees it, and best-effort samples sent in between are lost;
 //  - a heartbeat independent of the control flow: a process that is stuck or gone stops beating
-//    (the watchdog of a lockstep run names it).
+//    (the watchdog of a lockstep run names it). One that ends on purpose says Stopping first.
 #pragma once
 
 #include <atomic>
@@ -23,6 +23,7 @@ namespace jb::dds {
 
 class Presence {
  public:
+  static constexpr std::chrono::milliseconds kBeat{5};
   enum class State : std::uint8_t { Waiting = 1, Ready = 2, Running = 3, Stopping = 4 };
 
   static Result<std::unique_ptr<Presence>> create(Participant& participant,
@@ -33,6 +34,10 @@ class Presence {
   void set_state(State s) { state_.store(s); }
   /// The devices of `peers` not heard of in a state at least `s`.
   std::vector<std::string> behind(const std::vector<std::string>& peers, State s) const;
+  /// Every other device heard of.
+  std::vector<std::string> known() const;
+  /// Whether `device` said it is leaving (its last word was Stopping).
+  bool left(const std::string& device) const;
   /// Time since `device` was last heard of (a large value if never).
   std::chrono::milliseconds silent_for(const std::string& device) const;
 

@@ -82,6 +82,9 @@ class RemoteLinks {
   std::vector<std::string> peers() const;
   /// The devices one of whose channels has no other end yet (empty: all there).
   std::vector<std::string> unconnected() const;
+  /// The devices whose writer to this one lost its liveliness (DDS's own lease: the second
+  /// line behind a watchdog on the cycle numbers).
+  std::vector<std::string> lost() const;
   bool all_connected() const { return unconnected().empty(); }
   const LinkCounters& counters() const { return counters_; }
   /// One line per carried connection group, for `jb check`: "A.B.CNF -> D (2 values, 1 event)".

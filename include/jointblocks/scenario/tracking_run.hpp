@@ -40,6 +40,8 @@ struct TrackingTask {
     int domain = 0;
     double wait_s = 30.0;        ///< how long the devices may take to find each other
     std::filesystem::path logs;  ///< where each device's output goes (<device>.log)
+    double watchdog_s = 0.015;   ///< a lockstep cycle that takes longer is a fault
+    double hold_s = 0.3;         ///< how long the arm is held after one, then the run ends
   } distribution;
 };
 
@@ -52,6 +54,10 @@ struct DistributedStats {
   /// Events of a cycle already stepped (the joints' TORQUE_SET after their torques): ignored.
   std::uint64_t late_events = 0;
   std::vector<std::string> devices;
+  /// A device that failed during the run (the watchdog's report; empty: none). The record then
+  /// holds the cycles up to it and the hold after it.
+  std::string failure;
+  std::vector<std::string> ended;  ///< how each other device's process ended ("J3: exit 5")
 };
 
 /// Everything recorded, one entry per cycle (per-joint columns are cycle-major: [k * n + i]).

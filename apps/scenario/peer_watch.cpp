@@ -1,0 +1,51 @@
+#include "jointblocks/scenario/peer_watch.hpp"
+
+#include <cstdio>
+
+namespace jb::scenario {
+
+std::string silent_peer(const dds::Presence& presence, int beats) {
+  std::string who;
+  std::chrono::milliseconds longest{0};
+  for (const std::string& p : presence.known()) {
+    if (presence.left(p)) continue;
+    const auto s = presence.silent_for(p);
+    if (s >= beats * dds::Presence::kBeat && s > longest) {
+      longest = s;
+      who = p;
+    }
+  }
+  return who;
+}
+
+std::optional<PeerFailure> failed_peer(const rt::RemoteLinks& links, const dds::Presence& presence,
+                                       std::chrono::milliseconds silence) {
+  for (const std::string& p : presence.known()) {
+    if (presence.left(p)) continue;
+    if (const auto s = presence.silent_for(p); s > silence)
+      return PeerFailure{p, "silent for " + std::to_string(s.count()) + " ms"};
+  }
+  for (const std::string& p : links.lost())
+    if (!presence.left(p)) return PeerFailure{p, "DDS liveliness lost"};
+  return std::nullopt;
+}
+
+std::string describe(const blocks::DriveFault& f, std::chrono::milliseconds limit) {
+  std::string joints;
+  for (int j : f.missing_joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
+  const double after_ms = static_cast<double>(f.detected_ns - f.cycle_began_ns) / 1e6;
+  char after[64];
+  std::snprintf(after, sizeof after, "%.1f ms", after_ms);
+  const std::string missing =
+      "no torque of joint" + std::string(f.missing_joints.size() == 1 ? " " : "s ") + joints;
+  const std::string who = f.who.empty() ? std::string("no device stopped beating (one is stuck)")
+                                        : "device " + f.who + " stopped beating";
+  const bool late = after_ms >= static_cast<double>(limit.count());
+  return "cycle " + std::to_string(f.cycle) +
+         (late ? " did not complete within " + std::to_string(limit.count()) + " ms (" + missing +
+                     "): " + who
+               : " stalled (" + missing + ") and " + who) +
+         "; detected " + after + " after the cycle began";
+}
+
+}  // namespace jb::scenario

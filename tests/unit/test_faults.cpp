@@ -1,0 +1,138 @@
+// A joint process killed mid-run (SIGKILL), on the real thing: `jb deploy` of the distributed
+// SCARA (six processes linked by Fast DDS, the simulator in lockstep). Each of the 20 kills,
+// each joint process in turn at a different moment of the line, must be seen by the
+// simulator's watchdog within 20 ms of the kill (both clocks CLOCK_MONOTONIC); the simulator
+// names the device, holds the arm with finite torques and a finite state; every surviving
+// process reports the failed device and ends by itself with jb run's fault code, none by a
+// signal; jb deploy exits with its fault code naming the device.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace jb {
+namespace {
+
+constexpr int kExitFault = 5;  // jb run --device and jb deploy: a device failed during the run
+
+long long monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+/// The number that follows `prefix` in `line` (-1 if none).
+long long number_after(const std::string& line, const std::string& prefix) {
+  const auto at = line.find(prefix);
+  if (at == std::string::npos) return -1;
+  std::size_t end = at + prefix.size();
+  while (end < line.size() && std::isdigit(static_cast<unsigned char>(line[end]))) ++end;
+  if (end == at + prefix.size()) return -1;
+  return std::stoll(line.substr(at + prefix.size(), end - at - prefix.size()));
+}
+
+struct KillOutcome {
+  int deploy_code = -1;
+  long long kill_ns = 0;
+  std::string out;
+};
+
+/// Deploys the distributed SCARA, kills `victim` `delay` after the simulator has started, and
+/// collects everything jb deploy printed.
+KillOutcome deploy_and_kill(const std::string& victim, std::chrono::milliseconds delay) {
+  KillOutcome r;
+  // From the repository's root, as the README says (the file names its model relative to it).
+  const std::string cmd = std::string("cd '") + JB_EXAMPLES_DIR + "/..' && exec " + JB_BINARY +
+                          " deploy examples/scara_distributed.sys --for 20s --hold 300ms 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  pid_t pid = -1;
+  bool killed = false;
+  while (std::fgets(buf, sizeof buf, p)) {
+    const std::string line = buf;
+    r.out += line;
+    if (pid < 0 && line.rfind("jb deploy: ", 0) == 0)
+      pid = static_cast<pid_t>(number_after(line, victim + " pid "));
+    if (!killed && pid > 0 && line.find("[Sim] ") == 0 &&
+        line.find("every peer is there") != std::string::npos) {
+      std::this_thread::sleep_for(delay);
+      r.kill_ns = monotonic_ns();
+      killed = ::kill(pid, SIGKILL) == 0;
+    }
+  }
+  const int status = pclose(p);
+  r.deploy_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Faults, EveryKilledJointIsSeenWithin20msAndTheRestHoldAndReportIt) {
+  const std::vector<std::string> joints = {"Joint1", "Joint2", "Joint3", "Joint4"};
+  const std::vector<std::string> devices = {"Sim", "Task", "Joint1", "Joint2", "Joint3", "Joint4"};
+  // The line takes 1500 cycles (about 1.5-2 s here): kills spread over it, reproducibly.
+  std::mt19937 rng(61499);
+  std::uniform_int_distribution<int> delay_ms(50, 1200);
+  long long worst_ns = 0;
+  for (int kill = 0; kill < 20; ++kill) {
+    const std::string& victim = joints[static_cast<std::size_t>(kill) % joints.size()];
+    const auto delay = std::chrono::milliseconds(delay_ms(rng));
+    SCOPED_TRACE("kill " + std::to_string(kill + 1) + " of 20: " + victim + " after " +
+                 std::to_string(delay.count()) + " ms");
+    const KillOutcome r = deploy_and_kill(victim, delay);
+    ASSERT_GT(r.kill_ns, 0) << r.out;
+    EXPECT_EQ(r.deploy_code, kExitFault) << r.out;
+    EXPECT_NE(r.out.find("jb deploy: failed during the run: device " + victim + "\n"),
+              std::string::npos)
+        << r.out;
+    // The watchdog on the cycle numbers, and the heartbeat naming the device.
+    long long detected = -1;
+    bool named = false, held = false;
+    std::vector<bool> reported(devices.size(), false);
+    std::stringstream ss(r.out);
+    for (std::string line; std::getline(ss, line);) {
+      if (line.rfind("[Sim] ", 0) == 0) {
+        if (const long long d = number_after(line, "fault at monotonic "); d > 0) detected = d;
+        named = named || (line.find("error: device Sim: cycle ") != std::string::npos &&
+                          line.find("device " + victim + " stopped beating") != std::string::npos);
+        held = held || (line.find("held drive 'arm'") != std::string::npos &&
+                        line.find("state and torques finite") != std::string::npos);
+      }
+      for (std::size_t d = 0; d < devices.size(); ++d) {
+        if (devices[d] == "Sim" || devices[d] == victim) continue;
+        if (line.rfind("[" + devices[d] + "] ", 0) == 0 &&
+            line.find("device " + victim + " failed") != std::string::npos)
+          reported[d] = true;
+      }
+    }
+    ASSERT_GT(detected, 0) << r.out;
+    const long long after = detected - r.kill_ns;
+    EXPECT_GT(after, 0) << r.out;
+    EXPECT_LE(after, 20'000'000) << r.out;
+    worst_ns = std::max(worst_ns, after);
+    EXPECT_TRUE(named) << r.out;
+    EXPECT_TRUE(held) << r.out;
+    // How each process ended: the victim by the kill, every other by itself with the fault code.
+    for (std::size_t d = 0; d < devices.size(); ++d) {
+      const std::string expected =
+          devices[d] == victim ? " killed by Killed;" : " exit " + std::to_string(kExitFault) + ";";
+      EXPECT_NE(r.out.find(" " + devices[d] + expected), std::string::npos) << devices[d] << "\n"
+                                                                            << r.out;
+      if (devices[d] != "Sim" && devices[d] != victim) {
+        EXPECT_TRUE(reported[d]) << devices[d] << " did not report " << victim << "\n" << r.out;
+      }
+    }
+  }
+  std::printf("worst detection: %.2f ms after the kill\n", static_cast<double>(worst_ns) / 1e6);
+}
+
+}  // namespace
+}  // namespace jb
