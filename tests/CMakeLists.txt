@@ -7,13 +7,21 @@ include(GoogleTest)
 set(JB_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "default folder of the external test files (iec61499/, robots/)")
 
+# jb_test(name [SERIAL] sources...): SERIAL for tests of several processes whose timing is
+# part of what they check (a lockstep run of six processes on two cores shares them with nothing).
 function(jb_test name)
-  add_executable(${name} ${ARGN})
+  set(serial FALSE)
+  set(sources ${ARGN})
+  if(ARGV1 STREQUAL "SERIAL")
+    set(serial TRUE)
+    list(REMOVE_AT sources 0)
+  endif()
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE jb_robot GTest::gtest GTest::gtest_main jb_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_definitions(${name} PRIVATE
     JB_EXTERNAL_DATA_DEFAULT="${JB_EXTERNAL_DATA}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL ${serial})
 endfunction()
 
 jb_test(test_kinematics unit/test_kinematics.cpp)
@@ -48,13 +56,22 @@ target_link_libraries(test_scara_controller PRIVATE jb_joint_blocks jb_scenario 
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(test_cli PRIVATE jb_runtime nlohmann_json::nlohmann_json)
 add_dependencies(test_cli jb)
-jb_test(test_processes unit/test_processes.cpp)
+jb_test(test_processes SERIAL unit/test_processes.cpp)
 target_link_libraries(test_processes PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_processes jb)
 target_compile_definitions(test_processes PRIVATE JB_BINARY="$<TARGET_FILE:jb>"
   JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_cli PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
-jb_test(test_faults unit/test_faults.cpp)
+jb_test(test_two_hosts SERIAL unit/test_two_hosts.cpp)
+add_dependencies(test_two_hosts jb)
+target_compile_definitions(test_two_hosts PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
+jb_test(test_ros2_joint_states SERIAL unit/test_ros2_joint_states.cpp)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+target_link_libraries(test_ros2_joint_states PRIVATE fastrtps fastcdr)
+add_dependencies(test_ros2_joint_states jb)
+target_compile_definitions(test_ros2_joint_states PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
+jb_test(test_faults SERIAL unit/test_faults.cpp)
 add_dependencies(test_faults jb)
 target_compile_definitions(test_faults PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 

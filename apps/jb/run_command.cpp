@@ -25,6 +25,7 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
 
@@ -51,9 +52,11 @@ struct RunArgs {
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
   std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
+  std::vector<std::string> peers;       ///< hosts to discover by unicast (with --interface)
   std::string wait = "10s";             ///< how long to wait for the other devices
   std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
   std::string hold = "1s";              ///< how long the simulator holds the arm after one
+  unsigned joint_states_every = 10;     ///< ROS 2's /joint_states every this many cycles (0: off)
 };
 
 /// What `jb run --device` exits with when a device of its system failed during the run (the
@@ -77,9 +80,11 @@ struct Distribution {
   std::unique_ptr<jb::dds::DdsTransport> transport;
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
   std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
+  std::unique_ptr<jb::scenario::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
   void close() {
     if (bus) set_comm_bus(nullptr);
+    joint_states.reset();
     presence.reset();
     transport.reset();
     participant.reset();
@@ -104,6 +109,9 @@ Result<Distribution> open_distribution(const RunArgs& a) {
     o.partition = env ? env : "jb-" + fs::path(a.file).stem().string();
   }
   o.interfaces = a.interfaces;
+  o.peers = a.peers;
+  if (!o.peers.empty() && o.interfaces.empty())
+    return Error{"--peer needs --interface (on loopback every process of this host is found)"};
   auto p = jb::dds::Participant::create(o);
   if (!p) return p.error();
   Distribution d;
@@ -164,6 +172,16 @@ int run(const RunArgs& a) {
     std::cerr << "jb run: " << sys.error().message << '\n';
     return 2;
   }
+  // However this returns: the resources stop, then DDS goes (its threads call into the links,
+  // the drives and the presence), and only then what those callbacks use.
+  struct DdsFirst {
+    std::optional<Distribution>& dds;
+    System& system;
+    ~DdsFirst() {
+      system.stop();
+      if (dds) dds->close();
+    }
+  } dds_first{dds, **sys};
   if (dds) {
     // Joint blocks here whose simulator is elsewhere, or the other way round.
     auto d = jb::blocks::DriveLinks::open(**sys, *dds->transport, std::chrono::milliseconds(200));
@@ -173,6 +191,9 @@ int run(const RunArgs& a) {
     }
     drives = std::move(*d);
     for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
+    if (!drives->servers().empty() && a.joint_states_every > 0)
+      dds->joint_states = std::make_unique<jb::scenario::JointStateFeed>(*dds->participant, *drives,
+                                                                         a.joint_states_every);
   }
   if (const RemoteLinks* links = (*sys)->links(); links && !links->peers().empty()) {
     // Wait for every device this one talks to before the first event (scenario/start_barrier).
@@ -273,6 +294,21 @@ int run(const RunArgs& a) {
   // The watchdogs ask the presence, which goes with the transport below.
   if (drives)
     for (const auto& server : drives->servers()) server->stop_watch();
+  if (drives) {
+    // The state the run left the arm in, to the last bit (runs on other hosts compare it).
+    for (const auto& server : drives->servers()) {
+      const jb::blocks::SimulatedArm* arm = server->arm();
+      if (!arm) continue;
+      std::string q;
+      char buf[40];
+      for (double v : arm->q()) {
+        std::snprintf(buf, sizeof buf, " %.17g", v);
+        q += buf;
+      }
+      std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
+                   a.device.c_str(), server->name().c_str(), arm->steps(), q.c_str());
+    }
+  }
   if (hold_until && drives) {
     // What the hold left: the arm's speed and whether every torque it applied was finite.
     for (const auto& server : drives->servers()) {
@@ -647,6 +683,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
                       "DDS partition (default $JB_DDS_PARTITION or jb-<file name>)");
   run_cmd->add_option("--interface", args->interfaces,
                       "network address DDS may use (repeatable; default: loopback only)");
+  run_cmd->add_option("--peer", args->peers,
+                      "with --interface: a host to discover by unicast (repeatable; default: "
+                      "multicast discovery)");
   run_cmd->add_option("--wait", args->wait, "how long to wait for the other devices")
       ->capture_default_str();
   run_cmd
@@ -656,6 +695,11 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd
       ->add_option("--hold", args->hold,
                    "with --device: how long the simulator holds the arm after a fault")
+      ->capture_default_str();
+  run_cmd
+      ->add_option("--joint-states", args->joint_states_every,
+                   "with --device: publish the simulated arm on ROS 2's /joint_states every "
+                   "this many cycles (0: not at all)")
       ->capture_default_str();
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");

@@ -23,6 +23,7 @@
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
 
@@ -197,6 +198,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::DdsTransport> transport;
   std::unique_ptr<blocks::DriveLinks> drive_links;
+  std::unique_ptr<JointStateFeed> joint_states;  // ROS 2's /joint_states, every 10th cycle
   std::unique_ptr<dds::Presence> presence;
   std::vector<ChildProcess> children;
   std::vector<std::string> child_devices;
@@ -207,7 +209,10 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     if (partition.empty())
       partition = "jb-demo-" + std::to_string(::getpid()) + "-" +
                   std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
-    auto p = dds::Participant::create({task.distribution.domain, partition, {}, 64});
+    dds::DdsOptions dds_options;
+    dds_options.domain = task.distribution.domain;
+    dds_options.partition = partition;
+    auto p = dds::Participant::create(dds_options);
     if (!p) return p.error();
     participant = std::move(*p);
     transport = std::make_unique<dds::DdsTransport>(*participant, system_file.stem().string());
@@ -216,10 +221,27 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   }
   auto sys = rt::System::load(system_file, so);
   if (!sys) return sys.error();
+  // However this returns: the system stops, then DDS goes (its threads call into the links,
+  // drives and presence), and only then what those callbacks use.
+  struct DdsLast {
+    rt::System& system;
+    std::unique_ptr<JointStateFeed>& joint_states;
+    std::unique_ptr<dds::Presence>& presence;
+    std::unique_ptr<dds::DdsTransport>& transport;
+    std::unique_ptr<dds::Participant>& participant;
+    ~DdsLast() {
+      system.stop();
+      joint_states.reset();
+      presence.reset();
+      transport.reset();
+      participant.reset();
+    }
+  } dds_last{**sys, joint_states, presence, transport, participant};
   if (distributed) {
     auto d = blocks::DriveLinks::open(**sys, *transport, std::chrono::milliseconds(200));
     if (!d) return d.error();
     drive_links = std::move(*d);
+    joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10);
     // Every other device: a `jb run --device` of its own, on the same file and partition.
     std::set<std::string> devices;
     for (const auto& [path, b] : (*sys)->blocks()) {

@@ -73,6 +73,12 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         const std::int64_t allowed =
             k == 1 ? std::max<std::int64_t>(limit_ns, 1'000'000'000) : limit_ns;
         if (k == 0 || began == 0 || torques_in_.load() >= dof_) continue;  // none, or stepping
+        // Every torque of the cycle has arrived: the joints did their part; this process is
+        // behind (its own thread not scheduled), which is no joint's failure.
+        bool all_received = true;
+        for (int j = 0; j < dof_ && all_received; ++j)
+          all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
+        if (all_received) continue;
         // Late past the limit; or late past a third of it with a device that stopped beating
         // (the heartbeat confirms it: a dead process is seen as soon as it is silent, however
         // far the cycle it died in had got).
@@ -126,6 +132,7 @@ std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource&
   resource_ = &resource;
   torque_written_ = std::move(torque_written);
   cycle_.store(0);
+  if (on_attach_) on_attach_(*arm_);
   return {};
 }
 
@@ -141,6 +148,11 @@ void DriveServer::detach() {
   resource_ = nullptr;
 }
 
+void DriveServer::end_cycles() {
+  cycle_.store(0, std::memory_order_release);
+  if (state_observer_ && arm_) state_observer_(arm_->q(), arm_->qd(), arm_->applied_torques());
+}
+
 void DriveServer::begin_cycle(std::uint64_t k) {
   const auto n = static_cast<std::size_t>(dof_);
   const auto q = arm_->q();
@@ -151,6 +163,9 @@ void DriveServer::begin_cycle(std::uint64_t k) {
   cycle_began_.store(monotonic_ns(), std::memory_order_release);
   cycle_.store(k, std::memory_order_release);
   if (state_->send(buffer_, k)) counters_.states.fetch_add(1, std::memory_order_relaxed);
+  // After the joints have theirs: what else watches does not delay the cycle.
+  if (state_observer_ && (k - 1) % observe_every_ == 0)
+    state_observer_(q, qd, arm_->applied_torques());
 }
 
 void DriveServer::receive(std::uint64_t cycle, std::span<const std::byte> bytes) {

@@ -109,6 +109,73 @@ void common_qos(Qos& q, std::size_t depth) {
   q.liveliness().lease_duration = kLiveliness;
 }
 
+/// A type another program defines: the sample is its serialised bytes (ForeignWriter writes
+/// them), behind the CDR little-endian encapsulation header.
+struct Serialised {
+  std::uint32_t length = 0;
+  std::unique_ptr<std::byte[]> data;
+};
+
+class ForeignType final : public fdds::TopicDataType {
+ public:
+  ForeignType(const std::string& name, std::size_t capacity) : capacity_(capacity) {
+    setName(name.c_str());
+    m_typeSize = static_cast<std::uint32_t>(4 + capacity);
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, SerializedPayload_t* payload) override {
+    const auto* m = static_cast<const Serialised*>(data);
+    if (m->length > capacity_ || payload->max_size < 4 + m->length) return false;
+    auto* out = payload->data;
+    out[0] = 0x00;  // encapsulation: CDR, little-endian
+    out[1] = 0x01;
+    out[2] = out[3] = 0x00;
+    std::memcpy(out + 4, m->data.get(), m->length);
+    payload->length = 4 + m->length;
+    payload->encapsulation = 1;
+    return true;
+  }
+  bool deserialize(SerializedPayload_t*, void*) override { return false; }  // written only
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto* m = static_cast<const Serialised*>(data);
+    return [m] { return 4 + m->length; };
+  }
+  void* createData() override {
+    auto* m = new Serialised();
+    m->data = std::make_unique<std::byte[]>(std::max<std::size_t>(capacity_, 1));
+    return m;
+  }
+  void deleteData(void* data) override { delete static_cast<Serialised*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+
+ private:
+  std::size_t capacity_;
+};
+
+class ForeignWriter final : public Writer {
+ public:
+  ForeignWriter(fdds::DataWriter* w, fdds::TypeSupport& type, std::size_t capacity)
+      : writer_(w), capacity_(capacity) {
+    sample_.reset(static_cast<Serialised*>(type.create_data()));
+  }
+  bool write(std::span<const std::byte> bytes, std::uint64_t) override {
+    if (bytes.size() > capacity_) return false;
+    sample_->length = static_cast<std::uint32_t>(bytes.size());
+    std::memcpy(sample_->data.get(), bytes.data(), bytes.size());
+    return writer_->write(sample_.get());
+  }
+  int matched() const override {
+    fdds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  fdds::DataWriter* writer_;
+  std::size_t capacity_;
+  std::unique_ptr<Serialised> sample_;
+};
+
 class DdsWriter final : public Writer {
  public:
   DdsWriter(fdds::DataWriter* w, fdds::TypeSupport& type) : writer_(w) {
@@ -202,6 +269,14 @@ class DdsParticipant final : public Participant {
           eprosima::fastrtps::rtps::FILTER_DIFFERENT_HOST;
     } else {
       for (const auto& i : options_.interfaces) udp->interfaceWhiteList.push_back(i);
+      udp->maxInitialPeersRange = 64;
+      for (const auto& address : options_.peers) {
+        eprosima::fastrtps::rtps::Locator_t peer;
+        if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address) ||
+            !eprosima::fastrtps::rtps::IPLocator::isIPv4(address))
+          return Error{"peer '" + address + "' is not an IPv4 address"};
+        q.wire_protocol().builtin.initialPeersList.push_back(peer);
+      }
     }
     q.transport().user_transports.push_back(udp);
     q.transport().use_builtin_transports = false;
@@ -249,6 +324,32 @@ class DdsParticipant final : public Participant {
     return static_cast<Reader*>(listeners_.back().get());
   }
 
+  Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
+                                 std::size_t capacity) override {
+    std::lock_guard lock(mutex_);
+    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
+    if (!plain_publisher_) {
+      plain_publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+      if (!plain_publisher_) return Error{"cannot create a DDS publisher without partition"};
+    }
+    auto& type = foreign_types_.emplace_back(new ForeignType(type_name, capacity));
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      return Error{"cannot register the DDS type " + type_name};
+    fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) return Error{"cannot create the DDS topic " + topic};
+    topics_[topic] = t;
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.data_sharing().off();
+    fdds::DataWriter* w = plain_publisher_->create_datawriter(t, q);
+    if (!w) return Error{"cannot create a DDS writer for " + topic};
+    foreign_writers_.push_back(std::make_unique<ForeignWriter>(w, type, capacity));
+    return foreign_writers_.back().get();
+  }
+
   int matched_writers() const override {
     int n = 0;
     for (const auto& l : listeners_) n += l->matched();
@@ -277,6 +378,9 @@ class DdsParticipant final : public Participant {
   std::map<std::size_t, fdds::TypeSupport> types_;
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<DdsWriter>> writers_;
+  fdds::Publisher* plain_publisher_ = nullptr;  ///< no partition: topics of other programs
+  std::vector<fdds::TypeSupport> foreign_types_;
+  std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
   std::vector<std::unique_ptr<Listener>> listeners_;
   std::mutex mutex_;
 };

@@ -15,14 +15,16 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
   if (!w) return w.error();
   p->writer_ = *w;
   Presence* self = p.get();
-  auto r =
-      participant.reader(topic_name(system, "presence"), kCapacity, [self](const MessageView& m) {
+  // The reader belongs to the participant and may still call after this Presence has gone:
+  // it shares only what it writes.
+  auto r = participant.reader(
+      topic_name(system, "presence"), kCapacity, [seen = p->seen_](const MessageView& m) {
         if (m.bytes.size() < 2) return;
         const auto state = static_cast<State>(m.bytes[0]);
         const std::string name(reinterpret_cast<const char*>(m.bytes.data() + 1),
                                m.bytes.size() - 1);
-        std::lock_guard lock(self->mutex_);
-        self->seen_[name] = {state, std::chrono::steady_clock::now()};
+        std::lock_guard lock(seen->mutex);
+        seen->devices[name] = {state, std::chrono::steady_clock::now()};
       });
   if (!r) return r.error();
   p->thread_ = std::thread([self] { self->beat(); });
@@ -55,10 +57,10 @@ void Presence::beat() {
 
 std::vector<std::string> Presence::behind(const std::vector<std::string>& peers, State s) const {
   std::vector<std::string> out;
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(seen_->mutex);
   for (const auto& p : peers) {
-    auto it = seen_.find(p);
-    if (it == seen_.end() || static_cast<int>(it->second.first) < static_cast<int>(s))
+    auto it = seen_->devices.find(p);
+    if (it == seen_->devices.end() || static_cast<int>(it->second.first) < static_cast<int>(s))
       out.push_back(p);
   }
   return out;
@@ -66,22 +68,22 @@ std::vector<std::string> Presence::behind(const std::vector<std::string>& peers,
 
 std::vector<std::string> Presence::known() const {
   std::vector<std::string> out;
-  std::lock_guard lock(mutex_);
-  for (const auto& [name, seen] : seen_)
+  std::lock_guard lock(seen_->mutex);
+  for (const auto& [name, seen] : seen_->devices)
     if (name != device_) out.push_back(name);
   return out;
 }
 
 bool Presence::left(const std::string& device) const {
-  std::lock_guard lock(mutex_);
-  auto it = seen_.find(device);
-  return it != seen_.end() && it->second.first == State::Stopping;
+  std::lock_guard lock(seen_->mutex);
+  auto it = seen_->devices.find(device);
+  return it != seen_->devices.end() && it->second.first == State::Stopping;
 }
 
 std::chrono::milliseconds Presence::silent_for(const std::string& device) const {
-  std::lock_guard lock(mutex_);
-  auto it = seen_.find(device);
-  if (it == seen_.end()) return std::chrono::hours(24);
+  std::lock_guard lock(seen_->mutex);
+  auto it = seen_->devices.find(device);
+  if (it == seen_->devices.end()) return std::chrono::hours(24);
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
                                                                it->second.second);
 }

@@ -63,8 +63,21 @@ class DriveServer {
   void detach();
   /// SIM_CONTROL at the start of cycle `k`, on its thread: publishes the arm's state.
   void begin_cycle(std::uint64_t k);
-  /// SIM_CONTROL when its last cycle is done: no cycle to watch any more.
-  void end_cycles() { cycle_.store(0, std::memory_order_release); }
+  /// SIM_CONTROL when its last cycle is done (or the hold begins): no cycle to watch any more.
+  void end_cycles();
+
+  /// What the arm's state is shown to besides the joints (ROS 2's /joint_states): `f` sees q,
+  /// qd and the torques of the last step at the start of every `every`-th cycle and at the end,
+  /// on SIM_CONTROL's thread (it must not allocate or block).
+  using StateObserver = std::function<void(std::span<const double> q, std::span<const double> qd,
+                                           std::span<const double> tau)>;
+  void observe_states(StateObserver f, unsigned every) {
+    state_observer_ = std::move(f);
+    observe_every_ = every == 0 ? 1 : every;
+  }
+  /// Called at attach(), on SIM_CONTROL's thread at INIT, with the arm (to set up what needs
+  /// its joint names).
+  void on_attach(std::function<void(const SimulatedArm&)> f) { on_attach_ = std::move(f); }
 
   const DriveLinkCounters& counters() const { return counters_; }
   int dof() const { return dof_; }
@@ -113,6 +126,9 @@ class DriveServer {
   std::atomic<int> torques_in_{0};
   DriveLinkCounters counters_;
   std::function<void()> hold_;
+  StateObserver state_observer_;
+  unsigned observe_every_ = 1;
+  std::function<void(const SimulatedArm&)> on_attach_;
   std::thread watchdog_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> faulted_{false};

@@ -22,6 +22,9 @@ struct DdsOptions {
   std::string partition = "jointblocks";  ///< a deployment's own partition
   /// Network interfaces (addresses) to use; empty: loopback only (127.0.0.1).
   std::vector<std::string> interfaces;
+  /// With interfaces: addresses of hosts to discover by unicast (initial peers), for networks
+  /// without multicast; empty: multicast discovery only.
+  std::vector<std::string> peers;
   std::size_t history_depth = 64;  ///< keep-last depth of every reader and writer
 };
 
@@ -65,6 +68,13 @@ class Participant {
   /// empty) runs when the topic's writer is no longer alive (liveliness lost).
   virtual Result<Reader*> reader(const std::string& topic, std::size_t capacity,
                                  MessageHandler on_message, std::function<void()> on_lost = {}) = 0;
+  /// A topic whose type another program defines (ROS 2's, docs/distribution.md): `type_name`
+  /// is that type's DDS name and write() takes a sample already in its serialised form (plain
+  /// CDR, little-endian, without the encapsulation header; the cycle is not sent). Outside the
+  /// deployment's partition (ROS 2 uses none); reliable, keep-last 1, volatile, as ROS 2's
+  /// default profile expects.
+  virtual Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
+                                         std::size_t capacity) = 0;
   /// Writers of readers' topics currently matched, over all readers.
   virtual int matched_writers() const = 0;
   const DdsOptions& options() const { return options_; }

@@ -49,8 +49,11 @@ class Presence {
   std::atomic<State> state_{State::Waiting};
   std::atomic<bool> stop_{false};
   std::thread thread_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::pair<State, std::chrono::steady_clock::time_point>> seen_;
+  struct Seen {
+    std::mutex mutex;
+    std::map<std::string, std::pair<State, std::chrono::steady_clock::time_point>> devices;
+  };
+  std::shared_ptr<Seen> seen_ = std::make_shared<Seen>();
 };
 
 }  // namespace jb::dds

@@ -1,0 +1,46 @@
+#include "jointblocks/scenario/joint_state_feed.hpp"
+
+#include "jointblocks/common/log.hpp"
+
+namespace jb::scenario {
+
+JointStateFeed::JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives,
+                               unsigned every) {
+  for (const auto& s : drives.servers()) {
+    blocks::DriveServer* server = s.get();
+    const std::size_t i = servers_.size();
+    servers_.push_back(server);
+    publishers_.emplace_back();
+    server->on_attach([this, i, server, &participant, every](const blocks::SimulatedArm& arm) {
+      if (publishers_[i]) return;  // a second INIT: the same arm's names
+      auto p = dds::JointStatePublisher::create(participant, arm.chain().joint_names);
+      if (!p) {
+        log::warn("drive '" + server->name() +
+                  "': no /joint_states for ROS 2: " + p.error().message);
+        return;
+      }
+      publishers_[i] = std::move(*p);
+      dds::JointStatePublisher* publisher = publishers_[i].get();
+      server->observe_states(
+          [publisher](std::span<const double> q, std::span<const double> qd,
+                      std::span<const double> tau) { publisher->publish(q, qd, tau); },
+          every);
+    });
+  }
+}
+
+JointStateFeed::~JointStateFeed() {
+  for (blocks::DriveServer* s : servers_) {
+    s->observe_states({}, 1);
+    s->on_attach({});
+  }
+}
+
+std::uint64_t JointStateFeed::published() const {
+  std::uint64_t n = 0;
+  for (const auto& p : publishers_)
+    if (p) n += p->published();
+  return n;
+}
+
+}  // namespace jb::scenario

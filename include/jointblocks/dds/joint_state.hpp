@@ -1,0 +1,62 @@
+// The simulator's joint states as ROS 2 publishes them, so that ROS 2 tools on the same DDS
+// domain see the arm (`ros2 topic echo /joint_states`): ROS 2 maps the topic /joint_states to the
+// DDS topic "rt/joint_states" and the message sensor_msgs/msg/JointState to the DDS type
+// "sensor_msgs::msg::dds_::JointState_", whose IDL is
+//   struct Time { int32 sec; uint32 nanosec; };                    // builtin_interfaces::msg
+//   struct Header { Time stamp; string frame_id; };                // std_msgs::msg
+//   struct JointState_ { Header header; sequence<string> name;
+//                        sequence<double> position, velocity, effort; };
+// in plain CDR. The joint names are written once; each sample patches the stamp and the numbers
+// in place (no allocation when publishing).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/dds/participant.hpp"
+
+namespace jb::dds {
+
+inline constexpr const char* kJointStateTopic = "rt/joint_states";
+inline constexpr const char* kJointStateType = "sensor_msgs::msg::dds_::JointState_";
+
+/// A JointState sample in its serialised form (without the encapsulation header), for fixed
+/// joint names: set() fills in a time and the values.
+class JointStateSample {
+ public:
+  JointStateSample(const std::vector<std::string>& names, const std::string& frame_id = "");
+  /// `position`, `velocity`, `effort`: one value per joint (others ignored, missing ones 0).
+  void set(std::int32_t sec, std::uint32_t nanosec, std::span<const double> position,
+           std::span<const double> velocity, std::span<const double> effort);
+  std::span<const std::byte> bytes() const { return bytes_; }
+  std::size_t joints() const { return n_; }
+
+ private:
+  std::vector<std::byte> bytes_;
+  std::size_t n_ = 0;
+  std::size_t position_ = 0, velocity_ = 0, effort_ = 0;  ///< offsets of the first double
+};
+
+/// Publishes an arm's joint states on ROS 2's /joint_states.
+class JointStatePublisher {
+ public:
+  static Result<std::unique_ptr<JointStatePublisher>> create(Participant& participant,
+                                                             const std::vector<std::string>& names);
+  /// Stamps with the wall clock (CLOCK_REALTIME, as ROS 2's default clock).
+  void publish(std::span<const double> position, std::span<const double> velocity,
+               std::span<const double> effort);
+  std::uint64_t published() const { return published_; }
+
+ private:
+  explicit JointStatePublisher(const std::vector<std::string>& names) : sample_(names) {}
+  JointStateSample sample_;
+  Writer* writer_ = nullptr;
+  std::uint64_t published_ = 0;
+};
+
+}  // namespace jb::dds

@@ -1,0 +1,29 @@
+// ROS 2 tools see the arms a process simulates: every drive server of the process publishes its
+// arm's joint states on /joint_states (dds/joint_state.hpp) every `every`-th cycle and at the
+// end, from SIM_CONTROL's thread, after the cycle's own state message.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/dds/joint_state.hpp"
+
+namespace jb::scenario {
+
+class JointStateFeed {
+ public:
+  /// Publishers are made when SIM_CONTROL attaches its arm (INIT: the joint names are known).
+  JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives, unsigned every);
+  ~JointStateFeed();
+  JointStateFeed(const JointStateFeed&) = delete;
+  JointStateFeed& operator=(const JointStateFeed&) = delete;
+  /// Samples published so far, over all arms.
+  std::uint64_t published() const;
+
+ private:
+  std::vector<blocks::DriveServer*> servers_;
+  std::vector<std::unique_ptr<dds::JointStatePublisher>> publishers_;  ///< one per server
+};
+
+}  // namespace jb::scenario

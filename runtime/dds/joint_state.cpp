@@ -1,0 +1,99 @@
+#include "jointblocks/dds/joint_state.hpp"
+
+#include <time.h>
+
+#include <cstring>
+
+namespace jb::dds {
+
+namespace {
+
+// Plain CDR: every primitive aligned to its size, counted from the start of the data (after
+// the encapsulation header); a string is its length with the NUL, the bytes and the NUL.
+class CdrWriter {
+ public:
+  explicit CdrWriter(std::vector<std::byte>& out) : out_(out) {}
+  void align(std::size_t n) {
+    while (out_.size() % n != 0) out_.push_back(std::byte{0});
+  }
+  template <class T>
+  void put(T v) {
+    align(sizeof(T));
+    const auto at = out_.size();
+    out_.resize(at + sizeof(T));
+    std::memcpy(out_.data() + at, &v, sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size() + 1));
+    for (char c : s) out_.push_back(static_cast<std::byte>(c));
+    out_.push_back(std::byte{0});
+  }
+  /// A sequence of n doubles, zero for now: where the first one is.
+  std::size_t put_doubles(std::size_t n) {
+    put(static_cast<std::uint32_t>(n));
+    if (n == 0) return out_.size();
+    align(8);
+    const auto at = out_.size();
+    out_.resize(at + 8 * n);
+    return at;
+  }
+  std::size_t size() const { return out_.size(); }
+
+ private:
+  std::vector<std::byte>& out_;
+};
+
+void patch(std::vector<std::byte>& bytes, std::size_t at, std::size_t n,
+           std::span<const double> v) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = i < v.size() ? v[i] : 0.0;
+    std::memcpy(bytes.data() + at + 8 * i, &x, 8);
+  }
+}
+
+}  // namespace
+
+JointStateSample::JointStateSample(const std::vector<std::string>& names,
+                                   const std::string& frame_id)
+    : n_(names.size()) {
+  CdrWriter w(bytes_);
+  w.put<std::int32_t>(0);   // header.stamp.sec
+  w.put<std::uint32_t>(0);  // header.stamp.nanosec
+  w.put_string(frame_id);   // header.frame_id
+  w.put(static_cast<std::uint32_t>(names.size()));
+  for (const auto& n : names) w.put_string(n);
+  position_ = w.put_doubles(n_);
+  velocity_ = w.put_doubles(n_);
+  effort_ = w.put_doubles(n_);
+}
+
+void JointStateSample::set(std::int32_t sec, std::uint32_t nanosec,
+                           std::span<const double> position, std::span<const double> velocity,
+                           std::span<const double> effort) {
+  std::memcpy(bytes_.data(), &sec, 4);
+  std::memcpy(bytes_.data() + 4, &nanosec, 4);
+  patch(bytes_, position_, n_, position);
+  patch(bytes_, velocity_, n_, velocity);
+  patch(bytes_, effort_, n_, effort);
+}
+
+Result<std::unique_ptr<JointStatePublisher>> JointStatePublisher::create(
+    Participant& participant, const std::vector<std::string>& names) {
+  auto p = std::unique_ptr<JointStatePublisher>(new JointStatePublisher(names));
+  auto w = participant.foreign_writer(kJointStateTopic, kJointStateType, p->sample_.bytes().size());
+  if (!w) return w.error();
+  p->writer_ = *w;
+  return p;
+}
+
+void JointStatePublisher::publish(std::span<const double> position,
+                                  std::span<const double> velocity,
+                                  std::span<const double> effort) {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  sample_.set(static_cast<std::int32_t>(now.tv_sec), static_cast<std::uint32_t>(now.tv_nsec),
+              position, velocity, effort);
+  if (writer_->write(sample_.bytes(), 0)) ++published_;
+}
+
+}  // namespace jb::dds
