@@ -21,7 +21,15 @@ function(jb_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_definitions(${name} PRIVATE
     JB_EXTERNAL_DATA_DEFAULT="${JB_EXTERNAL_DATA}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL ${serial})
+  if(serial)
+    # These run Fast DDS. Its 2.9 statistics module deletes a StatisticsReaderImpl through a
+    # base of another size when a reader goes (a sized-delete mismatch inside libfastrtps, not
+    # in this project): AddressSanitizer's check for that is off for them only.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
+      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 jb_test(test_kinematics unit/test_kinematics.cpp)
