@@ -7,6 +7,10 @@
 //                         RING mode, M passes of xref and its residuals, each returned by LAST_LINK
 //                         (RING); FOLDED mode, one pass of S_M xref (the same rates to round-off);
 //               RING      after the last pass starts the dynamics: the base motion (gravity as -g).
+//                         FOLDED mode starts them with the one pass instead: joint i's dynamics
+//                         then follow its forward step (its rate is final there), so the RNE
+//                         forward recursion travels right behind the kinematic forward pass, and
+//                         RING only brings the residual (off the cycle's critical path).
 //   LAST_LINK   DynBase.FWD reflects the dynamics forward recursion into the backward one (the
 //   tool's
 //               wrench TIP_F, TIP_N); FIRST_LINK.DONE ends the cycle when it reaches the base.
@@ -87,8 +91,12 @@ class FirstLink final : public rt::Basic<FirstLink> {
       xref_ = *XREF;
       start_ = ring_ ? xref_ : folded_reference_in_base(*TIP_V, base_to_tip_.R, xref_, *ITERATIONS);
       pass_ = 1;
+      residual_in_ = dynamics_in_ = false;
       TIP_EPS = start_;
       TIP_FWD();
+      // Queued after joint 1's forward step, and sent after it at every joint: each joint's
+      // rate law reads the rate its forward step has just produced.
+      if (!ring_) start_dynamics();
       return;
     }
     if (&e == &RING) {
@@ -102,21 +110,34 @@ class FirstLink final : public rt::Basic<FirstLink> {
       }
       // The residual against xref itself: V_1^M xref in both modes (see dp_forward).
       RESIDUAL = ring_ ? back : Twist(back - (start_ - xref_));
-      const LinkMotion base = base_motion(*GRAVITY);
-      DYN_W = base.w;
-      DYN_DW = base.dw;
-      DYN_DV = base.dv;
-      DYN_FWD();
+      residual_in_ = true;
+      if (ring_)
+        start_dynamics();
+      else if (dynamics_in_)
+        DONE();  // FOLDED: the dynamics were back first
       return;
     }
     // The dynamics reached the base: the cycle's torques are all out.
     F0 = *DYN_F;
     N0 = *DYN_N;
-    DONE();
+    dynamics_in_ = true;
+    if (residual_in_) DONE();
   }
 
  private:
+  void start_dynamics() {
+    const LinkMotion base = base_motion(*GRAVITY);
+    DYN_W = base.w;
+    DYN_DW = base.dw;
+    DYN_DV = base.dv;
+    DYN_FWD();
+  }
+
   bool ring_ = false;
+  // This cycle's residual (RING) and dynamics (DynTip.BWD) are back; in FOLDED mode either may
+  // come first, and DONE waits for both.
+  bool residual_in_ = false;
+  bool dynamics_in_ = false;
   Pose base_to_tip_;
   Twist xref_ = Twist::Zero();
   Twist start_ = Twist::Zero();

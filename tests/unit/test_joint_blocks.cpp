@@ -454,8 +454,22 @@ TEST(FirstLink, FoldedModeStartsFromTheSeries) {
   xref << 0.1, 0.2, 0.0, 0.0, 0.0, 0.2;
   h->set_value("XREF", xref);
   auto out = h->fire("ERR");
+  // One pass, and the dynamics right behind it (each joint's rate is final after its forward step).
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].event, "Tip.FWD");
   EXPECT_EQ(out[0]["Tip.EPS"].as<Vec6>(), folded_reference_in_base(V, tip.R, xref, 20));
-  EXPECT_EQ(h->fire("RING")[0].event, "DynTip.FWD");  // one pass only
+  EXPECT_EQ(out[1].event, "DynTip.FWD");
+  EXPECT_EQ(out[1]["DynTip.DV"].as<Vec3>(), Vec3(0.0, 0.0, 9.81));
+  // The cycle ends when both the residual and the dynamics are back, in either order.
+  EXPECT_TRUE(h->fire("RING").empty());
+  auto done = h->fire("DynTip.BWD");
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].event, "DONE");
+  h->fire("ERR");
+  EXPECT_TRUE(h->fire("DynTip.BWD").empty());
+  auto late = h->fire("RING");
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].event, "DONE");
 }
 
 TEST(FirstLink, RejectsABadMode) {
