@@ -1,5 +1,7 @@
 #include "cli_support.hpp"
 
+#include "jointblocks/runtime/value.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -14,6 +16,14 @@
 extern char** environ;
 
 namespace jb::cli {
+
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
+  rt::Value v(*rt::find_builtin_type("TIME"));
+  std::string literal = text;
+  if (literal.find('#') == std::string::npos) literal = "T#" + literal;
+  if (!v.type()->parse(literal, v.data()).empty()) return std::nullopt;
+  return std::chrono::nanoseconds(v.as<rt::Time>().ns);
+}
 
 Result<std::vector<double>> parse_numbers(std::string_view text, std::string_view option) {
   std::vector<double> out;

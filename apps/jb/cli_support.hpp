@@ -2,7 +2,9 @@
 // running a helper program (gnuplot) without a shell.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +12,9 @@
 #include "jointblocks/common/result.hpp"
 
 namespace jb::cli {
+
+/// "2s", "500ms", "T#1m": an IEC 61499 TIME, with or without its T#; nullopt if it is not one.
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text);
 
 /// "0.1,0.2,-3e-2": every cell a whole finite number (spaces around it allowed), else an error
 /// naming the option and the cell ("--from: '0.7x' is not a finite number").

@@ -45,6 +45,8 @@ struct DemoArgs {
   bool plots = true;
   bool compare = true;
   bool distributed = false;
+  bool rt = false;
+  std::string watchdog = "15ms";
 };
 
 std::string upper(std::string s) {
@@ -113,6 +115,11 @@ Result<TrackingTask> make_task(const DemoArgs& a) {
     t.distribution.jb = fs::read_symlink("/proc/self/exe", ec).string();
     if (ec) return Error{"cannot find the jb executable: " + ec.message()};
     t.distribution.logs = fs::path(a.out) / "devices";
+    t.distribution.rt = a.rt;
+    const auto limit = parse_duration(a.watchdog);
+    if (!limit || limit->count() <= 0)
+      return Error{"--watchdog '" + a.watchdog + "' is not a duration (e.g. 15ms)"};
+    t.distribution.watchdog_s = std::chrono::duration<double>(*limit).count();
     if (a.robot == "scara") {
       t.controller.system = t.controller.application = "ScaraDistributed";
       t.controller.comment =
@@ -444,6 +451,12 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--distributed", args->distributed,
                 "one process per joint module (and one for the planner), linked by Fast DDS to "
                 "the simulator, which runs here, in lockstep");
+  cmd->add_option("--watchdog", args->watchdog,
+                  "with --distributed: a lockstep cycle whose torques take longer is a fault")
+      ->capture_default_str();
+  cmd->add_flag("--rt", args->rt,
+                "with --distributed: real-time scheduling for every process (SCHED_FIFO, pinned "
+                "to the CPUs in turn; a warning where not permitted)");
   cmd->callback([args, &exit_code] { exit_code = run_demo(*args); });
 }
 

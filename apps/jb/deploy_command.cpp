@@ -38,6 +38,7 @@ struct DeployArgs {
   std::string wait = "10s";
   std::vector<std::string> extra;  ///< passed on to every `jb run`
   std::string watchdog, hold;      ///< passed on (empty: jb run's defaults)
+  bool rt = false;                 ///< --rt for every device, each pinned to a CPU in turn
 };
 
 /// A device died or stopped answering during the run (jb run --device exits with it when it
@@ -155,6 +156,7 @@ int deploy(const DeployArgs& a) {
     if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
     if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
     if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
+    if (a.rt) argv.insert(argv.end(), {"--rt", "--cpu", std::to_string(children.size())});
     argv.insert(argv.end(), a.extra.begin(), a.extra.end());
     auto c = spawn(d, argv);
     if (!c) {
@@ -271,6 +273,8 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
                   "a lockstep cycle whose torques take longer is a fault (jb run's default: 15ms)");
   cmd->add_option("--hold", args->hold,
                   "how long the simulator holds the arm after a fault (jb run's default: 1s)");
+  cmd->add_flag("--rt", args->rt,
+                "real-time scheduling for every device (SCHED_FIFO, pinned to the CPUs in turn)");
   cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
 }
 

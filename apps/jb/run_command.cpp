@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/common/realtime.hpp"
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
@@ -57,6 +58,8 @@ struct RunArgs {
   std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
   std::string hold = "1s";              ///< how long the simulator holds the arm after one
   unsigned joint_states_every = 10;     ///< ROS 2's /joint_states every this many cycles (0: off)
+  bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
+  int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
 };
 
 /// What `jb run --device` exits with when a device of its system failed during the run (the
@@ -137,14 +140,6 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
   return System::load(a.file, opt);
 }
 
-std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
-  Value v(*find_builtin_type("TIME"));
-  std::string literal = text;
-  if (literal.find('#') == std::string::npos) literal = "T#" + literal;
-  if (!v.type()->parse(literal, v.data()).empty()) return std::nullopt;
-  return std::chrono::nanoseconds(v.as<Time>().ns);
-}
-
 int run(const RunArgs& a) {
   std::optional<std::chrono::nanoseconds> limit;
   if (!a.duration.empty()) {
@@ -154,6 +149,11 @@ int run(const RunArgs& a) {
                 << "' is not a duration (e.g. 2s, 500ms, T#1m)\n";
       return 2;
     }
+  }
+  if (a.rt) {
+    // Before any thread exists: the DDS threads and the resources inherit it.
+    if (const std::string missing = make_realtime(50, a.cpu); !missing.empty())
+      log::warn("--rt: " + missing + "; running without");
   }
   // One device of a system whose other devices run in other processes: linked through DDS.
   std::optional<Distribution> dds;
@@ -701,6 +701,10 @@ void add_run_commands(CLI::App& app, int& exit_code) {
                    "with --device: publish the simulated arm on ROS 2's /joint_states every "
                    "this many cycles (0: not at all)")
       ->capture_default_str();
+  run_cmd->add_flag("--rt", args->rt,
+                    "real-time scheduling: SCHED_FIFO for this process (a warning where not "
+                    "permitted)");
+  run_cmd->add_option("--cpu", args->cpu, "with --rt: pin this process to this CPU");
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");
   run_cmd->add_option("--for", args->duration,

@@ -17,6 +17,7 @@
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/common/child_process.hpp"
+#include "jointblocks/common/realtime.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/robot/algorithms.hpp"
@@ -209,6 +210,11 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     if (partition.empty())
       partition = "jb-demo-" + std::to_string(::getpid()) + "-" +
                   std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+    if (task.distribution.rt) {
+      // Before the participant's and the resources' threads: they inherit it.
+      if (const std::string missing = make_realtime(50, 0); !missing.empty())
+        std::fprintf(stderr, "jb: warning: --rt: %s; running without\n", missing.c_str());
+    }
     dds::DdsOptions dds_options;
     dds_options.domain = task.distribution.domain;
     dds_options.partition = partition;
@@ -253,10 +259,22 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     const std::string wait =
         std::to_string(static_cast<int>(task.distribution.wait_s * 1000)) + "ms";
     for (const std::string& device : devices) {
-      auto child = ChildProcess::spawn({task.distribution.jb, "--log-level", "info", "run", file,
-                                        "--device", device, "--partition", partition, "--domain",
-                                        std::to_string(task.distribution.domain), "--wait", wait},
-                                       task.distribution.logs / (device + ".log"));
+      std::vector<std::string> argv = {task.distribution.jb,
+                                       "--log-level",
+                                       "info",
+                                       "run",
+                                       file,
+                                       "--device",
+                                       device,
+                                       "--partition",
+                                       partition,
+                                       "--domain",
+                                       std::to_string(task.distribution.domain),
+                                       "--wait",
+                                       wait};
+      if (task.distribution.rt)
+        argv.insert(argv.end(), {"--rt", "--cpu", std::to_string(children.size() + 1)});
+      auto child = ChildProcess::spawn(argv, task.distribution.logs / (device + ".log"));
       if (!child) return child.error();
       children.push_back(std::move(*child));
       child_devices.push_back(device);

@@ -42,6 +42,7 @@ struct TrackingTask {
     std::filesystem::path logs;  ///< where each device's output goes (<device>.log)
     double watchdog_s = 0.015;   ///< a lockstep cycle that takes longer is a fault
     double hold_s = 0.3;         ///< how long the arm is held after one, then the run ends
+    bool rt = false;             ///< SCHED_FIFO and a CPU each for this process and the others
   } distribution;
 };
 
