@@ -154,7 +154,10 @@ TEST(Processes, TheDistributedScaraComputesWhatOneProcessComputesBitForBit) {
       run("demo scara --no-plots --no-compare --out " + (dir / "one").string());
   ASSERT_EQ(one.code, 0) << one.out;
   const CommandResult many =
-      run("demo scara --distributed --no-plots --no-compare --out " + (dir / "many").string());
+      // The watchdog is not what this checks (test_faults does): a wide one, so that a vCPU the
+      // hypervisor holds for 15 ms does not end the comparison.
+      run("demo scara --distributed --watchdog 200ms --no-plots --no-compare --out " +
+          (dir / "many").string());
   ASSERT_EQ(many.code, 0) << many.out;
   std::vector<std::string> h1, h2;
   const auto a = read_csv((dir / "one" / "trace.csv").string(), h1);

@@ -135,7 +135,8 @@ TEST(Ros2JointStates, ARos2ReaderSeesTheArmMoveAndItsFinalState) {
   const std::time_t started = std::time(nullptr);
   const CommandResult run =
       shell("cd '" + root + "' && " + JB_BINARY +
-            " deploy examples/scara_distributed.sys --for 5s --domain " + std::to_string(domain));
+            " deploy examples/scara_distributed.sys --for 5s --watchdog 200ms --domain " +
+            std::to_string(domain));
   participant->delete_contained_entities();
   factory->delete_participant(participant);
   ASSERT_EQ(run.code, 0) << run.out;
