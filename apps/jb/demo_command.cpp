@@ -46,7 +46,7 @@ struct DemoArgs {
   bool compare = true;
   bool distributed = false;
   bool rt = false;
-  std::string watchdog = "15ms";
+  std::string watchdog;  // empty: 15ms (FOLDED) or 60ms (RING)
 };
 
 std::string upper(std::string s) {
@@ -116,9 +116,14 @@ Result<TrackingTask> make_task(const DemoArgs& a) {
     if (ec) return Error{"cannot find the jb executable: " + ec.message()};
     t.distribution.logs = fs::path(a.out) / "devices";
     t.distribution.rt = a.rt;
-    const auto limit = parse_duration(a.watchdog);
+    // RING's M passes make a cycle about six times longer (6.3 ms median here, 14 ms worst in
+    // 10 000 cycles): its default limit leaves it the folded mode's margin.
+    const std::string watchdog = !a.watchdog.empty() ? a.watchdog
+                                 : c.mode == "RING"  ? "60ms"
+                                                     : "15ms";
+    const auto limit = parse_duration(watchdog);
     if (!limit || limit->count() <= 0)
-      return Error{"--watchdog '" + a.watchdog + "' is not a duration (e.g. 15ms)"};
+      return Error{"--watchdog '" + watchdog + "' is not a duration (e.g. 15ms)"};
     t.distribution.watchdog_s = std::chrono::duration<double>(*limit).count();
     if (a.robot == "scara") {
       t.controller.system = t.controller.application = "ScaraDistributed";
@@ -332,6 +337,7 @@ int run_demo(const DemoArgs& a) {
                          {{"median", number(percentile(r.cycle_times, 0.5) * 1e6)},
                           {"p99", number(percentile(r.cycle_times, 0.99) * 1e6)},
                           {"max", number(percentile(r.cycle_times, 1.0) * 1e6)}}},
+                        {"cycles_per_s", number(d.cycles_per_s)},
                         {"messages_per_cycle", number(d.messages_per_cycle)},
                         {"missed_cycles", d.missed_cycles},
                         {"rejected_messages", d.rejected_messages},
@@ -386,6 +392,9 @@ int run_demo(const DemoArgs& a) {
   std::printf("\n  controller per cycle    median %.2f us, p99 %.2f us over %zu cycles\n",
               percentile(r.cycle_times, 0.5) * 1e6, percentile(r.cycle_times, 0.99) * 1e6,
               r.cycle_times.size());
+  if (r.distributed)
+    std::printf("  lockstep (free-running) %.0f cycles/s, %.1f messages per cycle\n",
+                r.distributed->cycles_per_s, r.distributed->messages_per_cycle);
   bool plotted = false;
   if (a.plots) {
     auto chain = load_robot(task->sim_model, {}, task->tip_link);
@@ -452,8 +461,8 @@ void add_demo_command(CLI::App& app, int& exit_code) {
                 "one process per joint module (and one for the planner), linked by Fast DDS to "
                 "the simulator, which runs here, in lockstep");
   cmd->add_option("--watchdog", args->watchdog,
-                  "with --distributed: a lockstep cycle whose torques take longer is a fault")
-      ->capture_default_str();
+                  "with --distributed: a lockstep cycle whose torques take longer is a fault "
+                  "(default 15ms; 60ms with --mode ring)");
   cmd->add_flag("--rt", args->rt,
                 "with --distributed: real-time scheduling for every process (SCHED_FIFO, pinned "
                 "to the CPUs in turn; a warning where not permitted)");

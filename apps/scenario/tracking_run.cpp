@@ -398,6 +398,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     if (progress && k % 100 == 0) progress(k, cycles);
   });
 
+  double rate = 0.0;  // distributed: cycles per second of wall time
   if (!distributed) {
     (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
   } else {
@@ -408,6 +409,9 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     const auto wait = std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000));
     auto quiet_since = std::chrono::steady_clock::now();
     std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until, child_ended;
+    // The free-running rate: steps over the wall time from the first step seen to the last.
+    std::optional<std::chrono::steady_clock::time_point> first_step;
+    long first_steps = 0;
     const blocks::DriveServer& server = *drive_links->servers().front();
     for (;;) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -430,6 +434,13 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
         continue;
       }
       const long steps = (*arm)->steps();
+      if (steps > 0 && !first_step) {
+        first_step = now;
+        first_steps = steps;
+      }
+      if (steps != last && first_step && now > *first_step)
+        rate = static_cast<double>(steps - first_steps) /
+               std::chrono::duration<double>(now - *first_step).count();
       if (steps >= cycles) break;
       if (steps != last) {
         last = steps;
@@ -450,6 +461,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   if (distributed) {
     DistributedStats d;
     d.processes = static_cast<int>(children.size()) + 1;
+    d.cycles_per_s = rate;
     d.devices = child_devices;
     d.devices.insert(d.devices.begin(), "Sim");
     for (std::size_t i = 0; i < children.size(); ++i) {

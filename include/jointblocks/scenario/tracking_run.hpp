@@ -50,6 +50,7 @@ struct TrackingTask {
 struct DistributedStats {
   int processes = 0;                    ///< devices run as processes of their own (and this one)
   double messages_per_cycle = 0.0;      ///< every device's messages (links and drives) per cycle
+  double cycles_per_s = 0.0;            ///< lockstep cycles per second of wall time (free-running)
   long missed_cycles = 0;               ///< cycles of the run that did not complete
   std::uint64_t rejected_messages = 0;  ///< refused by any device (NaN, old, skipped, malformed)
   /// Events of a cycle already stepped (the joints' TORQUE_SET after their torques): ignored.
