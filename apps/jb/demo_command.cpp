@@ -74,6 +74,7 @@ Result<TrackingTask> make_task(const DemoArgs& a) {
     t.tip_link = a.tip;
     auto chain = load_robot(t.controller_model, {}, a.tip);
     if (!chain) return chain.error();
+    if (auto d = check_drivable(*chain, t.controller_model); !d) return d.error();
     if (a.from.empty() || a.to.empty())
       return Error{"--from and --to are required for a robot other than 'scara'"};
     fs::path stem = fs::path(a.robot).stem();

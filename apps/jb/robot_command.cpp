@@ -109,7 +109,8 @@ void run_info(const RobotArgs& a) {
                             {"com", vec(std::span<const double>(j.link.com.data(), 3))}});
     }
     const Json out = {{"name", c.name},  {"base", c.base_link}, {"tip", c.tip_link},
-                      {"dof", c.size()}, {"mass", total},       {"joints", joints}};
+                      {"dof", c.size()}, {"mass", total},       {"joints", joints},
+                      {"notes", c.notes}};
     std::cout << out.dump(2) << '\n';
     return;
   }
@@ -123,6 +124,7 @@ void run_info(const RobotArgs& a) {
               << ", " << j.limits.upper << "] velocity " << j.limits.velocity << " effort "
               << j.limits.effort << ", link mass " << j.link.mass << " kg\n";
   }
+  for (const std::string& note : c.notes) std::cout << "  note: " << note << '\n';
 }
 
 void run_fk(const RobotArgs& a) {

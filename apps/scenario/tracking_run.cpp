@@ -105,6 +105,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
     return Error{task.controller_model + " has " + std::to_string(controller_chain->size()) +
                  " joints, " + task.sim_model + " has " + std::to_string(n)};
   }
+  if (auto d = check_drivable(*controller_chain, task.controller_model); !d) return d.error();
   const ControllerSystemOptions& c = task.controller;
   if (c.points.size() < 2) return Error{"the path needs at least two points"};
   if (!task.seed.empty() && task.seed.size() != static_cast<std::size_t>(n)) {

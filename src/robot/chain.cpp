@@ -122,4 +122,18 @@ Result<bool> validate_chain(const Chain& chain, const std::string& where) {
   return true;
 }
 
+Result<bool> check_drivable(const Chain& chain, const std::string& where) {
+  for (std::size_t i = chain.joints.size(); i-- > 0;) {
+    const LinkInertial& l = chain.joints[i].link;
+    if (l.mass > 0.0 || !l.inertia.isZero(0.0)) break;
+    const std::string name =
+        i < chain.joint_names.size() ? chain.joint_names[i] : std::to_string(i + 1);
+    return Error{where + ": joint '" + name +
+                 "' moves no mass (its link and every link after it are massless): a torque "
+                 "controller cannot drive it; give the link an <inertial>, or end the chain "
+                 "before it (--tip)"};
+  }
+  return true;
+}
+
 }  // namespace jb

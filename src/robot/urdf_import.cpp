@@ -266,10 +266,15 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
   auto finish_link = [&](void) -> Result<bool> {
     if (chain.joints.empty()) return true;  // the base carries it: no dynamics needed
     if (!moving.any) {
-      return Error{where + ": link '" + moving_link + "' (moved by joint '" +
-                   chain.joint_names.back() + "') has no <inertial>"};
+      // URDF allows it (tool frames, sensor mounts); KDL, Pinocchio and ROS take it as
+      // massless, and so does this importer: zero mass, zero inertia.
+      chain.notes.push_back("link '" + moving_link + "' (moved by joint '" +
+                            chain.joint_names.back() +
+                            "') has no <inertial> here or on links fixed to it: taken as massless");
+      chain.joints.back().link = LinkInertial{};
+    } else {
+      chain.joints.back().link = moving.inertial;
     }
-    chain.joints.back().link = moving.inertial;
     return true;
   };
 

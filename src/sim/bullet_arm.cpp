@@ -7,6 +7,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace jb {
@@ -78,12 +80,15 @@ Result<std::unique_ptr<BulletArm>> BulletArm::create(const Chain& chain,
     const std::string name = static_cast<std::size_t>(i) < chain.joint_names.size()
                                  ? chain.joint_names[static_cast<std::size_t>(i)]
                                  : std::to_string(i + 1);
-    const ComFrame com = principal_frame(j.link);
-    if (!(j.link.mass > 0.0) || !(com.moments.minCoeff() > 0.0)) {
+    ComFrame com = principal_frame(j.link);
+    if (!std::isfinite(j.link.mass) || !com.moments.allFinite())
       return Error{"the link moved by joint '" + name +
-                   "' has zero mass or a zero principal moment of inertia: Bullet cannot "
-                   "simulate it"};
-    }
+                   "' has a mass or inertia that is not finite"};
+    // Featherstone's articulated inertia must be invertible: a massless link (a URDF link with
+    // no <inertial>) or a point mass gets a floor the controller's model does not have, orders
+    // below any link a motor moves (docs/decisions.md).
+    const double mass = std::max(j.link.mass, kMinSimulatedMass);
+    com.moments = com.moments.cwiseMax(kMinSimulatedMoment);
     impl->com_frames.push_back(com);
     // A_i(q) = P Z(q) D; the child COM frame in the joint frame P is Z(q) G with G = D C.
     const Pose G = j.after * com.pose;
@@ -92,13 +97,13 @@ Result<std::unique_ptr<BulletArm>> BulletArm::create(const Chain& chain,
     const Vec3 parent_com_to_pivot = parent_com.R.transpose() * (j.before.p - parent_com.p);
     const Vec3 pivot_to_com = G.R.transpose() * G.p;
     if (j.is_revolute()) {
-      impl->body->setupRevolute(i, j.link.mass, to_bt(com.moments), i - 1,
-                                to_bt_quat(rot_parent_to_this), to_bt(axis_in_child),
-                                to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+      impl->body->setupRevolute(i, mass, to_bt(com.moments), i - 1, to_bt_quat(rot_parent_to_this),
+                                to_bt(axis_in_child), to_bt(parent_com_to_pivot),
+                                to_bt(pivot_to_com), true);
     } else {
-      impl->body->setupPrismatic(i, j.link.mass, to_bt(com.moments), i - 1,
-                                 to_bt_quat(rot_parent_to_this), to_bt(axis_in_child),
-                                 to_bt(parent_com_to_pivot), to_bt(pivot_to_com), true);
+      impl->body->setupPrismatic(i, mass, to_bt(com.moments), i - 1, to_bt_quat(rot_parent_to_this),
+                                 to_bt(axis_in_child), to_bt(parent_com_to_pivot),
+                                 to_bt(pivot_to_com), true);
     }
     parent_com = com.pose;
   }

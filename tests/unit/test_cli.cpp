@@ -304,6 +304,47 @@ TEST(JbDemo, ASimulatorModelIsHonouredOrRefused) {
       << bad.out;
 }
 
+/// The example SCARA with `link`'s <inertial> taken out (a URDF link that has none).
+std::filesystem::path scara_without_inertial(const std::string& link, const std::string& file) {
+  std::string urdf = read_file(kScara);
+  const std::size_t at = urdf.find("<link name=\"" + link + "\">");
+  const std::size_t begin = urdf.find("<inertial>", at);
+  const std::size_t end = urdf.find("</inertial>", begin) + std::string("</inertial>").size();
+  EXPECT_TRUE(at != std::string::npos && begin != std::string::npos);
+  urdf.erase(begin, end - begin);
+  const auto path = std::filesystem::temp_directory_path() / file;
+  std::ofstream(path) << urdf;
+  return path;
+}
+
+TEST(JbDemo, AMasslessLinkIsNotedAndTrackedOrRefusedWhereNothingCanMoveIt) {
+  // A wrist without <inertial>: massless, said so, and the arm still tracks its line.
+  const auto wrist = scara_without_inertial("wrist", "jb_cli_massless_wrist.urdf");
+  const CommandResult info = run("robot info " + wrist.string());
+  ASSERT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("note: link 'wrist' (moved by joint 'q3')"), std::string::npos)
+      << info.out;
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_massless";
+  std::filesystem::remove_all(dir);
+  const CommandResult r = run("demo " + wrist.string() +
+                              " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --no-plots "
+                              "--no-compare --out " +
+                              dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json summary = parse_json(read_file(dir / "summary.json"));
+  // The example SCARA's own figure is 0.125 mm (docs/results.md); without the wrist's 0.5 kg
+  // the controller can do as well: the bound of the paper run's test, 0.16 mm.
+  EXPECT_LT(summary["max_path_deviation_mm"].get<double>(), 0.16) << r.out;
+  // The quill without <inertial>: joint q4 moves no mass, torque control cannot drive it.
+  const auto quill = scara_without_inertial("quill", "jb_cli_massless_quill.urdf");
+  const CommandResult bad = run("demo " + quill.string() +
+                                " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --no-plots "
+                                "--no-compare --out " +
+                                dir.string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("joint 'q4' moves no mass"), std::string::npos) << bad.out;
+}
+
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
   EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
   for (const char* args : {"--from 0.7x,0,0 --to 0,0,0", "--from 0.7,,0 --to 0,0,0",

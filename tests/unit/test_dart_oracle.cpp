@@ -5,6 +5,7 @@
 #include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/robot/urdf_import.hpp"
 #include "test_chains.hpp"
 
 namespace jb {
@@ -41,6 +42,36 @@ TEST(DartOracle, RandomChainsScaraAndSevenDofArms) {
   compare(*load_robot(test::examples("robots/scara.urdf")), rng, "scara");
   compare(*load_robot(test::examples("robots/ur5_dh.csv")), rng, "ur5");
   compare(*load_robot(test::examples("robots/iiwa14_dh.csv")), rng, "iiwa 14 (DH)");
+}
+
+TEST(DartOracle, AChainWithMasslessLinks) {
+  // URDF links without <inertial> (a sensor mount in the middle, a tool flange at the end)
+  // import as zero mass and inertia; the dynamics must stay exact.
+  const std::string massive =
+      "<inertial><origin xyz=\"0.1 0.02 0\"/><mass value=\"2\"/><inertia ixx=\"0.01\" "
+      "ixy=\"0.001\" ixz=\"0\" iyy=\"0.02\" iyz=\"0\" izz=\"0.03\"/></inertial>";
+  auto link = [&](const char* name, bool with_mass) {
+    return std::string("<link name=\"") + name + "\">" + (with_mass ? massive : "") + "</link>";
+  };
+  auto joint = [](const char* name, const char* parent, const char* child, const char* axis) {
+    return std::string("<joint name=\"") + name + "\" type=\"revolute\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child +
+           "\"/><origin xyz=\"0.3 0 0.1\" rpy=\"0.2 -0.1 0.3\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-3\" upper=\"3\" effort=\"100\" velocity=\"3\"/></joint>";
+  };
+  const std::string urdf = "<robot name=\"massless\">" + link("base", false) + link("a", true) +
+                           link("mount", false) + link("b", true) + link("flange", false) +
+                           joint("j1", "base", "a", "0 0 1") + joint("j2", "a", "mount", "0 1 0") +
+                           joint("j3", "mount", "b", "1 0 0") +
+                           joint("j4", "b", "flange", "0 0 1") + "</robot>";
+  auto c = parse_urdf_chain(urdf, "massless.urdf");
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->size(), 4);
+  EXPECT_EQ(c->joints[1].link.mass, 0.0);
+  EXPECT_EQ(c->joints[3].link.mass, 0.0);
+  EXPECT_EQ(c->notes.size(), 2u);
+  std::mt19937 rng(33);
+  compare(*c, rng, "massless links");
 }
 
 TEST(DartOracle, TheIiwaAndThePandaFromTheirUrdfs) {

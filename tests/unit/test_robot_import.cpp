@@ -129,6 +129,25 @@ TEST(UrdfImport, FixedJointsFoldIntoTheirNeighbours) {
   EXPECT_EQ(c2->joint_names, (std::vector<std::string>{"j1", "j2"}));
 }
 
+TEST(UrdfImport, ALinkWithoutInertialIsMasslessAndSaidSo) {
+  // 'b' has no <inertial> and nothing fixed to it has one; 'c' has none itself but carries a
+  // fixed 'tool' that has: only 'b' is massless.
+  const auto r = parse_urdf_chain(
+      robot(link("base") + link("a") + link("b", "") + link("c", "") + link("tool") +
+            joint("j1", "revolute", "base", "a") + joint("j2", "revolute", "a", "b") +
+            joint("j3", "revolute", "b", "c") + joint("f", "fixed", "c", "tool")),
+      "t.urdf");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->size(), 3);
+  EXPECT_EQ(r->joints[1].link.mass, 0.0);
+  EXPECT_EQ(r->joints[1].link.inertia, Mat3::Zero());
+  EXPECT_EQ(r->joints[2].link.mass, 1.0);
+  ASSERT_EQ(r->notes.size(), 1u);
+  EXPECT_NE(r->notes[0].find("link 'b' (moved by joint 'j2')"), std::string::npos) << r->notes[0];
+  EXPECT_NE(r->notes[0].find("massless"), std::string::npos) << r->notes[0];
+  EXPECT_TRUE(validate_chain(*r, "t.urdf"));
+}
+
 TEST(UrdfImport, ContinuousCountsAsRevoluteWithoutPositionLimits) {
   const auto c = parse_urdf_chain(
       robot(link("base") + link("a") + joint("j", "continuous", "base", "a")), "t");
@@ -170,10 +189,6 @@ TEST(UrdfImport, EveryFailureNamesTheFileAndTheCulprit) {
              joint("jb", "revolute", "base", "b")),
        {"a", "b"},
        {"'b' is not below link 'a'"}},
-      {"missing inertial",
-       robot(ok_base + link("a", "") + joint("j", "revolute", "base", "a")),
-       {},
-       {"test.urdf", "link 'a'", "joint 'j'", "no <inertial>"}},
       {"floating joint",
        robot(ok_base + link("a") + joint("j", "floating", "base", "a")),
        {},

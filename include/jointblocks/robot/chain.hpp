@@ -85,6 +85,9 @@ struct Chain {
   std::vector<std::string> joint_names;
   /// The DH rows the chain was made from (a DH table), one per joint; empty for a URDF.
   std::vector<DhParameters> dh_rows;
+  /// What the import decided that a user should know (e.g. a link without <inertial> taken as
+  /// massless); `jb robot info` prints them.
+  std::vector<std::string> notes;
 
   int size() const { return static_cast<int>(joints.size()); }
 };
@@ -99,5 +102,10 @@ LinkInertial transform_inertial(const LinkInertial& in, const Pose& pose);
 /// symmetric and positive semi-definite with the triangle inequality, limits ordered.
 /// `where` prefixes messages (e.g. the file name).
 Result<bool> validate_chain(const Chain& chain, const std::string& where);
+
+/// Checks that torque control can move every joint: one whose link and every link after it are
+/// massless (URDF links without <inertial> to the flange) gets a zero torque whatever its rate
+/// should be. The error names the joint.
+Result<bool> check_drivable(const Chain& chain, const std::string& where);
 
 }  // namespace jb

@@ -10,6 +10,11 @@
 
 namespace jb {
 
+/// What the simulated body gets where the model has less (a massless link, a point mass):
+/// Bullet's articulated-body inertia must be invertible.
+inline constexpr double kMinSimulatedMass = 1e-3;    ///< kg
+inline constexpr double kMinSimulatedMoment = 1e-6;  ///< kg m², each principal moment
+
 struct BulletArmOptions {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   double time_step = 1e-3;  ///< one stepSimulation(dt, 0): exactly one substep of dt
@@ -17,7 +22,8 @@ struct BulletArmOptions {
 
 class BulletArm {
  public:
-  /// Fails (with the link named) for a link Bullet cannot simulate: zero mass or inertia.
+  /// Fails (with the link named) for a link whose mass or inertia is not finite; a massless link
+  /// or a zero principal moment is simulated with the floors above.
   static Result<std::unique_ptr<BulletArm>> create(const Chain& chain,
                                                    const BulletArmOptions& options = {});
   ~BulletArm();
