@@ -4,6 +4,7 @@
 
 #include "demo_command.hpp"
 #include "deploy_command.hpp"
+#include "gen_command.hpp"
 #include "jointblocks/common/log.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   jb::cli::add_robot_command(app, exit_code);
   jb::cli::add_run_commands(app, exit_code);
   jb::cli::add_demo_command(app, exit_code);
+  jb::cli::add_gen_command(app, exit_code);
   jb::cli::add_deploy_command(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -38,6 +38,20 @@ namespace fs = std::filesystem;
 using namespace jb::rt;
 
 std::atomic<bool> g_stop{false};
+
+/// In one process: SIM_CONTROL made or drove at least one arm, and every one has run its
+/// CYCLES. A generated controller's system ends there, as `jb demo`'s run does.
+bool simulations_ended() {
+  const auto& registry = jb::blocks::DriveRegistry::instance();
+  int arms = 0;
+  for (const std::string& name : registry.names()) {
+    const auto arm = registry.find_arm(name);
+    if (!arm) continue;
+    if (!arm->ended()) return false;
+    ++arms;
+  }
+  return arms > 0;
+}
 void on_signal(int) {
   g_stop.store(true);
 }
@@ -249,7 +263,13 @@ int run(const RunArgs& a) {
   while (!g_stop.load() && !test_report().end_requested.load() &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
-    if (!presence) continue;
+    if (!presence) {
+      if (simulations_ended()) {
+        log::info("every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
+        break;
+      }
+      continue;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (hold_until) {
       if (now >= *hold_until) break;
@@ -307,6 +327,22 @@ int run(const RunArgs& a) {
       }
       std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
                    a.device.c_str(), server->name().c_str(), arm->steps(), q.c_str());
+    }
+  }
+  if (!drives) {
+    // In one process: the simulated arms SIM_CONTROL made, as the distributed devices report
+    // theirs (a generated controller run here compares with `jb demo` to the last bit).
+    for (const std::string& name : jb::blocks::DriveRegistry::instance().names()) {
+      const auto arm = jb::blocks::DriveRegistry::instance().find_arm(name);
+      if (!arm) continue;
+      std::string q;
+      char buf[40];
+      for (double v : arm->q()) {
+        std::snprintf(buf, sizeof buf, " %.17g", v);
+        q += buf;
+      }
+      std::fprintf(stderr, "jb run: drive '%s' made %ld steps; q =%s\n", name.c_str(), arm->steps(),
+                   q.c_str());
     }
   }
   if (hold_until && drives) {

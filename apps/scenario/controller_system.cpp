@@ -199,13 +199,15 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
     durations += (i ? "; " : "") + exact_literal(o.durations[i]);
   const std::string dt = time_literal(o.dt_ns);
 
-  w.fb("SIM", "SIM_CONTROL", 300, 100,
-       {{"DRIVE", quoted(o.drive)},
-        {"MODEL", quoted(o.model)},
-        {"Q0", quoted(q0)},
-        {"DT", dt},
-        {"CYCLES", std::to_string(o.cycles)},
-        {"GRAVITY", vec3(o.gravity)}},
+  std::vector<std::pair<std::string, std::string>> sim = {{"DRIVE", quoted(o.drive)},
+                                                          {"MODEL", quoted(o.model)}};
+  if (!o.base_link.empty()) sim.emplace_back("BASE", quoted(o.base_link));
+  if (!o.tip_link.empty()) sim.emplace_back("TIP", quoted(o.tip_link));
+  sim.insert(sim.end(), {{"Q0", quoted(q0)},
+                         {"DT", dt},
+                         {"CYCLES", std::to_string(o.cycles)},
+                         {"GRAVITY", vec3(o.gravity)}});
+  w.fb("SIM", "SIM_CONTROL", 300, 100, sim,
        "the simulated arm, stepped once all torques of a cycle are written");
   w.fb("PLAN", "PATH_PLANNER", 300, 600,
        {{"POINTS", quoted(points)},

@@ -93,12 +93,10 @@ double rehearse(const Chain& chain, std::span<const double> q0, const Controller
 
 }  // namespace
 
-Result<TrackingRecord> run_tracking(const TrackingTask& task,
-                                    const std::filesystem::path& system_file,
-                                    const std::function<void(long, long)>& progress) {
-  auto controller_chain = load_robot(task.controller_model, {}, task.tip_link);
+Result<PreparedController> prepare_controller(const TrackingTask& task) {
+  auto controller_chain = load_robot(task.controller_model, task.base_link, task.tip_link);
   if (!controller_chain) return controller_chain.error();
-  auto sim_chain = load_robot(task.sim_model, {}, task.tip_link);
+  auto sim_chain = load_robot(task.sim_model, task.base_link, task.tip_link);
   if (!sim_chain) return sim_chain.error();
   const int n = sim_chain->size();
   if (controller_chain->size() != n) {
@@ -172,8 +170,31 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   const long cycles = static_cast<long>(
       std::llround((duration + task.settle) * 1e9 / static_cast<double>(c.dt_ns)));
   options.cycles = static_cast<std::uint32_t>(cycles);
+  options.base_link = task.base_link;
+  options.tip_link = task.tip_link;
+  PreparedController out;
+  out.system_text = controller_system_xml(*controller_chain, options);
+  out.controller_chain = std::move(*controller_chain);
+  out.sim_chain = std::move(*sim_chain);
+  out.q0 = std::move(q0);
+  out.options = std::move(options);
+  out.cycles = cycles;
+  return out;
+}
+
+Result<TrackingRecord> run_tracking(const TrackingTask& task,
+                                    const std::filesystem::path& system_file,
+                                    const std::function<void(long, long)>& progress) {
+  auto prepared = prepare_controller(task);
+  if (!prepared) return prepared.error();
+  const Chain* controller_chain = &prepared->controller_chain;
+  const Chain* sim_chain = &prepared->sim_chain;
+  const int n = sim_chain->size();
+  const ControllerSystemOptions& c = task.controller;
+  const PoseSolution& q0 = prepared->q0;
+  const long cycles = prepared->cycles;
   TrackingRecord rec;
-  rec.system_text = controller_system_xml(*controller_chain, options);
+  rec.system_text = prepared->system_text;
   {
     std::ofstream out(system_file);
     out << rec.system_text;

@@ -96,6 +96,13 @@ std::shared_ptr<SimulatedArm> DriveRegistry::find_arm(const std::string& name) c
   return std::dynamic_pointer_cast<SimulatedArm>(find(name));
 }
 
+std::vector<std::string> DriveRegistry::names() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& e : drives_) out.push_back(e.first);
+  return out;
+}
+
 void DriveRegistry::remove(const std::string& name) {
   std::lock_guard lock(mutex_);
   std::erase_if(drives_, [&](const auto& e) { return e.first == name; });

@@ -24,11 +24,13 @@ class SimControl final : public rt::Basic<SimControl> {
   rt::In<bool> QI{*this, "QI", "TRUE"};
   rt::In<std::string> DRIVE{*this, "DRIVE", "'arm'"};
   rt::In<std::string> MODEL{*this, "MODEL"};
+  rt::In<std::string> BASE{*this, "BASE"};  ///< a URDF's base link (empty: its root)
+  rt::In<std::string> TIP{*this, "TIP"};    ///< a URDF tree's tip link (empty: its only leaf)
   rt::In<std::string> Q0{*this, "Q0"};
   rt::In<rt::Time> DT{*this, "DT", "T#1ms"};
   rt::In<std::uint32_t> CYCLES{*this, "CYCLES", "0"};
   rt::In<Vec3> GRAVITY{*this, "GRAVITY", "[0.0, 0.0, -9.81]"};
-  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &MODEL, &Q0, &DT, &CYCLES, &GRAVITY}};
+  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &MODEL, &BASE, &TIP, &Q0, &DT, &CYCLES, &GRAVITY}};
   rt::In<bool> GO{*this, "GO", "TRUE"};
   rt::EventIn START{*this, "START", {&GO}};
   rt::EventIn TORQUE{*this, "TORQUE"};
@@ -79,6 +81,7 @@ class SimControl final : public rt::Basic<SimControl> {
       T = arm_->time();
       K = k_;
       STATUS = "OK";
+      arm_->set_ended(true);
       DONE();
       return;
     }
@@ -105,7 +108,7 @@ class SimControl final : public rt::Basic<SimControl> {
     arm_ = DriveRegistry::instance().find_arm(*DRIVE);
     if (!arm_) {
       if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
-      auto chain = load_robot(*MODEL);
+      auto chain = load_robot(*MODEL, *BASE, *TIP);
       if (!chain) return "MODEL: " + chain.error().message;
       auto groups = parse_number_groups(*Q0, "Q0", 0);
       if (!groups) return groups.error().message;
@@ -123,6 +126,7 @@ class SimControl final : public rt::Basic<SimControl> {
       created_ = *DRIVE;
     }
     arm_->cycle_times().clear();
+    arm_->set_ended(false);
     arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
     // Joints in other processes reach this arm through its server (jb run --device made one).
     server_ = DriveRegistry::instance().server(*DRIVE);

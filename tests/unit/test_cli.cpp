@@ -345,6 +345,74 @@ TEST(JbDemo, AMasslessLinkIsNotedAndTrackedOrRefusedWhereNothingCanMoveIt) {
   EXPECT_NE(bad.out.find("joint 'q4' moves no mass"), std::string::npos) << bad.out;
 }
 
+/// A file's text without its comments (<!-- ... --> and the Comment attributes' line).
+std::string without_comments(std::string text) {
+  for (std::size_t a; (a = text.find("<!--")) != std::string::npos;)
+    text.erase(a, text.find("-->", a) + 3 - a);
+  const std::size_t c = text.find(" Comment=\"");
+  if (c != std::string::npos) text.erase(c, text.find('"', c + 10) + 1 - c);
+  return text;
+}
+
+/// The line "drive 'arm' made N steps; q = ..." a run printed.
+std::string final_state(const std::string& out) {
+  const std::size_t at = out.find("drive 'arm' made");
+  return at == std::string::npos ? "(no final state)" : out.substr(at, out.find('\n', at) - at);
+}
+
+TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_gen";
+  std::filesystem::remove_all(dir);
+  const std::string line = " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --duration 0.5";
+  const CommandResult gen = run("gen " + kScara + line + " -o " + (dir / "scara.sys").string());
+  ASSERT_EQ(gen.code, 0) << gen.out;
+  EXPECT_NE(gen.out.find("run it with: jb run " + (dir / "scara.sys").string()), std::string::npos)
+      << gen.out;
+  const CommandResult check = run("check " + (dir / "scara.sys").string());
+  EXPECT_EQ(check.code, 0) << check.out;
+  // The file jb demo writes for the same task and runs is this one (but for its comment).
+  const CommandResult demo = run("demo " + kScara + line + " --no-plots --no-compare --out " +
+                                 (dir / "demo").string());
+  ASSERT_EQ(demo.code, 0) << demo.out;
+  const std::string generated = read_file(dir / "scara.sys");
+  EXPECT_EQ(without_comments(generated), without_comments(read_file(dir / "demo/controller.sys")));
+  // jb run: SIM_CONTROL builds the arm from the file's MODEL and runs every cycle; run twice,
+  // the arm ends in the same state to the last bit, after the cycles the file asks for.
+  const CommandResult first = run("run " + (dir / "scara.sys").string());
+  ASSERT_EQ(first.code, 0) << first.out;
+  EXPECT_NE(final_state(first.out).find("made 1000 steps"), std::string::npos) << first.out;
+  EXPECT_EQ(final_state(run("run " + (dir / "scara.sys").string()).out), final_state(first.out));
+  // One device per joint module: the layout jb deploy runs.
+  const CommandResult per_joint = run("gen " + kScara + line + " --devices per-joint -o " +
+                                      (dir / "scara_per_joint.sys").string());
+  ASSERT_EQ(per_joint.code, 0) << per_joint.out;
+  const CommandResult listed = run("check " + (dir / "scara_per_joint.sys").string());
+  EXPECT_EQ(listed.code, 0) << listed.out;
+  for (const char* device : {"Joint1", "Joint4", "Task", "Sim"})
+    EXPECT_NE(listed.out.find(device), std::string::npos) << device << "\n" << listed.out;
+  // Bad input is refused with exit code 2 and nothing written.
+  const CommandResult bad =
+      run("gen " + kScara + " --from 5,5,5 --to 0,0,0 -o " + (dir / "bad.sys").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("out of reach"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.sys"));
+}
+
+TEST(JbGen, ThePandaThroughItsTipLink) {
+  JB_REQUIRE_EXTERNAL("robots/franka_panda/panda.urdf");
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_gen_panda";
+  std::filesystem::remove_all(dir);
+  const CommandResult gen =
+      run("gen " + test::external("robots/franka_panda/panda.urdf") +
+          " --tip panda_hand --from 0.4,-0.2,0.5 --to 0.4,0.2,0.5 --duration 0.5 -o " +
+          (dir / "panda.sys").string());
+  ASSERT_EQ(gen.code, 0) << gen.out;
+  EXPECT_NE(read_file(dir / "panda.sys").find("Name=\"TIP\" Value=\"&apos;panda_hand&apos;\""), std::string::npos);
+  const CommandResult r = run("run " + (dir / "panda.sys").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(final_state(r.out).find("made 1000 steps"), std::string::npos) << r.out;
+}
+
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
   EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
   for (const char* args : {"--from 0.7x,0,0 --to 0,0,0", "--from 0.7,,0 --to 0,0,0",

@@ -7,6 +7,7 @@
 // before the network starts; otherwise SimControl creates it from its MODEL parameter.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -71,6 +72,10 @@ class SimulatedArm final : public JointDrive {
   double time_step() const { return arm_->time_step(); }
   double time() const { return static_cast<double>(steps_) * arm_->time_step(); }
   long steps() const { return steps_; }
+  /// SIM_CONTROL ran the CYCLES it was given (set at its DONE, cleared at its INIT): a host
+  /// that runs a system until its simulation is over reads this from another thread.
+  bool ended() const { return ended_.load(std::memory_order_acquire); }
+  void set_ended(bool e) { ended_.store(e, std::memory_order_release); }
   /// True when every joint has a torque for this step.
   bool all_torques_written() const { return written_ == n_; }
   /// Steps the simulation with the torques written (then clears them) and refreshes the state.
@@ -108,6 +113,7 @@ class SimulatedArm final : public JointDrive {
   long fault_from_ = 0;
   long fault_count_ = 0;
   std::vector<double> cycle_times_;
+  std::atomic<bool> ended_{false};
 };
 
 /// The process's drives by name, and the servers that carry a simulated arm's state to joints in
@@ -121,6 +127,7 @@ class DriveRegistry {
   /// The drive of that name if it is a simulated arm (SIM_CONTROL's).
   std::shared_ptr<SimulatedArm> find_arm(const std::string& name) const;
   void remove(const std::string& name);
+  std::vector<std::string> names() const;  ///< the drives registered, in the order they came
   void add_server(const std::string& name, DriveServer* server);
   DriveServer* server(const std::string& name) const;
   void remove_server(const std::string& name);

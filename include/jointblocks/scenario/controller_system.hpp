@@ -18,13 +18,15 @@ namespace jb::scenario {
 enum class DeviceLayout { Single, PerJoint };
 
 struct ControllerSystemOptions {
-  std::string system = "Controller";      ///< System name
-  std::string application = "Control";    ///< Application name
-  std::string comment;                    ///< a comment placed at the top of the file
-  std::string drive = "arm";              ///< the simulated arm's name
-  std::string model;                      ///< SIM_CONTROL.MODEL: the robot file the simulator loads
-  std::vector<double> q0;                 ///< SIM_CONTROL.Q0: the start configuration (at rest)
-  std::vector<Vec3> points;               ///< PATH_PLANNER.POINTS (metres)
+  std::string system = "Controller";    ///< System name
+  std::string application = "Control";  ///< Application name
+  std::string comment;                  ///< a comment placed at the top of the file
+  std::string drive = "arm";            ///< the simulated arm's name
+  std::string model;                    ///< SIM_CONTROL.MODEL: the robot file the simulator loads
+  std::string base_link;                ///< SIM_CONTROL.BASE: the model's base link (empty: root)
+  std::string tip_link;                 ///< SIM_CONTROL.TIP: the model's tip link (empty: its leaf)
+  std::vector<double> q0;               ///< SIM_CONTROL.Q0: the start configuration (at rest)
+  std::vector<Vec3> points;             ///< PATH_PLANNER.POINTS (metres)
   std::vector<double> durations = {1.0};  ///< PATH_PLANNER.DURATIONS (seconds)
   std::string law = "QUINTIC";
   int iterations = 20;             ///< FIRST_LINK.ITERATIONS (M)

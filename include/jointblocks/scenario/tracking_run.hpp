@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/scenario/controller_system.hpp"
 
 namespace jb::scenario {
@@ -22,6 +23,7 @@ struct TrackingTask {
   std::string controller_model;  ///< the robot file the controller's parameters come from
   std::string sim_model;         ///< the robot file the simulator builds (usually a URDF)
   std::string model_parameter;   ///< SIM_CONTROL.MODEL as written in the file (empty: sim_model)
+  std::string base_link;         ///< a URDF tree's base link (empty: its root)
   std::string tip_link;          ///< a URDF tree's tip link (empty: its only leaf)
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
@@ -45,6 +47,21 @@ struct TrackingTask {
     bool rt = false;             ///< SCHED_FIFO and a CPU each for this process and the others
   } distribution;
 };
+
+/// The controller a task runs, before any run: both chains, the start found for the path (at
+/// rest on its first point), the generated system's options and its text. What `jb gen` writes
+/// and `run_tracking` runs.
+struct PreparedController {
+  Chain controller_chain;
+  Chain sim_chain;
+  PoseSolution q0;
+  ControllerSystemOptions options;
+  long cycles = 0;  ///< the path and the settling time, in control periods
+  std::string system_text;
+};
+
+/// Loads the chains, checks the task, finds the start and generates the system file's text.
+Result<PreparedController> prepare_controller(const TrackingTask& task);
 
 /// What a distributed run saw besides the trajectory.
 struct DistributedStats {

@@ -1,0 +1,40 @@
+// The line-tracking task as command-line options: the robot, the line, the gains and the mode of
+// the generated controller. Shared by `jb demo` (which runs it) and `jb gen` (which writes its
+// system file), so that both take the same options and mean the same by them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/scenario/tracking_run.hpp"
+
+namespace jb::cli {
+
+struct TaskArgs {
+  std::string robot = "scara";
+  std::string sim_model;
+  int iterations = 20;
+  double nu = 450.0;
+  double psi = 50.0;
+  double kd = 1000.0;
+  double lambda = 0.2;
+  double threshold = 0.15;
+  double max_speed = 0.5;
+  double duration = 1.0;
+  double settle = 0.5;
+  std::string mode = "folded";
+  std::string law = "quintic";
+  std::string from, to, seed, base, tip;
+};
+
+/// Registers the options on `cmd` (the robot as its first positional argument).
+void add_task_options(CLI::App* cmd, TaskArgs& a);
+
+/// The task the options describe, checked (exit code 2 material). `generator` names the command
+/// in the generated file's comment.
+Result<scenario::TrackingTask> make_task(const TaskArgs& a, const std::string& generator);
+
+std::string upper(std::string s);
+
+}  // namespace jb::cli
