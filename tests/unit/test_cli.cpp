@@ -371,8 +371,8 @@ TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   const CommandResult check = run("check " + (dir / "scara.sys").string());
   EXPECT_EQ(check.code, 0) << check.out;
   // The file jb demo writes for the same task and runs is this one (but for its comment).
-  const CommandResult demo = run("demo " + kScara + line + " --no-plots --no-compare --out " +
-                                 (dir / "demo").string());
+  const CommandResult demo =
+      run("demo " + kScara + line + " --no-plots --no-compare --out " + (dir / "demo").string());
   ASSERT_EQ(demo.code, 0) << demo.out;
   const std::string generated = read_file(dir / "scara.sys");
   EXPECT_EQ(without_comments(generated), without_comments(read_file(dir / "demo/controller.sys")));
@@ -407,7 +407,8 @@ TEST(JbGen, ThePandaThroughItsTipLink) {
           " --tip panda_hand --from 0.4,-0.2,0.5 --to 0.4,0.2,0.5 --duration 0.5 -o " +
           (dir / "panda.sys").string());
   ASSERT_EQ(gen.code, 0) << gen.out;
-  EXPECT_NE(read_file(dir / "panda.sys").find("Name=\"TIP\" Value=\"&apos;panda_hand&apos;\""), std::string::npos);
+  EXPECT_NE(read_file(dir / "panda.sys").find("Name=\"TIP\" Value=\"&apos;panda_hand&apos;\""),
+            std::string::npos);
   const CommandResult r = run("run " + (dir / "panda.sys").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(final_state(r.out).find("made 1000 steps"), std::string::npos) << r.out;
