@@ -201,13 +201,29 @@ int run_demo(const DemoArgs& a) {
     std::cerr << "jb demo: cannot create " << dir << ": " << ec.message() << "\n";
     return 2;
   }
-  const auto& c = task->controller;
+  // The start, the timing and the system file first: what is wrong with the task is a usage
+  // error (exit 2), found before anything runs.
+  auto prepared = scenario::prepare_controller(*task);
+  if (!prepared) {
+    std::cerr << "jb demo: " << prepared.error().message << "\n";
+    return 2;
+  }
+  const auto& c = prepared->options;
+  const double duration = scenario::path_duration(c);
   std::cout << "jb demo: " << a.robot << ", " << c.points.size() - 1 << " segment(s) from ("
             << c.points.front().transpose() * 1e3 << ") mm to ("
-            << c.points.back().transpose() * 1e3 << ") mm in " << a.duration << " s (" << c.law
+            << c.points.back().transpose() * 1e3 << ") mm in " << duration << " s"
+            << (task->timing == scenario::TimingCheck::Auto ? " (auto)" : "") << " (" << c.law
             << "), M = " << c.iterations << " (" << c.mode << "), psi = " << c.psi
             << ", nu = " << c.nu << "\n";
-  auto main_run = scenario::run_tracking(*task, dir / "controller.sys", progress("torque control"));
+  if (const auto& timing = prepared->timing; timing.worst_joint >= 0)
+    std::printf("  rehearsal: peak rate %.0f %% of joint %s's limit (t = %.3f s)\n",
+                timing.worst_ratio * 100.0,
+                prepared->controller_chain.joint_names[static_cast<std::size_t>(timing.worst_joint)]
+                    .c_str(),
+                timing.worst_time);
+  auto main_run =
+      scenario::run_tracking(*task, *prepared, dir / "controller.sys", progress("torque control"));
   if (!main_run) return fail(main_run.error().message);
   const TrackingRecord& r = *main_run;
   const Stats s = statistics(r);
@@ -216,6 +232,8 @@ int run_demo(const DemoArgs& a) {
   if (a.compare && c.nu != 0.0) {
     TrackingTask t0 = *task;
     t0.controller.nu = 0.0;
+    t0.controller.durations = c.durations;  // the main run's (chosen, if auto)
+    t0.timing = scenario::TimingCheck::Off;
     auto p = scenario::run_tracking(t0, dir / "controller_nu0.sys", progress("nu = 0 comparison"));
     if (!p) {
       std::cerr << "jb demo: the nu = 0 comparison run failed: " << p.error().message << "\n";
@@ -235,7 +253,12 @@ int run_demo(const DemoArgs& a) {
   j["joints"] = r.n;
   j["from_mm"] = mm(c.points.front());
   j["to_mm"] = mm(c.points.back());
-  j["duration_s"] = a.duration;
+  j["duration_s"] = r.duration;
+  if (r.timing.worst_joint >= 0)
+    j["rehearsal"] = {{"peak_rate_ratio", number(r.timing.worst_ratio)},
+                      {"joint", r.joint_names[static_cast<std::size_t>(r.timing.worst_joint)]},
+                      {"t_s", number(r.timing.worst_time)},
+                      {"auto_duration", task->timing == scenario::TimingCheck::Auto}};
   j["time_law"] = c.law;
   j["iterations"] = c.iterations;
   j["mode"] = c.mode;

@@ -53,10 +53,14 @@ int run_gen(const GenArgs& a) {
     }
   }
   const Chain& chain = prepared->controller_chain;
-  std::printf("jb gen: wrote %s: %d joints (%s to %s), %s, M = %d (%s), %ld cycles of %g ms\n",
-              out.string().c_str(), chain.size(), chain.base_link.c_str(), chain.tip_link.c_str(),
-              per_joint ? "one device per joint module" : "one device", c.iterations,
-              c.mode.c_str(), prepared->cycles, static_cast<double>(c.dt_ns) / 1e6);
+  std::printf(
+      "jb gen: wrote %s: %d joints (%s to %s), %s, M = %d (%s), the line in %g s%s, %ld cycles "
+      "of %g ms\n",
+      out.string().c_str(), chain.size(), chain.base_link.c_str(), chain.tip_link.c_str(),
+      per_joint ? "one device per joint module" : "one device", c.iterations, c.mode.c_str(),
+      scenario::path_duration(prepared->options),
+      task->timing == scenario::TimingCheck::Auto ? " (auto)" : "", prepared->cycles,
+      static_cast<double>(c.dt_ns) / 1e6);
   std::string q0;
   for (double v : prepared->q0.q) q0 += " " + std::to_string(v);
   std::printf("  start at rest at q0 =%s (on the line's first point)\n  run it with: %s\n",

@@ -64,7 +64,17 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
     t.seed = *s;
   }
   if (a.iterations < 1) return Error{"--M must be at least 1"};
-  if (!(a.duration > 0.0)) return Error{"--duration must be positive"};
+  double duration = 1.0;
+  if (a.duration == "auto") {
+    t.timing = scenario::TimingCheck::Auto;
+  } else {
+    auto d = parse_numbers(a.duration, "--duration");
+    if (!d) return d.error();
+    if (d->size() != 1 || !((*d)[0] > 0.0))
+      return Error{"--duration must be a positive number of seconds, or auto"};
+    duration = (*d)[0];
+    t.timing = a.force ? scenario::TimingCheck::Off : scenario::TimingCheck::Check;
+  }
   auto& c = t.controller;
   c.iterations = a.iterations;
   c.nu = a.nu;
@@ -73,7 +83,7 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   c.lambda = a.lambda;
   c.threshold = a.threshold;
   c.max_speed = a.max_speed;
-  c.durations = {a.duration};
+  c.durations = {duration};
   c.mode = upper(a.mode);
   c.law = upper(a.law);
   t.settle = a.settle;
@@ -104,7 +114,13 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_option("--law", a.law, "time law: quintic, cosine or linear")
       ->check(CLI::IsMember({"quintic", "cosine", "linear"}))
       ->capture_default_str();
-  cmd->add_option("--duration", a.duration, "seconds along the line")->capture_default_str();
+  cmd->add_option("--duration", a.duration,
+                  "seconds along the line, or auto: the shortest that keeps every joint within "
+                  "90 % of its rate limit (a kinematic rehearsal before the run; a duration the "
+                  "joints cannot follow is refused with the one that would work)")
+      ->capture_default_str();
+  cmd->add_flag("--force", a.force,
+                "run a duration the rehearsal says the joints cannot follow (rate-limited)");
   cmd->add_option("--settle", a.settle, "seconds simulated after the line's end")
       ->capture_default_str();
   cmd->add_option("--from", a.from, "start point x,y,z in metres");

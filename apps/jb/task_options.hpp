@@ -21,7 +21,8 @@ struct TaskArgs {
   double lambda = 0.2;
   double threshold = 0.15;
   double max_speed = 0.5;
-  double duration = 1.0;
+  std::string duration = "1";  ///< seconds along the line, or "auto"
+  bool force = false;          ///< run a duration the rehearsal says cannot be followed
   double settle = 0.5;
   std::string mode = "folded";
   std::string law = "quintic";

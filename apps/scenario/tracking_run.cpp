@@ -164,6 +164,30 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   }
 
   ControllerSystemOptions options = c;
+  PathTiming timing;
+  if (task.timing != TimingCheck::Off) {
+    timing = rehearse_timing(*controller_chain, q0.q, options);
+    if (task.timing == TimingCheck::Auto || timing.worst_ratio > 1.0 || timing.outside_joint >= 0) {
+      auto scale = shortest_duration_scale(*controller_chain, q0.q, options);
+      if (!scale) return scale.error();
+      if (task.timing == TimingCheck::Check) {
+        const auto i = static_cast<std::size_t>(timing.worst_joint);
+        const JointModel& j = controller_chain->joints[i];
+        char text[400];
+        std::snprintf(text, sizeof text,
+                      "the line cannot be followed in %g s: joint '%s' would need %.3g %s at "
+                      "t = %.3f s, above its limit of %.3g; it can in %.2f s (--duration %.2f, "
+                      "or --duration auto)",
+                      duration, controller_chain->joint_names[i].c_str(), timing.worst_rate,
+                      j.is_revolute() ? "rad/s" : "m/s", timing.worst_time, j.limits.velocity,
+                      duration * *scale, duration * *scale);
+        return Error{text};
+      }
+      for (double& d : options.durations) d *= *scale;
+      duration = path_duration(options);
+      timing = rehearse_timing(*controller_chain, q0.q, options);
+    }
+  }
   if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;
   options.q0 = q0.q;
   options.model = task.model_parameter.empty() ? task.sim_model : task.model_parameter;
@@ -179,6 +203,7 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   out.q0 = std::move(q0);
   out.options = std::move(options);
   out.cycles = cycles;
+  out.timing = timing;
   return out;
 }
 
@@ -187,14 +212,20 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
                                     const std::function<void(long, long)>& progress) {
   auto prepared = prepare_controller(task);
   if (!prepared) return prepared.error();
-  const Chain* controller_chain = &prepared->controller_chain;
-  const Chain* sim_chain = &prepared->sim_chain;
+  return run_tracking(task, *prepared, system_file, progress);
+}
+
+Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedController& prepared,
+                                    const std::filesystem::path& system_file,
+                                    const std::function<void(long, long)>& progress) {
+  const Chain* controller_chain = &prepared.controller_chain;
+  const Chain* sim_chain = &prepared.sim_chain;
   const int n = sim_chain->size();
-  const ControllerSystemOptions& c = task.controller;
-  const PoseSolution& q0 = prepared->q0;
-  const long cycles = prepared->cycles;
+  const ControllerSystemOptions& c = prepared.options;  // the durations --duration auto chose
+  const PoseSolution& q0 = prepared.q0;
+  const long cycles = prepared.cycles;
   TrackingRecord rec;
-  rec.system_text = prepared->system_text;
+  rec.system_text = prepared.system_text;
   {
     std::ofstream out(system_file);
     out << rec.system_text;
@@ -375,6 +406,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task,
   rec.rate_limited.assign(static_cast<std::size_t>(n), 0);
   rec.joint_names = sim_chain->joint_names;
   rec.q0 = q0.q;
+  rec.duration = path_duration(c);
+  rec.timing = prepared.timing;
   rec.start_error = q0.position_error;
   for (const auto& j : sim_chain->joints) rec.limits.push_back(j.limits);
   const auto N = static_cast<std::size_t>(cycles);

@@ -363,7 +363,7 @@ std::string final_state(const std::string& out) {
 TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   const auto dir = std::filesystem::temp_directory_path() / "jb_cli_gen";
   std::filesystem::remove_all(dir);
-  const std::string line = " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --duration 0.5";
+  const std::string line = " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --duration 1";
   const CommandResult gen = run("gen " + kScara + line + " -o " + (dir / "scara.sys").string());
   ASSERT_EQ(gen.code, 0) << gen.out;
   EXPECT_NE(gen.out.find("run it with: jb run " + (dir / "scara.sys").string()), std::string::npos)
@@ -380,7 +380,7 @@ TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   // the arm ends in the same state to the last bit, after the cycles the file asks for.
   const CommandResult first = run("run " + (dir / "scara.sys").string());
   ASSERT_EQ(first.code, 0) << first.out;
-  EXPECT_NE(final_state(first.out).find("made 1000 steps"), std::string::npos) << first.out;
+  EXPECT_NE(final_state(first.out).find("made 1500 steps"), std::string::npos) << first.out;
   EXPECT_EQ(final_state(run("run " + (dir / "scara.sys").string()).out), final_state(first.out));
   // One device per joint module: the layout jb deploy runs.
   const CommandResult per_joint = run("gen " + kScara + line + " --devices per-joint -o " +
@@ -398,20 +398,30 @@ TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.sys"));
 }
 
-TEST(JbGen, ThePandaThroughItsTipLink) {
+TEST(JbGen, ThePandaThroughItsTipLinkInTheDurationItCanFollow) {
   JB_REQUIRE_EXTERNAL("robots/franka_panda/panda.urdf");
   const auto dir = std::filesystem::temp_directory_path() / "jb_cli_gen_panda";
   std::filesystem::remove_all(dir);
+  const std::string panda = test::external("robots/franka_panda/panda.urdf");
+  const std::string line = " --tip panda_hand --from 0.4,-0.2,0.5 --to 0.4,0.2,0.5";
+  // 0.4 m in 0.3 s is more than the Panda's joints can do; auto picks what they can.
+  const CommandResult fast =
+      run("gen " + panda + line + " --duration 0.3 -o " + (dir / "fast.sys").string());
+  EXPECT_EQ(fast.code, 2) << fast.out;
+  EXPECT_NE(fast.out.find("cannot be followed in 0.3 s"), std::string::npos) << fast.out;
   const CommandResult gen =
-      run("gen " + test::external("robots/franka_panda/panda.urdf") +
-          " --tip panda_hand --from 0.4,-0.2,0.5 --to 0.4,0.2,0.5 --duration 0.5 -o " +
-          (dir / "panda.sys").string());
+      run("gen " + panda + line + " --duration auto -o " + (dir / "panda.sys").string());
   ASSERT_EQ(gen.code, 0) << gen.out;
   EXPECT_NE(read_file(dir / "panda.sys").find("Name=\"TIP\" Value=\"&apos;panda_hand&apos;\""),
             std::string::npos);
+  const std::size_t at = gen.out.find(" cycles of 1 ms");
+  ASSERT_NE(at, std::string::npos) << gen.out;
+  const std::string cycles =
+      gen.out.substr(gen.out.rfind(' ', at - 1) + 1, at - gen.out.rfind(' ', at - 1) - 1);
   const CommandResult r = run("run " + (dir / "panda.sys").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(final_state(r.out).find("made 1000 steps"), std::string::npos) << r.out;
+  EXPECT_NE(final_state(r.out).find("made " + cycles + " steps"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("clamped"), std::string::npos) << r.out;  // no torque beyond a limit
 }
 
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {

@@ -13,11 +13,19 @@
 #include "jointblocks/blocks/joint_drive.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/scenario/controller_system.hpp"
+#include "jointblocks/scenario/path_timing.hpp"
 
 namespace jb::scenario {
 
 using blocks::DriveEvents;
 using blocks::SimulatedArm;
+
+/// What the run does with the path's timing before it starts (path_timing.hpp).
+enum class TimingCheck {
+  Off,    ///< run the path as given (rate-limited where it needs more)
+  Check,  ///< a duration the joints' rate limits cannot follow is an error naming the one that can
+  Auto,   ///< the shortest duration within kRateMargin of every rate limit
+};
 
 struct TrackingTask {
   std::string controller_model;  ///< the robot file the controller's parameters come from
@@ -27,6 +35,7 @@ struct TrackingTask {
   std::string tip_link;          ///< a URDF tree's tip link (empty: its only leaf)
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
+  TimingCheck timing = TimingCheck::Off;
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
   /// Called with the simulated arm before the run (tests inject sensor faults here).
   std::function<void(SimulatedArm&)> prepare;
@@ -56,7 +65,8 @@ struct PreparedController {
   Chain sim_chain;
   PoseSolution q0;
   ControllerSystemOptions options;
-  long cycles = 0;  ///< the path and the settling time, in control periods
+  long cycles = 0;    ///< the path and the settling time, in control periods
+  PathTiming timing;  ///< the kinematic rehearsal at the duration chosen (empty: not checked)
   std::string system_text;
 };
 
@@ -93,6 +103,8 @@ struct TrackingRecord {
   std::vector<double> cycle_times;
   DriveEvents events;
   std::vector<double> q0;
+  double duration = 0.0;     ///< the path's, s (what --duration auto chose)
+  PathTiming timing;         ///< the rehearsal before the run (empty: not checked)
   double start_error = 0.0;  ///< |flange - first point| at rest at q0, m
   Vec3 final_position = Vec3::Zero();
   double final_error = 0.0;  ///< |flange - last point| after the run, m
@@ -108,6 +120,11 @@ struct TrackingRecord {
 /// initialise, a run that stopped early) come back with the block's own message.
 /// `progress` is called every 100 cycles with (cycle, cycles).
 Result<TrackingRecord> run_tracking(const TrackingTask& task,
+                                    const std::filesystem::path& system_file,
+                                    const std::function<void(long, long)>& progress = {});
+
+/// The same with the controller prepared already (prepare_controller(task)).
+Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedController& prepared,
                                     const std::filesystem::path& system_file,
                                     const std::function<void(long, long)>& progress = {});
 
