@@ -1,6 +1,7 @@
 #include "jointblocks/scenario/path_timing.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -103,10 +104,13 @@ Result<double> shortest_duration_scale(const Chain& chain, std::span<const doubl
   if (r.outside_joint >= 0) {
     const auto i = static_cast<std::size_t>(r.outside_joint);
     const JointLimits& l = chain.joints[i].limits;
-    return Error{"the path takes joint '" + chain.joint_names[i] + "' to " +
-                 std::to_string(r.outside_value) + ", outside its limits [" +
-                 std::to_string(l.lower) + ", " + std::to_string(l.upper) +
-                 "]: no duration can follow it; choose another line, or another start (--seed)"};
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "the path takes joint '%s' to %.9g at t = %.3f s, outside its limits [%.9g, "
+                  "%.9g]: no duration can follow it; choose another line, or another start "
+                  "(--seed)",
+                  chain.joint_names[i].c_str(), r.outside_value, r.outside_time, l.lower, l.upper);
+    return Error{text};
   }
   return scale;
 }

@@ -134,6 +134,7 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
     // No seed: among starts found from spread-out seeds, the one whose kinematic rehearsal of
     // the path tracks it best (then the one farthest from a singularity).
     std::mt19937 random(7);
+    int outside_limits = 0;  // starts that reach the first point, but not the rest
     double best = -1.0;
     double best_error = std::numeric_limits<double>::infinity();
     for (int trial = 0; trial < 32; ++trial) {
@@ -145,6 +146,13 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
       }
       PoseSolution s = start_at(seed);
       if (!(s.position_error < 1e-6)) continue;
+      // With the timing checked, a start from which the path leaves a joint's limits is no
+      // start (the check would refuse it).
+      if (task.timing != TimingCheck::Off &&
+          rehearse_timing(*controller_chain, s.q, c).outside_joint >= 0) {
+        ++outside_limits;
+        continue;
+      }
       const double error = rehearse(*sim_chain, s.q, c, duration);
       const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian(*sim_chain, s.q));
       const double sigma = svd.singularValues().minCoeff();
@@ -154,6 +162,10 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
         q0 = std::move(s);
       }
     }
+    if (best < 0.0 && outside_limits > 0)
+      return Error{"none of the " + std::to_string(outside_limits) +
+                   " starts found on the path's first point keeps every joint within its "
+                   "limits along the path; give a start to search from (--seed)"};
     if (best < 0.0) q0.position_error = std::numeric_limits<double>::infinity();
   }
   if (!(q0.position_error < 1e-6)) {

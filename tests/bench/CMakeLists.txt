@@ -14,6 +14,7 @@ target_link_libraries(bench_runtime PRIVATE jb_runtime benchmark::benchmark jb_w
 add_executable(bench_controller bench_controller.cpp)
 target_link_libraries(bench_controller PRIVATE jb_joint_blocks jb_scenario benchmark::benchmark jb_warnings)
 target_compile_definitions(bench_controller PRIVATE JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_include_directories(bench_controller PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 add_executable(bench_link bench_link.cpp)
 target_link_libraries(bench_link PRIVATE jb_dds benchmark::benchmark jb_warnings)

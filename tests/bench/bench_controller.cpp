@@ -9,7 +9,12 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <fstream>
+
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/runtime/system.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
+#include "snake_chain.hpp"
 
 namespace {
 
@@ -40,6 +45,69 @@ BENCHMARK(BM_ScaraNetworkCycle)
     ->ArgsProduct({{20, 100}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
+
+// Generated chains (tests/support/snake_chain.hpp) of n joints tracking a 0.4 m line, the
+// duration chosen by --duration auto's rule: the controller's compute per cycle against n, in
+// FOLDED and RING mode (M = 20). It should grow linearly in n: every joint does a constant amount
+// of work per pass.
+jb::scenario::TrackingTask snake_task(int n) {
+  jb::scenario::TrackingTask task;
+  task.controller_model = task.sim_model = jb::test::write_snake_dh_table(n).string();
+  task.controller.system = task.controller.application = "Snake" + std::to_string(n);
+  task.controller.points = {jb::Vec3(0.5, -0.2, 0.4), jb::Vec3(0.5, 0.2, 0.4)};
+  task.seed.assign(static_cast<std::size_t>(n), 0.1);
+  task.timing = jb::scenario::TimingCheck::Auto;
+  return task;
+}
+
+void BM_GeneratedChainCycle(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto task = snake_task(n);
+  task.controller.mode = state.range(1) ? "RING" : "FOLDED";
+  const auto file = std::filesystem::temp_directory_path() / "jb_bench_snake.sys";
+  std::vector<double> times;
+  for (auto _ : state) {
+    auto r = jb::scenario::run_tracking(task, file);
+    if (!r) {
+      state.SkipWithError(r.error().message.c_str());
+      return;
+    }
+    times.insert(times.end(), r->cycle_times.begin(), r->cycle_times.end());
+  }
+  state.counters["controller_median_us"] = percentile(times, 0.5) * 1e6;
+  state.counters["controller_p99_us"] = percentile(times, 0.99) * 1e6;
+  state.counters["per_joint_us"] = percentile(times, 0.5) * 1e6 / n;
+  state.SetLabel(state.range(1) ? "ring" : "folded");
+}
+BENCHMARK(BM_GeneratedChainCycle)
+    ->ArgsProduct({{8, 16, 32, 64}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Loading the generated system of n joints (parse, types, blocks, connections; no run): the
+// scale target is a 64-joint system in under 100 ms.
+void BM_LoadGeneratedSystem(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto prepared = jb::scenario::prepare_controller(snake_task(n));
+  if (!prepared) {
+    state.SkipWithError(prepared.error().message.c_str());
+    return;
+  }
+  const auto file = std::filesystem::temp_directory_path() / "jb_bench_snake_load.sys";
+  std::ofstream(file) << prepared->system_text;
+  jb::rt::SystemOptions options;
+  options.registry = &jb::blocks::joint_block_registry();
+  options.type_path = {jb::blocks::joint_types_dir()};
+  for (auto _ : state) {
+    auto sys = jb::rt::System::load(file, options);
+    if (!sys) {
+      state.SkipWithError(sys.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(sys);
+  }
+}
+BENCHMARK(BM_LoadGeneratedSystem)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

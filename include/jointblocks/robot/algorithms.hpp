@@ -12,7 +12,7 @@
 
 namespace jb {
 
-inline constexpr int kMaxJoints = 32;
+inline constexpr int kMaxJoints = 64;
 
 /// How the M forward iterations of the inverse kinematics are run.
 enum class IterationMode : std::uint8_t {
