@@ -5,6 +5,7 @@
 
 #include "cli_support.hpp"
 #include "jointblocks/common/data_dir.hpp"
+#include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 
 namespace jb::cli {
@@ -87,6 +88,8 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   c.mode = upper(a.mode);
   c.law = upper(a.law);
   t.settle = a.settle;
+  t.choose_task = a.task == "auto";
+  c.task = a.task == "xyz" ? position_task() : pose_task();
   return t;
 }
 
@@ -122,6 +125,12 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_flag("--force", a.force,
                 "run a duration the rehearsal says the joints cannot follow (rate-limited)");
   cmd->add_option("--settle", a.settle, "seconds simulated after the line's end")
+      ->capture_default_str();
+  cmd->add_option("--task", a.task,
+                  "what the flange tracks: pose (all six components), xyz (the position), or "
+                  "auto: the pose for six or more joints or a SCARA-like arm (parallel axes), "
+                  "else the position")
+      ->check(CLI::IsMember({"auto", "pose", "xyz"}))
       ->capture_default_str();
   cmd->add_option("--from", a.from, "start point x,y,z in metres");
   cmd->add_option("--to", a.to, "end point x,y,z in metres");

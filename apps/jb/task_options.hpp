@@ -27,6 +27,7 @@ struct TaskArgs {
   std::string mode = "folded";
   std::string law = "quintic";
   std::string from, to, seed, base, tip;
+  std::string task = "auto";  ///< pose, xyz, or auto (from the chain)
 };
 
 /// Registers the options on `cmd` (the robot as its first positional argument).

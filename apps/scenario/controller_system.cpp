@@ -260,7 +260,9 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
         static_cast<std::size_t>(i) < chain.joint_names.size() ? chain.joint_names[i] : name;
     w.fb(name, "JOINT_MODULE", 2100 + 700 * i, 300, p, "joint " + joint_name);
   }
-  w.fb("LAST", "LAST_LINK", 2100 + 700 * n, 300, {});
+  std::vector<std::pair<std::string, std::string>> last;
+  if (o.task != Vec6::Ones()) last.emplace_back("TASK", list(o.task.data(), 6));
+  w.fb("LAST", "LAST_LINK", 2100 + 700 * n, 300, last);
   if (o.devices == DeviceLayout::PerJoint) {
     // The paper's distribution: every joint module on a device of its own (FIRST_LINK with the
     // first joint, LAST_LINK with the last), the path planner and the reference on one, the

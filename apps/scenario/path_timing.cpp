@@ -45,7 +45,7 @@ PathTiming rehearse_timing(const Chain& chain, std::span<const double> q0,
   const auto steps = static_cast<long>(std::ceil(out.duration / dt));
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    dp_backward(chain, q, {c.lambda, c.threshold}, ws);
+    dp_backward(chain, q, {c.lambda, c.threshold}, ws, c.task);
     const Twist xref =
         tracking_reference(ws.base_to_tip, path->at(t), {c.psi, c.nu, c.max_speed}).xref;
     dp_forward(chain, ws, xref, c.iterations, IterationMode::Folded, qdot);

@@ -61,6 +61,22 @@ std::string failed_statuses(const rt::System& sys, const std::vector<std::string
   return out;
 }
 
+/// The task an arm can hold everywhere: the pose for six or more joints or parallel revolute
+/// axes (a SCARA); else the position alone (a 5-joint arm cannot hold the flange's orientation
+/// while its flange moves along a line: asked for, the joints fight over it).
+Vec6 chosen_task(const Chain& chain, std::span<const double> q) {
+  if (chain.size() >= 6) return pose_task();
+  const auto J = jacobian(chain, q);
+  Vec3 first = Vec3::Zero();
+  for (int i = 0; i < chain.size(); ++i) {
+    const Vec3 w = J.col(i).tail<3>();
+    if (w.norm() < 1e-9) continue;  // prismatic
+    if (first.isZero()) first = w.normalized();
+    if (w.normalized().cross(first).norm() > 1e-6) return position_task();
+  }
+  return pose_task();
+}
+
 /// The largest position error of a kinematic rehearsal of the path from q0 (the same DP,
 /// tracking law and rate limits, integrated without dynamics): how well a start suits the path.
 double rehearse(const Chain& chain, std::span<const double> q0, const ControllerSystemOptions& c,
@@ -80,7 +96,7 @@ double rehearse(const Chain& chain, std::span<const double> q0, const Controller
   const double dt = static_cast<double>(c.dt_ns) / 1e9;
   double worst = 0.0;
   for (double t = 0.0; t <= duration; t += dt) {
-    dp_backward(chain, q, {c.lambda, c.threshold}, ws);
+    dp_backward(chain, q, {c.lambda, c.threshold}, ws, c.task);
     const Waypoint w = path->at(t);
     worst = std::max(worst, (ws.base_to_tip.p - w.pose.p).norm());
     const Twist xref = tracking_reference(ws.base_to_tip, w, {c.psi, c.nu, c.max_speed}).xref;
@@ -104,7 +120,10 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
                  " joints, " + task.sim_model + " has " + std::to_string(n)};
   }
   if (auto d = check_drivable(*controller_chain, task.controller_model); !d) return d.error();
-  const ControllerSystemOptions& c = task.controller;
+  ControllerSystemOptions c = task.controller;
+  // Parallel axes are a matter of the structure, not of the configuration: the zero one tells.
+  if (task.choose_task)
+    c.task = chosen_task(*controller_chain, std::vector<double>(static_cast<std::size_t>(n), 0.0));
   if (c.points.size() < 2) return Error{"the path needs at least two points"};
   if (!task.seed.empty() && task.seed.size() != static_cast<std::size_t>(n)) {
     return Error{"the seed has " + std::to_string(task.seed.size()) + " values for a robot of " +

@@ -14,6 +14,8 @@
 //   LAST_LINK   DynBase.FWD reflects the dynamics forward recursion into the backward one (the
 //   tool's
 //               wrench TIP_F, TIP_N); FIRST_LINK.DONE ends the cycle when it reaches the base.
+#include <limits>
+
 #include "joint_block_registry.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 
@@ -148,7 +150,10 @@ class LastLink final : public rt::Basic<LastLink> {
  public:
   rt::In<Vec3> TIP_F{*this, "TIP_F"};
   rt::In<Vec3> TIP_N{*this, "TIP_N"};
-  rt::EventIn KIN_BW{*this, "KIN_BW", {&TIP_F, &TIP_N}};
+  /// The components of the flange's twist (vx vy vz wx wy wz, in the flange frame) the inverse
+  /// kinematics tracks, 1 or 0 each: V_(n+1) = diag(TASK). [1,1,1,0,0,0] is the position alone.
+  rt::In<Vec6> TASK{*this, "TASK", "[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"};
+  rt::EventIn KIN_BW{*this, "KIN_BW", {&TIP_F, &TIP_N, &TASK}};
 
   // Kinematics socket from joint n.
   rt::In<Vec6> BASE_EPS{*this, "Base.EPS"};
@@ -176,7 +181,15 @@ class LastLink final : public rt::Basic<LastLink> {
   void on(const rt::EventIn& e) override {
     if (&e == &KIN_BW) {
       BASE_TIP = Mat4::Identity();
-      BASE_V = Mat6::Identity();
+      // A selection is 0 or 1 per component; anything else would not be one (and its square
+      // root would be needed): NaN, so that no joint rate and no torque follows from it (the
+      // SET_TORQUE blocks hold on a NaN).
+      Mat6 V = Mat6::Zero();
+      for (int k = 0; k < 6; ++k) {
+        const double w = (*TASK)(k);
+        V(k, k) = (w == 0.0 || w == 1.0) ? w : std::numeric_limits<double>::quiet_NaN();
+      }
+      BASE_V = V;
       BASE_BWD();
       return;
     }

@@ -33,10 +33,11 @@ void frame_poses(const Chain& chain, std::span<const double> q, std::span<Pose> 
 }
 
 void dp_backward(const Chain& chain, std::span<const double> q, const DampingParams& damping,
-                 DpWorkspace& ws) {
+                 DpWorkspace& ws, const Vec6& task) {
   const int n = chain.size();
   // Two messages in turn: the one joint i+1 sent and the one joint i sends.
-  KinematicsBackwardMessage a;  // from LastLink: identity pose, V_(n+1) = I
+  KinematicsBackwardMessage a;  // from LastLink: identity pose, V_(n+1) = diag(task)
+  a.V = task.asDiagonal();
   KinematicsBackwardMessage b;
   KinematicsBackwardMessage* in = &a;
   KinematicsBackwardMessage* out = &b;
@@ -82,7 +83,7 @@ Twist dp_forward(const Chain& chain, DpWorkspace& ws, const Twist& xref, int ite
 
 Twist dp_solve(const Chain& chain, std::span<const double> q, const Twist& xref,
                const DpOptions& options, std::span<double> qdot, DpWorkspace& ws) {
-  dp_backward(chain, q, options.damping, ws);
+  dp_backward(chain, q, options.damping, ws, options.task);
   return dp_forward(chain, ws, xref, options.iterations, options.mode, qdot);
 }
 

@@ -424,6 +424,35 @@ TEST(JbGen, ThePandaThroughItsTipLinkInTheDurationItCanFollow) {
   EXPECT_EQ(r.out.find("clamped"), std::string::npos) << r.out;  // no torque beyond a limit
 }
 
+TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLine) {
+  // examples/robots/arm5_dh.csv (base yaw, three pitch joints, wrist roll) cannot hold the
+  // flange's orientation along a line: --task auto tracks the position, and a 0.2 m line is
+  // followed within 0.5 mm (measured 0.0029 mm), its end reached.
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_arm5";
+  std::filesystem::remove_all(dir);
+  const std::string arm = JB_EXAMPLES_DIR "/robots/arm5_dh.csv";
+  const std::string line =
+      " --from 0.4,-0.1,0.3 --to 0.4,0.1,0.3 --duration auto --no-plots "
+      "--no-compare --out ";
+  const CommandResult r = run("demo " + arm + line + (dir / "auto").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = parse_json(read_file(dir / "auto" / "summary.json"));
+  EXPECT_LT(j["max_path_deviation_mm"].get<double>(), 0.5);
+  EXPECT_LT(j["final_error_mm"].get<double>(), 0.01);
+  EXPECT_NE(read_file(dir / "auto" / "controller.sys")
+                .find("Name=\"TASK\" Value=\"[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\""),
+            std::string::npos);
+  EXPECT_EQ(run("check " + (dir / "auto" / "controller.sys").string()).code, 0);
+  // Asked for the whole pose, the joints fight over the orientation: the wrist roll spins and
+  // the flange ends centimetres from the line's end (14 mm measured).
+  const CommandResult pose = run("demo " + arm + " --task pose" + line + (dir / "pose").string());
+  ASSERT_EQ(pose.code, 0) << pose.out;
+  const nlohmann::json p = parse_json(read_file(dir / "pose" / "summary.json"));
+  EXPECT_GT(p["final_error_mm"].get<double>(), 5.0);
+  EXPECT_GT(p["max_joint_rate"][4].get<double>(), 1.0);
+  EXPECT_LT(j["max_joint_rate"][4].get<double>(), 0.01);  // with the position task it stays
+}
+
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
   EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
   for (const char* args : {"--from 0.7x,0,0 --to 0,0,0", "--from 0.7,,0 --to 0,0,0",

@@ -480,6 +480,17 @@ TEST(FirstLink, RejectsABadMode) {
   EXPECT_NE(out[0]["STATUS"].as<std::string>().find("MODE is 'SPIRAL'"), std::string::npos);
 }
 
+TEST(LastLink, StartsTheBackwardPhaseWithItsTaskAndRefusesOneThatIsNot) {
+  auto h = harness("LAST_LINK");
+  h->set("TASK", "[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]");
+  auto bw = h->fire("KIN_BW");
+  ASSERT_EQ(bw.size(), 1u);
+  EXPECT_EQ(bw[0]["Base.V"].as<Mat6>(), Mat6(position_task().asDiagonal()));
+  // A weight that is not a selection: NaN, so that nothing downstream drives from it.
+  h->set("TASK", "[1.0, 1.0, 1.0, 0.5, 0.0, 0.0]");
+  EXPECT_TRUE(std::isnan(h->fire("KIN_BW")[0]["Base.V"].as<Mat6>()(3, 3)));
+}
+
 TEST(LastLink, StartsTheBackwardPhaseAndReflectsTheDynamics) {
   auto h = harness("LAST_LINK");
   auto bw = h->fire("KIN_BW");

@@ -115,6 +115,61 @@ TEST(Kinematics, UndampedDpEqualsLeastSquaresFromCompleteOrthogonalDecomposition
   EXPECT_GT(checked, 300);
 }
 
+// A task of the position alone (V_(n+1) = diag(1, 1, 1, 0, 0, 0)): the DP solves the least
+// squares problem of the selected rows, S J qdot = S x, against Eigen; the rows it does not
+// select never change a rate; RING and FOLDED agree with damping on.
+TEST(Kinematics, APositionTaskIsTheLeastSquaresOfThePositionRows) {
+  std::mt19937 rng(8);
+  const Vec6 task = position_task();
+  const Mat6 S = task.asDiagonal();
+  int unique = 0, redundant = 0;
+  for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
+    for (int n = 2; n <= 7; ++n) {
+      for (int trial = 0; trial < 30; ++trial) {
+        const Chain c = test::random_chain(n, kind, rng);
+        const auto q = test::random_vector(n, rng, 3.0);
+        const Eigen::MatrixXd SJ = S * jacobian(c, q);
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd(SJ.topRows(3));
+        const int rank = std::min(n, 3);
+        const double cond = svd.singularValues()(0) / svd.singularValues()(rank - 1);
+        if (!(cond < 1e4)) continue;
+        const Twist x = test::random_twist(rng);
+        std::vector<double> qdot(n), other(n);
+        DpWorkspace ws;
+        dp_solve(c, q, x, DpOptions{1, {}, IterationMode::Folded, task}, qdot, ws);
+        if (n <= 3) {
+          // One least-squares solution: Eigen's, of the selected rows.
+          const Eigen::VectorXd ls = SJ.completeOrthogonalDecomposition().solve(S * x);
+          EXPECT_LT((as_vector(qdot) - ls).norm(), 1e-9 * std::max(1.0, ls.norm()))
+              << "n = " << n << " trial " << trial;
+          ++unique;
+        } else {
+          // Redundant for the position: the selected rows are met exactly.
+          EXPECT_LT((S * (x - jacobian(c, q) * as_vector(qdot))).norm(), 1e-9 * (1 + x.norm()))
+              << "n = " << n << " trial " << trial;
+          ++redundant;
+        }
+        // Whatever the unselected rows hold, the rates are the same.
+        Twist y = x;
+        y.tail<3>() = test::random_twist(rng).tail<3>() * 100.0;
+        dp_solve(c, q, y, DpOptions{1, {}, IterationMode::Folded, task}, other, ws);
+        EXPECT_LT((as_vector(qdot) - as_vector(other)).norm(),
+                  1e-12 * (1 + as_vector(qdot).norm()));
+        // RING (the full residual returned every pass) and FOLDED give the same rates.
+        const DampingParams d{0.2, 0.1};
+        std::vector<double> ring(n), folded(n);
+        dp_solve(c, q, y, DpOptions{20, d, IterationMode::Ring, task}, ring, ws);
+        dp_solve(c, q, y, DpOptions{20, d, IterationMode::Folded, task}, folded, ws);
+        EXPECT_LT((as_vector(ring) - as_vector(folded)).norm(),
+                  1e-11 * (1 + as_vector(ring).norm()))
+            << "n = " << n << " trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(unique, 60);
+  EXPECT_GT(redundant, 120);
+}
+
 // The DP's pass is linear in its input; so is the pseudo-inverse: more iterations with p = 0
 // change nothing.
 TEST(Kinematics, UndampedIterationsDoNotChangeTheLeastSquaresSolution) {

@@ -20,10 +20,24 @@ enum class IterationMode : std::uint8_t {
   Folded,  ///< one pass from S_M xref (same numbers to round-off, 1/M of the messages)
 };
 
+/// The task: which components of the flange's twist (vx, vy, vz, wx, wy, wz, in the flange frame
+/// F_n) the inverse kinematics tracks, 1 or 0 each. It is the backward phase's starting map
+/// V_(n+1) = diag(task): the DP then solves the least-squares problem weighted by it, and the
+/// unselected components of the reference, and of every residual, never reach a joint rate.
+/// All ones (the pose) is the paper's; (1, 1, 1, 0, 0, 0) is the position alone (the same in
+/// every frame).
+inline Vec6 pose_task() {
+  return Vec6::Ones();
+}
+inline Vec6 position_task() {
+  return (Vec6() << 1, 1, 1, 0, 0, 0).finished();
+}
+
 struct DpOptions {
   int iterations = 20;  ///< M
   DampingParams damping;
   IterationMode mode = IterationMode::Folded;
+  Vec6 task = pose_task();
 };
 
 /// Scratch state of one DP solve: what each joint keeps, and what joint 1 ends the backward
@@ -48,7 +62,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Chain& chain, std::span<
 
 /// Backward phase, joint n down to 1.
 void dp_backward(const Chain& chain, std::span<const double> q, const DampingParams& damping,
-                 DpWorkspace& ws);
+                 DpWorkspace& ws, const Vec6& task = pose_task());
 
 /// Forward phase(s) after dp_backward: qdot for the reference twist xref (in F_0). Ring mode
 /// with more than two passes first forms each joint's forward map (prepare_forward_map).

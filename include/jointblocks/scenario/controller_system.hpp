@@ -40,6 +40,7 @@ struct ControllerSystemOptions {
   std::int64_t dt_ns = 1'000'000;  ///< the control period (and the simulator's step)
   std::uint32_t cycles = 0;        ///< SIM_CONTROL.CYCLES (0: run until stopped)
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  Vec6 task = Vec6::Ones();  ///< LAST_LINK.TASK: the twist components tracked (pose_task())
   DeviceLayout devices = DeviceLayout::Single;
 };
 

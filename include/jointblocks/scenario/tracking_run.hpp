@@ -36,6 +36,10 @@ struct TrackingTask {
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
   TimingCheck timing = TimingCheck::Off;
+  /// Choose the task from the chain (controller.task otherwise): the pose for six or more
+  /// joints, or where every revolute axis is parallel to the first (a SCARA: what it cannot
+  /// turn about stays as it is); else the position alone.
+  bool choose_task = false;
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
   /// Called with the simulated arm before the run (tests inject sensor faults here).
   std::function<void(SimulatedArm&)> prepare;
