@@ -39,6 +39,17 @@ using namespace jb::rt;
 
 std::atomic<bool> g_stop{false};
 
+/// The arm's joint values, each to the last bit (" %.17g" each): runs compare them as text.
+std::string exact_joint_values(const jb::blocks::SimulatedArm& arm) {
+  std::string q;
+  char buf[40];
+  for (double v : arm.q()) {
+    std::snprintf(buf, sizeof buf, " %.17g", v);
+    q += buf;
+  }
+  return q;
+}
+
 /// In one process: SIM_CONTROL made or drove at least one arm, and every one has run its
 /// CYCLES. A generated controller's system ends there, as `jb demo`'s run does.
 bool simulations_ended() {
@@ -319,14 +330,9 @@ int run(const RunArgs& a) {
     for (const auto& server : drives->servers()) {
       const jb::blocks::SimulatedArm* arm = server->arm();
       if (!arm) continue;
-      std::string q;
-      char buf[40];
-      for (double v : arm->q()) {
-        std::snprintf(buf, sizeof buf, " %.17g", v);
-        q += buf;
-      }
       std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
-                   a.device.c_str(), server->name().c_str(), arm->steps(), q.c_str());
+                   a.device.c_str(), server->name().c_str(), arm->steps(),
+                   exact_joint_values(*arm).c_str());
     }
   }
   if (!drives) {
@@ -335,14 +341,8 @@ int run(const RunArgs& a) {
     for (const std::string& name : jb::blocks::DriveRegistry::instance().names()) {
       const auto arm = jb::blocks::DriveRegistry::instance().find_arm(name);
       if (!arm) continue;
-      std::string q;
-      char buf[40];
-      for (double v : arm->q()) {
-        std::snprintf(buf, sizeof buf, " %.17g", v);
-        q += buf;
-      }
       std::fprintf(stderr, "jb run: drive '%s' made %ld steps; q =%s\n", name.c_str(), arm->steps(),
-                   q.c_str());
+                   exact_joint_values(*arm).c_str());
     }
   }
   if (hold_until && drives) {

@@ -23,20 +23,29 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
-void BM_ScaraNetworkCycle(benchmark::State& state) {
-  auto task = jb::scenario::paper_scara_task(JB_EXAMPLES_DIR);
-  task.controller.iterations = static_cast<int>(state.range(0));
-  task.controller.mode = state.range(1) ? "RING" : "FOLDED";
-  const auto file = std::filesystem::temp_directory_path() / "jb_bench_scara.sys";
+/// Runs the task once per iteration; the controller's compute time of every cycle of every run
+/// (empty after an error, which the state reports).
+std::vector<double> run_cycles(benchmark::State& state, const jb::scenario::TrackingTask& task,
+                               const char* file_name) {
+  const auto file = std::filesystem::temp_directory_path() / file_name;
   std::vector<double> times;
   for (auto _ : state) {
     auto r = jb::scenario::run_tracking(task, file);
     if (!r) {
       state.SkipWithError(r.error().message.c_str());
-      return;
+      return {};
     }
     times.insert(times.end(), r->cycle_times.begin(), r->cycle_times.end());
   }
+  return times;
+}
+
+void BM_ScaraNetworkCycle(benchmark::State& state) {
+  auto task = jb::scenario::paper_scara_task(JB_EXAMPLES_DIR);
+  task.controller.iterations = static_cast<int>(state.range(0));
+  task.controller.mode = state.range(1) ? "RING" : "FOLDED";
+  const auto times = run_cycles(state, task, "jb_bench_scara.sys");
+  if (times.empty()) return;
   state.counters["controller_median_us"] = percentile(times, 0.5) * 1e6;
   state.counters["controller_p99_us"] = percentile(times, 0.99) * 1e6;
   state.SetLabel(state.range(1) ? "ring" : "folded");
@@ -64,16 +73,8 @@ void BM_GeneratedChainCycle(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   auto task = snake_task(n);
   task.controller.mode = state.range(1) ? "RING" : "FOLDED";
-  const auto file = std::filesystem::temp_directory_path() / "jb_bench_snake.sys";
-  std::vector<double> times;
-  for (auto _ : state) {
-    auto r = jb::scenario::run_tracking(task, file);
-    if (!r) {
-      state.SkipWithError(r.error().message.c_str());
-      return;
-    }
-    times.insert(times.end(), r->cycle_times.begin(), r->cycle_times.end());
-  }
+  const auto times = run_cycles(state, task, "jb_bench_snake.sys");
+  if (times.empty()) return;
   state.counters["controller_median_us"] = percentile(times, 0.5) * 1e6;
   state.counters["controller_p99_us"] = percentile(times, 0.99) * 1e6;
   state.counters["per_joint_us"] = percentile(times, 0.5) * 1e6 / n;
