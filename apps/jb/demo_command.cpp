@@ -233,7 +233,10 @@ int run_demo(const DemoArgs& a) {
     TrackingTask t0 = *task;
     t0.controller.nu = 0.0;
     t0.controller.durations = c.durations;  // the main run's (chosen, if auto)
+    t0.controller.task = c.task;
+    t0.choose_task = false;
     t0.timing = scenario::TimingCheck::Off;
+    t0.seed = prepared->q0.q;  // the main run's start
     auto p = scenario::run_tracking(t0, dir / "controller_nu0.sys", progress("nu = 0 comparison"));
     if (!p) {
       std::cerr << "jb demo: the nu = 0 comparison run failed: " << p.error().message << "\n";
@@ -352,7 +355,7 @@ int run_demo(const DemoArgs& a) {
                 r.distributed->cycles_per_s, r.distributed->messages_per_cycle);
   bool plotted = false;
   if (a.plots) {
-    auto chain = load_robot(task->sim_model, {}, task->tip_link);
+    auto chain = load_robot(task->sim_model, task->base_link, task->tip_link);
     if (!chain) return fail(chain.error().message);
     auto plots = render_plots(dir, r, plain ? &*plain : nullptr, *chain, *task);
     if (!plots) return fail("plots: " + plots.error().message);

@@ -22,10 +22,10 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   TrackingTask t;
   if (a.robot == "scara") {
     t = scenario::paper_scara_task(data_dir("examples"));
+    if (!a.base.empty() || !a.tip.empty())
+      return Error{"--base and --tip are for a robot file; 'scara' is the paper's SCARA"};
     if (!a.sim_model.empty()) {
       // Another body for the paper's controller (a heavier tool, another URDF of the arm).
-      if (!a.base.empty() || !a.tip.empty())
-        return Error{"--base and --tip are for a robot file; 'scara' is the paper's SCARA"};
       auto sim = load_robot(a.sim_model);
       if (!sim) return sim.error();
       if (sim->size() != 4)

@@ -14,7 +14,9 @@ namespace jb::scenario {
 double path_duration(const ControllerSystemOptions& c) {
   double total = 0.0;
   for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
-    total += c.durations.size() == 1 ? c.durations[0] : c.durations.at(s);
+    total += c.durations.size() == 1  ? c.durations[0]
+             : s < c.durations.size() ? c.durations[s]
+                                      : 0.0;
   return total;
 }
 
@@ -52,6 +54,10 @@ PathTiming rehearse_timing(const Chain& chain, std::span<const double> q0,
     for (std::size_t i = 0; i < n; ++i) {
       const JointLimits& l = chain.joints[i].limits;
       // A limit of zero or infinity is no rate limit (URDF leaves velocity unset as 0).
+      if (!std::isfinite(qdot[i])) {
+        out.worst_ratio = std::numeric_limits<double>::infinity();
+        return out;
+      }
       if (std::isfinite(l.velocity) && l.velocity > 0.0) {
         const double ratio = std::abs(qdot[i]) / l.velocity;
         if (ratio > out.worst_ratio) {
@@ -92,27 +98,31 @@ Result<double> shortest_duration_scale(const Chain& chain, std::span<const doubl
     scale = next;
     r = rehearse_timing(chain, q0, scaled(scale));
   }
-  if (!std::isfinite(r.worst_ratio)) return Error{"the path cannot be rehearsed"};
-  if (r.worst_ratio == 0.0) return 1.0;  // nothing moves: the duration does not matter
-  // Rounded up to 10 ms; longer only lowers the rates, but the rehearsal confirms it.
-  scale = std::ceil(total * scale * 100.0 - 1e-9) / 100.0 / total;
-  for (int step = 0; step < 20; ++step) {
-    r = rehearse_timing(chain, q0, scaled(scale));
-    if (r.outside_joint >= 0 || r.worst_ratio <= kRateMargin) break;
-    scale = (std::round(total * scale * 100.0) + 1.0) / 100.0 / total;
-  }
-  if (r.outside_joint >= 0) {
-    const auto i = static_cast<std::size_t>(r.outside_joint);
+  auto outside = [&](const PathTiming& t) {
+    const auto i = static_cast<std::size_t>(t.outside_joint);
     const JointLimits& l = chain.joints[i].limits;
     char text[300];
     std::snprintf(text, sizeof text,
                   "the path takes joint '%s' to %.9g at t = %.3f s, outside its limits [%.9g, "
                   "%.9g]: no duration can follow it; choose another line, or another start "
                   "(--seed)",
-                  chain.joint_names[i].c_str(), r.outside_value, r.outside_time, l.lower, l.upper);
+                  chain.joint_names[i].c_str(), t.outside_value, t.outside_time, l.lower, l.upper);
     return Error{text};
+  };
+  if (r.outside_joint >= 0) return outside(r);
+  if (!std::isfinite(r.worst_ratio))
+    return Error{"the path cannot be rehearsed (a rate is not finite)"};
+  if (r.worst_ratio == 0.0) return 1.0;  // no joint has a rate limit, or none moves
+  // Rounded up to 10 ms; longer only lowers the rates, and the rehearsal confirms it.
+  scale = std::ceil(total * scale * 100.0 - 1e-9) / 100.0 / total;
+  for (int step = 0; step < 50; ++step) {
+    r = rehearse_timing(chain, q0, scaled(scale));
+    if (r.outside_joint >= 0) return outside(r);
+    if (r.worst_ratio <= kRateMargin) return scale;
+    scale = (std::round(total * scale * 100.0) + 1.0) / 100.0 / total;
   }
-  return scale;
+  return Error{"no duration found within 0.5 s of the estimate keeps every joint within " +
+               std::to_string(static_cast<int>(kRateMargin * 100)) + " % of its rate limit"};
 }
 
 }  // namespace jb::scenario

@@ -132,6 +132,11 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   if (!(task.settle >= 0.0 && task.settle < 3600.0))
     return Error{"the settling time must be between 0 and 3600 s"};
   if (c.dt_ns <= 0) return Error{"the control period must be positive"};
+  if (c.durations.size() != 1 && c.durations.size() + 1 != c.points.size())
+    return Error{"the path has " + std::to_string(c.points.size() - 1) + " segments and " +
+                 std::to_string(c.durations.size()) + " durations"};
+  for (double d : c.durations)
+    if (!(d > 0.0 && d < 3600.0)) return Error{"a segment's duration must be between 0 and 3600 s"};
   double duration = 0.0;
   for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
     duration += c.durations.size() == 1 ? c.durations[0] : c.durations.at(s);
@@ -201,7 +206,8 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
     if (task.timing == TimingCheck::Auto || timing.worst_ratio > 1.0 || timing.outside_joint >= 0) {
       auto scale = shortest_duration_scale(*controller_chain, q0.q, options);
       if (!scale) return scale.error();
-      if (task.timing == TimingCheck::Check) {
+      if (task.timing == TimingCheck::Check && timing.worst_joint >= 0 &&
+          timing.worst_ratio > 1.0) {
         const auto i = static_cast<std::size_t>(timing.worst_joint);
         const JointModel& j = controller_chain->joints[i];
         char text[400];
@@ -214,9 +220,11 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
                       duration * *scale, duration * *scale);
         return Error{text};
       }
-      for (double& d : options.durations) d *= *scale;
-      duration = path_duration(options);
-      timing = rehearse_timing(*controller_chain, q0.q, options);
+      if (task.timing == TimingCheck::Auto) {
+        for (double& d : options.durations) d *= *scale;
+        duration = path_duration(options);
+        timing = rehearse_timing(*controller_chain, q0.q, options);
+      }
     }
   }
   if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;

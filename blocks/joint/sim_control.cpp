@@ -55,6 +55,7 @@ class SimControl final : public rt::Basic<SimControl> {
                  (arm_ ? std::string("GO is FALSE (a block failed to initialise)")
                        : std::string("no simulated arm"));
         DONE();
+        if (arm_) arm_->set_ended(true);  // nothing will run: a host need not wait for it
         return;
       }
       running_ = true;
@@ -81,8 +82,8 @@ class SimControl final : public rt::Basic<SimControl> {
       T = arm_->time();
       K = k_;
       STATUS = "OK";
-      arm_->set_ended(true);
       DONE();
+      arm_->set_ended(true);  // after DONE is queued: what it starts runs before a host stops
       return;
     }
     next_cycle();

@@ -424,6 +424,77 @@ TEST(JbGen, ThePandaThroughItsTipLinkInTheDurationItCanFollow) {
   EXPECT_EQ(r.out.find("clamped"), std::string::npos) << r.out;  // no torque beyond a limit
 }
 
+TEST(JbDemo, ADurationTheJointsCannotFollowIsRefusedWithOneTheyCan) {
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_timing";
+  std::filesystem::remove_all(dir);
+  // The paper's line in 0.5 s needs q1 at about 20 rad/s; its limit is 12.
+  const CommandResult fast =
+      run("demo scara --duration 0.5 --no-plots --no-compare --out " + (dir / "fast").string());
+  EXPECT_EQ(fast.code, 2) << fast.out;
+  EXPECT_NE(fast.out.find("joint 'q1' would need"), std::string::npos) << fast.out;
+  const std::size_t at = fast.out.find("it can in ");
+  ASSERT_NE(at, std::string::npos) << fast.out;
+  const std::string suggested = fast.out.substr(at + 10, fast.out.find(' ', at + 10) - at - 10);
+  EXPECT_FALSE(std::filesystem::exists(dir / "fast" / "controller.sys"));
+  // The duration it names is followed: no joint rate-limited, every rate within its limit.
+  auto within_limits = [&](const std::string& name, const std::string& duration) {
+    const CommandResult r = run("demo scara --duration " + duration +
+                                " --no-plots --no-compare --out " + (dir / name).string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = parse_json(read_file(dir / name / "summary.json"));
+    for (const auto& limited : j["safety"]["rate_limited_cycles"])
+      EXPECT_EQ(limited.get<int>(), 0) << name << "\n" << r.out;
+    const auto rates = j["max_joint_rate"].get<std::vector<double>>();
+    const auto limits = j["joint_rate_limit"].get<std::vector<double>>();
+    for (std::size_t i = 0; i < rates.size(); ++i) EXPECT_LT(rates[i], limits[i]) << name;
+    return j;
+  };
+  const nlohmann::json named = within_limits("named", suggested);
+  // auto chooses that duration, and leaves the documented margin in its rehearsal.
+  const nlohmann::json automatic = within_limits("auto", "auto");
+  EXPECT_NEAR(automatic["duration_s"].get<double>(), std::stod(suggested), 1e-9);
+  EXPECT_LE(automatic["rehearsal"]["peak_rate_ratio"].get<double>(), 0.9);
+  EXPECT_GT(automatic["rehearsal"]["peak_rate_ratio"].get<double>(), 0.85);  // the shortest
+  // --force runs the fast line anyway: rate-limited, and far off the line (what the check
+  // spares the user).
+  const CommandResult forced =
+      run("demo scara --duration 0.5 --force --no-plots --no-compare "
+          "--out " +
+          (dir / "forced").string());
+  ASSERT_EQ(forced.code, 0) << forced.out;
+  const nlohmann::json f = parse_json(read_file(dir / "forced" / "summary.json"));
+  EXPECT_GT(f["safety"]["rate_limited_cycles"][0].get<int>(), 0);
+  EXPECT_GT(f["max_path_deviation_mm"].get<double>(),
+            10.0 * named["max_path_deviation_mm"].get<double>());
+}
+
+TEST(JbDemo, ALineThatTakesAJointPastItsLimitsIsRefusedBeforeTheRun) {
+  // The example SCARA with an elbow that stops at 1.5 rad: the paper's line needs 2.39.
+  std::string table = read_file(JB_EXAMPLES_DIR "/robots/scara_dh.csv");
+  const std::string row = "-2.6,2.6,12.0,150.0";
+  ASSERT_NE(table.find(row), std::string::npos);
+  table.replace(table.find(row), row.size(), "-1.5,1.5,12.0,150.0");
+  const auto file = std::filesystem::temp_directory_path() / "jb_cli_scara_elbow.csv";
+  const std::string args =
+      " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --seed 0.4,-0.1,-0.5,0.24 --no-plots "
+      "--no-compare --out /tmp/jb_cli_elbow";
+  std::ofstream(file) << table;
+  const CommandResult r = run("demo " + file.string() + args);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("takes joint 'q2'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no duration can follow it"), std::string::npos) << r.out;
+  // The same with no rate limit on any joint (a table may leave them infinite): still refused.
+  for (const char* rate : {",12.0,600.0", ",12.0,150.0", ",20.0,20.0", ",1.0,200.0"}) {
+    const std::size_t at = table.find(rate);
+    ASSERT_NE(at, std::string::npos) << rate;
+    table.replace(at + 1, std::string(rate).find(',', 1) - 1, "inf");
+  }
+  std::ofstream(file, std::ios::trunc) << table;
+  const CommandResult unlimited = run("demo " + file.string() + args);
+  EXPECT_EQ(unlimited.code, 2) << unlimited.out;
+  EXPECT_NE(unlimited.out.find("takes joint 'q2'"), std::string::npos) << unlimited.out;
+}
+
 TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLine) {
   // examples/robots/arm5_dh.csv (base yaw, three pitch joints, wrist roll) cannot hold the
   // flange's orientation along a line: --task auto tracks the position, and a 0.2 m line is
