@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <mutex>
 #include <set>
 
 #include "jointblocks/runtime/resource.hpp"
@@ -18,37 +19,72 @@ constexpr std::size_t kSlots = 64;  ///< messages of one link a receiver holds b
 struct RemoteLinks::Channel {
   std::string device;
   Transport::Outbound* out = nullptr;
+  int senders = 0;        ///< outbound: resources of this device that send on it
+  std::mutex send_mutex;  ///< outbound, with more than one sender
   Transport::Inbound* in = nullptr;
   std::size_t capacity = 4;
   std::uint64_t last_sequence = 0;  ///< inbound: the transport thread's only state
-  std::vector<Incoming*> links;     ///< inbound, by link number
-  std::atomic<bool> lost{false};    ///< inbound: the sender's liveliness lapsed (DDS)
+  /// Inbound, on the transport thread: the resources it holds while it applies one message's
+  /// links (reserved for all it reaches: pushing allocates nothing).
+  std::vector<Resource*> held;
+  std::vector<Resource*> reached;  ///< inbound: the resources its links reach
+  std::vector<Incoming*> links;    ///< inbound, by link number
+};
+
+/// What one resource sends one device during a burst of dispatch: its links' messages one after
+/// the other in one transport message, sent when the burst ends (or when the next message would
+/// not fit, or belongs to another cycle). A step that sends two neighbour messages the same way
+/// (the kinematic and the dynamic forward recursion of FOLDED mode) so costs one message.
+struct RemoteLinks::Batch final : BurstListener {
+  Channel* channel = nullptr;
+  LinkCounters* counters = nullptr;
+  std::vector<std::byte> buffer;  ///< sized once: every link's largest message, one after another
+  std::size_t used = 0;
+  std::uint64_t cycle = 0;
+
+  void burst_ended() override { flush(); }
+  void flush() {
+    if (used == 0) return;
+    bool sent = false;
+    if (channel->senders > 1) {
+      // Several resources of this device send to that one: the channel's sequence is shared.
+      std::lock_guard lock(channel->send_mutex);
+      sent = channel->out->send(std::span<const std::byte>(buffer.data(), used), cycle);
+    } else {
+      sent = channel->out->send(std::span<const std::byte>(buffer.data(), used), cycle);
+    }
+    (sent ? counters->sent : counters->send_failed).fetch_add(1, std::memory_order_relaxed);
+    used = 0;
+  }
 };
 
 /// The sending side of a link: a sink the source block's emit() calls after publishing.
 struct RemoteLinks::Outgoing final : ConnectionSink {
   std::uint32_t id = 0;
   Block* src = nullptr;
-  Channel* channel = nullptr;
+  Batch* batch = nullptr;
   LinkCounters* counters = nullptr;
   std::vector<const DataChannel*> values;
-  std::vector<std::byte> buffer;  ///< sized once: the link's largest message
+  std::size_t capacity = 4;  ///< the link's largest message
 
   void deliver(const EventTarget&) override {
-    std::memcpy(buffer.data(), &id, 4);
+    Batch& b = *batch;
+    const std::uint64_t k = src->resource()->cycle();
+    if (b.used != 0 && (b.buffer.size() - b.used < capacity || b.cycle != k)) b.flush();
+    b.cycle = k;
+    const auto out = std::span<std::byte>(b.buffer).subspan(b.used);
+    std::memcpy(out.data(), &id, 4);
     std::size_t used = 4;
     for (const DataChannel* v : values) {
-      const std::size_t n =
-          encode_value(v->type(), v->data(), std::span<std::byte>(buffer).subspan(used));
+      const std::size_t n = encode_value(v->type(), v->data(), out.subspan(used));
       if (n == 0) {
         counters->send_failed.fetch_add(1, std::memory_order_relaxed);
         return;
       }
       used += n;
     }
-    const bool sent = channel->out->send(std::span<const std::byte>(buffer.data(), used),
-                                         src->resource()->cycle());
-    (sent ? counters->sent : counters->send_failed).fetch_add(1, std::memory_order_relaxed);
+    b.used += used;
+    counters->link_messages.fetch_add(1, std::memory_order_relaxed);
   }
 };
 
@@ -72,38 +108,59 @@ struct RemoteLinks::Incoming {
   std::array<Slot, kSlots> slots;
   std::size_t next = 0;
   LinkCounters* counters = nullptr;
+  bool run_inline = false;  ///< the transport's thread may run an idle resource's work
 
-  /// On the transport thread: check the message whole, then hand it to the resources.
-  void receive(std::uint64_t cycle, std::span<const std::byte> bytes) {
+  /// On the transport thread: check the link's message (at the front of `bytes`) whole, then
+  /// hand it to the resources. Returns its length (0: its end cannot be found).
+  std::size_t receive(std::uint64_t cycle, std::span<const std::byte> bytes,
+                      std::vector<Resource*>& held) {
     std::size_t used = 4;
+    bool refused = false;
     for (std::size_t i = 0; i < values.size(); ++i) {
-      const Decoded d = decode_value(*values[i].type, bytes.subspan(used), scratch[i].data(), true);
+      Decoded d = decode_value(*values[i].type, bytes.subspan(used), scratch[i].data(), true);
+      if (d.error == DecodeError::NotANumber) {
+        // Refused, but its length is known: what follows it in the message still counts.
+        if (!refused) counters->not_a_number.fetch_add(1, std::memory_order_relaxed);
+        refused = true;
+        d = decode_value(*values[i].type, bytes.subspan(used), scratch[i].data(), false);
+      }
       if (d.error != DecodeError::None) {
-        (d.error == DecodeError::NotANumber ? counters->not_a_number : counters->malformed)
-            .fetch_add(1, std::memory_order_relaxed);
-        return;
+        counters->malformed.fetch_add(1, std::memory_order_relaxed);
+        return 0;
       }
       used += d.used;
     }
-    if (used != bytes.size()) {
-      counters->malformed.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
+    if (refused) return used;
     const std::size_t s = next;
     Slot& slot = slots[s];
-    if (slot.pending.load(std::memory_order_acquire) != 0 || bytes.size() > slot.bytes.size()) {
+    if (slot.pending.load(std::memory_order_acquire) != 0 || used > slot.bytes.size()) {
       counters->overflow.fetch_add(1, std::memory_order_relaxed);
-      return;
+      return used;
     }
     next = (next + 1) % kSlots;
-    std::memcpy(slot.bytes.data(), bytes.data(), bytes.size());
-    slot.length = bytes.size();
+    std::memcpy(slot.bytes.data(), bytes.data(), used);
+    slot.length = used;
     slot.cycle = cycle;
     slot.pending.store(static_cast<int>(resources.size()), std::memory_order_release);
     for (std::size_t k = 0; k < resources.size(); ++k) {
-      // Three words: the closure fits std::function's own storage, so posting allocates nothing.
-      resources[k]->post([this, s, k] { apply(s, k); });
+      Resource* r = resources[k];
+      // Applied here on the transport's thread where the resource is idle (held until the whole
+      // message is applied), else on the resource's thread.
+      bool here = std::find(held.begin(), held.end(), r) != held.end();
+      if (!here && run_inline && held.size() < held.capacity() && r->try_hold_here()) {
+        held.push_back(r);
+        here = true;
+      }
+      // Two words (slot and resource packed in one): the closure fits std::function's own
+      // storage (16 bytes in libstdc++), so posting allocates nothing.
+      const std::uint64_t sk = (static_cast<std::uint64_t>(s) << 32) | k;
+      auto work = [this, sk] { apply(sk >> 32, sk & 0xffffffffu); };
+      if (here)
+        r->run_held(work);
+      else
+        r->post(work);
     }
+    return used;
   }
 
   /// On resource `k`'s thread: write the values its blocks read, then enqueue its events.
@@ -203,12 +260,31 @@ void RemoteLinks::local_event(Block* src, int event, const std::string& device, 
   p.targets.emplace_back(r, target);
 }
 
+std::map<std::string, std::size_t> RemoteLinks::batch_capacities(
+    const std::map<Key, Pending>& links) {
+  // A channel carries at most what one source resource sends in one burst before it must send
+  // (each of its links once); both ends compute it alike, from the same links.
+  std::map<std::pair<std::string, const Resource*>, std::size_t> sums;
+  for (const auto& [key, p] : links) {
+    std::size_t bytes = 4;
+    for (int out : p.outputs) bytes += wire_capacity(p.src->data_output_type(out));
+    sums[{std::get<2>(key), p.src->resource()}] += bytes;
+  }
+  std::map<std::string, std::size_t> out;
+  for (const auto& [at, bytes] : sums) out[at.first] = std::max(out[at.first], bytes);
+  return out;
+}
+
 Result<bool> RemoteLinks::open(Transport& transport) {
   // Links numbered per device pair in key order: (source path, event output) within a device.
   std::map<std::string, std::uint32_t> next_out, next_in;
+  for (auto& [key, p] : pending_out_) std::sort(p.outputs.begin(), p.outputs.end());
+  for (auto& [key, p] : pending_in_) std::sort(p.outputs.begin(), p.outputs.end());
+  const auto out_capacity = batch_capacities(pending_out_);
+  const auto in_capacity = batch_capacities(pending_in_);
+  std::map<std::pair<std::string, Resource*>, Batch*> batches;
   for (auto& [key, p] : pending_out_) {
     const std::string& device = std::get<2>(key);
-    std::sort(p.outputs.begin(), p.outputs.end());
     auto o = std::make_unique<Outgoing>();
     o->id = next_out[device]++;
     o->src = p.src;
@@ -218,20 +294,30 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       o->values.push_back(p.src->data_output_channel(out));
       bytes += wire_capacity(p.src->data_output_type(out));
     }
-    o->buffer.resize(bytes);
+    o->capacity = bytes;
     auto& ch = out_channels_[device];
     if (!ch) {
       ch = std::make_unique<Channel>();
       ch->device = device;
+      ch->capacity = std::max<std::size_t>(4, out_capacity.at(device));
     }
-    ch->capacity = std::max(ch->capacity, bytes);
-    o->channel = ch.get();
+    Batch*& batch = batches[{device, p.src->resource()}];
+    if (!batch) {
+      auto b = std::make_unique<Batch>();
+      b->channel = ch.get();
+      b->counters = &counters_;
+      b->buffer.resize(ch->capacity);
+      p.src->resource()->add_burst_listener(b.get());
+      ++ch->senders;
+      batch = b.get();
+      batches_.push_back(std::move(b));
+    }
+    o->batch = batch;
     p.src->add_remote_sink(std::get<1>(key), o.get());
     outgoing_.push_back(std::move(o));
   }
   for (auto& [key, p] : pending_in_) {
     const std::string& device = std::get<2>(key);
-    std::sort(p.outputs.begin(), p.outputs.end());
     auto in = std::make_unique<Incoming>();
     in->counters = &counters_;
     auto resource_index = [&](Resource* r) {
@@ -251,14 +337,18 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       in->values.push_back(std::move(v));
     }
     for (const auto& [r, t] : p.targets) in->targets.emplace_back(resource_index(r), t);
+    in->run_inline = transport.receives_on_own_thread();
     if (in->resources.empty()) continue;  // read by nothing that runs here (cannot happen)
     for (auto& slot : in->slots) slot.bytes.resize(bytes);
     auto& ch = in_channels_[device];
     if (!ch) {
       ch = std::make_unique<Channel>();
       ch->device = device;
+      ch->capacity = std::max<std::size_t>(4, in_capacity.at(device));
     }
-    ch->capacity = std::max(ch->capacity, bytes);
+    for (Resource* r : in->resources)
+      if (std::find(ch->reached.begin(), ch->reached.end(), r) == ch->reached.end())
+        ch->reached.push_back(r);
     const std::uint32_t id = next_in[device]++;
     if (ch->links.size() <= id) ch->links.resize(id + 1, nullptr);
     ch->links[id] = in.get();
@@ -275,6 +365,7 @@ Result<bool> RemoteLinks::open(Transport& transport) {
   }
   for (auto& [device, ch] : in_channels_) {
     Channel* c = ch.get();
+    c->held.reserve(c->reached.size());
     LinkCounters* counters = &counters_;
     auto on_message = [c, counters](std::uint64_t sequence, std::uint64_t cycle,
                                     std::span<const std::byte> bytes) {
@@ -285,20 +376,27 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       if (c->last_sequence != 0 && sequence > c->last_sequence + 1)
         counters->lost.fetch_add(sequence - c->last_sequence - 1, std::memory_order_relaxed);
       c->last_sequence = sequence;
-      std::uint32_t id = 0;
-      if (bytes.size() < 4) {
-        counters->malformed.fetch_add(1, std::memory_order_relaxed);
-        return;
+      // One message or more, each a link's, one after the other (a Batch of the sender).
+      std::size_t at = 0;
+      while (at < bytes.size()) {
+        std::uint32_t id = 0;
+        if (bytes.size() - at < 4) {
+          counters->malformed.fetch_add(1, std::memory_order_relaxed);
+          break;
+        }
+        std::memcpy(&id, bytes.data() + at, 4);
+        if (id >= c->links.size() || c->links[id] == nullptr) {
+          counters->malformed.fetch_add(1, std::memory_order_relaxed);
+          break;
+        }
+        const std::size_t n = c->links[id]->receive(cycle, bytes.subspan(at), c->held);
+        if (n == 0) break;
+        at += n;
       }
-      std::memcpy(&id, bytes.data(), 4);
-      if (id >= c->links.size() || c->links[id] == nullptr) {
-        counters->malformed.fetch_add(1, std::memory_order_relaxed);
-        return;
-      }
-      c->links[id]->receive(cycle, bytes);
+      for (Resource* r : c->held) r->end_hold();
+      c->held.clear();
     };
-    auto r = transport.inbound(device, local_, ch->capacity, on_message,
-                               [c] { c->lost.store(true, std::memory_order_release); });
+    auto r = transport.inbound(device, local_, ch->capacity, on_message);
     if (!r) return r.error();
     c->in = *r;
   }
@@ -310,13 +408,6 @@ std::vector<std::string> RemoteLinks::peers() const {
   for (const auto& [d, ch] : out_channels_) out.insert(d);
   for (const auto& [d, ch] : in_channels_) out.insert(d);
   return {out.begin(), out.end()};
-}
-
-std::vector<std::string> RemoteLinks::lost() const {
-  std::vector<std::string> out;
-  for (const auto& [d, ch] : in_channels_)
-    if (ch->lost.load(std::memory_order_acquire)) out.push_back(d);
-  return out;
 }
 
 std::vector<std::string> RemoteLinks::unconnected() const {

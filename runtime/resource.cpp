@@ -25,7 +25,9 @@ void Resource::post(std::function<void()> action) {
 }
 
 void Resource::post(const EventTarget& t) {
-  post([this, t] { enqueue(t); });
+  // The target only (two words: std::function's own storage, no allocation); its block is
+  // this resource's.
+  post([t] { t.block->resource()->enqueue(t); });
 }
 
 std::size_t Resource::drain_inbox() {
@@ -73,11 +75,30 @@ std::size_t Resource::dispatch_some(std::size_t max_events) {
   std::size_t n = 0;
   while (n < max_events && !queue_.empty()) {
     // In slices, letting events from other threads in between and honouring stop().
-    n += dispatch_queue(std::min<std::size_t>(256, max_events - n));
+    n += dispatch_queue(std::min<std::size_t>(kBurstSlice, max_events - n));
+    if (!queue_.empty()) end_burst();  // a long burst: what it sent so far goes now
     if (stop_requested_.load(std::memory_order_relaxed)) break;
     drain_inbox();
   }
   return n;
+}
+
+bool Resource::try_hold_here() {
+  if (stop_requested_.load(std::memory_order_relaxed) || !try_hold()) return false;
+  drain_inbox();  // what was posted before comes first
+  return true;
+}
+
+void Resource::release_hold() {
+  bool wake = false;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    // Events left (the inline budget ran out) go on on the resource's thread.
+    if (!queue_.empty()) handed_over_ = true;
+    busy_.store(false, std::memory_order_release);
+    wake = handed_over_ || !inbox_.empty() || stop_requested_.load();
+  }
+  if (wake) inbox_cv_.notify_one();
 }
 
 void Resource::start_manual() {
@@ -92,6 +113,7 @@ std::size_t Resource::run_until_idle(std::size_t max_events) {
     total += drain_inbox();
     total += dispatch_some(max_events - total);
   } while (total < max_events && (!queue_.empty() || inbox_pending_.load()));
+  end_burst();
   return total;
 }
 
@@ -110,10 +132,24 @@ void Resource::thread_main(std::vector<EventTarget> initial) {
     dispatch_some(SIZE_MAX);
     if (stop_requested_.load(std::memory_order_relaxed)) break;
     if (queue_.empty()) {
+      end_burst();
       std::unique_lock lock(inbox_mutex_);
-      inbox_cv_.wait(lock, [&] { return !inbox_.empty() || stop_requested_.load(); });
+      if (!inbox_.empty() || stop_requested_.load()) continue;
+      // Idle: a transport thread may now run this resource's work itself (run_or_post). Wake
+      // up for work it could not take (posted while it held the resource, or left over), or
+      // to stop; and take the resource back before touching a block.
+      busy_.store(false, std::memory_order_release);
+      for (;;) {
+        inbox_cv_.wait(lock, [&] {
+          return (handed_over_ || !inbox_.empty() || stop_requested_.load()) &&
+                 !busy_.load(std::memory_order_acquire);
+        });
+        if (try_hold()) break;
+      }
+      handed_over_ = false;
     }
   }
+  // Held for good from here: nothing runs inline any more.
   // Shutdown: what is still queued is dropped (and counted); then every block hears on_stop()
   // (E_RESTART emits STOP) and what that causes is dispatched, bounded, so shutdown logic runs.
   dropped_at_stop_ = queue_.size();
@@ -121,6 +157,7 @@ void Resource::thread_main(std::vector<EventTarget> initial) {
   for (auto& b : blocks_) b->on_stop();
   stop_requested_.store(false);
   dispatch_some(kShutdownEvents);
+  end_burst();
   queue_.clear();
 }
 

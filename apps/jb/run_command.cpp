@@ -306,8 +306,8 @@ int run(const RunArgs& a) {
       continue;
     }
     // Any device: a peer that stopped beating, or whose liveliness lapsed.
-    if (const RemoteLinks* links = (*sys)->links(); links && now - start > watch.silence) {
-      if (auto p = jb::scenario::failed_peer(*links, *presence, watch.silence)) {
+    if ((*sys)->links() && now - start > watch.silence) {
+      if (auto p = jb::scenario::failed_peer(*presence, watch.silence)) {
         log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
                    "); this device sends nothing more and stops");
         exit_code = kExitPeerFailed;
@@ -413,23 +413,19 @@ class ListingTransport final : public Transport {
  public:
   struct Out final : Outbound {
     bool send(std::span<const std::byte>, std::uint64_t) override { return true; }
-    bool connected() const override { return true; }
+    int matched() const override { return 1; }
   };
   struct In final : Inbound {
-    bool connected() const override { return true; }
+    int matched() const override { return 1; }
   };
   Result<Outbound*> outbound(const std::string&, const std::string&, std::size_t) override {
     return &out_;
   }
-  Result<Inbound*> inbound(const std::string&, const std::string&, std::size_t, Receive,
-                           std::function<void()>) override {
+  Result<Inbound*> inbound(const std::string&, const std::string&, std::size_t, Receive) override {
     return &in_;
   }
   Result<Outbound*> topic_writer(const std::string&, std::size_t) override { return &out_; }
-  Result<Inbound*> topic_reader(const std::string&, std::size_t, Receive,
-                                std::function<void()>) override {
-    return &in_;
-  }
+  Result<Inbound*> topic_reader(const std::string&, std::size_t, Receive) override { return &in_; }
 
  private:
   Out out_;

@@ -18,14 +18,14 @@ std::string silent_peer(const dds::Presence& presence, int beats) {
   return who;
 }
 
-std::optional<PeerFailure> failed_peer(const rt::RemoteLinks& links, const dds::Presence& presence,
+std::optional<PeerFailure> failed_peer(const dds::Presence& presence,
                                        std::chrono::milliseconds silence) {
   for (const std::string& p : presence.known()) {
     if (presence.left(p)) continue;
     if (const auto s = presence.silent_for(p); s > silence)
       return PeerFailure{p, "silent for " + std::to_string(s.count()) + " ms"};
   }
-  for (const std::string& p : links.lost())
+  for (const std::string& p : presence.lost())
     if (!presence.left(p)) return PeerFailure{p, "DDS liveliness lost"};
   return std::nullopt;
 }

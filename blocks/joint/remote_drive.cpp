@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <set>
 #include <thread>
 
 namespace jb::blocks {
@@ -22,12 +23,15 @@ constexpr std::size_t kTorqueBytes = 4 + 8;  // joint, torque
 // ---- the simulator's side -------------------------------------------------------------------
 
 Result<std::unique_ptr<DriveServer>> DriveServer::create(rt::Transport& transport,
-                                                         const std::string& name, int dof) {
+                                                         const std::string& name, int dof,
+                                                         int devices) {
   if (dof < 1) return Error{"drive '" + name + "' has no joints"};
   auto s = std::unique_ptr<DriveServer>(new DriveServer());
   s->name_ = name;
   s->dof_ = dof;
+  s->devices_ = std::max(devices, 1);
   s->buffer_.resize(16 * static_cast<std::size_t>(dof));
+  s->run_inline_ = transport.receives_on_own_thread();
   s->pending_ = std::make_unique<Pending[]>(static_cast<std::size_t>(dof));
   auto w = transport.topic_writer(state_topic(name), s->buffer_.size());
   if (!w) return w.error();
@@ -37,8 +41,7 @@ Result<std::unique_ptr<DriveServer>> DriveServer::create(rt::Transport& transpor
       torque_topic(name), kTorqueBytes,
       [self](std::uint64_t, std::uint64_t cycle, std::span<const std::byte> bytes) {
         self->receive(cycle, bytes);
-      },
-      {});
+      });
   if (!r) return r.error();
   s->torque_ = *r;
   return s;
@@ -62,9 +65,12 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
     const std::int64_t limit_ns = limit.count() * 1000;
     const std::int64_t period_ns = period.count() * 1000;
     std::int64_t next_hold = 0;
+    // A twentieth of the limit (at most 1 ms): the detection comes at most this much after it,
+    // and the simulator's process is not woken thousands of times a second for nothing.
+    const auto tick =
+        std::clamp(limit / 20, std::chrono::microseconds(100), std::chrono::microseconds(1000));
     while (!stop_.load()) {
-      // A fraction of the limit: the detection comes at most this much after it.
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(tick);
       const std::int64_t now = monotonic_ns();
       if (!faulted()) {
         const std::uint64_t k = cycle_.load(std::memory_order_acquire);
@@ -120,7 +126,9 @@ std::optional<DriveFault> DriveServer::fault() const {
 }
 
 bool DriveServer::connected() const {
-  return state_->connected() && torque_->connected();
+  // Every joint device on both topics: a DDS writer that has matched some readers sends to those
+  // only, and a joint device whose first state is lost would wait for it (its read times out).
+  return state_->matched() >= devices_ && torque_->matched() >= devices_;
 }
 
 std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource& resource,
@@ -185,7 +193,10 @@ void DriveServer::receive(std::uint64_t cycle, std::span<const std::byte> bytes)
   p.tau.store(tau, std::memory_order_relaxed);
   p.cycle.store(cycle, std::memory_order_release);
   // Two words: the closure fits std::function's own storage (no allocation).
-  resource_->post([this, j = static_cast<std::size_t>(joint)] { apply(j); });
+  if (run_inline_)
+    resource_->run_or_post([this, j = static_cast<std::size_t>(joint)] { apply(j); });
+  else
+    resource_->post([this, j = static_cast<std::size_t>(joint)] { apply(j); });
 }
 
 void DriveServer::apply(std::size_t joint) {
@@ -224,8 +235,7 @@ Result<std::shared_ptr<RemoteDrive>> RemoteDrive::create(rt::Transport& transpor
       state_topic(name), 16 * static_cast<std::size_t>(dof),
       [self](std::uint64_t, std::uint64_t cycle, std::span<const std::byte> bytes) {
         self->receive(cycle, bytes);
-      },
-      {});
+      });
   if (!r) return r.error();
   d->state_in_ = *r;
   return d;
@@ -306,6 +316,7 @@ int joint_input(const rt::Block& b) {
 struct DriveUse {
   bool sim_here = false, sim_elsewhere = false, joints_here = false, joints_elsewhere = false;
   int dof = 0;
+  std::set<const rt::Device*> joint_devices;  ///< elsewhere
 };
 
 }  // namespace
@@ -324,12 +335,14 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
       DriveUse& u = uses[string_input(*b, "DRIVE")];
       (here ? u.joints_here : u.joints_elsewhere) = true;
       u.dof = std::max(u.dof, joint_input(*b));
+      if (!here && b->resource()) u.joint_devices.insert(b->resource()->device());
     }
   }
   auto links = std::unique_ptr<DriveLinks>(new DriveLinks());
   for (const auto& [name, u] : uses) {
     if (u.sim_here && u.joints_elsewhere) {
-      auto s = DriveServer::create(transport, name, u.dof);
+      auto s =
+          DriveServer::create(transport, name, u.dof, static_cast<int>(u.joint_devices.size()));
       if (!s) return s.error();
       DriveRegistry::instance().add_server(name, s->get());
       links->servers_.push_back(std::move(*s));

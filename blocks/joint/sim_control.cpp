@@ -42,6 +42,10 @@ class SimControl final : public rt::Basic<SimControl> {
   rt::EventOut CYCLE{*this, "CYCLE", {&T, &K}};
   rt::EventOut DONE{*this, "DONE", {&T, &K, &STATUS}};
 
+  /// A joint in another process writes its torque through the drive, whose server calls
+  /// torque_written(): its TORQUE_SET event would only arrive after the step, for nothing.
+  bool event_carried_by_drive(int event) const override { return event == TORQUE.index(); }
+
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
       const std::string err = *QI ? bind() : "QI is FALSE";

@@ -8,7 +8,7 @@ class DdsTransport::Out final : public Outbound {
   bool send(std::span<const std::byte> message, std::uint64_t cycle) override {
     return writer_->write(message, cycle);
   }
-  bool connected() const override { return writer_->matched() > 0; }
+  int matched() const override { return writer_->matched(); }
 
  private:
   Writer* writer_;
@@ -17,7 +17,7 @@ class DdsTransport::Out final : public Outbound {
 class DdsTransport::In final : public Inbound {
  public:
   explicit In(Reader* r) : reader_(r) {}
-  bool connected() const override { return reader_->matched() > 0; }
+  int matched() const override { return reader_->matched(); }
 
  private:
   Reader* reader_;
@@ -27,6 +27,10 @@ DdsTransport::DdsTransport(Participant& participant, std::string system)
     : participant_(participant), system_(std::move(system)) {}
 DdsTransport::~DdsTransport() = default;
 
+bool DdsTransport::receives_on_own_thread() const {
+  return participant_.options().interfaces.empty();
+}
+
 Result<rt::Transport::Outbound*> DdsTransport::outbound(const std::string& from,
                                                         const std::string& to,
                                                         std::size_t capacity) {
@@ -35,9 +39,8 @@ Result<rt::Transport::Outbound*> DdsTransport::outbound(const std::string& from,
 
 Result<rt::Transport::Inbound*> DdsTransport::inbound(const std::string& from,
                                                       const std::string& to, std::size_t capacity,
-                                                      Receive on_message,
-                                                      std::function<void()> on_lost) {
-  return topic_reader(from + "/" + to, capacity, std::move(on_message), std::move(on_lost));
+                                                      Receive on_message) {
+  return topic_reader(from + "/" + to, capacity, std::move(on_message));
 }
 
 Result<rt::Transport::Outbound*> DdsTransport::topic_writer(const std::string& name,
@@ -49,12 +52,12 @@ Result<rt::Transport::Outbound*> DdsTransport::topic_writer(const std::string& n
 }
 
 Result<rt::Transport::Inbound*> DdsTransport::topic_reader(const std::string& name,
-                                                           std::size_t capacity, Receive on_message,
-                                                           std::function<void()> on_lost) {
+                                                           std::size_t capacity,
+                                                           Receive on_message) {
+  // No lease on channels (participant.hpp): a dead peer is the presence topic's to see.
   auto r = participant_.reader(
       topic_name(system_, name), capacity,
-      [fn = std::move(on_message)](const MessageView& m) { fn(m.sequence, m.cycle, m.bytes); },
-      std::move(on_lost));
+      [fn = std::move(on_message)](const MessageView& m) { fn(m.sequence, m.cycle, m.bytes); });
   if (!r) return r.error();
   ins_.push_back(std::make_unique<In>(*r));
   return ins_.back().get();

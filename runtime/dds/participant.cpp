@@ -99,14 +99,22 @@ const eprosima::fastrtps::Duration_t kLiveliness{0, 200000000};  // 200 ms
 const eprosima::fastrtps::Duration_t kLivelinessAssert{0, 50000000};
 
 template <class Qos>
-void common_qos(Qos& q, std::size_t depth) {
+void common_qos(Qos& q, std::size_t depth, Liveliness liveliness) {
   q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = static_cast<std::int32_t>(depth);
   q.data_sharing().off();  // a SIGKILLed peer must not take a survivor with it
   q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = kLiveliness;
+  q.liveliness().lease_duration =
+      liveliness == Liveliness::Leased ? kLiveliness : eprosima::fastrtps::c_TimeInfinite;
+}
+
+/// A writer's id for MessageView and LostHandler: its instance handle, folded.
+std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
+  std::uint64_t id = 1469598103934665603ull;  // FNV-1a over the 16 bytes (a GUID)
+  for (std::size_t i = 0; i < 16; ++i) id = (id ^ h.value[i]) * 1099511628211ull;
+  return id;
 }
 
 /// A type another program defines: the sample is its serialised bytes (ForeignWriter writes
@@ -204,7 +212,7 @@ class DdsWriter final : public Writer {
 
 class Listener final : public fdds::DataReaderListener, public Reader {
  public:
-  Listener(fdds::TypeSupport& type, MessageHandler on_message, std::function<void()> on_lost)
+  Listener(fdds::TypeSupport& type, MessageHandler on_message, LostHandler on_lost)
       : on_message_(std::move(on_message)), on_lost_(std::move(on_lost)) {
     sample_.reset(static_cast<Bytes*>(type.create_data()));
   }
@@ -213,12 +221,14 @@ class Listener final : public fdds::DataReaderListener, public Reader {
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       on_message_(MessageView{sample_->sequence, sample_->cycle,
-                              std::span<const std::byte>(sample_->data.get(), sample_->length)});
+                              std::span<const std::byte>(sample_->data.get(), sample_->length),
+                              writer_id(info.publication_handle)});
     }
   }
   void on_liveliness_changed(fdds::DataReader*,
                              const fdds::LivelinessChangedStatus& status) override {
-    if (status.not_alive_count_change > 0 && on_lost_) on_lost_();
+    if (status.not_alive_count_change > 0 && on_lost_)
+      on_lost_(writer_id(status.last_publication_handle));
   }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
@@ -228,7 +238,7 @@ class Listener final : public fdds::DataReaderListener, public Reader {
 
  private:
   MessageHandler on_message_;
-  std::function<void()> on_lost_;
+  LostHandler on_lost_;
   std::unique_ptr<Bytes> sample_;
   std::atomic<int> matched_{0};
 };
@@ -296,13 +306,14 @@ class DdsParticipant final : public Participant {
     return true;
   }
 
-  Result<Writer*> writer(const std::string& topic, std::size_t capacity) override {
+  Result<Writer*> writer(const std::string& topic, std::size_t capacity,
+                         Liveliness liveliness) override {
     std::lock_guard lock(mutex_);
     auto t = make_topic(topic, capacity);
     if (!t) return t.error();
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-    common_qos(q, options_.history_depth);
-    q.liveliness().announcement_period = kLivelinessAssert;
+    common_qos(q, options_.history_depth, liveliness);
+    if (liveliness == Liveliness::Leased) q.liveliness().announcement_period = kLivelinessAssert;
     fdds::DataWriter* w = publisher_->create_datawriter(*t, q);
     if (!w) return Error{"cannot create a DDS writer for " + topic};
     writers_.push_back(std::make_unique<DdsWriter>(w, types_.at(capacity)));
@@ -310,12 +321,12 @@ class DdsParticipant final : public Participant {
   }
 
   Result<Reader*> reader(const std::string& topic, std::size_t capacity, MessageHandler on_message,
-                         std::function<void()> on_lost) override {
+                         Liveliness liveliness, LostHandler on_lost) override {
     std::lock_guard lock(mutex_);
     auto t = make_topic(topic, capacity);
     if (!t) return t.error();
     fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-    common_qos(q, options_.history_depth);
+    common_qos(q, options_.history_depth, liveliness);
     listeners_.push_back(
         std::make_unique<Listener>(types_.at(capacity), std::move(on_message), std::move(on_lost)));
     fdds::DataReader* r =

@@ -11,20 +11,32 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
   p->device_ = device;
   constexpr std::size_t kCapacity = 256;
   if (device.size() + 1 > kCapacity) return Error{"device name too long: " + device};
-  auto w = participant.writer(topic_name(system, "presence"), kCapacity);
+  // The one leased topic (participant.hpp): DDS liveliness is the second line behind the beats.
+  auto w = participant.writer(topic_name(system, "presence"), kCapacity, Liveliness::Leased);
   if (!w) return w.error();
   p->writer_ = *w;
   Presence* self = p.get();
   // The reader belongs to the participant and may still call after this Presence has gone:
   // it shares only what it writes.
   auto r = participant.reader(
-      topic_name(system, "presence"), kCapacity, [seen = p->seen_](const MessageView& m) {
+      topic_name(system, "presence"), kCapacity,
+      [seen = p->seen_](const MessageView& m) {
         if (m.bytes.size() < 2) return;
         const auto state = static_cast<State>(m.bytes[0]);
         const std::string name(reinterpret_cast<const char*>(m.bytes.data() + 1),
                                m.bytes.size() - 1);
         std::lock_guard lock(seen->mutex);
         seen->devices[name] = {state, std::chrono::steady_clock::now()};
+        if (auto [it, added] = seen->writers.try_emplace(m.writer, name); added) {
+          // A device that comes back (a restarted process) has a new writer: alive again.
+          seen->lost.erase(name);
+        }
+      },
+      Liveliness::Leased,
+      [seen = p->seen_](std::uint64_t writer) {
+        std::lock_guard lock(seen->mutex);
+        if (auto it = seen->writers.find(writer); it != seen->writers.end())
+          seen->lost.insert(it->second);
       });
   if (!r) return r.error();
   p->thread_ = std::thread([self] { self->beat(); });
@@ -78,6 +90,11 @@ bool Presence::left(const std::string& device) const {
   std::lock_guard lock(seen_->mutex);
   auto it = seen_->devices.find(device);
   return it != seen_->devices.end() && it->second.first == State::Stopping;
+}
+
+std::vector<std::string> Presence::lost() const {
+  std::lock_guard lock(seen_->mutex);
+  return {seen_->lost.begin(), seen_->lost.end()};
 }
 
 std::chrono::milliseconds Presence::silent_for(const std::string& device) const {

@@ -35,8 +35,7 @@ int echo() {
   auto in = t.inbound("A", "B", kMessage,
                       [back](std::uint64_t, std::uint64_t cycle, std::span<const std::byte> bytes) {
                         back->send(bytes, cycle);
-                      },
-                      {});
+                      });
   if (!in) return 2;
   for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // until the parent goes
 }
@@ -58,8 +57,7 @@ void BM_AdapterMessageBetweenProcesses(benchmark::State& state) {
   auto in = t.inbound("B", "A", kMessage,
                       [&echoed](std::uint64_t, std::uint64_t cycle, std::span<const std::byte>) {
                         echoed.store(cycle, std::memory_order_release);
-                      },
-                      {});
+                      });
   if (!out || !in) {
     state.SkipWithError("cannot open the topics");
     return;

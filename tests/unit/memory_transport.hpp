@@ -53,10 +53,10 @@ class MemoryTransport final : public rt::Transport {
       net_.inject(from_, to_, m, cycle);
       return true;
     }
-    bool connected() const override {
+    int matched() const override {
       std::lock_guard lock(net_.mutex);
       auto it = net_.routes.find({from_, to_});
-      return it != net_.routes.end() && it->second.receiver;
+      return it != net_.routes.end() && it->second.receiver ? 1 : 0;
     }
 
    private:
@@ -75,10 +75,10 @@ class MemoryTransport final : public rt::Transport {
   class In final : public Inbound {
    public:
     In(MemoryNetwork& net, MemoryNetwork::Key key) : net_(net), key_(std::move(key)) {}
-    bool connected() const override {
+    int matched() const override {
       std::lock_guard lock(net_.mutex);
       auto it = net_.routes.find(key_);
-      return it != net_.routes.end() && it->second.sender;
+      return it != net_.routes.end() && it->second.sender ? 1 : 0;
     }
 
    private:
@@ -87,7 +87,7 @@ class MemoryTransport final : public rt::Transport {
   };
 
   Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t,
-                           Receive on_message, std::function<void()>) override {
+                           Receive on_message) override {
     {
       std::lock_guard lock(net_.mutex);
       auto& r = net_.routes[{from, to}];
@@ -102,9 +102,9 @@ class MemoryTransport final : public rt::Transport {
   Result<Outbound*> topic_writer(const std::string& name, std::size_t c) override {
     return outbound("topic:" + name, "", c);
   }
-  Result<Inbound*> topic_reader(const std::string& name, std::size_t c, Receive on_message,
-                                std::function<void()> lost) override {
-    return inbound("topic:" + name, "", c, std::move(on_message), std::move(lost));
+  Result<Inbound*> topic_reader(const std::string& name, std::size_t c,
+                                Receive on_message) override {
+    return inbound("topic:" + name, "", c, std::move(on_message));
   }
 
  private:

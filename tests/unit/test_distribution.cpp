@@ -176,5 +176,82 @@ TEST(Distribution, MessagesOfAnOldOrASkippedCycleAreRefused) {
   EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 4.0);
 }
 
+/// Two devices: on A, START.COLD runs Src, whose CNF runs Src2 (in the same burst); each one's
+/// CNF goes, with its OUT, to a converter on B.
+fs::path two_links_system() {
+  const fs::path file = fs::temp_directory_path() / "jb_distribution_two_links.sys";
+  std::ofstream(file)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"Src\" Type=\"LREAL2LREAL\"><Parameter Name=\"IN\" Value=\"1.5\"/></FB>"
+         "<FB Name=\"Src2\" Type=\"LREAL2LREAL\"><Parameter Name=\"IN\" Value=\"2.5\"/></FB>"
+         "<FB Name=\"Dst\" Type=\"LREAL2LREAL\"/><FB Name=\"Dst2\" Type=\"LREAL2LREAL\"/>"
+         "<EventConnections><Connection Source=\"Src.CNF\" Destination=\"Src2.REQ\"/>"
+         "<Connection Source=\"Src.CNF\" Destination=\"Dst.REQ\"/>"
+         "<Connection Source=\"Src2.CNF\" Destination=\"Dst2.REQ\"/></EventConnections>"
+         "<DataConnections><Connection Source=\"Src.OUT\" Destination=\"Dst.IN\"/>"
+         "<Connection Source=\"Src2.OUT\" Destination=\"Dst2.IN\"/></DataConnections>"
+         "</SubAppNetwork></Application>"
+         "<Device Name=\"A\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork><EventConnections>"
+         "<Connection Source=\"START.COLD\" Destination=\"Src.REQ\"/></EventConnections>"
+         "</FBNetwork></Resource></Device><Device Name=\"B\"><Resource Name=\"R\" "
+         "Type=\"EMB_RES\"/></Device><Mapping From=\"App.Src\" To=\"A.R.Src\"/>"
+         "<Mapping From=\"App.Src2\" To=\"A.R.Src2\"/><Mapping From=\"App.Dst\" "
+         "To=\"B.R.Dst\"/><Mapping From=\"App.Dst2\" To=\"B.R.Dst2\"/></System>";
+  return file;
+}
+
+TEST(Distribution, WhatOneBurstSendsADeviceTravelsAsOneMessage) {
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(two_links_system(), "A", ta);
+  auto b = load_device(two_links_system(), "B", tb);
+  ASSERT_TRUE(a && b);
+  a->start_manual();
+  b->start_manual();
+  run_all({a.get(), b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 1.5);
+  EXPECT_EQ(output<double>(*b, "App.Dst2", "OUT"), 2.5);
+  // Two links' messages in one transport message, both applied.
+  EXPECT_EQ(a->links()->counters().link_messages.load(), 2u);
+  EXPECT_EQ(a->links()->counters().sent.load(), 1u);
+  EXPECT_EQ(b->links()->counters().received.load(), 2u);
+  EXPECT_EQ(b->links()->counters().rejected(), 0u);
+}
+
+TEST(Distribution, ANaNInOneLinksMessageLeavesTheNextOneOfTheSameMessageUsable) {
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto b = load_device(two_links_system(), "B", tb);
+  ASSERT_TRUE(b);
+  b->start_manual();
+  auto part = [](std::vector<std::byte>& m, std::uint32_t link, double value) {
+    const std::size_t at = m.size();
+    m.resize(at + 12);
+    std::memcpy(m.data() + at, &link, 4);
+    std::memcpy(m.data() + at + 4, &value, 8);
+  };
+  // Links are numbered by source path: App.Src is 0, App.Src2 is 1.
+  std::vector<std::byte> m;
+  part(m, 0, std::numeric_limits<double>::quiet_NaN());
+  part(m, 1, 4.5);
+  net.inject("A", "B", m, 0);
+  run_all({b.get()});
+  const LinkCounters& c = b->links()->counters();
+  EXPECT_EQ(c.not_a_number.load(), 1u);
+  EXPECT_EQ(c.received.load(), 1u);
+  EXPECT_EQ(output<double>(*b, "App.Dst2", "OUT"), 4.5);
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 0.0);  // never written
+  // A message cut inside its second part: the first is used, the rest refused.
+  std::vector<std::byte> cut;
+  part(cut, 1, 5.5);
+  part(cut, 0, 6.5);
+  cut.resize(cut.size() - 3);
+  net.inject("A", "B", cut, 0);
+  run_all({b.get()});
+  EXPECT_EQ(output<double>(*b, "App.Dst2", "OUT"), 5.5);
+  EXPECT_EQ(output<double>(*b, "App.Dst", "OUT"), 0.0);
+  EXPECT_EQ(c.malformed.load(), 1u);
+}
+
 }  // namespace
 }  // namespace jb::rt

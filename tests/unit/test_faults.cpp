@@ -87,9 +87,10 @@ KillOutcome deploy_and_kill(const std::string& victim, std::chrono::milliseconds
 TEST(Faults, EveryKilledJointIsSeenWithin20msAndTheRestHoldAndReportIt) {
   const std::vector<std::string> joints = {"Joint1", "Joint2", "Joint3", "Joint4"};
   const std::vector<std::string> devices = {"Sim", "Task", "Joint1", "Joint2", "Joint3", "Joint4"};
-  // The line takes 1500 cycles (about 1.5-2 s here): kills spread over it, reproducibly.
+  // The line takes 1500 cycles (about 1.0-1.5 s here): kills spread over its first part,
+  // reproducibly.
   std::mt19937 rng(61499);
-  std::uniform_int_distribution<int> delay_ms(50, 1200);
+  std::uniform_int_distribution<int> delay_ms(50, 800);
   long long worst_ns = 0;
   // A fault reported before the kill is a false alarm: a process of the healthy run held for
   // over 15 ms. On this shared VM the hypervisor does that now and then (docs/distribution.md

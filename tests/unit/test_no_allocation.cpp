@@ -12,6 +12,9 @@
 #include <pthread.h>
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <thread>
 
 #include <cerrno>
 #include <cstdlib>
@@ -23,6 +26,8 @@
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/runtime/remote_links.hpp"
+#include "jointblocks/runtime/system.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
 #include "test_chains.hpp"
 
@@ -300,6 +305,137 @@ TEST(NoAllocation, ThePathPlannerFromItsFirstRequest) {
                    2e-3);
   EXPECT_FALSE(
       *static_cast<const bool*>(p->data_output_storage(iface.find_data_output("FINISHED"))));
+}
+
+/// Hands a message straight to the receiving side's callback, on the sending thread, and says
+/// that it receives on a thread of its own (as the DDS transport does) when `own_thread`: then
+/// an idle receiving resource runs the message's work on the sender's thread.
+class DirectTransport final : public rt::Transport {
+ public:
+  struct Net {
+    std::map<std::pair<std::string, std::string>, Receive> receivers;
+    std::map<std::pair<std::string, std::string>, std::uint64_t> sequences;
+  };
+  DirectTransport(Net& net, bool own_thread) : net_(net), own_thread_(own_thread) {}
+  bool receives_on_own_thread() const override { return own_thread_; }
+  class Out final : public Outbound {
+   public:
+    Out(Net& net, std::pair<std::string, std::string> key) : net_(net), key_(std::move(key)) {}
+    bool send(std::span<const std::byte> m, std::uint64_t cycle) override {
+      net_.receivers.at(key_)(++net_.sequences.at(key_), cycle, m);
+      return true;
+    }
+    int matched() const override { return 1; }
+
+   private:
+    Net& net_;
+    std::pair<std::string, std::string> key_;
+  };
+  class In final : public Inbound {
+   public:
+    int matched() const override { return 1; }
+  };
+  Result<Outbound*> outbound(const std::string& from, const std::string& to, std::size_t) override {
+    net_.sequences[{from, to}] = 0;
+    outs_.push_back(std::make_unique<Out>(net_, std::make_pair(from, to)));
+    return outs_.back().get();
+  }
+  Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t,
+                           Receive on_message) override {
+    net_.receivers[{from, to}] = std::move(on_message);
+    return &in_;
+  }
+  Result<Outbound*> topic_writer(const std::string&, std::size_t) override {
+    return Error{"no topics here"};
+  }
+  Result<Inbound*> topic_reader(const std::string&, std::size_t, Receive) override {
+    return Error{"no topics here"};
+  }
+
+ private:
+  Net& net_;
+  bool own_thread_;
+  In in_;
+  std::vector<std::unique_ptr<Out>> outs_;
+};
+
+/// Two devices playing ping-pong: A's counter's CUO (with CV) counts on B's, whose CUO counts
+/// on A's again, for ever.
+std::filesystem::path ping_pong_system() {
+  const auto file = std::filesystem::temp_directory_path() / "jb_no_allocation_ping_pong.sys";
+  std::ofstream(file)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"Ping\" Type=\"E_CTU\"/><FB Name=\"Pong\" Type=\"E_CTU\"/>"
+         "<FB Name=\"Seen\" Type=\"E_CTU\"/><EventConnections>"
+         "<Connection Source=\"Ping.CUO\" Destination=\"Pong.CU\"/>"
+         "<Connection Source=\"Pong.CUO\" Destination=\"Ping.CU\"/>"
+         "<Connection Source=\"Ping.CUO\" Destination=\"Seen.CU\"/></EventConnections>"
+         "<DataConnections><Connection Source=\"Ping.CV\" Destination=\"Seen.PV\"/>"
+         "</DataConnections></SubAppNetwork></Application>"
+         "<Device Name=\"A\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork><EventConnections>"
+         "<Connection Source=\"START.COLD\" Destination=\"Ping.CU\"/></EventConnections>"
+         "</FBNetwork></Resource></Device><Device Name=\"B\"><Resource Name=\"R\" "
+         "Type=\"EMB_RES\"/></Device><Mapping From=\"App.Ping\" To=\"A.R.Ping\"/>"
+         "<Mapping From=\"App.Pong\" To=\"B.R.Pong\"/><Mapping From=\"App.Seen\" "
+         "To=\"B.R.Seen\"/></System>";
+  return file;
+}
+
+std::unique_ptr<rt::System> load_device(const char* device, rt::Transport& t) {
+  rt::SystemOptions o;
+  o.device = device;
+  o.transport = &t;
+  o.manual_clock = true;
+  auto s = rt::System::load(ping_pong_system(), o);
+  EXPECT_TRUE(s) << (s ? "" : s.error().message);
+  return s ? std::move(*s) : nullptr;
+}
+
+TEST(NoAllocation, MessagesBetweenDevicesPostedToTheirResources) {
+  // Each message: a batch at the sender's burst end, checked and stored on arrival, posted to
+  // the receiving resource (it is busy: here, never started) and applied there.
+  DirectTransport::Net net;
+  DirectTransport ta(net, false), tb(net, false);
+  auto a = load_device("A", ta);
+  auto b = load_device("B", tb);
+  ASSERT_TRUE(a && b);
+  a->start_manual();
+  b->start_manual();
+  auto round = [&] {
+    a->run_until_idle();
+    b->run_until_idle();
+  };
+  for (int i = 0; i < 100; ++i) round();  // warm up (the inboxes grow to their size)
+  AllocationCounter counter;
+  for (int i = 0; i < 2000; ++i) round();
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_GE(b->links()->counters().received.load(), 2100u);
+  EXPECT_EQ(b->links()->counters().rejected() + a->links()->counters().rejected(), 0u);
+}
+
+TEST(NoAllocation, MessagesBetweenDevicesRunOnTheTransportsThread) {
+  // Both resources running on threads; a message to an idle one runs there and then.
+  DirectTransport::Net net;
+  DirectTransport ta(net, true), tb(net, true);
+  auto a = load_device("A", ta);
+  auto b = load_device("B", tb);
+  ASSERT_TRUE(a && b);
+  b->start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // B's thread goes idle
+  a->start();
+  const auto& received = b->links()->counters().received;
+  for (int i = 0; i < 2000 && received.load() < 5000; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  AllocationCounter counter;
+  const std::uint64_t before = received.load();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const long allocations = counter.count();
+  const std::uint64_t during = received.load() - before;
+  a->stop();
+  b->stop();
+  EXPECT_EQ(allocations, 0) << during << " messages";
+  EXPECT_GT(during, 1000u);
+  EXPECT_EQ(b->links()->counters().rejected() + a->links()->counters().rejected(), 0u);
 }
 
 TEST(NoAllocation, TheWholeControlCycleOfTheScaraNetwork) {

@@ -182,7 +182,13 @@ TEST(Processes, TheDistributedScaraComputesWhatOneProcessComputesBitForBit) {
   EXPECT_EQ(summary["distributed"]["processes"], 6);
   EXPECT_EQ(summary["distributed"]["missed_cycles"], 0);
   EXPECT_EQ(summary["distributed"]["rejected_messages"], 0);
-  EXPECT_GT(summary["distributed"]["messages_per_cycle"].get<double>(), 20.0);
+  // FOLDED on n = 4 joints: 3(n - 1) neighbour messages (backward; forward with the dynamics'
+  // forward step riding on it, one message; the dynamics' backward step), CYCLE, the pose
+  // request and its answer, LAST_LINK's residual, the state and n torques: 18 (and what the
+  // INIT chain sent once, spread over the cycles).
+  EXPECT_GE(summary["distributed"]["messages_per_cycle"].get<double>(), 18.0);
+  EXPECT_LT(summary["distributed"]["messages_per_cycle"].get<double>(), 18.1);
+  EXPECT_EQ(summary["distributed"]["late_events"], 0);  // TORQUE_SET rides on the drive
 }
 
 TEST(Processes, ADeviceThatCannotFindItsPeersSaysWhoIsMissing) {

@@ -51,8 +51,9 @@ struct DriveFault {
 
 class DriveServer {
  public:
+  /// `devices`: how many devices (processes) have joints on this drive.
   static Result<std::unique_ptr<DriveServer>> create(rt::Transport& transport,
-                                                     const std::string& name, int dof);
+                                                     const std::string& name, int dof, int devices);
   ~DriveServer();
 
   /// SIM_CONTROL at INIT, on its thread: the arm served, the resource to apply torques on, and
@@ -99,7 +100,7 @@ class DriveServer {
   /// SIM_CONTROL at INIT: what holding is.
   void on_hold(std::function<void()> hold) { hold_ = std::move(hold); }
   std::optional<DriveFault> fault() const;
-  /// Whether the joints' side of both topics is there.
+  /// Whether the joints' side of both topics is there: every device's.
   bool connected() const;
 
  private:
@@ -113,12 +114,14 @@ class DriveServer {
   };
   std::string name_;
   int dof_ = 0;
+  int devices_ = 1;
   rt::Transport::Outbound* state_ = nullptr;
   rt::Transport::Inbound* torque_ = nullptr;
   std::vector<std::byte> buffer_;
   std::unique_ptr<Pending[]> pending_;
   std::shared_ptr<SimulatedArm> arm_;
   rt::Resource* resource_ = nullptr;
+  bool run_inline_ = false;  ///< a torque may step the arm on the transport's thread
   std::function<void()> torque_written_;
   std::atomic<std::uint64_t> cycle_{0};  ///< the cycle being computed (0: none)
   std::atomic<std::int64_t> cycle_began_{0};

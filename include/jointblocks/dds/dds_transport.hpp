@@ -17,13 +17,17 @@ class DdsTransport final : public rt::Transport {
   DdsTransport(Participant& participant, std::string system);
   ~DdsTransport() override;
 
+  /// On loopback (the default) one receiving thread takes every message in arrival order: yes.
+  /// Across hosts, messages from different hosts may arrive out of their causal order (a joint's
+  /// GET_ANGLE would wait, on that thread, for a state queued behind it): no.
+  bool receives_on_own_thread() const override;
   Result<Outbound*> outbound(const std::string& from, const std::string& to,
                              std::size_t capacity) override;
   Result<Inbound*> inbound(const std::string& from, const std::string& to, std::size_t capacity,
-                           Receive on_message, std::function<void()> on_lost) override;
+                           Receive on_message) override;
   Result<Outbound*> topic_writer(const std::string& name, std::size_t capacity) override;
-  Result<Inbound*> topic_reader(const std::string& name, std::size_t capacity, Receive on_message,
-                                std::function<void()> on_lost) override;
+  Result<Inbound*> topic_reader(const std::string& name, std::size_t capacity,
+                                Receive on_message) override;
 
  private:
   class Out;

@@ -34,10 +34,19 @@ struct MessageView {
   std::uint64_t sequence = 0;
   std::uint64_t cycle = 0;
   std::span<const std::byte> bytes;
+  std::uint64_t writer = 0;  ///< which writer sent it (an id, the same in `LostHandler`)
 };
 
 /// Called on a DDS thread for every message a reader takes.
 using MessageHandler = std::function<void(const MessageView&)>;
+/// Called on a DDS thread when a writer of a leased topic lost its liveliness (MessageView's id).
+using LostHandler = std::function<void(std::uint64_t writer)>;
+
+/// Whether a topic's writers are watched by DDS liveliness (a lease). A leased reader renews the
+/// lease of a writer with every sample it takes, which costs a timer update per sample (measured
+/// here: a quarter of a distributed SCARA cycle when every channel was leased), so only the
+/// presence topic is: it beats every 5 ms, whatever the control traffic.
+enum class Liveliness { None, Leased };
 
 class Writer {
  public:
@@ -63,11 +72,14 @@ class Participant {
   static Result<std::unique_ptr<Participant>> create(const DdsOptions& options);
 
   /// A topic of messages of at most `capacity` bytes, written from this process.
-  virtual Result<Writer*> writer(const std::string& topic, std::size_t capacity) = 0;
-  /// Reads `topic`; `on_message` runs on a DDS thread for each message. `on_lost` (may be
-  /// empty) runs when the topic's writer is no longer alive (liveliness lost).
+  virtual Result<Writer*> writer(const std::string& topic, std::size_t capacity,
+                                 Liveliness liveliness = Liveliness::None) = 0;
+  /// Reads `topic`; `on_message` runs on a DDS thread for each message. With a lease, `on_lost`
+  /// (may be empty) runs when one of the topic's writers is no longer alive (liveliness lost).
   virtual Result<Reader*> reader(const std::string& topic, std::size_t capacity,
-                                 MessageHandler on_message, std::function<void()> on_lost = {}) = 0;
+                                 MessageHandler on_message,
+                                 Liveliness liveliness = Liveliness::None,
+                                 LostHandler on_lost = {}) = 0;
   /// A topic whose type another program defines (ROS 2's, docs/distribution.md): `type_name`
   /// is that type's DDS name and write() takes a sample already in its serialised form (plain
   /// CDR, little-endian, without the encapsulation header; the cycle is not sent). Outside the

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -38,6 +39,9 @@ class Presence {
   std::vector<std::string> known() const;
   /// Whether `device` said it is leaving (its last word was Stopping).
   bool left(const std::string& device) const;
+  /// The devices whose presence writer lost its DDS liveliness (its lease lapsed: the process
+  /// is gone or cut off), the second line behind the beats.
+  std::vector<std::string> lost() const;
   /// Time since `device` was last heard of (a large value if never).
   std::chrono::milliseconds silent_for(const std::string& device) const;
 
@@ -52,6 +56,8 @@ class Presence {
   struct Seen {
     std::mutex mutex;
     std::map<std::string, std::pair<State, std::chrono::steady_clock::time_point>> devices;
+    std::map<std::uint64_t, std::string> writers;  ///< presence writer id -> device
+    std::set<std::string> lost;
   };
   std::shared_ptr<Seen> seen_ = std::make_shared<Seen>();
 };

@@ -35,10 +35,11 @@ class Resource;
 
 /// What the receiving side counted (all devices sending to this one together).
 struct LinkCounters {
-  std::atomic<std::uint64_t> sent{0};
-  std::atomic<std::uint64_t> received{0};      ///< applied
-  std::atomic<std::uint64_t> not_a_number{0};  ///< refused: a NaN or infinite real
-  std::atomic<std::uint64_t> stale{0};         ///< refused: sequence behind (a duplicate)
+  std::atomic<std::uint64_t> sent{0};           ///< transport messages (each a batch)
+  std::atomic<std::uint64_t> link_messages{0};  ///< links' messages in them
+  std::atomic<std::uint64_t> received{0};       ///< applied
+  std::atomic<std::uint64_t> not_a_number{0};   ///< refused: a NaN or infinite real
+  std::atomic<std::uint64_t> stale{0};          ///< refused: sequence behind (a duplicate)
   /// Refused: of a cycle already over. In a lockstep run the joints' TORQUE_SET events that
   /// arrive after their torques stepped the simulator are these (expected, and harmless).
   std::atomic<std::uint64_t> old_cycle{0};
@@ -82,9 +83,6 @@ class RemoteLinks {
   std::vector<std::string> peers() const;
   /// The devices one of whose channels has no other end yet (empty: all there).
   std::vector<std::string> unconnected() const;
-  /// The devices whose writer to this one lost its liveliness (DDS's own lease: the second
-  /// line behind a watchdog on the cycle numbers).
-  std::vector<std::string> lost() const;
   bool all_connected() const { return unconnected().empty(); }
   const LinkCounters& counters() const { return counters_; }
   /// One line per carried connection group, for `jb check`: "A.B.CNF -> D (2 values, 1 event)".
@@ -92,6 +90,7 @@ class RemoteLinks {
 
  private:
   struct Outgoing;
+  struct Batch;
   struct Incoming;
   struct Channel;
   using Key = std::tuple<std::string, int, std::string>;  // source path, event output, device
@@ -108,10 +107,14 @@ class RemoteLinks {
   /// to no event), as Block::finish_wiring does.
   static std::vector<int> published_with(const Block& src, int event);
 
+  /// Per device: the largest message a channel to or from it carries (a batch of one burst).
+  static std::map<std::string, std::size_t> batch_capacities(const std::map<Key, Pending>& links);
+
   std::string local_;
   std::map<Key, Pending> pending_out_, pending_in_;
   std::map<std::string, std::unique_ptr<Channel>> out_channels_, in_channels_;  ///< by device
   std::vector<std::unique_ptr<Outgoing>> outgoing_;
+  std::vector<std::unique_ptr<Batch>> batches_;
   std::vector<std::unique_ptr<Incoming>> incoming_;
   LinkCounters counters_;
 };

@@ -25,6 +25,14 @@ class DispatchObserver {
   virtual void dispatched(const Resource& r, const EventTarget& t) = 0;
 };
 
+/// Holds what a burst of dispatch produced until the burst ends: a batch of messages to another
+/// process, sent as one (RemoteLinks). Called on the thread that holds the resource.
+class BurstListener {
+ public:
+  virtual ~BurstListener() = default;
+  virtual void burst_ended() = 0;
+};
+
 class Resource {
  public:
   explicit Resource(std::string name, Device* device = nullptr);
@@ -41,6 +49,27 @@ class Resource {
   /// (Used for events from other resources, timers and transports.)
   void post(std::function<void()> action);
   void post(const EventTarget& t);
+  /// From a transport's receiving thread: when the resource is idle (its thread asleep, waiting
+  /// for work), runs `action` and what it causes here and now, on the calling thread; else posts
+  /// it. Either way after everything posted before it. A message between processes then costs
+  /// one thread wake-up (the transport's), not two. The blocks of a resource still run on one
+  /// thread at a time: whichever holds the resource (see `busy_`).
+  template <class Action>
+  void run_or_post(Action&& action);
+  /// run_or_post in two halves, for several actions in one hold (a transport message carrying
+  /// several links' messages is one burst here, as it was one at the sender): true if the
+  /// calling thread now holds the resource (what was posted before has run); then run actions
+  /// with run_held() and give it back with end_hold().
+  bool try_hold_here();
+  template <class Action>
+  void run_held(Action&& action) {
+    action();
+    dispatch_queue(kInlineEvents);
+  }
+  void end_hold() {
+    end_burst();
+    release_hold();
+  }
 
   /// Blocks owned by this resource, in creation order (the loader adds them).
   void adopt(std::unique_ptr<Block> block);
@@ -48,6 +77,10 @@ class Resource {
   void adopt_channel(std::unique_ptr<DataChannel> channel) {
     channels_.push_back(std::move(channel));
   }
+  /// `l` hears the end of every burst: whenever this resource has dispatched what it had (and
+  /// every kBurstSlice events of a longer one). Add before start().
+  void add_burst_listener(BurstListener* l) { burst_listeners_.push_back(l); }
+  static constexpr std::size_t kBurstSlice = 256;
   /// The sink other resources' blocks use to send events here (posts them to the inbox).
   ConnectionSink* inbox_sink() { return &inbox_sink_; }
   const std::vector<std::unique_ptr<Block>>& blocks() const { return blocks_; }
@@ -84,6 +117,15 @@ class Resource {
   std::size_t drain_inbox();  ///< actions run plus the events they caused
   std::size_t dispatch_some(std::size_t max_events);
   std::size_t dispatch_queue(std::size_t max_events);
+  void end_burst() {
+    for (BurstListener* l : burst_listeners_) l->burst_ended();
+  }
+  /// Takes the resource from its idle thread (false: someone holds it).
+  bool try_hold() { return !busy_.exchange(true, std::memory_order_acquire); }
+  /// Gives it back after a run on another thread, waking the resource's thread if work came in
+  /// meanwhile or is left.
+  void release_hold();
+  static constexpr std::size_t kInlineEvents = 4096;  ///< then the resource's thread goes on
 
   class InboxSink : public ConnectionSink {
    public:
@@ -100,11 +142,18 @@ class Resource {
   InboxSink inbox_sink_{*this};
   std::vector<std::unique_ptr<DataChannel>> channels_;
   std::vector<std::unique_ptr<Block>> blocks_;
+  std::vector<BurstListener*> burst_listeners_;
   std::mutex inbox_mutex_;
   std::condition_variable inbox_cv_;
   std::vector<std::function<void()>> inbox_;
   std::vector<std::function<void()>> draining_;  ///< the inbox's other half: swapped, kept sized
   std::atomic<bool> inbox_pending_{false};
+  /// Held by whichever thread runs the blocks: the resource's own thread while it works, a
+  /// transport thread during run_or_post. Held from construction until the thread waits for
+  /// the first time, and for good once it has ended: nothing runs inline before start() or
+  /// after stop(). Released only under inbox_mutex_ (so the waiting thread misses no release).
+  std::atomic<bool> busy_{true};
+  bool handed_over_ = false;  ///< under inbox_mutex_: events left in queue_ by an inline run
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> dispatched_{0};
@@ -113,6 +162,16 @@ class Resource {
   std::uint64_t cycle_ = 0;
   std::thread thread_;
 };
+
+template <class Action>
+void Resource::run_or_post(Action&& action) {
+  if (!try_hold_here()) {
+    post(std::function<void()>(std::forward<Action>(action)));
+    return;
+  }
+  run_held(std::forward<Action>(action));
+  end_hold();
+}
 
 // Emitting is on the hot path: inline, here where Resource is complete.
 inline void Block::emit(int event) {

@@ -27,14 +27,14 @@ struct WatchLimits {
 std::string silent_peer(const dds::Presence& presence, int beats = 2);
 
 /// A device of the system that has failed: silent for longer than `silence` (any device heard
-/// of: a joint two links away is a fault too), or the DDS liveliness of one of this device's
-/// links lapsed; with why ("silent for 104 ms", "DDS liveliness lost"). Devices that left on
-/// purpose have not failed.
+/// of: a joint two links away is a fault too), or the DDS liveliness of its presence writer
+/// lapsed; with why ("silent for 104 ms", "DDS liveliness lost"). Devices that left on purpose
+/// have not failed.
 struct PeerFailure {
   std::string device;
   std::string why;
 };
-std::optional<PeerFailure> failed_peer(const rt::RemoteLinks& links, const dds::Presence& presence,
+std::optional<PeerFailure> failed_peer(const dds::Presence& presence,
                                        std::chrono::milliseconds silence);
 
 /// One line for a watchdog's fault: "cycle 812 stalled (no torque of joints 3, 4) and device
