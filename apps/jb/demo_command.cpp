@@ -284,6 +284,12 @@ int run_demo(const DemoArgs& a) {
   j["cycle_time_us"] = {{"median", number(percentile(r.cycle_times, 0.5) * 1e6)},
                         {"p99", number(percentile(r.cycle_times, 0.99) * 1e6)},
                         {"max", number(percentile(r.cycle_times, 1.0) * 1e6)}};
+  // Cycles whose controller took longer than the control period: a real arm would have missed
+  // them (with --paced the next one then begins late).
+  const double period_s = static_cast<double>(c.dt_ns) / 1e9;
+  j["paced"] = c.paced;
+  j["overruns"] = std::count_if(r.cycle_times.begin(), r.cycle_times.end(),
+                                [&](double t) { return t > period_s; });
   j["sim_time_s"] = r.t.empty() ? 0.0 : r.t.back() + static_cast<double>(c.dt_ns) / 1e9;
   j["control_period_s"] = static_cast<double>(c.dt_ns) / 1e9;
   j["q0"] = numbers_json(r.q0);
@@ -351,8 +357,9 @@ int run_demo(const DemoArgs& a) {
               percentile(r.cycle_times, 0.5) * 1e6, percentile(r.cycle_times, 0.99) * 1e6,
               r.cycle_times.size());
   if (r.distributed)
-    std::printf("  lockstep (free-running) %.0f cycles/s, %.1f messages per cycle\n",
-                r.distributed->cycles_per_s, r.distributed->messages_per_cycle);
+    std::printf("  lockstep (%s) %.0f cycles/s, %.1f messages per cycle\n",
+                c.paced ? "paced" : "free-running", r.distributed->cycles_per_s,
+                r.distributed->messages_per_cycle);
   bool plotted = false;
   if (a.plots) {
     auto chain = load_robot(task->sim_model, task->base_link, task->tip_link);
@@ -391,8 +398,8 @@ void add_demo_command(CLI::App& app, int& exit_code) {
                   "with --distributed: a lockstep cycle whose torques take longer is a fault "
                   "(default 15ms; 60ms with --mode ring)");
   cmd->add_flag("--rt", args->rt,
-                "with --distributed: real-time scheduling for every process (SCHED_FIFO, pinned "
-                "to the CPUs in turn; a warning where not permitted)");
+                "with --distributed: real-time scheduling for every process (SCHED_FIFO, not "
+                "pinned; a warning where not permitted)");
   cmd->callback([args, &exit_code] { exit_code = run_demo(*args); });
 }
 

@@ -156,7 +156,7 @@ int deploy(const DeployArgs& a) {
     if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
     if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
     if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
-    if (a.rt) argv.insert(argv.end(), {"--rt", "--cpu", std::to_string(children.size())});
+    if (a.rt) argv.push_back("--rt");  // not pinned (docs/performance.md)
     argv.insert(argv.end(), a.extra.begin(), a.extra.end());
     auto c = spawn(d, argv);
     if (!c) {
@@ -273,8 +273,10 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
                   "a lockstep cycle whose torques take longer is a fault (jb run's default: 15ms)");
   cmd->add_option("--hold", args->hold,
                   "how long the simulator holds the arm after a fault (jb run's default: 1s)");
-  cmd->add_flag("--rt", args->rt,
-                "real-time scheduling for every device (SCHED_FIFO, pinned to the CPUs in turn)");
+  cmd->add_flag(
+      "--rt", args->rt,
+      "real-time scheduling for every device (SCHED_FIFO; not pinned: `jb run --cpu` pins "
+      "one)");
   cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
 }
 

@@ -89,6 +89,7 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   c.law = upper(a.law);
   t.settle = a.settle;
   t.choose_task = a.task == "auto";
+  c.paced = a.paced;
   c.task = a.task == "xyz" ? position_task() : pose_task();
   return t;
 }
@@ -132,6 +133,10 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
                   "else the position")
       ->check(CLI::IsMember({"auto", "pose", "xyz"}))
       ->capture_default_str();
+  cmd->add_flag("--paced", a.paced,
+                "run the simulated arm in real time: cycle k begins k control periods after the "
+                "first on the wall clock (SIM_CONTROL.PACED), as a real arm's drives are paced; "
+                "without it the lockstep is free-running");
   cmd->add_option("--from", a.from, "start point x,y,z in metres");
   cmd->add_option("--to", a.to, "end point x,y,z in metres");
   cmd->add_option("--base", a.base,

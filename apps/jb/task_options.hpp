@@ -28,6 +28,7 @@ struct TaskArgs {
   std::string law = "quintic";
   std::string from, to, seed, base, tip;
   std::string task = "auto";  ///< pose, xyz, or auto (from the chain)
+  bool paced = false;         ///< SIM_CONTROL.PACED: the arm in real time
 };
 
 /// Registers the options on `cmd` (the robot as its first positional argument).

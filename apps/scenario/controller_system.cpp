@@ -207,6 +207,7 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
                          {"DT", dt},
                          {"CYCLES", std::to_string(o.cycles)},
                          {"GRAVITY", vec3(o.gravity)}});
+  if (o.paced) sim.emplace_back("PACED", "TRUE");
   w.fb("SIM", "SIM_CONTROL", 300, 100, sim,
        "the simulated arm, stepped once all torques of a cycle are written");
   w.fb("PLAN", "PATH_PLANNER", 300, 600,

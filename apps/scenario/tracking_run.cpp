@@ -303,8 +303,9 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
       partition = "jb-demo-" + std::to_string(::getpid()) + "-" +
                   std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
     if (task.distribution.rt) {
-      // Before the participant's and the resources' threads: they inherit it.
-      if (const std::string missing = make_realtime(50, 0); !missing.empty())
+      // Before the participant's and the resources' threads: they inherit it. Not pinned: a
+      // process pinned to a busy CPU waits there while the other idles (docs/performance.md).
+      if (const std::string missing = make_realtime(50, -1); !missing.empty())
         std::fprintf(stderr, "jb: warning: --rt: %s; running without\n", missing.c_str());
     }
     dds::DdsOptions dds_options;
@@ -364,8 +365,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
                                        std::to_string(task.distribution.domain),
                                        "--wait",
                                        wait};
-      if (task.distribution.rt)
-        argv.insert(argv.end(), {"--rt", "--cpu", std::to_string(children.size() + 1)});
+      if (task.distribution.rt) argv.push_back("--rt");
       auto child = ChildProcess::spawn(argv, task.distribution.logs / (device + ".log"));
       if (!child) return child.error();
       children.push_back(std::move(*child));

@@ -5,6 +5,10 @@
 // SetTorque, steps the simulation once every joint of the arm has written its torque for the
 // cycle (lockstep), then CYCLE starts the next one, or DONE after CYCLES cycles (0: no end).
 // The controller's compute time of each cycle (CYCLE to the last torque) is recorded in the arm.
+// PACED = TRUE runs the arm in real time, as a real arm's drives are paced: cycle k begins k DT
+// after the first on the wall clock (a cycle whose torques come later than that begins the next
+// at once: an overrun, seen in the recorded times as a cycle longer than DT); FALSE runs it as
+// fast as the controller goes (free-running lockstep).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +18,7 @@
 #include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/runtime/device.hpp"
 #include "number_list.hpp"
 
 namespace jb::blocks {
@@ -30,7 +35,9 @@ class SimControl final : public rt::Basic<SimControl> {
   rt::In<rt::Time> DT{*this, "DT", "T#1ms"};
   rt::In<std::uint32_t> CYCLES{*this, "CYCLES", "0"};
   rt::In<Vec3> GRAVITY{*this, "GRAVITY", "[0.0, 0.0, -9.81]"};
-  rt::EventIn INIT{*this, "INIT", {&QI, &DRIVE, &MODEL, &BASE, &TIP, &Q0, &DT, &CYCLES, &GRAVITY}};
+  rt::In<bool> PACED{*this, "PACED", "FALSE"};
+  rt::EventIn INIT{
+      *this, "INIT", {&QI, &DRIVE, &MODEL, &BASE, &TIP, &Q0, &DT, &CYCLES, &GRAVITY, &PACED}};
   rt::In<bool> GO{*this, "GO", "TRUE"};
   rt::EventIn START{*this, "START", {&GO}};
   rt::EventIn TORQUE{*this, "TORQUE"};
@@ -63,6 +70,16 @@ class SimControl final : public rt::Basic<SimControl> {
         return;
       }
       running_ = true;
+      if (*PACED) {
+        if (!timers()) {
+          STATUS = name() + ": PACED needs the device's clock";
+          running_ = false;
+          DONE();
+          arm_->set_ended(true);
+          return;
+        }
+        paced_from_ = timers()->now().ns;
+      }
       next_cycle();
       return;
     }
@@ -90,10 +107,28 @@ class SimControl final : public rt::Basic<SimControl> {
       arm_->set_ended(true);  // after DONE is queued: what it starts runs before a host stops
       return;
     }
+    if (*PACED) {
+      const std::int64_t due = paced_from_ + static_cast<std::int64_t>(k_) * DT->ns;
+      if (timers()->now().ns < due) {
+        // On time: the next cycle at its time (the device's timer posts it back here).
+        timers()->schedule_at(rt::Time{due}, resource(),
+                              rt::EventTarget{this, internal_event_base()});
+        return;
+      }
+    }
     next_cycle();
   }
 
+  /// The paced next cycle is due.
+  void on_internal(int) override {
+    if (running_ && !holding_) next_cycle();
+  }
+
  private:
+  rt::TimerService* timers() const {
+    return resource() && resource()->device() ? &resource()->device()->timers() : nullptr;
+  }
+
   void next_cycle() {
     // Cycle numbers start at 1: every message of the cycle carries it, and a drive in another
     // process answers with that cycle's state, published here first.
@@ -198,6 +233,7 @@ class SimControl final : public rt::Basic<SimControl> {
   std::vector<double> hold_q_, hold_qd_, hold_qdd_, hold_tau_;
   std::uint32_t k_ = 0;
   std::chrono::steady_clock::time_point t0_;
+  std::int64_t paced_from_ = 0;  ///< PACED: when cycle 1 began, on the device's clock
 };
 
 }  // namespace

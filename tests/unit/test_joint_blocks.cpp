@@ -648,6 +648,41 @@ TEST(SimControl, StepsOnlyWhenEveryJointHasWritten) {
   DriveRegistry::instance().remove("sim_test");
 }
 
+TEST(SimControl, PacedCyclesBeginAtTheirTimeNotBefore) {
+  // The harness's clock is virtual: a paced cycle whose torques are in begins when the clock
+  // reaches k DT, and not a moment before; one whose torques come late begins at once.
+  auto chain = load_robot(JB_EXAMPLES_DIR "/robots/scara.urdf");
+  ASSERT_TRUE(chain);
+  auto arm = SimulatedArm::create(*chain, {});
+  ASSERT_TRUE(arm);
+  DriveRegistry::instance().add("paced_test", *arm);
+  auto h = harness("SIM_CONTROL");
+  h->set("DRIVE", "'paced_test'");
+  h->set("DT", "T#2ms");
+  h->set("CYCLES", "3");
+  h->set("PACED", "TRUE");
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  auto all_torques = [&] {
+    for (int j = 0; j < 4; ++j) (*arm)->write(j, 0.0);
+    return h->fire("TORQUE");
+  };
+  EXPECT_EQ(h->fire("START")[0].event, "CYCLE");  // cycle 1 at t = 0
+  EXPECT_TRUE(all_torques().empty());             // stepped; cycle 2 is due at 2 ms
+  EXPECT_EQ((*arm)->steps(), 1);
+  EXPECT_TRUE(h->advance(rt::Time{1'999'999}).empty());
+  auto second = h->advance(rt::Time{1});
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].event, "CYCLE");
+  EXPECT_EQ(second[0]["K"].as<std::uint32_t>(), 1u);
+  // Late: the torques of cycle 2 come at 5 ms, after cycle 3 was due (4 ms): no wait.
+  EXPECT_TRUE(h->advance(rt::Time{3'000'000}).empty());
+  auto third = all_torques();
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].event, "CYCLE");
+  EXPECT_EQ(all_torques()[0].event, "DONE");
+  DriveRegistry::instance().remove("paced_test");
+}
+
 TEST(SimControl, MakesTheArmFromItsModel) {
   auto h = harness("SIM_CONTROL");
   h->set("DRIVE", "'from_model'");

@@ -39,6 +39,7 @@ struct ControllerSystemOptions {
   double kd = 1000.0;              ///< DYNAMICS.KD
   std::int64_t dt_ns = 1'000'000;  ///< the control period (and the simulator's step)
   std::uint32_t cycles = 0;        ///< SIM_CONTROL.CYCLES (0: run until stopped)
+  bool paced = false;              ///< SIM_CONTROL.PACED: the arm in real time
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   Vec6 task = Vec6::Ones();  ///< LAST_LINK.TASK: the twist components tracked (pose_task())
   DeviceLayout devices = DeviceLayout::Single;
