@@ -18,6 +18,31 @@ std::string upper(std::string s) {
   return s;
 }
 
+Result<Vec6> parse_task(const std::string& text) {
+  if (text == "pose") return pose_task();
+  Vec6 task = Vec6::Zero();
+  bool position = false;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string part = text.substr(at, comma - at);
+    if (part == "xyz") {
+      position = true;
+      task.head<3>().setOnes();
+    } else if (part == "rx" || part == "ry" || part == "rz") {
+      task(3 + (part[1] - 'x')) = 1.0;
+    } else {
+      return Error{"--task '" + text + "': '" + part +
+                   "' is none of pose, xyz, rx, ry, rz (e.g. --task xyz,rz)"};
+    }
+    at = comma + 1;
+  }
+  if (!position)
+    return Error{"--task '" + text +
+                 "': the position comes first (xyz), then any rotations (e.g. xyz,rz)"};
+  return task;
+}
+
 Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) {
   TrackingTask t;
   if (a.robot == "scara") {
@@ -90,7 +115,12 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   t.settle = a.settle;
   t.choose_task = a.task == "auto";
   c.paced = a.paced;
-  c.task = a.task == "xyz" ? position_task() : pose_task();
+  if (!t.choose_task) {
+    auto task = parse_task(a.task);
+    if (!task) return task.error();
+    c.task = *task;
+  }
+
   return t;
 }
 
@@ -128,10 +158,11 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_option("--settle", a.settle, "seconds simulated after the line's end")
       ->capture_default_str();
   cmd->add_option("--task", a.task,
-                  "what the flange tracks: pose (all six components), xyz (the position), or "
+                  "what the flange tracks: pose (all six components), xyz (the position), "
+                  "xyz with rotations about the flange frame's axes (xyz,rz; xyz,rx,rz...), or "
                   "auto: the pose for six or more joints or a SCARA-like arm (parallel axes), "
-                  "else the position")
-      ->check(CLI::IsMember({"auto", "pose", "xyz"}))
+                  "else the position and the rotation about the last joint's axis where that "
+                  "is an axis of the flange frame")
       ->capture_default_str();
   cmd->add_flag("--paced", a.paced,
                 "run the simulated arm in real time: cycle k begins k control periods after the "

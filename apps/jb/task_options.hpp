@@ -40,4 +40,8 @@ Result<scenario::TrackingTask> make_task(const TaskArgs& a, const std::string& g
 
 std::string upper(std::string s);
 
+/// --task's text: "pose", or "xyz" and any of "rx", "ry", "rz" (rotations about the axes of the
+/// flange frame), comma-separated, as LAST_LINK.TASK's selection.
+Result<Vec6> parse_task(const std::string& text);
+
 }  // namespace jb::cli

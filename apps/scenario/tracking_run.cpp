@@ -62,19 +62,29 @@ std::string failed_statuses(const rt::System& sys, const std::vector<std::string
 }
 
 /// The task an arm can hold everywhere: the pose for six or more joints or parallel revolute
-/// axes (a SCARA); else the position alone (a 5-joint arm cannot hold the flange's orientation
-/// while its flange moves along a line: asked for, the joints fight over it).
+/// axes (a SCARA); else the position, and the rotation about the last revolute joint's axis
+/// where that axis is one of the flange frame's (it is fixed in that frame: nothing but
+/// translations move the flange relative to it). A 5-joint arm cannot hold the flange's whole
+/// orientation while its flange moves along a line (asked for it, the joints fight over it),
+/// but it can hold its roll about the tool axis.
 Vec6 chosen_task(const Chain& chain, std::span<const double> q) {
   if (chain.size() >= 6) return pose_task();
   const auto J = jacobian(chain, q);
-  Vec3 first = Vec3::Zero();
+  Vec3 first = Vec3::Zero(), last = Vec3::Zero();
+  bool parallel = true;
   for (int i = 0; i < chain.size(); ++i) {
     const Vec3 w = J.col(i).tail<3>();
     if (w.norm() < 1e-9) continue;  // prismatic
     if (first.isZero()) first = w.normalized();
-    if (w.normalized().cross(first).norm() > 1e-6) return position_task();
+    if (w.normalized().cross(first).norm() > 1e-6) parallel = false;
+    last = w.normalized();
   }
-  return pose_task();
+  if (parallel) return pose_task();
+  Vec6 task = position_task();
+  const Vec3 in_flange = forward_kinematics(chain, q).R.transpose() * last;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(in_flange(k)) > 1.0 - 1e-9) task(3 + k) = 1.0;
+  return task;
 }
 
 /// The largest position error of a kinematic rehearsal of the path from q0 (the same DP,

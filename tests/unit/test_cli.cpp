@@ -495,10 +495,11 @@ TEST(JbDemo, ALineThatTakesAJointPastItsLimitsIsRefusedBeforeTheRun) {
   EXPECT_NE(unlimited.out.find("takes joint 'q2'"), std::string::npos) << unlimited.out;
 }
 
-TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLine) {
+TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLineAndHoldsItsRoll) {
   // examples/robots/arm5_dh.csv (base yaw, three pitch joints, wrist roll) cannot hold the
-  // flange's orientation along a line: --task auto tracks the position, and a 0.2 m line is
-  // followed within 0.5 mm (measured 0.0029 mm), its end reached.
+  // flange's orientation along a line: --task auto tracks the position and the rotation about
+  // the wrist roll's axis (the flange's z), and a 0.2 m line is followed within 0.5 mm
+  // (measured 0.0029 mm), its end reached.
   const auto dir = std::filesystem::temp_directory_path() / "jb_cli_arm5";
   std::filesystem::remove_all(dir);
   const std::string arm = JB_EXAMPLES_DIR "/robots/arm5_dh.csv";
@@ -511,9 +512,20 @@ TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLine) {
   EXPECT_LT(j["max_path_deviation_mm"].get<double>(), 0.5);
   EXPECT_LT(j["final_error_mm"].get<double>(), 0.01);
   EXPECT_NE(read_file(dir / "auto" / "controller.sys")
-                .find("Name=\"TASK\" Value=\"[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\""),
+                .find("Name=\"TASK\" Value=\"[1.0, 1.0, 1.0, 0.0, 0.0, 1.0]\""),
             std::string::npos);
   EXPECT_EQ(run("check " + (dir / "auto" / "controller.sys").string()).code, 0);
+  // Holding the roll, the wrist turns against the base's yaw (which turns the tool about its
+  // axis); with the position alone it stays where it is.
+  EXPECT_GT(j["max_joint_rate"][4].get<double>(), 0.5);
+  const CommandResult xyz = run("demo " + arm + " --task xyz" + line + (dir / "xyz").string());
+  ASSERT_EQ(xyz.code, 0) << xyz.out;
+  const nlohmann::json x = parse_json(read_file(dir / "xyz" / "summary.json"));
+  EXPECT_LT(x["max_path_deviation_mm"].get<double>(), 0.5);
+  EXPECT_LT(x["max_joint_rate"][4].get<double>(), 0.01);
+  EXPECT_NE(read_file(dir / "xyz" / "controller.sys")
+                .find("Name=\"TASK\" Value=\"[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\""),
+            std::string::npos);
   // Asked for the whole pose, the joints fight over the orientation: the wrist roll spins and
   // the flange ends centimetres from the line's end (14 mm measured).
   const CommandResult pose = run("demo " + arm + " --task pose" + line + (dir / "pose").string());
@@ -521,7 +533,10 @@ TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLine) {
   const nlohmann::json p = parse_json(read_file(dir / "pose" / "summary.json"));
   EXPECT_GT(p["final_error_mm"].get<double>(), 5.0);
   EXPECT_GT(p["max_joint_rate"][4].get<double>(), 1.0);
-  EXPECT_LT(j["max_joint_rate"][4].get<double>(), 0.01);  // with the position task it stays
+  // A task that does not parse is named.
+  const CommandResult bad = run("demo " + arm + " --task xyz,yaw" + line + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("'yaw' is none of pose, xyz, rx, ry, rz"), std::string::npos) << bad.out;
 }
 
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {

@@ -118,56 +118,85 @@ TEST(Kinematics, UndampedDpEqualsLeastSquaresFromCompleteOrthogonalDecomposition
 // A task of the position alone (V_(n+1) = diag(1, 1, 1, 0, 0, 0)): the DP solves the least
 // squares problem of the selected rows, S J qdot = S x, against Eigen; the rows it does not
 // select never change a rate; RING and FOLDED agree with damping on.
-TEST(Kinematics, APositionTaskIsTheLeastSquaresOfThePositionRows) {
+TEST(Kinematics, ATaskIsTheLeastSquaresOfItsSelectedRows) {
+  // The position alone, and the position with one rotation about a flange axis (what --task
+  // xyz,rz asks): the rates are Eigen's least-squares solution of the selected rows, and what
+  // the unselected rows hold never reaches them.
   std::mt19937 rng(8);
-  const Vec6 task = position_task();
-  const Mat6 S = task.asDiagonal();
-  int unique = 0, redundant = 0;
-  for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
-    for (int n = 2; n <= 7; ++n) {
-      for (int trial = 0; trial < 30; ++trial) {
-        const Chain c = test::random_chain(n, kind, rng);
-        const auto q = test::random_vector(n, rng, 3.0);
-        const Eigen::MatrixXd SJ = S * jacobian(c, q);
-        Eigen::JacobiSVD<Eigen::MatrixXd> svd(SJ.topRows(3));
-        const int rank = std::min(n, 3);
-        const double cond = svd.singularValues()(0) / svd.singularValues()(rank - 1);
-        if (!(cond < 1e4)) continue;
-        const Twist x = test::random_twist(rng);
-        std::vector<double> qdot(n), other(n);
-        DpWorkspace ws;
-        dp_solve(c, q, x, DpOptions{1, {}, IterationMode::Folded, task}, qdot, ws);
-        if (n <= 3) {
-          // One least-squares solution: Eigen's, of the selected rows.
-          const Eigen::VectorXd ls = SJ.completeOrthogonalDecomposition().solve(S * x);
-          EXPECT_LT((as_vector(qdot) - ls).norm(), 1e-9 * std::max(1.0, ls.norm()))
-              << "n = " << n << " trial " << trial;
-          ++unique;
-        } else {
-          // Redundant for the position: the selected rows are met exactly.
-          EXPECT_LT((S * (x - jacobian(c, q) * as_vector(qdot))).norm(), 1e-9 * (1 + x.norm()))
-              << "n = " << n << " trial " << trial;
-          ++redundant;
+  for (const Vec6& task : {position_task(), (Vec6() << 1, 1, 1, 0, 0, 1).finished(),
+                           (Vec6() << 1, 1, 1, 1, 0, 0).finished()}) {
+    const Mat6 S = task.asDiagonal();
+    const int k = static_cast<int>(task.sum());
+    std::vector<int> rows;
+    for (int r = 0; r < 6; ++r)
+      if (task(r) != 0.0) rows.push_back(r);
+    int unique = 0, redundant = 0;
+    for (auto kind : {FrameKind::Dh, FrameKind::Urdf}) {
+      for (int n = 2; n <= 7; ++n) {
+        for (int trial = 0; trial < 30; ++trial) {
+          const Chain c = test::random_chain(n, kind, rng);
+          const auto q = test::random_vector(n, rng, 3.0);
+          // The selection is of the flange frame's components: the oracle works there.
+          Mat6 R6 = Mat6::Zero();
+          R6.topLeftCorner<3, 3>() = R6.bottomRightCorner<3, 3>() = forward_kinematics(c, q).R;
+          const Eigen::MatrixXd JF = R6.transpose() * jacobian(c, q);
+          const Eigen::MatrixXd SJ = S * JF;
+          Eigen::MatrixXd selected(k, n);
+          for (int r = 0; r < k; ++r) selected.row(r) = SJ.row(rows[static_cast<std::size_t>(r)]);
+          Eigen::JacobiSVD<Eigen::MatrixXd> svd(selected);
+          const int rank = std::min(n, k);
+          const double cond = svd.singularValues()(0) / svd.singularValues()(rank - 1);
+          if (!(cond < 1e4)) continue;
+          const Twist x = test::random_twist(rng);
+          std::vector<double> qdot(n), other(n);
+          DpWorkspace ws;
+          dp_solve(c, q, x, DpOptions{1, {}, IterationMode::Folded, task}, qdot, ws);
+          if (n <= k) {
+            // One least-squares solution: Eigen's, of the selected rows.
+            const Eigen::VectorXd ls =
+                SJ.completeOrthogonalDecomposition().solve(S * R6.transpose() * x);
+            EXPECT_LT((as_vector(qdot) - ls).norm(), 1e-9 * std::max(1.0, ls.norm()))
+                << "task " << task.transpose() << ", n = " << n << " trial " << trial;
+            ++unique;
+          } else {
+            // Redundant for the task: the selected rows are met exactly.
+            EXPECT_LT((S * R6.transpose() * (x - jacobian(c, q) * as_vector(qdot))).norm(),
+                      1e-9 * (1 + x.norm()))
+                << "task " << task.transpose() << ", n = " << n << " trial " << trial;
+            ++redundant;
+          }
+          // Whatever the unselected rows hold, the rates are the same.
+          Twist y_flange = R6.transpose() * x;
+          const Twist noise = test::random_twist(rng) * 100.0;
+          for (int r = 0; r < 6; ++r)
+            if (task(r) == 0.0) y_flange(r) = noise(r);
+          const Twist y = R6 * y_flange;
+          // Exactly so where the selection is closed under rotations of the flange frame (the
+          // position: F_0 -> F_n never mixes v and w); with one rotation about a flange axis the
+          // noise of the other two reaches it through the rounding of that rotation only,
+          // about machine epsilon times its size, amplified by the condition number.
+          const bool closed = task.tail<3>().sum() == 0.0 || task.tail<3>().sum() == 3.0;
+          const double leak = closed ? 0.0 : 1e-14 * cond * noise.norm();
+          dp_solve(c, q, y, DpOptions{1, {}, IterationMode::Folded, task}, other, ws);
+          EXPECT_LT((as_vector(qdot) - as_vector(other)).norm(),
+                    1e-12 * (1 + as_vector(qdot).norm()) + leak);
+          // RING (the full residual returned every pass) and FOLDED give the same rates.
+          const DampingParams d{0.2, 0.1};
+          std::vector<double> ring(n), folded(n);
+          // (From the noisy reference where no rotation mixes it in; else from the plain one,
+          // the round-off of twenty passes' rotations of the noise being no test of RING.)
+          const Twist& z = closed ? y : x;
+          dp_solve(c, q, z, DpOptions{20, d, IterationMode::Ring, task}, ring, ws);
+          dp_solve(c, q, z, DpOptions{20, d, IterationMode::Folded, task}, folded, ws);
+          EXPECT_LT((as_vector(ring) - as_vector(folded)).norm(),
+                    1e-11 * (1 + as_vector(ring).norm()))
+              << "task " << task.transpose() << ", n = " << n << " trial " << trial;
         }
-        // Whatever the unselected rows hold, the rates are the same.
-        Twist y = x;
-        y.tail<3>() = test::random_twist(rng).tail<3>() * 100.0;
-        dp_solve(c, q, y, DpOptions{1, {}, IterationMode::Folded, task}, other, ws);
-        EXPECT_LT((as_vector(qdot) - as_vector(other)).norm(),
-                  1e-12 * (1 + as_vector(qdot).norm()));
-        // RING (the full residual returned every pass) and FOLDED give the same rates.
-        const DampingParams d{0.2, 0.1};
-        std::vector<double> ring(n), folded(n);
-        dp_solve(c, q, y, DpOptions{20, d, IterationMode::Ring, task}, ring, ws);
-        dp_solve(c, q, y, DpOptions{20, d, IterationMode::Folded, task}, folded, ws);
-        EXPECT_LT((as_vector(ring) - as_vector(folded)).norm(),
-                  1e-11 * (1 + as_vector(ring).norm()))
-            << "n = " << n << " trial " << trial;
       }
     }
+    EXPECT_GT(unique, 60) << task.transpose();
+    EXPECT_GT(redundant, 100) << task.transpose();
   }
-  EXPECT_GT(unique, 60);
-  EXPECT_GT(redundant, 120);
 }
 
 // The DP's pass is linear in its input; so is the pseudo-inverse: more iterations with p = 0
