@@ -14,6 +14,9 @@ add_library(jb_runtime
   network.cpp
   xml_loader.cpp
   system.cpp
+  st/lexer.cpp
+  st/compiler.cpp
+  st/st_block.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp

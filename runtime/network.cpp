@@ -1,4 +1,5 @@
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/st/st_block.hpp"
 
 #include "jointblocks/runtime/remote_links.hpp"
 
@@ -190,7 +191,11 @@ class Builder {
         --depth_;
         if (!r) return r.error();
       } else {
-        auto created = types_.registry->create(b.type);
+        Result<std::unique_ptr<Block>> created = Error{};
+        if (auto st = types_.interpreted.find(b.type); st != types_.interpreted.end())
+          created = st::make_block(*st->second);
+        else
+          created = types_.registry->create(b.type);
         if (!created) return error(b.where, "block '" + b.name + "': " + created.error().message);
         n->owned = std::move(created).value();
         n->leaf = n->owned.get();

@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/xml_loader.hpp"
 
+#include "jointblocks/st/st_block.hpp"
+
 #include <tinyxml2.h>
 
 #include "jointblocks/common/log.hpp"
@@ -300,14 +302,63 @@ class Parser {
       tf.composite->interface = tf.interface;
       tf.composite->body = std::move(body).value();
       tf.composite->where = tf.where;
-    } else if (root->FirstChildElement("BasicFB")) {
+    } else if (const XMLElement* basic = root->FirstChildElement("BasicFB")) {
       tf.kind = TypeFile::Kind::Basic;
-    } else if (root->FirstChildElement("SimpleFB")) {
+      auto b = fb_body(basic, false);
+      if (!b) return b.error();
+      tf.body = std::move(*b);
+    } else if (const XMLElement* simple = root->FirstChildElement("SimpleFB")) {
       tf.kind = TypeFile::Kind::Simple;
+      auto b = fb_body(simple, true);
+      if (!b) return b.error();
+      tf.body = std::move(*b);
     } else {
       tf.kind = TypeFile::Kind::Service;
     }
     return tf;
+  }
+
+  /// A basic or simple FB's internal variables, algorithms and ECC (st/fb_body.hpp).
+  Result<std::shared_ptr<const st::FbBody>> fb_body(const XMLElement* e, bool simple) {
+    auto body = std::make_shared<st::FbBody>();
+    body->simple = simple;
+    if (const XMLElement* vars = e->FirstChildElement("InternalVars")) {
+      for (auto* v = vars->FirstChildElement("VarDeclaration"); v;
+           v = v->NextSiblingElement("VarDeclaration")) {
+        auto t = data_type(v);
+        if (!t) return t.error();
+        body->internals.push_back({attr(v, "Name"), *t, attr(v, "InitialValue"), at(v)});
+      }
+    }
+    for (auto* a = e->FirstChildElement("Algorithm"); a; a = a->NextSiblingElement("Algorithm")) {
+      st::FbBody::Algorithm alg{attr(a, "Name"), {}, "ST", at(a)};
+      // An algorithm in another language (LD, FBD, Other) loads: only running it is refused.
+      if (const XMLElement* st = a->FirstChildElement("ST")) {
+        if (const char* text = st->Attribute("Text"))
+          alg.text = text;
+        else if (const char* cdata = st->GetText())
+          alg.text = cdata;
+      } else if (const XMLElement* other = a->FirstChildElement()) {
+        alg.language = other->Name();
+      } else {
+        alg.language = "no language";
+      }
+      body->algorithms.push_back(std::move(alg));
+    }
+    if (const XMLElement* ecc = e->FirstChildElement("ECC")) {
+      for (auto* st = ecc->FirstChildElement("ECState"); st;
+           st = st->NextSiblingElement("ECState")) {
+        st::FbBody::State state{attr(st, "Name"), {}, at(st)};
+        for (auto* a = st->FirstChildElement("ECAction"); a; a = a->NextSiblingElement("ECAction"))
+          state.actions.push_back({attr(a, "Algorithm"), attr(a, "Output")});
+        body->states.push_back(std::move(state));
+      }
+      for (auto* t = ecc->FirstChildElement("ECTransition"); t;
+           t = t->NextSiblingElement("ECTransition"))
+        body->transitions.push_back(
+            {attr(t, "Source"), attr(t, "Destination"), attr(t, "Condition"), at(t)});
+    }
+    return std::shared_ptr<const st::FbBody>(std::move(body));
   }
 
   std::map<std::string, std::shared_ptr<DataType>> arrays_;
@@ -454,6 +505,7 @@ Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
 Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
   auto composite = types.composites.find(b.type);
   if (composite == types.composites.end()) {
+    if (types.interpreted.count(b.type)) return true;
     if (types.registry->contains(b.type)) {
       // Adapters a C++ block declares.
       auto made = types.registry->create(b.type);
@@ -473,6 +525,16 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
     }
     auto tf = load_file(file, types);
     if (!tf) return tf.error();
+    if (!tf->composite && tf->body) {
+      // A basic or simple FB: the Structured Text engine runs it (a C++ type of the same name
+      // was found first, above).
+      auto type = std::make_shared<st::StType>(
+          st::StType{tf->name, file.string(), tf->interface, tf->body});
+      if (auto r = st::check_type(*type); !r)
+        return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
+      types.interpreted.emplace(b.type, std::move(type));
+      return true;
+    }
     if (!tf->composite) {
       const char* kind = tf->kind == TypeFile::Kind::Basic    ? "a basic FB"
                          : tf->kind == TypeFile::Kind::Simple ? "a simple FB"

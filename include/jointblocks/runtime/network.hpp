@@ -17,6 +17,10 @@
 #include "jointblocks/runtime/device.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
+namespace jb::st {
+struct StType;
+}
+
 namespace jb::rt {
 
 struct SourceLocation {
@@ -77,6 +81,8 @@ struct CompositeType {
 /// The types a network may use beyond the C++ registry.
 struct TypeLibrary {
   const TypeRegistry* registry = &builtin_registry();
+  /// Basic and simple FBs from their .fbt, run by the Structured Text engine.
+  std::map<std::string, std::shared_ptr<const st::StType>, std::less<>> interpreted;
   std::map<std::string, std::shared_ptr<const CompositeType>, std::less<>> composites;
   std::map<std::string, std::shared_ptr<const AdapterType>, std::less<>> adapters;
   std::map<std::string, std::shared_ptr<const DataType>, std::less<>> data_types;

@@ -11,6 +11,7 @@
 
 #include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/st/fb_body.hpp"
 
 namespace jb::rt {
 
@@ -23,6 +24,7 @@ struct TypeFile {
   std::shared_ptr<CompositeType> composite;  ///< Kind::Composite
   std::shared_ptr<AdapterType> adapter;      ///< Kind::Adapter
   std::shared_ptr<DataType> data_type;       ///< Kind::Data
+  std::shared_ptr<const st::FbBody> body;    ///< Kind::Basic, Kind::Simple
   /// The array types its ports and fields use (ArraySize): the TypeFile's, or the library's once
   /// a TypeLoader has loaded it.
   std::vector<std::shared_ptr<const DataType>> arrays;

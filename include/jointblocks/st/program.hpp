@@ -1,0 +1,99 @@
+// Structured Text (IEC 61131-3) as basic and simple function blocks carry it in their .fbt:
+// algorithms compiled once, at load time, into a tree of typed operations whose variables are
+// resolved to their storage (no name lookup, no allocation and no string work when they run).
+//
+// What this first part of the engine takes (docs/structured-text.md): the elementary types BOOL,
+// SINT..LINT, USINT..ULINT, BYTE..LWORD, REAL and LREAL; literals (typed `INT#5`, based `16#FF`,
+// reals, TRUE/FALSE); `:=`, IF/ELSIF/ELSE, CASE with lists and ranges, FOR (BY, negative steps),
+// WHILE, REPEAT, EXIT, CONTINUE, RETURN; every operator with the standard's precedence; VAR_TEMP;
+// the conversions X_TO_Y and TRUNC, ABS, SQRT, LN, LOG, EXP, EXPT, the trigonometric functions,
+// MIN, MAX, LIMIT, SEL, MUX, SHL, SHR, ROL, ROR; comments (* *), /* */ and //. Types are
+// checked as the 4diac IDE does (no narrowing without a conversion) and integer arithmetic wraps
+// as the declared type does. A fault while running (division by zero, a loop past its budget)
+// stops the code and is returned as a value, never thrown.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/data_type.hpp"
+
+namespace jb::st {
+
+using rt::TypeKind;
+
+/// Whether this engine computes with values of `t`.
+bool supported(TypeKind t);
+
+/// The variables a piece of code may name (case-insensitively, as IEC identifiers are), each
+/// with its storage: the runtime's layout of its type (bool, std::int16_t, float, rt::Word...).
+class Scope {
+ public:
+  struct Variable {
+    std::string name;
+    TypeKind type;
+    void* storage;
+  };
+  void add(std::string name, TypeKind type, void* storage) {
+    vars_.push_back({std::move(name), type, storage});
+  }
+  const Variable* find(std::string_view name) const;
+  const std::vector<Variable>& variables() const { return vars_; }
+
+ private:
+  std::vector<Variable> vars_;
+};
+
+/// A run-time fault: what and where (the line inside the algorithm's text).
+struct Fault {
+  std::string message;
+  int line = 0;
+};
+
+/// The budget of loop iterations of one run: past it the code stops with a fault.
+inline constexpr std::uint64_t kLoopBudget = 1'000'000;
+
+class Node;
+class Statement;
+
+/// A compiled algorithm.
+class Code {
+ public:
+  ~Code();
+  Code(Code&&) noexcept;
+  /// Runs it; false on a fault (then `fault` says what and where; what it assigned before
+  /// stays assigned: the caller keeps its outputs unchanged by not publishing them).
+  bool run(Fault& fault) const;
+
+ private:
+  friend class Compiler;
+  Code();
+  std::vector<std::unique_ptr<Statement>> body_;
+  std::vector<std::unique_ptr<std::uint64_t[]>> temps_;  ///< VAR_TEMP storage, 8 bytes each
+};
+
+/// A compiled BOOL expression (an ECC transition's guard).
+class Condition {
+ public:
+  ~Condition();
+  Condition(Condition&&) noexcept;
+  /// Its value; false also on a fault (then `fault` says what).
+  bool eval(Fault& fault) const;
+
+ private:
+  friend class Compiler;
+  Condition();
+  std::unique_ptr<Node> node_;
+};
+
+/// Compiles an algorithm's text (with or without its `ALGORITHM name ... END_ALGORITHM`
+/// frame). An error names the line and column inside `text`: "line 2, column 7: ...".
+Result<Code> compile_algorithm(std::string_view text, const Scope& scope);
+/// Compiles a BOOL expression.
+Result<Condition> compile_condition(std::string_view text, const Scope& scope);
+
+}  // namespace jb::st

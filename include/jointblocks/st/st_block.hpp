@@ -1,0 +1,47 @@
+// A basic or simple function block run from its .fbt, with no C++ of its own: its ports as the
+// interface declares them, its internal variables, its algorithms compiled by the ST engine for
+// this instance, and (basic FBs) its ECC. Semantics (docs/structured-text.md):
+//  - simple FB: an input event runs the algorithm of the same name, then emits the output event
+//    at the same position of the interface (REQ -> CNF);
+//  - basic FB: on an input event the transitions of the active state are tried in file order
+//    ("EI", "EI[guard]", a guard alone, "1"); the first that holds is taken and the new state's
+//    actions run in order (algorithm, then output event); then again from there, without the
+//    event (it is consumed by the first transition), until none holds. A cycle of transitions
+//    that are always true is refused at load time; past kMaxTransitions in one event the block
+//    faults.
+// A fault (a division by zero, a loop past its budget, too many transitions) stops the block for
+// good: it is reported once, with the block, algorithm and line, and emits nothing more; the
+// rest of the resource goes on.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/block.hpp"
+#include "jointblocks/st/fb_body.hpp"
+
+namespace jb::st {
+
+/// What a loaded basic or simple FB type is: enough to make instances.
+struct StType {
+  std::string name;
+  std::string file;
+  rt::BlockInterface interface;
+  std::shared_ptr<const FbBody> body;
+};
+
+inline constexpr int kMaxTransitions = 1000;  ///< per input event
+
+/// Checks the type once (states, transitions, actions, a loop of always-true transitions):
+/// an error names the file and line.
+Result<bool> check_type(const StType& type);
+
+/// A new instance, its algorithms compiled against its own variables: an error names the file,
+/// the algorithm and the line and column inside it.
+Result<std::unique_ptr<rt::Block>> make_block(const StType& type);
+
+/// Whether `block` is one of these, and if it has faulted, why (empty: running).
+const std::string* st_fault(const rt::Block& block);
+
+}  // namespace jb::st

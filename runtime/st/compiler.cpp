@@ -1,0 +1,994 @@
+// Structured Text to the operation tree (operations.hpp): a recursive-descent parser that types
+// every expression as it builds it, so that each error is found at load time and named by line
+// and column, and what runs is only the typed operations.
+#include <algorithm>
+#include <cctype>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "jointblocks/st/program.hpp"
+#include "lexer.hpp"
+#include "operations.hpp"
+
+namespace jb::st {
+
+namespace {
+
+struct TypeName {
+  const char* name;
+  TypeKind kind;
+};
+constexpr TypeName kTypes[] = {
+    {"BOOL", TypeKind::Bool},   {"SINT", TypeKind::Sint},   {"INT", TypeKind::Int},
+    {"DINT", TypeKind::Dint},   {"LINT", TypeKind::Lint},   {"USINT", TypeKind::Usint},
+    {"UINT", TypeKind::Uint},   {"UDINT", TypeKind::Udint}, {"ULINT", TypeKind::Ulint},
+    {"BYTE", TypeKind::Byte},   {"WORD", TypeKind::Word},   {"DWORD", TypeKind::Dword},
+    {"LWORD", TypeKind::Lword}, {"REAL", TypeKind::Real},   {"LREAL", TypeKind::Lreal},
+};
+
+std::optional<TypeKind> type_named(std::string_view n) {
+  for (const auto& t : kTypes)
+    if (n == t.name) return t.kind;
+  return std::nullopt;
+}
+
+const char* name_of(TypeKind k) {
+  for (const auto& t : kTypes)
+    if (t.kind == k) return t.name;
+  return "?";
+}
+
+bool numeric(TypeKind t) {
+  return is_int(t) || is_real(t);
+}
+
+/// The standard's implicit conversions (IEC 61131-3 Ed. 3, table 11): to a type that holds
+/// every value of the other, within the same kind (integers to reals where exact).
+bool implicit(TypeKind from, TypeKind to) {
+  if (from == to) return true;
+  const int wf = width(from), wt = width(to);
+  if (is_signed_int(from)) {
+    if (is_signed_int(to)) return wt >= wf;
+    if (to == TypeKind::Real) return wf <= 16;
+    if (to == TypeKind::Lreal) return wf <= 32;
+    return false;
+  }
+  if (is_unsigned_int(from)) {
+    if (is_unsigned_int(to)) return wt >= wf;
+    if (is_signed_int(to)) return wt > wf;
+    if (to == TypeKind::Real) return wf <= 16;
+    if (to == TypeKind::Lreal) return wf <= 32;
+    return false;
+  }
+  if (from == TypeKind::Real) return to == TypeKind::Lreal;
+  if (is_bits(from)) return is_bits(to) && wt >= wf;
+  if (from == TypeKind::Bool) return is_bits(to);
+  return false;
+}
+
+/// Whether the integer `v` (as written, in 64 bits) is a value of `t`.
+bool fits(TypeKind t, std::int64_t v, bool negative_literal) {
+  if (is_real(t)) return true;
+  if (t == TypeKind::Bool) return v == 0 || v == 1;
+  if (is_unsigned_int(t) || is_bits(t)) {
+    if (negative_literal) return false;
+    const int w = width(t);
+    return w == 64 || static_cast<std::uint64_t>(v) < (std::uint64_t{1} << w);
+  }
+  if (t == TypeKind::Lint) return negative_literal || v >= 0;
+  const std::int64_t lo = -(std::int64_t{1} << (width(t) - 1));
+  const std::int64_t hi = (std::int64_t{1} << (width(t) - 1)) - 1;
+  return v >= lo && v <= hi;
+}
+
+/// An expression as the parser holds it: typed, or a literal that takes the type its use asks
+/// for (as the IDE's ANY_INT and ANY_REAL literals do).
+struct Expr {
+  /// AnyInt/AnyReal: a literal. Deferred: a call on literals only (MIN(1, 2), SEL(b, 0, 1)),
+  /// built for the type its use asks for.
+  enum class Lit : std::uint8_t { None, AnyInt, AnyReal, Deferred };
+  NodePtr node;  ///< null for a literal
+  Lit lit = Lit::None;
+  std::int64_t iv = 0;
+  bool negative = false;  ///< an AnyInt below zero (iv holds it)
+  double dv = 0.0;
+  std::function<Result<NodePtr>(TypeKind)> build;  ///< Deferred
+  TypeKind deferred_type = TypeKind::Lint;         ///< Deferred, where nothing asks for one
+  int line = 0, column = 0;
+  TypeKind type() const {
+    if (lit == Lit::Deferred) return deferred_type;
+    return lit == Lit::AnyInt ? TypeKind::Lint : lit == Lit::AnyReal ? TypeKind::Lreal : node->type;
+  }
+};
+
+}  // namespace
+
+Code::Code() = default;
+Code::~Code() = default;
+Code::Code(Code&&) noexcept = default;
+Condition::Condition() = default;
+Condition::~Condition() = default;
+Condition::Condition(Condition&&) noexcept = default;
+
+bool supported(TypeKind t) {
+  return t <= TypeKind::Lreal;
+}
+
+const Scope::Variable* Scope::find(std::string_view name) const {
+  for (const auto& v : vars_) {
+    if (v.name.size() != name.size()) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < name.size() && same; ++k)
+      same = std::toupper(static_cast<unsigned char>(v.name[k])) ==
+             std::toupper(static_cast<unsigned char>(name[k]));
+    if (same) return &v;
+  }
+  return nullptr;
+}
+
+bool Code::run(Fault& fault) const {
+  Ctx c;
+  c.fault = &fault;
+  run_block(body_, c);
+  return !c.failed;
+}
+
+bool Condition::eval(Fault& fault) const {
+  Ctx c;
+  c.fault = &fault;
+  const bool v = node_->i(c) != 0;
+  return v && !c.failed;
+}
+
+/// The parser and type checker (one pass).
+class Compiler {
+ public:
+  Compiler(std::vector<Token> tokens, const Scope& scope) : t_(std::move(tokens)), scope_(scope) {}
+
+  Result<Code> algorithm() {
+    Code code;
+    // The IDE's newer files frame the text: ALGORITHM name ... END_ALGORITHM.
+    if (is_word("ALGORITHM")) {
+      ++p_;
+      if (peek().kind != Tok::Ident) return fail("a name after ALGORITHM");
+      ++p_;
+    }
+    if (auto r = temps(); !r) return r.error();
+    auto body = statements({"END_ALGORITHM"});
+    if (!body) return body.error();
+    if (is_word("END_ALGORITHM")) ++p_;
+    if (peek().kind != Tok::End) return fail("the end of the algorithm");
+    code.body_ = std::move(*body);
+    code.temps_ = std::move(temp_storage_);
+    return code;
+  }
+
+  Result<Condition> condition() {
+    auto e = expression();
+    if (!e) return e.error();
+    if (peek().kind != Tok::End) return fail("the end of the condition");
+    auto n = coerce(std::move(*e), TypeKind::Bool, "the condition");
+    if (!n) return n.error();
+    Condition c;
+    c.node_ = std::move(*n);
+    return c;
+  }
+
+ private:
+  // ---- tokens ---------------------------------------------------------------------------------
+  const Token& peek(std::size_t ahead = 0) const { return t_[std::min(p_ + ahead, t_.size() - 1)]; }
+  bool is_word(const char* w, std::size_t ahead = 0) const {
+    return peek(ahead).kind == Tok::Ident && peek(ahead).text == w;
+  }
+  static std::string where(const Token& t) {
+    return "line " + std::to_string(t.line) + ", column " + std::to_string(t.column) + ": ";
+  }
+  Error fail(const std::string& expected) const {
+    const Token& t = peek();
+    const std::string got = t.kind == Tok::End ? "the end" : "'" + t.text + "'";
+    return Error{where(t) + "expected " + expected + ", found " + got};
+  }
+  Error error_at(const Token& t, const std::string& what) const { return Error{where(t) + what}; }
+  Error error_at(const Expr& e, const std::string& what) const {
+    return Error{"line " + std::to_string(e.line) + ", column " + std::to_string(e.column) + ": " +
+                 what};
+  }
+  bool accept(Tok k) {
+    if (peek().kind != k) return false;
+    ++p_;
+    return true;
+  }
+  Result<bool> expect(Tok k, const char* what) {
+    if (!accept(k)) return fail(what);
+    return true;
+  }
+  Result<bool> expect_word(const char* w) {
+    if (!is_word(w)) return fail(w);
+    ++p_;
+    return true;
+  }
+  static bool keyword(const std::string& w) {
+    static const char* const kWords[] = {
+        "IF",        "THEN",   "ELSIF",   "ELSE",       "END_IF",       "CASE",     "OF",
+        "END_CASE",  "FOR",    "TO",      "BY",         "DO",           "END_FOR",  "WHILE",
+        "END_WHILE", "REPEAT", "UNTIL",   "END_REPEAT", "EXIT",         "CONTINUE", "RETURN",
+        "AND",       "OR",     "XOR",     "NOT",        "MOD",          "TRUE",     "FALSE",
+        "VAR_TEMP",  "VAR",    "END_VAR", "ALGORITHM",  "END_ALGORITHM"};
+    return std::any_of(std::begin(kWords), std::end(kWords), [&](const char* k) { return w == k; });
+  }
+
+  // ---- variables ------------------------------------------------------------------------------
+  struct Var {
+    TypeKind type;
+    void* storage;
+  };
+  std::optional<Var> variable(const std::string& name) const {
+    for (const auto& [n, v] : temps_)
+      if (n == name) return v;
+    if (const Scope::Variable* v = scope_.find(name)) return Var{v->type, v->storage};
+    return std::nullopt;
+  }
+
+  Result<bool> temps() {
+    while (is_word("VAR_TEMP") || is_word("VAR")) {
+      ++p_;
+      while (!is_word("END_VAR")) {
+        std::vector<Token> names;
+        do {
+          if (peek().kind != Tok::Ident || keyword(peek().text)) return fail("a variable name");
+          names.push_back(peek());
+          ++p_;
+        } while (accept(Tok::Comma));
+        if (auto r = expect(Tok::Colon, "':'"); !r) return r;
+        const Token type_token = peek();
+        const auto type = peek().kind == Tok::Ident ? type_named(peek().text) : std::nullopt;
+        if (!type) return fail("an elementary type (BOOL, INT, LREAL...)");
+        ++p_;
+        std::optional<Expr> initial;
+        if (accept(Tok::Assign)) {
+          auto e = expression();
+          if (!e) return e.error();
+          initial = std::move(*e);
+        }
+        if (auto r = expect(Tok::Semicolon, "';'"); !r) return r;
+        for (const Token& n : names) {
+          if (variable(n.text)) return error_at(n, "'" + n.text + "' is declared already");
+          temp_storage_.push_back(std::make_unique<std::uint64_t[]>(1));
+          void* storage = temp_storage_.back().get();
+          temps_.emplace_back(n.text, Var{*type, storage});
+          // A temporary starts at its initial value (0 without one) on every run.
+          NodePtr value;
+          if (initial) {
+            Expr copy;
+            copy.lit = initial->lit;
+            copy.iv = initial->iv;
+            copy.dv = initial->dv;
+            copy.negative = initial->negative;
+            copy.line = initial->line;
+            copy.column = initial->column;
+            if (initial->lit != Expr::Lit::AnyInt && initial->lit != Expr::Lit::AnyReal)
+              return error_at(type_token, "an initial value must be a literal");
+            auto n2 = coerce(std::move(copy), *type, "'" + n.text + "'");
+            if (!n2) return n2.error();
+            value = std::move(*n2);
+          } else {
+            value = is_real(*type) ? NodePtr(std::make_unique<RealConst>(*type, 0.0, n.line))
+                                   : NodePtr(std::make_unique<IntConst>(*type, 0, n.line));
+          }
+          prologue_.push_back(std::make_unique<Assign>(*type, storage, std::move(value), n.line));
+        }
+      }
+      ++p_;  // END_VAR
+      accept(Tok::Semicolon);
+    }
+    return true;
+  }
+
+  // ---- statements -----------------------------------------------------------------------------
+  Result<Statements> statements(std::initializer_list<const char*> ends) {
+    Statements out;
+    for (auto& s : prologue_) out.push_back(std::move(s));
+    prologue_.clear();
+    for (;;) {
+      if (peek().kind == Tok::End) return out;
+      if (peek().kind == Tok::Ident &&
+          std::any_of(ends.begin(), ends.end(), [&](const char* e) { return peek().text == e; }))
+        return out;
+      if (in_case_labels_ > 0 && case_label_ahead()) return out;
+      if (accept(Tok::Semicolon)) continue;  // an empty statement
+      auto s = statement();
+      if (!s) return s.error();
+      out.push_back(std::move(*s));
+    }
+  }
+
+  bool case_label_ahead() const {
+    const Token& t = peek();
+    return t.kind == Tok::Integer || t.kind == Tok::TypedHash ||
+           (t.kind == Tok::Minus && peek(1).kind == Tok::Integer);
+  }
+
+  Result<StatementPtr> statement() {
+    const Token& t = peek();
+    if (t.kind != Tok::Ident) return fail("a statement");
+    const int line = t.line;
+    if (t.text == "IF") return if_statement();
+    if (t.text == "CASE") return case_statement();
+    if (t.text == "FOR") return for_statement();
+    if (t.text == "WHILE") return while_statement();
+    if (t.text == "REPEAT") return repeat_statement();
+    if (t.text == "EXIT" || t.text == "CONTINUE") {
+      if (loops_ == 0) return error_at(t, t.text + " outside a loop");
+      const Flow f = t.text == "EXIT" ? Flow::Exit : Flow::Continue;
+      ++p_;
+      if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+      return StatementPtr(std::make_unique<Jump>(f, line));
+    }
+    if (t.text == "RETURN") {
+      ++p_;
+      if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+      return StatementPtr(std::make_unique<Jump>(Flow::Return, line));
+    }
+    if (keyword(t.text)) return fail("a statement");
+    // An assignment.
+    const Token target = t;
+    const auto v = variable(t.text);
+    if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
+    ++p_;
+    if (!accept(Tok::Assign)) return fail("':='");
+    auto e = expression();
+    if (!e) return e.error();
+    auto value = coerce(std::move(*e), v->type, "'" + target.text + "'");
+    if (!value) return value.error();
+    if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+    return StatementPtr(std::make_unique<Assign>(v->type, v->storage, std::move(*value), line));
+  }
+
+  Result<NodePtr> bool_expression(const char* what) {
+    auto e = expression();
+    if (!e) return e.error();
+    return coerce(std::move(*e), TypeKind::Bool, what);
+  }
+
+  Result<StatementPtr> if_statement() {
+    auto s = std::make_unique<If>(peek().line);
+    ++p_;  // IF
+    for (;;) {
+      auto cond = bool_expression("IF's condition");
+      if (!cond) return cond.error();
+      if (auto r = expect_word("THEN"); !r) return r.error();
+      auto body = statements({"ELSIF", "ELSE", "END_IF"});
+      if (!body) return body.error();
+      s->branches.emplace_back(std::move(*cond), std::move(*body));
+      if (is_word("ELSIF")) {
+        ++p_;
+        continue;
+      }
+      break;
+    }
+    if (is_word("ELSE")) {
+      ++p_;
+      auto body = statements({"END_IF"});
+      if (!body) return body.error();
+      s->otherwise = std::move(*body);
+    }
+    if (auto r = expect_word("END_IF"); !r) return r.error();
+    accept(Tok::Semicolon);
+    return StatementPtr(std::move(s));
+  }
+
+  /// A CASE label's value: an integer literal, signed or typed.
+  Result<std::int64_t> case_value(TypeKind selector) {
+    const Token at = peek();
+    auto e = unary();
+    if (!e) return e.error();
+    if (e->lit != Expr::Lit::AnyInt) {
+      if (e->node && e->node->constant() && !is_real(e->node->type)) {
+        Ctx c;
+        Fault f;
+        c.fault = &f;
+        return e->node->i(c);
+      }
+      return error_at(at, "a CASE label must be an integer literal");
+    }
+    if (!fits(selector, e->iv, e->negative))
+      return error_at(at, std::to_string(e->iv) + " is not a value of the selector's type " +
+                              name_of(selector));
+    return e->iv;
+  }
+
+  Result<StatementPtr> case_statement() {
+    auto s = std::make_unique<Case>(peek().line);
+    ++p_;  // CASE
+    auto sel = expression();
+    if (!sel) return sel.error();
+    const TypeKind st = sel->lit == Expr::Lit::AnyInt ? TypeKind::Lint : sel->type();
+    if (!is_int(st) && !is_bits(st))
+      return error_at(*sel, std::string("CASE needs an integer selector, not ") + name_of(st));
+    auto sn = coerce(std::move(*sel), st, "CASE's selector");
+    if (!sn) return sn.error();
+    s->selector = std::move(*sn);
+    s->is_unsigned = is_unsigned_int(st) || is_bits(st);
+    if (auto r = expect_word("OF"); !r) return r.error();
+    ++in_case_labels_;
+    while (case_label_ahead()) {
+      Case::Branch b;
+      do {
+        auto lo = case_value(st);
+        if (!lo) return lo.error();
+        std::int64_t hi = *lo;
+        if (accept(Tok::Range)) {
+          auto h = case_value(st);
+          if (!h) return h.error();
+          hi = *h;
+        }
+        b.ranges.emplace_back(*lo, hi);
+      } while (accept(Tok::Comma));
+      if (auto r = expect(Tok::Colon, "':' after the CASE labels"); !r) return r.error();
+      auto body = statements({"ELSE", "END_CASE"});
+      if (!body) return body.error();
+      b.body = std::move(*body);
+      s->branches.push_back(std::move(b));
+    }
+    --in_case_labels_;
+    if (is_word("ELSE")) {
+      ++p_;
+      auto body = statements({"END_CASE"});
+      if (!body) return body.error();
+      s->otherwise = std::move(*body);
+    }
+    if (auto r = expect_word("END_CASE"); !r) return r.error();
+    accept(Tok::Semicolon);
+    return StatementPtr(std::move(s));
+  }
+
+  Result<StatementPtr> for_statement() {
+    auto s = std::make_unique<For>(peek().line);
+    ++p_;  // FOR
+    const Token var = peek();
+    if (var.kind != Tok::Ident) return fail("FOR's control variable");
+    const auto v = variable(var.text);
+    if (!v) return error_at(var, "'" + var.text + "' is not a variable of this block");
+    if (!is_int(v->type))
+      return error_at(var, "FOR's control variable must be an integer, '" + var.text + "' is " +
+                               name_of(v->type));
+    ++p_;
+    if (auto r = expect(Tok::Assign, "':='"); !r) return r.error();
+    s->type = v->type;
+    s->var = v->storage;
+    auto from = expression();
+    if (!from) return from.error();
+    auto f = coerce(std::move(*from), v->type, "FOR's start");
+    if (!f) return f.error();
+    s->from = std::move(*f);
+    if (auto r = expect_word("TO"); !r) return r.error();
+    auto to = expression();
+    if (!to) return to.error();
+    auto t = coerce(std::move(*to), v->type, "FOR's end");
+    if (!t) return t.error();
+    s->to = std::move(*t);
+    if (is_word("BY")) {
+      ++p_;
+      auto by = expression();
+      if (!by) return by.error();
+      // A negative step is allowed even for an unsigned variable: it counts down.
+      const TypeKind step_type = is_unsigned_int(v->type) ? TypeKind::Lint : v->type;
+      auto b = coerce(std::move(*by), step_type, "FOR's step");
+      if (!b) return b.error();
+      s->by = std::move(*b);
+    }
+    if (auto r = expect_word("DO"); !r) return r.error();
+    ++loops_;
+    auto body = statements({"END_FOR"});
+    --loops_;
+    if (!body) return body.error();
+    s->body = std::move(*body);
+    if (auto r = expect_word("END_FOR"); !r) return r.error();
+    accept(Tok::Semicolon);
+    return StatementPtr(std::move(s));
+  }
+
+  Result<StatementPtr> while_statement() {
+    auto s = std::make_unique<While>(peek().line);
+    ++p_;
+    auto cond = bool_expression("WHILE's condition");
+    if (!cond) return cond.error();
+    s->cond = std::move(*cond);
+    if (auto r = expect_word("DO"); !r) return r.error();
+    ++loops_;
+    auto body = statements({"END_WHILE"});
+    --loops_;
+    if (!body) return body.error();
+    s->body = std::move(*body);
+    if (auto r = expect_word("END_WHILE"); !r) return r.error();
+    accept(Tok::Semicolon);
+    return StatementPtr(std::move(s));
+  }
+
+  Result<StatementPtr> repeat_statement() {
+    auto s = std::make_unique<Repeat>(peek().line);
+    ++p_;
+    ++loops_;
+    auto body = statements({"UNTIL"});
+    --loops_;
+    if (!body) return body.error();
+    s->body = std::move(*body);
+    if (auto r = expect_word("UNTIL"); !r) return r.error();
+    auto cond = bool_expression("UNTIL's condition");
+    if (!cond) return cond.error();
+    s->until = std::move(*cond);
+    if (auto r = expect_word("END_REPEAT"); !r) return r.error();
+    accept(Tok::Semicolon);
+    return StatementPtr(std::move(s));
+  }
+
+  // ---- types of expressions -------------------------------------------------------------------
+  /// `e` as a value of `to`: a literal takes the type if its value is one; a typed value
+  /// converts where the standard converts implicitly; anything else is an error naming `what`.
+  Result<NodePtr> coerce(Expr e, TypeKind to, const std::string& what) {
+    if (e.lit == Expr::Lit::Deferred) {
+      if (is_real(e.deferred_type) && !is_real(to))
+        return error_at(e, what + " is " + name_of(to) + ": the call's value is real");
+      if (!numeric(to) && !is_bits(to))
+        return error_at(e, what + " is " + name_of(to) + ", the call's value a number");
+      return e.build(to);
+    }
+    if (e.lit == Expr::Lit::AnyInt) {
+      if (to == TypeKind::Bool && (e.iv == 0 || e.iv == 1) && !e.negative)
+        return NodePtr(std::make_unique<IntConst>(to, e.iv, e.line));
+      if (to == TypeKind::Bool)
+        return error_at(e, what + " is BOOL; " + std::to_string(e.iv) + " is not a BOOL");
+      if (!fits(to, e.iv, e.negative))
+        return error_at(
+            e, std::to_string(e.iv) + " is not a value of " + name_of(to) + " (" + what + ")");
+      if (is_real(to))
+        return NodePtr(std::make_unique<RealConst>(to, static_cast<double>(e.iv), e.line));
+      return NodePtr(std::make_unique<IntConst>(to, e.iv, e.line));
+    }
+    if (e.lit == Expr::Lit::AnyReal) {
+      if (!is_real(to))
+        return error_at(e, what + " is " + name_of(to) + ": a real literal needs a conversion");
+      return NodePtr(std::make_unique<RealConst>(to, e.dv, e.line));
+    }
+    const TypeKind from = e.node->type;
+    if (from == to) return std::move(e.node);
+    if (implicit(from, to))
+      return NodePtr(std::make_unique<Convert>(to, std::move(e.node), e.line));
+    return error_at(e, what + " is " + name_of(to) + ", the value is " + name_of(from) +
+                           " (convert it: " + name_of(from) + "_TO_" + name_of(to) + ")");
+  }
+
+  /// The type both operands of a binary operator take.
+  Result<TypeKind> common(const Expr& a, const Expr& b, const Token& op) {
+    const bool la = a.lit != Expr::Lit::None, lb = b.lit != Expr::Lit::None;
+    if (la && !lb) {
+      if ((a.lit == Expr::Lit::AnyReal ||
+           (a.lit == Expr::Lit::Deferred && is_real(a.deferred_type))) &&
+          !is_real(b.node->type))
+        return error_at(op, std::string("a real literal and ") + name_of(b.node->type) +
+                                " do not mix without a conversion");
+      return b.node->type;
+    }
+    if (lb && !la) {
+      if ((b.lit == Expr::Lit::AnyReal ||
+           (b.lit == Expr::Lit::Deferred && is_real(b.deferred_type))) &&
+          !is_real(a.node->type))
+        return error_at(op, std::string(name_of(a.node->type)) +
+                                " and a real literal do not mix without a conversion");
+      return a.node->type;
+    }
+    const TypeKind x = a.type(), y = b.type();
+    if (x == y) return x;
+    if (implicit(x, y)) return y;
+    if (implicit(y, x)) return x;
+    return error_at(op, std::string(name_of(x)) + " and " + name_of(y) +
+                            " do not mix without a conversion (" + op.text + ")");
+  }
+
+  static Expr typed(NodePtr n, const Token& at) {
+    Expr e;
+    e.node = std::move(n);
+    e.line = at.line;
+    e.column = at.column;
+    return e;
+  }
+
+  // ---- expressions, by precedence (IEC 61131-3 Ed. 3, table 71) -------------------------------
+  Result<Expr> expression() { return or_expr(); }
+
+  template <class Next>
+  Result<Expr> left_assoc(Next next, std::initializer_list<std::pair<Tok, Op>> tokens,
+                          std::initializer_list<std::pair<const char*, Op>> words) {
+    auto a = (this->*next)();
+    if (!a) return a;
+    for (;;) {
+      const Token op = peek();
+      std::optional<Op> which;
+      for (const auto& [k, o] : tokens)
+        if (op.kind == k) which = o;
+      for (const auto& [w, o] : words)
+        if (op.kind == Tok::Ident && op.text == w) which = o;
+      if (!which) return a;
+      ++p_;
+      auto b = (this->*next)();
+      if (!b) return b;
+      auto r = binary(*which, std::move(*a), std::move(*b), op);
+      if (!r) return r;
+      a = std::move(r);
+    }
+  }
+
+  Result<Expr> or_expr() { return left_assoc(&Compiler::xor_expr, {}, {{"OR", Op::Or}}); }
+  Result<Expr> xor_expr() { return left_assoc(&Compiler::and_expr, {}, {{"XOR", Op::Xor}}); }
+  Result<Expr> and_expr() {
+    return left_assoc(&Compiler::eq_expr, {{Tok::Amp, Op::And}}, {{"AND", Op::And}});
+  }
+  Result<Expr> eq_expr() {
+    return left_assoc(&Compiler::rel_expr, {{Tok::Eq, Op::Eq}, {Tok::Ne, Op::Ne}}, {});
+  }
+  Result<Expr> rel_expr() {
+    return left_assoc(&Compiler::add_expr,
+                      {{Tok::Lt, Op::Lt}, {Tok::Le, Op::Le}, {Tok::Gt, Op::Gt}, {Tok::Ge, Op::Ge}},
+                      {});
+  }
+  Result<Expr> add_expr() {
+    return left_assoc(&Compiler::mul_expr, {{Tok::Plus, Op::Add}, {Tok::Minus, Op::Sub}}, {});
+  }
+  Result<Expr> mul_expr() {
+    return left_assoc(&Compiler::unary, {{Tok::Star, Op::Mul}, {Tok::Slash, Op::Div}},
+                      {{"MOD", Op::Mod}});
+  }
+
+  Result<Expr> unary() {
+    const Token op = peek();
+    if (accept(Tok::Minus)) {
+      auto a = unary();
+      if (!a) return a;
+      if (a->lit == Expr::Lit::AnyInt) {
+        a->iv = static_cast<std::int64_t>(0u - static_cast<std::uint64_t>(a->iv));
+        a->negative = !a->negative && a->iv != 0;
+        a->line = op.line;
+        a->column = op.column;
+        return a;
+      }
+      if (a->lit == Expr::Lit::AnyReal) {
+        a->dv = -a->dv;
+        return a;
+      }
+      if (a->lit == Expr::Lit::Deferred) {
+        const TypeKind dt = is_real(a->deferred_type) ? TypeKind::Lreal : TypeKind::Lint;
+        auto built = coerce(std::move(*a), dt, "'-''s operand");
+        if (!built) return built.error();
+        return typed(std::make_unique<Negate>(std::move(*built), op.line), op);
+      }
+      const TypeKind t = a->node->type;
+      if (!is_signed_int(t) && !is_real(t))
+        return error_at(op, std::string("'-' of ") + name_of(t) + " (not a signed number)");
+      return typed(std::make_unique<Negate>(std::move(a->node), op.line), op);
+    }
+    if (accept(Tok::Plus)) return unary();
+    if (is_word("NOT")) {
+      ++p_;
+      auto a = unary();
+      if (!a) return a;
+      if (a->lit != Expr::Lit::None) return error_at(op, "NOT of a number literal");
+      const TypeKind t = a->node->type;
+      if (t != TypeKind::Bool && !is_bits(t))
+        return error_at(op, std::string("NOT of ") + name_of(t) + " (BOOL or a bit string)");
+      return typed(std::make_unique<Complement>(std::move(a->node), op.line), op);
+    }
+    return power();
+  }
+
+  Result<Expr> power() {
+    auto a = primary();
+    if (!a) return a;
+    while (peek().kind == Tok::Power) {
+      const Token op = peek();
+      ++p_;
+      auto b = primary();
+      if (!b) return b;
+      auto r = binary(Op::Pow, std::move(*a), std::move(*b), op);
+      if (!r) return r;
+      a = std::move(r);
+    }
+    return a;
+  }
+
+  Result<Expr> binary(Op op, Expr a, Expr b, const Token& at) {
+    const bool arith =
+        op == Op::Add || op == Op::Sub || op == Op::Mul || op == Op::Div || op == Op::Mod;
+    // Two literals: folded here (exactly as the run would compute them in 64 bits).
+    if (a.lit == Expr::Lit::AnyInt && b.lit == Expr::Lit::AnyInt && arith) {
+      if ((op == Op::Div || op == Op::Mod) && b.iv == 0) return error_at(at, "division by zero");
+      Ctx c;
+      Fault f;
+      c.fault = &f;
+      IntArith n(op, std::make_unique<IntConst>(TypeKind::Lint, a.iv, at.line),
+                 std::make_unique<IntConst>(TypeKind::Lint, b.iv, at.line), at.line);
+      Expr r;
+      r.lit = Expr::Lit::AnyInt;
+      r.iv = n.i(c);
+      r.negative = r.iv < 0;
+      r.line = a.line;
+      r.column = a.column;
+      return r;
+    }
+    if (op == Op::Pow) {
+      // EXPT: a real base, any number as the exponent.
+      if (a.lit == Expr::Lit::AnyInt) {
+        a.lit = Expr::Lit::AnyReal;
+        a.dv = static_cast<double>(a.iv);
+      }
+      const TypeKind bt = a.lit != Expr::Lit::None ? TypeKind::Lreal : a.node->type;
+      if (!is_real(bt)) return error_at(at, std::string("'**' of ") + name_of(bt) + " (a real)");
+      const TypeKind et = b.lit != Expr::Lit::None ? TypeKind::Lreal : b.node->type;
+      if (a.lit == Expr::Lit::Deferred && !is_real(a.deferred_type))
+        return error_at(at, "'**' of an integer (a real)");
+      if (!numeric(et)) return error_at(at, std::string("'**' to the power of ") + name_of(et));
+      auto x = coerce(std::move(a), bt, "'**''s base");
+      if (!x) return x.error();
+      NodePtr y;
+      if (b.lit != Expr::Lit::None) {
+        auto yy = coerce(std::move(b), TypeKind::Lreal, "'**''s exponent");
+        if (!yy) return yy.error();
+        y = std::move(*yy);
+      } else {
+        y = std::move(b.node);
+      }
+      return typed(std::make_unique<RealArith>(Op::Pow, bt, std::move(*x), std::move(y), at.line),
+                   at);
+    }
+    auto t = common(a, b, at);
+    if (!t) return t.error();
+    const TypeKind type = *t;
+    auto x = coerce(std::move(a), type, "'" + at.text + "''s left side");
+    if (!x) return x.error();
+    auto y = coerce(std::move(b), type, "'" + at.text + "''s right side");
+    if (!y) return y.error();
+    if (arith) {
+      if (!numeric(type))
+        return error_at(at, "'" + at.text + "' of " + name_of(type) + " (not a number)");
+      if (op == Op::Mod && !is_int(type))
+        return error_at(at, std::string("MOD of ") + name_of(type) + " (an integer)");
+      if (is_real(type))
+        return typed(std::make_unique<RealArith>(op, type, std::move(*x), std::move(*y), at.line),
+                     at);
+      return typed(std::make_unique<IntArith>(op, std::move(*x), std::move(*y), at.line), at);
+    }
+    if (op == Op::And || op == Op::Or || op == Op::Xor) {
+      if (type != TypeKind::Bool && !is_bits(type))
+        return error_at(at, "'" + at.text + "' of " + name_of(type) + " (BOOL or a bit string)");
+      return typed(std::make_unique<Logic>(op, std::move(*x), std::move(*y), at.line), at);
+    }
+    return typed(std::make_unique<Compare>(op, std::move(*x), std::move(*y), at.line), at);
+  }
+
+  Result<Expr> primary() {
+    const Token t = peek();
+    if (accept(Tok::LParen)) {
+      auto e = expression();
+      if (!e) return e;
+      if (auto r = expect(Tok::RParen, "')'"); !r) return r.error();
+      return e;
+    }
+    if (t.kind == Tok::Integer) {
+      ++p_;
+      Expr e;
+      e.lit = Expr::Lit::AnyInt;
+      e.iv = static_cast<std::int64_t>(t.integer);
+      e.line = t.line;
+      e.column = t.column;
+      return e;
+    }
+    if (t.kind == Tok::Real) {
+      ++p_;
+      Expr e;
+      e.lit = Expr::Lit::AnyReal;
+      e.dv = t.real;
+      e.line = t.line;
+      e.column = t.column;
+      return e;
+    }
+    if (t.kind == Tok::TypedHash) return typed_literal();
+    if (t.kind != Tok::Ident) return fail("a value");
+    if (t.text == "TRUE" || t.text == "FALSE") {
+      ++p_;
+      return typed(std::make_unique<IntConst>(TypeKind::Bool, t.text == "TRUE", t.line), t);
+    }
+    if (keyword(t.text)) return fail("a value");
+    if (peek(1).kind == Tok::LParen) return call();
+    const auto v = variable(t.text);
+    if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
+    if (!supported(v->type))
+      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
+    ++p_;
+    return typed(std::make_unique<VarNode>(v->type, v->storage, t.line), t);
+  }
+
+  Result<Expr> typed_literal() {
+    const Token t = peek();
+    const auto type = type_named(t.text);
+    if (!type) return error_at(t, "'" + t.text + "#' is not an elementary type's literal");
+    ++p_;
+    bool negative = false;
+    if (accept(Tok::Minus))
+      negative = true;
+    else
+      accept(Tok::Plus);
+    const Token v = peek();
+    if (*type == TypeKind::Bool && v.kind == Tok::Ident &&
+        (v.text == "TRUE" || v.text == "FALSE")) {
+      ++p_;
+      return typed(std::make_unique<IntConst>(TypeKind::Bool, v.text == "TRUE", t.line), t);
+    }
+    if (v.kind == Tok::Integer) {
+      ++p_;
+      auto iv = static_cast<std::int64_t>(v.integer);
+      if (negative) iv = static_cast<std::int64_t>(0u - v.integer);
+      if (!is_real(*type) && !fits(*type, iv, negative))
+        return error_at(
+            t, t.text + "#" + (negative ? "-" : "") + v.text + " is not a value of " + t.text);
+      if (is_real(*type))
+        return typed(std::make_unique<RealConst>(*type, static_cast<double>(iv), t.line), t);
+      return typed(std::make_unique<IntConst>(*type, iv, t.line), t);
+    }
+    if (v.kind == Tok::Real) {
+      ++p_;
+      if (!is_real(*type)) return error_at(t, t.text + "# of a real number");
+      return typed(std::make_unique<RealConst>(*type, negative ? -v.real : v.real, t.line), t);
+    }
+    return fail("a literal after " + t.text + "#");
+  }
+
+  Result<Expr> call() {
+    const Token name = peek();
+    p_ += 2;  // NAME (
+    std::vector<Expr> args;
+    if (!accept(Tok::RParen)) {
+      do {
+        auto a = expression();
+        if (!a) return a;
+        args.push_back(std::move(*a));
+      } while (accept(Tok::Comma));
+      if (auto r = expect(Tok::RParen, "')'"); !r) return r.error();
+    }
+    const std::string& n = name.text;
+    // X_TO_Y and TRUNC.
+    if (const auto sep = n.find("_TO_"); sep != std::string::npos) {
+      const auto from = type_named(n.substr(0, sep));
+      const auto to = type_named(n.substr(sep + 4));
+      if (!from || !to) return error_at(name, "unknown function '" + n + "'");
+      if (args.size() != 1) return error_at(name, n + " takes one argument");
+      auto x = coerce(std::move(args[0]), *from, n + "'s argument");
+      if (!x) return x.error();
+      return typed(std::make_unique<Convert>(*to, std::move(*x), name.line), name);
+    }
+    if (n == "TRUNC") {
+      if (args.size() != 1) return error_at(name, "TRUNC takes one argument");
+      const TypeKind t = args[0].lit != Expr::Lit::None ? TypeKind::Lreal : args[0].node->type;
+      if (!is_real(t)) return error_at(name, "TRUNC of a real number");
+      auto x = coerce(std::move(args[0]), t, "TRUNC's argument");
+      if (!x) return x.error();
+      return typed(std::make_unique<Truncate>(TypeKind::Dint, std::move(*x), name.line), name);
+    }
+    struct FnName {
+      const char* name;
+      Fn fn;
+      int min_args, max_args;
+    };
+    static constexpr FnName kFns[] = {
+        {"ABS", Fn::Abs, 1, 1},   {"SQRT", Fn::Sqrt, 1, 1}, {"LN", Fn::Ln, 1, 1},
+        {"LOG", Fn::Log, 1, 1},   {"EXP", Fn::Exp, 1, 1},   {"SIN", Fn::Sin, 1, 1},
+        {"COS", Fn::Cos, 1, 1},   {"TAN", Fn::Tan, 1, 1},   {"ASIN", Fn::Asin, 1, 1},
+        {"ACOS", Fn::Acos, 1, 1}, {"ATAN", Fn::Atan, 1, 1}, {"EXPT", Fn::Expt, 2, 2},
+        {"MIN", Fn::Min, 2, 64},  {"MAX", Fn::Max, 2, 64},  {"LIMIT", Fn::Limit, 3, 3},
+        {"SEL", Fn::Sel, 3, 3},   {"MUX", Fn::Mux, 2, 64},  {"SHL", Fn::Shl, 2, 2},
+        {"SHR", Fn::Shr, 2, 2},   {"ROL", Fn::Rol, 2, 2},   {"ROR", Fn::Ror, 2, 2},
+    };
+    const FnName* f = nullptr;
+    for (const auto& k : kFns)
+      if (n == k.name) f = &k;
+    if (!f) return error_at(name, "unknown function '" + n + "'");
+    const int count = static_cast<int>(args.size());
+    if (count < f->min_args || count > f->max_args)
+      return error_at(
+          name, n + " takes " + std::to_string(f->min_args) +
+                    (f->max_args != f->min_args ? " or more arguments"
+                                                : (f->min_args == 1 ? " argument" : " arguments")));
+    // The type of the values: the common type of the value arguments (SEL's and MUX's selector
+    // and the shifts' count aside).
+    const std::size_t first = (f->fn == Fn::Sel || f->fn == Fn::Mux) ? 1 : 0;
+    const bool shift = f->fn == Fn::Shl || f->fn == Fn::Shr || f->fn == Fn::Rol || f->fn == Fn::Ror;
+    const std::size_t last = shift ? 1 : args.size();
+    std::optional<TypeKind> type;
+    bool any_real_literal = false;
+    for (std::size_t k = first; k < last; ++k) {
+      if (args[k].lit == Expr::Lit::AnyReal ||
+          (args[k].lit == Expr::Lit::Deferred && is_real(args[k].deferred_type)))
+        any_real_literal = true;
+      if (args[k].lit != Expr::Lit::None) continue;
+      const TypeKind t = args[k].node->type;
+      if (!type || implicit(*type, t)) {
+        type = t;
+      } else if (!implicit(t, *type)) {
+        return error_at(name, n + ": " + name_of(*type) + " and " + name_of(t) +
+                                  " do not mix without a conversion");
+      }
+    }
+    const bool real_fn = f->fn == Fn::Sqrt || f->fn == Fn::Ln || f->fn == Fn::Log ||
+                         f->fn == Fn::Exp || f->fn == Fn::Sin || f->fn == Fn::Cos ||
+                         f->fn == Fn::Tan || f->fn == Fn::Asin || f->fn == Fn::Acos ||
+                         f->fn == Fn::Atan || f->fn == Fn::Expt;
+    auto check = [&, n](TypeKind t) -> Result<bool> {
+      if (real_fn && !is_real(t))
+        return error_at(name, n + " of " + name_of(t) + " (a real number; convert it)");
+      if (shift && !is_bits(t)) return error_at(name, n + " of " + name_of(t) + " (a bit string)");
+      if ((f->fn == Fn::Abs || f->fn == Fn::Min || f->fn == Fn::Max || f->fn == Fn::Limit) &&
+          !numeric(t))
+        return error_at(name, n + " of " + name_of(t) + " (a number)");
+      return true;
+    };
+    // Builds the call for values of type `t` (the arguments made values of it).
+    auto shared = std::make_shared<std::vector<Expr>>(std::move(args));
+    const Fn fn = f->fn;
+    const int line = name.line;
+    auto build = [this, shared, fn, first, last, line, n, check](TypeKind t) -> Result<NodePtr> {
+      if (auto ok = check(t); !ok) return ok.error();
+      std::vector<NodePtr> nodes;
+      for (std::size_t k = 0; k < shared->size(); ++k) {
+        Expr& a = (*shared)[k];
+        TypeKind want = t;
+        if (k < first) want = fn == Fn::Sel ? TypeKind::Bool : TypeKind::Lint;
+        if (k >= last) want = TypeKind::Lint;
+        if ((k < first || k >= last) && a.lit == Expr::Lit::None && want == TypeKind::Lint &&
+            is_int(a.node->type))
+          want = a.node->type;  // any integer selects or counts
+        auto x = coerce(std::move(a), want, n + "'s argument " + std::to_string(k + 1));
+        if (!x) return x.error();
+        nodes.push_back(std::move(*x));
+      }
+      return NodePtr(std::make_unique<Call>(fn, t, std::move(nodes), line));
+    };
+    if (!type && !real_fn) {
+      // Only literals give the values: the call takes the type its use asks for.
+      Expr e;
+      e.lit = Expr::Lit::Deferred;
+      e.deferred_type = any_real_literal ? TypeKind::Lreal : TypeKind::Lint;
+      e.build = build;
+      e.line = name.line;
+      e.column = name.column;
+      return e;
+    }
+    if (!type) type = TypeKind::Lreal;
+    auto node = build(*type);
+    if (!node) return node.error();
+    return typed(std::move(*node), name);
+  }
+
+  std::vector<Token> t_;
+  std::size_t p_ = 0;
+  const Scope& scope_;
+  int loops_ = 0;
+  int in_case_labels_ = 0;
+  std::vector<std::pair<std::string, Var>> temps_;
+  std::vector<std::unique_ptr<std::uint64_t[]>> temp_storage_;
+  Statements prologue_;  ///< the temporaries' initial values, run first
+};
+
+Result<Code> compile_algorithm(std::string_view text, const Scope& scope) {
+  auto tokens = tokenize(text);
+  if (!tokens) return tokens.error();
+  Compiler c(std::move(*tokens), scope);
+  return c.algorithm();
+}
+
+Result<Condition> compile_condition(std::string_view text, const Scope& scope) {
+  auto tokens = tokenize(text);
+  if (!tokens) return tokens.error();
+  Compiler c(std::move(*tokens), scope);
+  return c.condition();
+}
+
+}  // namespace jb::st

@@ -1,0 +1,294 @@
+// Basic and simple function blocks run from their .fbt by the Structured Text engine: the 4diac
+// code generator's own test blocks and the IDE library's FB_R_TRIG (files this project did not
+// write), in the harness, with the values worked out from the standard; and a system of such
+// blocks loaded and run as a user's would be.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "external_data.hpp"
+#include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/st/st_block.hpp"
+
+namespace jb::st {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A harness around a block made from `file` (an error fails the test).
+std::unique_ptr<rt::BlockHarness> from_fbt(const std::string& file) {
+  rt::TypeLibrary types;
+  auto tf = rt::load_type_file(file, types);
+  EXPECT_TRUE(tf) << (tf ? "" : tf.error().message);
+  if (!tf) return nullptr;
+  EXPECT_TRUE(tf->body) << file << " has no body";
+  if (!tf->body) return nullptr;
+  StType t{tf->name, file, tf->interface, tf->body};
+  auto ok = check_type(t);
+  EXPECT_TRUE(ok) << (ok ? "" : ok.error().message);
+  auto block = make_block(t);
+  EXPECT_TRUE(block) << (block ? "" : block.error().message);
+  if (!block) return nullptr;
+  (*block)->set_identity("T", tf->name);
+  return std::make_unique<rt::BlockHarness>(std::move(*block));
+}
+
+const char* kGen = "iec61499/SystemTests/testfbforcodegenerator/";
+
+TEST(StBlocks, FbRTrigFromTheIdesLibrary) {
+  JB_REQUIRE_EXTERNAL("iec61499/FB_R_TRIG.fbt");
+  auto h = from_fbt(test::external("iec61499/FB_R_TRIG.fbt"));
+  ASSERT_TRUE(h);
+  // Q is TRUE on the first REQ with CLK TRUE after CLK was FALSE, and only then.
+  for (auto [clk, q] :
+       {std::pair{false, false}, {true, true}, {true, false}, {false, false}, {true, true}}) {
+    h->set("CLK", clk ? "TRUE" : "FALSE");
+    auto out = h->fire("REQ");
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].event, "CNF");
+    EXPECT_EQ(out[0]["Q"].as<bool>(), q) << clk;
+  }
+}
+
+TEST(StBlocks, ASimpleFbIncrementsAndWrapsAsItsType) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "SimpleFBs/SimpleTestINC.fbt");
+  auto h = from_fbt(test::external(std::string(kGen) + "SimpleFBs/SimpleTestINC.fbt"));
+  ASSERT_TRUE(h);
+  h->set("I", "5");
+  EXPECT_EQ(h->fire("REQ")[0]["O"].as<std::int16_t>(), 6);
+  h->set("I", "32767");
+  EXPECT_EQ(h->fire("REQ")[0]["O"].as<std::int16_t>(), -32768);
+}
+
+TEST(StBlocks, TheCodeGeneratorsLoops) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "BasicFBs/LoopFOR.fbt");
+  const std::string dir = test::external(std::string(kGen) + "BasicFBs/");
+  // FOR i := 0 TO 4: O += 0 + 1 + 2 + 3 + 4; O is an output: the next event adds to it.
+  auto f = from_fbt(dir + "LoopFOR.fbt");
+  ASSERT_TRUE(f);
+  f->set("Iterations", "4");
+  auto out = f->fire("EI");
+  ASSERT_EQ(out.size(), 1u);  // START -EI-> State (FOR, EO) -1-> START: one EO
+  EXPECT_EQ(out[0].event, "EO");
+  EXPECT_EQ(out[0]["O"].as<std::int16_t>(), 10);
+  EXPECT_EQ(f->fire("EI")[0]["O"].as<std::int16_t>(), 20);
+  // WHILE i < 4 (i an internal variable that keeps its value): 0 + 1 + 2 + 3, then nothing.
+  auto w = from_fbt(dir + "LoopWHILE.fbt");
+  ASSERT_TRUE(w);
+  w->set("Iterations", "4");
+  EXPECT_EQ(w->fire("EI")[0]["O"].as<std::int16_t>(), 6);
+  EXPECT_EQ(w->fire("EI")[0]["O"].as<std::int16_t>(), 6);
+  // REPEAT ... UNTIL 4 < i: runs once more than WHILE, and once on every later event.
+  auto r = from_fbt(dir + "LoopREPEAT.fbt");
+  ASSERT_TRUE(r);
+  r->set("Iterations", "4");
+  EXPECT_EQ(r->fire("EI")[0]["O"].as<std::int16_t>(), 10);  // 0..4
+  EXPECT_EQ(r->fire("EI")[0]["O"].as<std::int16_t>(), 15);  // + 5
+}
+
+TEST(StBlocks, TheCodeGeneratorsConditions) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "BasicFBs/ConditionIF_ELSE.fbt");
+  const std::string dir = test::external(std::string(kGen) + "BasicFBs/");
+  auto h = from_fbt(dir + "ConditionIF_ELSE.fbt");
+  ASSERT_TRUE(h);
+  // Its events carry no WITH: a, b and c are never sampled (IEC 61499-1: an input is read at an
+  // event WITH it) and stay 0, whatever their connections hold.
+  h->set("a", "5");
+  h->set("b", "2");
+  auto o = h->fire("IF_ELSEIF");  // 0 > 0 and 0 > 0 both false: ELSE
+  ASSERT_EQ(o.size(), 1u);
+  EXPECT_FALSE(o[0]["B_IF"].as<bool>());
+  EXPECT_FALSE(o[0]["B_IF_ELSEIF"].as<bool>());
+  EXPECT_TRUE(o[0]["B_IF_ELSE"].as<bool>());
+  o = h->fire("IF_ELSE");  // SetToFalse first, then no branch holds
+  EXPECT_FALSE(o[0]["B_IF"].as<bool>());
+  EXPECT_FALSE(o[0]["B_IF_ELSEIF"].as<bool>());
+  EXPECT_FALSE(o[0]["B_IF_ELSE"].as<bool>());
+  auto c = from_fbt(dir + "ConditionSWITCH_CASE.fbt");
+  ASSERT_TRUE(c);
+  c->set("InputInt", "10");
+  o = c->fire("EI");
+  EXPECT_TRUE(o[0]["EQ10"].as<bool>());
+  EXPECT_FALSE(o[0]["EQ5"].as<bool>());
+  EXPECT_FALSE(o[0]["ELSEO"].as<bool>());
+  c->set("InputInt", "7");
+  EXPECT_TRUE(c->fire("EI")[0]["ELSEO"].as<bool>());
+}
+
+TEST(StBlocks, TheCodeGeneratorsTypesAndOperators) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "BasicFBs/DataTypesInteger.fbt");
+  const std::string dir = test::external(std::string(kGen) + "BasicFBs/");
+  auto h = from_fbt(dir + "DataTypesInteger.fbt");
+  ASSERT_TRUE(h);
+  auto o = h->fire("Min");
+  EXPECT_EQ(o[0]["SINT1"].as<std::int8_t>(), -128);
+  EXPECT_EQ(o[0]["LINT1"].as<std::int64_t>(), INT64_MIN);
+  o = h->fire("Max");
+  EXPECT_EQ(o[0]["UDINT1"].as<std::uint32_t>(), 4294967295u);
+  EXPECT_EQ(o[0]["LINT1"].as<std::int64_t>(), INT64_MAX);
+  auto iv = from_fbt(dir + "InternalVariables.fbt");
+  ASSERT_TRUE(iv);
+  EXPECT_EQ(iv->fire("A_PLUS")[0]["A_O"].as<std::int16_t>(), 0);
+  EXPECT_EQ(iv->fire("A_PLUS")[0]["A_O"].as<std::int16_t>(), 1);
+  EXPECT_EQ(iv->fire("B_MINUS")[0]["B_O"].as<std::int16_t>(), 0);
+  EXPECT_EQ(iv->fire("B_MINUS")[0]["B_O"].as<std::int16_t>(), -1);
+  auto bits = from_fbt(dir + "OperatorBitwise.fbt");
+  ASSERT_TRUE(bits);
+  bits->set("A", "BYTE#16#F0");
+  bits->set("B", "BYTE#16#3C");
+  bits->set("C", "BYTE#16#FF");
+  EXPECT_EQ(bits->fire("AND_")[0]["OUT"].as<rt::Byte>().bits, 0x30);
+  EXPECT_EQ(bits->fire("XOR_")[0]["OUT"].as<rt::Byte>().bits, 0xCC);
+  EXPECT_EQ(bits->fire("NOT_")[0]["OUT"].as<rt::Byte>().bits, 0x0F);
+  auto rel = from_fbt(dir + "OperatorRelational.fbt");
+  ASSERT_TRUE(rel);
+  rel->set("A", "-3");
+  rel->set("B", "2");
+  EXPECT_TRUE(rel->fire("LESS")[0]["OUT"].as<bool>());
+  EXPECT_FALSE(rel->fire("GRTEQ")[0]["OUT"].as<bool>());
+  EXPECT_TRUE(rel->fire("NOTEQ")[0]["OUT"].as<bool>());
+  auto fl = from_fbt(dir + "DataTypesFloatingPoints.fbt");
+  ASSERT_TRUE(fl);
+  o = fl->fire("Internal");
+  EXPECT_EQ(o[0]["REAL_O"].as<float>(), 3.14159265359f);
+  EXPECT_EQ(o[0]["LREAL_O"].as<double>(), 2.7182818);
+}
+
+TEST(StBlocks, AnEccWithSeveralActionsEmitsInOrder) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "ECCs/NoAMultE.fbt");
+  auto h = from_fbt(test::external(std::string(kGen) + "ECCs/NoAMultE.fbt"));
+  ASSERT_TRUE(h);
+  auto o = h->fire("EI");
+  ASSERT_EQ(o.size(), 4u);
+  EXPECT_EQ(o[0].event, "EO");
+  EXPECT_EQ(o[3].event, "E3");
+}
+
+/// A .fbt written here, for what the generator's files do not show.
+fs::path write_fbt(const std::string& name, const std::string& body, const std::string& iface) {
+  const fs::path dir = fs::temp_directory_path() / "jb_st_blocks";
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".fbt");
+  std::ofstream(file) << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << name
+                      << "\">\n<InterfaceList>" << iface << "</InterfaceList>\n"
+                      << body << "\n</FBType>\n";
+  return file;
+}
+
+const char* kCounterIface =
+    "<EventInputs><Event Name=\"REQ\"><With Var=\"N\"/></Event></EventInputs>"
+    "<EventOutputs><Event Name=\"CNF\"><With Var=\"Q\"/></Event></EventOutputs>"
+    "<InputVars><VarDeclaration Name=\"N\" Type=\"INT\"/></InputVars>"
+    "<OutputVars><VarDeclaration Name=\"Q\" Type=\"INT\"/></OutputVars>";
+
+TEST(StBlocks, ATypeErrorNamesTheFileTheAlgorithmAndTheLine) {
+  const fs::path f = write_fbt("BadType",
+                               "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
+                               "Q := N;\nQ := 2.5;\nEND_ALGORITHM]]></ST></Algorithm></SimpleFB>",
+                               kCounterIface);
+  rt::TypeLibrary types;
+  auto tf = rt::load_type_file(f, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto b = make_block(StType{tf->name, f.string(), tf->interface, tf->body});
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.error().message.find("BadType.fbt:"), std::string::npos) << b.error().message;
+  EXPECT_NE(b.error().message.find("algorithm REQ: line 3, column 6: 'Q' is INT: a real "
+                                   "literal needs a conversion"),
+            std::string::npos)
+      << b.error().message;
+}
+
+TEST(StBlocks, ALoopOfAlwaysTrueTransitionsIsRefusedAtLoadTime) {
+  const fs::path f =
+      write_fbt("Spinner",
+                "<BasicFB><ECC><ECState Name=\"START\"/><ECState Name=\"A\"/><ECState Name=\"B\"/>"
+                "<ECTransition Source=\"START\" Destination=\"A\" Condition=\"REQ\"/>"
+                "<ECTransition Source=\"A\" Destination=\"B\" Condition=\"1\"/>"
+                "<ECTransition Source=\"B\" Destination=\"A\" Condition=\"1\"/></ECC></BasicFB>",
+                kCounterIface);
+  rt::TypeLibrary types;
+  auto tf = rt::load_type_file(f, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto r = check_type(StType{tf->name, f.string(), tf->interface, tf->body});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("A -> B -> A are always true"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(StBlocks, AFaultStopsTheBlockAndNothingElse) {
+  const fs::path f =
+      write_fbt("Divider",
+                "<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"Q := 100 / N;\"/></Algorithm>"
+                "</SimpleFB>",
+                kCounterIface);
+  auto h = from_fbt(f.string());
+  ASSERT_TRUE(h);
+  h->set("N", "4");
+  EXPECT_EQ(h->fire("REQ")[0]["Q"].as<std::int16_t>(), 25);
+  h->set("N", "0");
+  EXPECT_TRUE(h->fire("REQ").empty());  // the fault: nothing emitted
+  ASSERT_NE(st_fault(h->block()), nullptr);
+  EXPECT_EQ(*st_fault(h->block()), "algorithm REQ, line 1: division by zero");
+  h->set("N", "5");
+  EXPECT_TRUE(h->fire("REQ").empty());  // stopped for good
+}
+
+TEST(StBlocks, ASystemOfUserDrawnBlocksRunsFromItsFiles) {
+  // A debounced counter: a basic FB that counts a rising input only after it was seen high on
+  // two REQs in a row, and a simple FB that doubles the count; a system with both, loaded from
+  // the files alone.
+  const fs::path deb = write_fbt(
+      "Debounce",
+      "<BasicFB><InternalVars><VarDeclaration Name=\"seen\" Type=\"USINT\" InitialValue=\"0\"/>"
+      "</InternalVars><ECC><ECState Name=\"START\"/>"
+      "<ECState Name=\"Check\"><ECAction Algorithm=\"check\"/></ECState>"
+      "<ECState Name=\"Count\"><ECAction Algorithm=\"count\" Output=\"CNF\"/></ECState>"
+      "<ECTransition Source=\"START\" Destination=\"Check\" Condition=\"REQ\"/>"
+      "<ECTransition Source=\"Check\" Destination=\"Count\" Condition=\"seen = 2\"/>"
+      "<ECTransition Source=\"Check\" Destination=\"START\" Condition=\"1\"/>"
+      "<ECTransition Source=\"Count\" Destination=\"START\" Condition=\"1\"/></ECC>"
+      "<Algorithm Name=\"check\"><ST Text=\"IF N &gt; 0 THEN seen := MIN(seen + 1, 3); ELSE "
+      "seen := 0; END_IF;\"/></Algorithm>"
+      "<Algorithm Name=\"count\"><ST Text=\"Q := Q + 1;\"/></Algorithm></BasicFB>",
+      kCounterIface);
+  write_fbt("Double",
+            "<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"Q := N * 2;\"/></Algorithm></SimpleFB>",
+            kCounterIface);
+  const fs::path sys = deb.parent_path() / "debounced.sys";
+  std::ofstream(sys)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"D\" Type=\"Debounce\"/><FB Name=\"X\" Type=\"Double\"/>"
+         "<EventConnections><Connection Source=\"D.CNF\" Destination=\"X.REQ\"/>"
+         "</EventConnections><DataConnections><Connection Source=\"D.Q\" Destination=\"X.N\"/>"
+         "</DataConnections></SubAppNetwork></Application>"
+         "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+         "<Mapping From=\"App.D\" To=\"PC.R.D\"/><Mapping From=\"App.X\" To=\"PC.R.X\"/>"
+         "</System>";
+  rt::SystemOptions o;
+  o.manual_clock = true;
+  auto s = rt::System::load(sys, o);
+  ASSERT_TRUE(s) << s.error().message;
+  (*s)->start_manual();
+  rt::Block* d = (*s)->find("App.D");
+  rt::Block* x = (*s)->find("App.X");
+  ASSERT_TRUE(d && x);
+  auto fire = [&](std::int16_t n) {
+    *static_cast<std::int16_t*>(d->data_input_storage(0)) = n;
+    d->resource()->enqueue(rt::EventTarget{d, 0});
+    (*s)->run_until_idle();
+  };
+  // High, high: counted once (Q = 1, doubled: 2); high again: the count stays (seen saturates
+  // at 3, not 2); low, high, high: counted again.
+  for (std::int16_t n : {1, 1}) fire(n);
+  EXPECT_EQ(*static_cast<const std::int16_t*>(x->data_output_storage(0)), 2);
+  fire(1);
+  EXPECT_EQ(*static_cast<const std::int16_t*>(d->data_output_storage(0)), 1);
+  for (std::int16_t n : {0, 1, 1}) fire(n);
+  EXPECT_EQ(*static_cast<const std::int16_t*>(d->data_output_storage(0)), 2);
+  EXPECT_EQ(*static_cast<const std::int16_t*>(x->data_output_storage(0)), 4);
+}
+
+}  // namespace
+}  // namespace jb::st
