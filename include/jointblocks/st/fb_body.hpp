@@ -19,7 +19,7 @@ struct FbBody {
   };
   struct Algorithm {
     std::string name;
-    std::string text;  ///< the ST, as written (Text attribute or CDATA)
+    std::string text;             ///< the ST, as written (Text attribute or CDATA)
     std::string language = "ST";  ///< another (LD, FBD...): it loads, it does not run
     rt::SourceLocation where;
   };
