@@ -18,3 +18,6 @@ target_include_directories(bench_controller PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 
 add_executable(bench_link bench_link.cpp)
 target_link_libraries(bench_link PRIVATE jb_dds benchmark::benchmark jb_warnings)
+
+add_executable(bench_st bench_st.cpp)
+target_link_libraries(bench_st PRIVATE jb_runtime benchmark::benchmark jb_warnings)
