@@ -124,6 +124,28 @@ TEST(Cli, BadInputExitsWithCode2AndOneLine) {
   }
 }
 
+TEST(Cli, UserDrawnBlocksRunFromTheirFiles) {
+  // examples/st_blocks: three types drawn as basic and simple FBs (no C++ of their own), run by
+  // jb run from their .fbt files. What is printed does not depend on the timing: the debounced
+  // edges count 1, 2, 3... (its test signal's one-sample glitch is not one), and the light goes
+  // red, green, yellow, red...
+  const std::string sys = test::examples("st_blocks/st_blocks.sys");
+  EXPECT_EQ(run("check " + sys).code, 0);
+  const CommandResult r = run("run " + sys + " --for 200ms");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::stringstream ss(r.out);
+  int edges = 0, lights = 0;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("edges ", 0) == 0) {
+      EXPECT_EQ(line, "edges " + std::to_string(++edges)) << r.out;
+    } else if (line.rfind("light ", 0) == 0) {
+      EXPECT_EQ(line, "light " + std::to_string(lights++ % 3)) << r.out;
+    }
+  }
+  EXPECT_GE(edges, 2) << r.out;
+  EXPECT_GE(lights, 3) << r.out;
+}
+
 TEST(Cli, RunAndCheckSystems) {
   const std::string blinky = test::examples("blinky.sys");
   const CommandResult check = run("check " + blinky);
