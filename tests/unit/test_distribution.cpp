@@ -3,6 +3,7 @@
 // transport and real processes are tested in test_processes). What crosses must be what an
 // in-process run computes, and a broken message must be refused and counted.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -77,7 +78,8 @@ TEST(Distribution, TwoDevicesInTwoSystemsComputeWhatOneProcessComputes) {
 /// Two devices: A converts 1.5 (LREAL2LREAL) at start and sends it, with its event, to B's
 /// converter.
 fs::path lreal_system() {
-  const fs::path file = fs::temp_directory_path() / "jb_distribution_lreal.sys";
+  const fs::path file =
+      fs::temp_directory_path() / ("jb_distribution_lreal_" + std::to_string(::getpid()) + ".sys");
   std::ofstream(file)
       << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
          "<FB Name=\"Src\" Type=\"LREAL2LREAL\"><Parameter Name=\"IN\" Value=\"1.5\"/></FB>"
@@ -179,7 +181,8 @@ TEST(Distribution, MessagesOfAnOldOrASkippedCycleAreRefused) {
 /// Two devices: on A, START.COLD runs Src, whose CNF runs Src2 (in the same burst); each one's
 /// CNF goes, with its OUT, to a converter on B.
 fs::path two_links_system() {
-  const fs::path file = fs::temp_directory_path() / "jb_distribution_two_links.sys";
+  const fs::path file = fs::temp_directory_path() /
+                        ("jb_distribution_two_links_" + std::to_string(::getpid()) + ".sys");
   std::ofstream(file)
       << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
          "<FB Name=\"Src\" Type=\"LREAL2LREAL\"><Parameter Name=\"IN\" Value=\"1.5\"/></FB>"

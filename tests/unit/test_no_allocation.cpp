@@ -7,6 +7,7 @@
 // and, outside the sanitizer build, under a counter of pthread_mutex_lock and trylock (std::mutex,
 // the logger's sinks): the cycle takes no lock and so cannot be logging either.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <dlfcn.h>
 #include <pthread.h>
@@ -362,7 +363,8 @@ class DirectTransport final : public rt::Transport {
 /// Two devices playing ping-pong: A's counter's CUO (with CV) counts on B's, whose CUO counts
 /// on A's again, for ever.
 std::filesystem::path ping_pong_system() {
-  const auto file = std::filesystem::temp_directory_path() / "jb_no_allocation_ping_pong.sys";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("jb_no_allocation_ping_pong_" + std::to_string(::getpid()) + ".sys");
   std::ofstream(file)
       << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
          "<FB Name=\"Ping\" Type=\"E_CTU\"/><FB Name=\"Pong\" Type=\"E_CTU\"/>"

@@ -4,6 +4,7 @@
 // functions compute in a plain loop, that RING and FOLDED agree, and the safety behaviour.
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +31,9 @@ using blocks::joint_block_registry;
 using blocks::joint_types_dir;
 
 fs::path temp_file(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "jb_test_scara";
+  // One folder per process: ctest runs these tests as processes at once, and several write the
+  // same run's system file (one could read it half-written by another).
+  const fs::path dir = fs::temp_directory_path() / ("jb_test_scara_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }

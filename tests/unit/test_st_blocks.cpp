@@ -3,6 +3,7 @@
 // write), in the harness, with the values worked out from the standard; and a system of such
 // blocks loaded and run as a user's would be.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 
@@ -168,7 +169,7 @@ TEST(StBlocks, AnEccWithSeveralActionsEmitsInOrder) {
 
 /// A .fbt written here, for what the generator's files do not show.
 fs::path write_fbt(const std::string& name, const std::string& body, const std::string& iface) {
-  const fs::path dir = fs::temp_directory_path() / "jb_st_blocks";
+  const fs::path dir = fs::temp_directory_path() / ("jb_st_blocks_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path file = dir / (name + ".fbt");
   std::ofstream(file) << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << name
