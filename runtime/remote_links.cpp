@@ -45,14 +45,11 @@ struct RemoteLinks::Batch final : BurstListener {
   void burst_ended() override { flush(); }
   void flush() {
     if (used == 0) return;
-    bool sent = false;
-    if (channel->senders > 1) {
-      // Several resources of this device send to that one: the channel's sequence is shared.
-      std::lock_guard lock(channel->send_mutex);
-      sent = channel->out->send(std::span<const std::byte>(buffer.data(), used), cycle);
-    } else {
-      sent = channel->out->send(std::span<const std::byte>(buffer.data(), used), cycle);
-    }
+    // Several resources of this device sending to that one share the channel's sequence: only
+    // then is there a lock to take.
+    std::unique_lock<std::mutex> lock(channel->send_mutex, std::defer_lock);
+    if (channel->senders > 1) lock.lock();
+    const bool sent = channel->out->send(std::span<const std::byte>(buffer.data(), used), cycle);
     (sent ? counters->sent : counters->send_failed).fetch_add(1, std::memory_order_relaxed);
     used = 0;
   }

@@ -35,6 +35,15 @@ class RealConst final : public Node {
   double v_;
 };
 
+/// An integral real made a value of integer type `t`: NaN is 0, out of the 64-bit range the
+/// nearest end (then wrapped): never undefined behaviour.
+inline std::int64_t real_to_int(TypeKind t, double integral) {
+  if (!std::isfinite(integral)) return 0;
+  if (integral >= 9.2233720368547758e18) return wrap(t, std::numeric_limits<std::int64_t>::max());
+  if (integral <= -9.2233720368547758e18) return wrap(t, std::numeric_limits<std::int64_t>::min());
+  return wrap(t, static_cast<std::int64_t>(integral));
+}
+
 /// A value of one type made a value of another (implicitly where the standard allows, or by
 /// X_TO_Y): integers wrap, reals round to the nearest integer (half away from zero) and then
 /// wrap, BOOL is 0 or 1, REAL rounds LREAL to float.
@@ -44,13 +53,8 @@ class Convert final : public Node {
   std::int64_t i(Ctx& c) const override {
     if (is_real(from_->type)) {
       const double v = from_->d(c);
-      if (!std::isfinite(v)) return 0;
-      if (type == TypeKind::Bool) return v != 0.0;
-      const double r = std::round(v);
-      // Out of the 64-bit range: the nearest end (then wrapped); never undefined behaviour.
-      if (r >= 9.2233720368547758e18) return wrap(type, std::numeric_limits<std::int64_t>::max());
-      if (r <= -9.2233720368547758e18) return wrap(type, std::numeric_limits<std::int64_t>::min());
-      return wrap(type, static_cast<std::int64_t>(r));
+      if (type == TypeKind::Bool) return std::isfinite(v) && v != 0.0;
+      return real_to_int(type, std::round(v));
     }
     return wrap(type, from_->i(c));
   }
@@ -73,13 +77,7 @@ class Convert final : public Node {
 class Truncate final : public Node {
  public:
   Truncate(TypeKind to, NodePtr from, int at) : Node(to, at), from_(std::move(from)) {}
-  std::int64_t i(Ctx& c) const override {
-    const double v = std::trunc(from_->d(c));
-    if (!std::isfinite(v)) return 0;
-    if (v >= 9.2233720368547758e18) return wrap(type, std::numeric_limits<std::int64_t>::max());
-    if (v <= -9.2233720368547758e18) return wrap(type, std::numeric_limits<std::int64_t>::min());
-    return wrap(type, static_cast<std::int64_t>(v));
-  }
+  std::int64_t i(Ctx& c) const override { return real_to_int(type, std::trunc(from_->d(c))); }
 
  private:
   NodePtr from_;
