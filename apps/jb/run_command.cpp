@@ -271,6 +271,7 @@ int run(const RunArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   int exit_code = 0;
   std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until;
+  bool exit_loop = false;
   while (!g_stop.load() && !test_report().end_requested.load() &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
@@ -298,13 +299,44 @@ int run(const RunArgs& a) {
       if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
       log::error("device " + a.device + ": " + jb::scenario::describe(*f, watch.cycle) +
                  "; holding the arm (gravity compensated, braking) for " + a.hold);
-      std::fprintf(stderr, "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns)\n",
+      std::fprintf(stderr,
+                   "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns; the "
+                   "watchdog woke %lld ns late)\n",
                    a.device.c_str(), static_cast<long long>(f->detected_ns),
-                   static_cast<long long>(f->cycle_began_ns));
+                   static_cast<long long>(f->cycle_began_ns),
+                   static_cast<long long>(f->watchdog_late_ns));
       exit_code = kExitPeerFailed;
       hold_until = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*hold_for);
       continue;
     }
+    // The simulator's device: every arm it serves has run its CYCLES (as in one process).
+    if (drives && !drives->servers().empty() &&
+        std::all_of(drives->servers().begin(), drives->servers().end(),
+                    [](const auto& server) { return server->arm() && server->arm()->ended(); })) {
+      log::info("device " + a.device +
+                ": every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
+      break;
+    }
+    // The joints of a remote drive: its simulator's device has ended on purpose (said
+    // STOPPING): the lockstep's clock has stopped, the run is over here too.
+    if (drives)
+      for (const std::string& sim : drives->server_devices())
+        if (presence->left(sim)) {
+          log::info("device " + a.device + ": device " + sim +
+                    " (the simulator) has ended: the run ends");
+          exit_loop = true;
+        }
+    // Any device: every device it talks to has ended on purpose: nothing more can come.
+    if (const RemoteLinks* links = (*sys)->links();
+        !exit_loop && links && !links->peers().empty()) {
+      const auto peers = links->peers();
+      if (std::all_of(peers.begin(), peers.end(),
+                      [&](const std::string& p) { return presence->left(p); })) {
+        log::info("device " + a.device + ": every device it talks to has ended: the run ends");
+        exit_loop = true;
+      }
+    }
+    if (exit_loop) break;
     // Any device: a peer that stopped beating, or whose liveliness lapsed.
     if ((*sys)->links() && now - start > watch.silence) {
       if (auto p = jb::scenario::failed_peer(*presence, watch.silence)) {

@@ -1,16 +1,24 @@
 #include "jointblocks/scenario/peer_watch.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace jb::scenario {
 
 std::string silent_peer(const dds::Presence& presence, int beats) {
+  using Liveness = dds::ProcessIdentity::Liveness;
   std::string who;
   std::chrono::milliseconds longest{0};
   for (const std::string& p : presence.known()) {
     if (presence.left(p)) continue;
     const auto s = presence.silent_for(p);
-    if (s >= beats * dds::Presence::kBeat && s > longest) {
+    if (s < dds::Presence::kBeat) continue;
+    // Silent. On this machine the kernel says whether it is gone (then a beat missed is enough)
+    // or only held (steal time, a busy core: not blamed; the stuck limit catches one that stays
+    // so). Elsewhere `beats` missed decide.
+    const Liveness alive = presence.liveness(p);
+    if (alive == Liveness::Gone) return p;
+    if (alive == Liveness::Unknown && s >= beats * dds::Presence::kBeat && s > longest) {
       longest = s;
       who = p;
     }
@@ -40,11 +48,11 @@ std::string describe(const blocks::DriveFault& f, std::chrono::milliseconds limi
       "no torque of joint" + std::string(f.missing_joints.size() == 1 ? " " : "s ") + joints;
   const std::string who = f.who.empty() ? std::string("no device stopped beating (one is stuck)")
                                         : "device " + f.who + " stopped beating";
-  const bool late = after_ms >= static_cast<double>(limit.count());
+  const auto stuck_ms = std::max(limit, std::chrono::milliseconds(blocks::kStuckAfter)).count();
   return "cycle " + std::to_string(f.cycle) +
-         (late ? " did not complete within " + std::to_string(limit.count()) + " ms (" + missing +
-                     "): " + who
-               : " stalled (" + missing + ") and " + who) +
+         (f.stuck ? " did not complete within " + std::to_string(stuck_ms) + " ms (" + missing +
+                        "): " + who
+                  : " stalled (" + missing + ") and " + who) +
          "; detected " + after + " after the cycle began";
 }
 

@@ -63,21 +63,27 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
                         std::function<std::string()> who) {
   watchdog_ = std::thread([this, limit, period, who = std::move(who)] {
     const std::int64_t limit_ns = limit.count() * 1000;
+    const std::int64_t stuck_ns =
+        std::max(limit_ns, static_cast<std::int64_t>(kStuckAfter.count()) * 1'000'000);
     const std::int64_t period_ns = period.count() * 1000;
     std::int64_t next_hold = 0;
     // A twentieth of the limit (at most 1 ms): the detection comes at most this much after it,
     // and the simulator's process is not woken thousands of times a second for nothing.
     const auto tick =
         std::clamp(limit / 20, std::chrono::microseconds(100), std::chrono::microseconds(1000));
+    const std::int64_t tick_ns = static_cast<std::int64_t>(tick.count()) * 1000;
     while (!stop_.load()) {
+      const std::int64_t slept_at = monotonic_ns();
       std::this_thread::sleep_for(tick);
       const std::int64_t now = monotonic_ns();
       if (!faulted()) {
         const std::uint64_t k = cycle_.load(std::memory_order_acquire);
         const std::int64_t began = cycle_began_.load(std::memory_order_acquire);
-        // The first cycle waits for every device's first events: the start, not a fault.
+        // The first cycle waits for every device's first events (the devices leave their start
+        // barriers at different moments): the start, not a fault, unless a device that was there
+        // stopped beating (a joint killed before the first step is seen as fast as mid-run).
         const std::int64_t allowed =
-            k == 1 ? std::max<std::int64_t>(limit_ns, 1'000'000'000) : limit_ns;
+            k == 1 ? std::max<std::int64_t>(stuck_ns, 1'000'000'000) : stuck_ns;
         if (k == 0 || began == 0 || torques_in_.load() >= dof_) continue;  // none, or stepping
         // Every torque of the cycle has arrived: the joints did their part; this process is
         // behind (its own thread not scheduled), which is no joint's failure.
@@ -85,12 +91,12 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         for (int j = 0; j < dof_ && all_received; ++j)
           all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
         if (all_received) continue;
-        // Late past the limit; or late past a third of it with a device that stopped beating
-        // (the heartbeat confirms it: a dead process is seen as soon as it is silent, however
-        // far the cycle it died in had got).
+        // Late past a third of the limit with a device that stopped beating (the heartbeat
+        // confirms it: a dead process is seen as soon as it is silent, however far the cycle it
+        // died in had got); or late past the stuck limit with every device beating.
         std::string silent;
         if (now - began < allowed) {
-          if (k == 1 || now - began < allowed / 3 || !who) continue;
+          if ((k != 1 && now - began < limit_ns / 3) || !who) continue;
           silent = who();
           if (silent.empty()) continue;
         }
@@ -103,6 +109,8 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         f.detected_ns = now;
         f.cycle_began_ns = began;
         f.last_torque_ns = last_torque_.load();
+        f.stuck = silent.empty();
+        f.watchdog_late_ns = std::max<std::int64_t>(0, now - slept_at - tick_ns);
         {
           std::lock_guard lock(fault_mutex_);
           fault_ = std::move(f);
@@ -317,6 +325,7 @@ struct DriveUse {
   bool sim_here = false, sim_elsewhere = false, joints_here = false, joints_elsewhere = false;
   int dof = 0;
   std::set<const rt::Device*> joint_devices;  ///< elsewhere
+  std::string sim_device;                     ///< elsewhere
 };
 
 }  // namespace
@@ -331,6 +340,8 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
     if (type == "SIM_CONTROL") {
       DriveUse& u = uses[string_input(*b, "DRIVE")];
       (here ? u.sim_here : u.sim_elsewhere) = true;
+      if (!here && b->resource() && b->resource()->device())
+        u.sim_device = b->resource()->device()->name();
     } else if (type == "GET_ANGLE" || type == "SET_TORQUE") {
       DriveUse& u = uses[string_input(*b, "DRIVE")];
       (here ? u.joints_here : u.joints_elsewhere) = true;
@@ -355,6 +366,7 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
       DriveRegistry::instance().add(name, *d);
       links->remotes_.push_back(*d);
       links->names_.push_back(name);
+      if (!u.sim_device.empty()) links->server_devices_.push_back(u.sim_device);
       links->descriptions_.push_back("drives '" + name + "' of another device (" +
                                      std::to_string(u.dof) + " joints)");
     }

@@ -9,8 +9,9 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
                                                    const std::string& device) {
   auto p = std::unique_ptr<Presence>(new Presence());
   p->device_ = device;
-  constexpr std::size_t kCapacity = 256;
-  if (device.size() + 1 > kCapacity) return Error{"device name too long: " + device};
+  constexpr std::size_t kCapacity = 256 + 1 + ProcessIdentity::kBytes;
+  if (device.size() + 1 + ProcessIdentity::kBytes > kCapacity)
+    return Error{"device name too long: " + device};
   // The one leased topic (participant.hpp): DDS liveliness is the second line behind the beats.
   auto w = participant.writer(topic_name(system, "presence"), kCapacity, Liveliness::Leased);
   if (!w) return w.error();
@@ -21,12 +22,16 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
   auto r = participant.reader(
       topic_name(system, "presence"), kCapacity,
       [seen = p->seen_](const MessageView& m) {
-        if (m.bytes.size() < 2) return;
+        // State, the process's identity, the device's name.
+        constexpr std::size_t kHead = 1 + ProcessIdentity::kBytes;
+        if (m.bytes.size() < kHead + 1) return;
         const auto state = static_cast<State>(m.bytes[0]);
-        const std::string name(reinterpret_cast<const char*>(m.bytes.data() + 1),
-                               m.bytes.size() - 1);
+        const auto who = ProcessIdentity::read(m.bytes.subspan<1, ProcessIdentity::kBytes>());
+        const std::string name(reinterpret_cast<const char*>(m.bytes.data() + kHead),
+                               m.bytes.size() - kHead);
         std::lock_guard lock(seen->mutex);
         seen->devices[name] = {state, std::chrono::steady_clock::now()};
+        seen->processes[name] = who;
         if (auto [it, added] = seen->writers.try_emplace(m.writer, name); added) {
           // A device that comes back (a restarted process) has a new writer: alive again.
           seen->lost.erase(name);
@@ -48,18 +53,24 @@ Presence::~Presence() {
   state_.store(State::Stopping);
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
-  std::vector<std::byte> m(1 + device_.size());
+  std::vector<std::byte> m = message();
   m[0] = static_cast<std::byte>(State::Stopping);
-  std::memcpy(m.data() + 1, device_.data(), device_.size());
   for (int i = 0; i < 3; ++i) {
     writer_->write(m, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
+std::vector<std::byte> Presence::message() const {
+  std::vector<std::byte> m(1 + ProcessIdentity::kBytes + device_.size());
+  ProcessIdentity::self().write(
+      std::span<std::byte, ProcessIdentity::kBytes>(m.data() + 1, ProcessIdentity::kBytes));
+  std::memcpy(m.data() + 1 + ProcessIdentity::kBytes, device_.data(), device_.size());
+  return m;
+}
+
 void Presence::beat() {
-  std::vector<std::byte> m(1 + device_.size());
-  std::memcpy(m.data() + 1, device_.data(), device_.size());
+  std::vector<std::byte> m = message();
   while (!stop_.load()) {
     m[0] = static_cast<std::byte>(state_.load());
     writer_->write(m, 0);
@@ -103,6 +114,21 @@ std::chrono::milliseconds Presence::silent_for(const std::string& device) const 
   if (it == seen_->devices.end()) return std::chrono::hours(24);
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
                                                                it->second.second);
+}
+
+}  // namespace jb::dds
+
+namespace jb::dds {
+
+ProcessIdentity::Liveness Presence::liveness(const std::string& device) const {
+  ProcessIdentity who;
+  {
+    std::lock_guard lock(seen_->mutex);
+    auto it = seen_->processes.find(device);
+    if (it == seen_->processes.end()) return ProcessIdentity::Liveness::Unknown;
+    who = it->second;
+  }
+  return who.liveness();
 }
 
 }  // namespace jb::dds

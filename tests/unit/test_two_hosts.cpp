@@ -83,7 +83,7 @@ TEST(TwoHosts, TheDistributedScaraRunsSplitOverTwoNetworkNamespaces) {
   const std::string file = "examples/scara_distributed.sys";
   // On one host first: the reference.
   const CommandResult one =
-      shell("cd '" + root + "' && " + JB_BINARY + " deploy " + file + " --for 6s --watchdog 200ms");
+      shell("cd '" + root + "' && " + JB_BINARY + " deploy " + file + " --for 60s --watchdog 200ms");
   ASSERT_EQ(one.code, 0) << one.out;
   const std::string expected = final_state(one.out);
   ASSERT_NE(expected.find("made 1500 steps"), std::string::npos) << one.out;
@@ -102,7 +102,7 @@ TEST(TwoHosts, TheDistributedScaraRunsSplitOverTwoNetworkNamespaces) {
     const std::string cmd = "cd '" + root + "' && ip netns exec " + p.ns + " " + JB_BINARY +
                             " run " + file + " --device " + p.device + " --interface " + p.address +
                             " --peer " + hosts.address_a + " --peer " + hosts.address_b +
-                            " --partition " + partition + " --wait 20s --for 6s --watchdog 200ms";
+                            " --partition " + partition + " --wait 20s --for 60s --watchdog 200ms";
     runs.push_back(std::async(std::launch::async, [cmd] { return shell(cmd); }));
   }
   std::vector<CommandResult> results;

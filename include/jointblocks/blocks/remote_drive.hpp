@@ -47,7 +47,17 @@ struct DriveFault {
   std::int64_t detected_ns = 0;     ///< CLOCK_MONOTONIC when it was seen
   std::int64_t cycle_began_ns = 0;
   std::int64_t last_torque_ns = 0;  ///< the last torque taken before it
+  bool stuck = false;               ///< late past kStuckAfter with every device beating
+  /// How much later than its tick the watchdog woke to see it: the time the host held this
+  /// process (a VM's steal time), by which the detection came later than it could have.
+  std::int64_t watchdog_late_ns = 0;
 };
+
+/// How late a cycle may be while every device still beats before the watchdog calls it a fault
+/// (a process alive but stuck). A dead one is caught by its silence long before: a lockstep cycle
+/// late by the watchdog's limit with every device beating is the host's scheduling (a 2-core VM
+/// holds a process for 15 ms now and then), not a failure.
+inline constexpr std::chrono::milliseconds kStuckAfter{100};
 
 class DriveServer {
  public:
@@ -86,9 +96,9 @@ class DriveServer {
   /// The arm served (null before SIM_CONTROL's INIT and after it has gone).
   const SimulatedArm* arm() const { return arm_.get(); }
 
-  /// The watchdog on the cycle numbers: a cycle whose torques are not all in within `limit`,
-  /// or within a third of it while `who` names a device (one that stopped beating: the
-  /// heartbeat's view, the second line), is a fault. From then on the hold (on_hold) runs on
+  /// The watchdog on the cycle numbers: a cycle whose torques are not all in within a third of
+  /// `limit` while `who` names a device (one that stopped beating: the heartbeat's view), or
+  /// within max(`limit`, kStuckAfter) at all, is a fault. From then on the hold (on_hold) runs on
   /// SIM_CONTROL's thread every `period` in place of the cycle, and fault() tells; `who` is
   /// asked again every period until it names the device.
   void watch(std::chrono::microseconds limit, std::chrono::microseconds period,
@@ -188,6 +198,8 @@ class DriveLinks {
   std::vector<std::string> describe() const;
   const std::vector<std::unique_ptr<DriveServer>>& servers() const { return servers_; }
   const std::vector<std::shared_ptr<RemoteDrive>>& remotes() const { return remotes_; }
+  /// The devices that serve the remote drives (where their SIM_CONTROL runs).
+  const std::vector<std::string>& server_devices() const { return server_devices_; }
 
  private:
   DriveLinks() = default;
@@ -196,6 +208,7 @@ class DriveLinks {
   std::vector<std::string> names_;         ///< remote drives registered
   std::vector<std::string> server_names_;  ///< servers registered
   std::vector<std::string> descriptions_;
+  std::vector<std::string> server_devices_;
 };
 
 }  // namespace jb::blocks

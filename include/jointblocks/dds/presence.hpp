@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "jointblocks/dds/participant.hpp"
+#include "jointblocks/dds/process_identity.hpp"
 
 namespace jb::dds {
 
@@ -44,10 +45,14 @@ class Presence {
   std::vector<std::string> lost() const;
   /// Time since `device` was last heard of (a large value if never).
   std::chrono::milliseconds silent_for(const std::string& device) const;
+  /// Whether the process of `device` still runs, where this machine's kernel can tell
+  /// (process_identity.hpp): Unknown for one on another machine or never heard of.
+  ProcessIdentity::Liveness liveness(const std::string& device) const;
 
  private:
   Presence() = default;
   void beat();
+  std::vector<std::byte> message() const;  ///< state, this process's identity, the device
   Writer* writer_ = nullptr;
   std::string device_;
   std::atomic<State> state_{State::Waiting};
@@ -58,6 +63,7 @@ class Presence {
     std::map<std::string, std::pair<State, std::chrono::steady_clock::time_point>> devices;
     std::map<std::uint64_t, std::string> writers;  ///< presence writer id -> device
     std::set<std::string> lost;
+    std::map<std::string, ProcessIdentity> processes;
   };
   std::shared_ptr<Seen> seen_ = std::make_shared<Seen>();
 };

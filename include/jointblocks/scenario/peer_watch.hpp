@@ -21,9 +21,11 @@ struct WatchLimits {
   std::chrono::milliseconds silence{100};  ///< a peer not heard of for longer has failed
 };
 
-/// The device of the system (any this process has heard of, not only its own peers) silent
-/// longest, if it has missed at least `beats` heartbeats; empty if every one beats (then a
-/// process is stuck rather than gone) or left on purpose.
+/// The device of the system (any this process has heard of, not only its own peers) that has
+/// failed: one of this machine whose process is gone once it has missed a heartbeat; one of
+/// another machine silent longest once it has missed `beats`. Empty if every one beats, if a
+/// silent one's process still runs here (held by the scheduler, or stuck: the stuck limit
+/// decides), or if it left on purpose.
 std::string silent_peer(const dds::Presence& presence, int beats = 2);
 
 /// A device of the system that has failed: silent for longer than `silence` (any device heard
