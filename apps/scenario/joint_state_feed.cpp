@@ -34,6 +34,10 @@ JointStateFeed::~JointStateFeed() {
     s->observe_states({}, 1);
     s->on_attach({});
   }
+  // The last state is what a ROS 2 tool most wants: it is reliable, let it arrive.
+  for (const auto& p : publishers_)
+    if (p && !p->flush(std::chrono::milliseconds(500)))
+      log::warn("/joint_states: a reader did not acknowledge the last state within 500 ms");
 }
 
 std::uint64_t JointStateFeed::published() const {

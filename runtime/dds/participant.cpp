@@ -177,6 +177,12 @@ class ForeignWriter final : public Writer {
     writer_->get_publication_matched_status(s);
     return s.current_count;
   }
+  bool acknowledged(std::chrono::milliseconds timeout) override {
+    const auto ms = timeout.count();
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ms / 1000),
+               static_cast<std::uint32_t>((ms % 1000) * 1'000'000))) == ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   fdds::DataWriter* writer_;

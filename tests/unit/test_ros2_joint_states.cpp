@@ -135,7 +135,7 @@ TEST(Ros2JointStates, ARos2ReaderSeesTheArmMoveAndItsFinalState) {
   const std::time_t started = std::time(nullptr);
   const CommandResult run =
       shell("cd '" + root + "' && " + JB_BINARY +
-            " deploy examples/scara_distributed.sys --for 5s --watchdog 200ms --domain " +
+            " deploy examples/scara_distributed.sys --for 60s --watchdog 200ms --domain " +
             std::to_string(domain));
   participant->delete_contained_entities();
   factory->delete_participant(participant);

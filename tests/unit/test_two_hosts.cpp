@@ -82,8 +82,8 @@ TEST(TwoHosts, TheDistributedScaraRunsSplitOverTwoNetworkNamespaces) {
   const std::string root = std::string(JB_EXAMPLES_DIR) + "/..";
   const std::string file = "examples/scara_distributed.sys";
   // On one host first: the reference.
-  const CommandResult one =
-      shell("cd '" + root + "' && " + JB_BINARY + " deploy " + file + " --for 60s --watchdog 200ms");
+  const CommandResult one = shell("cd '" + root + "' && " + JB_BINARY + " deploy " + file +
+                                  " --for 60s --watchdog 200ms");
   ASSERT_EQ(one.code, 0) << one.out;
   const std::string expected = final_state(one.out);
   ASSERT_NE(expected.find("made 1500 steps"), std::string::npos) << one.out;

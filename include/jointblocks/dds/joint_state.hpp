@@ -51,6 +51,8 @@ class JointStatePublisher {
   void publish(std::span<const double> position, std::span<const double> velocity,
                std::span<const double> effort);
   std::uint64_t published() const { return published_; }
+  /// Waits up to `timeout` for the readers to have every sample (before the process leaves).
+  bool flush(std::chrono::milliseconds timeout) { return writer_->acknowledged(timeout); }
 
  private:
   explicit JointStatePublisher(const std::vector<std::string>& names) : sample_(names) {}

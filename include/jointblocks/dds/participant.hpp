@@ -5,6 +5,7 @@
 // deployment so that two on one host never see each other. No Fast DDS type leaks out of here.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -56,6 +57,10 @@ class Writer {
   virtual bool write(std::span<const std::byte> bytes, std::uint64_t cycle) = 0;
   /// Readers of this topic currently matched.
   virtual int matched() const = 0;
+  /// For a reliable writer: waits up to `timeout` until every matched reader has acknowledged
+  /// what was written (a process about to leave lets its last sample arrive); true at once for
+  /// a best-effort one.
+  virtual bool acknowledged(std::chrono::milliseconds) { return true; }
 };
 
 class Reader {
