@@ -10,6 +10,7 @@
 #include "jointblocks/st/program.hpp"
 #include "lexer.hpp"
 #include "operations.hpp"
+#include "string_ops.hpp"
 
 namespace jb::st {
 
@@ -20,11 +21,42 @@ struct TypeName {
   TypeKind kind;
 };
 constexpr TypeName kTypes[] = {
-    {"BOOL", TypeKind::Bool},   {"SINT", TypeKind::Sint},   {"INT", TypeKind::Int},
-    {"DINT", TypeKind::Dint},   {"LINT", TypeKind::Lint},   {"USINT", TypeKind::Usint},
-    {"UINT", TypeKind::Uint},   {"UDINT", TypeKind::Udint}, {"ULINT", TypeKind::Ulint},
-    {"BYTE", TypeKind::Byte},   {"WORD", TypeKind::Word},   {"DWORD", TypeKind::Dword},
-    {"LWORD", TypeKind::Lword}, {"REAL", TypeKind::Real},   {"LREAL", TypeKind::Lreal},
+    {"BOOL", TypeKind::Bool},
+    {"SINT", TypeKind::Sint},
+    {"INT", TypeKind::Int},
+    {"DINT", TypeKind::Dint},
+    {"LINT", TypeKind::Lint},
+    {"USINT", TypeKind::Usint},
+    {"UINT", TypeKind::Uint},
+    {"UDINT", TypeKind::Udint},
+    {"ULINT", TypeKind::Ulint},
+    {"BYTE", TypeKind::Byte},
+    {"WORD", TypeKind::Word},
+    {"DWORD", TypeKind::Dword},
+    {"LWORD", TypeKind::Lword},
+    {"REAL", TypeKind::Real},
+    {"LREAL", TypeKind::Lreal},
+    {"TIME", TypeKind::Time},
+    {"LTIME", TypeKind::Time},
+    {"STRING", TypeKind::String},
+    {"WSTRING", TypeKind::Wstring},
+    // The first name of each is the one messages use.
+    {"DATE", kDate},
+    {"LDATE", kDate},
+    {"D", kDate},
+    {"LD", kDate},
+    {"TIME_OF_DAY", kTimeOfDay},
+    {"TOD", kTimeOfDay},
+    {"LTOD", kTimeOfDay},
+    {"LTIME_OF_DAY", kTimeOfDay},
+    {"DATE_AND_TIME", kDateAndTime},
+    {"DT", kDateAndTime},
+    {"LDT", kDateAndTime},
+    {"LDATE_AND_TIME", kDateAndTime},
+    {"CHAR", TypeKind::Usint},
+    {"WCHAR", TypeKind::Uint},
+    {"T", TypeKind::Time},
+    {"LT", TypeKind::Time},
 };
 
 std::optional<TypeKind> type_named(std::string_view n) {
@@ -112,7 +144,20 @@ Condition::~Condition() = default;
 Condition::Condition(Condition&&) noexcept = default;
 
 bool supported(TypeKind t) {
-  return t <= TypeKind::Lreal;
+  return t <= TypeKind::Lreal || t == TypeKind::Time || is_string(t) || is_calendar(t);
+}
+
+TypeKind engine_kind(const rt::DataType& t) {
+  switch (t.calendar()) {
+    case rt::DataType::Calendar::Date:
+      return kDate;
+    case rt::DataType::Calendar::TimeOfDay:
+      return kTimeOfDay;
+    case rt::DataType::Calendar::DateAndTime:
+      return kDateAndTime;
+    default:
+      return t.kind();
+  }
 }
 
 const Scope::Variable* Scope::find(std::string_view name) const {
@@ -161,6 +206,7 @@ class Compiler {
     if (peek().kind != Tok::End) return fail("the end of the algorithm");
     code.body_ = std::move(*body);
     code.temps_ = std::move(temp_storage_);
+    code.string_temps_ = std::move(string_temps_);
     return code;
   }
 
@@ -243,40 +289,52 @@ class Compiler {
         if (auto r = expect(Tok::Colon, "':'"); !r) return r;
         const Token type_token = peek();
         const auto type = peek().kind == Tok::Ident ? type_named(peek().text) : std::nullopt;
-        if (!type) return fail("an elementary type (BOOL, INT, LREAL...)");
+        if (!type) return fail("an elementary type (BOOL, INT, LREAL, TIME, STRING...)");
         ++p_;
-        std::optional<Expr> initial;
+        // The initial value, compiled once per name (from the same tokens) after the names are
+        // declared: it may name only constants.
+        std::optional<std::size_t> initial_at;
         if (accept(Tok::Assign)) {
+          initial_at = p_;
           auto e = expression();
           if (!e) return e.error();
-          initial = std::move(*e);
         }
         if (auto r = expect(Tok::Semicolon, "';'"); !r) return r;
         for (const Token& n : names) {
           if (variable(n.text)) return error_at(n, "'" + n.text + "' is declared already");
-          temp_storage_.push_back(std::make_unique<std::uint64_t[]>(1));
-          void* storage = temp_storage_.back().get();
-          temps_.emplace_back(n.text, Var{*type, storage});
-          // A temporary starts at its initial value (0 without one) on every run.
-          NodePtr value;
-          if (initial) {
-            Expr copy;
-            copy.lit = initial->lit;
-            copy.iv = initial->iv;
-            copy.dv = initial->dv;
-            copy.negative = initial->negative;
-            copy.line = initial->line;
-            copy.column = initial->column;
-            if (initial->lit != Expr::Lit::AnyInt && initial->lit != Expr::Lit::AnyReal)
-              return error_at(type_token, "an initial value must be a literal");
-            auto n2 = coerce(std::move(copy), *type, "'" + n.text + "'");
-            if (!n2) return n2.error();
-            value = std::move(*n2);
+          void* storage = nullptr;
+          if (is_string(*type)) {
+            string_temps_.push_back(std::make_unique<std::string>());
+            storage = string_temps_.back().get();
           } else {
-            value = is_real(*type) ? NodePtr(std::make_unique<RealConst>(*type, 0.0, n.line))
-                                   : NodePtr(std::make_unique<IntConst>(*type, 0, n.line));
+            temp_storage_.push_back(std::make_unique<std::uint64_t[]>(1));
+            storage = temp_storage_.back().get();
           }
-          prologue_.push_back(std::make_unique<Assign>(*type, storage, std::move(value), n.line));
+          // A temporary starts at its initial value (zero, empty, without one) on every run.
+          NodePtr value;
+          if (initial_at) {
+            const std::size_t resume = p_;
+            p_ = *initial_at;
+            auto e = expression();
+            p_ = resume;
+            if (!e) return e.error();
+            if (e->lit == Expr::Lit::None && !e->node->constant())
+              return error_at(type_token, "an initial value must be a literal");
+            auto v = coerce(std::move(*e), *type, "'" + n.text + "'");
+            if (!v) return v.error();
+            value = std::move(*v);
+          } else if (is_string(*type)) {
+            value = std::make_unique<StrConst>(*type, std::string(), n.line);
+          } else if (is_real(*type)) {
+            value = std::make_unique<RealConst>(*type, 0.0, n.line);
+          } else {
+            value = std::make_unique<IntConst>(*type, 0, n.line);
+          }
+          temps_.emplace_back(n.text, Var{*type, storage});
+          if (is_string(*type))
+            prologue_.push_back(std::make_unique<AssignString>(storage, std::move(value), n.line));
+          else
+            prologue_.push_back(std::make_unique<Assign>(*type, storage, std::move(value), n.line));
         }
       }
       ++p_;  // END_VAR
@@ -335,13 +393,26 @@ class Compiler {
     const Token target = t;
     const auto v = variable(t.text);
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
+    if (!supported(v->type))
+      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     ++p_;
+    std::optional<std::pair<TypeKind, int>> part;
+    if (peek().kind == Tok::Dot) {
+      auto p = partial(v->type, target);
+      if (!p) return p.error();
+      part = *p;
+    }
     if (!accept(Tok::Assign)) return fail("':='");
     auto e = expression();
     if (!e) return e.error();
-    auto value = coerce(std::move(*e), v->type, "'" + target.text + "'");
+    auto value = coerce(std::move(*e), part ? part->first : v->type, "'" + target.text + "'");
     if (!value) return value.error();
     if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+    if (part)
+      return StatementPtr(std::make_unique<PartAssign>(v->type, v->storage, part->first,
+                                                       part->second, std::move(*value), line));
+    if (is_string(v->type))
+      return StatementPtr(std::make_unique<AssignString>(v->storage, std::move(*value), line));
     return StatementPtr(std::make_unique<Assign>(v->type, v->storage, std::move(*value), line));
   }
 
@@ -535,6 +606,9 @@ class Compiler {
       return e.build(to);
     }
     if (e.lit == Expr::Lit::AnyInt) {
+      if (to == TypeKind::Time || is_calendar(to) || is_string(to))
+        return error_at(e, what + " is " + name_of(to) + "; " + std::to_string(e.iv) +
+                               " is a number (write a " + name_of(to) + " literal)");
       if (to == TypeKind::Bool && (e.iv == 0 || e.iv == 1) && !e.negative)
         return NodePtr(std::make_unique<IntConst>(to, e.iv, e.line));
       if (to == TypeKind::Bool)
@@ -663,7 +737,7 @@ class Compiler {
         return typed(std::make_unique<Negate>(std::move(*built), op.line), op);
       }
       const TypeKind t = a->node->type;
-      if (!is_signed_int(t) && !is_real(t))
+      if (!is_signed_int(t) && !is_real(t) && t != TypeKind::Time)
         return error_at(op, std::string("'-' of ") + name_of(t) + " (not a signed number)");
       return typed(std::make_unique<Negate>(std::move(a->node), op.line), op);
     }
@@ -740,6 +814,9 @@ class Compiler {
       return typed(std::make_unique<RealArith>(Op::Pow, bt, std::move(*x), std::move(y), at.line),
                    at);
     }
+    if (arith) {
+      if (auto r = moment_arith(op, a, b, at)) return std::move(*r);
+    }
     auto t = common(a, b, at);
     if (!t) return t.error();
     const TypeKind type = *t;
@@ -765,8 +842,62 @@ class Compiler {
     return typed(std::make_unique<Compare>(op, std::move(*x), std::move(*y), at.line), at);
   }
 
+  /// + - * / with a TIME or a date (operations.hpp, TimeArith): the standard's combinations
+  /// only (ADD_TIME, ADD_TOD_TIME, ADD_DT_TIME, SUB_*, MUL_TIME, DIV_TIME); nothing if neither
+  /// operand is one, an error for any other combination.
+  std::optional<Result<Expr>> moment_arith(Op op, Expr& a, Expr& b, const Token& at) {
+    const TypeKind x = a.lit == Expr::Lit::None ? a.node->type : TypeKind::Lint;
+    const TypeKind y = b.lit == Expr::Lit::None ? b.node->type : TypeKind::Lint;
+    const auto moment = [](TypeKind k) { return k == TypeKind::Time || is_calendar(k); };
+    if (!moment(x) && !moment(y)) return std::nullopt;
+    std::optional<TypeKind> result;
+    const bool number_b = b.lit != Expr::Lit::None || numeric(y);
+    const bool number_a = a.lit != Expr::Lit::None || numeric(x);
+    if (op == Op::Add) {
+      if (x == TypeKind::Time && y == TypeKind::Time) result = TypeKind::Time;
+      if ((x == kTimeOfDay || x == kDateAndTime) && y == TypeKind::Time) result = x;
+    } else if (op == Op::Sub) {
+      if (x == y && x != TypeKind::Time) result = TypeKind::Time;  // DATE/TOD/DT - itself
+      if (x == TypeKind::Time && y == TypeKind::Time) result = TypeKind::Time;
+      if ((x == kTimeOfDay || x == kDateAndTime) && y == TypeKind::Time) result = x;
+    } else if (op == Op::Mul) {
+      if (x == TypeKind::Time && number_b) result = TypeKind::Time;
+      if (y == TypeKind::Time && number_a) {
+        std::swap(a, b);  // the factor second
+        result = TypeKind::Time;
+      }
+    } else if (op == Op::Div) {
+      if (x == TypeKind::Time && number_b) result = TypeKind::Time;
+    }
+    if (!result)
+      return Result<Expr>(error_at(at, "'" + at.text + "' of " + name_of(x) + " and " + name_of(y) +
+                                           " (not one of the standard's TIME " +
+                                           "and date operations)"));
+    NodePtr left = std::move(a.node);  // typed: the TIME or the date
+    NodePtr right;
+    if (b.lit == Expr::Lit::AnyReal || b.lit == Expr::Lit::Deferred) {
+      auto r = coerce(std::move(b), b.lit == Expr::Lit::AnyReal ? TypeKind::Lreal : TypeKind::Lint,
+                      "'" + at.text + "''s right side");
+      if (!r) return Result<Expr>(r.error());
+      right = std::move(*r);
+    } else if (b.lit == Expr::Lit::AnyInt) {
+      auto r = coerce(std::move(b), TypeKind::Lint, "'" + at.text + "''s right side");
+      if (!r) return Result<Expr>(r.error());
+      right = std::move(*r);
+    } else {
+      right = std::move(b.node);
+    }
+    return Result<Expr>(typed(
+        std::make_unique<TimeArith>(op, *result, std::move(left), std::move(right), at.line), at));
+  }
+
   Result<Expr> primary() {
     const Token t = peek();
+    if (t.kind == Tok::String || t.kind == Tok::WString) {
+      ++p_;
+      const TypeKind k = t.kind == Tok::String ? TypeKind::String : TypeKind::Wstring;
+      return typed(std::make_unique<StrConst>(k, t.text, t.line), t);
+    }
     if (accept(Tok::LParen)) {
       auto e = expression();
       if (!e) return e;
@@ -797,14 +928,67 @@ class Compiler {
       ++p_;
       return typed(std::make_unique<IntConst>(TypeKind::Bool, t.text == "TRUE", t.line), t);
     }
-    if (keyword(t.text)) return fail("a value");
+    // MOD, AND, OR and XOR are operators and, called, the functions of the same name.
+    const bool operator_function =
+        t.text == "MOD" || t.text == "AND" || t.text == "OR" || t.text == "XOR";
+    if (keyword(t.text) && !(operator_function && peek(1).kind == Tok::LParen))
+      return fail("a value");
     if (peek(1).kind == Tok::LParen) return call();
     const auto v = variable(t.text);
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
     if (!supported(v->type))
       return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     ++p_;
+    if (peek().kind == Tok::Dot) {
+      auto part = partial(v->type, t);
+      if (!part) return part.error();
+      return typed(std::make_unique<PartRead>(
+                       part->first, std::make_unique<VarNode>(v->type, v->storage, t.line),
+                       part->second, t.line),
+                   t);
+    }
     return typed(std::make_unique<VarNode>(v->type, v->storage, t.line), t);
+  }
+
+  /// After a variable of type `whole`: `.3`, `.%X3` (a bit), `.%B1`, `.%W1`, `.%D1` (a byte, word
+  /// or double word of it; IEC 61131-3 Ed. 3, 6.5.6): the part's type and its place.
+  Result<std::pair<TypeKind, int>> partial(TypeKind whole, const Token& var) {
+    ++p_;  // .
+    TypeKind part = TypeKind::Bool;
+    int index = -1;
+    const Token at = peek();
+    if (accept(Tok::Integer)) {
+      index = static_cast<int>(std::min<std::uint64_t>(at.integer, 1000));
+    } else if (accept(Tok::Percent)) {
+      const Token spec = peek();
+      if (spec.kind != Tok::Ident || spec.text.size() < 2 ||
+          spec.text.find_first_not_of("0123456789", 1) != std::string::npos)
+        return fail("a partial access (%X3, %B1, %W0, %D1)");
+      const char c = spec.text[0];
+      part = c == 'X'   ? TypeKind::Bool
+             : c == 'B' ? TypeKind::Byte
+             : c == 'W' ? TypeKind::Word
+             : c == 'D' ? TypeKind::Dword
+                        : TypeKind::Any;
+      if (part == TypeKind::Any) return fail("a partial access (%X3, %B1, %W0, %D1)");
+      index = std::atoi(spec.text.c_str() + 1);
+      ++p_;
+    } else {
+      return fail("a bit's place after '.' (x.3 or x.%X3)");
+    }
+    if (!is_bits(whole))
+      return error_at(var, "'" + var.text + "' is " + name_of(whole) +
+                               ": partial access is to a bit string (BYTE, WORD, DWORD, LWORD)");
+    const int count = width(whole) / width(part);
+    if (width(part) >= width(whole) || index < 0 || index >= count)
+      return error_at(
+          at, std::string("'") + var.text + "' (" + name_of(whole) + ") has " +
+                  (width(part) >= width(whole)
+                       ? std::string("no ") + name_of(part) + " parts"
+                       : std::to_string(count) + " " +
+                             (part == TypeKind::Bool ? "bits" : std::string(name_of(part)) + "s") +
+                             ", 0 to " + std::to_string(count - 1)));
+    return std::pair{part, index};
   }
 
   Result<Expr> typed_literal() {
@@ -812,6 +996,35 @@ class Compiler {
     const auto type = type_named(t.text);
     if (!type) return error_at(t, "'" + t.text + "#' is not an elementary type's literal");
     ++p_;
+    if (peek().kind == Tok::Moment) {
+      // Parsed as a port's value is, so that ST and the .sys files read literals alike.
+      const Token m = peek();
+      ++p_;
+      const rt::DataType* rt_type = rt::find_builtin_type(*type == TypeKind::Time ? "TIME"
+                                                          : *type == kDate        ? "DATE"
+                                                          : *type == kTimeOfDay   ? "TOD"
+                                                                                  : "DT");
+      if (!rt_type || (*type != TypeKind::Time && !is_calendar(*type)))
+        return error_at(t, t.text + "# before a duration or a date");
+      std::uint64_t raw = 0;
+      if (!rt_type->parse(t.text + "#" + m.text, &raw).empty())
+        return error_at(
+            t, t.text + "#" + m.text + " is not a " + name_of(*type) +
+                   (*type == TypeKind::Time ? " (e.g. T#1h2m3s, T#-5ms, T#1.5s)"
+                    : *type == kDate        ? " (e.g. D#2024-01-31)"
+                    : *type == kTimeOfDay   ? " (e.g. TOD#12:30:15.25; 0-23 h, 0-59 min and s)"
+                                            : " (e.g. DT#2024-01-31-12:30:15.25)"));
+      return typed(std::make_unique<IntConst>(*type, static_cast<std::int64_t>(raw), t.line), t);
+    }
+    if (peek().kind == Tok::String || peek().kind == Tok::WString) {
+      const Token v = peek();
+      const TypeKind k = v.kind == Tok::String ? TypeKind::String : TypeKind::Wstring;
+      if (*type != k)
+        return error_at(
+            t, t.text + "# before " + (k == TypeKind::String ? "a 'string'" : "a \"wide string\""));
+      ++p_;
+      return typed(std::make_unique<StrConst>(k, v.text, t.line), t);
+    }
     bool negative = false;
     if (accept(Tok::Minus))
       negative = true;
@@ -863,8 +1076,24 @@ class Compiler {
       if (args.size() != 1) return error_at(name, n + " takes one argument");
       auto x = coerce(std::move(args[0]), *from, n + "'s argument");
       if (!x) return x.error();
+      const auto moment = [](TypeKind k) { return k == TypeKind::Time || is_calendar(k); };
+      if (is_string(*to)) {
+        const rt::DataType* ft = rt::find_builtin_type(name_of(*from));
+        if (!ft) return error_at(name, "unknown function '" + n + "'");
+        return typed(std::make_unique<ToString>(*to, std::move(*x), ft, name.line), name);
+      }
+      if (is_string(*from)) {
+        const rt::DataType* tt = rt::find_builtin_type(name_of(*to));
+        if (!tt) return error_at(name, "unknown function '" + n + "'");
+        return typed(std::make_unique<FromString>(*to, std::move(*x), tt, name.line), name);
+      }
+      if (moment(*from) || moment(*to))
+        return error_at(name, n + ": conversions of TIME and dates to and from numbers are not "
+                                  "offered (the standard leaves their unit to the implementer)");
       return typed(std::make_unique<Convert>(*to, std::move(*x), name.line), name);
     }
+    if (auto r = string_call(name, args)) return std::move(*r);
+    if (auto r = operator_call(name, args)) return std::move(*r);
     if (n == "TRUNC") {
       if (args.size() != 1) return error_at(name, "TRUNC takes one argument");
       const TypeKind t = args[0].lit != Expr::Lit::None ? TypeKind::Lreal : args[0].node->type;
@@ -925,9 +1154,10 @@ class Compiler {
       if (real_fn && !is_real(t))
         return error_at(name, n + " of " + name_of(t) + " (a real number; convert it)");
       if (shift && !is_bits(t)) return error_at(name, n + " of " + name_of(t) + " (a bit string)");
-      if ((f->fn == Fn::Abs || f->fn == Fn::Min || f->fn == Fn::Max || f->fn == Fn::Limit) &&
-          !numeric(t))
-        return error_at(name, n + " of " + name_of(t) + " (a number)");
+      const bool magnitude = numeric(t) || t == TypeKind::Time || is_calendar(t);
+      if ((f->fn == Fn::Abs && !numeric(t) && t != TypeKind::Time) ||
+          ((f->fn == Fn::Min || f->fn == Fn::Max || f->fn == Fn::Limit) && !magnitude))
+        return error_at(name, n + " of " + name_of(t) + " (a number, a TIME or a date)");
       return true;
     };
     // Builds the call for values of type `t` (the arguments made values of it).
@@ -967,6 +1197,153 @@ class Compiler {
     return typed(std::move(*node), name);
   }
 
+  /// A typed expression of a string type (an error naming `what` otherwise).
+  Result<NodePtr> string_argument(Expr e, const std::string& what) {
+    if (e.lit != Expr::Lit::None || !is_string(e.node->type))
+      return error_at(e, what + " is not a STRING or WSTRING");
+    return std::move(e.node);
+  }
+  /// An integer argument (a length, a position) as whatever integer type it has.
+  Result<NodePtr> integer_argument(Expr e, const std::string& what) {
+    if (e.lit == Expr::Lit::None && is_int(e.node->type)) return std::move(e.node);
+    if (e.lit == Expr::Lit::AnyInt || e.lit == Expr::Lit::Deferred)
+      return coerce(std::move(e), TypeKind::Lint, what);
+    return error_at(e, what + " is not an integer");
+  }
+
+  /// LEN, FIND, LEFT, RIGHT, MID, CONCAT, INSERT, DELETE, REPLACE (string_ops.hpp); nothing if
+  /// `name` is none of them.
+  std::optional<Result<Expr>> string_call(const Token& name, std::vector<Expr>& args) {
+    struct Shape {
+      const char* name;
+      StrFn fn;
+      int strings, integers;  ///< the arguments: strings first, then integers
+    };
+    static constexpr Shape kShapes[] = {
+        {"LEN", StrFn::Len, 1, 0},         {"FIND", StrFn::Find, 2, 0},
+        {"LEFT", StrFn::Left, 1, 1},       {"RIGHT", StrFn::Right, 1, 1},
+        {"MID", StrFn::Mid, 1, 2},         {"CONCAT", StrFn::Concat, 2, 0},
+        {"INSERT", StrFn::Insert, 2, 1},   {"DELETE", StrFn::Delete, 1, 2},
+        {"REPLACE", StrFn::Replace, 2, 2},
+    };
+    const Shape* shape = nullptr;
+    for (const auto& k : kShapes)
+      if (name.text == k.name) shape = &k;
+    if (!shape) return std::nullopt;
+    const std::string& n = name.text;
+    const std::size_t want = static_cast<std::size_t>(shape->strings + shape->integers);
+    if (shape->fn == StrFn::Concat ? args.size() < 2 : args.size() != want)
+      return Result<Expr>(
+          error_at(name, n + " takes " +
+                             (shape->fn == StrFn::Concat
+                                  ? std::string("two or more strings")
+                                  : std::to_string(want) + " argument" + (want == 1 ? "" : "s"))));
+    const std::size_t strings =
+        shape->fn == StrFn::Concat ? args.size() : static_cast<std::size_t>(shape->strings);
+    std::vector<NodePtr> nodes;
+    std::optional<TypeKind> kind;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      const std::string what = n + "'s argument " + std::to_string(k + 1);
+      auto x = k < strings ? string_argument(std::move(args[k]), what)
+                           : integer_argument(std::move(args[k]), what);
+      if (!x) return Result<Expr>(x.error());
+      if (k < strings) {
+        if (kind && *kind != (*x)->type)
+          return Result<Expr>(error_at(name, n + " of a STRING and a WSTRING (convert one)"));
+        kind = (*x)->type;
+      }
+      nodes.push_back(std::move(*x));
+    }
+    if (shape->fn == StrFn::Len || shape->fn == StrFn::Find) {
+      // An integer of the type its use asks for (ANY_INT), INT where nothing asks.
+      auto shared = std::make_shared<std::vector<NodePtr>>(std::move(nodes));
+      const StrFn fn = shape->fn;
+      const int line = name.line;
+      Expr e;
+      e.lit = Expr::Lit::Deferred;
+      e.deferred_type = TypeKind::Int;
+      e.build = [shared, fn, line, n, name, this](TypeKind t) -> Result<NodePtr> {
+        if (!is_int(t)) return error_at(name, n + " gives an integer, not " + name_of(t));
+        if (shared->empty()) return error_at(name, n + " used twice");
+        return NodePtr(std::make_unique<StringCall>(fn, t, std::move(*shared), line));
+      };
+      e.line = name.line;
+      e.column = name.column;
+      return Result<Expr>(std::move(e));
+    }
+    return Result<Expr>(
+        typed(std::make_unique<StringCall>(shape->fn, *kind, std::move(nodes), name.line), name));
+  }
+
+  /// The operators as functions, the way the IDE's function blocks name them: ADD and MUL of
+  /// two or more, SUB, DIV, MOD, MOVE; the comparisons GT, GE, EQ, LE, LT of two or more (true
+  /// when each neighbouring pair is in order: GT(a, b, c) is a > b AND b > c) and NE of two.
+  std::optional<Result<Expr>> operator_call(const Token& name, std::vector<Expr>& args) {
+    struct Named {
+      const char* name;
+      Op op;
+      bool chain;  ///< a comparison of two or more
+      std::size_t min, max;
+    };
+    static constexpr Named kOps[] = {
+        {"ADD", Op::Add, false, 2, 64}, {"MUL", Op::Mul, false, 2, 64},
+        {"SUB", Op::Sub, false, 2, 2},  {"DIV", Op::Div, false, 2, 2},
+        {"MOD", Op::Mod, false, 2, 2},  {"GT", Op::Gt, true, 2, 64},
+        {"GE", Op::Ge, true, 2, 64},    {"EQ", Op::Eq, true, 2, 64},
+        {"LE", Op::Le, true, 2, 64},    {"LT", Op::Lt, true, 2, 64},
+        {"NE", Op::Ne, true, 2, 2},     {"AND", Op::And, false, 2, 64},
+        {"OR", Op::Or, false, 2, 64},   {"XOR", Op::Xor, false, 2, 64},
+    };
+    const std::string& n = name.text;
+    if (n == "MOVE") {
+      if (args.size() != 1) return Result<Expr>(error_at(name, "MOVE takes one argument"));
+      return Result<Expr>(std::move(args[0]));
+    }
+    const Named* op = nullptr;
+    for (const auto& k : kOps)
+      if (n == k.name) op = &k;
+    if (!op) return std::nullopt;
+    if (args.size() < op->min || args.size() > op->max)
+      return Result<Expr>(error_at(
+          name, n + (op->max == 2 ? " takes two arguments" : " takes two or more arguments")));
+    Token at = name;
+    at.text = n;
+    if (!op->chain || args.size() == 2) {
+      // A left fold through the operator's own typing.
+      Expr acc = std::move(args[0]);
+      for (std::size_t k = 1; k < args.size(); ++k) {
+        auto r = binary(op->op, std::move(acc), std::move(args[k]), at);
+        if (!r) return Result<Expr>(r.error());
+        acc = std::move(*r);
+      }
+      return Result<Expr>(std::move(acc));
+    }
+    // A chain: every argument converted once to the common type of all, each evaluated once.
+    std::optional<TypeKind> type;
+    for (const Expr& a : args) {
+      if (a.lit != Expr::Lit::None) continue;
+      const TypeKind t = a.node->type;
+      if (!type || implicit(*type, t))
+        type = t;
+      else if (!implicit(t, *type))
+        return Result<Expr>(error_at(name, n + ": " + name_of(*type) + " and " + name_of(t) +
+                                               " do not mix without a conversion"));
+    }
+    if (!type)
+      type = std::any_of(args.begin(), args.end(),
+                         [](const Expr& a) { return a.lit == Expr::Lit::AnyReal; })
+                 ? TypeKind::Lreal
+                 : TypeKind::Lint;
+    std::vector<NodePtr> nodes;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      auto x = coerce(std::move(args[k]), *type, n + "'s argument " + std::to_string(k + 1));
+      if (!x) return Result<Expr>(x.error());
+      nodes.push_back(std::move(*x));
+    }
+    return Result<Expr>(
+        typed(std::make_unique<CompareChain>(op->op, std::move(nodes), name.line), name));
+  }
+
   std::vector<Token> t_;
   std::size_t p_ = 0;
   const Scope& scope_;
@@ -974,6 +1351,7 @@ class Compiler {
   int in_case_labels_ = 0;
   std::vector<std::pair<std::string, Var>> temps_;
   std::vector<std::unique_ptr<std::uint64_t[]>> temp_storage_;
+  std::vector<std::unique_ptr<std::string>> string_temps_;
   Statements prologue_;  ///< the temporaries' initial values, run first
 };
 

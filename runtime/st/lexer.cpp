@@ -19,6 +19,40 @@ int digit_value(char c) {
   return 99;
 }
 
+/// Prefixes whose literal is a duration or a date: its text runs to the first character that
+/// cannot be in one.
+bool moment_prefix(const std::string& p, bool& date) {
+  static const char* const kTimes[] = {"T", "TIME", "LT", "LTIME"};
+  static const char* const kDates[] = {"D",   "DATE",          "LD",           "LDATE",
+                                       "TOD", "LTOD",          "DT",           "TIME_OF_DAY",
+                                       "LDT", "DATE_AND_TIME", "LTIME_OF_DAY", "LDATE_AND_TIME"};
+  for (const char* t : kTimes)
+    if (p == t) {
+      date = false;
+      return true;
+    }
+  for (const char* d : kDates)
+    if (p == d) {
+      date = true;
+      return true;
+    }
+  return false;
+}
+
+/// Appends code point `cp` as UTF-8.
+void utf8(std::string& out, unsigned cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
 }  // namespace
 
 Result<std::vector<Token>> tokenize(std::string_view s) {
@@ -73,7 +107,80 @@ Result<std::vector<Token>> tokenize(std::string_view s) {
       if (i < s.size() && s[i] == '#') {
         t.kind = Tok::TypedHash;
         advance(1);
+        bool date = false;
+        if (moment_prefix(t.text, date)) {
+          // T#1h2m30s500ms, T#-5s, D#2024-01-31, TOD#12:30:15.25, DT#2024-01-31-12:30:15.25:
+          // one token, parsed by the runtime as a port's value is.
+          Token m;
+          m.kind = Tok::Moment;
+          m.line = line;
+          m.column = column;
+          std::size_t k = i;
+          if (!date && k < s.size() && (s[k] == '-' || s[k] == '+')) ++k;
+          while (k < s.size() && (std::isalnum(static_cast<unsigned char>(s[k])) || s[k] == '_' ||
+                                  s[k] == '.' || (date && (s[k] == '-' || s[k] == ':'))))
+            ++k;
+          m.text = std::string(s.substr(i, k - i));
+          out.push_back(std::move(t));
+          advance(k - i);
+          out.push_back(std::move(m));
+          continue;
+        }
       }
+      out.push_back(std::move(t));
+      continue;
+    }
+    if (c == '\'' || c == '"') {
+      // A string: $$, $', $", $L, $N, $P, $R, $T and $hh ($hhhh in a WSTRING) as the standard's.
+      const bool wide = c == '"';
+      const int width = wide ? 4 : 2;
+      std::size_t j = i + 1;
+      std::string text;
+      bool closed = false;
+      while (j < s.size()) {
+        const char d = s[j];
+        if (d == c) {
+          closed = true;
+          ++j;
+          break;
+        }
+        if (d == '\n') return Error{at(line, column) + "a string is not closed on its line"};
+        if (d != '$') {
+          text += d;
+          ++j;
+          continue;
+        }
+        if (j + 1 >= s.size()) break;
+        const char e = static_cast<char>(std::toupper(static_cast<unsigned char>(s[j + 1])));
+        const char* simple = "$$''\"\"L\nN\nP\fR\rT\t";
+        bool done = false;
+        for (const char* p = simple; *p; p += 2)
+          if (e == p[0]) {
+            text += p[1];
+            j += 2;
+            done = true;
+            break;
+          }
+        if (done) continue;
+        unsigned cp = 0;
+        for (int k = 0; k < width; ++k) {
+          const std::size_t q = j + 1 + static_cast<std::size_t>(k);
+          if (q >= s.size() || digit_value(s[q]) > 15)
+            return Error{at(line, column) + "'$" + std::string(1, s[j + 1]) +
+                         "' is not an escape of a string ($$, $', $\", $L, $N, $P, $R, $T or $" +
+                         (wide ? "hhhh" : "hh") + ")"};
+          cp = cp * 16 + static_cast<unsigned>(digit_value(s[q]));
+        }
+        if (wide)
+          utf8(text, cp);
+        else
+          text += static_cast<char>(cp);
+        j += 1 + static_cast<std::size_t>(width);
+      }
+      if (!closed) return Error{at(line, column) + "a string is not closed"};
+      t.kind = wide ? Tok::WString : Tok::String;
+      t.text = std::move(text);
+      advance(j - i);
       out.push_back(std::move(t));
       continue;
     }
@@ -206,6 +313,12 @@ Result<std::vector<Token>> tokenize(std::string_view s) {
           break;
         case '>':
           k = Tok::Gt;
+          break;
+        case '.':
+          k = Tok::Dot;
+          break;
+        case '%':
+          k = Tok::Percent;
           break;
         default:
           return Error{at(line, column) + "unexpected character '" + std::string(1, c) + "'"};

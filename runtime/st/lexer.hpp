@@ -18,6 +18,11 @@ enum class Tok : std::uint8_t {
   Integer,    ///< an integer literal (decimal or based); `integer`, `text` as written
   Real,       ///< a real literal; `real`
   TypedHash,  ///< `NAME#` before a literal: text is NAME, upper-cased
+  String,     ///< 'text': `text` holds it with its $ escapes resolved
+  WString,    ///< "text", the same (UTF-8)
+  Moment,     ///< what follows T#, TIME#, D#, TOD#, DT# (and their long forms), as written
+  Dot,        ///< . (partial access: x.3, x.%X3)
+  Percent,    ///< %
   Assign,     ///< :=
   Colon,
   Semicolon,

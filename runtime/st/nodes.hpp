@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "jointblocks/st/program.hpp"
@@ -27,6 +28,23 @@ struct Ctx {
   }
 };
 
+/// The runtime's calendar types (DATE, TIME_OF_DAY, DATE_AND_TIME and their L- forms) are
+/// ULINT nanoseconds in storage; the engine tells them apart with kinds of its own, past the
+/// runtime's (they never leave it).
+inline constexpr TypeKind kDate = static_cast<TypeKind>(200);
+inline constexpr TypeKind kTimeOfDay = static_cast<TypeKind>(201);
+inline constexpr TypeKind kDateAndTime = static_cast<TypeKind>(202);
+
+inline bool is_calendar(TypeKind t) {
+  return t == kDate || t == kTimeOfDay || t == kDateAndTime;
+}
+inline bool is_string(TypeKind t) {
+  return t == TypeKind::String || t == TypeKind::Wstring;
+}
+/// 64-bit values compared and ordered as unsigned.
+inline bool is_unsigned64(TypeKind t) {
+  return t == TypeKind::Ulint || t == TypeKind::Lword || is_calendar(t);
+}
 inline bool is_real(TypeKind t) {
   return t == TypeKind::Real || t == TypeKind::Lreal;
 }
@@ -99,6 +117,12 @@ class Node {
   virtual std::int64_t i(Ctx&) const { return 0; }
   /// The value of a REAL or LREAL node.
   virtual double d(Ctx&) const { return 0.0; }
+  /// The value of a STRING or WSTRING node: its storage, a constant, or the node's own buffer
+  /// (valid until the node runs again).
+  virtual const std::string& s(Ctx&) const {
+    static const std::string empty;
+    return empty;
+  }
   /// A constant's value, folded at compile time (literals and what is made of them only).
   virtual bool constant() const { return false; }
   const TypeKind type;
@@ -200,6 +224,7 @@ class VarNode final : public Node {
     return type == TypeKind::Real ? static_cast<double>(*static_cast<const float*>(storage_))
                                   : *static_cast<const double*>(storage_);
   }
+  const std::string& s(Ctx&) const override { return *static_cast<const std::string*>(storage_); }
   void* storage() const { return storage_; }
 
  private:

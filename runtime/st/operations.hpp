@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "nodes.hpp"
 
@@ -33,6 +34,16 @@ class RealConst final : public Node {
 
  private:
   double v_;
+};
+
+class StrConst final : public Node {
+ public:
+  StrConst(TypeKind t, std::string v, int at) : Node(t, at), v_(std::move(v)) {}
+  const std::string& s(Ctx&) const override { return v_; }
+  bool constant() const override { return true; }
+
+ private:
+  std::string v_;
 };
 
 /// An integral real made a value of integer type `t`: NaN is 0, out of the 64-bit range the
@@ -203,18 +214,22 @@ class Compare final : public Node {
  public:
   Compare(Op op, NodePtr a, NodePtr b, int at)
       : Node(TypeKind::Bool, at), op_(op), a_(std::move(a)), b_(std::move(b)) {}
-  std::int64_t i(Ctx& c) const override {
-    const TypeKind t = a_->type;
-    if (is_real(t)) return cmp(a_->d(c), b_->d(c));
-    if (t == TypeKind::Ulint || t == TypeKind::Lword)
-      return cmp(static_cast<std::uint64_t>(a_->i(c)), static_cast<std::uint64_t>(b_->i(c)));
-    return cmp(a_->i(c), b_->i(c));
+  std::int64_t i(Ctx& c) const override { return compare(op_, *a_, *b_, c); }
+
+  /// `a op b` for two nodes of one type (strings byte by byte, as FORTE compares them).
+  static std::int64_t compare(Op op, const Node& a, const Node& b, Ctx& c) {
+    const TypeKind t = a.type;
+    if (is_real(t)) return cmp(op, a.d(c), b.d(c));
+    if (is_unsigned64(t))
+      return cmp(op, static_cast<std::uint64_t>(a.i(c)), static_cast<std::uint64_t>(b.i(c)));
+    if (is_string(t)) return cmp(op, a.s(c).compare(b.s(c)), 0);
+    return cmp(op, a.i(c), b.i(c));
   }
 
  private:
   template <class T>
-  std::int64_t cmp(T x, T y) const {
-    switch (op_) {
+  static std::int64_t cmp(Op op, T x, T y) {
+    switch (op) {
       case Op::Eq:
         return x == y;
       case Op::Ne:
@@ -231,6 +246,86 @@ class Compare final : public Node {
   }
   Op op_;
   NodePtr a_, b_;
+};
+
+/// The standard's arithmetic of durations and dates, in nanoseconds (two's complement, as the
+/// 64-bit values wrap): TIME + TIME, TIME - TIME, TOD/DT + TIME, TOD/DT - TIME, DATE/TOD/DT
+/// minus one of its own type (a TIME), TIME * or / a number (a real factor rounds to the
+/// nearest nanosecond; a division by zero is a fault).
+class TimeArith final : public Node {
+ public:
+  TimeArith(Op op, TypeKind result, NodePtr a, NodePtr b, int at)
+      : Node(result, at), op_(op), a_(std::move(a)), b_(std::move(b)) {}
+  std::int64_t i(Ctx& c) const override {
+    const std::int64_t x = a_->i(c);
+    if (op_ == Op::Add || op_ == Op::Sub) {
+      const auto ux = static_cast<std::uint64_t>(x), uy = static_cast<std::uint64_t>(b_->i(c));
+      return static_cast<std::int64_t>(op_ == Op::Add ? ux + uy : ux - uy);
+    }
+    if (is_real(b_->type)) {
+      const double y = b_->d(c);
+      const double r = op_ == Op::Mul ? static_cast<double>(x) * y : static_cast<double>(x) / y;
+      if (op_ == Op::Div && y == 0.0) {
+        c.fail("division by zero", line);
+        return 0;
+      }
+      return real_to_int(TypeKind::Lint, std::round(r));
+    }
+    const std::int64_t y = b_->i(c);
+    const bool u = is_unsigned64(b_->type);
+    if (op_ == Op::Mul)
+      return static_cast<std::int64_t>(static_cast<std::uint64_t>(x) *
+                                       static_cast<std::uint64_t>(y));
+    if (y == 0) {
+      c.fail("division by zero", line);
+      return 0;
+    }
+    // A ULINT divisor past LINT's range is larger than any duration: the quotient is 0.
+    if (u && y < 0) return 0;
+    if (x == std::numeric_limits<std::int64_t>::min() && y == -1) return x;
+    return x / y;
+  }
+
+ private:
+  Op op_;
+  NodePtr a_, b_;
+};
+
+/// Partial access to a bit string: `x.3` or `x.%X3` (a BOOL), `x.%B1`, `x.%W0`, `x.%D1` (a BYTE,
+/// WORD or DWORD of it), the place counted from the least significant end.
+class PartRead final : public Node {
+ public:
+  PartRead(TypeKind part, NodePtr whole, int index, int at)
+      : Node(part, at),
+        whole_(std::move(whole)),
+        shift_(index * width(part)),
+        mask_(width(part) == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width(part)) - 1) {}
+  std::int64_t i(Ctx& c) const override {
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(whole_->i(c)) >> shift_) & mask_);
+  }
+
+ private:
+  NodePtr whole_;
+  int shift_;
+  std::uint64_t mask_;
+};
+
+/// GT(a, b, c, ...) and the like: each neighbouring pair compared, left to right, to the first
+/// that is not in order (expressions have no side effects: a middle argument is evaluated for
+/// both of its pairs).
+class CompareChain final : public Node {
+ public:
+  CompareChain(Op op, std::vector<NodePtr> args, int at)
+      : Node(TypeKind::Bool, at), op_(op), args_(std::move(args)) {}
+  std::int64_t i(Ctx& c) const override {
+    for (std::size_t k = 0; k + 1 < args_.size(); ++k)
+      if (!Compare::compare(op_, *args_[k], *args_[k + 1], c)) return 0;
+    return 1;
+  }
+
+ private:
+  Op op_;
+  std::vector<NodePtr> args_;
 };
 
 class Negate final : public Node {
@@ -291,7 +386,7 @@ class Call final : public Node {
     switch (fn_) {
       case Fn::Abs: {
         const std::int64_t v = args_[0]->i(c);
-        return is_signed_int(type)
+        return is_signed_int(type) || type == TypeKind::Time
                    ? wrap(type,
                           v < 0 ? static_cast<std::int64_t>(0u - static_cast<std::uint64_t>(v)) : v)
                    : v;
@@ -411,11 +506,20 @@ class Call final : public Node {
     }
     return type == TypeKind::Real ? static_cast<double>(static_cast<float>(r)) : r;
   }
+  const std::string& s(Ctx& c) const override {
+    if (fn_ == Fn::Sel) return args_[0]->i(c) ? args_[2]->s(c) : args_[1]->s(c);
+    if (fn_ == Fn::Mux) {
+      const std::int64_t k = args_[0]->i(c);
+      if (k >= 0 && k < static_cast<std::int64_t>(args_.size()) - 1)
+        return args_[static_cast<std::size_t>(k) + 1]->s(c);
+      c.fail("MUX: the selector is out of range", line);
+    }
+    return Node::s(c);
+  }
 
  private:
   bool less(std::int64_t a, std::int64_t b) const {
-    if (type == TypeKind::Ulint || type == TypeKind::Lword)
-      return static_cast<std::uint64_t>(a) < static_cast<std::uint64_t>(b);
+    if (is_unsigned64(type)) return static_cast<std::uint64_t>(a) < static_cast<std::uint64_t>(b);
     return a < b;
   }
   Fn fn_;
@@ -442,6 +546,48 @@ class Assign final : public Statement {
  private:
   TypeKind type_;
   void* target_;
+  NodePtr value_;
+};
+
+/// A string assigned: the variable's own buffer keeps its capacity (it allocates only to grow).
+class AssignString final : public Statement {
+ public:
+  AssignString(void* target, NodePtr value, int at)
+      : Statement(at), target_(static_cast<std::string*>(target)), value_(std::move(value)) {}
+  Flow exec(Ctx& c) const override {
+    const std::string& v = value_->s(c);
+    if (&v != target_) target_->assign(v);
+    return Flow::Normal;
+  }
+
+ private:
+  std::string* target_;
+  NodePtr value_;
+};
+
+/// `x.3 := b` and the like: the part of the variable replaced, the rest kept.
+class PartAssign final : public Statement {
+ public:
+  PartAssign(TypeKind whole, void* target, TypeKind part, int index, NodePtr value, int at)
+      : Statement(at),
+        whole_(whole),
+        target_(target),
+        shift_(index * width(part)),
+        mask_(width(part) == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width(part)) - 1),
+        value_(std::move(value)) {}
+  Flow exec(Ctx& c) const override {
+    const auto v = static_cast<std::uint64_t>(value_->i(c)) & mask_;
+    auto w = static_cast<std::uint64_t>(load_int(whole_, target_));
+    w = (w & ~(mask_ << shift_)) | (v << shift_);
+    store_int(whole_, target_, static_cast<std::int64_t>(w));
+    return Flow::Normal;
+  }
+
+ private:
+  TypeKind whole_;
+  void* target_;
+  int shift_;
+  std::uint64_t mask_;
   NodePtr value_;
 };
 

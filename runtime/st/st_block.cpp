@@ -50,6 +50,12 @@ SplitCondition split(const std::string& condition, const rt::BlockInterface& ifa
       return {head, trim(c.substr(open + 1, c.size() - open - 2))};
   }
   if (find_name(iface.event_inputs, c) >= 0) return {c, {}};
+  // The older files' form, `EI&guard` (FORTE's own E_PERMIT: "EI&PERMIT"): an event input, then
+  // '&' and the guard. Names are unique in an interface, so a leading event name is the event.
+  if (const auto amp = c.find('&'); amp != std::string::npos) {
+    const std::string head = trim(c.substr(0, amp));
+    if (find_name(iface.event_inputs, head) >= 0) return {head, trim(c.substr(amp + 1))};
+  }
   if (c == "1" || upper(c) == "TRUE") return {};
   return {{}, c};
 }
@@ -151,18 +157,18 @@ class StBlock final : public rt::Block {
       auto p = add_value(*in.type, in.initial, "input " + in.name);
       if (!p) return p.error();
       declare_data_input(in.name, *in.type, *p, in.initial);
-      scope.add(in.name, in.type->kind(), *p);
+      scope.add(in.name, engine_kind(*in.type), *p);
     }
     for (const auto& out : t.interface.data_outputs) {
       auto p = add_value(*out.type, out.initial, "output " + out.name);
       if (!p) return p.error();
       declare_data_output(out.name, *out.type, *p, out.initial);
-      scope.add(out.name, out.type->kind(), *p);
+      scope.add(out.name, engine_kind(*out.type), *p);
     }
     for (const auto& v : body.internals) {
       auto p = add_value(*v.type, v.initial, "internal variable " + v.name);
       if (!p) return p.error();
-      scope.add(v.name, v.type->kind(), *p);
+      scope.add(v.name, engine_kind(*v.type), *p);
     }
     for (const auto& e : t.interface.event_inputs) declare_event_input(e.name, e.with);
     for (const auto& e : t.interface.event_outputs) declare_event_output(e.name, e.with);

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <random>
 
 #include "external_data.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 
@@ -155,6 +157,115 @@ TEST(StBlocks, TheCodeGeneratorsTypesAndOperators) {
   o = fl->fire("Internal");
   EXPECT_EQ(o[0]["REAL_O"].as<float>(), 3.14159265359f);
   EXPECT_EQ(o[0]["LREAL_O"].as<double>(), 2.7182818);
+}
+
+TEST(StBlocks, TheCodeGeneratorsStringsAndTimes) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "BasicFBs/DataTypesString.fbt");
+  const std::string dir = test::external(std::string(kGen) + "BasicFBs/");
+  // The names differ in case between the interface (String_I) and the code (STRING_I): IEC
+  // identifiers are case-insensitive.
+  auto h = from_fbt(dir + "DataTypesString.fbt");
+  ASSERT_TRUE(h);
+  h->set("String_I", "'h$'llo'");
+  auto o = h->fire("Normal");
+  ASSERT_EQ(o.size(), 1u);
+  EXPECT_EQ(o[0]["String_O"].as<std::string>(), "h'llo");
+  EXPECT_EQ(h->fire("Internal")[0]["String_O"].as<std::string>(), "Setting from Interal");
+  // Its TIME sibling sets TOD#06:06:66: no time of day has 66 seconds (IEC 61131-3: 0 to 59),
+  // so the type is refused at load time, naming where.
+  rt::TypeLibrary types;
+  const std::string file = dir + "DataTypesTime.fbt";
+  auto tf = rt::load_type_file(file, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto b = make_block(StType{tf->name, file, tf->interface, tf->body});
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.error().message.find("DataTypesTime.fbt:"), std::string::npos) << b.error().message;
+  EXPECT_NE(b.error().message.find("algorithm Internal: line 3, column 8: TOD#06:06:66 is not a "
+                                   "TIME_OF_DAY"),
+            std::string::npos)
+      << b.error().message;
+}
+
+/// A random literal of `type` (a port's value as a .sys file writes it).
+std::string random_literal(const rt::DataType& type, std::mt19937& rng) {
+  const std::string& n = type.name();
+  auto pick = [&](long long lo, long long hi) {
+    return std::uniform_int_distribution<long long>(lo, hi)(rng);
+  };
+  if (n == "BOOL") return pick(0, 1) ? "TRUE" : "FALSE";
+  if (n == "REAL" || n == "LREAL")
+    return std::to_string(static_cast<double>(pick(-4000, 4000)) / 8);
+  if (n == "STRING") return "'s" + std::to_string(pick(0, 99)) + "'";
+  if (n == "WSTRING") return "\"w" + std::to_string(pick(0, 99)) + "\"";
+  if (n == "TIME") return "T#" + std::to_string(pick(-5000, 5000)) + "ms";
+  if (n == "BYTE" || n == "WORD" || n == "DWORD" || n == "LWORD") {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "16#%llX", static_cast<unsigned long long>(pick(0, 255)));
+    return buf;
+  }
+  // Integers: small, so that counters meet their presets and limits now and then.
+  const bool unsigned_type = n[0] == 'U';
+  return std::to_string(unsigned_type ? pick(0, 4) : pick(-3, 4));
+}
+
+TEST(StBlocks, FortesOwnBasicFbsRunFromTheirFilesAsOurCppBlocksDo) {
+  // Every basic or simple FB of FORTE's system tests (the event blocks, the X2X conversions)
+  // that this runtime also has in C++: the same random sequence of inputs and events through
+  // both, every emitted event and value compared. The .fbt is FORTE's; the C++ block ours.
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/events/E_CTU.fbt");
+  int compared = 0;
+  std::string names;
+  std::vector<fs::path> files = {test::external("iec61499/E_CTU.fbt")};  // the IDE library's
+  for (const char* folder : {"iec61499/SystemTests/events", "iec61499/SystemTests/convert"})
+    for (const auto& entry : fs::directory_iterator(test::external(folder)))
+      if (entry.path().extension() == ".fbt") files.push_back(entry.path());
+  {
+    for (const fs::path& file : files) {
+      const fs::directory_entry entry(file);
+      rt::TypeLibrary types;
+      auto tf = rt::load_type_file(entry.path(), types);
+      // Service FBs naming types of other libraries (E_LDU's VSTYLE) are not what this is about.
+      if (!tf || !tf->body || !rt::builtin_registry().contains(tf->name)) continue;
+      SCOPED_TRACE(entry.path().filename().string());
+      auto interpreted = from_fbt(entry.path().string());
+      ASSERT_TRUE(interpreted);
+      auto native = rt::builtin_registry().create(tf->name);
+      ASSERT_TRUE(native) << native.error().message;
+      (*native)->set_identity("C", tf->name);
+      rt::BlockHarness cpp(std::move(*native));
+      std::mt19937 rng(61499);
+      std::size_t emitted = 0;
+      for (int step = 0; step < 400; ++step) {
+        for (const auto& in : tf->interface.data_inputs) {
+          const std::string v = random_literal(*in.type, rng);
+          interpreted->set(in.name, v);
+          cpp.set(in.name, v);
+        }
+        const auto& events = tf->interface.event_inputs;
+        const std::string& e =
+            events[std::uniform_int_distribution<std::size_t>(0, events.size() - 1)(rng)].name;
+        const auto a = interpreted->fire(e);
+        const auto b = cpp.fire(e);
+        ASSERT_EQ(a.size(), b.size()) << "step " << step << ": " << e;
+        emitted += a.size();
+        for (std::size_t k = 0; k < a.size(); ++k) {
+          ASSERT_EQ(a[k].event, b[k].event) << "step " << step << ": " << e;
+          for (const auto& [port, value] : b[k].data) {
+            ASSERT_TRUE(a[k].data.count(port)) << port;
+            EXPECT_EQ(a[k][port].to_string(), value.to_string())
+                << "step " << step << ": " << e << " -> " << b[k].event << ": " << port;
+          }
+        }
+      }
+      EXPECT_GT(emitted, 50u) << "too few events to compare";
+      ++compared;
+      names += " " + tf->name;
+    }
+  }
+  // E_CTU (the SystemTests' copy holds only its service sequences), E_D_FF, E_PERMIT, E_REND,
+  // E_RS, E_SELECT, E_SPLIT, E_SR, E_SWITCH and the fifteen X2X. (E_CTD and E_CTUD have no C++
+  // twin here; they run from their files alone.)
+  EXPECT_EQ(compared, 24) << names;
 }
 
 TEST(StBlocks, AnEccWithSeveralActionsEmitsInOrder) {

@@ -23,8 +23,23 @@ struct Vars {
   rt::Word w;
   float r = 0.0f;
   double lr = 0.0, lr2 = 0.0;
+  rt::Dword dw;
+  rt::Lword lw;
+  rt::Time t, t2;
+  std::uint64_t date = 0, tod = 0, dt = 0;  // the runtime's layout of DATE, TOD, DT
+  std::string str, str2, ws;
   Scope scope;
   Vars() {
+    scope.add("DW", TypeKind::Dword, &dw);
+    scope.add("LW", TypeKind::Lword, &lw);
+    scope.add("TM", TypeKind::Time, &t);
+    scope.add("TM2", TypeKind::Time, &t2);
+    scope.add("DA", engine_kind(*rt::find_builtin_type("DATE")), &date);
+    scope.add("TD", engine_kind(*rt::find_builtin_type("TIME_OF_DAY")), &tod);
+    scope.add("DT1", engine_kind(*rt::find_builtin_type("DT")), &dt);
+    scope.add("S", TypeKind::String, &str);
+    scope.add("S2", TypeKind::String, &str2);
+    scope.add("WS", TypeKind::Wstring, &ws);
     scope.add("B", TypeKind::Bool, &b);
     scope.add("B2", TypeKind::Bool, &b2);
     scope.add("SI", TypeKind::Sint, &si);
@@ -220,6 +235,186 @@ TEST(StructuredText, Conditions) {
   v.b = true;
   EXPECT_FALSE(guard->eval(f));
   EXPECT_FALSE(compile_condition("i + 1", v.scope));
+}
+
+TEST(StructuredText, StringsAndTheStandardsStringFunctions) {
+  Vars v;
+  // Literals with the standard's $ escapes; a WSTRING's $hhhh is a code point (UTF-8 here).
+  v.run("s := 'it$'s $$5$N'; ws := \"$00E9t$00E9\";");
+  EXPECT_EQ(v.str, "it's $5\n");
+  EXPECT_EQ(v.ws, "\xC3\xA9t\xC3\xA9");
+  v.run("s := 'ABCDE'; i := LEN(s); s2 := LEFT(s, 2);");
+  EXPECT_EQ(v.i, 5);
+  EXPECT_EQ(v.str2, "AB");
+  v.run("s2 := RIGHT(s, 3);");
+  EXPECT_EQ(v.str2, "CDE");
+  v.run("s2 := MID(s, 2, 2);");  // two from the 2nd (positions count from 1)
+  EXPECT_EQ(v.str2, "BC");
+  v.run("s2 := INSERT(s, 'xy', 2);");  // after the 2nd
+  EXPECT_EQ(v.str2, "ABxyCDE");
+  v.run("s2 := DELETE(s, 3, 2);");  // three from the 2nd
+  EXPECT_EQ(v.str2, "AE");
+  v.run("s2 := REPLACE(s, 'z', 2, 3);");  // two from the 3rd replaced by 'z'
+  EXPECT_EQ(v.str2, "ABzE");
+  v.run("s2 := CONCAT(s, '-', 'F', '');");
+  EXPECT_EQ(v.str2, "ABCDE-F");
+  v.run("i := FIND(s, 'CD'); j := FIND(s, 'X'); di := LEN('');");
+  EXPECT_EQ(v.i, 3);
+  EXPECT_EQ(v.j, 0);
+  EXPECT_EQ(v.di, 0);
+  // The edges: lengths and positions past the string are clamped to it, never a fault.
+  v.run("s2 := LEFT(s, 99); s := MID(s2, 5, 4);");
+  EXPECT_EQ(v.str2, "ABCDE");
+  EXPECT_EQ(v.str, "DE");
+  v.run("s := 'ABCDE'; s2 := MID(s, 2, 9);");
+  EXPECT_EQ(v.str2, "");
+  v.run("s2 := LEFT(s, -1); i := LEN(RIGHT(s, 0));");
+  EXPECT_EQ(v.str2, "");
+  EXPECT_EQ(v.i, 0);
+  v.run("s2 := DELETE(s, 10, 4);");
+  EXPECT_EQ(v.str2, "ABC");
+  // A string assigned to itself through a function: the function's result, not a torn copy.
+  v.run("s := 'ab'; s := CONCAT(s, s, s);");
+  EXPECT_EQ(v.str, "ababab");
+  // Comparisons byte by byte; SEL and MUX of strings.
+  v.run("s := 'abc'; s2 := 'abd'; b := s < s2; b2 := s = 'abc';");
+  EXPECT_TRUE(v.b);
+  EXPECT_TRUE(v.b2);
+  v.run("s2 := SEL(b, 'no', 'yes'); s := MUX(2, 'a', 'b', 'c');");
+  EXPECT_EQ(v.str2, "yes");
+  EXPECT_EQ(v.str, "c");
+  // Conversions through the runtime's literals.
+  v.run("i := -42; s := INT_TO_STRING(i); lr := STRING_TO_LREAL('2.5'); j := STRING_TO_INT(s);");
+  EXPECT_EQ(v.str, "-42");
+  EXPECT_EQ(v.lr, 2.5);
+  EXPECT_EQ(v.j, -42);
+  v.run("s := BOOL_TO_STRING(TRUE); ws := STRING_TO_WSTRING(s);");
+  EXPECT_EQ(v.str, "TRUE");
+  EXPECT_EQ(v.ws, "TRUE");
+  // Typed the IDE's way.
+  EXPECT_NE(v.error("s := 5;").find("a number (write a STRING literal)"), std::string::npos);
+  EXPECT_NE(v.error("i := s;").find("STRING_TO_INT"), std::string::npos);
+  EXPECT_NE(v.error("s := ws;").find("WSTRING_TO_STRING"), std::string::npos);
+  EXPECT_NE(v.error("s := s + 'x';").find("not a number"), std::string::npos);
+  EXPECT_NE(v.error("s := CONCAT(s, ws);").find("a STRING and a WSTRING"), std::string::npos);
+  EXPECT_NE(v.error("s := 'abc").find("not closed"), std::string::npos);
+  EXPECT_NE(v.error("s := '$Q';").find("not an escape"), std::string::npos);
+  // Text that is not a value of the type converted to is a fault naming the line.
+  auto code = compile_algorithm("i := 1;\ni := STRING_TO_INT('x1');", v.scope);
+  ASSERT_TRUE(code) << code.error().message;
+  Fault f;
+  EXPECT_FALSE(code->run(f));
+  EXPECT_EQ(f.line, 2);
+}
+
+TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
+  Vars v;
+  v.run("tm := T#1h2m3s4ms; tm2 := TIME#-1.5s;");
+  EXPECT_EQ(v.t.ns, ((3600LL + 120 + 3) * 1000 + 4) * 1'000'000);
+  EXPECT_EQ(v.t2.ns, -1'500'000'000);
+  v.run("tm := T#1s + T#250ms; tm2 := tm - T#2s;");
+  EXPECT_EQ(v.t.ns, 1'250'000'000);
+  EXPECT_EQ(v.t2.ns, -750'000'000);
+  v.run("tm := T#1s * 3; tm2 := 2 * T#1ms; i := 4; tm := tm / i;");
+  EXPECT_EQ(v.t2.ns, 2'000'000);
+  EXPECT_EQ(v.t.ns, 750'000'000);
+  v.run("tm := T#1s * 0.25; tm2 := -tm; b := tm2 < T#0s; b2 := tm >= T#250ms;");
+  EXPECT_EQ(v.t.ns, 250'000'000);
+  EXPECT_EQ(v.t2.ns, -250'000'000);
+  EXPECT_TRUE(v.b);
+  EXPECT_TRUE(v.b2);
+  v.run("tm := MAX(T#1s, T#2s, T#500ms); tm2 := LIMIT(T#0s, T#-3s, T#1s); tm := ABS(tm2 - T#1s);");
+  EXPECT_EQ(v.t2.ns, 0);
+  EXPECT_EQ(v.t.ns, 1'000'000'000);
+  // Dates: the runtime's nanoseconds since 1970 (since midnight for a time of day).
+  v.run("da := D#1996-08-12; td := TOD#06:06:06.5; dt1 := DT#1989-06-15-13:56:14.77;");
+  EXPECT_EQ(v.date, 839'808'000ULL * 1'000'000'000);  // date -u -d 1996-08-12 +%s
+  EXPECT_EQ(v.tod, (6ULL * 3600 + 6 * 60 + 6) * 1'000'000'000 + 500'000'000);
+  EXPECT_EQ(v.dt, 613'922'174ULL * 1'000'000'000 + 770'000'000);  // 1989-06-15 13:56:14 UTC
+  v.run("td := td + T#1h; tm := TOD#12:00:00 - TOD#11:59:59; tm2 := DT1 - DT#1989-06-15-00:00:00;");
+  EXPECT_EQ(v.tod, (7ULL * 3600 + 6 * 60 + 6) * 1'000'000'000 + 500'000'000);
+  EXPECT_EQ(v.t.ns, 1'000'000'000);
+  EXPECT_EQ(v.t2.ns, (13LL * 3600 + 56 * 60 + 14) * 1'000'000'000 + 770'000'000);
+  v.run("b := D#2024-01-31 < D#2024-02-01; s := TIME_TO_STRING(T#1m30s);");
+  EXPECT_TRUE(v.b);
+  EXPECT_EQ(v.str, "T#1m30s");
+  // Typed: a TIME is no number, a date no TIME, and a wrong literal is named.
+  EXPECT_NE(v.error("tm := 5;").find("a number (write a TIME literal)"), std::string::npos);
+  EXPECT_NE(v.error("tm := da;").find("is TIME, the value is DATE"), std::string::npos);
+  EXPECT_NE(v.error("tm := T#1s * T#1s;").find("not one of the standard's TIME"),
+            std::string::npos);
+  EXPECT_NE(v.error("da := da + T#1s;").find("not one of the standard's TIME"), std::string::npos);
+  EXPECT_NE(v.error("td := TOD#06:06:66;").find("TOD#06:06:66 is not a TIME_OF_DAY"),
+            std::string::npos);
+  EXPECT_NE(v.error("li := TIME_TO_LINT(tm);").find("not offered"), std::string::npos);
+  auto code = compile_algorithm("i := 0;\ntm := T#1s / i;", v.scope);
+  ASSERT_TRUE(code) << code.error().message;
+  Fault f;
+  EXPECT_FALSE(code->run(f));
+  EXPECT_EQ(f.line, 2);
+  EXPECT_EQ(f.message, "division by zero");
+}
+
+TEST(StructuredText, PartialAccessToBitStrings) {
+  Vars v;
+  v.run("w := 16#00F0; b := w.4; b2 := w.%X3; bt := w.%B0;");
+  EXPECT_TRUE(v.b);
+  EXPECT_FALSE(v.b2);
+  EXPECT_EQ(v.by.bits, 0xF0);
+  v.run("w.0 := TRUE; w.%X4 := FALSE; w.%B1 := 16#AB;");
+  EXPECT_EQ(v.w.bits, 0xABE1);
+  v.run("lw := 16#1122334455667788; dw := lw.%D1; w := lw.%W0; b := lw.63;");
+  EXPECT_EQ(v.dw.bits, 0x11223344u);
+  EXPECT_EQ(v.w.bits, 0x7788);
+  EXPECT_FALSE(v.b);
+  v.run("lw.%D0 := 16#FFFFFFFF; lw.63 := TRUE;");
+  EXPECT_EQ(v.lw.bits, 0x91223344FFFFFFFFull);
+  EXPECT_NE(v.error("b := w.16;").find("has 16 bits, 0 to 15"), std::string::npos);
+  EXPECT_NE(v.error("b := w.%D0;").find("no DWORD parts"), std::string::npos);
+  EXPECT_NE(v.error("b := i.3;").find("partial access is to a bit string"), std::string::npos);
+  EXPECT_NE(v.error("w.3 := 5;").find("BOOL"), std::string::npos);
+}
+
+TEST(StructuredText, TheOperatorsAsFunctionsAndComparisonsOfMoreThanTwo) {
+  Vars v;
+  v.run("i := 3; j := 2; k := 1; b := GT(i, j, k); b2 := GT(i, k, j);");
+  EXPECT_TRUE(v.b);
+  EXPECT_FALSE(v.b2);
+  v.run("b := EQ(i, 3, i); b2 := LE(k, j, j, i);");
+  EXPECT_TRUE(v.b);
+  EXPECT_TRUE(v.b2);
+  v.run("b := NE(i, j); b2 := LT(1.0, lr, 2.0);");
+  EXPECT_TRUE(v.b);
+  EXPECT_FALSE(v.b2);  // lr is 0.0
+  v.run("i := ADD(i, j, k, 4); j := MUL(2, 3, j); k := SUB(10, 4); di := MOVE(i);");
+  EXPECT_EQ(v.i, 10);
+  EXPECT_EQ(v.j, 12);
+  EXPECT_EQ(v.k, 6);
+  EXPECT_EQ(v.di, 10);
+  v.run("i := DIV(7, 2); j := MOD(7, 2); tm := ADD(T#1s, T#2s);");
+  EXPECT_EQ(v.i, 3);
+  EXPECT_EQ(v.j, 1);
+  EXPECT_EQ(v.t.ns, 3'000'000'000);
+  EXPECT_NE(v.error("b := GT(i, s);").find("do not mix"), std::string::npos);
+  EXPECT_NE(v.error("b := NE(i, j, k);").find("takes two arguments"), std::string::npos);
+}
+
+TEST(StructuredText, TemporariesOfEveryKindStartFromTheirInitialValueEachRun) {
+  Vars v;
+  const std::string text =
+      "VAR_TEMP n : STRING := 'x'; d : TIME := T#5ms; END_VAR\n"
+      "n := CONCAT(n, s); d := d + tm; s := n; tm := d;";
+  auto code = compile_algorithm(text, v.scope);
+  ASSERT_TRUE(code) << code.error().message;
+  v.str = "a";
+  v.t.ns = 0;
+  Fault f;
+  ASSERT_TRUE(code->run(f));
+  EXPECT_EQ(v.str, "xa");
+  EXPECT_EQ(v.t.ns, 5'000'000);
+  ASSERT_TRUE(code->run(f));
+  EXPECT_EQ(v.str, "xxa");  // n began at 'x' again
+  EXPECT_EQ(v.t.ns, 10'000'000);
 }
 
 }  // namespace

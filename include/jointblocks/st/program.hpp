@@ -28,6 +28,10 @@ using rt::TypeKind;
 
 /// Whether this engine computes with values of `t`.
 bool supported(TypeKind t);
+/// The kind the engine gives a value of runtime type `t` (a Scope's variables are of it): the
+/// runtime's kind, but kinds of the engine's own for the calendar types, which the runtime keeps
+/// as ULINT (DATE, TIME_OF_DAY and DATE_AND_TIME compute and check as their own types).
+TypeKind engine_kind(const rt::DataType& t);
 
 /// The variables a piece of code may name (case-insensitively, as IEC identifiers are), each
 /// with its storage: the runtime's layout of its type (bool, std::int16_t, float, rt::Word...).
@@ -73,7 +77,8 @@ class Code {
   friend class Compiler;
   Code();
   std::vector<std::unique_ptr<Statement>> body_;
-  std::vector<std::unique_ptr<std::uint64_t[]>> temps_;  ///< VAR_TEMP storage, 8 bytes each
+  std::vector<std::unique_ptr<std::uint64_t[]>> temps_;     ///< VAR_TEMP storage, 8 bytes each
+  std::vector<std::unique_ptr<std::string>> string_temps_;  ///< VAR_TEMP of STRING, WSTRING
 };
 
 /// A compiled BOOL expression (an ECC transition's guard).
