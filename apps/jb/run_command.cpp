@@ -29,6 +29,7 @@
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
+#include "jointblocks/st/st_block.hpp"
 
 namespace jb::cli {
 
@@ -725,8 +726,27 @@ int list_types(const RunArgs& a) {
       if (registry.contains(name)) continue;  // its C++ implementation wins (listed above)
       TypeLibrary types;
       auto tf = loader.load_file(f, types);
-      std::printf("%-16s %-34s %s\n", name.c_str(), tf ? kind_name(tf->kind) : "unreadable file",
-                  f.string().c_str());
+      std::string kind = tf ? kind_name(tf->kind) : "unreadable file", why;
+      if (tf && tf->body) {
+        // A basic or simple FB runs from its Structured Text if the engine takes all of it.
+        const jb::st::StType st{tf->name, f.string(), tf->interface, tf->body};
+        auto ok = jb::st::check_type(st);
+        if (ok) {
+          auto block = jb::st::make_block(st);
+          if (!block) ok = block.error();
+        }
+        const bool simple = tf->kind == TypeFile::Kind::Simple;
+        kind = std::string(simple ? "simple" : "basic") +
+               (ok ? " FB (file, Structured Text)" : " FB (file, interface only)");
+        if (!ok) {
+          why = ok.error().message;
+          // The message starts with the file, which the line shows already.
+          if (why.rfind(f.string(), 0) == 0) why = why.substr(f.string().size());
+          if (!why.empty() && why[0] == ':') why = why.substr(why.find(' ') + 1);
+        }
+      }
+      std::printf("%-16s %-34s %s%s\n", name.c_str(), kind.c_str(), f.string().c_str(),
+                  why.empty() ? "" : ("  (does not run: " + why + ")").c_str());
     }
   }
   return 0;

@@ -144,6 +144,13 @@ TEST(Cli, UserDrawnBlocksRunFromTheirFiles) {
   }
   EXPECT_GE(edges, 2) << r.out;
   EXPECT_GE(lights, 3) << r.out;
+  // jb types says how each runs.
+  const CommandResult types = run("types --types " + test::examples("st_blocks"));
+  ASSERT_EQ(types.code, 0) << types.out;
+  for (const char* line : {"Debounce         basic FB (file, Structured Text)",
+                           "Signal           simple FB (file, Structured Text)",
+                           "TrafficLight     basic FB (file, Structured Text)"})
+    EXPECT_NE(types.out.find(line), std::string::npos) << line << "\n" << types.out;
 }
 
 TEST(Cli, RunAndCheckSystems) {

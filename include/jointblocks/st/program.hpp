@@ -2,15 +2,15 @@
 // algorithms compiled once, at load time, into a tree of typed operations whose variables are
 // resolved to their storage (no name lookup, no allocation and no string work when they run).
 //
-// What this first part of the engine takes (docs/structured-text.md): the elementary types BOOL,
-// SINT..LINT, USINT..ULINT, BYTE..LWORD, REAL and LREAL; literals (typed `INT#5`, based `16#FF`,
-// reals, TRUE/FALSE); `:=`, IF/ELSIF/ELSE, CASE with lists and ranges, FOR (BY, negative steps),
-// WHILE, REPEAT, EXIT, CONTINUE, RETURN; every operator with the standard's precedence; VAR_TEMP;
-// the conversions X_TO_Y and TRUNC, ABS, SQRT, LN, LOG, EXP, EXPT, the trigonometric functions,
-// MIN, MAX, LIMIT, SEL, MUX, SHL, SHR, ROL, ROR; comments (* *), /* */ and //. Types are
-// checked as the 4diac IDE does (no narrowing without a conversion) and integer arithmetic wraps
-// as the declared type does. A fault while running (division by zero, a loop past its budget)
-// stops the code and is returned as a value, never thrown.
+// What the engine takes (docs/structured-text.md): the elementary types (BOOL, the integers, the
+// bit strings, REAL, LREAL, TIME, the dates, STRING, WSTRING); their literals; `:=`,
+// IF/ELSIF/ELSE, CASE with lists and ranges, FOR (BY, negative steps), WHILE, REPEAT, EXIT,
+// CONTINUE, RETURN; every operator with the standard's precedence; partial access (x.3, x.%X3);
+// VAR_TEMP; the conversions, the numeric, selection, shift, string and TIME functions, and the
+// operators as functions; comments (* *), /* */ and //. Types are checked as the 4diac IDE does
+// (no narrowing without a conversion) and integer arithmetic wraps as the declared type does. A
+// fault while running (division by zero, a loop past its budget) stops the code and is returned
+// as a value, never thrown.
 #pragma once
 
 #include <cstdint>
