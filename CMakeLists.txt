@@ -50,7 +50,9 @@ target_link_libraries(jb_bullet INTERFACE BulletDynamics-float64 BulletCollision
 if(JB_FUZZ)
   # Every library instrumented for coverage and checked by ASan/UBSan (so set before they are
   # added); the fuzz targets add -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # UBSan's findings stop the run and are kept as crashes (they were only printed before).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

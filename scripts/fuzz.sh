@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds a libFuzzer target with clang (build-fuzz/) and runs it on a corpus seeded from the
 # project's files, the seeds of tests/fuzz/seeds and, where present, the external test files.
-# Usage: scripts/fuzz.sh [xml|robot] [SECONDS]   (default: xml, 60 s; crashes in build-fuzz/crashes/)
+# Usage: scripts/fuzz.sh [xml|robot|st] [SECONDS]   (default: xml, 60 s; crashes in build-fuzz/crashes/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target=${1:-xml}
@@ -9,7 +9,8 @@ seconds=${2:-60}
 case "$target" in
   xml) binary=fuzz_xml_loader ;;
   robot) binary=fuzz_robot_import ;;
-  *) echo "usage: scripts/fuzz.sh [xml|robot] [SECONDS]" >&2; exit 2 ;;
+  st) binary=fuzz_structured_text ;;
+  *) echo "usage: scripts/fuzz.sh [xml|robot|st] [SECONDS]" >&2; exit 2 ;;
 esac
 external=${JB_EXTERNAL_DATA:-../shared}
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -22,6 +23,18 @@ if [ "$target" = xml ]; then
     tests/fuzz/seeds/xml/* "$corpus"/ 2>/dev/null || true
   cp -n "$external"/iec61499/*.fbt "$external"/iec61499/*.adp "$external"/iec61499/*.sys \
     "$corpus"/ 2>/dev/null || true
+elif [ "$target" = st ]; then
+  cp -n tests/fuzz/seeds/st/* "$corpus"/ 2>/dev/null || true
+  # The algorithms of the IDE's and FORTE's files, each as a seed of its own.
+  for f in examples/st_blocks/*.fbt "$external"/iec61499/SystemTests/testfbforcodegenerator/*/*.fbt; do
+    [ -f "$f" ] || continue
+    python3 - "$f" "$corpus" <<'PY' || true
+import html, re, sys, pathlib
+text = pathlib.Path(sys.argv[1]).read_text(errors="replace")
+for k, m in enumerate(re.findall(r'<ST Text="([^"]*)"', text) + re.findall(r'<!\[CDATA\[(.*?)\]\]>', text, re.S)):
+    pathlib.Path(sys.argv[2], pathlib.Path(sys.argv[1]).stem + f"-{k}.st").write_text(html.unescape(m))
+PY
+  done
 else
   cp -n examples/robots/* tests/fuzz/seeds/robot/* "$corpus"/ 2>/dev/null || true
   cp -n "$external"/robots/*/*.urdf "$corpus"/ 2>/dev/null || true

@@ -345,6 +345,8 @@ class Compiler {
 
   // ---- statements -----------------------------------------------------------------------------
   Result<Statements> statements(std::initializer_list<const char*> ends) {
+    Nest nest(depth_);
+    if (auto ok = nest_ok(); !ok) return ok.error();
     Statements out;
     for (auto& s : prologue_) out.push_back(std::move(s));
     prologue_.clear();
@@ -669,14 +671,35 @@ class Compiler {
   }
 
   // ---- expressions, by precedence (IEC 61131-3 Ed. 3, table 71) -------------------------------
-  Result<Expr> expression() { return or_expr(); }
+  /// How deep parentheses, unary operators, calls and nested statements may go, and how many
+  /// binary operators one chain may have: the parser and the compiled tree recurse, and a text
+  /// past these (no IDE writes one) must be an error, not a stack overflow (the fuzzer's find).
+  static constexpr int kMaxNesting = 64;
+  static constexpr int kMaxChain = 128;
+  struct Nest {
+    explicit Nest(int& d) : depth(++d) {}
+    ~Nest() { --depth; }
+    int& depth;
+  };
+  Result<bool> nest_ok() const {
+    if (depth_ > kMaxNesting)
+      return error_at(peek(), "nested more than " + std::to_string(kMaxNesting) +
+                                  " levels deep (parentheses, unary operators or statements)");
+    return true;
+  }
+
+  Result<Expr> expression() {
+    Nest n(depth_);
+    if (auto ok = nest_ok(); !ok) return ok.error();
+    return or_expr();
+  }
 
   template <class Next>
   Result<Expr> left_assoc(Next next, std::initializer_list<std::pair<Tok, Op>> tokens,
                           std::initializer_list<std::pair<const char*, Op>> words) {
     auto a = (this->*next)();
     if (!a) return a;
-    for (;;) {
+    for (int chain = 0;; ++chain) {
       const Token op = peek();
       std::optional<Op> which;
       for (const auto& [k, o] : tokens)
@@ -684,6 +707,9 @@ class Compiler {
       for (const auto& [w, o] : words)
         if (op.kind == Tok::Ident && op.text == w) which = o;
       if (!which) return a;
+      if (chain >= kMaxChain)
+        return error_at(op, "more than " + std::to_string(kMaxChain) +
+                                " operators in one expression: split it");
       ++p_;
       auto b = (this->*next)();
       if (!b) return b;
@@ -716,6 +742,11 @@ class Compiler {
 
   Result<Expr> unary() {
     const Token op = peek();
+    std::optional<Nest> nest;  // a prefix operator recurses
+    if (op.kind == Tok::Minus || op.kind == Tok::Plus || is_word("NOT")) {
+      nest.emplace(depth_);
+      if (auto ok = nest_ok(); !ok) return ok.error();
+    }
     if (accept(Tok::Minus)) {
       auto a = unary();
       if (!a) return a;
@@ -758,7 +789,10 @@ class Compiler {
   Result<Expr> power() {
     auto a = primary();
     if (!a) return a;
-    while (peek().kind == Tok::Power) {
+    for (int chain = 0; peek().kind == Tok::Power; ++chain) {
+      if (chain >= kMaxChain)
+        return error_at(peek(), "more than " + std::to_string(kMaxChain) +
+                                    " operators in one expression: split it");
       const Token op = peek();
       ++p_;
       auto b = primary();
@@ -808,8 +842,11 @@ class Compiler {
         auto yy = coerce(std::move(b), TypeKind::Lreal, "'**''s exponent");
         if (!yy) return yy.error();
         y = std::move(*yy);
-      } else {
+      } else if (is_real(b.node->type)) {
         y = std::move(b.node);
+      } else {
+        // An integer exponent, computed as the real it is (the fuzzer found it read as one).
+        y = std::make_unique<Convert>(TypeKind::Lreal, std::move(b.node), at.line);
       }
       return typed(std::make_unique<RealArith>(Op::Pow, bt, std::move(*x), std::move(y), at.line),
                    at);
@@ -1061,6 +1098,7 @@ class Compiler {
     std::vector<Expr> args;
     if (!accept(Tok::RParen)) {
       do {
+        if (args.size() >= 64) return error_at(name, name.text + " with more than 64 arguments");
         auto a = expression();
         if (!a) return a;
         args.push_back(std::move(*a));
@@ -1349,6 +1387,7 @@ class Compiler {
   const Scope& scope_;
   int loops_ = 0;
   int in_case_labels_ = 0;
+  int depth_ = 0;  ///< nesting now (Nest)
   std::vector<std::pair<std::string, Var>> temps_;
   std::vector<std::unique_ptr<std::uint64_t[]>> temp_storage_;
   std::vector<std::unique_ptr<std::string>> string_temps_;

@@ -8,3 +8,4 @@ endfunction()
 
 jb_fuzz_target(fuzz_xml_loader jb_runtime)
 jb_fuzz_target(fuzz_robot_import jb_robot)
+jb_fuzz_target(fuzz_structured_text jb_runtime)

@@ -399,6 +399,38 @@ TEST(StructuredText, TheOperatorsAsFunctionsAndComparisonsOfMoreThanTwo) {
   EXPECT_NE(v.error("b := NE(i, j, k);").find("takes two arguments"), std::string::npos);
 }
 
+TEST(StructuredText, DeepTextIsAnErrorNotAStackOverflow) {
+  // What the fuzzer found: a few thousand '(' overflowed the parser's stack.
+  Vars v;
+  EXPECT_NE(v.error("i := " + std::string(5000, '(') + "1" + std::string(5000, ')') + ";")
+                .find("nested more than 64 levels deep"),
+            std::string::npos);
+  EXPECT_NE(
+      v.error("b := " + std::string(3000, '-') + "i > 0;").find("nested more than 64 levels deep"),
+      std::string::npos);
+  std::string ifs, ends;
+  for (int k = 0; k < 100; ++k) {
+    ifs += "IF b THEN ";
+    ends += " END_IF;";
+  }
+  EXPECT_NE(v.error(ifs + "i := 1;" + ends).find("nested more than 64 levels deep"),
+            std::string::npos);
+  std::string sum = "i := 1";
+  for (int k = 0; k < 200; ++k) sum += " + 1";
+  EXPECT_NE(v.error(sum + ";").find("more than 128 operators"), std::string::npos);
+  // And an integer exponent is the real it is (the fuzzer saw its storage read as a double).
+  v.run("i := 3; lr := 2.0 ** i; r := REAL#10.0 ** di;");
+  EXPECT_EQ(v.lr, 8.0);
+  EXPECT_EQ(v.r, 1.0f);  // di is 0
+  // Real code is far inside the limits: 60 parentheses and 100 operators compile and run.
+  v.run("i := " + std::string(60, '(') + "1" + std::string(60, ')') + ";");
+  EXPECT_EQ(v.i, 1);
+  std::string hundred = "i := 0";
+  for (int k = 0; k < 100; ++k) hundred += " + 1";
+  v.run(hundred + ";");
+  EXPECT_EQ(v.i, 100);
+}
+
 TEST(StructuredText, TemporariesOfEveryKindStartFromTheirInitialValueEachRun) {
   Vars v;
   const std::string text =
