@@ -139,7 +139,9 @@ bool parse_time(std::string_view s, std::int64_t& ns) {
     if (unit.empty() && !s.empty()) return false;
   }
   if (!any) return false;
-  ns = static_cast<std::int64_t>(std::llround(static_cast<double>(negative ? -total : total)));
+  // 64-bit nanoseconds reach about 106 751 days: beyond, the literal is no TIME.
+  if (total >= 9.2233720368547758e18L) return false;
+  ns = static_cast<std::int64_t>(std::llroundl(negative ? -total : total));
   return true;
 }
 
@@ -305,15 +307,17 @@ std::string format_calendar(DataType::Calendar c, const void* p) {
   }
 }
 
-std::string format_time(std::int64_t ns) {
+std::string format_time(std::int64_t value) {
   std::string out = "T#";
-  if (ns < 0) {
+  // The magnitude unsigned: -INT64_MIN has no int64 (a wrapped TIME can be it).
+  auto ns = static_cast<std::uint64_t>(value);
+  if (value < 0) {
     out += '-';
-    ns = -ns;
+    ns = 0 - ns;
   }
   if (ns == 0) return out + "0ms";
   struct Unit {
-    std::int64_t ns;
+    std::uint64_t ns;
     const char* name;
   };
   static constexpr Unit units[] = {

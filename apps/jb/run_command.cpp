@@ -310,10 +310,21 @@ int run(const RunArgs& a) {
       hold_until = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*hold_for);
       continue;
     }
+    // Any device: a peer that stopped beating, or whose liveliness lapsed (before the ends on
+    // purpose below: a simulator that held after a fault and left must not end this one's run
+    // as if it were done).
+    if ((*sys)->links() && now - start > watch.silence) {
+      if (auto p = jb::scenario::failed_peer(*presence, watch.silence)) {
+        log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
+                   "); this device sends nothing more and stops");
+        exit_code = kExitPeerFailed;
+        break;
+      }
+    }
     // The simulator's device: every arm it serves has run its CYCLES (as in one process).
     if (drives && !drives->servers().empty() &&
         std::all_of(drives->servers().begin(), drives->servers().end(),
-                    [](const auto& server) { return server->arm() && server->arm()->ended(); })) {
+                    [](const auto& server) { return server->all_run(); })) {
       log::info("device " + a.device +
                 ": every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
       break;
@@ -338,15 +349,6 @@ int run(const RunArgs& a) {
       }
     }
     if (exit_loop) break;
-    // Any device: a peer that stopped beating, or whose liveliness lapsed.
-    if ((*sys)->links() && now - start > watch.silence) {
-      if (auto p = jb::scenario::failed_peer(*presence, watch.silence)) {
-        log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
-                   "); this device sends nothing more and stops");
-        exit_code = kExitPeerFailed;
-        break;
-      }
-    }
   }
   std::uint64_t events = 0;
   std::size_t dropped = 0;

@@ -48,6 +48,7 @@ std::string describe(const blocks::DriveFault& f, std::chrono::milliseconds limi
       "no torque of joint" + std::string(f.missing_joints.size() == 1 ? " " : "s ") + joints;
   const std::string who = f.who.empty() ? std::string("no device stopped beating (one is stuck)")
                                         : "device " + f.who + " stopped beating";
+  if (f.cycle == 0) return "cycle 0 (before the first step): " + who;
   const auto stuck_ms = std::max(limit, std::chrono::milliseconds(blocks::kStuckAfter)).count();
   return "cycle " + std::to_string(f.cycle) +
          (f.stuck ? " did not complete within " + std::to_string(stuck_ms) + " ms (" + missing +

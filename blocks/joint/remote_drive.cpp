@@ -84,30 +84,38 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         // stopped beating (a joint killed before the first step is seen as fast as mid-run).
         const std::int64_t allowed =
             k == 1 ? std::max<std::int64_t>(stuck_ns, 1'000'000'000) : stuck_ns;
-        if (k == 0 || began == 0 || torques_in_.load() >= dof_) continue;  // none, or stepping
-        // Every torque of the cycle has arrived: the joints did their part; this process is
-        // behind (its own thread not scheduled), which is no joint's failure.
-        bool all_received = true;
-        for (int j = 0; j < dof_ && all_received; ++j)
-          all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
-        if (all_received) continue;
-        // Late past a third of the limit with a device that stopped beating (the heartbeat
-        // confirms it: a dead process is seen as soon as it is silent, however far the cycle it
-        // died in had got); or late past the stuck limit with every device beating.
         std::string silent;
-        if (now - began < allowed) {
-          if ((k != 1 && now - began < limit_ns / 3) || !who) continue;
+        if (k == 0 || began == 0) {
+          // No cycle in progress: SIM_CONTROL has not begun stepping (the start), or is done. A
+          // device that fails before the first step is a fault all the same.
+          if (!who || all_run_.load(std::memory_order_acquire)) continue;
           silent = who();
           if (silent.empty()) continue;
+        } else {
+          if (torques_in_.load() >= dof_) continue;  // stepping
+          // Every torque of the cycle has arrived: the joints did their part; this process is
+          // behind (its own thread not scheduled), which is no joint's failure.
+          bool all_received = true;
+          for (int j = 0; j < dof_ && all_received; ++j)
+            all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
+          if (all_received) continue;
+          // Late past a third of the limit with a device that stopped beating (the heartbeat
+          // confirms it: a dead process is seen as soon as it is silent, however far the cycle
+          // it died in had got); or late past the stuck limit with every device beating.
+          if (now - began < allowed) {
+            if ((k != 1 && now - began < limit_ns / 3) || !who) continue;
+            silent = who();
+            if (silent.empty()) continue;
+          }
         }
         DriveFault f;
         f.who = silent;
         f.cycle = k;
         for (int j = 0; j < dof_; ++j)
-          if (pending_[static_cast<std::size_t>(j)].cycle.load() != k)
+          if (k == 0 || pending_[static_cast<std::size_t>(j)].cycle.load() != k)
             f.missing_joints.push_back(j);
         f.detected_ns = now;
-        f.cycle_began_ns = began;
+        f.cycle_began_ns = k == 0 ? now : began;
         f.last_torque_ns = last_torque_.load();
         f.stuck = silent.empty();
         f.watchdog_late_ns = std::max<std::int64_t>(0, now - slept_at - tick_ns);
@@ -144,6 +152,7 @@ std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource&
   if (arm->dof() != dof_)
     return "drive '" + name_ + "' has " + std::to_string(arm->dof()) +
            " joints; the joint modules of the other devices drive " + std::to_string(dof_);
+  all_run_.store(false, std::memory_order_release);  // an INIT starts the cycles again
   arm_ = std::move(arm);
   resource_ = &resource;
   torque_written_ = std::move(torque_written);
@@ -164,8 +173,9 @@ void DriveServer::detach() {
   resource_ = nullptr;
 }
 
-void DriveServer::end_cycles() {
+void DriveServer::end_cycles(bool all_run) {
   cycle_.store(0, std::memory_order_release);
+  if (all_run) all_run_.store(true, std::memory_order_release);
   if (state_observer_ && arm_) state_observer_(arm_->q(), arm_->qd(), arm_->applied_torques());
 }
 

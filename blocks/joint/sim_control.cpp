@@ -99,7 +99,7 @@ class SimControl final : public rt::Basic<SimControl> {
     ++k_;
     if (*CYCLES != 0 && k_ >= *CYCLES) {
       running_ = false;
-      if (server_) server_->end_cycles();
+      if (server_) server_->end_cycles(/*all_run=*/true);
       T = arm_->time();
       K = k_;
       STATUS = "OK";
@@ -191,7 +191,7 @@ class SimControl final : public rt::Basic<SimControl> {
     if (!holding_) {
       holding_ = true;
       running_ = false;  // no controller's torque steps the arm any more
-      if (server_) server_->end_cycles();
+      if (server_) server_->end_cycles(/*all_run=*/false);
     }
     constexpr double kBrake = 20.0;  // 1/s: speed halves in about 35 ms
     const Chain& chain = arm_->chain();

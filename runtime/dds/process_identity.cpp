@@ -1,11 +1,15 @@
 #include "jointblocks/dds/process_identity.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -13,22 +17,25 @@ namespace jb::dds {
 
 namespace {
 
+/// The kernel's boot id; all zeros if it cannot be read whole (then nothing is asked of the
+/// kernel: two machines without one would look alike).
 std::array<std::uint8_t, 16> boot_id() {
   std::array<std::uint8_t, 16> id{};
   std::ifstream f("/proc/sys/kernel/random/boot_id");
   std::string text;
   std::getline(f, text);
   std::size_t n = 0;
+  const auto hex = [](char c) {
+    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+  };
   for (std::size_t k = 0; k + 1 < text.size() && n < id.size(); ++k) {
     if (text[k] == '-') continue;
-    const auto hex = [](char c) {
-      return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
-    };
     const int hi = hex(text[k]), lo = hex(text[k + 1]);
     if (hi < 0 || lo < 0) break;
     id[n++] = static_cast<std::uint8_t>(hi * 16 + lo);
     ++k;
   }
+  if (n != id.size()) return {};
   return id;
 }
 
@@ -38,23 +45,50 @@ std::uint64_t own_pid_namespace() {
   return static_cast<std::uint64_t>(st.st_ino);
 }
 
-/// The state letter and start time of /proc/PID/stat; false if there is no such process.
-bool read_stat(std::uint32_t pid, char& state, std::uint64_t& start) {
+enum class Stat : std::uint8_t { Read, NoSuchProcess, Unreadable };
+
+/// The pid, state letter and start time of /proc/PID/stat (`pid` 0: /proc/self/stat). Only a
+/// file that is not there says the process is not; any other failure says nothing.
+Stat read_stat(std::uint32_t pid, std::uint32_t& shown_pid, char& state, std::uint64_t& start,
+               std::uint64_t& flags) {
   char path[64];
-  std::snprintf(path, sizeof path, "/proc/%u/stat", pid);
-  std::ifstream f(path);
+  if (pid == 0)
+    std::snprintf(path, sizeof path, "/proc/self/stat");
+  else
+    std::snprintf(path, sizeof path, "/proc/%u/stat", pid);
+  // POSIX reads, no streams: a process that dies between the open and the read fails the read
+  // with ESRCH (a stream would throw), and that too says it is gone.
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return errno == ENOENT || errno == ESRCH ? Stat::NoSuchProcess : Stat::Unreadable;
+  // The whole file: the command name may hold spaces, parentheses and newlines.
   std::string text;
-  if (!std::getline(f, text)) return false;
-  // "pid (comm) S ppid ...": comm may hold spaces and parentheses; the fields follow the last ')'.
-  const auto close = text.rfind(')');
-  if (close == std::string::npos) return false;
-  std::istringstream rest(text.substr(close + 1));
+  char chunk[1024];
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n > 0) {
+      text.append(chunk, static_cast<std::size_t>(n));
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    const int err = n < 0 ? errno : 0;
+    ::close(fd);
+    if (n < 0) return err == ESRCH || err == ENOENT ? Stat::NoSuchProcess : Stat::Unreadable;
+    break;
+  }
+  // "pid (comm) S ppid ...": the fields follow the last ')'.
+  const auto paren = text.rfind(')');
+  if (paren == std::string::npos) return Stat::Unreadable;
+  shown_pid = static_cast<std::uint32_t>(std::strtoul(text.c_str(), nullptr, 10));
+  std::istringstream rest(text.substr(paren + 1));
   std::string field;
   rest >> state;
-  // Fields 4..21, then 22: starttime.
-  for (int k = 4; k <= 21; ++k) rest >> field;
+  // Fields 4..21 (9: the kernel's flags), then 22: starttime.
+  for (int k = 4; k <= 21; ++k) {
+    rest >> field;
+    if (k == 9) flags = std::strtoull(field.c_str(), nullptr, 10);
+  }
   rest >> start;
-  return static_cast<bool>(rest);
+  return rest ? Stat::Read : Stat::Unreadable;
 }
 
 /// The machine's part (read once).
@@ -72,11 +106,14 @@ const ProcessIdentity& machine() {
 
 ProcessIdentity ProcessIdentity::self() {
   // The process's own part for the process asking (a child forked after a first call is
-  // another process).
+  // another process). If /proc is not this pid namespace's (its "self" is not getpid()), the
+  // start is left 0: peers then cannot ask about this process and go by its silence.
   ProcessIdentity p = machine();
   p.pid = static_cast<std::uint32_t>(::getpid());
+  std::uint32_t shown = 0;
   char state = 0;
-  if (!read_stat(p.pid, state, p.start)) p.start = 0;
+  std::uint64_t flags = 0;
+  if (read_stat(0, shown, state, p.start, flags) != Stat::Read || shown != p.pid) p.start = 0;
   return p;
 }
 
@@ -98,13 +135,26 @@ ProcessIdentity ProcessIdentity::read(std::span<const std::byte, kBytes> in) {
 
 ProcessIdentity::Liveness ProcessIdentity::liveness() const {
   const ProcessIdentity& me = machine();
-  if (pid == 0 || start == 0 || boot != me.boot || pid_namespace != me.pid_namespace ||
-      me.pid_namespace == 0)
+  const std::array<std::uint8_t, 16> none{};
+  if (pid == 0 || start == 0 || boot != me.boot || me.boot == none ||
+      pid_namespace != me.pid_namespace || me.pid_namespace == 0)
     return Liveness::Unknown;
+  std::uint32_t shown = 0;
   char state = 0;
-  std::uint64_t started = 0;
-  if (!read_stat(pid, state, started)) return Liveness::Gone;
+  std::uint64_t started = 0, flags = 0;
+  switch (read_stat(pid, shown, state, started, flags)) {
+    case Stat::NoSuchProcess:
+      return Liveness::Gone;
+    case Stat::Unreadable:
+      return Liveness::Unknown;  // hidepid, no descriptor left...: nothing known
+    case Stat::Read:
+      break;
+  }
   if (started != start || state == 'Z' || state == 'X' || state == 'x') return Liveness::Gone;
+  // Killed and still tearing down (PF_EXITING: the kernel is in do_exit for it; a process with
+  // a large address space, as under AddressSanitizer, takes tens of ms to become a zombie).
+  constexpr std::uint64_t kExiting = 0x4;
+  if (flags & kExiting) return Liveness::Gone;
   return Liveness::Alive;
 }
 

@@ -43,8 +43,6 @@ constexpr TypeName kTypes[] = {
     // The first name of each is the one messages use.
     {"DATE", kDate},
     {"LDATE", kDate},
-    {"D", kDate},
-    {"LD", kDate},
     {"TIME_OF_DAY", kTimeOfDay},
     {"TOD", kTimeOfDay},
     {"LTOD", kTimeOfDay},
@@ -55,9 +53,14 @@ constexpr TypeName kTypes[] = {
     {"LDATE_AND_TIME", kDateAndTime},
     {"CHAR", TypeKind::Usint},
     {"WCHAR", TypeKind::Uint},
-    {"T", TypeKind::Time},
-    {"LT", TypeKind::Time},
 };
+
+/// Literal prefixes that are not type names (T#1s, D#2024-01-31).
+std::optional<TypeKind> prefix_named(std::string_view n) {
+  if (n == "T" || n == "LT") return TypeKind::Time;
+  if (n == "D" || n == "LD") return kDate;
+  return std::nullopt;
+}
 
 std::optional<TypeKind> type_named(std::string_view n) {
   for (const auto& t : kTypes)
@@ -457,13 +460,17 @@ class Compiler {
     auto e = unary();
     if (!e) return e.error();
     if (e->lit != Expr::Lit::AnyInt) {
-      if (e->node && e->node->constant() && !is_real(e->node->type)) {
+      // A typed constant (INT#5, BYTE#16#F0) of a type the selector takes.
+      if (e->node && e->node->constant() && (is_int(e->node->type) || is_bits(e->node->type)) &&
+          implicit(e->node->type, selector)) {
         Ctx c;
         Fault f;
         c.fault = &f;
         return e->node->i(c);
       }
-      return error_at(at, "a CASE label must be an integer literal");
+      return error_at(at, std::string("a CASE label must be an integer literal of the "
+                                      "selector's type ") +
+                              name_of(selector));
     }
     if (!fits(selector, e->iv, e->negative))
       return error_at(at, std::to_string(e->iv) + " is not a value of the selector's type " +
@@ -1008,7 +1015,11 @@ class Compiler {
              : c == 'D' ? TypeKind::Dword
                         : TypeKind::Any;
       if (part == TypeKind::Any) return fail("a partial access (%X3, %B1, %W0, %D1)");
-      index = std::atoi(spec.text.c_str() + 1);
+      // Digits only (checked above); past 1000 it is out of every type's range anyway.
+      std::uint64_t place = 0;
+      for (std::size_t k = 1; k < spec.text.size() && place <= 1000; ++k)
+        place = place * 10 + static_cast<std::uint64_t>(spec.text[k] - '0');
+      index = static_cast<int>(std::min<std::uint64_t>(place, 1001));
       ++p_;
     } else {
       return fail("a bit's place after '.' (x.3 or x.%X3)");
@@ -1030,7 +1041,8 @@ class Compiler {
 
   Result<Expr> typed_literal() {
     const Token t = peek();
-    const auto type = type_named(t.text);
+    auto type = type_named(t.text);
+    if (!type) type = prefix_named(t.text);
     if (!type) return error_at(t, "'" + t.text + "#' is not an elementary type's literal");
     ++p_;
     if (peek().kind == Tok::Moment) {
@@ -1044,7 +1056,12 @@ class Compiler {
       if (!rt_type || (*type != TypeKind::Time && !is_calendar(*type)))
         return error_at(t, t.text + "# before a duration or a date");
       std::uint64_t raw = 0;
-      if (!rt_type->parse(t.text + "#" + m.text, &raw).empty())
+      // The runtime also reads bare numbers (what FORTE boot files carry); written in ST a
+      // duration has its units and a date its dashes or colons.
+      const bool written_out = *type == TypeKind::Time
+                                   ? m.text.find_first_not_of("0123456789_.+-") != std::string::npos
+                                   : m.text.find_first_of("-:") != std::string::npos;
+      if (!written_out || !rt_type->parse(t.text + "#" + m.text, &raw).empty())
         return error_at(
             t, t.text + "#" + m.text + " is not a " + name_of(*type) +
                    (*type == TypeKind::Time ? " (e.g. T#1h2m3s, T#-5ms, T#1.5s)"

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -47,19 +48,19 @@ class StringCall final : public Node {
     switch (fn_) {
       case StrFn::Left: {
         const std::string& in = args_[0]->s(c);
-        out.assign(in, 0, count(args_[1]->i(c), in.size()));
+        out.assign(in, 0, count(arg(1, c), in.size()));
         break;
       }
       case StrFn::Right: {
         const std::string& in = args_[0]->s(c);
-        const std::size_t n = count(args_[1]->i(c), in.size());
+        const std::size_t n = count(arg(1, c), in.size());
         out.assign(in, in.size() - n, n);
         break;
       }
       case StrFn::Mid: {
         const std::string& in = args_[0]->s(c);
-        const std::size_t from = position(args_[2]->i(c), in.size());
-        out.assign(in, from, count(args_[1]->i(c), in.size() - from));
+        const std::size_t from = position(arg(2, c), in.size());
+        out.assign(in, from, count(arg(1, c), in.size() - from));
         break;
       }
       case StrFn::Concat: {
@@ -72,7 +73,7 @@ class StringCall final : public Node {
       case StrFn::Insert: {
         const std::string& in = args_[0]->s(c);
         const std::string& add = args_[1]->s(c);
-        const std::size_t after = count(args_[2]->i(c), in.size());
+        const std::size_t after = count(arg(2, c), in.size());
         out.assign(in, 0, after);
         out += add;
         out.append(in, after, std::string::npos);
@@ -80,8 +81,8 @@ class StringCall final : public Node {
       }
       case StrFn::Delete: {
         const std::string& in = args_[0]->s(c);
-        const std::size_t from = position(args_[2]->i(c), in.size());
-        const std::size_t n = count(args_[1]->i(c), in.size() - from);
+        const std::size_t from = position(arg(2, c), in.size());
+        const std::size_t n = count(arg(1, c), in.size() - from);
         out.assign(in, 0, from);
         out.append(in, from + n, std::string::npos);
         break;
@@ -89,8 +90,8 @@ class StringCall final : public Node {
       case StrFn::Replace: {
         const std::string& in = args_[0]->s(c);
         const std::string& by = args_[1]->s(c);
-        const std::size_t from = position(args_[3]->i(c), in.size());
-        const std::size_t n = count(args_[2]->i(c), in.size() - from);
+        const std::size_t from = position(arg(3, c), in.size());
+        const std::size_t n = count(arg(2, c), in.size() - from);
         out.assign(in, 0, from);
         out += by;
         out.append(in, from + n, std::string::npos);
@@ -104,6 +105,12 @@ class StringCall final : public Node {
   }
 
  private:
+  /// Integer argument `k`, a ULINT or LWORD past LINT's range made the largest LINT (it is past
+  /// any string's end either way).
+  std::int64_t arg(std::size_t k, Ctx& c) const {
+    const std::int64_t v = args_[k]->i(c);
+    return is_unsigned64(args_[k]->type) && v < 0 ? std::numeric_limits<std::int64_t>::max() : v;
+  }
   /// A count of characters, clamped to [0, available].
   static std::size_t count(std::int64_t n, std::size_t available) {
     if (n <= 0) return 0;

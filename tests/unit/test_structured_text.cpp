@@ -243,6 +243,10 @@ TEST(StructuredText, StringsAndTheStandardsStringFunctions) {
   v.run("s := 'it$'s $$5$N'; ws := \"$00E9t$00E9\";");
   EXPECT_EQ(v.str, "it's $5\n");
   EXPECT_EQ(v.ws, "\xC3\xA9t\xC3\xA9");
+  v.run("s := '$L$P$R$T$41$$';");
+  EXPECT_EQ(v.str, "\n\f\r\tA$");
+  v.run("s := 'ABCDE'; s2 := LEFT(s, ULINT#16#FFFFFFFFFFFFFFFF);");
+  EXPECT_EQ(v.str2, "ABCDE");  // past LINT's range is still past the end
   v.run("s := 'ABCDE'; i := LEN(s); s2 := LEFT(s, 2);");
   EXPECT_EQ(v.i, 5);
   EXPECT_EQ(v.str2, "AB");
@@ -323,9 +327,22 @@ TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
   EXPECT_EQ(v.t2.ns, -250'000'000);
   EXPECT_TRUE(v.b);
   EXPECT_TRUE(v.b2);
-  v.run("tm := MAX(T#1s, T#2s, T#500ms); tm2 := LIMIT(T#0s, T#-3s, T#1s); tm := ABS(tm2 - T#1s);");
+  v.run("tm := MAX(T#1s, T#2s, T#500ms);");
+  EXPECT_EQ(v.t.ns, 2'000'000'000);
+  v.run("tm := MIN(T#1s, T#-2s, T#500ms);");
+  EXPECT_EQ(v.t.ns, -2'000'000'000);
+  v.run("tm2 := LIMIT(T#0s, T#-3s, T#1s); tm := ABS(tm2 - T#1s);");
   EXPECT_EQ(v.t2.ns, 0);
   EXPECT_EQ(v.t.ns, 1'000'000'000);
+  // A duration wraps as LINT does, and even the one without a negation is written out.
+  v.run("tm := T#1ns * LINT#-9223372036854775808; s := TIME_TO_STRING(tm);");
+  EXPECT_EQ(v.t.ns, INT64_MIN);
+  EXPECT_EQ(v.str, "T#-106751d23h47m16s854ms775us808ns");
+  // Written in ST a duration has its units, a date its dashes; T and D are prefixes only.
+  EXPECT_NE(v.error("tm := T#100;").find("T#100 is not a TIME"), std::string::npos);
+  EXPECT_NE(v.error("da := D#5;").find("D#5 is not a DATE"), std::string::npos);
+  EXPECT_NE(v.error("tm := T#300000d;").find("is not a TIME"), std::string::npos);
+  EXPECT_NE(v.error("VAR_TEMP x : T; END_VAR").find("an elementary type"), std::string::npos);
   // Dates: the runtime's nanoseconds since 1970 (since midnight for a time of day).
   v.run("da := D#1996-08-12; td := TOD#06:06:06.5; dt1 := DT#1989-06-15-13:56:14.77;");
   EXPECT_EQ(v.date, 839'808'000ULL * 1'000'000'000);  // date -u -d 1996-08-12 +%s
@@ -370,6 +387,7 @@ TEST(StructuredText, PartialAccessToBitStrings) {
   v.run("lw.%D0 := 16#FFFFFFFF; lw.63 := TRUE;");
   EXPECT_EQ(v.lw.bits, 0x91223344FFFFFFFFull);
   EXPECT_NE(v.error("b := w.16;").find("has 16 bits, 0 to 15"), std::string::npos);
+  EXPECT_NE(v.error("b := w.%X4294967299;").find("has 16 bits, 0 to 15"), std::string::npos);
   EXPECT_NE(v.error("b := w.%D0;").find("no DWORD parts"), std::string::npos);
   EXPECT_NE(v.error("b := i.3;").find("partial access is to a bit string"), std::string::npos);
   EXPECT_NE(v.error("w.3 := 5;").find("BOOL"), std::string::npos);
@@ -397,6 +415,20 @@ TEST(StructuredText, TheOperatorsAsFunctionsAndComparisonsOfMoreThanTwo) {
   EXPECT_EQ(v.t.ns, 3'000'000'000);
   EXPECT_NE(v.error("b := GT(i, s);").find("do not mix"), std::string::npos);
   EXPECT_NE(v.error("b := NE(i, j, k);").find("takes two arguments"), std::string::npos);
+}
+
+TEST(StructuredText, CaseLabelsAreIntegersOfTheSelectorsType) {
+  Vars v;
+  v.run("i := 5; CASE i OF INT#5: j := 1; ELSE j := 2; END_CASE;");
+  EXPECT_EQ(v.j, 1);
+  EXPECT_NE(v.error("CASE i OF 'abc': j := 1; END_CASE;"), "(compiled)");
+  EXPECT_NE(v.error("CASE i OF STRING#'abc': j := 1; END_CASE;").find("a CASE label must be"),
+            std::string::npos);
+  for (const char* bad :
+       {"CASE i OF T#5ms: j := 1; END_CASE;", "CASE si OF LINT#100000: j := 1; END_CASE;",
+        "CASE i OF BOOL#TRUE: j := 1; END_CASE;"})
+    EXPECT_NE(v.error(bad).find("a CASE label must be an integer literal"), std::string::npos)
+        << bad << ": " << v.error(bad);
 }
 
 TEST(StructuredText, DeepTextIsAnErrorNotAStackOverflow) {

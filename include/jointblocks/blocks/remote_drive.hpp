@@ -74,8 +74,11 @@ class DriveServer {
   void detach();
   /// SIM_CONTROL at the start of cycle `k`, on its thread: publishes the arm's state.
   void begin_cycle(std::uint64_t k);
-  /// SIM_CONTROL when its last cycle is done (or the hold begins): no cycle to watch any more.
-  void end_cycles();
+  /// SIM_CONTROL when its last cycle is done (`all_run`: its CYCLES) or the hold begins: no
+  /// cycle to watch any more.
+  void end_cycles(bool all_run);
+  /// Whether SIM_CONTROL has run all its CYCLES (lock-free: the main thread asks).
+  bool all_run() const { return all_run_.load(std::memory_order_acquire); }
 
   /// What the arm's state is shown to besides the joints (ROS 2's /joint_states): `f` sees q,
   /// qd and the torques of the last step at the start of every `every`-th cycle and at the end,
@@ -145,6 +148,7 @@ class DriveServer {
   std::thread watchdog_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> faulted_{false};
+  std::atomic<bool> all_run_{false};
   mutable std::mutex fault_mutex_;
   std::optional<DriveFault> fault_;
 };

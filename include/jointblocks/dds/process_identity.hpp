@@ -31,7 +31,7 @@ struct ProcessIdentity {
   enum class Liveness : std::uint8_t {
     Unknown,  ///< another machine (or pid namespace): the kernel cannot be asked
     Alive,    ///< running (or held by the scheduler)
-    Gone,     ///< exited, killed, a zombie, or its pid now another process's
+    Gone,     ///< exiting, exited, killed, a zombie, or its pid now another process's
   };
   /// Asks this machine's kernel about the process (a read of /proc/PID/stat; not for a hot path).
   Liveness liveness() const;
