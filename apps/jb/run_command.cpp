@@ -321,6 +321,9 @@ int run(const RunArgs& a) {
         break;
       }
     }
+    // A device that is silent or gone (not yet failed by the 100 ms above) keeps this one from
+    // ending on purpose: a peer that stops because of it says STOPPING too.
+    if (!jb::scenario::silent_peer(*presence, 3).empty()) continue;
     // The simulator's device: every arm it serves has run its CYCLES (as in one process).
     if (drives && !drives->servers().empty() &&
         std::all_of(drives->servers().begin(), drives->servers().end(),
