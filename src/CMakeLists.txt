@@ -18,6 +18,7 @@ add_library(jb_robot
   robot/dh_table.cpp
   robot/cartesian_path.cpp
   robot/tracking.cpp
+  robot/task_space.cpp
 )
 target_include_directories(jb_robot PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

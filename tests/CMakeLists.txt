@@ -33,6 +33,7 @@ function(jb_test name)
 endfunction()
 
 jb_test(test_kinematics unit/test_kinematics.cpp)
+jb_test(test_task_space unit/test_task_space.cpp)
 jb_test(test_dynamics unit/test_dynamics.cpp)
 jb_test(test_robot_import unit/test_robot_import.cpp)
 jb_test(test_no_allocation unit/test_no_allocation.cpp)

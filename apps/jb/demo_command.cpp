@@ -234,7 +234,7 @@ int run_demo(const DemoArgs& a) {
     t0.controller.nu = 0.0;
     t0.controller.durations = c.durations;  // the main run's (chosen, if auto)
     t0.controller.task = c.task;
-    t0.choose_task = false;
+    t0.choose_task = t0.world_yaw = false;  // the main run's task, as chosen
     t0.timing = scenario::TimingCheck::Off;
     t0.seed = prepared->q0.q;  // the main run's start
     auto p = scenario::run_tracking(t0, dir / "controller_nu0.sys", progress("nu = 0 comparison"));

@@ -18,7 +18,7 @@ std::string upper(std::string s) {
   return s;
 }
 
-Result<Vec6> parse_task(const std::string& text) {
+Result<Vec6> parse_task(const std::string& text, bool* world_yaw) {
   if (text == "pose") return pose_task();
   Vec6 task = Vec6::Zero();
   bool position = false;
@@ -31,9 +31,11 @@ Result<Vec6> parse_task(const std::string& text) {
       task.head<3>().setOnes();
     } else if (part == "rx" || part == "ry" || part == "rz") {
       task(3 + (part[1] - 'x')) = 1.0;
+    } else if (part == "yaw" && world_yaw) {
+      *world_yaw = true;  // an axis of the flange only the chain can tell
     } else {
       return Error{"--task '" + text + "': '" + part +
-                   "' is none of pose, xyz, rx, ry, rz (e.g. --task xyz,rz)"};
+                   "' is none of pose, xyz, rx, ry, rz, yaw (e.g. --task xyz,rz)"};
     }
     at = comma + 1;
   }
@@ -116,7 +118,7 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
   t.choose_task = a.task == "auto";
   c.paced = a.paced;
   if (!t.choose_task) {
-    auto task = parse_task(a.task);
+    auto task = parse_task(a.task, &t.world_yaw);
     if (!task) return task.error();
     c.task = *task;
   }
@@ -159,10 +161,11 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
       ->capture_default_str();
   cmd->add_option("--task", a.task,
                   "what the flange tracks: pose (all six components), xyz (the position), "
-                  "xyz with rotations about the flange frame's axes (xyz,rz; xyz,rx,rz...), or "
-                  "auto: the pose for six or more joints or a SCARA-like arm (parallel axes), "
-                  "else the position and the rotation about the last joint's axis where that "
-                  "is an axis of the flange frame")
+                  "xyz with rotations about the flange frame's axes (xyz,rz; xyz,rx,rz...) or "
+                  "about the base's vertical (xyz,yaw: SCARA-like arms), or auto: the pose for "
+                  "six or more joints or a SCARA-like arm with a joint to turn the tool, else "
+                  "the position and, where the arm has a joint to spare, the rotation about the "
+                  "last joint's axis where that is an axis of the flange frame")
       ->capture_default_str();
   cmd->add_flag("--paced", a.paced,
                 "run the simulated arm in real time: cycle k begins k control periods after the "

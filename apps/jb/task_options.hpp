@@ -41,7 +41,9 @@ Result<scenario::TrackingTask> make_task(const TaskArgs& a, const std::string& g
 std::string upper(std::string s);
 
 /// --task's text: "pose", or "xyz" and any of "rx", "ry", "rz" (rotations about the axes of the
-/// flange frame), comma-separated, as LAST_LINK.TASK's selection.
-Result<Vec6> parse_task(const std::string& text);
+/// flange frame), comma-separated, as LAST_LINK.TASK's selection. "yaw" (about the base's z)
+/// sets *world_yaw: which flange axis that is, the chain tells (taken only where world_yaw is
+/// given).
+Result<Vec6> parse_task(const std::string& text, bool* world_yaw = nullptr);
 
 }  // namespace jb::cli

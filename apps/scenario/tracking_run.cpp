@@ -22,6 +22,7 @@
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "jointblocks/robot/task_space.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
@@ -59,32 +60,6 @@ std::string failed_statuses(const rt::System& sys, const std::vector<std::string
     out += (out.empty() ? "" : "; ") + s;
   }
   return out;
-}
-
-/// The task an arm can hold everywhere: the pose for six or more joints or parallel revolute
-/// axes (a SCARA); else the position, and the rotation about the last revolute joint's axis
-/// where that axis is one of the flange frame's (it is fixed in that frame: nothing but
-/// translations move the flange relative to it). A 5-joint arm cannot hold the flange's whole
-/// orientation while its flange moves along a line (asked for it, the joints fight over it),
-/// but it can hold its roll about the tool axis.
-Vec6 chosen_task(const Chain& chain, std::span<const double> q) {
-  if (chain.size() >= 6) return pose_task();
-  const auto J = jacobian(chain, q);
-  Vec3 first = Vec3::Zero(), last = Vec3::Zero();
-  bool parallel = true;
-  for (int i = 0; i < chain.size(); ++i) {
-    const Vec3 w = J.col(i).tail<3>();
-    if (w.norm() < 1e-9) continue;  // prismatic
-    if (first.isZero()) first = w.normalized();
-    if (w.normalized().cross(first).norm() > 1e-6) parallel = false;
-    last = w.normalized();
-  }
-  if (parallel) return pose_task();
-  Vec6 task = position_task();
-  const Vec3 in_flange = forward_kinematics(chain, q).R.transpose() * last;
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(in_flange(k)) > 1.0 - 1e-9) task(3 + k) = 1.0;
-  return task;
 }
 
 /// The largest position error of a kinematic rehearsal of the path from q0 (the same DP,
@@ -131,9 +106,12 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   }
   if (auto d = check_drivable(*controller_chain, task.controller_model); !d) return d.error();
   ControllerSystemOptions c = task.controller;
-  // Parallel axes are a matter of the structure, not of the configuration: the zero one tells.
-  if (task.choose_task)
-    c.task = chosen_task(*controller_chain, std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  if (task.choose_task) c.task = task_the_arm_can_hold(*controller_chain);
+  if (task.world_yaw) {
+    auto k = flange_axis_along_base_z(*controller_chain);
+    if (!k) return Error{"--task with yaw: " + k.error().message};
+    c.task(3 + *k) = 1.0;
+  }
   if (c.points.size() < 2) return Error{"the path needs at least two points"};
   if (!task.seed.empty() && task.seed.size() != static_cast<std::size_t>(n)) {
     return Error{"the seed has " + std::to_string(task.seed.size()) + " values for a robot of " +

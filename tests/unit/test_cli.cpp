@@ -562,10 +562,24 @@ TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLineAndHoldsItsRoll) {
   const nlohmann::json p = parse_json(read_file(dir / "pose" / "summary.json"));
   EXPECT_GT(p["final_error_mm"].get<double>(), 5.0);
   EXPECT_GT(p["max_joint_rate"][4].get<double>(), 1.0);
-  // A task that does not parse is named.
-  const CommandResult bad = run("demo " + arm + " --task xyz,yaw" + line + (dir / "bad").string());
+  // A task that does not parse is named; a yaw of the world, about no fixed axis of this arm's
+  // flange, is refused before the run with the joint that makes it so.
+  const CommandResult bad = run("demo " + arm + " --task xyz,spin" + line + (dir / "bad").string());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("'yaw' is none of pose, xyz, rx, ry, rz"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("'spin' is none of pose, xyz, rx, ry, rz, yaw"), std::string::npos)
+      << bad.out;
+  const CommandResult yaw = run("demo " + arm + " --task xyz,yaw" + line + (dir / "yaw").string());
+  EXPECT_EQ(yaw.code, 2);
+  EXPECT_NE(yaw.out.find("joint 'shoulder' does not"), std::string::npos) << yaw.out;
+  // The SCARA's flange z stays vertical: the base's yaw is its rz.
+  const CommandResult scara_yaw = run("gen " + kScara +
+                                      " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 "
+                                      "--task xyz,yaw -o " +
+                                      (dir / "scara_yaw.sys").string());
+  ASSERT_EQ(scara_yaw.code, 0) << scara_yaw.out;
+  EXPECT_NE(read_file(dir / "scara_yaw.sys")
+                .find("Name=\"TASK\" Value=\"[1.0, 1.0, 1.0, 0.0, 0.0, 1.0]\""),
+            std::string::npos);
 }
 
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "external_data.hpp"
@@ -33,10 +34,13 @@ std::string edited(std::string text, const std::string& from, const std::string&
   return path.string();
 }
 
+/// `what`: the task (none: --task auto's choice from the chain).
 Result<scenario::TrackingRecord> track(const std::string& urdf, const Vec3& from, const Vec3& to,
-                                       const std::string& name, const Vec6& what = pose_task()) {
+                                       const std::string& name,
+                                       const std::optional<Vec6>& what = pose_task()) {
   scenario::TrackingTask task;
-  task.controller.task = what;
+  task.choose_task = !what;
+  if (what) task.controller.task = *what;
   task.controller_model = task.sim_model = urdf;
   task.controller.system = task.controller.application = name;
   task.controller.points = {from, to};
@@ -86,14 +90,17 @@ TEST(Reconfiguration, TheScaraWithAModuleAddedAtTheFlange) {
 
 TEST(Reconfiguration, TheScaraWithoutItsToolRoll) {
   // q3 locked (type fixed): three joints, the position of the flange and no yaw to hold; the
-  // paper's line with the position task. Measured 0.121 mm from it; bound 0.16 mm as the SCARA's.
+  // paper's line with the task the generator chooses for it (the position: test_task_space).
+  // Measured 0.121 mm from it; bound 0.16 mm as the SCARA's.
   const std::string urdf =
       edited(read(JB_EXAMPLES_DIR "/robots/scara.urdf"), R"(<joint name="q3" type="revolute">)",
              R"(<joint name="q3" type="fixed">)", "jb_scara_no_roll.urdf");
   auto r = track(urdf, Vec3(0.738, 0.307, 0.160), Vec3(-0.338, -0.728, 0.160), "ScaraThree",
-                 position_task());
+                 std::nullopt);
   ASSERT_TRUE(r) << r.error().message;
   ASSERT_EQ(r->n, 3);
+  EXPECT_NE(r->system_text.find(R"(Name="TASK" Value="[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]")"),
+            std::string::npos);
   EXPECT_LT(max_of(r->deviation), 0.16e-3);
   EXPECT_LT(r->final_error, 3e-3);  // the end is outside the reach, as in the paper's task
   for (int limited : r->rate_limited) EXPECT_EQ(limited, 0);

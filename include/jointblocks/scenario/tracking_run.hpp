@@ -36,10 +36,11 @@ struct TrackingTask {
   std::vector<double> seed;      ///< where the start configuration's search begins
   double settle = 0.5;           ///< seconds simulated after the path's end
   TimingCheck timing = TimingCheck::Off;
-  /// Choose the task from the chain (controller.task otherwise): the pose for six or more
-  /// joints, or where every revolute axis is parallel to the first (a SCARA: what it cannot
-  /// turn about stays as it is); else the position alone.
+  /// Choose the task from the chain (controller.task otherwise): task_the_arm_can_hold.
   bool choose_task = false;
+  /// Add to controller.task the rotation about F_0's z, as the axis of the flange frame that
+  /// stays vertical (flange_axis_along_base_z: a SCARA-like arm; an error for any other).
+  bool world_yaw = false;
   ControllerSystemOptions controller;  ///< points, durations, gains, M, mode...
   /// Called with the simulated arm before the run (tests inject sensor faults here).
   std::function<void(SimulatedArm&)> prepare;
