@@ -20,6 +20,22 @@ std::string upper(std::string s) {
 
 Result<Vec6> parse_task(const std::string& text, bool* world_yaw) {
   if (text == "pose") return pose_task();
+  if (!text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) {
+    // Six weights, vx vy vz wx wy wz in the flange frame (weighted least squares).
+    auto w = parse_numbers(text, "--task");
+    if (!w) return w.error();
+    if (w->size() != 6)
+      return Error{"--task '" + text + "': weights are six numbers, vx,vy,vz,wx,wy,wz (e.g. " +
+                   "--task 1,1,1,0.01,0.01,0.01)"};
+    Vec6 task;
+    for (int k = 0; k < 6; ++k) {
+      task(k) = (*w)[static_cast<std::size_t>(k)];
+      if (!(task(k) >= 0.0))
+        return Error{"--task '" + text + "': a weight must be zero or positive"};
+    }
+    if (task.isZero()) return Error{"--task '" + text + "': every weight is zero"};
+    return task;
+  }
   Vec6 task = Vec6::Zero();
   bool position = false;
   std::size_t at = 0;
@@ -162,7 +178,9 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_option("--task", a.task,
                   "what the flange tracks: pose (all six components), xyz (the position), "
                   "xyz with rotations about the flange frame's axes (xyz,rz; xyz,rx,rz...) or "
-                  "about the base's vertical (xyz,yaw: SCARA-like arms), or auto: the pose for "
+                  "about the base's vertical (xyz,yaw: SCARA-like arms), six weights "
+                  "vx,vy,vz,wx,wy,wz (1,1,1,0.01,0.01,0.01: the orientation as far as the "
+                  "position allows), or auto: the pose for "
                   "six or more joints or a SCARA-like arm with a joint to turn the tool, else "
                   "the position and, where the arm has a joint to spare, the rotation about the "
                   "last joint's axis where that is an axis of the flange frame")

@@ -43,7 +43,7 @@ std::string upper(std::string s);
 /// --task's text: "pose", or "xyz" and any of "rx", "ry", "rz" (rotations about the axes of the
 /// flange frame), comma-separated, as LAST_LINK.TASK's selection. "yaw" (about the base's z)
 /// sets *world_yaw: which flange axis that is, the chain tells (taken only where world_yaw is
-/// given).
+/// given). Six numbers are weights (>= 0, not all zero) of the same components.
 Result<Vec6> parse_task(const std::string& text, bool* world_yaw = nullptr);
 
 }  // namespace jb::cli

@@ -221,10 +221,14 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
         {"NU", exact_literal(o.nu)},
         {"MAX_SPEED", exact_literal(o.max_speed)}},
        "reference twist with the orthogonal error");
-  w.fb("FIRST", "FIRST_LINK", 1500, 300,
-       {{"ITERATIONS", std::to_string(o.iterations)},
-        {"MODE", quoted(o.mode)},
-        {"GRAVITY", vec3(o.gravity)}});
+  std::vector<std::pair<std::string, std::string>> first{
+      {"ITERATIONS", std::to_string(o.iterations)},
+      {"MODE", quoted(o.mode)},
+      {"GRAVITY", vec3(o.gravity)}};
+  // Both delimiters take the task: LAST_LINK starts the backward phase from it, FIRST_LINK's
+  // folded start needs weights other than 0/1.
+  if (o.task != Vec6::Ones()) first.emplace_back("TASK", list(o.task.data(), 6));
+  w.fb("FIRST", "FIRST_LINK", 1500, 300, first);
   for (int i = 0; i < n; ++i) {
     const JointModel& j = chain.joints[static_cast<std::size_t>(i)];
     const std::string name = "J" + std::to_string(i + 1);

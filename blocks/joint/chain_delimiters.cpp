@@ -14,7 +14,6 @@
 //   LAST_LINK   DynBase.FWD reflects the dynamics forward recursion into the backward one (the
 //   tool's
 //               wrench TIP_F, TIP_N); FIRST_LINK.DONE ends the cycle when it reaches the base.
-#include <limits>
 
 #include "joint_block_registry.hpp"
 #include "jointblocks/robot/algorithms.hpp"
@@ -31,7 +30,9 @@ class FirstLink final : public rt::Basic<FirstLink> {
   rt::In<std::uint16_t> ITERATIONS{*this, "ITERATIONS", "20"};
   rt::In<std::string> MODE{*this, "MODE", "'FOLDED'"};
   rt::In<Vec3> GRAVITY{*this, "GRAVITY", "[0.0, 0.0, -9.81]"};
-  rt::EventIn INIT{*this, "INIT", {&QI, &ITERATIONS, &MODE, &GRAVITY}};
+  /// LAST_LINK.TASK's weights: the folded start needs them where they are not a 0/1 selection.
+  rt::In<Vec6> TASK{*this, "TASK", "[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"};
+  rt::EventIn INIT{*this, "INIT", {&QI, &ITERATIONS, &MODE, &GRAVITY, &TASK}};
   rt::Out<bool> QO{*this, "QO"};
   rt::Out<std::string> STATUS{*this, "STATUS"};
   rt::EventOut INITO{*this, "INITO", {&QO, &STATUS}};
@@ -78,7 +79,11 @@ class FirstLink final : public rt::Basic<FirstLink> {
         err = "MODE is '" + *MODE + "'; expected 'FOLDED' or 'RING'";
       else if (!GRAVITY->allFinite())
         err = "GRAVITY is not finite";
+      else if (!TASK->allFinite() || (TASK->array() < 0.0).any())
+        err = "TASK has a weight that is negative or not finite";
       ring_ = *MODE == "RING";
+      task_ = *TASK;
+      weighted_ = !is_selection(task_);
       report_init(*this, QO, STATUS, err);
       INITO();
       return;
@@ -91,7 +96,13 @@ class FirstLink final : public rt::Basic<FirstLink> {
     }
     if (&e == &ERR) {
       xref_ = *XREF;
-      start_ = ring_ ? xref_ : folded_reference_in_base(*TIP_V, base_to_tip_.R, xref_, *ITERATIONS);
+      if (ring_)
+        start_ = xref_;
+      else if (!weighted_)
+        start_ = folded_reference_in_base(*TIP_V, base_to_tip_.R, xref_, *ITERATIONS);
+      else  // V_1 carries diag(sqrt(w)): the series is of the residual map
+        start_ = folded_reference_in_base(residual_map(*TIP_V, task_), base_to_tip_.R, xref_,
+                                          *ITERATIONS);
       pass_ = 1;
       residual_in_ = dynamics_in_ = false;
       TIP_EPS = start_;
@@ -136,6 +147,8 @@ class FirstLink final : public rt::Basic<FirstLink> {
   }
 
   bool ring_ = false;
+  bool weighted_ = false;
+  Vec6 task_ = Vec6::Ones();
   // This cycle's residual (RING) and dynamics (DynTip.BWD) are back; in FOLDED mode either may
   // come first, and DONE waits for both.
   bool residual_in_ = false;
@@ -151,7 +164,8 @@ class LastLink final : public rt::Basic<LastLink> {
   rt::In<Vec3> TIP_F{*this, "TIP_F"};
   rt::In<Vec3> TIP_N{*this, "TIP_N"};
   /// The components of the flange's twist (vx vy vz wx wy wz, in the flange frame) the inverse
-  /// kinematics tracks, 1 or 0 each: V_(n+1) = diag(TASK). [1,1,1,0,0,0] is the position alone.
+  /// kinematics tracks, 1 or 0 each, or their weights (>= 0): V_(n+1) = diag(sqrt(TASK)).
+  /// [1,1,1,0,0,0] is the position alone. FIRST_LINK.TASK must be the same.
   rt::In<Vec6> TASK{*this, "TASK", "[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"};
   rt::EventIn KIN_BW{*this, "KIN_BW", {&TIP_F, &TIP_N, &TASK}};
 
@@ -181,15 +195,9 @@ class LastLink final : public rt::Basic<LastLink> {
   void on(const rt::EventIn& e) override {
     if (&e == &KIN_BW) {
       BASE_TIP = Mat4::Identity();
-      // A selection is 0 or 1 per component; anything else would not be one (and its square
-      // root would be needed): NaN, so that no joint rate and no torque follows from it (the
-      // SET_TORQUE blocks hold on a NaN).
-      Mat6 V = Mat6::Zero();
-      for (int k = 0; k < 6; ++k) {
-        const double w = (*TASK)(k);
-        V(k, k) = (w == 0.0 || w == 1.0) ? w : std::numeric_limits<double>::quiet_NaN();
-      }
-      BASE_V = V;
+      // A weight that is negative or not finite is NaN in V, so that no joint rate and no
+      // torque follows from it (the SET_TORQUE blocks hold on a NaN).
+      BASE_V = task_start_map(*TASK);
       BASE_BWD();
       return;
     }

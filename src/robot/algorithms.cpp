@@ -36,8 +36,9 @@ void dp_backward(const Chain& chain, std::span<const double> q, const DampingPar
                  DpWorkspace& ws, const Vec6& task) {
   const int n = chain.size();
   // Two messages in turn: the one joint i+1 sent and the one joint i sends.
-  KinematicsBackwardMessage a;  // from LastLink: identity pose, V_(n+1) = diag(task)
-  a.V = task.asDiagonal();
+  KinematicsBackwardMessage a;  // from LastLink: identity pose, V_(n+1) = diag(sqrt(task))
+  a.V = task_start_map(task);
+  ws.task = task;
   KinematicsBackwardMessage b;
   KinematicsBackwardMessage* in = &a;
   KinematicsBackwardMessage* out = &b;
@@ -60,9 +61,14 @@ Twist dp_forward(const Chain& chain, DpWorkspace& ws, const Twist& xref, int ite
   if (passes > 2) {
     for (int i = 0; i < n; ++i) prepare_forward_map(ws.joints[idx(i)]);
   }
-  const Twist start = mode == IterationMode::Ring
-                          ? xref
-                          : folded_reference_in_base(ws.V1, ws.base_to_tip.R, xref, iterations);
+  Twist start = xref;
+  if (mode == IterationMode::Folded) {
+    // Weights leave diag(sqrt(w)) in V_1; the series is of the residual map.
+    start = is_selection(ws.task)
+                ? folded_reference_in_base(ws.V1, ws.base_to_tip.R, xref, iterations)
+                : folded_reference_in_base(residual_map(ws.V1, ws.task), ws.base_to_tip.R, xref,
+                                           iterations);
+  }
   Twist eps0 = start;
   Twist residual = eps0;
   for (int k = 0; k < passes; ++k) {

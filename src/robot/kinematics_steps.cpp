@@ -1,6 +1,7 @@
 #include "jointblocks/robot/kinematics_steps.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #ifndef JB_DOUBLING_FROM
@@ -45,9 +46,12 @@ void kinematics_backward_step(const JointAxis& joint, const Pose& A, const Dampi
   RowVec6 zeta_n;  // zeta acting on twists in F_n
   if (denom > 0.0) {
     zeta_n.noalias() = (g.transpose() * V) / denom;
-  } else {
+  } else if (denom == 0.0) {
     // p = 0 and a column the downstream joints already cover: this joint cannot contribute.
     zeta_n.setZero();
+  } else {
+    // NaN in V (a task weight that is none) or in the joint's state: no rate may follow.
+    zeta_n.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
   // V_i = V (I - h zeta) = V - g zeta, still in F_n.
   out.V.noalias() = V - g * zeta_n;
@@ -123,6 +127,30 @@ Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations) {
 Twist folded_reference_in_base(const Mat6& V1_flange, const Mat3& R0n, const Twist& xref,
                                int iterations) {
   return rotate_twist(R0n, folded_reference(V1_flange, rotate_twist_back(R0n, xref), iterations));
+}
+
+Mat6 task_start_map(const Vec6& task) {
+  Mat6 V = Mat6::Zero();
+  for (int k = 0; k < 6; ++k) {
+    const double w = task(k);
+    V(k, k) =
+        std::isfinite(w) && w >= 0.0 ? std::sqrt(w) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return V;
+}
+
+bool is_selection(const Vec6& task) {
+  for (int k = 0; k < 6; ++k)
+    if (task(k) != 0.0 && task(k) != 1.0) return false;
+  return true;
+}
+
+Mat6 residual_map(const Mat6& V1, const Vec6& task) {
+  if (is_selection(task)) return V1;
+  // Rows of a zero weight stay zero: the rates never read those components (zeta S = zeta).
+  Mat6 P = V1;
+  for (int k = 0; k < 6; ++k) P.row(k) *= task(k) > 0.0 ? 1.0 / std::sqrt(task(k)) : 0.0;
+  return P;
 }
 
 Twist pose_error(const Pose& actual, const Pose& desired) {

@@ -562,6 +562,24 @@ TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLineAndHoldsItsRoll) {
   const nlohmann::json p = parse_json(read_file(dir / "pose" / "summary.json"));
   EXPECT_GT(p["final_error_mm"].get<double>(), 5.0);
   EXPECT_GT(p["max_joint_rate"][4].get<double>(), 1.0);
+  // Weights: the orientation as far as the position allows (weighted least squares); the
+  // position wins, the flange ends on the line's end (0.10 mm measured, against 14 mm).
+  const CommandResult weighted =
+      run("demo " + arm + " --task 1,1,1,0.01,0.01,0.01" + line + (dir / "weighted").string());
+  ASSERT_EQ(weighted.code, 0) << weighted.out;
+  const nlohmann::json wj = parse_json(read_file(dir / "weighted" / "summary.json"));
+  EXPECT_LT(wj["max_path_deviation_mm"].get<double>(), 0.5);
+  EXPECT_LT(wj["final_error_mm"].get<double>(), 0.5);
+  const std::string wsys = read_file(dir / "weighted" / "controller.sys");
+  const std::string wtask = R"(Name="TASK" Value="[1.0, 1.0, 1.0, 0.01, 0.01, 0.01]")";
+  EXPECT_NE(wsys.find(wtask), wsys.rfind(wtask)) << "on FIRST_LINK and LAST_LINK both";
+  for (const char* bad : {"1,1,1,-0.1,0,0", "1,1,1,0,0", "0,0,0,0,0,0"}) {
+    const CommandResult refused =
+        run("demo " + arm + " --task " + bad + line + (dir / "bad").string());
+    EXPECT_EQ(refused.code, 2) << bad;
+    EXPECT_NE(refused.out.find(std::string("--task '") + bad + "'"), std::string::npos)
+        << refused.out;
+  }
   // A task that does not parse is named; a yaw of the world, about no fixed axis of this arm's
   // flange, is refused before the run with the joint that makes it so.
   const CommandResult bad = run("demo " + arm + " --task xyz,spin" + line + (dir / "bad").string());

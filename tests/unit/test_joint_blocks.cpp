@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <tuple>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -440,6 +441,40 @@ TEST(FirstLink, CountsTheRingIterationsThenStartsTheDynamics) {
   EXPECT_EQ(h->fire("DynTip.BWD")[0].event, "DONE");
 }
 
+TEST(FirstLink, WithWeightsTheFoldedSeriesIsOfTheResidualMap) {
+  // Weights w leave V_1 = diag(sqrt(w)) P, P the residual map of one pass; the folded start is
+  // the series of P (on the components of non-zero weight), as M ring passes would give.
+  auto h = harness("FIRST_LINK");
+  h->set("ITERATIONS", "20");
+  h->set("TASK", "[1.0, 1.0, 1.0, 0.04, 0.0, 0.25]");
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  Mat6 P = 0.4 * Mat6::Identity();
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) P(r, c) += u(rng);
+  P.row(4).setZero();  // weight 0: the backward phase leaves that row zero
+  const Vec6 sqrt_w = (Vec6() << 1.0, 1.0, 1.0, 0.2, 0.0, 0.5).finished();
+  Pose tip{rpy_to_matrix(0.2, -0.4, 0.5), Vec3(0.5, 0.1, 0.2)};
+  h->set_value("Tip.TIP", tip.matrix());
+  h->set_value("Tip.V", Mat6(sqrt_w.asDiagonal() * P));
+  h->fire("Tip.BWD");
+  Twist xref;
+  xref << 0.1, 0.2, -0.1, 0.3, 0.0, 0.2;
+  h->set_value("XREF", xref);
+  const Twist expected = folded_reference_in_base(P, tip.R, xref, 20);
+  const Twist got = h->fire("ERR")[0]["Tip.EPS"].as<Vec6>();
+  EXPECT_LT((got - expected).norm(), 1e-14 * expected.norm()) << got.transpose();
+  // Read as a selection (V_1 as it is), the start would be another.
+  EXPECT_GT((folded_reference_in_base(sqrt_w.asDiagonal() * P, tip.R, xref, 20) - expected).norm(),
+            1e-3);
+  // A weight that is no weight stops the block at INIT, naming the port.
+  h->set("TASK", "[1.0, 1.0, 1.0, -1.0, 0.0, 0.0]");
+  auto init = h->fire("INIT");
+  EXPECT_FALSE(init[0]["QO"].as<bool>());
+  EXPECT_NE(init[0]["STATUS"].as<std::string>().find("TASK"), std::string::npos);
+}
+
 TEST(FirstLink, FoldedModeStartsFromTheSeries) {
   auto h = harness("FIRST_LINK");
   h->set("ITERATIONS", "20");
@@ -486,8 +521,12 @@ TEST(LastLink, StartsTheBackwardPhaseWithItsTaskAndRefusesOneThatIsNot) {
   auto bw = h->fire("KIN_BW");
   ASSERT_EQ(bw.size(), 1u);
   EXPECT_EQ(bw[0]["Base.V"].as<Mat6>(), Mat6(position_task().asDiagonal()));
-  // A weight that is not a selection: NaN, so that nothing downstream drives from it.
-  h->set("TASK", "[1.0, 1.0, 1.0, 0.5, 0.0, 0.0]");
+  // Weights: V_(n+1) = diag(sqrt(w)), the weighted least squares' start.
+  h->set("TASK", "[1.0, 1.0, 1.0, 0.25, 0.0, 4.0]");
+  EXPECT_EQ(h->fire("KIN_BW")[0]["Base.V"].as<Mat6>(),
+            Mat6((Vec6() << 1.0, 1.0, 1.0, 0.5, 0.0, 2.0).finished().asDiagonal()));
+  // A negative weight: NaN, so that nothing downstream drives from it.
+  h->set("TASK", "[1.0, 1.0, 1.0, -0.5, 0.0, 0.0]");
   EXPECT_TRUE(std::isnan(h->fire("KIN_BW")[0]["Base.V"].as<Mat6>()(3, 3)));
 }
 

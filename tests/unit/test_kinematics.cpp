@@ -2,6 +2,8 @@
 // complete orthogonal decomposition (least squares / pseudo-inverse) and finite differences.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <Eigen/QR>
 #include <numbers>
 
@@ -196,6 +198,68 @@ TEST(Kinematics, ATaskIsTheLeastSquaresOfItsSelectedRows) {
     }
     EXPECT_GT(unique, 60) << task.transpose();
     EXPECT_GT(redundant, 100) << task.transpose();
+  }
+}
+
+TEST(Kinematics, AWeightedTaskIsEigensWeightedLeastSquares) {
+  // Weights w over the flange-frame components (--task 1,1,1,0.01,0.01,0.01): the rates
+  // minimise |diag(w)^1/2 (x - J qdot)| (Eigen's least squares of the scaled rows); a zero
+  // weight's component never reaches them; RING (the true residual every pass) and FOLDED (the
+  // series of the residual map, not of V_1 = diag(sqrt w) P) give the same rates.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> log_weight(-3.0, 1.0);
+  int unique = 0, redundant = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const int n = 2 + trial % 6;  // 2..7
+    const Chain c = test::random_chain(n, trial % 2 ? FrameKind::Dh : FrameKind::Urdf, rng);
+    const auto q = test::random_vector(n, rng, 3.0);
+    Vec6 w;
+    for (int k = 0; k < 6; ++k) w(k) = std::pow(10.0, log_weight(rng));
+    if (trial % 3 == 0) w(3 + trial % 3) = 0.0;  // some with a component not tracked at all
+    Mat6 R6 = Mat6::Zero();
+    R6.topLeftCorner<3, 3>() = R6.bottomRightCorner<3, 3>() = forward_kinematics(c, q).R;
+    const Eigen::MatrixXd JF = R6.transpose() * jacobian(c, q);
+    const Mat6 D = w.cwiseSqrt().asDiagonal();
+    const Eigen::MatrixXd DJ = D * JF;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(DJ);
+    const int rank = std::min(n, static_cast<int>((w.array() > 0.0).count()));
+    const double cond = svd.singularValues()(0) / svd.singularValues()(rank - 1);
+    if (!(cond < 1e4)) continue;
+    const Twist x = test::random_twist(rng);
+    std::vector<double> qdot(n);
+    DpWorkspace ws;
+    dp_solve(c, q, x, DpOptions{1, {}, IterationMode::Folded, w}, qdot, ws);
+    if (n <= rank) {
+      const Eigen::VectorXd ls = DJ.completeOrthogonalDecomposition().solve(D * R6.transpose() * x);
+      EXPECT_LT((as_vector(qdot) - ls).norm(), 1e-9 * std::max(1.0, ls.norm()))
+          << "w " << w.transpose() << ", n = " << n << " trial " << trial;
+      ++unique;
+    } else {
+      // Joints to spare: every component of non-zero weight is met exactly.
+      EXPECT_LT((D * R6.transpose() * (x - jacobian(c, q) * as_vector(qdot))).norm(),
+                1e-9 * (1 + x.norm()))
+          << "w " << w.transpose() << ", n = " << n << " trial " << trial;
+      ++redundant;
+    }
+    const DampingParams d{0.2, 0.1};
+    std::vector<double> ring(n), folded(n);
+    dp_solve(c, q, x, DpOptions{20, d, IterationMode::Ring, w}, ring, ws);
+    dp_solve(c, q, x, DpOptions{20, d, IterationMode::Folded, w}, folded, ws);
+    EXPECT_LT((as_vector(ring) - as_vector(folded)).norm(), 1e-10 * (1 + as_vector(ring).norm()))
+        << "w " << w.transpose() << ", n = " << n << " trial " << trial;
+  }
+  EXPECT_GT(unique, 60);
+  EXPECT_GT(redundant, 20);
+  // A weight that is no weight gives no rate.
+  const Chain c = test::random_chain(3, FrameKind::Dh, rng);
+  std::vector<double> qdot(3);
+  DpWorkspace ws;
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    Vec6 w = Vec6::Ones();
+    w(4) = bad;
+    dp_solve(c, std::vector<double>{0.1, 0.2, 0.3}, Twist::Ones(),
+             DpOptions{1, {}, IterationMode::Folded, w}, qdot, ws);
+    EXPECT_TRUE(std::isnan(qdot[0])) << bad;
   }
 }
 

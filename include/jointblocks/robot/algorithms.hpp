@@ -21,11 +21,11 @@ enum class IterationMode : std::uint8_t {
 };
 
 /// The task: which components of the flange's twist (vx, vy, vz, wx, wy, wz, in the flange frame
-/// F_n) the inverse kinematics tracks, 1 or 0 each. It is the backward phase's starting map
-/// V_(n+1) = diag(task): the DP then solves the least-squares problem weighted by it, and the
-/// unselected components of the reference, and of every residual, never reach a joint rate.
-/// All ones (the pose) is the paper's; (1, 1, 1, 0, 0, 0) is the position alone (the same in
-/// every frame).
+/// F_n) the inverse kinematics tracks, 1 or 0 each, or how much each weighs (w >= 0). It gives
+/// the backward phase's starting map V_(n+1) = diag(sqrt(task)) (task_start_map): the DP then
+/// solves the least-squares problem weighted by diag(task), and the components of weight 0 in
+/// the reference, and in every residual, never reach a joint rate. All ones (the pose) is the
+/// paper's; (1, 1, 1, 0, 0, 0) is the position alone (the same in every frame).
 inline Vec6 pose_task() {
   return Vec6::Ones();
 }
@@ -46,6 +46,7 @@ struct DpWorkspace {
   std::array<JointKinematics, kMaxJoints> joints;
   Pose base_to_tip;            ///< 0T_n
   Mat6 V1 = Mat6::Identity();  ///< V_1, in the flange frame F_n (see KinematicsBackwardMessage)
+  Vec6 task = Vec6::Ones();    ///< the task dp_backward ran with (the folded start needs it)
 
   /// V_1 re-expressed in F_0: the map from a reference twist to the residual of one pass.
   Mat6 V1_in_base() const { return rotate_map(base_to_tip.R, V1); }

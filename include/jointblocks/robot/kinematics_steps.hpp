@@ -78,6 +78,20 @@ Twist folded_reference(const Mat6& V1, const Twist& xref, int iterations);
 Twist folded_reference_in_base(const Mat6& V1_flange, const Mat3& R0n, const Twist& xref,
                                int iterations);
 
+/// A task's weights w over the flange twist's components (vx vy vz wx wy wz in F_n): the
+/// backward phase starts from V_(n+1) = diag(sqrt(w)) and then solves the least squares
+/// weighted by diag(w). A 0/1 selection is its own square root. A weight that is negative or
+/// not finite gives NaN in V_(n+1) (no rate follows from it).
+Mat6 task_start_map(const Vec6& task);
+
+/// Whether every weight is 0 or 1 (a selection).
+bool is_selection(const Vec6& task);
+
+/// What the folded series needs of V_1 = diag(sqrt(w)) P (P the map from a twist to the
+/// residual of one pass): P on the components the rates read, diag(w)^+1/2 V_1. For a selection
+/// that is V_1 itself (its unselected rows are zero already), returned as it is.
+Mat6 residual_map(const Mat6& V1, const Vec6& task);
+
 /// Pose error in F_0: [p_des - p; rotation vector of R_des R^T]. Driving the flange with the
 /// twist psi * error closes both position and orientation.
 Twist pose_error(const Pose& actual, const Pose& desired);

@@ -41,7 +41,7 @@ struct ControllerSystemOptions {
   std::uint32_t cycles = 0;        ///< SIM_CONTROL.CYCLES (0: run until stopped)
   bool paced = false;              ///< SIM_CONTROL.PACED: the arm in real time
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
-  Vec6 task = Vec6::Ones();  ///< LAST_LINK.TASK: the twist components tracked (pose_task())
+  Vec6 task = Vec6::Ones();  ///< LAST_LINK.TASK and FIRST_LINK.TASK: what is tracked, or weights
   DeviceLayout devices = DeviceLayout::Single;
 };
 
