@@ -609,7 +609,12 @@ void DataType::construct(void* p) const {
         element_->construct(static_cast<char*>(p) + i * element_->size());
       return;
     case TypeKind::Struct:
-      for (const auto& f : fields_) f.type->construct(static_cast<char*>(p) + f.offset);
+      for (const auto& f : fields_) {
+        char* at = static_cast<char*>(p) + f.offset;
+        f.type->construct(at);
+        // Checked when the type was made (the .dtp's loader): it parses.
+        if (!f.initial.empty()) (void)f.type->parse(f.initial, at);
+      }
       return;
     default:
       std::memset(p, 0, size_);

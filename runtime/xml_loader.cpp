@@ -270,7 +270,13 @@ class Parser {
            v = v->NextSiblingElement("VarDeclaration")) {
         auto t = data_type(v);
         if (!t) return t.error();
-        fields.push_back({attr(v, "Name"), *t, 0});
+        const std::string initial = attr(v, "InitialValue");
+        if (!initial.empty()) {
+          Value probe(**t);
+          if (auto err = (*t)->parse(initial, probe.data()); !err.empty())
+            return error(v, "field " + attr(v, "Name") + ": " + err);
+        }
+        fields.push_back({attr(v, "Name"), *t, 0, initial});
       }
       tf.data_type = std::shared_ptr<DataType>(DataType::make_struct(tf.name, std::move(fields)));
       return tf;
@@ -529,7 +535,7 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
       // A basic or simple FB: the Structured Text engine runs it (a C++ type of the same name
       // was found first, above).
       auto type = std::make_shared<st::StType>(
-          st::StType{tf->name, file.string(), tf->interface, tf->body});
+          st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
       if (auto r = st::check_type(*type); !r)
         return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
       types.interpreted.emplace(b.type, std::move(type));

@@ -734,7 +734,7 @@ int list_types(const RunArgs& a) {
       std::string kind = tf ? kind_name(tf->kind) : "unreadable file", why;
       if (tf && tf->body) {
         // A basic or simple FB runs from its Structured Text if the engine takes all of it.
-        const jb::st::StType st{tf->name, f.string(), tf->interface, tf->body};
+        const jb::st::StType st{tf->name, f.string(), tf->interface, tf->body, tf->arrays};
         auto ok = jb::st::check_type(st);
         if (ok) {
           auto block = jb::st::make_block(st);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "elements.hpp"
 #include "jointblocks/st/program.hpp"
 #include "lexer.hpp"
 #include "operations.hpp"
@@ -271,12 +272,97 @@ class Compiler {
   struct Var {
     TypeKind type;
     void* storage;
+    const rt::DataType* data_type = nullptr;  ///< arrays and structs (null for a temporary)
   };
   std::optional<Var> variable(const std::string& name) const {
     for (const auto& [n, v] : temps_)
       if (n == name) return v;
-    if (const Scope::Variable* v = scope_.find(name)) return Var{v->type, v->storage};
+    if (const Scope::Variable* v = scope_.find(name)) return Var{v->type, v->storage, v->data_type};
     return std::nullopt;
+  }
+
+  /// What a variable's name with its indices and fields (a[i], s.x, a[2].x) designates: a
+  /// fixed place (no computed index: `steps` empty, at `base`) or one found at run time.
+  struct Place {
+    TypeKind type;
+    const rt::DataType* data_type;
+    char* base;
+    std::vector<IndexStep> steps;
+    bool aggregate() const { return type == TypeKind::Array || type == TypeKind::Struct; }
+  };
+
+  /// After a variable's name: its `[index]` and `.field` parts, as far as they go.
+  Result<Place> place_of(const Var& v, const Token& name) {
+    Place pl{v.type, v.data_type, static_cast<char*>(v.storage), {}};
+    auto advance = [&](std::size_t bytes) {
+      if (pl.steps.empty())
+        pl.base += bytes;
+      else
+        pl.steps.back().offset_after += bytes;
+    };
+    for (;;) {
+      if (peek().kind == Tok::LBracket) {
+        const Token open = peek();
+        if (!pl.data_type || pl.data_type->kind() != TypeKind::Array)
+          return error_at(open, "'" + name.text + "' is indexed, but it is no array");
+        ++p_;
+        auto e = expression();
+        if (!e) return e.error();
+        if (auto r = expect(Tok::RBracket, "']'"); !r) return r.error();
+        const rt::DataType& array = *pl.data_type;
+        const rt::DataType& element = *array.element();
+        const std::int64_t lower = array.lower_bound(), length = array.length();
+        if (e->lit == Expr::Lit::AnyInt) {
+          // A constant index is checked now and is a fixed offset.
+          const std::int64_t k = e->iv - lower;
+          if (k < 0 || k >= length)
+            return error_at(*e, "index " + std::to_string(e->iv) + " is outside '" + name.text +
+                                    "''s bounds [" + std::to_string(lower) + ".." +
+                                    std::to_string(lower + length - 1) + "]");
+          advance(static_cast<std::size_t>(k) * element.size());
+        } else {
+          if (e->lit != Expr::Lit::None || !is_int(e->node->type))
+            return error_at(*e, "an array's index must be an integer, this one is " +
+                                    std::string(name_of(e->type())));
+          pl.steps.push_back({std::move(e->node), lower, length, element.size(), 0});
+        }
+        pl.data_type = &element;
+        pl.type = engine_kind(element);
+        continue;
+      }
+      if (peek().kind == Tok::Dot && peek(1).kind == Tok::Ident && pl.data_type &&
+          pl.data_type->kind() == TypeKind::Struct) {
+        ++p_;
+        const Token field = peek();
+        const rt::DataType::Field* f = nullptr;
+        for (const auto& candidate : pl.data_type->fields())
+          if (same_name(candidate.name, field.text)) f = &candidate;
+        if (!f)
+          return error_at(field,
+                          "'" + pl.data_type->name() + "' has no field '" + field.text + "'");
+        ++p_;
+        advance(f->offset);
+        pl.data_type = f->type;
+        pl.type = engine_kind(*f->type);
+        continue;
+      }
+      return pl;
+    }
+  }
+
+  static bool same_name(const std::string& a, const std::string& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (std::toupper(static_cast<unsigned char>(a[k])) !=
+          std::toupper(static_cast<unsigned char>(b[k])))
+        return false;
+    return true;
+  }
+
+  /// The value at a place of an elementary type.
+  NodePtr read(Place pl, int line) {
+    if (pl.steps.empty()) return std::make_unique<VarNode>(pl.type, pl.base, line);
+    return std::make_unique<ElementRead>(pl.type, Address(pl.base, std::move(pl.steps)), line);
   }
 
   Result<bool> temps() {
@@ -398,27 +484,61 @@ class Compiler {
     const Token target = t;
     const auto v = variable(t.text);
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
-    if (!supported(v->type))
-      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     ++p_;
+    auto placed = place_of(*v, target);
+    if (!placed) return placed.error();
+    Place pl = std::move(*placed);
+    if (pl.aggregate()) return whole_assignment(std::move(pl), target, line);
+    if (!supported(pl.type))
+      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     std::optional<std::pair<TypeKind, int>> part;
     if (peek().kind == Tok::Dot) {
-      auto p = partial(v->type, target);
+      if (!pl.steps.empty())
+        return error_at(peek(),
+                        "a part (.3, .%X3) of an element at a computed index cannot be "
+                        "assigned yet: assign the element");
+      auto p = partial(pl.type, target);
       if (!p) return p.error();
       part = *p;
     }
     if (!accept(Tok::Assign)) return fail("':='");
     auto e = expression();
     if (!e) return e.error();
-    auto value = coerce(std::move(*e), part ? part->first : v->type, "'" + target.text + "'");
+    auto value = coerce(std::move(*e), part ? part->first : pl.type, "'" + target.text + "'");
     if (!value) return value.error();
     if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
     if (part)
-      return StatementPtr(std::make_unique<PartAssign>(v->type, v->storage, part->first,
-                                                       part->second, std::move(*value), line));
-    if (is_string(v->type))
-      return StatementPtr(std::make_unique<AssignString>(v->storage, std::move(*value), line));
-    return StatementPtr(std::make_unique<Assign>(v->type, v->storage, std::move(*value), line));
+      return StatementPtr(std::make_unique<PartAssign>(pl.type, pl.base, part->first, part->second,
+                                                       std::move(*value), line));
+    if (!pl.steps.empty())
+      return StatementPtr(std::make_unique<AssignElement>(
+          pl.type, Address(pl.base, std::move(pl.steps)), std::move(*value), line));
+    if (is_string(pl.type))
+      return StatementPtr(std::make_unique<AssignString>(pl.base, std::move(*value), line));
+    return StatementPtr(std::make_unique<Assign>(pl.type, pl.base, std::move(*value), line));
+  }
+
+  /// `a := b;` of a whole array or struct: b must be a variable (or element, or field) of the
+  /// same type, at a fixed place.
+  Result<StatementPtr> whole_assignment(Place target, const Token& name, int line) {
+    if (!accept(Tok::Assign)) return fail("':='");
+    const Token s = peek();
+    const auto v = s.kind == Tok::Ident ? variable(s.text) : std::nullopt;
+    if (!v) return fail("a variable of type " + target.data_type->name());
+    ++p_;
+    auto source = place_of(*v, s);
+    if (!source) return source.error();
+    if (source->data_type != target.data_type &&
+        !(source->data_type && source->data_type->name() == target.data_type->name()))
+      return error_at(
+          s,
+          "'" + name.text + "' is " + target.data_type->name() + ", '" + s.text + "' is " +
+              (source->data_type ? source->data_type->name() : std::string(name_of(source->type))));
+    if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+    const rt::DataType& type = *target.data_type;
+    return StatementPtr(
+        std::make_unique<CopyValue>(type, Address(target.base, std::move(target.steps)),
+                                    Address(source->base, std::move(source->steps)), line));
   }
 
   Result<NodePtr> bool_expression(const char* what) {
@@ -980,18 +1100,23 @@ class Compiler {
     if (peek(1).kind == Tok::LParen) return call();
     const auto v = variable(t.text);
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
-    if (!supported(v->type))
-      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     ++p_;
+    auto placed = place_of(*v, t);
+    if (!placed) return placed.error();
+    if (placed->aggregate())
+      return error_at(t, "'" + t.text + "' is " + placed->data_type->name() +
+                             ": name one of its elements or fields (a[i], s.x)");
+    if (!supported(placed->type))
+      return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
+    const TypeKind type = placed->type;
+    NodePtr value = read(std::move(*placed), t.line);
     if (peek().kind == Tok::Dot) {
-      auto part = partial(v->type, t);
+      auto part = partial(type, t);
       if (!part) return part.error();
-      return typed(std::make_unique<PartRead>(
-                       part->first, std::make_unique<VarNode>(v->type, v->storage, t.line),
-                       part->second, t.line),
+      return typed(std::make_unique<PartRead>(part->first, std::move(value), part->second, t.line),
                    t);
     }
-    return typed(std::make_unique<VarNode>(v->type, v->storage, t.line), t);
+    return typed(std::move(value), t);
   }
 
   /// After a variable of type `whole`: `.3`, `.%X3` (a bit), `.%B1`, `.%W1`, `.%D1` (a byte, word

@@ -287,6 +287,12 @@ Result<std::vector<Token>> tokenize(std::string_view s) {
         case '(':
           k = Tok::LParen;
           break;
+        case '[':
+          k = Tok::LBracket;
+          break;
+        case ']':
+          k = Tok::RBracket;
+          break;
         case ')':
           k = Tok::RParen;
           break;

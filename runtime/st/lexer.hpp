@@ -29,6 +29,8 @@ enum class Tok : std::uint8_t {
   Comma,
   LParen,
   RParen,
+  LBracket,  ///< [ (an array's index)
+  RBracket,
   Range,  ///< ..
   Plus,
   Minus,

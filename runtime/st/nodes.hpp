@@ -26,6 +26,13 @@ struct Ctx {
     fault->message = what;
     fault->line = line;
   }
+  /// The same with a message made for the fault (the cold path: the code stops).
+  void fail(std::string what, int line) {
+    if (failed) return;
+    failed = true;
+    fault->message = std::move(what);
+    fault->line = line;
+  }
 };
 
 /// The runtime's calendar types (DATE, TIME_OF_DAY, DATE_AND_TIME and their L- forms) are

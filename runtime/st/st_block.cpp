@@ -140,6 +140,7 @@ class StBlock final : public rt::Block {
   Result<bool> build(const StType& t) {
     const FbBody& body = *t.body;
     simple_ = body.simple;
+    arrays_ = t.arrays;
     name_for_faults_ = t.name;
     // Ports and variables: storage per value (a deque keeps their addresses).
     Scope scope;
@@ -157,18 +158,18 @@ class StBlock final : public rt::Block {
       auto p = add_value(*in.type, in.initial, "input " + in.name);
       if (!p) return p.error();
       declare_data_input(in.name, *in.type, *p, in.initial);
-      scope.add(in.name, engine_kind(*in.type), *p);
+      scope.add(in.name, engine_kind(*in.type), *p, in.type);
     }
     for (const auto& out : t.interface.data_outputs) {
       auto p = add_value(*out.type, out.initial, "output " + out.name);
       if (!p) return p.error();
       declare_data_output(out.name, *out.type, *p, out.initial);
-      scope.add(out.name, engine_kind(*out.type), *p);
+      scope.add(out.name, engine_kind(*out.type), *p, out.type);
     }
     for (const auto& v : body.internals) {
       auto p = add_value(*v.type, v.initial, "internal variable " + v.name);
       if (!p) return p.error();
-      scope.add(v.name, engine_kind(*v.type), *p);
+      scope.add(v.name, engine_kind(*v.type), *p, v.type);
     }
     for (const auto& e : t.interface.event_inputs) declare_event_input(e.name, e.with);
     for (const auto& e : t.interface.event_outputs) declare_event_output(e.name, e.with);
@@ -290,6 +291,7 @@ class StBlock final : public rt::Block {
 
   bool simple_ = false;
   std::string name_for_faults_;
+  std::vector<std::shared_ptr<const rt::DataType>> arrays_;  ///< before values_: outlives them
   std::deque<rt::Value> values_;
   std::vector<Code> algorithms_;
   std::vector<std::string> algorithm_names_;

@@ -33,7 +33,7 @@ std::unique_ptr<rt::Block> counter_block() {
   rt::TypeLibrary types;
   auto tf = rt::load_type_file(file, types);
   if (!tf) return nullptr;
-  auto b = st::make_block(st::StType{tf->name, file.string(), tf->interface, tf->body});
+  auto b = st::make_block(st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
   if (!b) return nullptr;
   (*b)->finish_wiring();
   return std::move(*b);

@@ -4,13 +4,32 @@
 // Fault (the loop budget bounds every run). Run: scripts/fuzz.sh st [seconds].
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
 #include "jointblocks/runtime/data_type.hpp"
+#include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/program.hpp"
 
 namespace {
+
+/// An array and a struct (with an array of it) as a block's variables have them.
+struct Aggregates {
+  const jb::rt::DataType* int_ = jb::rt::find_builtin_type("INT");
+  const jb::rt::DataType* string_ = jb::rt::find_builtin_type("STRING");
+  const jb::rt::DataType* lreal_ = jb::rt::find_builtin_type("LREAL");
+  std::unique_ptr<jb::rt::DataType> ints =
+      jb::rt::DataType::make_array("ARRAY [-2..3] OF INT", int_, -2, 6);
+  std::unique_ptr<jb::rt::DataType> point = jb::rt::DataType::make_struct(
+      "PT", {{"X", lreal_, 0}, {"N", int_, 0}, {"TAG", string_, 0}, {"V", ints.get(), 0}});
+  std::unique_ptr<jb::rt::DataType> points =
+      jb::rt::DataType::make_array("ARRAY [0..2] OF PT", point.get(), 0, 3);
+};
+const Aggregates& aggregates() {
+  static const Aggregates a;
+  return a;
+}
 
 struct Variables {
   bool b = false;
@@ -31,9 +50,13 @@ struct Variables {
   jb::rt::Time t;
   std::uint64_t date = 0, tod = 0, dt = 0;
   std::string s, ws;
+  jb::rt::Value a{*aggregates().ints}, pt{*aggregates().point}, pts{*aggregates().points};
   jb::st::Scope scope;
   Variables() {
     using jb::rt::TypeKind;
+    scope.add("A", TypeKind::Array, a.data(), aggregates().ints.get());
+    scope.add("P", TypeKind::Struct, pt.data(), aggregates().point.get());
+    scope.add("PS", TypeKind::Array, pts.data(), aggregates().points.get());
     scope.add("B", TypeKind::Bool, &b);
     scope.add("SI", TypeKind::Sint, &si);
     scope.add("I", TypeKind::Int, &i);

@@ -111,6 +111,13 @@ TEST(Literals, StructuredTypes) {
   EXPECT_NE(t->parse("(y := 1)", w.data()).find("no field y"), std::string::npos);
 }
 
+TEST(Literals, AStructStartsFromItsFieldsInitialValues) {
+  auto t = DataType::make_struct("COUNTED", {{"n", find_builtin_type("INT"), 0, "INT#-5"},
+                                             {"label", find_builtin_type("STRING"), 0, "'a'"},
+                                             {"x", find_builtin_type("LREAL"), 0}});
+  EXPECT_EQ(Value(*t).to_string(), "(n := -5, label := 'a', x := 0.0)");
+}
+
 TEST(Literals, BadOnesSayWhy) {
   EXPECT_EQ(error_of("INT", "40000"), "'40000' is not a valid INT literal");
   EXPECT_EQ(error_of("BOOL", "maybe"), "'maybe' is not a valid BOOL literal");

@@ -28,7 +28,7 @@ std::unique_ptr<rt::BlockHarness> from_fbt(const std::string& file) {
   if (!tf) return nullptr;
   EXPECT_TRUE(tf->body) << file << " has no body";
   if (!tf->body) return nullptr;
-  StType t{tf->name, file, tf->interface, tf->body};
+  StType t{tf->name, file, tf->interface, tf->body, tf->arrays};
   auto ok = check_type(t);
   EXPECT_TRUE(ok) << (ok ? "" : ok.error().message);
   auto block = make_block(t);
@@ -177,7 +177,7 @@ TEST(StBlocks, TheCodeGeneratorsStringsAndTimes) {
   const std::string file = dir + "DataTypesTime.fbt";
   auto tf = rt::load_type_file(file, types);
   ASSERT_TRUE(tf) << tf.error().message;
-  auto b = make_block(StType{tf->name, file, tf->interface, tf->body});
+  auto b = make_block(StType{tf->name, file, tf->interface, tf->body, tf->arrays});
   ASSERT_FALSE(b);
   EXPECT_NE(b.error().message.find("DataTypesTime.fbt:"), std::string::npos) << b.error().message;
   EXPECT_NE(b.error().message.find("algorithm Internal: line 3, column 8: TOD#06:06:66 is not a "
@@ -295,6 +295,204 @@ const char* kCounterIface =
     "<InputVars><VarDeclaration Name=\"N\" Type=\"INT\"/></InputVars>"
     "<OutputVars><VarDeclaration Name=\"Q\" Type=\"INT\"/></OutputVars>";
 
+/// A harness around the block of `file`, its data types found on `path` (.dtp files).
+std::unique_ptr<rt::BlockHarness> from_fbt_on(const fs::path& file, std::vector<fs::path> path) {
+  rt::TypeLoader loader(std::move(path));
+  static rt::TypeLibrary types;  // the data types outlive the block
+  auto tf = loader.load_file(file, types);
+  EXPECT_TRUE(tf) << (tf ? "" : tf.error().message);
+  if (!tf) return nullptr;
+  StType t{tf->name, file.string(), tf->interface, tf->body, tf->arrays};
+  auto block = make_block(t);
+  EXPECT_TRUE(block) << (block ? "" : block.error().message);
+  if (!block) return nullptr;
+  (*block)->set_identity("T", tf->name);
+  return std::make_unique<rt::BlockHarness>(std::move(*block));
+}
+
+const char* kArrayIface =
+    "<EventInputs><Event Name=\"REQ\"><With Var=\"X\"/></Event>"
+    "<Event Name=\"AT\"><With Var=\"N\"/></Event></EventInputs>"
+    "<EventOutputs><Event Name=\"CNF\"><With Var=\"SUM\"/><With Var=\"MAXV\"/>"
+    "<With Var=\"OLDEST\"/></Event><Event Name=\"ATO\"><With Var=\"SUM\"/></Event>"
+    "</EventOutputs>"
+    "<InputVars><VarDeclaration Name=\"X\" Type=\"INT\" ArraySize=\"5\"/>"
+    "<VarDeclaration Name=\"N\" Type=\"DINT\"/></InputVars>"
+    "<OutputVars><VarDeclaration Name=\"SUM\" Type=\"INT\"/>"
+    "<VarDeclaration Name=\"MAXV\" Type=\"INT\"/><VarDeclaration Name=\"OLDEST\" Type=\"INT\"/>"
+    "</OutputVars>";
+
+TEST(StBlocks, ArraysWithTheirBoundsIndexedByConstantsAndByComputedIndices) {
+  // X: ARRAY [0..4] OF INT (ArraySize "5"); hist: ARRAY [1..3] OF INT (ArraySize "1..3") with
+  // its initial values, kept from event to event: a shift register of the sums.
+  const fs::path f = write_fbt(
+      "Stats",
+      "<SimpleFB><InternalVars><VarDeclaration Name=\"hist\" Type=\"INT\" ArraySize=\"1..3\" "
+      "InitialValue=\"[10, 20, 30]\"/></InternalVars>"
+      "<Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
+      "VAR_TEMP k : DINT; END_VAR\n"
+      "SUM := 0; MAXV := X[0];\n"
+      "FOR k := 0 TO 4 DO\n"
+      "  SUM := SUM + X[k];\n"
+      "  IF X[k] > MAXV THEN MAXV := X[k]; END_IF;\n"
+      "END_FOR;\n"
+      "OLDEST := hist[1];\n"
+      "FOR k := 1 TO 2 DO hist[k] := hist[k + 1]; END_FOR;\n"
+      "hist[3] := SUM;\n"
+      "END_ALGORITHM]]></ST></Algorithm>"
+      "<Algorithm Name=\"AT\"><ST Text=\"SUM := X[N];\"/></Algorithm></SimpleFB>",
+      kArrayIface);
+  auto h = from_fbt(f.string());
+  ASSERT_TRUE(h);
+  h->set("X", "[3, -7, 12, 0, 5]");
+  auto out = h->fire("REQ");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0]["SUM"].as<std::int16_t>(), 13);
+  EXPECT_EQ(out[0]["MAXV"].as<std::int16_t>(), 12);
+  EXPECT_EQ(out[0]["OLDEST"].as<std::int16_t>(), 10);  // hist was [10, 20, 30]: now [20, 30, 13]
+  h->set("X", "[32767, 1, 0, 0, 0]");                  // the sum wraps as INT does
+  out = h->fire("REQ");
+  EXPECT_EQ(out[0]["SUM"].as<std::int16_t>(), -32768);
+  EXPECT_EQ(out[0]["OLDEST"].as<std::int16_t>(), 20);
+  EXPECT_EQ(h->fire("REQ")[0]["OLDEST"].as<std::int16_t>(), 30);
+  EXPECT_EQ(h->fire("REQ")[0]["OLDEST"].as<std::int16_t>(), 13);
+  // A computed index inside the bounds, at both ends; past either, a fault that names the
+  // index, the bounds and the line, and stops the block with its outputs as they were.
+  for (auto [n, v] : {std::pair{0, 32767}, {4, 0}, {1, 1}}) {
+    h->set("N", std::to_string(n));
+    auto at = h->fire("AT");
+    ASSERT_EQ(at.size(), 1u) << n;
+    EXPECT_EQ(at[0]["SUM"].as<std::int16_t>(), v) << n;
+  }
+  h->set("N", "-1");
+  EXPECT_TRUE(h->fire("AT").empty());
+  ASSERT_NE(st_fault(h->block()), nullptr);
+  EXPECT_NE(st_fault(h->block())->find("index -1 is outside the array's bounds [0..4]"),
+            std::string::npos)
+      << *st_fault(h->block());
+  EXPECT_NE(st_fault(h->block())->find("algorithm AT, line 1"), std::string::npos);
+  EXPECT_TRUE(h->fire("REQ").empty());  // stopped
+  // A constant index outside the bounds is an error at load time, with the line and column.
+  const fs::path bad =
+      write_fbt("StatsBad",
+                "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\nSUM := 0;\n"
+                "SUM := X[5];\nEND_ALGORITHM]]></ST></Algorithm>"
+                "<Algorithm Name=\"AT\"><ST Text=\"SUM := X[N];\"/></Algorithm></SimpleFB>",
+                kArrayIface);
+  rt::TypeLibrary types;
+  auto tf = rt::load_type_file(bad, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto made = make_block(StType{tf->name, bad.string(), tf->interface, tf->body, tf->arrays});
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().message.find("algorithm REQ: line 3, column 10: index 5 is outside "
+                                      "'X''s bounds [0..4]"),
+            std::string::npos)
+      << made.error().message;
+  // An array is no value of its own in an expression, and a REAL is no index.
+  for (const char* text : {"SUM := X;", "SUM := X[1.5];", "SUM := N[0];"}) {
+    const fs::path g =
+        write_fbt("StatsWrong",
+                  std::string("<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"") + text +
+                      "\"/></Algorithm><Algorithm Name=\"AT\"><ST Text=\"SUM := 0;\"/></Algorithm>"
+                      "</SimpleFB>",
+                  kArrayIface);
+    auto gt = rt::load_type_file(g, types);
+    ASSERT_TRUE(gt);
+    EXPECT_FALSE(make_block(StType{gt->name, g.string(), gt->interface, gt->body, gt->arrays}))
+        << text;
+  }
+}
+
+TEST(StBlocks, StructsFromTheirDtpFieldsAndWholeAssignments) {
+  // A struct of this project's (a .dtp beside the block): fields read and assigned, a whole
+  // struct copied, an array of structs indexed at run time.
+  const fs::path f = write_fbt(
+      "Scale",
+      "<SimpleFB><InternalVars><VarDeclaration Name=\"last\" Type=\"Point\" ArraySize=\"2\"/>"
+      "</InternalVars><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
+      "Q := P;\n"
+      "Q.X := P.X * 2.0;\n"
+      "Q.TAG := CONCAT(P.TAG, '!');\n"
+      "last[I MOD 2] := Q;\n"
+      "last[I MOD 2].Y := last[I MOD 2].Y + 1.0;\n"
+      "YS := last[0].Y + last[1].Y;\n"
+      "END_ALGORITHM]]></ST></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"REQ\"><With Var=\"P\"/><With Var=\"I\"/></Event></EventInputs>"
+      "<EventOutputs><Event Name=\"CNF\"><With Var=\"Q\"/><With Var=\"YS\"/></Event>"
+      "</EventOutputs><InputVars><VarDeclaration Name=\"P\" Type=\"Point\"/>"
+      "<VarDeclaration Name=\"I\" Type=\"INT\"/></InputVars>"
+      "<OutputVars><VarDeclaration Name=\"Q\" Type=\"Point\"/>"
+      "<VarDeclaration Name=\"YS\" Type=\"LREAL\"/></OutputVars>");
+  std::ofstream(f.parent_path() / "Point.dtp")
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"Point\"><StructuredType>"
+         "<VarDeclaration Name=\"X\" Type=\"LREAL\"/><VarDeclaration Name=\"Y\" Type=\"LREAL\"/>"
+         "<VarDeclaration Name=\"TAG\" Type=\"STRING\"/></StructuredType></DataType>\n";
+  auto h = from_fbt_on(f, {f.parent_path()});
+  ASSERT_TRUE(h);
+  h->set("P", "(X := 1.5, Y := 4.0, TAG := 'p')");
+  h->set("I", "0");
+  auto out = h->fire("REQ");
+  ASSERT_EQ(out.size(), 1u);
+  const std::string q = out[0]["Q"].to_string();
+  EXPECT_NE(q.find("X := 3.0"), std::string::npos) << q;
+  EXPECT_NE(q.find("Y := 4.0"), std::string::npos) << q;
+  EXPECT_NE(q.find("TAG := 'p!'"), std::string::npos) << q;
+  EXPECT_EQ(out[0]["YS"].as<double>(), 5.0);  // last[0].Y = 4 + 1, last[1].Y = 0
+  h->set("I", "1");
+  EXPECT_EQ(h->fire("REQ")[0]["YS"].as<double>(), 10.0);
+  // A field the type does not have, named in the error.
+  const fs::path g = write_fbt(
+      "ScaleBad",
+      "<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"Q.Z := 1.0;\"/></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"REQ\"/></EventInputs><EventOutputs><Event Name=\"CNF\"/>"
+      "</EventOutputs><OutputVars><VarDeclaration Name=\"Q\" Type=\"Point\"/></OutputVars>");
+  rt::TypeLoader loader({g.parent_path()});
+  rt::TypeLibrary types;
+  auto tf = loader.load_file(g, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto made = make_block(StType{tf->name, g.string(), tf->interface, tf->body, tf->arrays});
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().message.find("'Point' has no field 'Z'"), std::string::npos)
+      << made.error().message;
+}
+
+TEST(StBlocks, The4diacComplianceTestsStructType) {
+  // structtype.dtp of eclipse-4diac/4diac-examples' compliance tests: BOOL, INT, UINT, WORD.
+  JB_REQUIRE_EXTERNAL("iec61499/structtype.dtp");
+  const fs::path f = write_fbt(
+      "UsesStructtype",
+      "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
+      "O := S;\n"
+      "O.VAR1 := NOT S.VAR1;\n"
+      "O.VAR2 := S.VAR2 - 1;\n"
+      "O.VAR3 := S.VAR3 + 1;\n"
+      "O.VAR4 := S.VAR4 XOR 16#FFFF;\n"
+      "LOW := S.VAR4.%B0;\n"
+      "END_ALGORITHM]]></ST></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"REQ\"><With Var=\"S\"/></Event></EventInputs>"
+      "<EventOutputs><Event Name=\"CNF\"><With Var=\"O\"/><With Var=\"LOW\"/></Event>"
+      "</EventOutputs><InputVars><VarDeclaration Name=\"S\" Type=\"structtype\"/></InputVars>"
+      "<OutputVars><VarDeclaration Name=\"O\" Type=\"structtype\"/>"
+      "<VarDeclaration Name=\"LOW\" Type=\"BYTE\"/></OutputVars>");
+  auto h = from_fbt_on(f, {f.parent_path(), test::external("iec61499")});
+  ASSERT_TRUE(h);
+  // The file's initial values (true, INT#-5, UINT#17, 16#AFFE) are where S starts.
+  auto first = h->fire("REQ");
+  ASSERT_EQ(first.size(), 1u);
+  const std::string o1 = first[0]["O"].to_string();
+  EXPECT_EQ(o1, "(VAR1 := FALSE, VAR2 := -6, VAR3 := 18, VAR4 := 16#5001)");
+  h->set("S", "(VAR1 := TRUE, VAR2 := -32768, VAR3 := 65535, VAR4 := 16#AFFE)");
+  auto out = h->fire("REQ");
+  ASSERT_EQ(out.size(), 1u);
+  const std::string o = out[0]["O"].to_string();
+  // INT and UINT wrap; 16#AFFE XOR 16#FFFF = 16#5001; its low byte 16#FE.
+  EXPECT_NE(o.find("VAR1 := FALSE"), std::string::npos) << o;
+  EXPECT_NE(o.find("VAR2 := 32767"), std::string::npos) << o;
+  EXPECT_NE(o.find("VAR3 := 0"), std::string::npos) << o;
+  EXPECT_NE(o.find("VAR4 := 16#5001"), std::string::npos) << o;
+  EXPECT_EQ(out[0]["LOW"].to_string(), "16#FE");
+}
+
 TEST(StBlocks, ATypeErrorNamesTheFileTheAlgorithmAndTheLine) {
   const fs::path f = write_fbt("BadType",
                                "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
@@ -303,7 +501,7 @@ TEST(StBlocks, ATypeErrorNamesTheFileTheAlgorithmAndTheLine) {
   rt::TypeLibrary types;
   auto tf = rt::load_type_file(f, types);
   ASSERT_TRUE(tf) << tf.error().message;
-  auto b = make_block(StType{tf->name, f.string(), tf->interface, tf->body});
+  auto b = make_block(StType{tf->name, f.string(), tf->interface, tf->body, tf->arrays});
   ASSERT_FALSE(b);
   EXPECT_NE(b.error().message.find("BadType.fbt:"), std::string::npos) << b.error().message;
   EXPECT_NE(b.error().message.find("algorithm REQ: line 3, column 6: 'Q' is INT: a real "
@@ -323,7 +521,7 @@ TEST(StBlocks, ALoopOfAlwaysTrueTransitionsIsRefusedAtLoadTime) {
   rt::TypeLibrary types;
   auto tf = rt::load_type_file(f, types);
   ASSERT_TRUE(tf) << tf.error().message;
-  auto r = check_type(StType{tf->name, f.string(), tf->interface, tf->body});
+  auto r = check_type(StType{tf->name, f.string(), tf->interface, tf->body, tf->arrays});
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("A -> B -> A are always true"), std::string::npos)
       << r.error().message;

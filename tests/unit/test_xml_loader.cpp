@@ -282,6 +282,12 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
   array_type("BAD_ARRAY", "12abc");
   array_type("BACKWARDS", "5..2");
   array_type("OVERFLOW", "99999999999999999999999");
+  std::ofstream(dir / "BAD_INIT_T.dtp")
+      << "<DataType Name=\"BAD_INIT_T\"><StructuredType>\n<VarDeclaration Name=\"n\" "
+         "Type=\"INT\" InitialValue=\"40000\"/></StructuredType></DataType>";
+  std::ofstream(dir / "USES_BAD_INIT.fbt")
+      << "<FBType Name=\"USES_BAD_INIT\"><InterfaceList><InputVars>\n<VarDeclaration Name=\"L\" "
+         "Type=\"BAD_INIT_T\"/></InputVars></InterfaceList><FBNetwork/></FBType>";
   std::ofstream(dir / "USES_LOOP.fbt")
       << "<FBType Name=\"USES_LOOP\"><InterfaceList><InputVars>\n<VarDeclaration Name=\"L\" "
          "Type=\"LOOP_T\"/></InputVars></InterfaceList><FBNetwork/></FBType>";
@@ -305,6 +311,8 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
       {"BACKWARDS", "ArraySize '5..2': the upper bound is below the lower bound"},
       {"OVERFLOW", "ArraySize '99999999999999999999999': is not a positive number"},
       {"USES_LOOP", "LOOP_T.dtp:2: VarDeclaration \"next\": data type 'LOOP_T' contains itself"},
+      {"USES_BAD_INIT",
+       "BAD_INIT_T.dtp:2: VarDeclaration \"n\": field n: '40000' is not a valid INT literal"},
   };
   for (const auto& c : cases) {
     const fs::path file = dir / "t.sys";

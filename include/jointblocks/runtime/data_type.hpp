@@ -80,6 +80,9 @@ class DataType {
     std::string name;
     const DataType* type;
     std::size_t offset;
+    /// Its declared initial value (a literal of its type; empty: zero): what a value of the
+    /// struct starts with, as IEC 61131-3 has a structure's element initialisations.
+    std::string initial = {};
   };
 
   const std::string& name() const { return name_; }

@@ -41,9 +41,13 @@ class Scope {
     std::string name;
     TypeKind type;
     void* storage;
+    /// Its whole type, for arrays and structs (their elements and fields are named in the code:
+    /// a[i], s.x); may be null for an elementary one.
+    const rt::DataType* data_type = nullptr;
   };
-  void add(std::string name, TypeKind type, void* storage) {
-    vars_.push_back({std::move(name), type, storage});
+  void add(std::string name, TypeKind type, void* storage,
+           const rt::DataType* data_type = nullptr) {
+    vars_.push_back({std::move(name), type, storage, data_type});
   }
   const Variable* find(std::string_view name) const;
   const std::vector<Variable>& variables() const { return vars_; }

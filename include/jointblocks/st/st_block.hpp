@@ -16,6 +16,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/block.hpp"
@@ -29,6 +30,8 @@ struct StType {
   std::string file;
   rt::BlockInterface interface;
   std::shared_ptr<const FbBody> body;
+  /// The array types its ports and variables use (ArraySize): the blocks made keep them.
+  std::vector<std::shared_ptr<const rt::DataType>> arrays;
 };
 
 inline constexpr int kMaxTransitions = 1000;  ///< per input event
