@@ -53,6 +53,7 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
                                                                         : file.parent_path()};
   path.insert(path.end(), options.type_path.begin(), options.type_path.end());
   TypeLoader loader(path);
+  loader.prefer_files(options.prefer_type_files);
   if (auto r = loader.resolve(*net, types); !r) return r.error();
 
   auto out = std::unique_ptr<System>(new System());
@@ -116,6 +117,7 @@ Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
         file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path()};
     path.insert(path.end(), options.type_path.begin(), options.type_path.end());
     TypeLoader loader(path);
+    loader.prefer_files(options.prefer_type_files);
     MappingCheck out;
     for (const ApplicationSpec& app : sys->applications) {
       if (!options.application.empty() && app.name != options.application) continue;

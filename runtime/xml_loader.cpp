@@ -512,6 +512,21 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
   auto composite = types.composites.find(b.type);
   if (composite == types.composites.end()) {
     if (types.interpreted.count(b.type)) return true;
+    if (prefer_files_ && types.registry->contains(b.type)) {
+      // Asked to: a basic or simple FB's file of this name runs instead of the C++ type.
+      if (const fs::path file = find(b.type, ".fbt"); !file.empty()) {
+        auto tf = load_file(file, types);
+        if (!tf) return tf.error();
+        if (!tf->composite && tf->body) {
+          auto type = std::make_shared<st::StType>(
+              st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
+          if (auto r = st::check_type(*type); !r)
+            return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
+          types.interpreted.emplace(b.type, std::move(type));
+          return true;
+        }
+      }
+    }
     if (types.registry->contains(b.type)) {
       // Adapters a C++ block declares.
       auto made = types.registry->create(b.type);

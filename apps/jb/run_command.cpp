@@ -75,6 +75,7 @@ struct RunArgs {
   std::string duration;
   bool trace = false;
   std::vector<std::string> type_dirs;
+  bool prefer_type_files = false;
   std::string export_dir;
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
@@ -159,6 +160,7 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
   opt.application = a.app;
   opt.device = a.device;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  opt.prefer_type_files = a.prefer_type_files;
   // The joint modules' adapters and composites are always on the path, after the user's own.
   opt.type_path.push_back(jb::blocks::joint_types_dir());
   opt.registry = &jb::blocks::joint_block_registry();
@@ -498,6 +500,7 @@ int check(const RunArgs& a) {
   SystemOptions opt;
   opt.application = a.app;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  opt.prefer_type_files = a.prefer_type_files;
   opt.type_path.push_back(jb::blocks::joint_types_dir());
   opt.registry = &jb::blocks::joint_block_registry();
   auto unmapped =
@@ -801,6 +804,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd->add_flag("--trace", args->trace, "print every event as it is dispatched");
   run_cmd->add_option("--types", args->type_dirs,
                       "more directories to search for .fbt/.adp/.dtp files");
+  run_cmd->add_flag("--prefer-type-files", args->prefer_type_files,
+                    "a basic or simple FB's .fbt on the type path runs even where a C++ block "
+                    "has its name (by default the C++ block wins)");
   run_cmd->callback([&exit_code, args] { exit_code = run(*args); });
 
   CLI::App* check_cmd = app.add_subcommand("check", "validate a system without running it");
@@ -810,6 +816,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   check_cmd->add_option("--app", args->app, "check only this application");
   check_cmd->add_option("--types", args->type_dirs,
                         "more directories to search for .fbt/.adp/.dtp files");
+  check_cmd->add_flag("--prefer-type-files", args->prefer_type_files,
+                      "a basic or simple FB's .fbt on the type path runs even where a C++ block "
+                      "has its name (by default the C++ block wins)");
   check_cmd->callback([&exit_code, args] { exit_code = check(*args); });
 
   CLI::App* types_cmd = app.add_subcommand(

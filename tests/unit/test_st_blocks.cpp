@@ -493,6 +493,41 @@ TEST(StBlocks, The4diacComplianceTestsStructType) {
   EXPECT_EQ(out[0]["LOW"].to_string(), "16#FE");
 }
 
+TEST(StBlocks, AFileRunsInsteadOfTheCppBlockOfItsNameOnlyWhenAskedTo) {
+  // A user's own E_CTU beside the system (it counts by two): by default the C++ E_CTU wins;
+  // with prefer_type_files (jb run --prefer-type-files) the file runs.
+  const fs::path f = write_fbt(
+      "E_CTU",
+      "<SimpleFB><Algorithm Name=\"CU\"><ST Text=\"CV := CV + 2; Q := CV >= PV;\"/></Algorithm>"
+      "<Algorithm Name=\"R\"><ST Text=\"CV := 0; Q := FALSE;\"/></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"CU\"><With Var=\"PV\"/></Event><Event Name=\"R\"/>"
+      "</EventInputs><EventOutputs><Event Name=\"CUO\"><With Var=\"Q\"/><With Var=\"CV\"/>"
+      "</Event><Event Name=\"RO\"><With Var=\"Q\"/><With Var=\"CV\"/></Event></EventOutputs>"
+      "<InputVars><VarDeclaration Name=\"PV\" Type=\"UINT\"/></InputVars><OutputVars>"
+      "<VarDeclaration Name=\"Q\" Type=\"BOOL\"/><VarDeclaration Name=\"CV\" Type=\"UINT\"/>"
+      "</OutputVars>");
+  const fs::path sys = f.parent_path() / "own_ctu.sys";
+  std::ofstream(sys) << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+                        "<FB Name=\"C\" Type=\"E_CTU\"/></SubAppNetwork></Application>"
+                        "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+                        "<Mapping From=\"App.C\" To=\"PC.R.C\"/></System>";
+  for (bool prefer : {false, true}) {
+    rt::SystemOptions o;
+    o.manual_clock = true;
+    o.prefer_type_files = prefer;
+    auto s = rt::System::load(sys, o);
+    ASSERT_TRUE(s) << s.error().message;
+    (*s)->start_manual();
+    rt::Block* c = (*s)->find("App.C");
+    ASSERT_TRUE(c);
+    EXPECT_EQ(st_fault(*c) != nullptr, prefer) << "runs from the file: " << prefer;
+    c->resource()->enqueue(rt::EventTarget{c, 0});  // CU
+    (*s)->run_until_idle();
+    const int cv = c->interface().find_data_output("CV");
+    EXPECT_EQ(*static_cast<const std::uint16_t*>(c->data_output_storage(cv)), prefer ? 2 : 1);
+  }
+}
+
 TEST(StBlocks, ATypeErrorNamesTheFileTheAlgorithmAndTheLine) {
   const fs::path f = write_fbt("BadType",
                                "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"

@@ -17,6 +17,9 @@ struct SystemOptions {
   std::string application;  ///< run only this application (empty: all deployed ones)
   std::string device;       ///< run only this device (empty: all, in this process)
   std::vector<std::filesystem::path> type_path;  ///< beside the file's own directory
+  /// A basic or simple FB's .fbt on the type path runs (by the Structured Text engine) even
+  /// where a C++ block type has its name; by default the C++ type wins.
+  bool prefer_type_files = false;
   bool manual_clock = false;  ///< virtual time (tests): advance with Device::timers().advance()
   const TypeRegistry* registry = &builtin_registry();
   /// With `device`: the other devices run in other processes, reached through this (it must

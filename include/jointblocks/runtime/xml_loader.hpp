@@ -39,6 +39,8 @@ Result<TypeFile> load_type_file(const std::filesystem::path& path, const TypeLib
 class TypeLoader {
  public:
   explicit TypeLoader(std::vector<std::filesystem::path> search_path);
+  /// A basic or simple FB's file found on the path wins over a C++ type of its name.
+  void prefer_files(bool prefer) { prefer_files_ = prefer; }
   /// Makes sure every type `spec` (and, recursively, the composites it uses) needs is known:
   /// a C++ type, or a composite/adapter found on the path. Errors name the block and file.
   Result<bool> resolve(const NetworkSpec& spec, TypeLibrary& types);
@@ -53,6 +55,7 @@ class TypeLoader {
   std::filesystem::path find(const std::string& name, const char* extension) const;
   Result<bool> resolve_block(const BlockSpec& block, TypeLibrary& types);
   std::vector<std::filesystem::path> search_path_;
+  bool prefer_files_ = false;
   std::vector<std::string> composite_stack_;  ///< composites whose bodies are being resolved
   std::set<std::string> resolved_;            ///< composites whose bodies are resolved
   std::vector<std::string> data_stack_;       ///< data types being loaded
