@@ -309,6 +309,7 @@ int run(const RunArgs& a) {
                    static_cast<long long>(f->cycle_began_ns),
                    static_cast<long long>(f->watchdog_late_ns));
       exit_code = kExitPeerFailed;
+      presence->stop_for_failure(f->who.empty() ? a.device : f->who);
       hold_until = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*hold_for);
       continue;
     }
@@ -320,6 +321,26 @@ int run(const RunArgs& a) {
         log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
                    "); this device sends nothing more and stops");
         exit_code = kExitPeerFailed;
+        presence->stop_for_failure(p->device);
+        break;
+      }
+    }
+    // Any device: one that stopped because of a failure says so (a device this one never heard
+    // of may have failed: killed before discovery reached here, or no peer of this one).
+    {
+      std::string failed, by;
+      for (const std::string& d : presence->known())
+        if (presence->left(d))
+          if (std::string f = presence->stopped_for(d); !f.empty() && f != a.device) {
+            failed = std::move(f);
+            by = d;
+            break;
+          }
+      if (!failed.empty()) {
+        log::error("device " + a.device + ": device " + failed + " failed (reported by " + by +
+                   "); this device sends nothing more and stops");
+        exit_code = kExitPeerFailed;
+        presence->stop_for_failure(failed);
         break;
       }
     }

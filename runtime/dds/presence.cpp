@@ -1,5 +1,6 @@
 #include "jointblocks/dds/presence.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace jb::dds {
@@ -9,9 +10,9 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
                                                    const std::string& device) {
   auto p = std::unique_ptr<Presence>(new Presence());
   p->device_ = device;
-  constexpr std::size_t kCapacity = 256 + 1 + ProcessIdentity::kBytes;
-  if (device.size() + 1 + ProcessIdentity::kBytes > kCapacity)
-    return Error{"device name too long: " + device};
+  // The state, the identity, the device's name and the name of a failed device it stops for.
+  constexpr std::size_t kCapacity = 2 * 256 + 2 + ProcessIdentity::kBytes;
+  if (device.size() > 256) return Error{"device name too long: " + device};
   // The one leased topic (participant.hpp): DDS liveliness is the second line behind the beats.
   auto w = participant.writer(topic_name(system, "presence"), kCapacity, Liveliness::Leased);
   if (!w) return w.error();
@@ -27,10 +28,14 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
         if (m.bytes.size() < kHead + 1) return;
         const auto state = static_cast<State>(m.bytes[0]);
         const auto who = ProcessIdentity::read(m.bytes.subspan<1, ProcessIdentity::kBytes>());
-        const std::string name(reinterpret_cast<const char*>(m.bytes.data() + kHead),
+        const std::string text(reinterpret_cast<const char*>(m.bytes.data() + kHead),
                                m.bytes.size() - kHead);
+        const std::size_t nul = text.find('\0');
+        const std::string name = text.substr(0, nul);
         std::lock_guard lock(seen->mutex);
         seen->devices[name] = {state, std::chrono::steady_clock::now()};
+        if (nul != std::string::npos && state == State::Stopping)
+          seen->stopped_for[name] = text.substr(nul + 1);
         seen->processes[name] = who;
         if (auto [it, added] = seen->writers.try_emplace(m.writer, name); added) {
           // A device that comes back (a restarted process) has a new writer: alive again.
@@ -62,16 +67,41 @@ Presence::~Presence() {
 }
 
 std::vector<std::byte> Presence::message() const {
-  std::vector<std::byte> m(1 + ProcessIdentity::kBytes + device_.size());
+  const bool failed = failed_.load();
+  const std::size_t tail = failed ? 1 + std::min<std::size_t>(failure_.size(), 256) : 0;
+  std::vector<std::byte> m(1 + ProcessIdentity::kBytes + device_.size() + tail);
   ProcessIdentity::self().write(
       std::span<std::byte, ProcessIdentity::kBytes>(m.data() + 1, ProcessIdentity::kBytes));
-  std::memcpy(m.data() + 1 + ProcessIdentity::kBytes, device_.data(), device_.size());
+  std::byte* at = m.data() + 1 + ProcessIdentity::kBytes;
+  std::memcpy(at, device_.data(), device_.size());
+  if (failed) {
+    at[device_.size()] = std::byte{0};
+    std::memcpy(at + device_.size() + 1, failure_.data(), tail - 1);
+  }
   return m;
+}
+
+void Presence::stop_for_failure(const std::string& failed) {
+  if (failed_.load()) return;
+  failure_ = failed;
+  failed_.store(true);
+  state_.store(State::Stopping);
+}
+
+std::string Presence::stopped_for(const std::string& device) const {
+  std::lock_guard lock(seen_->mutex);
+  auto it = seen_->stopped_for.find(device);
+  return it == seen_->stopped_for.end() ? std::string() : it->second;
 }
 
 void Presence::beat() {
   std::vector<std::byte> m = message();
+  bool with_failure = false;
   while (!stop_.load()) {
+    if (!with_failure && failed_.load()) {
+      m = message();  // once: the stop names the failed device from now on
+      with_failure = true;
+    }
     m[0] = static_cast<std::byte>(state_.load());
     writer_->write(m, 0);
     std::this_thread::sleep_for(kBeat);

@@ -34,6 +34,12 @@ class Presence {
   ~Presence();
 
   void set_state(State s) { state_.store(s); }
+  /// This device stops because `failed` failed: from now on it says Stopping with that name, so
+  /// that a device which never heard of `failed` (it is no peer of it, or was killed before
+  /// discovery reached it) does not take this stop for an end on purpose.
+  void stop_for_failure(const std::string& failed);
+  /// The device `device` said it stopped for (empty: it has not, or it ended on purpose).
+  std::string stopped_for(const std::string& device) const;
   /// The devices of `peers` not heard of in a state at least `s`.
   std::vector<std::string> behind(const std::vector<std::string>& peers, State s) const;
   /// Every other device heard of.
@@ -52,7 +58,11 @@ class Presence {
  private:
   Presence() = default;
   void beat();
-  std::vector<std::byte> message() const;  ///< state, this process's identity, the device
+  /// State, this process's identity, the device, and after a NUL the failed device it stops
+  /// for (if any).
+  std::vector<std::byte> message() const;
+  std::string failure_;  ///< set once, before failed_ is (the beat thread reads it after)
+  std::atomic<bool> failed_{false};
   Writer* writer_ = nullptr;
   std::string device_;
   std::atomic<State> state_{State::Waiting};
@@ -64,6 +74,7 @@ class Presence {
     std::map<std::uint64_t, std::string> writers;  ///< presence writer id -> device
     std::set<std::string> lost;
     std::map<std::string, ProcessIdentity> processes;
+    std::map<std::string, std::string> stopped_for;  ///< device -> the failed device it named
   };
   std::shared_ptr<Seen> seen_ = std::make_shared<Seen>();
 };
