@@ -12,6 +12,7 @@
 #include "lexer.hpp"
 #include "operations.hpp"
 #include "string_ops.hpp"
+#include "typed_nodes.hpp"
 
 namespace jb::st {
 
@@ -361,7 +362,7 @@ class Compiler {
 
   /// The value at a place of an elementary type.
   NodePtr read(Place pl, int line) {
-    if (pl.steps.empty()) return std::make_unique<VarNode>(pl.type, pl.base, line);
+    if (pl.steps.empty()) return make_variable(pl.type, pl.base, line);
     return std::make_unique<ElementRead>(pl.type, Address(pl.base, std::move(pl.steps)), line);
   }
 
@@ -515,7 +516,7 @@ class Compiler {
           pl.type, Address(pl.base, std::move(pl.steps)), std::move(*value), line));
     if (is_string(pl.type))
       return StatementPtr(std::make_unique<AssignString>(pl.base, std::move(*value), line));
-    return StatementPtr(std::make_unique<Assign>(pl.type, pl.base, std::move(*value), line));
+    return StatementPtr(make_assignment(pl.type, pl.base, *value, line));
   }
 
   /// `a := b;` of a whole array or struct: b must be a variable (or element, or field) of the
@@ -993,9 +994,12 @@ class Compiler {
         return error_at(at, "'" + at.text + "' of " + name_of(type) + " (not a number)");
       if (op == Op::Mod && !is_int(type))
         return error_at(at, std::string("MOD of ") + name_of(type) + " (an integer)");
-      if (is_real(type))
+      if (is_real(type)) {
+        if (NodePtr n = make_lreal_op(op, type, *x, *y, at.line)) return typed(std::move(n), at);
         return typed(std::make_unique<RealArith>(op, type, std::move(*x), std::move(*y), at.line),
                      at);
+      }
+      if (NodePtr n = make_int_op(op, type, *x, *y, at.line)) return typed(std::move(n), at);
       return typed(std::make_unique<IntArith>(op, std::move(*x), std::move(*y), at.line), at);
     }
     if (op == Op::And || op == Op::Or || op == Op::Xor) {
@@ -1003,6 +1007,7 @@ class Compiler {
         return error_at(at, "'" + at.text + "' of " + name_of(type) + " (BOOL or a bit string)");
       return typed(std::make_unique<Logic>(op, std::move(*x), std::move(*y), at.line), at);
     }
+    if (NodePtr n = make_compare(op, **x, **y, at.line)) return typed(std::move(n), at);
     return typed(std::make_unique<Compare>(op, std::move(*x), std::move(*y), at.line), at);
   }
 

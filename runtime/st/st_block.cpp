@@ -211,10 +211,14 @@ class StBlock final : public rt::Block {
         if (!g)
           return Error{located(tr.where, "transition " + tr.source + " -> " + tr.destination +
                                              " [" + tr.condition + "]: " + g.error().message)};
-        x.guard = std::make_shared<Condition>(std::move(*g));
+        guards_.push_back(std::make_unique<Condition>(std::move(*g)));
+        x.guard = guards_.back().get();
       }
-      states_[static_cast<std::size_t>(index.at(tr.source))].transitions.push_back(std::move(x));
+      State& from = states_[static_cast<std::size_t>(index.at(tr.source))];
+      from.eventless = from.eventless || x.event < 0;
+      from.transitions.push_back(x);
     }
+    flatten(t.interface.event_inputs.size());
     return true;
   }
 
@@ -229,17 +233,30 @@ class StBlock final : public rt::Block {
       if (event < static_cast<int>(interface().event_outputs.size())) emit(event);
       return;
     }
+    if (const Flat& f = flat_[static_cast<std::size_t>(state_) * event_count_ +
+                              static_cast<std::size_t>(event)];
+        f.known) {
+      // What this event does from this state is known: no transition to evaluate.
+      for (const Action& a : f.actions) {
+        if (a.algorithm >= 0 && !run(a.algorithm)) return;
+        if (a.output >= 0) emit(a.output);
+      }
+      state_ = f.end;
+      return;
+    }
     bool pending = true;  // the event, until a transition takes it
     for (int steps = 0;; ++steps) {
       const State& s = states_[static_cast<std::size_t>(state_)];
       const Transition* taken = nullptr;
+      // With the event taken, a state whose transitions all wait for an event is where the
+      // ECC rests.
+      if (!pending && !s.eventless) return;
       for (const Transition& t : s.transitions) {
         if (t.event >= 0 && !(pending && t.event == event)) continue;
         if (t.guard) {
-          Fault f;
-          const bool holds = t.guard->eval(f);
-          if (!f.message.empty()) {
-            stop("a transition's guard: " + f.message);
+          const bool holds = t.guard->eval(scratch_);
+          if (!scratch_.message.empty()) [[unlikely]] {
+            stop("a transition's guard: " + scratch_.message);
             return;
           }
           if (!holds) continue;
@@ -269,18 +286,61 @@ class StBlock final : public rt::Block {
   struct Transition {
     int destination = 0;
     int event = -1;
-    std::shared_ptr<Condition> guard;
+    const Condition* guard = nullptr;  ///< in guards_
   };
   struct State {
     std::vector<Action> actions;
     std::vector<Transition> transitions;
+    bool eventless = false;  ///< some transition needs no event
   };
 
+  /// What an event does from a state when no guard decides it: the ECC's steps walked once at
+  /// load time (the same rules as on_event), their actions in order and the state it rests in.
+  struct Flat {
+    bool known = false;
+    std::vector<Action> actions;
+    int end = 0;
+  };
+  void flatten(std::size_t events) {
+    event_count_ = events;
+    flat_.assign(states_.size() * events, Flat{});
+    for (std::size_t s = 0; s < states_.size(); ++s) {
+      for (std::size_t e = 0; e < events; ++e) {
+        Flat f;
+        int at = static_cast<int>(s);
+        bool pending = true, guarded = false;
+        int steps = 0;
+        for (; steps <= kMaxTransitions; ++steps) {
+          const State& st = states_[static_cast<std::size_t>(at)];
+          if (!pending && !st.eventless) break;
+          const Transition* taken = nullptr;
+          for (const Transition& t : st.transitions) {
+            if (t.event >= 0 && !(pending && t.event == static_cast<int>(e))) continue;
+            if (t.guard)
+              guarded = true;
+            else
+              taken = &t;
+            break;
+          }
+          if (guarded || !taken) break;
+          if (taken->event >= 0) pending = false;
+          at = taken->destination;
+          const auto& acts = states_[static_cast<std::size_t>(at)].actions;
+          f.actions.insert(f.actions.end(), acts.begin(), acts.end());
+        }
+        // A guard on the way, or a loop past the limit: on_event walks it (and reports it).
+        f.known = !guarded && steps <= kMaxTransitions;
+        f.end = at;
+        flat_[s * events + e] = std::move(f);
+      }
+    }
+  }
+
   bool run(int a) {
-    Fault f;
-    if (algorithms_[static_cast<std::size_t>(a)].run(f)) return true;
+    if (algorithms_[static_cast<std::size_t>(a)].run(scratch_)) [[likely]]
+      return true;
     stop("algorithm " + algorithm_names_[static_cast<std::size_t>(a)] + ", line " +
-         std::to_string(f.line) + ": " + f.message);
+         std::to_string(scratch_.line) + ": " + scratch_.message);
     return false;
   }
   void stop(const std::string& why) {
@@ -297,6 +357,10 @@ class StBlock final : public rt::Block {
   std::vector<std::string> algorithm_names_;
   std::vector<int> event_algorithm_;  ///< simple FB: per input event
   std::vector<State> states_;
+  std::vector<std::unique_ptr<Condition>> guards_;
+  std::vector<Flat> flat_;  ///< [state * event_count_ + event]
+  std::size_t event_count_ = 0;
+  Fault scratch_;  ///< where a run's fault goes (empty unless the block has stopped)
   int state_ = 0;
   std::string fault_;
 };
