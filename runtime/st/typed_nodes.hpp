@@ -4,7 +4,8 @@
 // variable with a constant, and assignments of such types. Each saves the type switches and
 // operator switch of the general nodes (operations.hpp), and the fused ones a virtual call
 // per operand. The general nodes stay for everything else; the results are the same, wrapped
-// to the type as the general nodes wrap them (the tests run both on the same text).
+// to the type as the general nodes wrap them (test_structured_text's wrap-around of every
+// type, and the FORTE blocks run against our C++ ones in test_st_blocks, now go through these).
 #pragma once
 
 #include <cstdint>
