@@ -514,16 +514,23 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
     if (types.interpreted.count(b.type)) return true;
     if (prefer_files_ && types.registry->contains(b.type)) {
       // Asked to: a basic or simple FB's file of this name runs instead of the C++ type.
+      // One that cannot run (it does not load, or is no ST) leaves the C++ type, with a warning.
       if (const fs::path file = find(b.type, ".fbt"); !file.empty()) {
         auto tf = load_file(file, types);
-        if (!tf) return tf.error();
-        if (!tf->composite && tf->body) {
+        if (tf && !tf->composite && tf->body) {
           auto type = std::make_shared<st::StType>(
               st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
-          if (auto r = st::check_type(*type); !r)
-            return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
-          types.interpreted.emplace(b.type, std::move(type));
-          return true;
+          if (auto r = st::check_type(*type); r) {
+            types.interpreted.emplace(b.type, std::move(type));
+            return true;
+          } else {
+            log::warn(b.where.str() + ": block '" + b.name + "': " + r.error().message +
+                      "; the C++ " + b.type + " runs instead");
+          }
+        } else {
+          log::warn(b.where.str() + ": block '" + b.name + "': " + file.string() +
+                    (tf ? " is no basic or simple FB" : ": " + tf.error().message) + "; the C++ " +
+                    b.type + " runs instead");
         }
       }
     }

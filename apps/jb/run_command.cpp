@@ -331,14 +331,21 @@ int run(const RunArgs& a) {
       std::string failed, by;
       for (const std::string& d : presence->known())
         if (presence->left(d))
-          if (std::string f = presence->stopped_for(d); !f.empty() && f != a.device) {
+          if (std::string f = presence->stopped_for(d); !f.empty()) {
             failed = std::move(f);
             by = d;
             break;
           }
       if (!failed.empty()) {
-        log::error("device " + a.device + ": device " + failed + " failed (reported by " + by +
-                   "); this device sends nothing more and stops");
+        // Named itself: a fault with no device to blame (a stuck cycle). Named this one: it
+        // was taken for failed (held too long); the run failed all the same.
+        const std::string what =
+            failed == by ? "device " + by + " stopped on a fault (a device is stuck)"
+            : failed == a.device
+                ? "device " + by + " took this device for failed (it was held or stuck)"
+                : "device " + failed + " failed (reported by " + by + ")";
+        log::error("device " + a.device + ": " + what +
+                   "; this device sends nothing more and stops");
         exit_code = kExitPeerFailed;
         presence->stop_for_failure(failed);
         break;

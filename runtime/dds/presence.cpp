@@ -34,8 +34,11 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
         const std::string name = text.substr(0, nul);
         std::lock_guard lock(seen->mutex);
         seen->devices[name] = {state, std::chrono::steady_clock::now()};
+        // What a device last said it stopped for (a restarted one says nothing of the old).
         if (nul != std::string::npos && state == State::Stopping)
           seen->stopped_for[name] = text.substr(nul + 1);
+        else
+          seen->stopped_for.erase(name);
         seen->processes[name] = who;
         if (auto [it, added] = seen->writers.try_emplace(m.writer, name); added) {
           // A device that comes back (a restarted process) has a new writer: alive again.
@@ -98,11 +101,14 @@ void Presence::beat() {
   std::vector<std::byte> m = message();
   bool with_failure = false;
   while (!stop_.load()) {
+    // The state first: stop_for_failure sets failed_ before state_, so a Stopping read here
+    // always goes out with the failed device's name.
+    const State state = state_.load();
     if (!with_failure && failed_.load()) {
       m = message();  // once: the stop names the failed device from now on
       with_failure = true;
     }
-    m[0] = static_cast<std::byte>(state_.load());
+    m[0] = static_cast<std::byte>(state);
     writer_->write(m, 0);
     std::this_thread::sleep_for(kBeat);
   }

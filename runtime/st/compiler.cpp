@@ -314,11 +314,16 @@ class Compiler {
         const rt::DataType& element = *array.element();
         const std::int64_t lower = array.lower_bound(), length = array.length();
         if (e->lit == Expr::Lit::AnyInt) {
-          // A constant index is checked now and is a fixed offset.
-          const std::int64_t k = e->iv - lower;
-          if (k < 0 || k >= length)
-            return error_at(*e, "index " + std::to_string(e->iv) + " is outside '" + name.text +
-                                    "''s bounds [" + std::to_string(lower) + ".." +
+          // A constant index is checked now and is a fixed offset. A literal past LINT's range
+          // (iv negative without a minus sign) is outside any array.
+          std::int64_t k = 0;
+          const bool huge = !e->negative && e->iv < 0;
+          if (huge || __builtin_sub_overflow(e->iv, lower, &k) || k < 0 || k >= length)
+            return error_at(*e, "index " +
+                                    (huge ? std::to_string(static_cast<std::uint64_t>(e->iv))
+                                          : std::to_string(e->iv)) +
+                                    " is outside '" + name.text + "''s bounds [" +
+                                    std::to_string(lower) + ".." +
                                     std::to_string(lower + length - 1) + "]");
           advance(static_cast<std::size_t>(k) * element.size());
         } else {

@@ -59,10 +59,10 @@ int generic_rank(const Chain& chain) {
 }
 
 Vec6 task_the_arm_can_hold(const Chain& chain) {
-  if (chain.size() >= 6) return pose_task();
+  const int rank = generic_rank(chain);
+  if (chain.size() >= 6 && rank == 6) return pose_task();
   const std::vector<double> q = generic_configuration(chain);
   const std::vector<Vec3> axes = revolute_axes(chain, q);
-  const int rank = generic_rank(chain);
   // Parallel axes are a matter of the structure: they are parallel in every configuration.
   const bool parallel =
       !axes.empty() && all_parallel_to(axes, axes.front()) &&

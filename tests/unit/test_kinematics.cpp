@@ -215,7 +215,7 @@ TEST(Kinematics, AWeightedTaskIsEigensWeightedLeastSquares) {
     const auto q = test::random_vector(n, rng, 3.0);
     Vec6 w;
     for (int k = 0; k < 6; ++k) w(k) = std::pow(10.0, log_weight(rng));
-    if (trial % 3 == 0) w(3 + trial % 3) = 0.0;  // some with a component not tracked at all
+    if (trial % 3 == 0) w((trial / 3) % 6) = 0.0;  // some with a component not tracked at all
     Mat6 R6 = Mat6::Zero();
     R6.topLeftCorner<3, 3>() = R6.bottomRightCorner<3, 3>() = forward_kinematics(c, q).R;
     const Eigen::MatrixXd JF = R6.transpose() * jacobian(c, q);

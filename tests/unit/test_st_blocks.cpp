@@ -389,7 +389,8 @@ TEST(StBlocks, ArraysWithTheirBoundsIndexedByConstantsAndByComputedIndices) {
             std::string::npos)
       << made.error().message;
   // An array is no value of its own in an expression, and a REAL is no index.
-  for (const char* text : {"SUM := X;", "SUM := X[1.5];", "SUM := N[0];"}) {
+  for (const char* text : {"SUM := X;", "SUM := X[1.5];", "SUM := N[0];",
+                           "SUM := X[18446744073709551615];", "SUM := X[-9223372036854775808];"}) {
     const fs::path g =
         write_fbt("StatsWrong",
                   std::string("<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"") + text +
@@ -526,6 +527,22 @@ TEST(StBlocks, AFileRunsInsteadOfTheCppBlockOfItsNameOnlyWhenAskedTo) {
     const int cv = c->interface().find_data_output("CV");
     EXPECT_EQ(*static_cast<const std::uint16_t*>(c->data_output_storage(cv)), prefer ? 2 : 1);
   }
+  // A file of that name that cannot run (an algorithm in LD) leaves the C++ block, warned of.
+  const fs::path other = f.parent_path() / "ld";
+  fs::create_directories(other);
+  std::ofstream(other / "E_CTU.fbt")
+      << "<FBType Name=\"E_CTU\"><InterfaceList><EventInputs><Event Name=\"CU\"/>"
+         "</EventInputs></InterfaceList><SimpleFB><Algorithm Name=\"CU\"><Other Language=\"LD\" "
+         "Text=\"\"/></Algorithm></SimpleFB></FBType>";
+  std::ofstream(other / "own_ctu.sys") << std::ifstream(sys).rdbuf();
+  rt::SystemOptions o;
+  o.manual_clock = true;
+  o.prefer_type_files = true;
+  auto s = rt::System::load(other / "own_ctu.sys", o);
+  ASSERT_TRUE(s) << s.error().message;
+  rt::Block* c = (*s)->find("App.C");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(st_fault(*c), nullptr);  // the C++ E_CTU
 }
 
 TEST(StBlocks, ATypeErrorNamesTheFileTheAlgorithmAndTheLine) {

@@ -8,8 +8,8 @@
 
 namespace jb {
 
-/// The task `--task auto` chooses: the pose for six or more joints, and for arms whose revolute
-/// axes are all parallel and which can turn about that axis besides placing the flange (a
+/// The task `--task auto` chooses: the pose for six or more joints of rank 6, and for arms whose
+/// revolute axes are all parallel and which can turn about that axis besides placing the flange (a
 /// SCARA: what it cannot turn about stays as it is). Otherwise the position, and the rotation
 /// about the last revolute joint's axis where that axis is one of F_n's (it is fixed in F_n),
 /// as far as the arm has joints for them: an arm of rank 3 (a SCARA without its tool roll) gets
