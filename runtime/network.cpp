@@ -27,30 +27,6 @@ Block* BuiltNetwork::find(std::string_view path) const {
   return it == blocks.end() ? nullptr : it->second;
 }
 
-namespace {
-
-struct Node {
-  std::string path;
-  Node* parent = nullptr;  ///< the composite instance whose body holds this node (null: top)
-  const CompositeType* composite = nullptr;
-  std::unique_ptr<Block> owned;
-  Block* leaf = nullptr;
-  Resource* resource = nullptr;
-  const BlockSpec* spec = nullptr;
-  std::map<std::string, Node*, std::less<>> children;  ///< composites: the body's blocks
-  std::vector<const ParameterSpec*> parameters;
-  /// A composite with plugs or sockets: its interface with each adapter's ports added as
-  /// "Name.Port" (the way a leaf block declares them), so that connections reach them.
-  std::unique_ptr<BlockInterface> expanded;
-
-  const BlockInterface& interface() const {
-    if (expanded) return *expanded;
-    return composite ? composite->interface : leaf->interface();
-  }
-};
-
-/// Adds the ports of an adapter to an interface as "Name.Port": a plug has the adapter's own
-/// directions, a socket the mirror image.
 void add_adapter_ports(BlockInterface& iface, const AdapterPortInfo& port,
                        const AdapterType& type) {
   const BlockInterface& a = type.interface;
@@ -76,6 +52,28 @@ void add_adapter_ports(BlockInterface& iface, const AdapterPortInfo& port,
   add(a.event_outputs, ev_out, a.data_outputs, da_out);
   add(a.event_inputs, ev_in, a.data_inputs, da_in);
 }
+
+namespace {
+
+struct Node {
+  std::string path;
+  Node* parent = nullptr;  ///< the composite instance whose body holds this node (null: top)
+  const CompositeType* composite = nullptr;
+  std::unique_ptr<Block> owned;
+  Block* leaf = nullptr;
+  Resource* resource = nullptr;
+  const BlockSpec* spec = nullptr;
+  std::map<std::string, Node*, std::less<>> children;  ///< composites: the body's blocks
+  std::vector<const ParameterSpec*> parameters;
+  /// A composite with plugs or sockets: its interface with each adapter's ports added as
+  /// "Name.Port" (the way a leaf block declares them), so that connections reach them.
+  std::unique_ptr<BlockInterface> expanded;
+
+  const BlockInterface& interface() const {
+    if (expanded) return *expanded;
+    return composite ? composite->interface : leaf->interface();
+  }
+};
 
 /// One end of a connection: a port of a node, or (inside a composite) the composite's own
 /// interface port, which runs the other way.

@@ -501,6 +501,21 @@ Result<bool> TypeLoader::resolve_adapter(const std::string& name, const SourceLo
   return true;
 }
 
+Result<std::shared_ptr<const st::StType>> TypeLoader::st_type(const TypeFile& tf,
+                                                              const fs::path& file,
+                                                              TypeLibrary& types) {
+  auto type = std::make_shared<st::StType>(
+      st::StType{tf.name, file.string(), tf.interface, tf.body, tf.arrays});
+  for (const auto* list : {&tf.interface.plugs, &tf.interface.sockets}) {
+    for (const AdapterPortInfo& a : *list) {
+      if (auto r = resolve_adapter(a.adapter_type, tf.where, types); !r) return r.error();
+      type->adapters.push_back(types.adapters.at(a.adapter_type));
+    }
+  }
+  if (auto r = st::check_type(*type); !r) return r.error();
+  return std::shared_ptr<const st::StType>(std::move(type));
+}
+
 Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
   for (const BlockSpec& b : spec.blocks) {
     if (auto r = resolve_block(b, types); !r) return r;
@@ -518,13 +533,11 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
       if (const fs::path file = find(b.type, ".fbt"); !file.empty()) {
         auto tf = load_file(file, types);
         if (tf && !tf->composite && tf->body) {
-          auto type = std::make_shared<st::StType>(
-              st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
-          if (auto r = st::check_type(*type); r) {
-            types.interpreted.emplace(b.type, std::move(type));
+          if (auto type = st_type(*tf, file, types); type) {
+            types.interpreted.emplace(b.type, std::move(*type));
             return true;
           } else {
-            log::warn(b.where.str() + ": block '" + b.name + "': " + r.error().message +
+            log::warn(b.where.str() + ": block '" + b.name + "': " + type.error().message +
                       "; the C++ " + b.type + " runs instead");
           }
         } else {
@@ -556,11 +569,9 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
     if (!tf->composite && tf->body) {
       // A basic or simple FB: the Structured Text engine runs it (a C++ type of the same name
       // was found first, above).
-      auto type = std::make_shared<st::StType>(
-          st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
-      if (auto r = st::check_type(*type); !r)
-        return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
-      types.interpreted.emplace(b.type, std::move(type));
+      auto type = st_type(*tf, file, types);
+      if (!type) return Error{b.where.str() + ": block '" + b.name + "': " + type.error().message};
+      types.interpreted.emplace(b.type, std::move(*type));
       return true;
     }
     if (!tf->composite) {

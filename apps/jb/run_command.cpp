@@ -765,11 +765,11 @@ int list_types(const RunArgs& a) {
       std::string kind = tf ? kind_name(tf->kind) : "unreadable file", why;
       if (tf && tf->body) {
         // A basic or simple FB runs from its Structured Text if the engine takes all of it.
-        const jb::st::StType st{tf->name, f.string(), tf->interface, tf->body, tf->arrays};
-        auto ok = jb::st::check_type(st);
-        if (ok) {
-          auto block = jb::st::make_block(st);
-          if (!block) ok = block.error();
+        Result<bool> ok = true;
+        if (auto st = loader.st_type(*tf, f, types); !st) {
+          ok = st.error();
+        } else if (auto block = jb::st::make_block(**st); !block) {
+          ok = block.error();
         }
         const bool simple = tf->kind == TypeFile::Kind::Simple;
         kind = std::string(simple ? "simple" : "basic") +

@@ -281,6 +281,20 @@ class Compiler {
     if (const Scope::Variable* v = scope_.find(name)) return Var{v->type, v->storage, v->data_type};
     return std::nullopt;
   }
+  /// The variable named at the current token: a name, or an adapter's port `Plug.Port` (a
+  /// variable of that whole name), whose first two tokens it then consumes; the caller consumes
+  /// the last.
+  std::optional<Var> variable_here() {
+    const Token& t = peek();
+    if (auto v = variable(t.text)) return v;
+    if (peek(1).kind == Tok::Dot && peek(2).kind == Tok::Ident) {
+      if (auto v = variable(t.text + "." + peek(2).text)) {
+        p_ += 2;
+        return v;
+      }
+    }
+    return std::nullopt;
+  }
 
   /// What a variable's name with its indices and fields (a[i], s.x, a[2].x) designates: a
   /// fixed place (no computed index: `steps` empty, at `base`) or one found at run time.
@@ -488,7 +502,7 @@ class Compiler {
     if (keyword(t.text)) return fail("a statement");
     // An assignment.
     const Token target = t;
-    const auto v = variable(t.text);
+    const auto v = variable_here();
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
     ++p_;
     auto placed = place_of(*v, target);
@@ -1108,7 +1122,7 @@ class Compiler {
     if (keyword(t.text) && !(operator_function && peek(1).kind == Tok::LParen))
       return fail("a value");
     if (peek(1).kind == Tok::LParen) return call();
-    const auto v = variable(t.text);
+    const auto v = variable_here();
     if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
     ++p_;
     auto placed = place_of(*v, t);
@@ -1258,6 +1272,37 @@ class Compiler {
       if (auto r = expect(Tok::RParen, "')'"); !r) return r.error();
     }
     const std::string& n = name.text;
+    // 4diac's TIME_IN_S_TO_LINT and its kind (the IDE's F_TIME_IN_*): a duration in a unit the
+    // name says. TIME_TO_LINT is not offered: the standard leaves its unit open.
+    if (n.rfind("TIME_IN_", 0) == 0) {
+      static constexpr std::pair<const char*, std::int64_t> kUnits[] = {
+          {"NS", 1}, {"US", 1'000}, {"MS", 1'000'000}, {"S", 1'000'000'000}};
+      const auto sep = n.find("_TO_");
+      const std::string unit = sep == std::string::npos ? "" : n.substr(8, sep - 8);
+      const auto to = sep == std::string::npos ? std::nullopt : type_named(n.substr(sep + 4));
+      std::int64_t per = 0;
+      for (const auto& [u, ns] : kUnits)
+        if (unit == u) per = ns;
+      if (!per || !to ||
+          (*to != TypeKind::Dint && *to != TypeKind::Lint && *to != TypeKind::Udint &&
+           *to != TypeKind::Ulint && *to != TypeKind::Lreal))
+        return error_at(name, "unknown function '" + n +
+                                  "' (TIME_IN_{S,MS,US,NS}_TO_{DINT,LINT,UDINT,ULINT,LREAL})");
+      if (args.size() != 1) return error_at(name, n + " takes one argument");
+      auto x = coerce(std::move(args[0]), TypeKind::Time, n + "'s argument");
+      if (!x) return x.error();
+      return typed(std::make_unique<TimeIn>(*to, per, std::move(*x), name.line), name);
+    }
+    if (n == "CONCAT_DATE_TOD") {
+      if (args.size() != 2) return error_at(name, n + " takes two arguments (a DATE, a TOD)");
+      auto d = coerce(std::move(args[0]), kDate, n + "'s first argument");
+      if (!d) return d.error();
+      auto tod = coerce(std::move(args[1]), kTimeOfDay, n + "'s second argument");
+      if (!tod) return tod.error();
+      return typed(
+          std::make_unique<ConcatDateTod>(kDateAndTime, std::move(*d), std::move(*tod), name.line),
+          name);
+    }
     // X_TO_Y and TRUNC.
     if (const auto sep = n.find("_TO_"); sep != std::string::npos) {
       const auto from = type_named(n.substr(0, sep));
@@ -1277,9 +1322,15 @@ class Compiler {
         if (!tt) return error_at(name, "unknown function '" + n + "'");
         return typed(std::make_unique<FromString>(*to, std::move(*x), tt, name.line), name);
       }
+      if (*from == kDateAndTime && (*to == kDate || *to == kTimeOfDay))
+        return typed(std::make_unique<DateTimePart>(*to, *to == kDate, std::move(*x), name.line),
+                     name);
+      if (*from == *to && moment(*from)) return typed(std::move(*x), name);  // LTIME_TO_TIME
       if (moment(*from) || moment(*to))
         return error_at(name, n + ": conversions of TIME and dates to and from numbers are not "
-                                  "offered (the standard leaves their unit to the implementer)");
+                                  "offered (the standard leaves their unit to the implementer): "
+                                  "TIME_IN_MS_TO_LINT(t) counts a TIME in ms, n * T#1ms makes "
+                                  "one");
       return typed(std::make_unique<Convert>(*to, std::move(*x), name.line), name);
     }
     if (auto r = string_call(name, args)) return std::move(*r);

@@ -84,6 +84,53 @@ class Convert final : public Node {
   NodePtr from_;
 };
 
+/// 4diac's TIME_IN_MS_TO_LINT and its kind: a duration counted in a unit (1 for ns, 1000 for
+/// us, ...), towards zero, as an integer of the result's type (wrapping as it does) or an LREAL.
+class TimeIn final : public Node {
+ public:
+  TimeIn(TypeKind to, std::int64_t unit, NodePtr from, int at)
+      : Node(to, at), unit_(unit), from_(std::move(from)) {}
+  std::int64_t i(Ctx& c) const override { return wrap(type, from_->i(c) / unit_); }
+  double d(Ctx& c) const override {
+    return static_cast<double>(from_->i(c)) / static_cast<double>(unit_);
+  }
+
+ private:
+  std::int64_t unit_;
+  NodePtr from_;
+};
+
+/// DT_TO_DATE (the midnight that starts its day) and DT_TO_TOD (the time since then), of a
+/// DATE_AND_TIME counted in ns since 1970-01-01 (unsigned, as the runtime holds it).
+class DateTimePart final : public Node {
+ public:
+  static constexpr std::uint64_t kNsPerDay = 86'400'000'000'000ULL;
+  DateTimePart(TypeKind to, bool date, NodePtr from, int at)
+      : Node(to, at), date_(date), from_(std::move(from)) {}
+  std::int64_t i(Ctx& c) const override {
+    const auto v = static_cast<std::uint64_t>(from_->i(c));
+    return static_cast<std::int64_t>(date_ ? v - v % kNsPerDay : v % kNsPerDay);
+  }
+
+ private:
+  bool date_;
+  NodePtr from_;
+};
+
+/// CONCAT_DATE_TOD: a DATE and a TIME_OF_DAY as one DATE_AND_TIME.
+class ConcatDateTod final : public Node {
+ public:
+  ConcatDateTod(TypeKind to, NodePtr date, NodePtr tod, int at)
+      : Node(to, at), date_(std::move(date)), tod_(std::move(tod)) {}
+  std::int64_t i(Ctx& c) const override {
+    const auto d = static_cast<std::uint64_t>(date_->i(c));
+    return static_cast<std::int64_t>(d + static_cast<std::uint64_t>(tod_->i(c)));
+  }
+
+ private:
+  NodePtr date_, tod_;
+};
+
 /// TRUNC: a real to an integer type, towards zero.
 class Truncate final : public Node {
  public:

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/program.hpp"
 
@@ -60,13 +61,30 @@ SplitCondition split(const std::string& condition, const rt::BlockInterface& ifa
   return {{}, c};
 }
 
+/// The interface with its plugs' and sockets' ports added as "Name.Port": the names its ECC
+/// and algorithms use (`ATimeOut.START`, `ATimeOut.DT`) and connections reach.
+Result<rt::BlockInterface> with_adapter_ports(const StType& t) {
+  rt::BlockInterface iface = t.interface;
+  std::size_t k = 0;
+  for (const auto* list : {&t.interface.plugs, &t.interface.sockets}) {
+    for (const rt::AdapterPortInfo& a : *list) {
+      if (k >= t.adapters.size() || !t.adapters[k] || t.adapters[k]->name != a.adapter_type)
+        return Error{t.file + ": " + t.name + ": " + (a.plug ? "plug " : "socket ") + a.name +
+                     ": its adapter type " + a.adapter_type + " is not known"};
+      rt::add_adapter_ports(iface, a, *t.adapters[k++]);
+    }
+  }
+  return iface;
+}
+
 }  // namespace
 
-Result<bool> check_type(const StType& t) {
+Result<bool> check_type(const StType& type) {
+  auto expanded = with_adapter_ports(type);
+  if (!expanded) return expanded.error();
+  StType t = type;
+  t.interface = std::move(*expanded);
   const FbBody& b = *t.body;
-  if (!t.interface.plugs.empty() || !t.interface.sockets.empty())
-    return Error{t.file + ": " + t.name +
-                 ": a basic FB with plugs or sockets does not run from its .fbt yet"};
   for (const auto& a : b.algorithms)
     if (a.language != "ST")
       return Error{located(a.where, "algorithm " + a.name + " is in " + a.language +
@@ -137,7 +155,13 @@ namespace {
 
 class StBlock final : public rt::Block {
  public:
-  Result<bool> build(const StType& t) {
+  Result<bool> build(const StType& declared) {
+    auto expanded = with_adapter_ports(declared);
+    if (!expanded) return expanded.error();
+    StType t = declared;
+    t.interface = std::move(*expanded);
+    for (const auto* list : {&t.interface.plugs, &t.interface.sockets})
+      for (const rt::AdapterPortInfo& a : *list) declare_adapter(a.name, a.adapter_type, a.plug);
     const FbBody& body = *t.body;
     simple_ = body.simple;
     arrays_ = t.arrays;

@@ -302,8 +302,10 @@ std::unique_ptr<rt::BlockHarness> from_fbt_on(const fs::path& file, std::vector<
   auto tf = loader.load_file(file, types);
   EXPECT_TRUE(tf) << (tf ? "" : tf.error().message);
   if (!tf) return nullptr;
-  StType t{tf->name, file.string(), tf->interface, tf->body, tf->arrays};
-  auto block = make_block(t);
+  auto t = loader.st_type(*tf, file, types);
+  EXPECT_TRUE(t) << (t ? "" : t.error().message);
+  if (!t) return nullptr;
+  auto block = make_block(**t);
   EXPECT_TRUE(block) << (block ? "" : block.error().message);
   if (!block) return nullptr;
   (*block)->set_identity("T", tf->name);
@@ -650,6 +652,132 @@ TEST(StBlocks, ASystemOfUserDrawnBlocksRunsFromItsFiles) {
   for (std::int16_t n : {0, 1, 1}) fire(n);
   EXPECT_EQ(*static_cast<const std::int16_t*>(d->data_output_storage(0)), 2);
   EXPECT_EQ(*static_cast<const std::int16_t*>(x->data_output_storage(0)), 4);
+}
+
+TEST(StBlocks, TheCodeGeneratorsAdapterBlocksRunThroughTheirPlugsAndSockets) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "Adapters/NewAdapter.fbt");
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/events/ATimeOut.adp");
+  const fs::path dir = test::external(std::string(kGen) + "Adapters/");
+  const fs::path events = test::external("iec61499/SystemTests/events/");
+  // A plug has the adapter's directions: NewAdapter's TestAdapter.EO goes out with
+  // TestAdapter.D0 := I + 1; its TestAdapter.EI comes in with TestAdapter.DI, which OUT copies to
+  // O. The file WITHs no input to EI: I is never sampled and stays 0.
+  auto plug = from_fbt_on(dir / "NewAdapter.fbt", {dir});
+  ASSERT_TRUE(plug);
+  plug->set("I", "5");
+  auto out = plug->fire("EI");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "TestAdapter.EO");
+  EXPECT_EQ(out[0]["TestAdapter.D0"].as<std::int16_t>(), 1);
+  plug->set("TestAdapter.DI", "41");
+  out = plug->fire("TestAdapter.EI");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "EO");
+  EXPECT_EQ(out[0]["O"].as<std::int16_t>(), 41);
+  // A socket mirrors them: NewAdapter2 takes TestAdapter.EO in and sends TestAdapter.EI out.
+  auto socket = from_fbt_on(dir / "NewAdapter2.fbt", {dir});
+  ASSERT_TRUE(socket);
+  socket->set("TestAdapter.D0", "-7");
+  out = socket->fire("TestAdapter.EO");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0]["O"].as<std::int16_t>(), -7);
+  out = socket->fire("EI");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "TestAdapter.EI");
+  EXPECT_EQ(out[0]["TestAdapter.DI"].as<std::int16_t>(), -7);  // OUT: DI := D0
+  // An adapter's event as a transition's condition (ATimeOut from the events library): from
+  // State only TimeOut leads on, to EO.
+  auto timeout = from_fbt_on(dir / "AdapterTransition.fbt", {dir, events});
+  ASSERT_TRUE(timeout);
+  EXPECT_TRUE(timeout->fire("ATimeOut.TimeOut").empty());  // START waits for EI
+  out = timeout->fire("EI");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "ATimeOut.START");
+  EXPECT_TRUE(timeout->fire("EI").empty());  // State waits for TimeOut
+  out = timeout->fire("ATimeOut.TimeOut");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "EO");
+  // An adapter's data in algorithms: DT := T#10ms goes out with START; read back, into O.
+  auto existing = from_fbt_on(dir / "ExistingAdapter.fbt", {dir, events});
+  ASSERT_TRUE(existing);
+  out = existing->fire("EI");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].event, "ATimeOut.START");
+  EXPECT_EQ(out[0]["ATimeOut.DT"].to_string(), "T#10ms");
+  out = existing->fire("ATimeOut.TimeOut");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0]["O"].to_string(), "T#10ms");
+  // ExistingAdapter2 assigns the socket's TIME DT to its INT O (and its guard names an adapter
+  // it does not have, [TestAdapter.CNF]): refused, with the file, the line and the reason.
+  rt::TypeLoader loader({dir, events});
+  rt::TypeLibrary types;
+  auto tf = loader.load_file(dir / "ExistingAdapter2.fbt", types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  std::string why;
+  if (auto t = loader.st_type(*tf, dir / "ExistingAdapter2.fbt", types); !t)
+    why = t.error().message;
+  else if (auto b = make_block(**t); !b)
+    why = b.error().message;
+  EXPECT_NE(why.find("ExistingAdapter2.fbt:"), std::string::npos) << why;
+  EXPECT_NE(why.find("'O' is INT, the value is TIME"), std::string::npos) << why;
+}
+
+TEST(StBlocks, APlugAndASocketDrawnInTheIdeTalkOverAnAdapterConnection) {
+  JB_REQUIRE_EXTERNAL(std::string(kGen) + "Adapters/NewAdapter.fbt");
+  const fs::path dir = test::external(std::string(kGen) + "Adapters/");
+  const fs::path sys = write_fbt("Unused", "", "").parent_path() / "adapters.sys";
+  std::ofstream(sys)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"P\" Type=\"NewAdapter\"/><FB Name=\"Q\" Type=\"NewAdapter2\"/>"
+         "<FB Name=\"M\" Type=\"TestSocketAndPlug\"/>"
+         "<FB Name=\"E\" Type=\"TestSocketAndPlug_Socket\"/>"
+         "<AdapterConnections><Connection Source=\"P.TestAdapter\" "
+         "Destination=\"Q.TestAdapter\"/><Connection Source=\"M.AdpPlug\" "
+         "Destination=\"E.TestAdapter\"/></AdapterConnections></SubAppNetwork></Application>"
+         "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+         "<Mapping From=\"App.P\" To=\"PC.R.P\"/><Mapping From=\"App.Q\" To=\"PC.R.Q\"/>"
+         "<Mapping From=\"App.M\" To=\"PC.R.M\"/><Mapping From=\"App.E\" To=\"PC.R.E\"/>"
+         "</System>";
+  rt::SystemOptions o;
+  o.manual_clock = true;
+  o.type_path = {dir};
+  auto s = rt::System::load(sys, o);
+  ASSERT_TRUE(s) << s.error().message;
+  (*s)->start_manual();
+  rt::Block* p = (*s)->find("App.P");
+  rt::Block* q = (*s)->find("App.Q");
+  ASSERT_TRUE(p && q);
+  auto o_of = [](rt::Block* b) {
+    return *static_cast<const std::int16_t*>(
+        b->data_output_storage(b->interface().find_data_output("O")));
+  };
+  auto fire = [&](rt::Block* b, const char* event) {
+    b->resource()->enqueue(
+        rt::EventTarget{b, static_cast<std::uint32_t>(b->interface().find_event_input(event))});
+    (*s)->run_until_idle();
+  };
+  for (std::int16_t i : {5, 9, -1}) {
+    // (I is set in the block itself: no event samples it.) P.EI: D0 := I + 1 crosses to Q with
+    // TestAdapter.EO; Q: O := D0, DI := D0. Q.EI: DI crosses
+    // back with TestAdapter.EI; P: O := DI.
+    *static_cast<std::int16_t*>(p->data_input_storage(p->interface().find_data_input("I"))) = i;
+    fire(p, "EI");
+    EXPECT_EQ(o_of(q), i + 1);
+    fire(q, "EI");
+    EXPECT_EQ(o_of(p), i + 1);
+  }
+  // A block with a plug and a socket: E.EI sends DI to M's plug (TestAdapter.EI), M sends it back
+  // (AdpPlug.D0 := AdpPlug.DI, AdpPlug.EO), and E puts it out as D0.
+  rt::Block* m = (*s)->find("App.M");
+  rt::Block* e = (*s)->find("App.E");
+  ASSERT_TRUE(m && e);
+  for (std::int16_t di : {12, -300}) {
+    *static_cast<std::int16_t*>(e->data_input_storage(e->interface().find_data_input("DI"))) = di;
+    fire(e, "EI");
+    EXPECT_EQ(*static_cast<const std::int16_t*>(
+                  e->data_output_storage(e->interface().find_data_output("D0"))),
+              di);
+  }
 }
 
 }  // namespace

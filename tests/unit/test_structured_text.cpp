@@ -363,7 +363,33 @@ TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
   EXPECT_NE(v.error("da := da + T#1s;").find("not one of the standard's TIME"), std::string::npos);
   EXPECT_NE(v.error("td := TOD#06:06:66;").find("TOD#06:06:66 is not a TIME_OF_DAY"),
             std::string::npos);
-  EXPECT_NE(v.error("li := TIME_TO_LINT(tm);").find("not offered"), std::string::npos);
+  EXPECT_NE(v.error("li := TIME_TO_LINT(tm);").find("TIME_IN_MS_TO_LINT"), std::string::npos);
+  // 4diac's TIME_IN_<unit>_TO_<type>: counted towards zero, wrapping as the type does.
+  v.run(
+      "li := TIME_IN_MS_TO_LINT(T#1.5s); di := TIME_IN_S_TO_DINT(T#-1.5s); "
+      "lr := TIME_IN_US_TO_LREAL(T#1.5ms); lr2 := TIME_IN_S_TO_LREAL(T#-250ms);");
+  EXPECT_EQ(v.li, 1500);
+  EXPECT_EQ(v.di, -1);
+  EXPECT_EQ(v.lr, 1500.0);
+  EXPECT_EQ(v.lr2, -0.25);
+  v.run(
+      "di := TIME_IN_NS_TO_DINT(T#3s); uli := TIME_IN_MS_TO_ULINT(T#-1ms); "
+      "tm := T#1d2h; li := TIME_IN_S_TO_LINT(tm);");
+  EXPECT_EQ(v.di, static_cast<std::int32_t>(3'000'000'000LL - (1LL << 32)));
+  EXPECT_EQ(v.uli, std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(v.li, 26 * 3600);
+  EXPECT_NE(v.error("i := TIME_IN_MS_TO_INT(tm);").find("unknown function"), std::string::npos);
+  EXPECT_NE(v.error("li := TIME_IN_MS_TO_LINT(5);").find("TIME"), std::string::npos);
+  // A date and time split into its day and its time of day, and joined again.
+  v.run(
+      "da := DT_TO_DATE(DT#1989-06-15-13:56:14.77); td := DATE_AND_TIME_TO_TIME_OF_DAY("
+      "DT#1989-06-15-13:56:14.77); dt1 := CONCAT_DATE_TOD(D#1996-08-12, TOD#06:06:06.5);");
+  const std::uint64_t into_day = (13ULL * 3600 + 56 * 60 + 14) * 1'000'000'000 + 770'000'000;
+  EXPECT_EQ(v.date, 613'922'174ULL * 1'000'000'000 + 770'000'000 - into_day);
+  EXPECT_EQ(v.tod, into_day);
+  EXPECT_EQ(v.dt, 839'808'000ULL * 1'000'000'000 + (6ULL * 3600 + 6 * 60 + 6) * 1'000'000'000 +
+                      500'000'000);
+  EXPECT_NE(v.error("da := DT_TO_DATE(da);").find("DATE"), std::string::npos);
   auto code = compile_algorithm("i := 0;\ntm := T#1s / i;", v.scope);
   ASSERT_TRUE(code) << code.error().message;
   Fault f;

@@ -69,6 +69,11 @@ struct AdapterType {
   BlockInterface interface;  ///< only event and data ports
 };
 
+/// Adds the ports of an adapter to an interface as "Name.Port" (how a leaf block declares them,
+/// and how connections reach them): a plug has the adapter's own directions, a socket the mirror
+/// image. WITH associations are moved to the ports' new places.
+void add_adapter_ports(BlockInterface& iface, const AdapterPortInfo& port, const AdapterType& type);
+
 /// A composite type (.fbt with an FBNetwork, a SubApp, or a C++ definition). Its interface
 /// ports are referred to by bare names inside `body`.
 struct CompositeType {

@@ -50,6 +50,11 @@ class TypeLoader {
                                  TypeLibrary& types);
   /// Parses a type file, finding the data types it names on the path.
   Result<TypeFile> load_file(const std::filesystem::path& file, TypeLibrary& types);
+  /// A basic or simple FB's type, from its loaded file, run by the Structured Text engine: its
+  /// plugs' and sockets' adapter types found on the path, and checked (st::check_type).
+  Result<std::shared_ptr<const st::StType>> st_type(const TypeFile& tf,
+                                                    const std::filesystem::path& file,
+                                                    TypeLibrary& types);
 
  private:
   std::filesystem::path find(const std::string& name, const char* extension) const;

@@ -22,6 +22,10 @@
 #include "jointblocks/runtime/block.hpp"
 #include "jointblocks/st/fb_body.hpp"
 
+namespace jb::rt {
+struct AdapterType;
+}
+
 namespace jb::st {
 
 /// What a loaded basic or simple FB type is: enough to make instances.
@@ -32,6 +36,9 @@ struct StType {
   std::shared_ptr<const FbBody> body;
   /// The array types its ports and variables use (ArraySize): the blocks made keep them.
   std::vector<std::shared_ptr<const rt::DataType>> arrays;
+  /// The adapter types of its plugs, then of its sockets, in the interface's order (the
+  /// TypeLoader finds them; see TypeLoader::st_type).
+  std::vector<std::shared_ptr<const rt::AdapterType>> adapters = {};
 };
 
 inline constexpr int kMaxTransitions = 1000;  ///< per input event
