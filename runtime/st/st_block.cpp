@@ -10,6 +10,7 @@
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/program.hpp"
+#include "nodes.hpp"
 
 namespace jb::st {
 
@@ -257,17 +258,25 @@ class StBlock final : public rt::Block {
       if (event < static_cast<int>(interface().event_outputs.size())) emit(event);
       return;
     }
-    if (const Flat& f = flat_[static_cast<std::size_t>(state_) * event_count_ +
-                              static_cast<std::size_t>(event)];
-        f.known) {
-      // What this event does from this state is known: no transition to evaluate.
-      for (const Action& a : f.actions) {
-        if (a.algorithm >= 0 && !run(a.algorithm)) return;
-        if (a.output >= 0) emit(a.output);
-      }
-      state_ = f.end;
+    const Flat& f =
+        flat_[static_cast<std::size_t>(state_) * event_count_ + static_cast<std::size_t>(event)];
+    if (!f.known) [[unlikely]] {
+      walk(event);
       return;
     }
+    // What this event does from this state is known: no transition to evaluate.
+    for (const Action& a : f.actions) {
+      if (a.algorithm >= 0 && !run(a.algorithm)) [[unlikely]]
+        return;
+      if (a.output >= 0) emit(a.output);
+    }
+    state_ = f.end;
+  }
+
+ private:
+  /// The ECC walked at run time: from a state and event whose path takes a guard (out of line:
+  /// the flattened path above stays small).
+  [[gnu::noinline]] void walk(int event) {
     bool pending = true;  // the event, until a transition takes it
     for (int steps = 0;; ++steps) {
       const State& s = states_[static_cast<std::size_t>(state_)];
@@ -303,7 +312,6 @@ class StBlock final : public rt::Block {
     }
   }
 
- private:
   struct Action {
     int algorithm, output;
   };
@@ -361,13 +369,20 @@ class StBlock final : public rt::Block {
   }
 
   bool run(int a) {
-    if (algorithms_[static_cast<std::size_t>(a)].run(scratch_)) [[likely]]
+    // Code::run, here where the compiler can inline it into the event: one call fewer.
+    Ctx c;
+    c.fault = &scratch_;
+    run_block(algorithms_[static_cast<std::size_t>(a)].statements(), c);
+    if (!c.failed) [[likely]]
       return true;
-    stop("algorithm " + algorithm_names_[static_cast<std::size_t>(a)] + ", line " +
-         std::to_string(scratch_.line) + ": " + scratch_.message);
+    stop_in(a);
     return false;
   }
-  void stop(const std::string& why) {
+  [[gnu::noinline, gnu::cold]] void stop_in(int a) {
+    stop("algorithm " + algorithm_names_[static_cast<std::size_t>(a)] + ", line " +
+         std::to_string(scratch_.line) + ": " + scratch_.message);
+  }
+  [[gnu::noinline, gnu::cold]] void stop(const std::string& why) {
     // Once, then never again: the block is stopped (not the hot path any more).
     fault_ = why;
     log::error(name() + " (" + name_for_faults_ + "): " + why + "; the block stops");

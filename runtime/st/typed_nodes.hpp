@@ -99,6 +99,8 @@ class VarOpConst final : public Node {
  public:
   VarOpConst(TypeKind t, const T* v, std::int64_t k, int at) : Node(t, at), v_(v), k_(k) {}
   std::int64_t i(Ctx&) const override { return int_op<kOp, T>(static_cast<std::int64_t>(*v_), k_); }
+  const T* variable() const { return v_; }
+  std::int64_t operand() const { return k_; }
 
  private:
   const T* v_;
@@ -113,6 +115,8 @@ class VarOpVar final : public Node {
   std::int64_t i(Ctx&) const override {
     return int_op<kOp, T>(static_cast<std::int64_t>(*v_), static_cast<std::int64_t>(*w_));
   }
+  const T* first() const { return v_; }
+  const T* second() const { return w_; }
 
  private:
   const T* v_;
@@ -172,6 +176,41 @@ class TypedAssign final : public Statement {
   NodePtr value_;
 };
 
+/// `t := v op k` and `t := v op w` in one statement, all of T (`CV := CV + 1`, `c := a + b`): the
+/// statement does the operation itself, one virtual call fewer.
+template <Op kOp, class T>
+class AssignVarOpConst final : public Statement {
+ public:
+  AssignVarOpConst(void* target, const T* v, std::int64_t k, int at)
+      : Statement(at), target_(static_cast<T*>(target)), v_(v), k_(k) {}
+  Flow exec(Ctx&) const override {
+    *target_ = static_cast<T>(int_op<kOp, T>(static_cast<std::int64_t>(*v_), k_));
+    return Flow::Normal;
+  }
+
+ private:
+  T* target_;
+  const T* v_;
+  std::int64_t k_;
+};
+
+template <Op kOp, class T>
+class AssignVarOpVar final : public Statement {
+ public:
+  AssignVarOpVar(void* target, const T* v, const T* w, int at)
+      : Statement(at), target_(static_cast<T*>(target)), v_(v), w_(w) {}
+  Flow exec(Ctx&) const override {
+    *target_ = static_cast<T>(
+        int_op<kOp, T>(static_cast<std::int64_t>(*v_), static_cast<std::int64_t>(*w_)));
+    return Flow::Normal;
+  }
+
+ private:
+  T* target_;
+  const T* v_;
+  const T* w_;
+};
+
 class LrealAssign final : public Statement {
  public:
   LrealAssign(void* target, NodePtr value, int at)
@@ -195,11 +234,32 @@ inline NodePtr make_variable(TypeKind t, void* p, int line) {
       [&]() -> NodePtr { return std::make_unique<VarNode>(t, p, line); });
 }
 
+/// `t := v op k` or `t := v op w` fused into one statement where `value` is such a node of T.
+template <Op kOp, class T>
+Statement* make_fused_assignment_as(void* p, const Node& value, int line) {
+  if (const auto* n = dynamic_cast<const VarOpConst<kOp, T>*>(&value))
+    return new AssignVarOpConst<kOp, T>(p, n->variable(), n->operand(), line);
+  if (const auto* n = dynamic_cast<const VarOpVar<kOp, T>*>(&value))
+    return new AssignVarOpVar<kOp, T>(p, n->first(), n->second(), line);
+  return nullptr;
+}
+
 inline Statement* make_assignment(TypeKind t, void* p, NodePtr& value, int line) {
   if (t == TypeKind::Lreal) return new LrealAssign(p, std::move(value), line);
   return with_storage_type(
       t,
-      [&](auto v) -> Statement* { return new TypedAssign<decltype(v)>(p, std::move(value), line); },
+      [&](auto v) -> Statement* {
+        using T = decltype(v);
+        if constexpr (!std::is_same_v<T, bool>) {
+          // Only where the value is of the target's own type (the node wraps as it does).
+          if (value->type == t) {
+            if (auto* s = make_fused_assignment_as<Op::Add, T>(p, *value, line)) return s;
+            if (auto* s = make_fused_assignment_as<Op::Sub, T>(p, *value, line)) return s;
+            if (auto* s = make_fused_assignment_as<Op::Mul, T>(p, *value, line)) return s;
+          }
+        }
+        return new TypedAssign<T>(p, std::move(value), line);
+      },
       [&]() -> Statement* { return new Assign(t, p, std::move(value), line); });
 }
 

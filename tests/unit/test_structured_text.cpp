@@ -90,6 +90,14 @@ TEST(StructuredText, IntegerArithmeticWrapsAsTheDeclaredTypeDoes) {
   // An INT times an INT is an INT: 300 * 300 wraps before it widens.
   v.run("i := 300; j := 300; di := i * j;");
   EXPECT_EQ(v.di, static_cast<std::int16_t>(90000));
+  // The same of `t := v op w` (one statement, fused at compile time): it wraps as t's type.
+  v.run("j := 300; k := 200; i := j * k; si := 100; si := si + si; usi := 3; usi := usi - 5;");
+  EXPECT_EQ(v.i, static_cast<std::int16_t>(60000));
+  EXPECT_EQ(v.si, static_cast<std::int8_t>(200));
+  EXPECT_EQ(v.usi, 254);
+  v.run("j := -32768; k := 1; i := j - k; uli := 2; uli := uli * uli;");
+  EXPECT_EQ(v.i, 32767);
+  EXPECT_EQ(v.uli, 4u);
 }
 
 TEST(StructuredText, OperatorsBindAsTheStandardsTableSays) {

@@ -76,6 +76,8 @@ class Code {
   /// Runs it; false on a fault (then `fault` says what and where; what it assigned before
   /// stays assigned: the caller keeps its outputs unchanged by not publishing them).
   bool run(Fault& fault) const;
+  /// Its statements, for a caller that runs them itself, inlined (runtime/st/st_block.cpp).
+  const std::vector<std::unique_ptr<Statement>>& statements() const { return body_; }
 
  private:
   friend class Compiler;
