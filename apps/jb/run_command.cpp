@@ -165,6 +165,12 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
   opt.type_path.push_back(jb::blocks::joint_types_dir());
   opt.registry = &jb::blocks::joint_block_registry();
   opt.manual_clock = manual_clock;
+  if (std::filesystem::path(a.file).extension() == ".sys") {
+    TypeLibrary types;
+    auto spec = load_system_file(a.file, types);
+    if (!spec) return spec.error();
+    if (auto r = jb::blocks::check_chain_tasks(*spec); !r) return r.error();
+  }
   return System::load(a.file, opt);
 }
 

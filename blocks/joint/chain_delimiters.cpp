@@ -16,7 +16,10 @@
 //               wrench TIP_F, TIP_N); FIRST_LINK.DONE ends the cycle when it reaches the base.
 
 #include "joint_block_registry.hpp"
+#include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/robot/algorithms.hpp"
+#include "jointblocks/runtime/value.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::blocks {
 namespace {
@@ -221,6 +224,58 @@ void register_chain_delimiters(rt::TypeRegistry& r) {
   r.add<LastLink>("LAST_LINK",
                   "chain delimiter at the tip: starts the backward phase, returns the residual, "
                   "reflects the dynamics");
+}
+
+Result<bool> check_chain_tasks(const rt::SystemSpec& spec) {
+  auto first = joint_block_registry().create("FIRST_LINK");
+  if (!first) return first.error();
+  const rt::BlockInterface& iface = (*first)->interface();
+  const int port = iface.find_data_input("TASK");
+  const rt::DataType& type = *iface.data_inputs[static_cast<std::size_t>(port)].type;
+  const std::string initial = iface.data_inputs[static_cast<std::size_t>(port)].initial;
+  for (const rt::ApplicationSpec& app : spec.applications) {
+    // One chain per application: its FIRST_LINK and its LAST_LINK, and the TASK each is given.
+    struct Delimiter {
+      const rt::BlockSpec* block = nullptr;
+      const rt::ParameterSpec* task = nullptr;
+      int count = 0;
+    } delimiters[2];
+    for (const rt::BlockSpec& b : app.network.blocks) {
+      const int k = b.type == "FIRST_LINK" ? 0 : b.type == "LAST_LINK" ? 1 : -1;
+      if (k < 0) continue;
+      Delimiter& d = delimiters[k];
+      d.block = &b;
+      ++d.count;
+      for (const rt::ParameterSpec& p : b.parameters)
+        if (p.port == "TASK") d.task = &p;
+    }
+    if (delimiters[0].count != 1 || delimiters[1].count != 1) continue;
+    // A TASK that comes by a connection is not known before the run.
+    bool connected = false;
+    for (const rt::ConnectionSpec& c : app.network.connections)
+      for (const Delimiter& d : delimiters)
+        if (c.destination == d.block->name + ".TASK") connected = true;
+    if (connected) continue;
+    std::string values[2];
+    for (int k = 0; k < 2; ++k) {
+      const Delimiter& d = delimiters[k];
+      std::string err;
+      const rt::Value v = rt::Value::parse(type, d.task ? d.task->value : initial, err);
+      if (!err.empty()) {
+        const rt::SourceLocation& at = d.task ? d.task->where : d.block->where;
+        return Error{at.str() + ": block '" + d.block->name + "': TASK: " + err};
+      }
+      values[k] = v.to_string();
+    }
+    if (values[0] != values[1]) {
+      const rt::SourceLocation& at =
+          delimiters[1].task ? delimiters[1].task->where : delimiters[1].block->where;
+      return Error{at.str() + ": LAST_LINK '" + delimiters[1].block->name + "' has TASK " +
+                   values[1] + " but FIRST_LINK '" + delimiters[0].block->name + "' has " +
+                   values[0] + ": the two must be the same (docs/blocks.md)"};
+    }
+  }
+  return true;
 }
 
 }  // namespace jb::blocks

@@ -789,5 +789,43 @@ TEST(JointBlockTypes, TheTypeFilesInTheRepositoryAreTheBlocksInterfaces) {
   EXPECT_EQ(compared, 13);
 }
 
+TEST(ChainDelimiters, FirstLinksTaskMustBeLastLinksInTheFile) {
+  auto spec = [](const std::string& first_task, const std::string& last_task,
+                 const std::string& connections = "") {
+    auto param = [](const std::string& v) {
+      return v.empty() ? std::string() : "<Parameter Name=\"TASK\" Value=\"" + v + "\"/>";
+    };
+    const std::string text =
+        "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>\n"
+        "<FB Name=\"FIRST\" Type=\"FIRST_LINK\">" +
+        param(first_task) +
+        "</FB>\n"
+        "<FB Name=\"LAST\" Type=\"LAST_LINK\">\n" +
+        param(last_task) + "</FB>\n" + connections + "</SubAppNetwork></Application></System>";
+    rt::TypeLibrary types;
+    auto s = rt::parse_system(text, "arm.sys", types);
+    EXPECT_TRUE(s) << (s ? "" : s.error().message);
+    return check_chain_tasks(*s);
+  };
+  EXPECT_TRUE(spec("[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]", "[1, 1, 1, 0, 0, 0]"));  // the same values
+  EXPECT_TRUE(spec("", ""));                                                  // both at the default
+  auto differ = spec("[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]", "[1.0, 1.0, 1.0, 0.01, 0.01, 0.01]");
+  ASSERT_FALSE(differ);
+  EXPECT_NE(differ.error().message.find("arm.sys:4"), std::string::npos) << differ.error().message;
+  EXPECT_NE(differ.error().message.find("LAST_LINK 'LAST'"), std::string::npos);
+  EXPECT_NE(differ.error().message.find("FIRST_LINK 'FIRST'"), std::string::npos);
+  // One given, the other left at its default (all ones): they differ too.
+  EXPECT_FALSE(spec("", "[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]"));
+  // A TASK that does not parse is named.
+  auto bad = spec("[1.0, one]", "");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("block 'FIRST': TASK"), std::string::npos)
+      << bad.error().message;
+  // One that comes by a connection is known only at run time: not checked.
+  EXPECT_TRUE(spec("", "[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]",
+                   "<DataConnections><Connection Source=\"X.T\" Destination=\"FIRST.TASK\"/>"
+                   "</DataConnections>"));
+}
+
 }  // namespace
 }  // namespace jb::blocks

@@ -3,7 +3,12 @@
 
 #include <filesystem>
 
+#include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
+
+namespace jb::rt {
+struct SystemSpec;
+}
 
 namespace jb::blocks {
 
@@ -17,5 +22,10 @@ const rt::TypeRegistry& joint_block_registry();
 /// The directory of the joint modules' type files (the adapters JOINT_PARAMS, KIN_LINK,
 /// DYN_LINK and the composites KINEMATICS, DYNAMICS, JOINT_MODULE): put it on a type path.
 std::filesystem::path joint_types_dir();
+
+/// FIRST_LINK's TASK must be LAST_LINK's: an application with one of each whose TASKs differ
+/// (as parameters, or one left at its default) is refused, naming the file, the line and both
+/// blocks. A TASK that comes by a connection is not known before the run and is not checked.
+Result<bool> check_chain_tasks(const rt::SystemSpec& spec);
 
 }  // namespace jb::blocks
