@@ -8,6 +8,8 @@
 #include <optional>
 
 #include "elements.hpp"
+#include "jointblocks/runtime/limits.hpp"
+#include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/program.hpp"
 #include "lexer.hpp"
 #include "operations.hpp"
@@ -212,6 +214,8 @@ class Compiler {
     code.body_ = std::move(*body);
     code.temps_ = std::move(temp_storage_);
     code.string_temps_ = std::move(string_temps_);
+    code.array_types_ = std::move(array_types_);
+    code.array_temps_ = std::move(array_temps_);
     return code;
   }
 
@@ -315,15 +319,19 @@ class Compiler {
       else
         pl.steps.back().offset_after += bytes;
     };
+    bool more = false;  // after `a[i,`: the next index, of the element (a[i, j] is a[i][j])
     for (;;) {
-      if (peek().kind == Tok::LBracket) {
+      if (more || peek().kind == Tok::LBracket) {
         const Token open = peek();
         if (!pl.data_type || pl.data_type->kind() != TypeKind::Array)
-          return error_at(open, "'" + name.text + "' is indexed, but it is no array");
-        ++p_;
+          return error_at(open, "'" + name.text + "' is indexed" + (more ? " more" : "") +
+                                    ", but it is no array" + (more ? " of arrays" : ""));
+        if (!more) ++p_;
         auto e = expression();
         if (!e) return e.error();
-        if (auto r = expect(Tok::RBracket, "']'"); !r) return r.error();
+        more = accept(Tok::Comma);
+        if (!more)
+          if (auto r = expect(Tok::RBracket, "']'"); !r) return r.error();
         const rt::DataType& array = *pl.data_type;
         const rt::DataType& element = *array.element();
         const std::int64_t lower = array.lower_bound(), length = array.length();
@@ -396,6 +404,10 @@ class Compiler {
           ++p_;
         } while (accept(Tok::Comma));
         if (auto r = expect(Tok::Colon, "':'"); !r) return r;
+        if (is_word("ARRAY")) {
+          if (auto r = temp_array(names); !r) return r;
+          continue;
+        }
         const Token type_token = peek();
         const auto type = peek().kind == Tok::Ident ? type_named(peek().text) : std::nullopt;
         if (!type) return fail("an elementary type (BOOL, INT, LREAL, TIME, STRING...)");
@@ -448,6 +460,101 @@ class Compiler {
       }
       ++p_;  // END_VAR
       accept(Tok::Semicolon);
+    }
+    return true;
+  }
+
+  /// `ARRAY [lo..hi, lo2..hi2] OF type [:= [v, v, ...]];` in VAR_TEMP, after the names: an
+  /// array (of arrays, for more than one range) of an elementary type that is no string; it
+  /// starts at its initial values (the rest zero) on every run.
+  Result<bool> temp_array(const std::vector<Token>& names) {
+    const Token array_token = peek();
+    ++p_;  // ARRAY
+    if (auto r = expect(Tok::LBracket, "'['"); !r) return r;
+    std::vector<std::pair<std::int64_t, std::int64_t>> ranges;
+    auto bound = [&]() -> Result<std::int64_t> {
+      const bool minus = accept(Tok::Minus);
+      const Token b = peek();
+      if (b.kind != Tok::Integer || b.integer > (std::uint64_t{1} << 40))
+        return error_at(b, "an array's bound must be an integer literal");
+      ++p_;
+      const auto v = static_cast<std::int64_t>(b.integer);
+      return minus ? -v : v;
+    };
+    do {
+      auto lo = bound();
+      if (!lo) return lo.error();
+      if (auto r = expect(Tok::Range, "'..'"); !r) return r;
+      auto hi = bound();
+      if (!hi) return hi.error();
+      if (*hi < *lo || *hi - *lo >= (std::int64_t{1} << 20) || *lo < INT32_MIN || *hi > INT32_MAX)
+        return error_at(array_token, "ARRAY [" + std::to_string(*lo) + ".." + std::to_string(*hi) +
+                                         "]: the bounds are no range");
+      ranges.emplace_back(*lo, *hi);
+    } while (accept(Tok::Comma));
+    if (auto r = expect(Tok::RBracket, "']'"); !r) return r;
+    if (auto r = expect_word("OF"); !r) return r;
+    const Token element_token = peek();
+    const auto kind = peek().kind == Tok::Ident ? type_named(peek().text) : std::nullopt;
+    const rt::DataType* element =
+        kind && !is_string(*kind) ? rt::find_builtin_type(peek().text) : nullptr;
+    if (!element || !element->is_elementary())
+      return fail("an elementary type that is no string (BOOL, INT, LREAL, TIME...)");
+    ++p_;
+    // The innermost range last: ARRAY [0..1, 0..2] is an array of 2 arrays of 3.
+    const rt::DataType* type = element;
+    for (auto r = ranges.rbegin(); r != ranges.rend(); ++r) {
+      const auto n = static_cast<int>(r->second - r->first + 1);
+      if (type->size() * static_cast<std::size_t>(n) > rt::kMaxValueBytes)
+        return error_at(array_token,
+                        "the array is more than " + std::to_string(rt::kMaxValueBytes) + " bytes");
+      const std::string key = "ARRAY [" + std::to_string(r->first) + ".." +
+                              std::to_string(r->second) + "] OF " + type->name();
+      array_types_.push_back(rt::DataType::make_array(key, type, static_cast<int>(r->first), n));
+      type = array_types_.back().get();
+    }
+    // The initial values, of the elements in order (flattened over the ranges): constants.
+    rt::Value initial(*type);
+    if (accept(Tok::Assign)) {
+      if (auto r = expect(Tok::LBracket, "'[' (an array's initial values)"); !r) return r;
+      const std::size_t count = type->size() / element->size();
+      std::size_t k = 0;
+      do {
+        const Token at = peek();
+        if (k >= count) return error_at(at, "more initial values than the array has elements");
+        auto e = expression();
+        if (!e) return e.error();
+        if (e->lit == Expr::Lit::None && !e->node->constant())
+          return error_at(at, "an initial value must be a literal");
+        auto v = coerce(std::move(*e), engine_kind(*element), "the array's element");
+        if (!v) return v.error();
+        Fault f;
+        Ctx c;
+        c.fault = &f;
+        void* place = static_cast<char*>(initial.data()) + k * element->size();
+        if (is_real((*v)->type)) {
+          const double d = (*v)->d(c);
+          if (element->kind() == TypeKind::Real)
+            *static_cast<float*>(place) = static_cast<float>(d);
+          else
+            *static_cast<double*>(place) = d;
+        } else {
+          store_int(element->kind(), place, (*v)->i(c));
+        }
+        ++k;
+      } while (accept(Tok::Comma));
+      if (auto r = expect(Tok::RBracket, "']'"); !r) return r;
+    }
+    if (auto r = expect(Tok::Semicolon, "';'"); !r) return r;
+    for (const Token& n : names) {
+      if (variable(n.text)) return error_at(n, "'" + n.text + "' is declared already");
+      array_temps_.push_back(std::make_unique<rt::Value>(*type));
+      char* storage = static_cast<char*>(array_temps_.back()->data());
+      array_temps_.push_back(std::make_unique<rt::Value>(initial));
+      char* start = static_cast<char*>(array_temps_.back()->data());
+      temps_.emplace_back(n.text, Var{TypeKind::Array, storage, type});
+      prologue_.push_back(
+          std::make_unique<CopyValue>(*type, Address(storage, {}), Address(start, {}), n.line));
     }
     return true;
   }
@@ -1594,6 +1701,8 @@ class Compiler {
   std::vector<std::pair<std::string, Var>> temps_;
   std::vector<std::unique_ptr<std::uint64_t[]>> temp_storage_;
   std::vector<std::unique_ptr<std::string>> string_temps_;
+  std::vector<std::shared_ptr<const rt::DataType>> array_types_;
+  std::vector<std::unique_ptr<rt::Value>> array_temps_;
   Statements prologue_;  ///< the temporaries' initial values, run first
 };
 

@@ -29,7 +29,9 @@
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/remote_links.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
+#include "jointblocks/st/st_block.hpp"
 #include "test_chains.hpp"
 
 namespace {
@@ -189,6 +191,63 @@ TEST(NoAllocation, CounterSeesAnAllocation) {
     { std::lock_guard hold(mutex); }
     EXPECT_EQ(c.locks(), locks + 1);
   }
+}
+
+TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
+  // A basic FB from its .fbt text: an algorithm with a VAR_TEMP array, FOR, CASE, LREAL and
+  // TIME arithmetic; an ECC with a guard (walked at run time) and without (flattened).
+  const char* fbt =
+      "<FBType Name=\"Busy\"><InterfaceList>"
+      "<EventInputs><Event Name=\"REQ\"><With Var=\"N\"/></Event><Event Name=\"TICK\"/>"
+      "</EventInputs>"
+      "<EventOutputs><Event Name=\"CNF\"><With Var=\"SUM\"/><With Var=\"X\"/></Event>"
+      "<Event Name=\"BIG\"/></EventOutputs>"
+      "<InputVars><VarDeclaration Name=\"N\" Type=\"DINT\"/></InputVars>"
+      "<OutputVars><VarDeclaration Name=\"SUM\" Type=\"DINT\"/>"
+      "<VarDeclaration Name=\"X\" Type=\"LREAL\"/><VarDeclaration Name=\"T\" Type=\"TIME\"/>"
+      "</OutputVars></InterfaceList><BasicFB><ECC><ECState Name=\"START\"/>"
+      "<ECState Name=\"Step\"><ECAction Algorithm=\"step\" Output=\"CNF\"/></ECState>"
+      "<ECState Name=\"Big\"><ECAction Output=\"BIG\"/></ECState>"
+      "<ECState Name=\"Tick\"><ECAction Algorithm=\"tick\" Output=\"CNF\"/></ECState>"
+      "<ECTransition Source=\"START\" Destination=\"Step\" Condition=\"REQ\"/>"
+      "<ECTransition Source=\"START\" Destination=\"Tick\" Condition=\"TICK\"/>"
+      "<ECTransition Source=\"Tick\" Destination=\"START\" Condition=\"1\"/>"
+      "<ECTransition Source=\"Step\" Destination=\"Big\" Condition=\"SUM &gt; 100\"/>"
+      "<ECTransition Source=\"Step\" Destination=\"START\" Condition=\"1\"/>"
+      "<ECTransition Source=\"Big\" Destination=\"START\" Condition=\"1\"/></ECC>"
+      "<Algorithm Name=\"step\"><ST><![CDATA[ALGORITHM step\n"
+      "VAR_TEMP w : ARRAY [0..3] OF DINT := [1, 2, 3, 4]; k : INT; END_VAR\n"
+      "FOR k := 0 TO 3 DO w[k] := w[k] * N; END_FOR;\n"
+      "SUM := w[0] + w[1] + w[2] + w[3];\n"
+      "CASE SUM MOD 3 OF 0: X := SQRT(ABS(X) + 1.0); 1: X := X * 0.5; ELSE X := X + 1.0; "
+      "END_CASE;\nT := T + T#1ms;\nEND_ALGORITHM]]></ST></Algorithm>"
+      "<Algorithm Name=\"tick\"><ST Text=\"SUM := SUM + 1;\"/></Algorithm></BasicFB></FBType>";
+  rt::TypeLibrary types;
+  auto tf = rt::parse_type_file(fbt, "Busy.fbt", types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  st::StType type{tf->name, "Busy.fbt", tf->interface, tf->body, tf->arrays};
+  ASSERT_TRUE(st::check_type(type));
+  auto block = st::make_block(type);
+  ASSERT_TRUE(block) << block.error().message;
+  rt::Block& b = **block;
+  b.finish_wiring();
+  auto* n = static_cast<std::int32_t*>(b.data_input_storage(0));
+  *n = 1;
+  b.receive_event(0);  // once before counting
+  AllocationCounter c;
+  std::int32_t sum = 0;
+  for (int k = 0; k < 1000; ++k) {
+    *n = k % 20;  // SUM = 10 N: past 100 for N >= 11, through the guard to BIG
+    b.receive_event(0);
+    sum += *static_cast<const std::int32_t*>(b.data_output_storage(0));
+    b.receive_event(1);  // TICK: SUM + 1, by the flattened path (no guard on its way)
+    sum -= *static_cast<const std::int32_t*>(b.data_output_storage(0)) - 1;
+  }
+  EXPECT_EQ(c.count(), 0);
+  EXPECT_EQ(c.locks(), 0);
+  EXPECT_EQ(sum, 0);  // each TICK added one to what REQ computed
+  EXPECT_EQ(*static_cast<const std::int32_t*>(b.data_output_storage(0)), 10 * 19 + 1);
+  EXPECT_EQ(*st::st_fault(b), "");
 }
 
 TEST(NoAllocation, PerJointStepsAndTheWholeCycle) {

@@ -515,5 +515,51 @@ TEST(StructuredText, TemporariesOfEveryKindStartFromTheirInitialValueEachRun) {
   EXPECT_EQ(v.t.ns, 10'000'000);
 }
 
+TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimension) {
+  Vars v;
+  const std::string decl =
+      "VAR_TEMP a : ARRAY [1..4] OF INT := [10, 20]; m : ARRAY [0..1, -1..1] OF DINT;\n"
+      "  x : ARRAY [0..2] OF LREAL := [0.5, -2.0]; END_VAR\n";
+  // The rest of an array without initial values is zero; a[1, 2] is a[1][2].
+  v.run(decl +
+        "a[3] := a[1] + a[2]; a[4] := a[4] + 1;\n"
+        "FOR i := 0 TO 1 DO FOR j := -1 TO 1 DO m[i, j] := i * 10 + j; END_FOR; END_FOR;\n"
+        "di := m[1, 1] + m[0][-1] + a[3] + a[4]; lr := x[0] + x[1] + x[2];");
+  EXPECT_EQ(v.di, 11 - 1 + 30 + 1);
+  EXPECT_EQ(v.lr, -1.5);
+  // A temporary starts again from its initial values on every run.
+  auto code =
+      compile_algorithm(decl + "a[4] := a[4] + 1; a[1] := a[1] * 2; i := a[4] + a[1];", v.scope);
+  ASSERT_TRUE(code) << code.error().message;
+  Fault f;
+  for (int run = 0; run < 3; ++run) {
+    ASSERT_TRUE(code->run(f));
+    EXPECT_EQ(v.i, 21) << run;
+  }
+  // A computed index past the bounds is a fault that names them; a constant one an error.
+  auto past = compile_algorithm(decl + "k := 5;\ni := a[k];", v.scope);
+  ASSERT_TRUE(past) << past.error().message;
+  EXPECT_FALSE(past->run(f));
+  EXPECT_EQ(f.line, 4);
+  EXPECT_NE(f.message.find("[1..4]"), std::string::npos) << f.message;
+  EXPECT_NE(v.error(decl + "i := a[0];").find("outside 'A''s bounds [1..4]"), std::string::npos);
+  EXPECT_NE(v.error(decl + "i := m[2, 0];").find("outside"), std::string::npos);
+  EXPECT_NE(v.error(decl + "i := m[0, 0, 0];").find("no array of arrays"), std::string::npos);
+  // What is refused, and named.
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [3..1] OF INT; END_VAR").find("no range"),
+            std::string::npos);
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF STRING; END_VAR").find("no string"),
+            std::string::npos);
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF INT := [1, 2, 3]; END_VAR")
+                .find("more initial values than the array has elements"),
+            std::string::npos);
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF INT := [1, i]; END_VAR").find("literal"),
+            std::string::npos);
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF INT := [1, 2.5]; END_VAR")
+                .find("line 1, column 41: the array's element is INT: a real literal needs a "
+                      "conversion"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace jb::st

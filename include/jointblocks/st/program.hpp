@@ -22,6 +22,10 @@
 #include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/data_type.hpp"
 
+namespace jb::rt {
+class Value;
+}
+
 namespace jb::st {
 
 using rt::TypeKind;
@@ -85,6 +89,10 @@ class Code {
   std::vector<std::unique_ptr<Statement>> body_;
   std::vector<std::unique_ptr<std::uint64_t[]>> temps_;     ///< VAR_TEMP storage, 8 bytes each
   std::vector<std::unique_ptr<std::string>> string_temps_;  ///< VAR_TEMP of STRING, WSTRING
+  /// VAR_TEMP arrays: their types, and per array its storage and its initial value (copied in
+  /// at the start of every run).
+  std::vector<std::shared_ptr<const rt::DataType>> array_types_;
+  std::vector<std::unique_ptr<rt::Value>> array_temps_;
 };
 
 /// A compiled BOOL expression (an ECC transition's guard).
