@@ -620,10 +620,6 @@ class Compiler {
       return error_at(t, "'" + t.text + "' is of a type this engine does not compute with yet");
     std::optional<std::pair<TypeKind, int>> part;
     if (peek().kind == Tok::Dot) {
-      if (!pl.steps.empty())
-        return error_at(peek(),
-                        "a part (.3, .%X3) of an element at a computed index cannot be "
-                        "assigned yet: assign the element");
       auto p = partial(pl.type, target);
       if (!p) return p.error();
       part = *p;
@@ -634,6 +630,13 @@ class Compiler {
     auto value = coerce(std::move(*e), part ? part->first : pl.type, "'" + target.text + "'");
     if (!value) return value.error();
     if (auto r = expect(Tok::Semicolon, "';'"); !r) return r.error();
+    if (part && !pl.steps.empty()) {
+      const int bits = width(part->first);
+      return StatementPtr(std::make_unique<AssignElementPart>(
+          pl.type, Address(pl.base, std::move(pl.steps)), part->second * bits,
+          bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1, std::move(*value),
+          line));
+    }
     if (part)
       return StatementPtr(std::make_unique<PartAssign>(pl.type, pl.base, part->first, part->second,
                                                        std::move(*value), line));

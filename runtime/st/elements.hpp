@@ -106,6 +106,31 @@ class AssignElement final : public Statement {
   NodePtr value_;
 };
 
+/// `a[i].3 := v` and `a[i].%B1 := v`: a part of a bit string at a computed place (the value
+/// first, then the place; an index out of bounds assigns nothing).
+class AssignElementPart final : public Statement {
+ public:
+  AssignElementPart(TypeKind whole, Address a, int shift, std::uint64_t mask, NodePtr value, int at)
+      : Statement(at),
+        whole_(whole),
+        address_(std::move(a)),
+        shift_(shift),
+        mask_(mask),
+        value_(std::move(value)) {}
+  Flow exec(Ctx& c) const override {
+    const std::int64_t v = value_->i(c);
+    if (char* p = address_.at(c, line); p && !c.failed) store_part(whole_, p, shift_, mask_, v);
+    return Flow::Normal;
+  }
+
+ private:
+  TypeKind whole_;
+  Address address_;
+  int shift_;
+  std::uint64_t mask_;
+  NodePtr value_;
+};
+
 /// A whole array or struct assigned from another of the same type (`a := b;`, `r[i] := p;`).
 class CopyValue final : public Statement {
  public:

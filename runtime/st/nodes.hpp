@@ -223,6 +223,13 @@ inline void store_int(TypeKind t, void* p, std::int64_t v) {
   }
 }
 
+/// Sets the part of the bit string at `p` (of type `whole`) that `mask << shift` covers to `v`.
+inline void store_part(TypeKind whole, void* p, int shift, std::uint64_t mask, std::int64_t v) {
+  auto w = static_cast<std::uint64_t>(load_int(whole, p));
+  w = (w & ~(mask << shift)) | ((static_cast<std::uint64_t>(v) & mask) << shift);
+  store_int(whole, p, static_cast<std::int64_t>(w));
+}
+
 class VarNode final : public Node {
  public:
   VarNode(TypeKind t, void* storage, int at) : Node(t, at), storage_(storage) {}

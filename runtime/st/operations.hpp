@@ -623,10 +623,7 @@ class PartAssign final : public Statement {
         mask_(width(part) == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width(part)) - 1),
         value_(std::move(value)) {}
   Flow exec(Ctx& c) const override {
-    const auto v = static_cast<std::uint64_t>(value_->i(c)) & mask_;
-    auto w = static_cast<std::uint64_t>(load_int(whole_, target_));
-    w = (w & ~(mask_ << shift_)) | (v << shift_);
-    store_int(whole_, target_, static_cast<std::int64_t>(w));
+    store_part(whole_, target_, shift_, mask_, value_->i(c));
     return Flow::Normal;
   }
 

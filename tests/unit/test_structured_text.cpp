@@ -545,6 +545,18 @@ TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimensi
   EXPECT_NE(v.error(decl + "i := a[0];").find("outside 'A''s bounds [1..4]"), std::string::npos);
   EXPECT_NE(v.error(decl + "i := m[2, 0];").find("outside"), std::string::npos);
   EXPECT_NE(v.error(decl + "i := m[0, 0, 0];").find("no array of arrays"), std::string::npos);
+  // A part of an element at a computed index, assigned: bit 3 and byte 1 of wa[1].
+  v.run(
+      "VAR_TEMP wa : ARRAY [0..2] OF WORD := [16#FFFF, 16#FFFF, 16#FFFF]; END_VAR\n"
+      "k := 1; wa[k].3 := FALSE; wa[k].%B1 := 16#AB; wa[k + 1].%X0 := FALSE; w := wa[1];\n"
+      "dw := WORD_TO_DWORD(wa[2]);");
+  EXPECT_EQ(v.w.bits, 0xABF7);
+  EXPECT_EQ(v.dw.bits, 0xFFFEu);
+  auto part_past = compile_algorithm(
+      "VAR_TEMP wa : ARRAY [0..2] OF WORD; END_VAR\nk := 3;\nwa[k].%B1 := 1;", v.scope);
+  ASSERT_TRUE(part_past) << part_past.error().message;
+  EXPECT_FALSE(part_past->run(f));
+  EXPECT_EQ(f.line, 3);
   // What is refused, and named.
   EXPECT_NE(v.error("VAR_TEMP b : ARRAY [3..1] OF INT; END_VAR").find("no range"),
             std::string::npos);
