@@ -307,7 +307,14 @@ class TimeArith final : public Node {
     const std::int64_t x = a_->i(c);
     if (op_ == Op::Add || op_ == Op::Sub) {
       const auto ux = static_cast<std::uint64_t>(x), uy = static_cast<std::uint64_t>(b_->i(c));
-      return static_cast<std::int64_t>(op_ == Op::Add ? ux + uy : ux - uy);
+      if (type != kTimeOfDay) return static_cast<std::int64_t>(op_ == Op::Add ? ux + uy : ux - uy);
+      // A time of day stays within its day: TOD#23:00:00 + T#2h is TOD#01:00:00, and
+      // TOD#00:30:00 - T#1h is TOD#23:30:00 (reduced modulo 24 h, into [0, 24 h)). Each term is
+      // reduced first, so nothing overflows.
+      constexpr std::int64_t kDay = 86'400'000'000'000;
+      const std::int64_t d = static_cast<std::int64_t>(uy) % kDay;
+      const std::int64_t m = (x % kDay + (op_ == Op::Add ? d : -d)) % kDay;
+      return m < 0 ? m + kDay : m;
     }
     if (is_real(b_->type)) {
       const double y = b_->d(c);

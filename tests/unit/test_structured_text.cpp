@@ -360,6 +360,15 @@ TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
   EXPECT_EQ(v.tod, (7ULL * 3600 + 6 * 60 + 6) * 1'000'000'000 + 500'000'000);
   EXPECT_EQ(v.t.ns, 1'000'000'000);
   EXPECT_EQ(v.t2.ns, (13LL * 3600 + 56 * 60 + 14) * 1'000'000'000 + 770'000'000);
+  // A time of day stays within its day, both ways.
+  v.run("td := TOD#23:00:00 + T#2h; b := td < TOD#02:00:00;");
+  EXPECT_EQ(v.tod, 3600ULL * 1'000'000'000);
+  EXPECT_TRUE(v.b);
+  v.run("td := TOD#00:30:00 - T#1h; tm := td - TOD#23:00:00;");
+  EXPECT_EQ(v.tod, (23ULL * 3600 + 30 * 60) * 1'000'000'000);
+  EXPECT_EQ(v.t.ns, 30LL * 60 * 1'000'000'000);
+  v.run("td := TOD#12:00:00 + T#-3d12h;");  // whole days drop out
+  EXPECT_EQ(v.tod, 0u);
   v.run("b := D#2024-01-31 < D#2024-02-01; s := TIME_TO_STRING(T#1m30s);");
   EXPECT_TRUE(v.b);
   EXPECT_EQ(v.str, "T#1m30s");
