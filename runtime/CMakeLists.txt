@@ -11,6 +11,7 @@ add_library(jb_runtime
   device.cpp
   type_registry.cpp
   harness.cpp
+  service_sequence.cpp
   network.cpp
   xml_loader.cpp
   system.cpp

@@ -8,6 +8,7 @@
 #include "jointblocks/common/log.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
+#include "test_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"jointblocks: an IEC 61499 function-block runtime and distributable joint modules"};
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   jb::cli::add_demo_command(app, exit_code);
   jb::cli::add_gen_command(app, exit_code);
   jb::cli::add_deploy_command(app, exit_code);
+  jb::cli::add_test_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -236,6 +236,50 @@ TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
   EXPECT_NE(panda.out.find("not a chain"), std::string::npos) << panda.out;
 }
 
+TEST(Cli, TestRunsTheExamplesOwnSequences) {
+  // The README's: the user-drawn Debounce's sequences, on a clone alone.
+  const CommandResult r = run("test " + test::examples("st_blocks"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Debounce: a bounce is not an edge passed\nDebounce: held high counts "
+                       "once passed\n2 passed, 0 failed\n"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, TestRunsATypesServiceSequencesAndWritesJUnit) {
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/events/E_PERMIT.fbt");
+  const std::string permit = test::external("iec61499/SystemTests/events/E_PERMIT.fbt");
+  const auto junit = std::filesystem::temp_directory_path() /
+                     ("jb_test_junit_" + std::to_string(::getpid()) + ".xml");
+  const CommandResult one =
+      run("test " + permit + " --sequence EventPropagationTest --junit " + junit.string());
+  EXPECT_EQ(one.code, 0) << one.out;
+  EXPECT_NE(one.out.find("E_PERMIT: EventPropagationTest passed\n1 passed, 0 failed\n"),
+            std::string::npos)
+      << one.out;
+  const std::string xml = read_file(junit);
+  EXPECT_NE(xml.find("<testsuites name=\"jb test\" tests=\"1\" failures=\"0\""), std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"E_PERMIT\" name=\"EventPropagationTest\""),
+            std::string::npos)
+      << xml;
+  std::filesystem::remove(junit);
+  // All three: the file's negative test fails, as it must, and the exit code says so.
+  const CommandResult all = run("test " + permit);
+  EXPECT_EQ(all.code, 1) << all.out;
+  EXPECT_NE(all.out.find("E_PERMIT: Negative Test failed: transaction 1: expected no output "
+                         "event, got EO"),
+            std::string::npos)
+      << all.out;
+  EXPECT_NE(all.out.find("\n2 passed, 1 failed\n"), std::string::npos) << all.out;
+  // Bad input: one line, exit code 2.
+  const CommandResult none = run("test NO_SUCH_TYPE");
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_NE(none.out.find("NO_SUCH_TYPE: no such file or folder, and no NO_SUCH_TYPE.fbt"),
+            std::string::npos)
+      << none.out;
+}
+
 TEST(Cli, VersionAndLogLevel) {
   const CommandResult v = run("--version");
   EXPECT_EQ(v.code, 0);

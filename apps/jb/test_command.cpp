@@ -1,0 +1,226 @@
+#include "test_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/service_sequence.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/st/st_block.hpp"
+
+namespace jb::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace jb::rt;
+
+struct TestArgs {
+  std::vector<std::string> types;
+  std::vector<std::string> type_dirs;
+  std::string sequence;
+  std::string junit;
+  bool prefer_type_files = false;
+};
+
+struct CaseResult {
+  std::string suite, name;
+  SequenceOutcome outcome;
+  double seconds = 0.0;
+};
+
+/// The .fbt files a TYPE argument names: a file, the .fbt files under a folder, or a type name
+/// found on the type path.
+Result<std::vector<fs::path>> files_of(const std::string& arg, const std::vector<fs::path>& path) {
+  std::error_code ec;
+  if (fs::is_directory(arg, ec)) {
+    std::vector<fs::path> out;
+    for (auto it = fs::recursive_directory_iterator(arg, ec); !ec && it != fs::end(it);
+         it.increment(ec))
+      if (it->is_regular_file() && it->path().extension() == ".fbt") out.push_back(it->path());
+    if (ec) return Error{arg + ": cannot read it: " + ec.message()};
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  if (fs::is_regular_file(arg, ec)) return std::vector<fs::path>{arg};
+  for (const fs::path& dir : path) {
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+         it.increment(ec))
+      if (it->is_regular_file() && it->path().filename() == arg + ".fbt")
+        return std::vector<fs::path>{it->path()};
+  }
+  return Error{arg + ": no such file or folder, and no " + arg + ".fbt on the type path" +
+               " (--types DIR adds to it)"};
+}
+
+/// A fresh instance of the block this runtime runs for the type of `file`: its C++ block where
+/// one has its name (unless the file is preferred), else the file's own (a basic or simple FB).
+/// `types` must outlive it.
+Result<std::unique_ptr<Block>> fresh_block(const fs::path& file, const std::string& type,
+                                           const TestArgs& a, TypeLibrary& types) {
+  const TypeRegistry& registry = jb::blocks::joint_block_registry();
+  if (!a.prefer_type_files && registry.contains(type)) return registry.create(type);
+  std::vector<fs::path> path{file.parent_path()};
+  for (const auto& d : a.type_dirs) path.emplace_back(d);
+  path.push_back(jb::blocks::joint_types_dir());
+  TypeLoader loader(path);
+  auto tf = loader.load_file(file, types);
+  if (!tf) return tf.error();
+  if (tf->body) {
+    auto st = loader.st_type(*tf, file, types);
+    if (!st) return st.error();
+    return jb::st::make_block(**st);
+  }
+  if (registry.contains(type)) return registry.create(type);
+  return Error{file.string() + ": " + type +
+               (tf->composite ? " is a composite: jb test runs basic, simple and C++ blocks"
+                              : " has no implementation in this runtime")};
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+bool write_junit(const std::string& file, const std::vector<CaseResult>& results) {
+  std::ofstream out(file);
+  if (!out) return false;
+  std::size_t failures = 0, skipped = 0;
+  for (const auto& r : results) {
+    failures += r.outcome.kind == SequenceOutcome::Kind::Failed;
+    skipped += r.outcome.kind == SequenceOutcome::Kind::Skipped;
+  }
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"jb test\" tests=\""
+      << results.size() << "\" failures=\"" << failures << "\" skipped=\"" << skipped << "\">\n";
+  std::string suite;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const CaseResult& r = results[k];
+    if (r.suite != suite) {
+      if (!suite.empty()) out << "  </testsuite>\n";
+      suite = r.suite;
+      std::size_t n = 0;
+      for (const auto& q : results) n += q.suite == suite;
+      out << "  <testsuite name=\"" << xml_escape(suite) << "\" tests=\"" << n << "\">\n";
+    }
+    out << "    <testcase classname=\"" << xml_escape(r.suite) << "\" name=\"" << xml_escape(r.name)
+        << "\" time=\"" << r.seconds << "\"";
+    if (r.outcome.kind == SequenceOutcome::Kind::Passed) {
+      out << "/>\n";
+    } else if (r.outcome.kind == SequenceOutcome::Kind::Failed) {
+      out << ">\n      <failure message=\"" << xml_escape(r.outcome.message) << "\"/>\n"
+          << "    </testcase>\n";
+    } else {
+      out << ">\n      <skipped message=\"" << xml_escape(r.outcome.message) << "\"/>\n"
+          << "    </testcase>\n";
+    }
+  }
+  if (!suite.empty()) out << "  </testsuite>\n";
+  out << "</testsuites>\n";
+  return static_cast<bool>(out);
+}
+
+int run_tests(const TestArgs& a) {
+  std::vector<fs::path> path;
+  for (const auto& d : a.type_dirs) path.emplace_back(d);
+  path.push_back(jb::blocks::joint_types_dir());
+  std::vector<fs::path> files;
+  for (const std::string& t : a.types) {
+    auto f = files_of(t, path);
+    if (!f) {
+      std::cerr << "jb test: " << f.error().message << '\n';
+      return 2;
+    }
+    files.insert(files.end(), f->begin(), f->end());
+  }
+  std::vector<CaseResult> results;
+  for (const fs::path& file : files) {
+    auto service = load_service(file);
+    if (!service) {
+      std::cerr << "jb test: " << service.error().message << '\n';
+      return 2;
+    }
+    TypeLibrary types;  // the data types the blocks made below point to
+    for (const ServiceSequence& seq : service->sequences) {
+      if (!a.sequence.empty() && seq.name != a.sequence) continue;
+      CaseResult r{service->type, seq.name, {}, 0.0};
+      const auto start = std::chrono::steady_clock::now();
+      auto block = fresh_block(file, service->type, a, types);
+      if (!block) {
+        r.outcome = {SequenceOutcome::Kind::Failed, block.error().message};
+      } else {
+        (*block)->set_identity(service->type, service->type);
+        BlockHarness harness(std::move(*block));
+        r.outcome = run_sequence(*service, seq, harness);
+      }
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const char* word = r.outcome.kind == SequenceOutcome::Kind::Passed   ? "passed"
+                         : r.outcome.kind == SequenceOutcome::Kind::Failed ? "failed"
+                                                                           : "skipped";
+      std::printf("%s: %s %s%s%s\n", r.suite.c_str(), r.name.c_str(), word,
+                  r.outcome.message.empty() ? "" : ": ", r.outcome.message.c_str());
+      results.push_back(std::move(r));
+    }
+  }
+  std::size_t passed = 0, failed = 0, skipped = 0;
+  for (const auto& r : results) {
+    passed += r.outcome.kind == SequenceOutcome::Kind::Passed;
+    failed += r.outcome.kind == SequenceOutcome::Kind::Failed;
+    skipped += r.outcome.kind == SequenceOutcome::Kind::Skipped;
+  }
+  std::printf("%zu passed, %zu failed%s\n", passed, failed,
+              skipped ? (", " + std::to_string(skipped) + " skipped").c_str() : "");
+  std::fflush(stdout);
+  if (!a.junit.empty() && !write_junit(a.junit, results)) {
+    std::cerr << "jb test: cannot write " << a.junit << '\n';
+    return 2;
+  }
+  if (results.empty()) {
+    std::cerr << "jb test: no service sequence to run"
+              << (a.sequence.empty() ? "" : " named '" + a.sequence + "'") << '\n';
+    return 1;
+  }
+  return failed == 0 && passed > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void add_test_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<TestArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "test", "run block types' service sequences (the <Service> of their .fbt) as unit tests");
+  cmd->add_option("type", args->types,
+                  "an .fbt file, a folder of them, or a type name on the type path")
+      ->required();
+  cmd->add_option("--types", args->type_dirs,
+                  "more directories to search for .fbt/.adp/.dtp files");
+  cmd->add_option("--sequence", args->sequence, "run only the sequences of this name");
+  cmd->add_option("--junit", args->junit, "also write the results as JUnit XML to this file");
+  cmd->add_flag("--prefer-type-files", args->prefer_type_files,
+                "test a basic or simple FB's .fbt even where a C++ block has its name (by "
+                "default the C++ block is what is tested)");
+  cmd->callback([&exit_code, args] { exit_code = run_tests(*args); });
+}
+
+}  // namespace jb::cli

@@ -1,0 +1,261 @@
+#include "jointblocks/runtime/service_sequence.hpp"
+
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "jointblocks/runtime/value.hpp"
+#include "jointblocks/st/st_block.hpp"
+
+namespace jb::rt {
+
+namespace {
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(std::string_view s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string_view::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return std::string(s.substr(a, b - a + 1));
+}
+
+const char* attr(const tinyxml2::XMLElement* e, const char* name) {
+  const char* v = e->Attribute(name);
+  return v ? v : "";
+}
+
+SourceLocation at(const std::string& file, const tinyxml2::XMLElement* e) {
+  return {file, e->GetLineNum(), std::string("<") + e->Name() + ">"};
+}
+
+/// The sides of a service that are not the block: what happens there is the environment's.
+bool environment_side(const std::string& interface) {
+  const std::string u = upper(interface);
+  return u == "RESOURCE" || u == "RUNTIME ENVIRONMENT" || u == "APPLICATION" || u == "DEVICE" ||
+         u == "NETWORK";
+}
+
+/// How a value of an output reads in a message: `CV:=5`.
+std::string show(const std::string& port, const Value& v) {
+  return port + ":=" + v.to_string();
+}
+
+std::string show_event(const EmittedEvent& e, const std::vector<std::string>& ports) {
+  std::string out = e.event;
+  std::string values;
+  for (const std::string& p : ports) {
+    auto it = e.data.find(p);
+    if (it == e.data.end()) continue;
+    values += (values.empty() ? "" : ";") + show(p, it->second);
+  }
+  return values.empty() ? out : out + " with " + values;
+}
+
+}  // namespace
+
+Result<TypeService> parse_service(std::string_view xml, const std::string& name) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+    return Error{name + ":" + std::to_string(doc.ErrorLineNum()) + ": " + doc.ErrorStr()};
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root || std::string(root->Name()) != "FBType") return Error{name + ": expected an <FBType>"};
+  TypeService out;
+  out.type = attr(root, "Name");
+  const tinyxml2::XMLElement* service = root->FirstChildElement("Service");
+  if (!service) return out;
+  out.left = attr(service, "LeftInterface");
+  out.right = attr(service, "RightInterface");
+  for (auto* s = service->FirstChildElement("ServiceSequence"); s;
+       s = s->NextSiblingElement("ServiceSequence")) {
+    ServiceSequence seq;
+    seq.name = attr(s, "Name");
+    seq.where = at(name, s);
+    if (seq.name.empty()) seq.name = "sequence " + std::to_string(out.sequences.size() + 1);
+    for (auto* t = s->FirstChildElement("ServiceTransaction"); t;
+         t = t->NextSiblingElement("ServiceTransaction")) {
+      ServiceTransaction tr;
+      tr.where = at(name, t);
+      auto primitive = [&](const tinyxml2::XMLElement* p) {
+        return ServicePrimitive{attr(p, "Interface"), attr(p, "Event"), attr(p, "Parameters"),
+                                at(name, p)};
+      };
+      // No input primitive: the block acts by itself (a timer's output).
+      if (const auto* in = t->FirstChildElement("InputPrimitive")) tr.input = primitive(in);
+      for (auto* o = t->FirstChildElement("OutputPrimitive"); o;
+           o = o->NextSiblingElement("OutputPrimitive"))
+        tr.outputs.push_back(primitive(o));
+      seq.transactions.push_back(std::move(tr));
+    }
+    out.sequences.push_back(std::move(seq));
+  }
+  return out;
+}
+
+Result<TypeService> load_service(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return Error{file.string() + ": cannot read it"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_service(text.str(), file.string());
+}
+
+Result<std::vector<std::pair<std::string, std::string>>> parse_assignments(std::string_view text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::size_t k = 0;
+  while (k < text.size()) {
+    // One `NAME := literal` up to a ';' outside quotes (a STRING may hold one).
+    std::size_t end = k;
+    char quote = 0;
+    for (; end < text.size(); ++end) {
+      const char c = text[end];
+      if (quote) {
+        if (c == '$' && end + 1 < text.size())
+          ++end;  // an escape: $' and $" do not end the string
+        else if (c == quote)
+          quote = 0;
+      } else if (c == '\'' || c == '"') {
+        quote = c;
+      } else if (c == ';') {
+        break;
+      }
+    }
+    const std::string item = trim(text.substr(k, end - k));
+    k = end + 1;
+    if (item.empty()) continue;
+    const auto assign = item.find(":=");
+    if (assign == std::string::npos) return Error{"'" + item + "' gives no value (NAME:=value)"};
+    const std::string port = trim(item.substr(0, assign));
+    const std::string value = trim(item.substr(assign + 2));
+    if (port.empty()) return Error{"'" + item + "' names no port"};
+    out.emplace_back(port, value);
+  }
+  return out;
+}
+
+SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& sequence,
+                             BlockHarness& harness) {
+  using Kind = SequenceOutcome::Kind;
+  const BlockInterface& iface = harness.block().interface();
+  // The block's own side: a primitive there is an event of the block itself; an adapter's name
+  // is that plug's or socket's (its ports are `Plug.Port`); the environment's is not driven.
+  auto port_prefix = [&](const ServicePrimitive& p) -> std::optional<std::string> {
+    for (const auto* list : {&iface.plugs, &iface.sockets})
+      for (const AdapterPortInfo& a : *list)
+        if (a.name == p.interface) return a.name + ".";
+    if (environment_side(p.interface)) return std::nullopt;
+    return std::string();
+  };
+  auto located = [](const ServicePrimitive& p, const std::string& what) {
+    return p.where.file + ":" + std::to_string(p.where.line) + ": " + what;
+  };
+  for (std::size_t t = 0; t < sequence.transactions.size(); ++t) {
+    const ServiceTransaction& tr = sequence.transactions[t];
+    const std::string which = "transaction " + std::to_string(t + 1);
+    if (tr.input.event.empty())
+      return {Kind::Skipped, which +
+                                 " has no input primitive (the block acts by itself, after "
+                                 "time): a test does not drive it yet"};
+    const auto in_prefix = port_prefix(tr.input);
+    if (!in_prefix)
+      return {Kind::Skipped, which + " comes from the " + tr.input.interface +
+                                 " side, which a test does not drive"};
+    auto inputs = parse_assignments(tr.input.parameters);
+    if (!inputs)
+      return {Kind::Skipped, which + ": Parameters=\"" + tr.input.parameters +
+                                 "\" describe rather than give values: " + inputs.error().message};
+    // The inputs, checked and parsed as their ports' types before anything is set.
+    for (const auto& [port, literal] : *inputs) {
+      const std::string name = *in_prefix + port;
+      const int i = iface.find_data_input(name);
+      if (i < 0)
+        return {Kind::Failed,
+                located(tr.input, which + ": " + service.type + " has no data input " + name)};
+      std::string err;
+      Value v = Value::parse(*iface.data_inputs[static_cast<std::size_t>(i)].type, literal, err);
+      if (!err.empty())
+        return {Kind::Failed, located(tr.input, which + ": " + name + ":=" + literal + ": " + err)};
+      harness.set(name, v);
+    }
+    const std::string event = *in_prefix + tr.input.event;
+    if (iface.find_event_input(event) < 0)
+      return {Kind::Failed,
+              located(tr.input, which + ": " + service.type + " has no event input " + event)};
+    const std::vector<EmittedEvent> got = harness.fire(event);
+    if (const std::string* fault = st::st_fault(harness.block()); fault && !fault->empty())
+      return {Kind::Failed, which + ": the block stopped: " + *fault};
+    // The value an event carried (WITH), or else the output as the block holds it.
+    auto actual_value = [&](const EmittedEvent& e, const std::string& port) {
+      auto carried = e.data.find(port);
+      return carried != e.data.end() ? carried->second : harness.output(port);
+    };
+    // What the block's own side must show, in order (the environment's is not observed).
+    std::vector<const ServicePrimitive*> expected;
+    for (const ServicePrimitive& o : tr.outputs) {
+      const auto prefix = port_prefix(o);
+      if (prefix) expected.push_back(&o);
+    }
+    auto describe_got = [&](std::size_t k, const std::vector<std::string>& ports) {
+      return k < got.size() ? show_event(got[k], ports) : std::string("nothing");
+    };
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+      const ServicePrimitive& o = *expected[k];
+      const std::string prefix = *port_prefix(o);
+      const std::string out_event = prefix + o.event;
+      if (iface.find_event_output(out_event) < 0)
+        return {Kind::Failed,
+                located(o, which + ": " + service.type + " has no event output " + out_event)};
+      auto values = parse_assignments(o.parameters);
+      if (!values)
+        return {Kind::Skipped,
+                which + ": Parameters=\"" + o.parameters +
+                    "\" describe rather than give values: " + values.error().message};
+      std::vector<std::string> ports;
+      std::string want = out_event;
+      std::string listed;
+      for (const auto& [port, literal] : *values) {
+        ports.push_back(prefix + port);
+        listed += (listed.empty() ? "" : ";") + prefix + port + ":=" + literal;
+      }
+      if (!listed.empty()) want += " with " + listed;
+      if (k >= got.size() || got[k].event != out_event)
+        return {Kind::Failed, which + ": expected " + want + ", got " + describe_got(k, ports)};
+      for (const auto& [port, literal] : *values) {
+        const std::string name = prefix + port;
+        const int i = iface.find_data_output(name);
+        if (i < 0)
+          return {Kind::Failed,
+                  located(o, which + ": " + service.type + " has no data output " + name)};
+        std::string err;
+        const Value expect_v =
+            Value::parse(*iface.data_outputs[static_cast<std::size_t>(i)].type, literal, err);
+        if (!err.empty())
+          return {Kind::Failed, located(o, which + ": " + name + ":=" + literal + ": " + err)};
+        const Value actual = actual_value(got[k], name);
+        if (!(actual.type() && actual.type()->equal(actual.data(), expect_v.data()))) {
+          std::string seen;
+          for (const std::string& p : ports)
+            seen += (seen.empty() ? "" : ";") + show(p, actual_value(got[k], p));
+          return {Kind::Failed,
+                  which + ": expected " + want + ", got " + out_event + " with " + seen};
+        }
+      }
+    }
+    if (got.size() > expected.size())
+      return {Kind::Failed, which + ": expected " +
+                                (expected.empty() ? std::string("no output event")
+                                                  : std::to_string(expected.size()) + " event(s)") +
+                                ", got " + describe_got(expected.size(), {}) +
+                                (got.size() > expected.size() + 1 ? " and more" : "")};
+  }
+  return {Kind::Passed, {}};
+}
+
+}  // namespace jb::rt

@@ -1,0 +1,185 @@
+// Service sequences (the <Service> of an .fbt) run as a block's unit tests (`jb test`): FORTE's
+// own E_CTU and E_PERMIT files against this runtime's C++ blocks, and sequences written here
+// for the failure messages, the value parsing and ST blocks.
+#include <gtest/gtest.h>
+
+#include "external_data.hpp"
+#include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/service_sequence.hpp"
+#include "jointblocks/runtime/type_registry.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/st/st_block.hpp"
+
+namespace jb::rt {
+namespace {
+
+using Kind = SequenceOutcome::Kind;
+
+/// Each sequence of `service` on a fresh C++ block of `type`: name -> outcome.
+std::map<std::string, SequenceOutcome> run_all(const TypeService& service,
+                                               const std::string& type) {
+  std::map<std::string, SequenceOutcome> out;
+  for (const ServiceSequence& s : service.sequences) {
+    auto h = BlockHarness::create(type);
+    EXPECT_TRUE(h) << (h ? "" : h.error().message);
+    if (!h) continue;
+    out[s.name] = run_sequence(service, s, **h);
+  }
+  return out;
+}
+
+TEST(ServiceSequences, AssignmentsAsTheIdeWritesThem) {
+  auto a = parse_assignments("PV:=5;Q:=FALSE; S := 'a;b$'c' ;");
+  ASSERT_TRUE(a) << a.error().message;
+  ASSERT_EQ(a->size(), 3u);
+  EXPECT_EQ((*a)[0], std::make_pair(std::string("PV"), std::string("5")));
+  EXPECT_EQ((*a)[1], std::make_pair(std::string("Q"), std::string("FALSE")));
+  EXPECT_EQ((*a)[2], std::make_pair(std::string("S"), std::string("'a;b$'c'")));
+  EXPECT_TRUE(parse_assignments("")->empty());
+  EXPECT_FALSE(parse_assignments("DT"));  // a description, not a value
+}
+
+TEST(ServiceSequences, FortesOwnECtuAndEPermitAgainstOurCppBlocks) {
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/events/E_CTU.fbt");
+  auto ctu = load_service(test::external("iec61499/SystemTests/events/E_CTU.fbt"));
+  ASSERT_TRUE(ctu) << ctu.error().message;
+  ASSERT_EQ(ctu->sequences.size(), 3u);
+  auto r = run_all(*ctu, "E_CTU");
+  EXPECT_EQ(r["Initial Count-up"].kind, Kind::Passed) << r["Initial Count-up"].message;
+  EXPECT_EQ(r["Count up with changing PV-values"].kind, Kind::Passed)
+      << r["Count up with changing PV-values"].message;
+  // This sequence expects R to leave Q as it was (TRUE after a count past PV = 0); the 4diac
+  // library's own E_CTU (R: CV := 0; Q := FALSE;), which our C++ E_CTU follows
+  // (StBlocks.FortesOwnBasicFbsRunFromTheirFilesAsOurCppBlocksDo), does not, and neither does
+  // this file's own first transaction's reading. Its failure is the file's, and is named.
+  EXPECT_EQ(r["Count up and reset with PV=0"].kind, Kind::Failed);
+  EXPECT_EQ(r["Count up and reset with PV=0"].message,
+            "transaction 3: expected RO with Q:=TRUE;CV:=0, got RO with Q:=FALSE;CV:=0");
+
+  auto permit = load_service(test::external("iec61499/SystemTests/events/E_PERMIT.fbt"));
+  ASSERT_TRUE(permit) << permit.error().message;
+  auto p = run_all(*permit, "E_PERMIT");
+  EXPECT_EQ(p["EventTerminationTest"].kind, Kind::Passed) << p["EventTerminationTest"].message;
+  EXPECT_EQ(p["EventPropagationTest"].kind, Kind::Passed) << p["EventPropagationTest"].message;
+  // A negative test: PERMIT:=true, and it expects nothing. It must fail, and does.
+  EXPECT_EQ(p["Negative Test"].kind, Kind::Failed);
+  EXPECT_EQ(p["Negative Test"].message, "transaction 1: expected no output event, got EO");
+}
+
+TEST(ServiceSequences, TimingSequencesThatDescribeAreSkippedWithTheReason) {
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/events/E_DELAY.fbt");
+  auto delay = load_service(test::external("iec61499/SystemTests/events/E_DELAY.fbt"));
+  ASSERT_TRUE(delay) << delay.error().message;
+  for (const auto& [name, o] : run_all(*delay, "E_DELAY")) {
+    EXPECT_EQ(o.kind, Kind::Skipped) << name;
+    EXPECT_NE(o.message.find("Parameters=\"DT\" describe rather than give values"),
+              std::string::npos)
+        << o.message;
+  }
+  auto restart = load_service(test::external("iec61499/SystemTests/events/E_RESTART.fbt"));
+  ASSERT_TRUE(restart) << restart.error().message;
+  for (const auto& [name, o] : run_all(*restart, "E_RESTART")) {
+    EXPECT_EQ(o.kind, Kind::Skipped) << name;
+    EXPECT_NE(o.message.find("comes from the RESOURCE side"), std::string::npos) << o.message;
+  }
+}
+
+const char* kCounterTest = R"(<?xml version="1.0" encoding="UTF-8"?>
+<FBType Name="E_CTU">
+  <InterfaceList/>
+  <Service LeftInterface="FB interface" RightInterface="Runtime Environment">
+    <ServiceSequence Name="counts">
+      <ServiceTransaction>
+        <InputPrimitive Event="CU" Interface="FB interface" Parameters="PV:=2;"/>
+        <OutputPrimitive Event="CUO" Interface="FB interface" Parameters="Q:=FALSE;CV:=1;"/>
+      </ServiceTransaction>
+      <ServiceTransaction>
+        <InputPrimitive Event="CU" Interface="FB interface" Parameters="PV:=2;"/>
+        <OutputPrimitive Event="CUO" Interface="FB interface" Parameters="CV:=3;"/>
+      </ServiceTransaction>
+    </ServiceSequence>
+    <ServiceSequence Name="event only">
+      <ServiceTransaction>
+        <InputPrimitive Event="R" Interface="FB interface"/>
+        <OutputPrimitive Event="CUO" Interface="FB interface"/>
+      </ServiceTransaction>
+    </ServiceSequence>
+    <ServiceSequence Name="no port">
+      <ServiceTransaction>
+        <InputPrimitive Event="CU" Interface="FB interface" Parameters="PRESET:=2;"/>
+      </ServiceTransaction>
+    </ServiceSequence>
+    <ServiceSequence Name="bad value">
+      <ServiceTransaction>
+        <InputPrimitive Event="CU" Interface="FB interface" Parameters="PV:=-3;"/>
+      </ServiceTransaction>
+    </ServiceSequence>
+    <ServiceSequence Name="no event">
+      <ServiceTransaction>
+        <InputPrimitive Event="COUNT" Interface="FB interface"/>
+      </ServiceTransaction>
+    </ServiceSequence>
+  </Service>
+</FBType>
+)";
+
+TEST(ServiceSequences, AFailureSaysWhatWasExpectedAndWhatCame) {
+  auto service = parse_service(kCounterTest, "counter_test.fbt");
+  ASSERT_TRUE(service) << service.error().message;
+  auto r = run_all(*service, "E_CTU");
+  EXPECT_EQ(r["counts"].kind, Kind::Failed);
+  EXPECT_EQ(r["counts"].message, "transaction 2: expected CUO with CV:=3, got CUO with CV:=2");
+  EXPECT_EQ(r["event only"].message, "transaction 1: expected CUO, got RO");
+  EXPECT_EQ(r["no port"].message,
+            "counter_test.fbt:23: transaction 1: E_CTU has no data input PRESET");
+  EXPECT_NE(r["bad value"].message.find("counter_test.fbt:28: transaction 1: PV:=-3: "),
+            std::string::npos)
+      << r["bad value"].message;
+  EXPECT_EQ(r["no event"].message,
+            "counter_test.fbt:33: transaction 1: E_CTU has no event input COUNT");
+}
+
+TEST(ServiceSequences, AStructuredTextBlockAndItsFault) {
+  // A basic FB from its text, with a sequence that passes, and one that divides by zero: the
+  // block stops, the case fails with why, and nothing throws.
+  const char* fbt = R"(<FBType Name="Div"><InterfaceList>
+<EventInputs><Event Name="REQ"><With Var="A"/><With Var="B"/></Event></EventInputs>
+<EventOutputs><Event Name="CNF"><With Var="Q"/></Event></EventOutputs>
+<InputVars><VarDeclaration Name="A" Type="DINT"/><VarDeclaration Name="B" Type="DINT"/></InputVars>
+<OutputVars><VarDeclaration Name="Q" Type="DINT"/></OutputVars></InterfaceList>
+<SimpleFB><Algorithm Name="REQ"><ST Text="Q := A / B;"/></Algorithm></SimpleFB>
+<Service LeftInterface="Div" RightInterface="RESOURCE">
+<ServiceSequence Name="divides"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="Div" Parameters="A:=-7;B:=2;"/>
+<OutputPrimitive Event="CNF" Interface="Div" Parameters="Q:=-3;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="by zero"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="Div" Parameters="A:=1;B:=0;"/>
+<OutputPrimitive Event="CNF" Interface="Div" Parameters="Q:=0;"/></ServiceTransaction>
+</ServiceSequence></Service></FBType>)";
+  auto service = parse_service(fbt, "Div.fbt");
+  ASSERT_TRUE(service) << service.error().message;
+  TypeLibrary types;
+  auto tf = parse_type_file(fbt, "Div.fbt", types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  const st::StType type{tf->name, "Div.fbt", tf->interface, tf->body, tf->arrays};
+  for (const ServiceSequence& s : service->sequences) {
+    auto block = st::make_block(type);
+    ASSERT_TRUE(block) << block.error().message;
+    (*block)->set_identity("Div", "Div");
+    BlockHarness h(std::move(*block));
+    const SequenceOutcome o = run_sequence(*service, s, h);
+    if (s.name == "divides") {
+      EXPECT_EQ(o.kind, Kind::Passed) << o.message;
+    } else {
+      EXPECT_EQ(o.kind, Kind::Failed);
+      EXPECT_NE(o.message.find("transaction 1: the block stopped: algorithm REQ, line 1: "
+                               "division by zero"),
+                std::string::npos)
+          << o.message;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace jb::rt
