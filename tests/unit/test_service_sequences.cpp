@@ -2,6 +2,10 @@
 // own E_CTU and E_PERMIT files against this runtime's C++ blocks, and sequences written here
 // for the failure messages, the value parsing and ST blocks.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "external_data.hpp"
 #include "jointblocks/runtime/harness.hpp"
@@ -14,6 +18,7 @@ namespace jb::rt {
 namespace {
 
 using Kind = SequenceOutcome::Kind;
+namespace fs = std::filesystem;
 
 /// Each sequence of `service` on a fresh C++ block of `type`: name -> outcome.
 std::map<std::string, SequenceOutcome> run_all(const TypeService& service,
@@ -179,6 +184,68 @@ TEST(ServiceSequences, AStructuredTextBlockAndItsFault) {
           << o.message;
     }
   }
+}
+
+TEST(ServiceSequences, PrimitivesOnAPlugDriveAndCheckTheAdaptersPorts) {
+  // A basic FB with a plug P of an adapter written here: its sequence drives P's event in and
+  // checks P's event out, naming P as the primitive's Interface.
+  const fs::path dir =
+      fs::temp_directory_path() / ("jb_service_sequences_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "Pair.adp")
+      << "<AdapterType Name=\"Pair\"><InterfaceList>"
+         "<EventInputs><Event Name=\"EI\"><With Var=\"DI\"/></Event></EventInputs>"
+         "<EventOutputs><Event Name=\"EO\"><With Var=\"D0\"/></Event></EventOutputs>"
+         "<InputVars><VarDeclaration Name=\"DI\" Type=\"INT\"/></InputVars>"
+         "<OutputVars><VarDeclaration Name=\"D0\" Type=\"INT\"/></OutputVars>"
+         "</InterfaceList></AdapterType>";
+  const fs::path file = dir / "PlugUser.fbt";
+  std::ofstream(file) << R"(<FBType Name="PlugUser"><InterfaceList>
+<EventInputs><Event Name="EI"><With Var="I"/></Event></EventInputs>
+<EventOutputs><Event Name="EO"><With Var="O"/></Event></EventOutputs>
+<InputVars><VarDeclaration Name="I" Type="INT"/></InputVars>
+<OutputVars><VarDeclaration Name="O" Type="INT"/></OutputVars>
+<Plugs><AdapterDeclaration Name="P" Type="Pair"/></Plugs></InterfaceList>
+<BasicFB><ECC><ECState Name="START"/>
+<ECState Name="Send"><ECAction Algorithm="send" Output="P.EO"/></ECState>
+<ECState Name="Take"><ECAction Algorithm="take" Output="EO"/></ECState>
+<ECTransition Source="START" Destination="Send" Condition="EI"/>
+<ECTransition Source="Send" Destination="START" Condition="1"/>
+<ECTransition Source="START" Destination="Take" Condition="P.EI"/>
+<ECTransition Source="Take" Destination="START" Condition="1"/></ECC>
+<Algorithm Name="send"><ST Text="P.D0 := I + 1;"/></Algorithm>
+<Algorithm Name="take"><ST Text="O := P.DI * 2;"/></Algorithm></BasicFB>
+<Service LeftInterface="PlugUser" RightInterface="RESOURCE">
+<ServiceSequence Name="through the plug">
+<ServiceTransaction><InputPrimitive Event="EI" Interface="PlugUser" Parameters="I:=4;"/>
+<OutputPrimitive Event="EO" Interface="P" Parameters="D0:=5;"/></ServiceTransaction>
+<ServiceTransaction><InputPrimitive Event="EI" Interface="P" Parameters="DI:=9;"/>
+<OutputPrimitive Event="EO" Interface="PlugUser" Parameters="O:=18;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="a wrong value on the plug">
+<ServiceTransaction><InputPrimitive Event="EI" Interface="PlugUser" Parameters="I:=4;"/>
+<OutputPrimitive Event="EO" Interface="P" Parameters="D0:=4;"/></ServiceTransaction>
+</ServiceSequence></Service></FBType>)";
+  auto service = load_service(file);
+  ASSERT_TRUE(service) << service.error().message;
+  TypeLoader loader({dir});
+  TypeLibrary types;
+  auto tf = loader.load_file(file, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto type = loader.st_type(*tf, file, types);
+  ASSERT_TRUE(type) << type.error().message;
+  std::map<std::string, SequenceOutcome> r;
+  for (const ServiceSequence& s : service->sequences) {
+    auto block = st::make_block(**type);
+    ASSERT_TRUE(block) << block.error().message;
+    (*block)->set_identity("PlugUser", "PlugUser");
+    BlockHarness h(std::move(*block));
+    r[s.name] = run_sequence(*service, s, h);
+  }
+  EXPECT_EQ(r["through the plug"].kind, Kind::Passed) << r["through the plug"].message;
+  EXPECT_EQ(r["a wrong value on the plug"].message,
+            "transaction 1: expected P.EO with P.D0:=4, got P.EO with P.D0:=5");
+  fs::remove_all(dir);
 }
 
 }  // namespace
