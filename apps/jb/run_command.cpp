@@ -671,7 +671,19 @@ int export_types(const RunArgs& a) {
        << "  <VersionInfo Organization=\"jointblocks\" Version=\"1.0\" Author=\"jb types "
           "--export\"/>\n";
     write_interface(os, (*b)->interface());
-    os << "  <Service Comment=\"implemented in C++ by the jointblocks runtime\"/>\n</FBType>\n";
+    // The block's service sequences (its unit tests, docs/testing.md), from its file in the
+    // repository, so that the IDE shows them.
+    std::string service =
+        "  <Service Comment=\"implemented in C++ by the jointblocks runtime\"/>\n";
+    if (std::ifstream in(jb::blocks::joint_types_dir() / (t->name + ".fbt")); in) {
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      const auto from = text.find("<Service ");
+      const auto to = text.find("</Service>");
+      if (from != std::string::npos && to != std::string::npos && to > from)
+        service = "  " + text.substr(from, to + 10 - from) + "\n";
+    }
+    os << service << "</FBType>\n";
     if (auto w = write_file(fs::path(a.export_dir) / (t->name + ".fbt"), os.str()); !w) {
       std::cerr << "jb types: " << w.error().message << '\n';
       return 1;

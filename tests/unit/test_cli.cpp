@@ -170,6 +170,10 @@ TEST(Cli, RunAndCheckSystems) {
   ASSERT_TRUE(ctu) << ctu.error().message;
   EXPECT_EQ(ctu->interface.event_inputs.size(), 2u);  // CU, R
   EXPECT_EQ(ctu->interface.data_outputs.size(), 2u);  // Q, CV
+  // A joint block's service sequences go with its export (the IDE draws them), and run there.
+  const CommandResult exported = run("test /tmp/jb_cli_types/RATE_LAW.fbt");
+  EXPECT_EQ(exported.code, 0) << exported.out;
+  EXPECT_NE(exported.out.find("3 passed, 0 failed"), std::string::npos) << exported.out;
 }
 
 TEST(Cli, CheckSaysWhatIsMappedAndChecksWhatIsNot) {
@@ -244,6 +248,16 @@ TEST(Cli, TestRunsTheExamplesOwnSequences) {
                        "once passed\n2 passed, 0 failed\n"),
             std::string::npos)
       << r.out;
+}
+
+TEST(Cli, TestRunsTheJointBlocksOwnSequences) {
+  // The joint-module blocks' files carry sequences (blocks/joint/types): run by type name.
+  const CommandResult r = run("test RATE_LAW");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("RATE_LAW: a rate past its limit is clamped, both ways passed"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n3 passed, 0 failed\n"), std::string::npos) << r.out;
 }
 
 TEST(Cli, TestRunsATypesServiceSequencesAndWritesJUnit) {
