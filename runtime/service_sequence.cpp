@@ -259,3 +259,174 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
 }
 
 }  // namespace jb::rt
+
+namespace jb::rt {
+
+namespace {
+
+std::vector<std::string> csv_cells(std::string_view line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        out.back() += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  for (auto& cell : out) cell = trim(cell);
+  return out;
+}
+
+std::string xml_attr(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<RecordedInput>> parse_input_table(std::string_view csv,
+                                                     const std::string& name) {
+  std::vector<RecordedInput> out;
+  std::vector<std::string> header;
+  int line = 0;
+  std::size_t at = 0;
+  while (at <= csv.size()) {
+    const auto end = std::min(csv.find('\n', at), csv.size());
+    const std::string_view text = csv.substr(at, end - at);
+    at = end + 1;
+    ++line;
+    if (trim(text).empty() || trim(text)[0] == '#') continue;
+    auto cells = csv_cells(text);
+    if (header.empty()) {
+      header = cells;
+      if (upper(header[0]) != "EVENT")
+        return Error{name + ":" + std::to_string(line) +
+                     ": the first line names the columns: event, then the input ports"};
+      continue;
+    }
+    if (cells.size() > header.size())
+      return Error{name + ":" + std::to_string(line) + ": " + std::to_string(cells.size()) +
+                   " cells, the header has " + std::to_string(header.size())};
+    if (cells[0].empty()) return Error{name + ":" + std::to_string(line) + ": no event"};
+    RecordedInput r{cells[0], {}, line};
+    for (std::size_t k = 1; k < cells.size(); ++k)
+      if (!cells[k].empty()) r.values.emplace_back(header[k], cells[k]);
+    out.push_back(std::move(r));
+  }
+  if (out.empty()) return Error{name + ": no event to fire"};
+  return out;
+}
+
+Result<ServiceSequence> record_sequence(const std::string& name, const std::string& interface,
+                                        const std::vector<RecordedInput>& inputs,
+                                        BlockHarness& harness) {
+  const BlockInterface& iface = harness.block().interface();
+  ServiceSequence seq;
+  seq.name = name;
+  for (const RecordedInput& in : inputs) {
+    const std::string where = "line " + std::to_string(in.line) + ": ";
+    ServiceTransaction tr;
+    tr.input.interface = interface;
+    tr.input.event = in.event;
+    for (const auto& [port, literal] : in.values) {
+      const int i = iface.find_data_input(port);
+      if (i < 0) return Error{where + "no data input " + port};
+      std::string err;
+      Value v = Value::parse(*iface.data_inputs[static_cast<std::size_t>(i)].type, literal, err);
+      if (!err.empty()) return Error{where + port + ": " + err};
+      harness.set(port, v);
+      tr.input.parameters += port + ":=" + v.to_string() + ";";
+    }
+    if (iface.find_event_input(in.event) < 0) return Error{where + "no event input " + in.event};
+    for (const EmittedEvent& e : harness.fire(in.event)) {
+      ServicePrimitive o;
+      o.interface = interface;
+      o.event = e.event;
+      // The values in the order of the interface's outputs.
+      for (const DataPortInfo& d : iface.data_outputs) {
+        auto it = e.data.find(d.name);
+        if (it != e.data.end()) o.parameters += d.name + ":=" + it->second.to_string() + ";";
+      }
+      tr.outputs.push_back(std::move(o));
+    }
+    if (const std::string* fault = st::st_fault(harness.block()); fault && !fault->empty())
+      return Error{where + "the block stopped: " + *fault};
+    seq.transactions.push_back(std::move(tr));
+  }
+  return seq;
+}
+
+Result<std::string> with_sequence(std::string_view fbt, const ServiceSequence& sequence,
+                                  const std::string& interface) {
+  std::string xml = "    <ServiceSequence Name=\"" + xml_attr(sequence.name) +
+                    "\" Comment=\"recorded by jb test --record\">\n";
+  auto primitive = [&](const char* tag, const ServicePrimitive& p) {
+    xml += std::string("        <") + tag + " Event=\"" + xml_attr(p.event) + "\" Interface=\"" +
+           xml_attr(p.interface) + "\" Parameters=\"" + xml_attr(p.parameters) + "\"/>\n";
+  };
+  for (const ServiceTransaction& t : sequence.transactions) {
+    xml += "      <ServiceTransaction>\n";
+    primitive("InputPrimitive", t.input);
+    for (const ServicePrimitive& o : t.outputs) primitive("OutputPrimitive", o);
+    xml += "      </ServiceTransaction>\n";
+  }
+  xml += "    </ServiceSequence>\n";
+  std::string text(fbt);
+  if (const auto close = text.find("</Service>"); close != std::string::npos) {
+    // Before the line that closes the Service.
+    const auto line_start = text.rfind('\n', close);
+    text.insert(line_start == std::string::npos ? close : line_start + 1, xml);
+    return text;
+  }
+  const std::string service = "  <Service LeftInterface=\"" + xml_attr(interface) +
+                              "\" RightInterface=\"RESOURCE\">\n" + xml + "  </Service>\n";
+  if (const auto empty = text.find("<Service"); empty != std::string::npos) {
+    // An empty <Service .../>: replaced, from its line's start to its end.
+    const auto end = text.find("/>", empty);
+    if (end == std::string::npos) return Error{"a <Service> that is not closed"};
+    const auto line_start = text.rfind('\n', empty);
+    const std::size_t from = line_start == std::string::npos ? empty : line_start + 1;
+    std::size_t to = end + 2;
+    if (to < text.size() && text[to] == '\n') ++to;
+    text.replace(from, to - from, service);
+    return text;
+  }
+  const auto type_end = text.rfind("</FBType>");
+  if (type_end == std::string::npos) return Error{"no </FBType>: not a block type"};
+  const auto line_start = text.rfind('\n', type_end);
+  text.insert(line_start == std::string::npos ? type_end : line_start + 1, service);
+  return text;
+}
+
+}  // namespace jb::rt

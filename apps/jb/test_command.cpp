@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -25,6 +26,8 @@ struct TestArgs {
   std::string sequence;
   std::string junit;
   bool prefer_type_files = false;
+  std::string record;  ///< a table of inputs to fire and record as a new sequence
+  std::string output;  ///< where the type file with the recorded sequence goes
 };
 
 struct CaseResult {
@@ -141,6 +144,60 @@ bool write_junit(const std::string& file, const std::vector<CaseResult>& results
   return static_cast<bool>(out);
 }
 
+/// `--record INPUTS.csv -o OUT.fbt`: the table fired through a fresh block of the one type,
+/// what it did written as a new sequence of the type's file.
+int record(const TestArgs& a, const std::vector<fs::path>& files) {
+  if (files.size() != 1 || a.output.empty()) {
+    std::cerr << "jb test: --record takes one type file and -o FILE\n";
+    return 2;
+  }
+  const fs::path& file = files[0];
+  std::ifstream table_in(a.record, std::ios::binary), type_in(file, std::ios::binary);
+  if (!table_in || !type_in) {
+    std::cerr << "jb test: cannot read " << (table_in ? file.string() : a.record) << '\n';
+    return 2;
+  }
+  const std::string table((std::istreambuf_iterator<char>(table_in)),
+                          std::istreambuf_iterator<char>());
+  const std::string fbt((std::istreambuf_iterator<char>(type_in)),
+                        std::istreambuf_iterator<char>());
+  auto rows = parse_input_table(table, a.record);
+  auto service = load_service(file);
+  if (!rows || !service) {
+    std::cerr << "jb test: " << (rows ? service.error().message : rows.error().message) << '\n';
+    return 2;
+  }
+  TypeLibrary types;
+  auto block = fresh_block(file, service->type, a, types);
+  if (!block) {
+    std::cerr << "jb test: " << block.error().message << '\n';
+    return 2;
+  }
+  (*block)->set_identity(service->type, service->type);
+  BlockHarness harness(std::move(*block));
+  const std::string interface = service->left.empty() ? service->type : service->left;
+  const std::string name = a.sequence.empty() ? "recorded" : a.sequence;
+  auto seq = record_sequence(name, interface, *rows, harness);
+  if (!seq) {
+    std::cerr << "jb test: " << a.record << ": " << seq.error().message << '\n';
+    return 2;
+  }
+  auto text = with_sequence(fbt, *seq, interface);
+  if (!text) {
+    std::cerr << "jb test: " << file.string() << ": " << text.error().message << '\n';
+    return 2;
+  }
+  std::ofstream out(a.output, std::ios::binary);
+  out << *text;
+  if (!out) {
+    std::cerr << "jb test: cannot write " << a.output << '\n';
+    return 2;
+  }
+  std::printf("recorded '%s' (%zu transactions) into %s\n", name.c_str(), seq->transactions.size(),
+              a.output.c_str());
+  return 0;
+}
+
 int run_tests(const TestArgs& a) {
   std::vector<fs::path> path;
   for (const auto& d : a.type_dirs) path.emplace_back(d);
@@ -154,6 +211,7 @@ int run_tests(const TestArgs& a) {
     }
     files.insert(files.end(), f->begin(), f->end());
   }
+  if (!a.record.empty()) return record(a, files);
   std::vector<CaseResult> results;
   for (const fs::path& file : files) {
     auto service = load_service(file);
@@ -217,6 +275,11 @@ void add_test_command(CLI::App& app, int& exit_code) {
                   "more directories to search for .fbt/.adp/.dtp files");
   cmd->add_option("--sequence", args->sequence, "run only the sequences of this name");
   cmd->add_option("--junit", args->junit, "also write the results as JUnit XML to this file");
+  cmd->add_option("--record", args->record,
+                  "fire this table of input events and values (CSV: event,PORT,...) and write "
+                  "what the block did as a new sequence (named by --sequence; default "
+                  "'recorded') of the type's file, to -o");
+  cmd->add_option("-o,--output", args->output, "with --record: the type file to write");
   cmd->add_flag("--prefer-type-files", args->prefer_type_files,
                 "test a basic or simple FB's .fbt even where a C++ block has its name (by "
                 "default the C++ block is what is tested)");

@@ -248,6 +248,21 @@ TEST(Cli, TestRunsTheExamplesOwnSequences) {
                        "once passed\n2 passed, 0 failed\n"),
             std::string::npos)
       << r.out;
+  // Today's behaviour pinned down: a table of inputs recorded as a third sequence, which passes.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("jb_test_record_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "in.csv") << "event,IN\nREQ,TRUE\nREQ,TRUE\nREQ,FALSE\n";
+  const CommandResult rec =
+      run("test " + test::examples("st_blocks/Debounce.fbt") + " --record " +
+          (dir / "in.csv").string() + " --sequence pinned -o " + (dir / "Debounce.fbt").string());
+  EXPECT_EQ(rec.code, 0) << rec.out;
+  EXPECT_NE(rec.out.find("recorded 'pinned' (3 transactions)"), std::string::npos) << rec.out;
+  const CommandResult again = run("test " + (dir / "Debounce.fbt").string());
+  EXPECT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("Debounce: pinned passed\n3 passed, 0 failed"), std::string::npos)
+      << again.out;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, TestRunsTheJointBlocksOwnSequences) {

@@ -248,5 +248,52 @@ TEST(ServiceSequences, PrimitivesOnAPlugDriveAndCheckTheAdaptersPorts) {
   fs::remove_all(dir);
 }
 
+TEST(ServiceSequences, ARecordingReplaysAsASequenceThatPasses) {
+  auto table = parse_input_table("event,PV\nR\n# a comment\nCU,2\nCU,\nCU,\"2\"\nR\n", "in.csv");
+  ASSERT_TRUE(table) << table.error().message;
+  ASSERT_EQ(table->size(), 5u);
+  EXPECT_EQ((*table)[1].values, (std::vector<std::pair<std::string, std::string>>{{"PV", "2"}}));
+  EXPECT_TRUE((*table)[2].values.empty());  // an empty cell sets nothing
+  EXPECT_EQ((*table)[4].line, 7);
+  auto h = BlockHarness::create("E_CTU");
+  ASSERT_TRUE(h);
+  auto seq = record_sequence("pinned", "E_CTU", *table, **h);
+  ASSERT_TRUE(seq) << seq.error().message;
+  ASSERT_EQ(seq->transactions.size(), 5u);
+  EXPECT_EQ(seq->transactions[3].outputs[0].parameters, "Q:=TRUE;CV:=3;");
+  // Into a file with an empty <Service/> (what `jb types --export` writes), one with none, and
+  // one with sequences: each reads back with the sequence, which passes on a fresh block.
+  for (const std::string& service :
+       {std::string("  <Service Comment=\"implemented in C++\"/>\n"), std::string(),
+        std::string("  <Service LeftInterface=\"E_CTU\" RightInterface=\"RESOURCE\">\n"
+                    "    <ServiceSequence Name=\"other\"/>\n  </Service>\n")}) {
+    const std::string fbt =
+        "<?xml version=\"1.0\"?>\n<FBType Name=\"E_CTU\">\n"
+        "  <InterfaceList/>\n" +
+        service + "</FBType>\n";
+    auto text = with_sequence(fbt, *seq, "E_CTU");
+    ASSERT_TRUE(text) << text.error().message;
+    auto back = parse_service(*text, "E_CTU.fbt");
+    ASSERT_TRUE(back) << back.error().message << "\n" << *text;
+    ASSERT_EQ(back->sequences.size(), service.find("other") != std::string::npos ? 2u : 1u);
+    auto fresh = BlockHarness::create("E_CTU");
+    ASSERT_TRUE(fresh);
+    const SequenceOutcome o = run_sequence(*back, back->sequences.back(), **fresh);
+    EXPECT_EQ(o.kind, Kind::Passed) << o.message << "\n" << *text;
+  }
+  // A port the block does not have, and a table with no header: named by line.
+  auto bad = parse_input_table("event,PRESET\nCU,3\n", "in.csv");
+  ASSERT_TRUE(bad);
+  auto fresh = BlockHarness::create("E_CTU");
+  ASSERT_TRUE(fresh);
+  auto r = record_sequence("x", "E_CTU", *bad, **fresh);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, "line 2: no data input PRESET");
+  auto no_header = parse_input_table("CU,3\n", "in.csv");
+  ASSERT_FALSE(no_header);
+  EXPECT_NE(no_header.error().message.find("in.csv:1: the first line names the columns"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace jb::rt

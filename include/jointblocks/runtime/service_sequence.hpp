@@ -62,4 +62,29 @@ struct SequenceOutcome {
 SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& sequence,
                              BlockHarness& block);
 
+/// One row of a recording: an input event and the input values to set before it.
+struct RecordedInput {
+  std::string event;
+  std::vector<std::pair<std::string, std::string>> values;  ///< (port, IEC literal)
+  int line = 0;                                             ///< in the table, for messages
+};
+
+/// A table of inputs (CSV: a header `event,PORT,PORT...`, then a row per event; an empty cell
+/// sets nothing; a cell may be quoted "..." to hold a comma) as RecordedInputs; an error names
+/// the file and line.
+Result<std::vector<RecordedInput>> parse_input_table(std::string_view csv, const std::string& name);
+
+/// Fires `inputs` through `block` and writes what it did as a sequence named `name`: per row a
+/// transaction of the input event with its values, and the events the block emitted, in
+/// order, with the values they carried. A port or event the block does not have, or a value
+/// that does not parse, is an error naming the table's line.
+Result<ServiceSequence> record_sequence(const std::string& name, const std::string& interface,
+                                        const std::vector<RecordedInput>& inputs,
+                                        BlockHarness& block);
+
+/// The text of an .fbt with `sequence` added to its <Service> (one is made where there is
+/// none, or only an empty one): what `jb test --record` writes.
+Result<std::string> with_sequence(std::string_view fbt, const ServiceSequence& sequence,
+                                  const std::string& interface);
+
 }  // namespace jb::rt
