@@ -267,12 +267,14 @@ TEST(Cli, TestRunsTheExamplesOwnSequences) {
 
 TEST(Cli, TestRunsTheJointBlocksOwnSequences) {
   // The joint-module blocks' files carry sequences (blocks/joint/types): run by type name.
-  const CommandResult r = run("test RATE_LAW");
+  const CommandResult r = run("test RATE_LAW ERROR_VAL");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("RATE_LAW: a rate past its limit is clamped, both ways passed"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("\n3 passed, 0 failed\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ERROR_VAL: before INIT it commands no motion passed"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n6 passed, 0 failed\n"), std::string::npos) << r.out;
 }
 
 TEST(Cli, TestRunsATypesServiceSequencesAndWritesJUnit) {
