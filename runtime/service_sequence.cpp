@@ -220,25 +220,28 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
       std::vector<std::string> ports;
       std::string want = out_event;
       std::string listed;
-      for (const auto& [port, literal] : *values) {
-        ports.push_back(prefix + port);
-        listed += (listed.empty() ? "" : ";") + prefix + port + ":=" + literal;
-      }
-      if (!listed.empty()) want += " with " + listed;
-      if (k >= got.size() || got[k].event != out_event)
-        return {Kind::Failed, which + ": expected " + want + ", got " + describe_got(k, ports)};
+      // Every listed output checked and parsed as its port's type before any is compared.
+      std::vector<Value> expected_values;
       for (const auto& [port, literal] : *values) {
         const std::string name = prefix + port;
+        ports.push_back(name);
+        listed += (listed.empty() ? "" : ";") + name + ":=" + literal;
         const int i = iface.find_data_output(name);
         if (i < 0)
           return {Kind::Failed,
                   located(o, which + ": " + service.type + " has no data output " + name)};
         std::string err;
-        const Value expect_v =
-            Value::parse(*iface.data_outputs[static_cast<std::size_t>(i)].type, literal, err);
+        expected_values.push_back(
+            Value::parse(*iface.data_outputs[static_cast<std::size_t>(i)].type, literal, err));
         if (!err.empty())
           return {Kind::Failed, located(o, which + ": " + name + ":=" + literal + ": " + err)};
-        const Value actual = actual_value(got[k], name);
+      }
+      if (!listed.empty()) want += " with " + listed;
+      if (k >= got.size() || got[k].event != out_event)
+        return {Kind::Failed, which + ": expected " + want + ", got " + describe_got(k, ports)};
+      for (std::size_t v = 0; v < ports.size(); ++v) {
+        const Value actual = actual_value(got[k], ports[v]);
+        const Value& expect_v = expected_values[v];
         if (!(actual.type() && actual.type()->equal(actual.data(), expect_v.data()))) {
           std::string seen;
           for (const std::string& p : ports)
@@ -250,9 +253,10 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
     }
     if (got.size() > expected.size())
       return {Kind::Failed, which + ": expected " +
-                                (expected.empty() ? std::string("no output event")
-                                                  : std::to_string(expected.size()) + " event(s)") +
-                                ", got " + describe_got(expected.size(), {}) +
+                                (expected.empty() ? std::string("no output event, got ")
+                                                  : std::to_string(expected.size()) +
+                                                        " event(s), then came an extra ") +
+                                describe_got(expected.size(), {}) +
                                 (got.size() > expected.size() + 1 ? " and more" : "")};
   }
   return {Kind::Passed, {}};

@@ -44,7 +44,7 @@ Result<std::vector<fs::path>> files_of(const std::string& arg, const std::vector
     std::vector<fs::path> out;
     for (auto it = fs::recursive_directory_iterator(arg, ec); !ec && it != fs::end(it);
          it.increment(ec))
-      if (it->is_regular_file() && it->path().extension() == ".fbt") out.push_back(it->path());
+      if (it->is_regular_file(ec) && it->path().extension() == ".fbt") out.push_back(it->path());
     if (ec) return Error{arg + ": cannot read it: " + ec.message()};
     std::sort(out.begin(), out.end());
     return out;
@@ -53,7 +53,7 @@ Result<std::vector<fs::path>> files_of(const std::string& arg, const std::vector
   for (const fs::path& dir : path) {
     for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
          it.increment(ec))
-      if (it->is_regular_file() && it->path().filename() == arg + ".fbt")
+      if (it->is_regular_file(ec) && it->path().filename() == arg + ".fbt")
         return std::vector<fs::path>{it->path()};
   }
   return Error{arg + ": no such file or folder, and no " + arg + ".fbt on the type path" +
@@ -67,7 +67,7 @@ Result<std::unique_ptr<Block>> fresh_block(const fs::path& file, const std::stri
                                            const TestArgs& a, TypeLibrary& types) {
   const TypeRegistry& registry = jb::blocks::joint_block_registry();
   if (!a.prefer_type_files && registry.contains(type)) return registry.create(type);
-  std::vector<fs::path> path{file.parent_path()};
+  std::vector<fs::path> path{file.has_parent_path() ? file.parent_path() : fs::path(".")};
   for (const auto& d : a.type_dirs) path.emplace_back(d);
   path.push_back(jb::blocks::joint_types_dir());
   TypeLoader loader(path);
@@ -120,11 +120,11 @@ bool write_junit(const std::string& file, const std::vector<CaseResult>& results
   std::string suite;
   for (std::size_t k = 0; k < results.size(); ++k) {
     const CaseResult& r = results[k];
-    if (r.suite != suite) {
+    if (k == 0 || r.suite != suite) {
       if (!suite.empty()) out << "  </testsuite>\n";
       suite = r.suite;
-      std::size_t n = 0;
-      for (const auto& q : results) n += q.suite == suite;
+      std::size_t n = 0;  // this run of cases of one type (a type in two places is two suites)
+      for (std::size_t q = k; q < results.size() && results[q].suite == suite; ++q) ++n;
       out << "  <testsuite name=\"" << xml_escape(suite) << "\" tests=\"" << n << "\">\n";
     }
     out << "    <testcase classname=\"" << xml_escape(r.suite) << "\" name=\"" << xml_escape(r.name)
@@ -139,7 +139,7 @@ bool write_junit(const std::string& file, const std::vector<CaseResult>& results
           << "    </testcase>\n";
     }
   }
-  if (!suite.empty()) out << "  </testsuite>\n";
+  if (!results.empty()) out << "  </testsuite>\n";
   out << "</testsuites>\n";
   return static_cast<bool>(out);
 }
@@ -222,7 +222,7 @@ int run_tests(const TestArgs& a) {
     TypeLibrary types;  // the data types the blocks made below point to
     for (const ServiceSequence& seq : service->sequences) {
       if (!a.sequence.empty() && seq.name != a.sequence) continue;
-      CaseResult r{service->type, seq.name, {}, 0.0};
+      CaseResult r{service->type.empty() ? file.stem().string() : service->type, seq.name, {}, 0.0};
       const auto start = std::chrono::steady_clock::now();
       auto block = fresh_block(file, service->type, a, types);
       if (!block) {

@@ -256,23 +256,26 @@ Result<bool> check_chain_tasks(const rt::SystemSpec& spec) {
       for (const Delimiter& d : delimiters)
         if (c.destination == d.block->name + ".TASK") connected = true;
     if (connected) continue;
-    std::string values[2];
+    rt::Value values[2];
     for (int k = 0; k < 2; ++k) {
       const Delimiter& d = delimiters[k];
+      // As the runtime applies it: the parameter over the port's initial value (a short array
+      // keeps the rest of the default).
       std::string err;
-      const rt::Value v = rt::Value::parse(type, d.task ? d.task->value : initial, err);
+      values[k] = rt::Value::parse(type, initial, err);
+      if (err.empty() && d.task) err = type.parse(d.task->value, values[k].data());
       if (!err.empty()) {
         const rt::SourceLocation& at = d.task ? d.task->where : d.block->where;
         return Error{at.str() + ": block '" + d.block->name + "': TASK: " + err};
       }
-      values[k] = v.to_string();
     }
-    if (values[0] != values[1]) {
+    if (!type.equal(values[0].data(), values[1].data())) {
       const rt::SourceLocation& at =
           delimiters[1].task ? delimiters[1].task->where : delimiters[1].block->where;
       return Error{at.str() + ": LAST_LINK '" + delimiters[1].block->name + "' has TASK " +
-                   values[1] + " but FIRST_LINK '" + delimiters[0].block->name + "' has " +
-                   values[0] + ": the two must be the same (docs/blocks.md)"};
+                   values[1].to_string() + " but FIRST_LINK '" + delimiters[0].block->name +
+                   "' has " + values[0].to_string() +
+                   ": the two must be the same (docs/blocks.md)"};
     }
   }
   return true;

@@ -653,7 +653,7 @@ class Compiler {
   Result<StatementPtr> whole_assignment(Place target, const Token& name, int line) {
     if (!accept(Tok::Assign)) return fail("':='");
     const Token s = peek();
-    const auto v = s.kind == Tok::Ident ? variable(s.text) : std::nullopt;
+    const auto v = s.kind == Tok::Ident ? variable_here() : std::nullopt;
     if (!v) return fail("a variable of type " + target.data_type->name());
     ++p_;
     auto source = place_of(*v, s);

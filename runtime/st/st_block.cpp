@@ -69,7 +69,8 @@ Result<rt::BlockInterface> with_adapter_ports(const StType& t) {
   std::size_t k = 0;
   for (const auto* list : {&t.interface.plugs, &t.interface.sockets}) {
     for (const rt::AdapterPortInfo& a : *list) {
-      if (k >= t.adapters.size() || !t.adapters[k] || t.adapters[k]->name != a.adapter_type)
+      if (k >= t.adapters.size() || !t.adapters[k] ||
+          upper(t.adapters[k]->name) != upper(a.adapter_type))
         return Error{t.file + ": " + t.name + ": " + (a.plug ? "plug " : "socket ") + a.name +
                      ": its adapter type " + a.adapter_type + " is not known"};
       rt::add_adapter_ports(iface, a, *t.adapters[k++]);

@@ -804,7 +804,7 @@ TEST(ChainDelimiters, FirstLinksTaskMustBeLastLinksInTheFile) {
         param(last_task) + "</FB>\n" + connections + "</SubAppNetwork></Application></System>";
     rt::TypeLibrary types;
     auto s = rt::parse_system(text, "arm.sys", types);
-    EXPECT_TRUE(s) << (s ? "" : s.error().message);
+    if (!s) return Result<bool>(Error{"the test's file does not parse: " + s.error().message});
     return check_chain_tasks(*s);
   };
   EXPECT_TRUE(spec("[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]", "[1, 1, 1, 0, 0, 0]"));  // the same values
@@ -816,6 +816,10 @@ TEST(ChainDelimiters, FirstLinksTaskMustBeLastLinksInTheFile) {
   EXPECT_NE(differ.error().message.find("FIRST_LINK 'FIRST'"), std::string::npos);
   // One given, the other left at its default (all ones): they differ too.
   EXPECT_FALSE(spec("", "[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]"));
+  // A short array keeps the rest of the default, as the runtime applies it: [1, 1, 1] is all
+  // ones, the default; and it is not [1, 1, 1, 0, 0, 0].
+  EXPECT_TRUE(spec("[1.0, 1.0, 1.0]", ""));
+  EXPECT_FALSE(spec("[1.0, 1.0, 1.0]", "[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]"));
   // A TASK that does not parse is named.
   auto bad = spec("[1.0, one]", "");
   ASSERT_FALSE(bad);

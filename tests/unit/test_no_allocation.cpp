@@ -205,9 +205,10 @@ TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
       "<InputVars><VarDeclaration Name=\"N\" Type=\"DINT\"/></InputVars>"
       "<OutputVars><VarDeclaration Name=\"SUM\" Type=\"DINT\"/>"
       "<VarDeclaration Name=\"X\" Type=\"LREAL\"/><VarDeclaration Name=\"T\" Type=\"TIME\"/>"
+      "<VarDeclaration Name=\"BIGS\" Type=\"UDINT\"/>"
       "</OutputVars></InterfaceList><BasicFB><ECC><ECState Name=\"START\"/>"
       "<ECState Name=\"Step\"><ECAction Algorithm=\"step\" Output=\"CNF\"/></ECState>"
-      "<ECState Name=\"Big\"><ECAction Output=\"BIG\"/></ECState>"
+      "<ECState Name=\"Big\"><ECAction Algorithm=\"big\" Output=\"BIG\"/></ECState>"
       "<ECState Name=\"Tick\"><ECAction Algorithm=\"tick\" Output=\"CNF\"/></ECState>"
       "<ECTransition Source=\"START\" Destination=\"Step\" Condition=\"REQ\"/>"
       "<ECTransition Source=\"START\" Destination=\"Tick\" Condition=\"TICK\"/>"
@@ -221,7 +222,8 @@ TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
       "SUM := w[0] + w[1] + w[2] + w[3];\n"
       "CASE SUM MOD 3 OF 0: X := SQRT(ABS(X) + 1.0); 1: X := X * 0.5; ELSE X := X + 1.0; "
       "END_CASE;\nT := T + T#1ms;\nEND_ALGORITHM]]></ST></Algorithm>"
-      "<Algorithm Name=\"tick\"><ST Text=\"SUM := SUM + 1;\"/></Algorithm></BasicFB></FBType>";
+      "<Algorithm Name=\"tick\"><ST Text=\"SUM := SUM + 1;\"/></Algorithm>"
+      "<Algorithm Name=\"big\"><ST Text=\"BIGS := BIGS + 1;\"/></Algorithm></BasicFB></FBType>";
   rt::TypeLibrary types;
   auto tf = rt::parse_type_file(fbt, "Busy.fbt", types);
   ASSERT_TRUE(tf) << tf.error().message;
@@ -246,6 +248,8 @@ TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
   EXPECT_EQ(c.count(), 0);
   EXPECT_EQ(c.locks(), 0);
   EXPECT_EQ(sum, 0);  // each TICK added one to what REQ computed
+  // The guarded transition was taken where SUM > 100: N = 11..19, 9 in every 20 events.
+  EXPECT_EQ(*static_cast<const std::uint32_t*>(b.data_output_storage(3)), 50u * 9u);
   EXPECT_EQ(*static_cast<const std::int32_t*>(b.data_output_storage(0)), 10 * 19 + 1);
   EXPECT_EQ(*st::st_fault(b), "");
 }

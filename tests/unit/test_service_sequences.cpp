@@ -124,6 +124,12 @@ const char* kCounterTest = R"(<?xml version="1.0" encoding="UTF-8"?>
         <InputPrimitive Event="COUNT" Interface="FB interface"/>
       </ServiceTransaction>
     </ServiceSequence>
+    <ServiceSequence Name="a wrong value and a port it does not have">
+      <ServiceTransaction>
+        <InputPrimitive Event="CU" Interface="FB interface" Parameters="PV:=2;"/>
+        <OutputPrimitive Event="CUO" Interface="FB interface" Parameters="CV:=9;NOPE:=1;"/>
+      </ServiceTransaction>
+    </ServiceSequence>
   </Service>
 </FBType>
 )";
@@ -142,6 +148,9 @@ TEST(ServiceSequences, AFailureSaysWhatWasExpectedAndWhatCame) {
       << r["bad value"].message;
   EXPECT_EQ(r["no event"].message,
             "counter_test.fbt:33: transaction 1: E_CTU has no event input COUNT");
+  // Every listed output is checked before any is compared: no throw, the port named.
+  EXPECT_EQ(r["a wrong value and a port it does not have"].message,
+            "counter_test.fbt:39: transaction 1: E_CTU has no data output NOPE");
 }
 
 TEST(ServiceSequences, AStructuredTextBlockAndItsFault) {

@@ -396,7 +396,9 @@ TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
   EXPECT_EQ(v.uli, std::numeric_limits<std::uint64_t>::max());
   EXPECT_EQ(v.li, 26 * 3600);
   EXPECT_NE(v.error("i := TIME_IN_MS_TO_INT(tm);").find("unknown function"), std::string::npos);
-  EXPECT_NE(v.error("li := TIME_IN_MS_TO_LINT(5);").find("TIME"), std::string::npos);
+  EXPECT_NE(v.error("li := TIME_IN_MS_TO_LINT(5);").find("a number (write a TIME literal)"),
+            std::string::npos)
+      << v.error("li := TIME_IN_MS_TO_LINT(5);");
   // A date and time split into its day and its time of day, and joined again.
   v.run(
       "da := DT_TO_DATE(DT#1989-06-15-13:56:14.77); td := DATE_AND_TIME_TO_TIME_OF_DAY("
@@ -406,7 +408,9 @@ TEST(StructuredText, DurationsAndDatesAsTheStandardComputesThem) {
   EXPECT_EQ(v.tod, into_day);
   EXPECT_EQ(v.dt, 839'808'000ULL * 1'000'000'000 + (6ULL * 3600 + 6 * 60 + 6) * 1'000'000'000 +
                       500'000'000);
-  EXPECT_NE(v.error("da := DT_TO_DATE(da);").find("DATE"), std::string::npos);
+  EXPECT_NE(v.error("da := DT_TO_DATE(da);").find("is DATE_AND_TIME, the value is DATE"),
+            std::string::npos)
+      << v.error("da := DT_TO_DATE(da);");
   auto code = compile_algorithm("i := 0;\ntm := T#1s / i;", v.scope);
   ASSERT_TRUE(code) << code.error().message;
   Fault f;
