@@ -8,6 +8,8 @@
 #include <fstream>
 
 #include "jointblocks/runtime/block.hpp"
+#include "jointblocks/runtime/device.hpp"
+#include "jointblocks/runtime/resource.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/program.hpp"
@@ -17,7 +19,15 @@ namespace {
 
 using namespace jb;
 
-std::unique_ptr<rt::Block> counter_block() {
+/// The blocks below sit in a resource, as in a network (an event they emit goes to its queue);
+/// the resource never runs.
+rt::Resource& bench_resource() {
+  static rt::Device device("bench", true);
+  static rt::Resource& res = device.add_resource("RES");
+  return res;
+}
+
+rt::Block* counter_block() {
   const auto file = std::filesystem::temp_directory_path() / "jb_bench_st_counter.fbt";
   std::ofstream(file)
       << "<FBType Name=\"Counter\"><InterfaceList>"
@@ -35,8 +45,10 @@ std::unique_ptr<rt::Block> counter_block() {
   if (!tf) return nullptr;
   auto b = st::make_block(st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
   if (!b) return nullptr;
-  (*b)->finish_wiring();
-  return std::move(*b);
+  rt::Block* block = b->get();
+  bench_resource().adopt(std::move(*b));
+  block->finish_wiring();
+  return block;
 }
 
 void BM_StBasicFbCounterEvent(benchmark::State& state) {
@@ -51,14 +63,16 @@ void BM_StBasicFbCounterEvent(benchmark::State& state) {
 BENCHMARK(BM_StBasicFbCounterEvent);
 
 void BM_CppCounterEvent(benchmark::State& state) {
-  auto b = rt::builtin_registry().create("E_CTU");
-  if (!b) {
+  auto made = rt::builtin_registry().create("E_CTU");
+  if (!made) {
     state.SkipWithError("no E_CTU");
     return;
   }
-  (*b)->finish_wiring();
-  for (auto _ : state) (*b)->receive_event(0);  // CU
-  benchmark::DoNotOptimize((*b)->data_output_storage(0));
+  rt::Block* b = made->get();
+  bench_resource().adopt(std::move(*made));
+  b->finish_wiring();
+  for (auto _ : state) b->receive_event(0);  // CU
+  benchmark::DoNotOptimize(b->data_output_storage(0));
 }
 BENCHMARK(BM_CppCounterEvent);
 

@@ -231,7 +231,11 @@ TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
   ASSERT_TRUE(st::check_type(type));
   auto block = st::make_block(type);
   ASSERT_TRUE(block) << block.error().message;
+  // In a resource, as in a network (its events go to the resource's queue), not running.
+  rt::Device device("dev", true);
+  rt::Resource& res = device.add_resource("RES");
   rt::Block& b = **block;
+  res.adopt(std::move(*block));
   b.finish_wiring();
   auto* n = static_cast<std::int32_t*>(b.data_input_storage(0));
   *n = 1;
