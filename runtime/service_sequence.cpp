@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/st_block.hpp"
 
@@ -294,29 +295,6 @@ std::vector<std::string> csv_cells(std::string_view line) {
   return out;
 }
 
-std::string xml_attr(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 Result<std::vector<RecordedInput>> parse_input_table(std::string_view csv,
@@ -393,11 +371,11 @@ Result<ServiceSequence> record_sequence(const std::string& name, const std::stri
 
 Result<std::string> with_sequence(std::string_view fbt, const ServiceSequence& sequence,
                                   const std::string& interface) {
-  std::string xml = "    <ServiceSequence Name=\"" + xml_attr(sequence.name) +
+  std::string xml = "    <ServiceSequence Name=\"" + xml_escape(sequence.name) +
                     "\" Comment=\"recorded by jb test --record\">\n";
   auto primitive = [&](const char* tag, const ServicePrimitive& p) {
-    xml += std::string("        <") + tag + " Event=\"" + xml_attr(p.event) + "\" Interface=\"" +
-           xml_attr(p.interface) + "\" Parameters=\"" + xml_attr(p.parameters) + "\"/>\n";
+    xml += std::string("        <") + tag + " Event=\"" + xml_escape(p.event) + "\" Interface=\"" +
+           xml_escape(p.interface) + "\" Parameters=\"" + xml_escape(p.parameters) + "\"/>\n";
   };
   for (const ServiceTransaction& t : sequence.transactions) {
     xml += "      <ServiceTransaction>\n";
@@ -413,7 +391,7 @@ Result<std::string> with_sequence(std::string_view fbt, const ServiceSequence& s
     text.insert(line_start == std::string::npos ? close : line_start + 1, xml);
     return text;
   }
-  const std::string service = "  <Service LeftInterface=\"" + xml_attr(interface) +
+  const std::string service = "  <Service LeftInterface=\"" + xml_escape(interface) +
                               "\" RightInterface=\"RESOURCE\">\n" + xml + "  </Service>\n";
   if (const auto empty = text.find("<Service"); empty != std::string::npos) {
     // An empty <Service .../>: replaced, from its line's start to its end.

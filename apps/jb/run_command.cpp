@@ -3,6 +3,7 @@
 #include "cli_support.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/common/xml_escape.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -567,29 +568,6 @@ int check(const RunArgs& a) {
     }
   }
   return 0;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 void write_interface(std::ostream& os, const BlockInterface& iface) {

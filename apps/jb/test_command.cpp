@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/service_sequence.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
@@ -82,29 +83,6 @@ Result<std::unique_ptr<Block>> fresh_block(const fs::path& file, const std::stri
   return Error{file.string() + ": " + type +
                (tf->composite ? " is a composite: jb test runs basic, simple and C++ blocks"
                               : " has no implementation in this runtime")};
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 bool write_junit(const std::string& file, const std::vector<CaseResult>& results) {
