@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/value.hpp"
@@ -42,6 +45,60 @@ bool environment_side(const std::string& interface) {
   const std::string u = upper(interface);
   return u == "RESOURCE" || u == "RUNTIME ENVIRONMENT" || u == "APPLICATION" || u == "DEVICE" ||
          u == "NETWORK";
+}
+
+/// A sequence's value for a port of `type`: its IEC literal, or `NaN` for a REAL or LREAL.
+/// IEC 61131-3 has no literal for a value that is not a number, yet a block's guard against one
+/// (SET_TORQUE holding its last torque) must be testable: sequences alone accept `NaN`.
+///
+/// A generic (ANY) port takes the type its literal names: `INT#5`, `T#1s`, `'text'` (STRING),
+/// `"text"` (WSTRING), `TRUE`/`FALSE` (BOOL). An untyped number is refused: which of the twelve
+/// number types it is would be a guess.
+Value parse_sequence_value(const DataType& type, std::string_view literal, std::string& err) {
+  if (type.is_any()) {
+    const std::string text = trim(literal);
+    const std::string word = upper(text);
+    const DataType* given = nullptr;
+    if (const auto hash = text.find('#'); hash != std::string::npos) {
+      const std::string prefix = upper(text.substr(0, hash));
+      given = find_builtin_type(prefix == "T" ? "TIME" : prefix);
+    } else if (!text.empty() && text.front() == '\'') {
+      given = find_builtin_type("STRING");
+    } else if (!text.empty() && text.front() == '"') {
+      given = find_builtin_type("WSTRING");
+    } else if (word == "TRUE" || word == "FALSE") {
+      given = find_builtin_type("BOOL");
+    }
+    if (!given || given->is_any()) {
+      err = "the port is generic (" + type.name() +
+            "): give the value its type, as INT#5, LREAL#0.5 or T#1s";
+      return {};
+    }
+    if (!type.accepts(*given)) {
+      err = "the port is " + type.name() + ", which takes no " + given->name();
+      return {};
+    }
+    return Value::parse(*given, text, err);
+  }
+  if (upper(trim(literal)) == "NAN") {
+    if (type.kind() == TypeKind::Lreal) return Value::of(std::numeric_limits<double>::quiet_NaN());
+    if (type.kind() == TypeKind::Real) return Value::of(std::numeric_limits<float>::quiet_NaN());
+  }
+  return Value::parse(type, literal, err);
+}
+
+bool is_nan(const Value& v) {
+  if (!v.type()) return false;
+  if (v.type()->kind() == TypeKind::Lreal) return std::isnan(v.as<double>());
+  if (v.type()->kind() == TypeKind::Real) return std::isnan(v.as<float>());
+  return false;
+}
+
+/// Whether an output shows what a sequence expects; an expected NaN is met by any NaN.
+bool shows(const Value& actual, const Value& expected) {
+  if (!actual.type()) return false;
+  if (is_nan(expected)) return is_nan(actual);
+  return actual.type()->equal(actual.data(), expected.data());
 }
 
 /// How a value of an output reads in a message: `CV:=5`.
@@ -180,10 +237,15 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
         return {Kind::Failed,
                 located(tr.input, which + ": " + service.type + " has no data input " + name)};
       std::string err;
-      Value v = Value::parse(*iface.data_inputs[static_cast<std::size_t>(i)].type, literal, err);
+      Value v =
+          parse_sequence_value(*iface.data_inputs[static_cast<std::size_t>(i)].type, literal, err);
       if (!err.empty())
         return {Kind::Failed, located(tr.input, which + ": " + name + ":=" + literal + ": " + err)};
-      harness.set(name, v);
+      try {
+        harness.set(name, v);
+      } catch (const std::invalid_argument& e) {  // a generic port of another type already
+        return {Kind::Failed, located(tr.input, which + ": " + e.what())};
+      }
     }
     const std::string event = *in_prefix + tr.input.event;
     if (iface.find_event_input(event) < 0)
@@ -231,9 +293,10 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
         if (i < 0)
           return {Kind::Failed,
                   located(o, which + ": " + service.type + " has no data output " + name)};
+        // A generic output is of the type the block gave it (its inputs', say), where it has one.
         std::string err;
         expected_values.push_back(
-            Value::parse(*iface.data_outputs[static_cast<std::size_t>(i)].type, literal, err));
+            parse_sequence_value(harness.block().data_output_type(i), literal, err));
         if (!err.empty())
           return {Kind::Failed, located(o, which + ": " + name + ":=" + literal + ": " + err)};
       }
@@ -243,7 +306,7 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
       for (std::size_t v = 0; v < ports.size(); ++v) {
         const Value actual = actual_value(got[k], ports[v]);
         const Value& expect_v = expected_values[v];
-        if (!(actual.type() && actual.type()->equal(actual.data(), expect_v.data()))) {
+        if (!shows(actual, expect_v)) {
           std::string seen;
           for (const std::string& p : ports)
             seen += (seen.empty() ? "" : ";") + show(p, actual_value(got[k], p));

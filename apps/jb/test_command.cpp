@@ -7,6 +7,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <optional>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/common/xml_escape.hpp"
@@ -14,6 +15,7 @@
 #include "jointblocks/runtime/service_sequence.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
+#include "test_drive.hpp"
 
 namespace jb::cli {
 namespace {
@@ -61,29 +63,56 @@ Result<std::vector<fs::path>> files_of(const std::string& arg, const std::vector
                " (--types DIR adds to it)"};
 }
 
-/// A fresh instance of the block this runtime runs for the type of `file`: its C++ block where
-/// one has its name (unless the file is preferred), else the file's own (a basic or simple FB).
-/// `types` must outlive it.
-Result<std::unique_ptr<Block>> fresh_block(const fs::path& file, const std::string& type,
-                                           const TestArgs& a, TypeLibrary& types) {
-  const TypeRegistry& registry = jb::blocks::joint_block_registry();
-  if (!a.prefer_type_files && registry.contains(type)) return registry.create(type);
-  std::vector<fs::path> path{file.has_parent_path() ? file.parent_path() : fs::path(".")};
-  for (const auto& d : a.type_dirs) path.emplace_back(d);
-  path.push_back(jb::blocks::joint_types_dir());
-  TypeLoader loader(path);
-  auto tf = loader.load_file(file, types);
-  if (!tf) return tf.error();
-  if (tf->body) {
-    auto st = loader.st_type(*tf, file, types);
-    if (!st) return st.error();
-    return jb::st::make_block(**st);
+/// Fresh instances of the block this runtime runs for the type of one file: its C++ block where
+/// one has the type's name (unless the file is preferred), else the file's own basic or simple
+/// FB, loaded and compiled once for all the file's sequences.
+class BlockMaker {
+ public:
+  static Result<BlockMaker> for_file(const fs::path& file, const std::string& type,
+                                     const TestArgs& a) {
+    BlockMaker m;
+    m.type_ = type;
+    const TypeRegistry& registry = jb::blocks::joint_block_registry();
+    if (!a.prefer_type_files && registry.contains(type)) return m;
+    std::vector<fs::path> path{file.has_parent_path() ? file.parent_path() : fs::path(".")};
+    for (const auto& d : a.type_dirs) path.emplace_back(d);
+    path.push_back(jb::blocks::joint_types_dir());
+    TypeLoader loader(path);
+    auto tf = loader.load_file(file, *m.types_);
+    if (!tf) return tf.error();
+    if (tf->body) {
+      auto st = loader.st_type(*tf, file, *m.types_);
+      if (!st) return st.error();
+      m.st_ = *st;
+      return m;
+    }
+    if (registry.contains(type)) return m;
+    return Error{file.string() + ": " + type +
+                 (tf->composite ? " is a composite: jb test runs basic, simple and C++ blocks"
+                                : " has no implementation in this runtime")};
   }
-  if (registry.contains(type)) return registry.create(type);
-  return Error{file.string() + ": " + type +
-               (tf->composite ? " is a composite: jb test runs basic, simple and C++ blocks"
-                              : " has no implementation in this runtime")};
-}
+
+  Result<std::unique_ptr<Block>> make() const {
+    if (st_) return jb::st::make_block(*st_);
+    return jb::blocks::joint_block_registry().create(type_);
+  }
+
+ private:
+  std::string type_;
+  std::unique_ptr<TypeLibrary> types_ = std::make_unique<TypeLibrary>();  ///< what blocks point to
+  std::shared_ptr<const jb::st::StType> st_;
+};
+
+/// The resting drive registered for one case, and removed after it (a fresh one each case).
+struct TestDriveScope {
+  TestDriveScope() {
+    jb::blocks::DriveRegistry::instance().add(RestingTestDrive::kName,
+                                              std::make_shared<RestingTestDrive>());
+  }
+  ~TestDriveScope() { jb::blocks::DriveRegistry::instance().remove(RestingTestDrive::kName); }
+  TestDriveScope(const TestDriveScope&) = delete;
+  TestDriveScope& operator=(const TestDriveScope&) = delete;
+};
 
 bool write_junit(const std::string& file, const std::vector<CaseResult>& results) {
   std::ofstream out(file);
@@ -145,8 +174,13 @@ int record(const TestArgs& a, const std::vector<fs::path>& files) {
     std::cerr << "jb test: " << (rows ? service.error().message : rows.error().message) << '\n';
     return 2;
   }
-  TypeLibrary types;
-  auto block = fresh_block(file, service->type, a, types);
+  auto maker = BlockMaker::for_file(file, service->type, a);
+  if (!maker) {
+    std::cerr << "jb test: " << maker.error().message << '\n';
+    return 2;
+  }
+  TestDriveScope drive;
+  auto block = maker->make();
   if (!block) {
     std::cerr << "jb test: " << block.error().message << '\n';
     return 2;
@@ -197,12 +231,14 @@ int run_tests(const TestArgs& a) {
       std::cerr << "jb test: " << service.error().message << '\n';
       return 2;
     }
-    TypeLibrary types;  // the data types the blocks made below point to
+    std::optional<Result<BlockMaker>> maker;  // made at the first sequence that runs
     for (const ServiceSequence& seq : service->sequences) {
       if (!a.sequence.empty() && seq.name != a.sequence) continue;
       CaseResult r{service->type.empty() ? file.stem().string() : service->type, seq.name, {}, 0.0};
       const auto start = std::chrono::steady_clock::now();
-      auto block = fresh_block(file, service->type, a, types);
+      if (!maker) maker.emplace(BlockMaker::for_file(file, service->type, a));
+      TestDriveScope drive;
+      auto block = *maker ? (*maker)->make() : Result<std::unique_ptr<Block>>((*maker).error());
       if (!block) {
         r.outcome = {SequenceOutcome::Kind::Failed, block.error().message};
       } else {

@@ -195,6 +195,90 @@ TEST(ServiceSequences, AStructuredTextBlockAndItsFault) {
   }
 }
 
+TEST(ServiceSequences, NaNIsASequencesLiteralForRealsAndAnExpectedNaNIsMetByOne) {
+  // IEC 61131-3 has no literal for a value that is not a number; a test of a guard against one
+  // needs it. A sequence's NaN is one for REAL and LREAL ports only.
+  const char* fbt = R"(<FBType Name="Pass"><InterfaceList>
+<EventInputs><Event Name="REQ"><With Var="X"/><With Var="F"/><With Var="N"/></Event></EventInputs>
+<EventOutputs><Event Name="CNF"><With Var="Y"/><With Var="G"/><With Var="ISNAN"/></Event></EventOutputs>
+<InputVars><VarDeclaration Name="X" Type="LREAL"/><VarDeclaration Name="F" Type="REAL"/>
+<VarDeclaration Name="N" Type="INT"/></InputVars>
+<OutputVars><VarDeclaration Name="Y" Type="LREAL"/><VarDeclaration Name="G" Type="REAL"/>
+<VarDeclaration Name="ISNAN" Type="BOOL"/></OutputVars></InterfaceList>
+<SimpleFB><Algorithm Name="REQ"><ST Text="Y := X; G := F; ISNAN := X &lt;&gt; X;"/></Algorithm></SimpleFB>
+<Service LeftInterface="Pass" RightInterface="RESOURCE">
+<ServiceSequence Name="a NaN goes through"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="Pass" Parameters="X:=nan;F:=NaN;"/>
+<OutputPrimitive Event="CNF" Interface="Pass" Parameters="Y:=NaN;G:=NaN;ISNAN:=TRUE;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="a number is no NaN"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="Pass" Parameters="X:=1.5;"/>
+<OutputPrimitive Event="CNF" Interface="Pass" Parameters="Y:=NaN;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="an INT has no NaN"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="Pass" Parameters="N:=NaN;"/></ServiceTransaction>
+</ServiceSequence></Service></FBType>)";
+  auto service = parse_service(fbt, "Pass.fbt");
+  ASSERT_TRUE(service) << service.error().message;
+  TypeLibrary types;
+  auto tf = parse_type_file(fbt, "Pass.fbt", types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  const st::StType type{tf->name, "Pass.fbt", tf->interface, tf->body, tf->arrays};
+  std::map<std::string, SequenceOutcome> r;
+  for (const ServiceSequence& s : service->sequences) {
+    auto block = st::make_block(type);
+    ASSERT_TRUE(block) << block.error().message;
+    (*block)->set_identity("Pass", "Pass");
+    BlockHarness h(std::move(*block));
+    r[s.name] = run_sequence(*service, s, h);
+  }
+  EXPECT_EQ(r["a NaN goes through"].kind, Kind::Passed) << r["a NaN goes through"].message;
+  EXPECT_EQ(r["a number is no NaN"].kind, Kind::Failed);
+  EXPECT_EQ(r["a number is no NaN"].message.rfind("transaction 1: expected CNF with Y:=NaN, got "
+                                                  "CNF with Y:=1.5",
+                                                  0),
+            0u)
+      << r["a number is no NaN"].message;
+  EXPECT_EQ(r["an INT has no NaN"].kind, Kind::Failed);
+  EXPECT_NE(r["an INT has no NaN"].message.find("Pass.fbt:19: transaction 1: N:=NaN: "),
+            std::string::npos)
+      << r["an INT has no NaN"].message;
+}
+
+TEST(ServiceSequences, AGenericPortTakesTheTypeItsLiteralNames) {
+  // F_MUX_2's K is ANY_INT, IN1, IN2 and OUT are ANY: a typed literal gives each its type, and
+  // OUT's expected value is read as the type the block gave it (its inputs').
+  const char* fbt = R"(<FBType Name="F_MUX_2"><InterfaceList/>
+<Service LeftInterface="F_MUX_2" RightInterface="RESOURCE">
+<ServiceSequence Name="picks by K"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=USINT#0;IN1:=INT#-5;IN2:=INT#7;"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:=-5;"/></ServiceTransaction>
+<ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=USINT#1;"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:=7;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="strings too"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=UINT#1;IN1:='a';IN2:='b';"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:='b';"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="an untyped number"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="IN1:=5;"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="outside the generic type"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=LREAL#0.0;"/></ServiceTransaction>
+</ServiceSequence></Service></FBType>)";
+  auto service = parse_service(fbt, "mux.fbt");
+  ASSERT_TRUE(service) << service.error().message;
+  auto r = run_all(*service, "F_MUX_2");
+  EXPECT_EQ(r["picks by K"].kind, Kind::Passed) << r["picks by K"].message;
+  EXPECT_EQ(r["strings too"].kind, Kind::Passed) << r["strings too"].message;
+  EXPECT_EQ(r["an untyped number"].message,
+            "mux.fbt:15: transaction 1: IN1:=5: the port is generic (ANY): give the value its "
+            "type, as INT#5, LREAL#0.5 or T#1s");
+  EXPECT_EQ(r["outside the generic type"].message,
+            "mux.fbt:18: transaction 1: K:=LREAL#0.0: the port is ANY_INT, which takes no LREAL");
+}
+
 TEST(ServiceSequences, PrimitivesOnAPlugDriveAndCheckTheAdaptersPorts) {
   // A basic FB with a plug P of an adapter written here: its sequence drives P's event in and
   // checks P's event out, naming P as the primitive's Interface.
