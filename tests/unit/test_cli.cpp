@@ -267,14 +267,22 @@ TEST(Cli, TestRunsTheExamplesOwnSequences) {
 
 TEST(Cli, TestRunsTheJointBlocksOwnSequences) {
   // The joint-module blocks' files carry sequences (blocks/joint/types): run by type name.
-  const CommandResult r = run("test RATE_LAW ERROR_VAL");
+  const CommandResult r =
+      run("test RATE_LAW ERROR_VAL KIN_BACKWARD KIN_FORWARD SET_TORQUE GET_ANGLE");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("RATE_LAW: a rate past its limit is clamped, both ways passed"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("ERROR_VAL: before INIT it commands no motion passed"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("\n6 passed, 0 failed\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("KIN_BACKWARD: the flange turned a quarter about z: V in the flange frame, "
+                       "zeta in the joint's passed"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("SET_TORQUE: clamps past TAU_MAX and holds the last torque on a NaN passed"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n19 passed, 0 failed\n"), std::string::npos) << r.out;
 }
 
 TEST(Cli, TestRunsATypesServiceSequencesAndWritesJUnit) {
