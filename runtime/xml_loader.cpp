@@ -44,6 +44,13 @@ std::optional<long long> whole_number(std::string_view text) {
   return v;
 }
 
+std::string_view trim_view(std::string_view s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string_view::npos) return {};
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
 /// ArraySize as the IDE writes it: "10" (old files) or "0..9" / "[0..9]" (newer ones): the
 /// lower bound and the number of elements, each checked against kMaxArrayElements.
 Result<std::pair<int, int>> array_bounds(std::string_view size) {
@@ -96,22 +103,38 @@ class Parser {
     std::string err;
     const DataType* t = lookup_(type, at(var), err);
     if (!t) return error(var, err.empty() ? "unknown data type '" + type + "'" : err);
-    const std::string size = attr(var, "ArraySize");
+    const std::string written = attr(var, "ArraySize");
+    std::string_view size = trim_view(written);
     if (size.empty()) return t;
-    auto bounds = array_bounds(size);
-    if (!bounds) return error(var, "ArraySize '" + size + "': " + bounds.error().message);
-    const auto [lower, n] = *bounds;
-    if (t->size() * static_cast<std::size_t>(n) > kMaxValueBytes)
-      return error(var, "ArraySize '" + size + "': " + std::to_string(n) + " x " + t->name() +
-                            " is more than " + std::to_string(kMaxValueBytes) +
-                            " bytes, the most a value may hold");
-    const std::string key = "ARRAY [" + std::to_string(lower) + ".." +
-                            std::to_string(lower + n - 1) + "] OF " + t->name();
-    auto it = arrays_.find(key);
-    if (it == arrays_.end())
-      it = arrays_.emplace(key, std::shared_ptr<DataType>(DataType::make_array(key, t, lower, n)))
-               .first;
-    return static_cast<const DataType*>(it->second.get());
+    if (size.size() >= 2 && size.front() == '[' && size.back() == ']')
+      size = size.substr(1, size.size() - 2);
+    // Several dimensions ("0..1, 0..2", "2, 3") are an array of arrays, the last one innermost,
+    // as ARRAY [0..1, 0..2] OF T is in Structured Text: m[i, j] is m[i][j].
+    std::vector<std::string_view> dims;
+    for (std::size_t from = 0;;) {
+      const auto comma = size.find(',', from);
+      dims.push_back(trim_view(size.substr(
+          from, comma == std::string_view::npos ? std::string_view::npos : comma - from)));
+      if (comma == std::string_view::npos) break;
+      from = comma + 1;
+    }
+    for (auto d = dims.rbegin(); d != dims.rend(); ++d) {
+      auto bounds = array_bounds(*d);
+      if (!bounds) return error(var, "ArraySize '" + written + "': " + bounds.error().message);
+      const auto [lower, n] = *bounds;
+      if (t->size() * static_cast<std::size_t>(n) > kMaxValueBytes)
+        return error(var, "ArraySize '" + written + "': " + std::to_string(n) + " x " + t->name() +
+                              " is more than " + std::to_string(kMaxValueBytes) +
+                              " bytes, the most a value may hold");
+      const std::string key = "ARRAY [" + std::to_string(lower) + ".." +
+                              std::to_string(lower + n - 1) + "] OF " + t->name();
+      auto it = arrays_.find(key);
+      if (it == arrays_.end())
+        it = arrays_.emplace(key, std::shared_ptr<DataType>(DataType::make_array(key, t, lower, n)))
+                 .first;
+      t = it->second.get();
+    }
+    return t;
   }
 
   /// InterfaceList (FBType, AdapterType) or SubAppInterfaceList.

@@ -465,8 +465,8 @@ class Compiler {
   }
 
   /// `ARRAY [lo..hi, lo2..hi2] OF type [:= [v, v, ...]];` in VAR_TEMP, after the names: an
-  /// array (of arrays, for more than one range) of an elementary type that is no string; it
-  /// starts at its initial values (the rest zero) on every run.
+  /// array (of arrays, for more than one range) of an elementary type; it starts at its initial
+  /// values (the rest zero, or empty strings) on every run.
   Result<bool> temp_array(const std::vector<Token>& names) {
     const Token array_token = peek();
     ++p_;  // ARRAY
@@ -496,10 +496,9 @@ class Compiler {
     if (auto r = expect_word("OF"); !r) return r;
     const Token element_token = peek();
     const auto kind = peek().kind == Tok::Ident ? type_named(peek().text) : std::nullopt;
-    const rt::DataType* element =
-        kind && !is_string(*kind) ? rt::find_builtin_type(peek().text) : nullptr;
+    const rt::DataType* element = kind ? rt::find_builtin_type(peek().text) : nullptr;
     if (!element || !element->is_elementary())
-      return fail("an elementary type that is no string (BOOL, INT, LREAL, TIME...)");
+      return fail("an elementary type (BOOL, INT, LREAL, TIME, STRING...)");
     ++p_;
     // The innermost range last: ARRAY [0..1, 0..2] is an array of 2 arrays of 3.
     const rt::DataType* type = element;
@@ -532,7 +531,9 @@ class Compiler {
         Ctx c;
         c.fault = &f;
         void* place = static_cast<char*>(initial.data()) + k * element->size();
-        if (is_real((*v)->type)) {
+        if (is_string((*v)->type)) {
+          *static_cast<std::string*>(place) = (*v)->s(c);
+        } else if (is_real((*v)->type)) {
           const double d = (*v)->d(c);
           if (element->kind() == TypeKind::Real)
             *static_cast<float*>(place) = static_cast<float>(d);

@@ -406,6 +406,49 @@ TEST(StBlocks, ArraysWithTheirBoundsIndexedByConstantsAndByComputedIndices) {
   }
 }
 
+TEST(StBlocks, PortsOfSeveralDimensions) {
+  // ArraySize "[0..1, 1..3]" is ARRAY [0..1, 1..3]: M[i, j] and M[i][j] are one element; an
+  // output "3, 2" is its transpose.
+  const fs::path f = write_fbt(
+      "Grid",
+      "<SimpleFB><Algorithm Name=\"REQ\"><ST><![CDATA[ALGORITHM REQ\n"
+      "VAR_TEMP i : INT; j : INT; END_VAR\n"
+      "SUM := 0;\n"
+      "FOR i := 0 TO 1 DO FOR j := 1 TO 3 DO\n"
+      "  SUM := SUM + M[i, j] * (i + 1); T[j - 1, i] := M[i][j];\n"
+      "END_FOR; END_FOR;\n"
+      "END_ALGORITHM]]></ST></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"REQ\"><With Var=\"M\"/></Event></EventInputs>"
+      "<EventOutputs><Event Name=\"CNF\"><With Var=\"SUM\"/><With Var=\"T\"/></Event>"
+      "</EventOutputs><InputVars><VarDeclaration Name=\"M\" Type=\"INT\" "
+      "ArraySize=\"[0..1, 1..3]\"/></InputVars><OutputVars><VarDeclaration Name=\"SUM\" "
+      "Type=\"DINT\"/><VarDeclaration Name=\"T\" Type=\"INT\" ArraySize=\"3, 2\"/></OutputVars>");
+  auto h = from_fbt_on(f, {f.parent_path()});
+  ASSERT_TRUE(h);
+  h->set("M", "[[1, 2, 3], [4, 5, 6]]");
+  auto out = h->fire("REQ");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0]["SUM"].as<std::int32_t>(), 1 + 2 + 3 + 2 * (4 + 5 + 6));
+  EXPECT_EQ(out[0]["T"].to_string(), "[[1, 4], [2, 5], [3, 6]]");
+  // An index past an inner bound is refused at load time where it is a constant.
+  const fs::path g = write_fbt(
+      "GridPast",
+      "<SimpleFB><Algorithm Name=\"REQ\"><ST Text=\"SUM := M[0, 4];\"/></Algorithm></SimpleFB>",
+      "<EventInputs><Event Name=\"REQ\"><With Var=\"M\"/></Event></EventInputs>"
+      "<EventOutputs><Event Name=\"CNF\"><With Var=\"SUM\"/></Event></EventOutputs>"
+      "<InputVars><VarDeclaration Name=\"M\" Type=\"INT\" ArraySize=\"[0..1, 1..3]\"/>"
+      "</InputVars><OutputVars><VarDeclaration Name=\"SUM\" Type=\"DINT\"/></OutputVars>");
+  rt::TypeLibrary types;
+  rt::TypeLoader loader({g.parent_path()});
+  auto tf = loader.load_file(g, types);
+  ASSERT_TRUE(tf) << tf.error().message;
+  auto t = loader.st_type(*tf, g, types);
+  ASSERT_TRUE(t) << t.error().message;
+  auto block = make_block(**t);
+  ASSERT_FALSE(block);
+  EXPECT_NE(block.error().message.find("outside"), std::string::npos) << block.error().message;
+}
+
 TEST(StBlocks, StructsFromTheirDtpFieldsAndWholeAssignments) {
   // A struct of this project's (a .dtp beside the block): fields read and assigned, a whole
   // struct copied, an array of structs indexed at run time.

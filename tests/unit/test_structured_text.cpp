@@ -528,6 +528,29 @@ TEST(StructuredText, TemporariesOfEveryKindStartFromTheirInitialValueEachRun) {
   EXPECT_EQ(v.t.ns, 10'000'000);
 }
 
+TEST(StructuredText, ArraysOfStringsInVarTemp) {
+  Vars v;
+  // Initial values, the rest empty; elements read, assigned and passed to string functions; and
+  // every run starts again from the initial values.
+  auto code = compile_algorithm(
+      "VAR_TEMP names : ARRAY [1..3] OF STRING := ['ab', 'c']; END_VAR\n"
+      "names[3] := CONCAT(names[1], names[2]);\n"
+      "FOR i := 1 TO 3 DO s := CONCAT(s, names[i], '|'); END_FOR;\n"
+      "names[1] := 'zz'; i := LEN(names[3]);",
+      v.scope);
+  ASSERT_TRUE(code) << code.error().message;
+  Fault f;
+  v.str = "";
+  ASSERT_TRUE(code->run(f)) << f.message;
+  EXPECT_EQ(v.str, "ab|c|abc|");
+  EXPECT_EQ(v.i, 3);
+  v.str = "";
+  ASSERT_TRUE(code->run(f)) << f.message;
+  EXPECT_EQ(v.str, "ab|c|abc|");  // names[1] began at 'ab' again, not 'zz'
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF STRING := ['a', 1]; END_VAR").find("line 1"),
+            std::string::npos);
+}
+
 TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimension) {
   Vars v;
   const std::string decl =
@@ -573,7 +596,7 @@ TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimensi
   // What is refused, and named.
   EXPECT_NE(v.error("VAR_TEMP b : ARRAY [3..1] OF INT; END_VAR").find("no range"),
             std::string::npos);
-  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF STRING; END_VAR").find("no string"),
+  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF POSE; END_VAR").find("an elementary type"),
             std::string::npos);
   EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF INT := [1, 2, 3]; END_VAR")
                 .find("more initial values than the array has elements"),

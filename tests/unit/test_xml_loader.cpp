@@ -333,6 +333,26 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
   ASSERT_TRUE(ranged) << ranged.error().message;
   EXPECT_EQ(ranged->interface.data_inputs[0].type->length(), 3);
   EXPECT_EQ(ranged->interface.data_inputs[0].type->lower_bound(), 1);
+  // Several dimensions: an array of arrays, the last one innermost, in either form.
+  for (const char* size : {"[0..1, 1..3]", "0..1,1..3"}) {
+    array_type("GRID", size);
+    TypeLibrary grid_types;
+    auto grid = TypeLoader({dir}).load_file(dir / "GRID.fbt", grid_types);
+    ASSERT_TRUE(grid) << grid.error().message;
+    const DataType* t = grid->interface.data_inputs[0].type;
+    EXPECT_EQ(t->name(), "ARRAY [0..1] OF ARRAY [1..3] OF LREAL") << size;
+    ASSERT_NE(t->element(), nullptr);
+    EXPECT_EQ(t->element()->lower_bound(), 1);
+    EXPECT_EQ(t->element()->length(), 3);
+  }
+  array_type("GRID_BAD", "2, 0..x");
+  TypeLibrary bad_types;
+  auto bad = TypeLoader({dir}).load_file(dir / "GRID_BAD.fbt", bad_types);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find(
+                "GRID_BAD.fbt:2: VarDeclaration \"A\": ArraySize '2, 0..x': expected a count"),
+            std::string::npos)
+      << bad.error().message;
 }
 
 TEST(XmlLoader, TypeFileErrors) {
