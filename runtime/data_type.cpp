@@ -403,6 +403,55 @@ std::string format_string(const std::string& s, char quote) {
   return out + quote;
 }
 
+/// A CHAR as its literal: 'a', with $ escapes for the quote, $ and what does not print.
+std::string format_char(std::uint8_t c) {
+  if (c == '$' || c == '\'') return std::string("'$") + static_cast<char>(c) + "'";
+  if (c < 0x20 || c > 0x7E) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "'$%02X'", static_cast<unsigned>(c));
+    return buf;
+  }
+  return std::string("'") + static_cast<char>(c) + "'";
+}
+
+/// A WCHAR as its literal: "a", or "$00E9" (its code unit in hex) for what is not printable ASCII.
+std::string format_wchar(std::uint16_t c) {
+  if (c == '$' || c == '"') return std::string("\"$") + static_cast<char>(c) + "\"";
+  if (c < 0x20 || c > 0x7E) {
+    char buf[12];
+    std::snprintf(buf, sizeof buf, "\"$%04X\"", static_cast<unsigned>(c));
+    return buf;
+  }
+  return std::string("\"") + static_cast<char>(c) + "\"";
+}
+
+/// One character from its literal (CHAR#'a', 'a', '$41'; WCHAR#"a", "$00E9", or one UTF-8
+/// character of the BMP): false if it is not exactly one character of the type.
+bool parse_character(std::string_view s, bool wide, std::uint16_t& out) {
+  s = trim(strip_type_prefix(trim(s)));
+  const char quote = wide ? '"' : '\'';
+  if (wide && s.size() == 7 && s.front() == quote && s.back() == quote && s[1] == '$') {
+    unsigned v = 0;
+    auto [p, ec] = std::from_chars(s.data() + 2, s.data() + 6, v, 16);
+    if (ec == std::errc() && p == s.data() + 6) {
+      out = static_cast<std::uint16_t>(v);
+      return true;
+    }
+  }
+  if (s.size() < 2 || s.front() != quote || s.back() != quote) return false;
+  std::string text;
+  if (!parse_string(s, text, quote) || text.empty()) return false;
+  if (!wide) {
+    if (text.size() != 1) return false;
+    out = static_cast<unsigned char>(text[0]);
+    return true;
+  }
+  const auto unit = wchar_of_utf8(text);
+  if (!unit) return false;
+  out = *unit;
+  return true;
+}
+
 std::string format_real(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -501,8 +550,8 @@ struct TypeTable {
       add(DataType::make_calendar(dt, c));
     }
     add("LTIME", TypeKind::Time, 8, 8, true);
-    add("CHAR", TypeKind::Usint, 1, 1, true);
-    add("WCHAR", TypeKind::Uint, 2, 2, true);
+    add(DataType::make_character("CHAR", DataType::Character::Char));
+    add(DataType::make_character("WCHAR", DataType::Character::Wchar));
     add("STRING", TypeKind::String, sizeof(std::string), alignof(std::string), false);
     add("WSTRING", TypeKind::Wstring, sizeof(std::string), alignof(std::string), false);
     add("ANY", TypeKind::Any, 0, 1, true);
@@ -512,8 +561,9 @@ struct TypeTable {
     add(DataType::make_array("POSE", lreal, 0, 16));
     add(DataType::make_array("MAT6", lreal, 0, 36));
     // 4diac's generic type names, resolved at connect time like ANY.
-    for (const char* any : {"ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT",
-                            "ANY_BIT", "ANY_STRING", "ANY_DATE", "ANY_DERIVED"}) {
+    for (const char* any :
+         {"ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT", "ANY_BIT",
+          "ANY_STRING", "ANY_CHAR", "ANY_CHARS", "ANY_DATE", "ANY_DERIVED"}) {
       add(any, TypeKind::Any, 0, 1, true);
     }
   }
@@ -564,6 +614,14 @@ std::unique_ptr<DataType> DataType::make_calendar(std::string name, Calendar cal
   return t;
 }
 
+std::unique_ptr<DataType> DataType::make_character(std::string name, Character character) {
+  const bool wide = character == Character::Wchar;
+  auto t = std::make_unique<DataType>(std::move(name), wide ? TypeKind::Uint : TypeKind::Usint,
+                                      wide ? 2 : 1, wide ? 2 : 1, true);
+  t->character_ = character;
+  return t;
+}
+
 std::unique_ptr<DataType> DataType::make_unresolved(std::string name) {
   auto t = make_struct(std::move(name), {});
   t->unresolved_ = true;
@@ -572,10 +630,10 @@ std::unique_ptr<DataType> DataType::make_unresolved(std::string name) {
 
 bool DataType::is_numeric() const {
   return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Lreal &&
-         !(kind_ >= TypeKind::Byte && kind_ <= TypeKind::Lword);
+         !(kind_ >= TypeKind::Byte && kind_ <= TypeKind::Lword) && character_ == Character::None;
 }
 bool DataType::is_integer() const {
-  return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Ulint;
+  return kind_ >= TypeKind::Sint && kind_ <= TypeKind::Ulint && character_ == Character::None;
 }
 
 bool DataType::accepts(const DataType& t) const {
@@ -593,7 +651,10 @@ bool DataType::accepts(const DataType& t) const {
   if (name_ == "ANY_REAL") return number && !t.is_integer();
   if (name_ == "ANY_INT") return number && t.is_integer();
   if (name_ == "ANY_BIT") return bits;
-  if (name_ == "ANY_STRING") return k == TypeKind::String || k == TypeKind::Wstring;
+  const bool text = k == TypeKind::String || k == TypeKind::Wstring;
+  if (name_ == "ANY_STRING") return text;
+  if (name_ == "ANY_CHAR") return t.character() != Character::None;
+  if (name_ == "ANY_CHARS") return text || t.character() != Character::None;
   if (name_ == "ANY_DATE") return date;
   return true;  // a generic name this table does not know: as ANY
 }
@@ -709,8 +770,11 @@ std::string DataType::format(const void* p) const {
     case TypeKind::Lint:
       return int_to_string<std::int64_t>(p);
     case TypeKind::Usint:
+      if (character_ == Character::Char) return format_char(*static_cast<const std::uint8_t*>(p));
       return int_to_string<std::uint8_t>(p);
     case TypeKind::Uint:
+      if (character_ == Character::Wchar)
+        return format_wchar(*static_cast<const std::uint16_t*>(p));
       return int_to_string<std::uint16_t>(p);
     case TypeKind::Udint:
       return int_to_string<std::uint32_t>(p);
@@ -790,8 +854,20 @@ std::string DataType::parse(std::string_view literal, void* p) const {
     case TypeKind::Lint:
       return parse_int_into<std::int64_t>(s, p) ? "" : bad;
     case TypeKind::Usint:
+      if (character_ == Character::Char) {
+        std::uint16_t c = 0;
+        if (!parse_character(s, false, c)) return bad + " (one character: 'a', '$41')";
+        *static_cast<std::uint8_t*>(p) = static_cast<std::uint8_t>(c);
+        return {};
+      }
       return parse_int_into<std::uint8_t>(s, p) ? "" : bad;
     case TypeKind::Uint:
+      if (character_ == Character::Wchar) {
+        std::uint16_t c = 0;
+        if (!parse_character(s, true, c)) return bad + " (one character: \"a\", \"$00E9\")";
+        *static_cast<std::uint16_t*>(p) = c;
+        return {};
+      }
       return parse_int_into<std::uint16_t>(s, p) ? "" : bad;
     case TypeKind::Udint:
       return parse_int_into<std::uint32_t>(s, p) ? "" : bad;
@@ -865,6 +941,43 @@ std::string DataType::parse(std::string_view literal, void* p) const {
       return "a value for a generic (ANY) port needs a connection to give it a type";
   }
   return bad;
+}
+
+std::optional<std::uint16_t> wchar_of_utf8(std::string_view bytes) {
+  if (bytes.empty()) return std::nullopt;
+  const auto b = static_cast<unsigned char>(bytes[0]);
+  if (b < 0x80) {
+    if (bytes.size() != 1) return std::nullopt;
+    return b;
+  }
+  // One UTF-8 sequence of two or three bytes: a code point of the BMP, as a WCHAR holds.
+  const std::size_t n = (b & 0xE0) == 0xC0 ? 2 : (b & 0xF0) == 0xE0 ? 3 : 0;
+  if (n == 0 || bytes.size() != n) return std::nullopt;
+  std::uint32_t cp = n == 2 ? (b & 0x1Fu) : (b & 0x0Fu);
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto c = static_cast<unsigned char>(bytes[k]);
+    if ((c & 0xC0) != 0x80) return std::nullopt;
+    cp = (cp << 6) | (c & 0x3Fu);
+  }
+  if (cp < (n == 2 ? 0x80u : 0x800u) || (cp >= 0xD800 && cp <= 0xDFFF)) return std::nullopt;
+  return static_cast<std::uint16_t>(cp);
+}
+
+std::string utf8_of_wchar(std::uint16_t unit) {
+  std::uint32_t cp = unit;
+  if (cp >= 0xD800 && cp <= 0xDFFF) cp = 0xFFFD;
+  std::string out;
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+  return out;
 }
 
 const DataType* find_builtin_type(std::string_view name) {

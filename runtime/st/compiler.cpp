@@ -55,8 +55,8 @@ constexpr TypeName kTypes[] = {
     {"DT", kDateAndTime},
     {"LDT", kDateAndTime},
     {"LDATE_AND_TIME", kDateAndTime},
-    {"CHAR", TypeKind::Usint},
-    {"WCHAR", TypeKind::Uint},
+    {"CHAR", kChar},
+    {"WCHAR", kWchar},
 };
 
 /// Literal prefixes that are not type names (T#1s, D#2024-01-31).
@@ -109,6 +109,8 @@ bool implicit(TypeKind from, TypeKind to) {
 /// Whether the integer `v` (as written, in 64 bits) is a value of `t`.
 bool fits(TypeKind t, std::int64_t v, bool negative_literal) {
   if (is_real(t)) return true;
+  // Written as a number, none of these is a value of its type (a character, a text, a moment).
+  if (is_char(t) || is_string(t) || is_calendar(t) || t == TypeKind::Time) return false;
   if (t == TypeKind::Bool) return v == 0 || v == 1;
   if (is_unsigned_int(t) || is_bits(t)) {
     if (negative_literal) return false;
@@ -151,10 +153,13 @@ Condition::~Condition() = default;
 Condition::Condition(Condition&&) noexcept = default;
 
 bool supported(TypeKind t) {
-  return t <= TypeKind::Lreal || t == TypeKind::Time || is_string(t) || is_calendar(t);
+  return t <= TypeKind::Lreal || t == TypeKind::Time || is_string(t) || is_calendar(t) ||
+         is_char(t);
 }
 
 TypeKind engine_kind(const rt::DataType& t) {
+  if (t.character() != rt::DataType::Character::None)
+    return t.character() == rt::DataType::Character::Char ? kChar : kWchar;
   switch (t.calendar()) {
     case rt::DataType::Calendar::Date:
       return kDate;
@@ -857,6 +862,23 @@ class Compiler {
   // ---- types of expressions -------------------------------------------------------------------
   /// `e` as a value of `to`: a literal takes the type if its value is one; a typed value
   /// converts where the standard converts implicitly; anything else is an error naming `what`.
+  /// The one character of a constant string node, as a CHAR (a STRING's) or a WCHAR (a
+  /// WSTRING's); nothing if it is not exactly one.
+  static std::optional<std::int64_t> char_of_literal(const Node& text, TypeKind to) {
+    if (text.type != (to == kChar ? TypeKind::String : TypeKind::Wstring)) return std::nullopt;
+    Fault f;
+    Ctx c;
+    c.fault = &f;
+    const std::string& v = text.s(c);
+    if (to == kChar) {
+      if (v.size() != 1) return std::nullopt;
+      return static_cast<unsigned char>(v[0]);
+    }
+    const auto unit = rt::wchar_of_utf8(v);
+    if (!unit) return std::nullopt;
+    return *unit;
+  }
+
   Result<NodePtr> coerce(Expr e, TypeKind to, const std::string& what) {
     if (e.lit == Expr::Lit::Deferred) {
       if (is_real(e.deferred_type) && !is_real(to))
@@ -866,7 +888,7 @@ class Compiler {
       return e.build(to);
     }
     if (e.lit == Expr::Lit::AnyInt) {
-      if (to == TypeKind::Time || is_calendar(to) || is_string(to))
+      if (to == TypeKind::Time || is_calendar(to) || is_string(to) || is_char(to))
         return error_at(e, what + " is " + name_of(to) + "; " + std::to_string(e.iv) +
                                " is a number (write a " + name_of(to) + " literal)");
       if (to == TypeKind::Bool && (e.iv == 0 || e.iv == 1) && !e.negative)
@@ -887,6 +909,14 @@ class Compiler {
     }
     const TypeKind from = e.node->type;
     if (from == to) return std::move(e.node);
+    if (is_char(to) && is_string(from) && e.node->constant()) {
+      // 'a' where a CHAR is wanted ("a" for a WCHAR): the literal's one character.
+      const auto unit = char_of_literal(*e.node, to);
+      if (!unit)
+        return error_at(e, what + " is " + name_of(to) + ": the literal is not one " +
+                               (to == kChar ? "character ('a')" : "character (\"a\")"));
+      return NodePtr(std::make_unique<IntConst>(to, *unit, e.line));
+    }
     if (implicit(from, to))
       return NodePtr(std::make_unique<Convert>(to, std::move(e.node), e.line));
     return error_at(e, what + " is " + name_of(to) + ", the value is " + name_of(from) +
@@ -914,6 +944,8 @@ class Compiler {
     }
     const TypeKind x = a.type(), y = b.type();
     if (x == y) return x;
+    if (is_char(x) && is_string(y) && b.node->constant()) return x;  // c = 'a'
+    if (is_char(y) && is_string(x) && a.node->constant()) return y;
     if (implicit(x, y)) return y;
     if (implicit(y, x)) return x;
     return error_at(op, std::string(name_of(x)) + " and " + name_of(y) +
@@ -1299,6 +1331,29 @@ class Compiler {
     return std::pair{part, index};
   }
 
+  /// CHAR_TO_STRING ('a' -> 'a', one character long), STRING_TO_CHAR (the first character, $00
+  /// of an empty string), the same for WCHAR and WSTRING, and a CHAR or WCHAR to or from an
+  /// integer or a bit string (its code, wrapped as the target's type).
+  Result<Expr> char_conversion(const Token& name, TypeKind from, TypeKind to, NodePtr x) {
+    const bool wide =
+        from == kWchar || to == kWchar || from == TypeKind::Wstring || to == TypeKind::Wstring;
+    const bool narrow =
+        from == kChar || to == kChar || from == TypeKind::String || to == TypeKind::String;
+    if (is_string(to) || is_string(from)) {
+      if (wide && narrow)
+        return error_at(name, name.text + " is not offered: a CHAR goes with a STRING, a WCHAR " +
+                                  "with a WSTRING");
+      if (is_string(to))
+        return typed(std::make_unique<CharToString>(to, std::move(x), name.line), name);
+      return typed(std::make_unique<StringToChar>(to, std::move(x), name.line), name);
+    }
+    const auto code = [](TypeKind k) { return is_int(k) || is_bits(k) || is_char(k); };
+    if (!code(from) || !code(to))
+      return error_at(name, name.text + ": a CHAR or WCHAR converts to and from an integer, a " +
+                                "bit string or a string only");
+    return typed(std::make_unique<Convert>(to, std::move(x), name.line), name);
+  }
+
   Result<Expr> typed_literal() {
     const Token t = peek();
     auto type = type_named(t.text);
@@ -1330,6 +1385,20 @@ class Compiler {
                                             : " (e.g. DT#2024-01-31-12:30:15.25)"));
       return typed(std::make_unique<IntConst>(*type, static_cast<std::int64_t>(raw), t.line), t);
     }
+    if ((peek().kind == Tok::String || peek().kind == Tok::WString) && is_char(*type)) {
+      const Token v = peek();
+      const TypeKind k = v.kind == Tok::String ? TypeKind::String : TypeKind::Wstring;
+      const StrConst text(k, v.text, v.line);
+      const auto unit = char_of_literal(text, *type);
+      if (!unit)
+        return error_at(t, t.text + "# before one character " +
+                               (*type == kChar ? "in 'quotes'" : "in \"double quotes\""));
+      ++p_;
+      return typed(std::make_unique<IntConst>(*type, *unit, t.line), t);
+    }
+    if (is_char(*type))
+      return error_at(t, t.text + "# before one character " +
+                             (*type == kChar ? "in 'quotes'" : "in \"double quotes\""));
     if (peek().kind == Tok::String || peek().kind == Tok::WString) {
       const Token v = peek();
       const TypeKind k = v.kind == Tok::String ? TypeKind::String : TypeKind::Wstring;
@@ -1423,6 +1492,7 @@ class Compiler {
       auto x = coerce(std::move(args[0]), *from, n + "'s argument");
       if (!x) return x.error();
       const auto moment = [](TypeKind k) { return k == TypeKind::Time || is_calendar(k); };
+      if (is_char(*from) || is_char(*to)) return char_conversion(name, *from, *to, std::move(*x));
       if (is_string(*to)) {
         const rt::DataType* ft = rt::find_builtin_type(name_of(*from));
         if (!ft) return error_at(name, "unknown function '" + n + "'");
@@ -1502,14 +1572,16 @@ class Compiler {
                          f->fn == Fn::Exp || f->fn == Fn::Sin || f->fn == Fn::Cos ||
                          f->fn == Fn::Tan || f->fn == Fn::Asin || f->fn == Fn::Acos ||
                          f->fn == Fn::Atan || f->fn == Fn::Expt;
-    auto check = [&, n](TypeKind t) -> Result<bool> {
+    // By value: a call on literals only is built later, for the type its use asks for, when
+    // this function's locals are gone.
+    auto check = [this, n, real_fn, shift, fn = f->fn, at = name](TypeKind t) -> Result<bool> {
       if (real_fn && !is_real(t))
-        return error_at(name, n + " of " + name_of(t) + " (a real number; convert it)");
-      if (shift && !is_bits(t)) return error_at(name, n + " of " + name_of(t) + " (a bit string)");
+        return error_at(at, n + " of " + name_of(t) + " (a real number; convert it)");
+      if (shift && !is_bits(t)) return error_at(at, n + " of " + name_of(t) + " (a bit string)");
       const bool magnitude = numeric(t) || t == TypeKind::Time || is_calendar(t);
-      if ((f->fn == Fn::Abs && !numeric(t) && t != TypeKind::Time) ||
-          ((f->fn == Fn::Min || f->fn == Fn::Max || f->fn == Fn::Limit) && !magnitude))
-        return error_at(name, n + " of " + name_of(t) + " (a number, a TIME or a date)");
+      if ((fn == Fn::Abs && !numeric(t) && t != TypeKind::Time) ||
+          ((fn == Fn::Min || fn == Fn::Max || fn == Fn::Limit) && !magnitude))
+        return error_at(at, n + " of " + name_of(t) + " (a number, a TIME or a date)");
       return true;
     };
     // Builds the call for values of type `t` (the arguments made values of it).

@@ -45,6 +45,13 @@ inline constexpr TypeKind kDateAndTime = static_cast<TypeKind>(202);
 inline bool is_calendar(TypeKind t) {
   return t == kDate || t == kTimeOfDay || t == kDateAndTime;
 }
+/// CHAR and WCHAR are a USINT and a UINT in storage; kinds of their own in the engine, so that
+/// they are no numbers (no arithmetic; conversions to and from integers and bit strings).
+inline constexpr TypeKind kChar = static_cast<TypeKind>(203);
+inline constexpr TypeKind kWchar = static_cast<TypeKind>(204);
+inline bool is_char(TypeKind t) {
+  return t == kChar || t == kWchar;
+}
 inline bool is_string(TypeKind t) {
   return t == TypeKind::String || t == TypeKind::Wstring;
 }
@@ -112,6 +119,8 @@ inline std::int64_t wrap(TypeKind t, std::int64_t v) {
     case TypeKind::Dword:
       return static_cast<std::uint32_t>(v);
     default:
+      if (t == kChar) return static_cast<std::uint8_t>(v);
+      if (t == kWchar) return static_cast<std::uint16_t>(v);
       return v;
   }
 }
@@ -184,6 +193,8 @@ inline std::int64_t load_int(TypeKind t, const void* p) {
     case TypeKind::Dword:
       return *static_cast<const std::uint32_t*>(p);
     default: {
+      if (t == kChar) return *static_cast<const std::uint8_t*>(p);
+      if (t == kWchar) return *static_cast<const std::uint16_t*>(p);
       std::int64_t v = 0;
       std::memcpy(&v, p, 8);
       return v;
@@ -218,7 +229,12 @@ inline void store_int(TypeKind t, void* p, std::int64_t v) {
       *static_cast<std::uint32_t*>(p) = static_cast<std::uint32_t>(v);
       break;
     default:
-      std::memcpy(p, &v, 8);
+      if (t == kChar)
+        *static_cast<std::uint8_t*>(p) = static_cast<std::uint8_t>(v);
+      else if (t == kWchar)
+        *static_cast<std::uint16_t*>(p) = static_cast<std::uint16_t>(v);
+      else
+        std::memcpy(p, &v, 8);
       break;
   }
 }

@@ -192,4 +192,41 @@ class FromString final : public Node {
   const rt::DataType* to_type_;
 };
 
+/// CHAR_TO_STRING / WCHAR_TO_WSTRING: the string of that one character (UTF-8 for a WCHAR).
+class CharToString final : public Node {
+ public:
+  CharToString(TypeKind to, NodePtr from, int at) : Node(to, at), from_(std::move(from)) {}
+  const std::string& s(Ctx& c) const override {
+    const auto code = from_->i(c);
+    if (from_->type == kChar)
+      buffer_.assign(1, static_cast<char>(code));
+    else
+      buffer_ = rt::utf8_of_wchar(static_cast<std::uint16_t>(code));
+    return buffer_;
+  }
+
+ private:
+  NodePtr from_;
+  mutable std::string buffer_;
+};
+
+/// STRING_TO_CHAR / WSTRING_TO_WCHAR: the string's first character; $00 of an empty string, and
+/// U+FFFD for a first character a WCHAR cannot hold (beyond the BMP, or no UTF-8).
+class StringToChar final : public Node {
+ public:
+  StringToChar(TypeKind to, NodePtr from, int at) : Node(to, at), from_(std::move(from)) {}
+  std::int64_t i(Ctx& c) const override {
+    const std::string& text = from_->s(c);
+    if (text.empty()) return 0;
+    const auto lead = static_cast<unsigned char>(text[0]);
+    if (type == kChar || lead < 0x80) return lead;
+    const std::size_t n = (lead & 0xE0) == 0xC0 ? 2 : (lead & 0xF0) == 0xE0 ? 3 : 1;
+    const auto unit = rt::wchar_of_utf8(std::string_view(text).substr(0, n));
+    return unit ? *unit : 0xFFFD;
+  }
+
+ private:
+  NodePtr from_;
+};
+
 }  // namespace jb::st

@@ -37,8 +37,8 @@ struct Variables {
   std::int16_t i = 0;
   std::int32_t di = 0;
   std::int64_t li = 0;
-  std::uint8_t usi = 0;
-  std::uint16_t ui = 0;
+  std::uint8_t usi = 0, c = 0;
+  std::uint16_t ui = 0, wc = 0;
   std::uint32_t udi = 0;
   std::uint64_t uli = 0;
   jb::rt::Byte by;
@@ -78,6 +78,8 @@ struct Variables {
     scope.add("DT", jb::st::engine_kind(*jb::rt::find_builtin_type("DT")), &dt);
     scope.add("S", TypeKind::String, &s);
     scope.add("WS", TypeKind::Wstring, &ws);
+    scope.add("C", jb::st::engine_kind(*jb::rt::find_builtin_type("CHAR")), &c);
+    scope.add("WC", jb::st::engine_kind(*jb::rt::find_builtin_type("WCHAR")), &wc);
   }
 };
 

@@ -39,6 +39,31 @@ TEST(Literals, Elementary) {
   EXPECT_EQ(parse("WSTRING", "\"wide\"").as<std::string>(), "wide");
 }
 
+TEST(Literals, CharactersAreOneCharacterNotANumber) {
+  EXPECT_EQ(parse("CHAR", "'a'").as<std::uint8_t>(), 'a');
+  EXPECT_EQ(parse("CHAR", "CHAR#'b'").as<std::uint8_t>(), 'b');
+  EXPECT_EQ(parse("CHAR", "'$41'").as<std::uint8_t>(), 'A');
+  EXPECT_EQ(parse("CHAR", "'$''").as<std::uint8_t>(), '\'');
+  EXPECT_EQ(parse("WCHAR", "\"\xC3\xA9\"").as<std::uint16_t>(), 0xE9);  // UTF-8 for U+00E9
+  EXPECT_EQ(parse("WCHAR", "WCHAR#\"$20AC\"").as<std::uint16_t>(), 0x20AC);
+  EXPECT_EQ(parse("CHAR", "'a'").to_string(), "'a'");
+  EXPECT_EQ(parse("CHAR", "'$0A'").to_string(), "'$0A'");
+  EXPECT_EQ(parse("CHAR", "'$$'").to_string(), "'$$'");
+  EXPECT_EQ(parse("WCHAR", "\"\xC3\xA9\"").to_string(), "\"$00E9\"");
+  EXPECT_EQ(parse("WCHAR", "\"z\"").to_string(), "\"z\"");
+  for (const char* bad : {"'ab'", "''", "65", "\"a\""})
+    EXPECT_NE(error_of("CHAR", bad).find("one character"), std::string::npos) << bad;
+  for (const char* bad : {"\"ab\"", "'a'", "\"\xF0\x9F\x98\x80\""})  // past the BMP
+    EXPECT_NE(error_of("WCHAR", bad).find("one character"), std::string::npos) << bad;
+  // Generic ports: a CHAR is ANY_CHAR and ANY_CHARS, no ANY_INT or ANY_NUM.
+  const DataType& ch = *find_builtin_type("CHAR");
+  EXPECT_TRUE(find_builtin_type("ANY_CHAR")->accepts(ch));
+  EXPECT_TRUE(find_builtin_type("ANY_CHARS")->accepts(*find_builtin_type("STRING")));
+  EXPECT_FALSE(find_builtin_type("ANY_INT")->accepts(ch));
+  EXPECT_FALSE(find_builtin_type("ANY_NUM")->accepts(*find_builtin_type("WCHAR")));
+  EXPECT_FALSE(ch.is_numeric());
+}
+
 TEST(Literals, Time) {
   EXPECT_EQ(parse("TIME", "T#1ms").as<Time>().ns, 1'000'000);
   EXPECT_EQ(parse("TIME", "TIME#1.5s").as<Time>().ns, 1'500'000'000);
@@ -128,13 +153,17 @@ TEST(Literals, BadOnesSayWhy) {
 }
 
 TEST(Values, FormatRoundTrips) {
-  for (auto [type, lit] : std::vector<std::pair<const char*, const char*>>{{"BOOL", "TRUE"},
-                                                                           {"SINT", "-5"},
-                                                                           {"UDINT", "4000000000"},
-                                                                           {"LREAL", "0.1"},
-                                                                           {"TIME", "T#2m3s"},
-                                                                           {"STRING", "'a$'b'"},
-                                                                           {"WORD", "16#BEEF"}}) {
+  for (auto [type, lit] :
+       std::vector<std::pair<const char*, const char*>>{{"BOOL", "TRUE"},
+                                                        {"SINT", "-5"},
+                                                        {"UDINT", "4000000000"},
+                                                        {"LREAL", "0.1"},
+                                                        {"TIME", "T#2m3s"},
+                                                        {"STRING", "'a$'b'"},
+                                                        {"WORD", "16#BEEF"},
+                                                        {"CHAR", "'$''"},
+                                                        {"CHAR", "'$FF'"},
+                                                        {"WCHAR", "\"$20AC\""}}) {
     const Value v = parse(type, lit);
     const Value w = parse(type, v.to_string().c_str());
     EXPECT_TRUE(v == w) << type << " " << lit << " -> " << v.to_string();

@@ -16,8 +16,8 @@ struct Vars {
   std::int16_t i = 0, j = 0, k = 0;
   std::int32_t di = 0;
   std::int64_t li = 0;
-  std::uint8_t usi = 0;
-  std::uint16_t ui = 0;
+  std::uint8_t usi = 0, ch = 0;
+  std::uint16_t ui = 0, wch = 0;
   std::uint64_t uli = 0;
   rt::Byte by;
   rt::Word w;
@@ -37,6 +37,8 @@ struct Vars {
     scope.add("DA", engine_kind(*rt::find_builtin_type("DATE")), &date);
     scope.add("TD", engine_kind(*rt::find_builtin_type("TIME_OF_DAY")), &tod);
     scope.add("DT1", engine_kind(*rt::find_builtin_type("DT")), &dt);
+    scope.add("C", engine_kind(*rt::find_builtin_type("CHAR")), &ch);
+    scope.add("WC", engine_kind(*rt::find_builtin_type("WCHAR")), &wch);
     scope.add("S", TypeKind::String, &str);
     scope.add("S2", TypeKind::String, &str2);
     scope.add("WS", TypeKind::Wstring, &ws);
@@ -526,6 +528,57 @@ TEST(StructuredText, TemporariesOfEveryKindStartFromTheirInitialValueEachRun) {
   ASSERT_TRUE(code->run(f));
   EXPECT_EQ(v.str, "xxa");  // n began at 'x' again
   EXPECT_EQ(v.t.ns, 10'000'000);
+}
+
+TEST(StructuredText, ACallOnLiteralsOnlyIsBuiltForTheTypeItsUseAsksFor) {
+  // Built after the call is parsed (found by the fuzzer: its check read the parser's locals,
+  // gone by then; ASan sees it in CI).
+  Vars v;
+  v.run("w := ROL(77, 1); lr := MAX(1.5, 2.5, -1.0); i := SEL(TRUE, 3, 4);");
+  EXPECT_EQ(v.w.bits, 154);
+  EXPECT_EQ(v.lr, 2.5);
+  EXPECT_EQ(v.i, 4);
+  // The deferred build's own checks, for the type asked for.
+  EXPECT_NE(v.error("lr := ROL(77, 1);").find("ROL of LREAL (a bit string)"), std::string::npos);
+  EXPECT_NE(v.error("i := WSTRING#7;").find("WSTRING"), std::string::npos);
+}
+
+TEST(StructuredText, CharAndWcharAreCharactersNotNumbers) {
+  Vars v;
+  // Literals: 'a' and CHAR#'a', "é" and WCHAR#"$00E9"? ($hh escapes in ST give bytes).
+  v.run("c := 'a'; b := c = 'a'; b2 := c < CHAR#'b';");
+  EXPECT_EQ(v.ch, 'a');
+  EXPECT_TRUE(v.b);
+  EXPECT_TRUE(v.b2);
+  v.run("wc := \"\xC3\xA9\"; ui := WCHAR_TO_UINT(wc);");  // U+00E9, two bytes of UTF-8
+  EXPECT_EQ(v.wch, 0xE9);
+  EXPECT_EQ(v.ui, 0xE9);
+  // Conversions: to and from the code, and to and from a string of one character.
+  v.run("c := USINT_TO_CHAR(66); usi := CHAR_TO_USINT(c) + 1; bt := CHAR_TO_BYTE(C);");
+  EXPECT_EQ(v.ch, 'B');
+  EXPECT_EQ(v.usi, 67);
+  EXPECT_EQ(v.by.bits, 66);
+  v.run("s := CONCAT(CHAR_TO_STRING(c), 'x'); c := STRING_TO_CHAR('zy');");
+  EXPECT_EQ(v.str, "Bx");
+  EXPECT_EQ(v.ch, 'z');
+  v.run(
+      "c := STRING_TO_CHAR(''); wc := WSTRING_TO_WCHAR(\"\xE2\x82\xAC\"); ws := "
+      "WCHAR_TO_WSTRING(wc);");
+  EXPECT_EQ(v.ch, 0);
+  EXPECT_EQ(v.wch, 0x20AC);  // the euro sign, three bytes of UTF-8
+  EXPECT_EQ(v.ws, "\xE2\x82\xAC");
+  v.run("c := INT_TO_CHAR(321);");  // wraps as a byte, as any conversion to an 8-bit type
+  EXPECT_EQ(v.ch, 321 - 256);
+  // Refused, naming what is wrong.
+  EXPECT_NE(v.error("c := c + c;").find("'+' of CHAR (not a number)"), std::string::npos);
+  EXPECT_NE(v.error("c := c + 1;").find("is CHAR; 1 is a number"), std::string::npos);
+  EXPECT_NE(v.error("c := 65;").find("is CHAR; 65 is a number"), std::string::npos);
+  EXPECT_NE(v.error("c := 'ab';").find("the literal is not one character"), std::string::npos);
+  EXPECT_NE(v.error("usi := c;").find("convert it: CHAR_TO_USINT"), std::string::npos);
+  EXPECT_NE(v.error("c := CHAR#'ab';").find("CHAR# before one character"), std::string::npos);
+  EXPECT_NE(v.error("ws := CHAR_TO_WSTRING(c);").find("not offered"), std::string::npos);
+  EXPECT_NE(v.error("lr := CHAR_TO_LREAL(c);").find("an integer, a bit string or a string"),
+            std::string::npos);
 }
 
 TEST(StructuredText, ArraysOfStringsInVarTemp) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -128,6 +129,11 @@ class DataType {
   enum class Calendar : std::uint8_t { None, Date, TimeOfDay, DateAndTime };
   static std::unique_ptr<DataType> make_calendar(std::string name, Calendar calendar);
   Calendar calendar() const { return calendar_; }
+  /// CHAR and WCHAR: one character, a USINT (a byte) or a UINT (a UTF-16 code unit) in storage,
+  /// written as literals 'a' and "a" (CHAR#'a', WCHAR#"a", with $ escapes: '$41', "$00E9").
+  enum class Character : std::uint8_t { None, Char, Wchar };
+  static std::unique_ptr<DataType> make_character(std::string name, Character character);
+  Character character() const { return character_; }
   /// A type a file names but nothing defines (no .dtp): its interface still loads; giving such a
   /// port a value or a connection is an error.
   static std::unique_ptr<DataType> make_unresolved(std::string name);
@@ -147,7 +153,14 @@ class DataType {
   std::vector<Field> fields_;
   bool unresolved_ = false;
   Calendar calendar_ = Calendar::None;
+  Character character_ = Character::None;
 };
+
+/// A WCHAR's code unit from the UTF-8 bytes of one character of the Basic Multilingual Plane
+/// (how a WSTRING holds its text here); nothing if the bytes are not exactly one such character.
+std::optional<std::uint16_t> wchar_of_utf8(std::string_view bytes);
+/// The UTF-8 bytes of a WCHAR's code unit (a lone surrogate as U+FFFD).
+std::string utf8_of_wchar(std::uint16_t unit);
 
 /// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
 const DataType* find_builtin_type(std::string_view name);
