@@ -434,6 +434,7 @@ bool parse_character(std::string_view s, bool wide, std::uint16_t& out) {
     unsigned v = 0;
     auto [p, ec] = std::from_chars(s.data() + 2, s.data() + 6, v, 16);
     if (ec == std::errc() && p == s.data() + 6) {
+      if (v >= 0xD800 && v <= 0xDFFF) return false;  // half of a pair: no character alone
       out = static_cast<std::uint16_t>(v);
       return true;
     }
@@ -469,12 +470,21 @@ bool split_aggregate(std::string_view s, char open, char close,
   parts.clear();
   if (trim(s).empty()) return true;
   int depth = 0;
-  bool in_string = false;
+  char quote = 0;  // the quote of the string literal we are in ('text' or "text"), or none
   std::size_t start = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const char c = s[i];
-    if (c == '\'' && (i == 0 || s[i - 1] != '$')) in_string = !in_string;
-    if (in_string) continue;
+    if (quote != 0) {
+      if (c == '$')
+        ++i;  // an escape: $$, $' or $" (or $hh, whose digits are no quote) stays in the text
+      else if (c == quote)
+        quote = 0;
+      continue;
+    }
+    if (c == '\'' || c == '"') {
+      quote = c;
+      continue;
+    }
     if (c == '[' || c == '(') ++depth;
     if (c == ']' || c == ')') --depth;
     if (c == ',' && depth == 0) {
@@ -483,7 +493,7 @@ bool split_aggregate(std::string_view s, char open, char close,
     }
   }
   parts.push_back(trim(s.substr(start)));
-  return depth == 0 && !in_string;
+  return depth == 0 && quote == 0;
 }
 
 template <class T>

@@ -59,13 +59,23 @@ Value parse_sequence_value(const DataType& type, std::string_view literal, std::
     const std::string text = trim(literal);
     const std::string word = upper(text);
     const DataType* given = nullptr;
-    if (const auto hash = text.find('#'); hash != std::string::npos) {
-      const std::string prefix = upper(text.substr(0, hash));
-      given = find_builtin_type(prefix == "T" ? "TIME" : prefix);
-    } else if (!text.empty() && text.front() == '\'') {
+    const auto hash = text.find('#');
+    const std::string prefix = upper(text.substr(0, hash == std::string::npos ? 0 : hash));
+    const bool named = !prefix.empty() && std::all_of(prefix.begin(), prefix.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!text.empty() && text.front() == '\'') {
       given = find_builtin_type("STRING");
     } else if (!text.empty() && text.front() == '"') {
       given = find_builtin_type("WSTRING");
+    } else if (named) {
+      // The short prefixes of durations and dates (T#1s, LT#1s, D#2024-01-31, LD#...).
+      const std::string name = prefix == "T"    ? "TIME"
+                               : prefix == "LT" ? "LTIME"
+                               : prefix == "D"  ? "DATE"
+                               : prefix == "LD" ? "LDATE"
+                                                : prefix;
+      given = find_builtin_type(name);
     } else if (word == "TRUE" || word == "FALSE") {
       given = find_builtin_type("BOOL");
     }
@@ -237,8 +247,8 @@ SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& 
         return {Kind::Failed,
                 located(tr.input, which + ": " + service.type + " has no data input " + name)};
       std::string err;
-      Value v =
-          parse_sequence_value(*iface.data_inputs[static_cast<std::size_t>(i)].type, literal, err);
+      // A generic input a literal has typed already is of that type from then on.
+      Value v = parse_sequence_value(harness.block().data_input_type(i), literal, err);
       if (!err.empty())
         return {Kind::Failed, located(tr.input, which + ": " + name + ":=" + literal + ": " + err)};
       try {

@@ -118,6 +118,9 @@ class Parser {
       if (comma == std::string_view::npos) break;
       from = comma + 1;
     }
+    if (dims.size() > kMaxArrayDimensions)
+      return error(var, "ArraySize '" + written + "': more than " +
+                            std::to_string(kMaxArrayDimensions) + " dimensions");
     for (auto d = dims.rbegin(); d != dims.rend(); ++d) {
       auto bounds = array_bounds(*d);
       if (!bounds) return error(var, "ArraySize '" + written + "': " + bounds.error().message);

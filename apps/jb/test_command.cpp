@@ -65,7 +65,8 @@ Result<std::vector<fs::path>> files_of(const std::string& arg, const std::vector
 
 /// Fresh instances of the block this runtime runs for the type of one file: its C++ block where
 /// one has the type's name (unless the file is preferred), else the file's own basic or simple
-/// FB, loaded and compiled once for all the file's sequences.
+/// FB, loaded and checked once for all the file's sequences (each instance compiles its
+/// algorithms against its own variables, as in a network).
 class BlockMaker {
  public:
   static Result<BlockMaker> for_file(const fs::path& file, const std::string& type,
@@ -103,7 +104,8 @@ class BlockMaker {
   std::shared_ptr<const jb::st::StType> st_;
 };
 
-/// The resting drive registered for one case, and removed after it (a fresh one each case).
+/// The resting drive registered for one case, and removed after it (a fresh one each case). It
+/// takes the name 'test_drive' whatever had it: jb test registers no other drive.
 struct TestDriveScope {
   TestDriveScope() {
     jb::blocks::DriveRegistry::instance().add(RestingTestDrive::kName,

@@ -496,6 +496,9 @@ class Compiler {
         return error_at(array_token, "ARRAY [" + std::to_string(*lo) + ".." + std::to_string(*hi) +
                                          "]: the bounds are no range");
       ranges.emplace_back(*lo, *hi);
+      if (ranges.size() > rt::kMaxArrayDimensions)
+        return error_at(array_token, "an ARRAY of more than " +
+                                         std::to_string(rt::kMaxArrayDimensions) + " dimensions");
     } while (accept(Tok::Comma));
     if (auto r = expect(Tok::RBracket, "']'"); !r) return r;
     if (auto r = expect_word("OF"); !r) return r;
@@ -862,6 +865,15 @@ class Compiler {
   // ---- types of expressions -------------------------------------------------------------------
   /// `e` as a value of `to`: a literal takes the type if its value is one; a typed value
   /// converts where the standard converts implicitly; anything else is an error naming `what`.
+  /// Whether `a` is a string literal that, among arguments of which one is a CHAR or WCHAR,
+  /// is read as that character (SEL(g, c, 'a'), EQ(c, 'a')), as `c = 'a'` is.
+  static bool text_among_chars(const Expr& a, const std::vector<Expr>& args) {
+    if (a.lit != Expr::Lit::None || !is_string(a.node->type) || !a.node->constant()) return false;
+    return std::any_of(args.begin(), args.end(), [](const Expr& x) {
+      return x.lit == Expr::Lit::None && is_char(x.node->type);
+    });
+  }
+
   /// The one character of a constant string node, as a CHAR (a STRING's) or a WCHAR (a
   /// WSTRING's); nothing if it is not exactly one.
   static std::optional<std::int64_t> char_of_literal(const Node& text, TypeKind to) {
@@ -912,6 +924,10 @@ class Compiler {
     if (is_char(to) && is_string(from) && e.node->constant()) {
       // 'a' where a CHAR is wanted ("a" for a WCHAR): the literal's one character.
       const auto unit = char_of_literal(*e.node, to);
+      const bool other_quotes = from != (to == kChar ? TypeKind::String : TypeKind::Wstring);
+      if (!unit && other_quotes)
+        return error_at(e, what + " is " + name_of(to) + ": its literal is in " +
+                               (to == kChar ? "'single quotes'" : "\"double quotes\""));
       if (!unit)
         return error_at(e, what + " is " + name_of(to) + ": the literal is not one " +
                                (to == kChar ? "character ('a')" : "character (\"a\")"));
@@ -1559,7 +1575,7 @@ class Compiler {
       if (args[k].lit == Expr::Lit::AnyReal ||
           (args[k].lit == Expr::Lit::Deferred && is_real(args[k].deferred_type)))
         any_real_literal = true;
-      if (args[k].lit != Expr::Lit::None) continue;
+      if (args[k].lit != Expr::Lit::None || text_among_chars(args[k], args)) continue;
       const TypeKind t = args[k].node->type;
       if (!type || implicit(*type, t)) {
         type = t;
@@ -1745,7 +1761,7 @@ class Compiler {
     // A chain: every argument converted once to the common type of all, each evaluated once.
     std::optional<TypeKind> type;
     for (const Expr& a : args) {
-      if (a.lit != Expr::Lit::None) continue;
+      if (a.lit != Expr::Lit::None || text_among_chars(a, args)) continue;
       const TypeKind t = a.node->type;
       if (!type || implicit(*type, t))
         type = t;

@@ -1,6 +1,8 @@
 // IEC 61131-3 literals and values: parse, format, copy.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "jointblocks/runtime/value.hpp"
 
 namespace jb::rt {
@@ -53,7 +55,8 @@ TEST(Literals, CharactersAreOneCharacterNotANumber) {
   EXPECT_EQ(parse("WCHAR", "\"z\"").to_string(), "\"z\"");
   for (const char* bad : {"'ab'", "''", "65", "\"a\""})
     EXPECT_NE(error_of("CHAR", bad).find("one character"), std::string::npos) << bad;
-  for (const char* bad : {"\"ab\"", "'a'", "\"\xF0\x9F\x98\x80\""})  // past the BMP
+  for (const char* bad :
+       {"\"ab\"", "'a'", "\"\xF0\x9F\x98\x80\"", "\"$D800\""})  // past the BMP, half a pair
     EXPECT_NE(error_of("WCHAR", bad).find("one character"), std::string::npos) << bad;
   // Generic ports: a CHAR is ANY_CHAR and ANY_CHARS, no ANY_INT or ANY_NUM.
   const DataType& ch = *find_builtin_type("CHAR");
@@ -150,6 +153,25 @@ TEST(Literals, BadOnesSayWhy) {
   EXPECT_EQ(error_of("LREAL", "1.0.0"), "'1.0.0' is not a valid LREAL literal");
   EXPECT_NE(error_of("VEC6", "[1,2,3,4,5,6,7]").find("7 values for 6"), std::string::npos);
   EXPECT_NE(error_of("VEC6", "[1, x]").find("element 1"), std::string::npos);
+}
+
+TEST(Literals, ArraysOfTextKeepTheirQuotesAndEscapes) {
+  // A $ before a quote, a comma or a quote of the other kind inside an element: one element.
+  static const std::unique_ptr<DataType> chars =
+      DataType::make_array("ARRAY [0..2] OF CHAR", find_builtin_type("CHAR"), 0, 3);
+  std::string err;
+  Value c = Value::parse(*chars, "['$$', '$'', ',']", err);
+  ASSERT_EQ(err, "");
+  EXPECT_EQ(c.to_string(), "['$$', '$'', ',']");
+  Value again = Value::parse(*chars, c.to_string(), err);
+  ASSERT_EQ(err, "");
+  EXPECT_TRUE(c == again);
+  static const std::unique_ptr<DataType> wide =
+      DataType::make_array("ARRAY [0..1] OF WSTRING", find_builtin_type("WSTRING"), 0, 2);
+  Value w = Value::parse(*wide, "[\"a, 'b\", \"$\"c\"]", err);
+  ASSERT_EQ(err, "");
+  EXPECT_EQ(static_cast<const std::string*>(w.data())[0], "a, 'b");
+  EXPECT_EQ(static_cast<const std::string*>(w.data())[1], "\"c");
 }
 
 TEST(Values, FormatRoundTrips) {

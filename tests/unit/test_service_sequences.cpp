@@ -264,6 +264,17 @@ TEST(ServiceSequences, AGenericPortTakesTheTypeItsLiteralNames) {
 <ServiceSequence Name="an untyped number"><ServiceTransaction>
 <InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="IN1:=5;"/></ServiceTransaction>
 </ServiceSequence>
+<ServiceSequence Name="a hash in a text, then an untyped value once typed"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=USINT#1;IN1:='x';IN2:='a#b';"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:='a#b';"/></ServiceTransaction>
+<ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=0;"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:='x';"/></ServiceTransaction>
+</ServiceSequence>
+<ServiceSequence Name="dates by their short prefix"><ServiceTransaction>
+<InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=USINT#0;IN1:=D#2024-01-31;IN2:=D#2024-02-01;"/>
+<OutputPrimitive Event="CNF" Interface="F_MUX_2" Parameters="OUT:=D#2024-01-31;"/></ServiceTransaction>
+</ServiceSequence>
 <ServiceSequence Name="outside the generic type"><ServiceTransaction>
 <InputPrimitive Event="REQ" Interface="F_MUX_2" Parameters="K:=LREAL#0.0;"/></ServiceTransaction>
 </ServiceSequence></Service></FBType>)";
@@ -272,11 +283,15 @@ TEST(ServiceSequences, AGenericPortTakesTheTypeItsLiteralNames) {
   auto r = run_all(*service, "F_MUX_2");
   EXPECT_EQ(r["picks by K"].kind, Kind::Passed) << r["picks by K"].message;
   EXPECT_EQ(r["strings too"].kind, Kind::Passed) << r["strings too"].message;
+  EXPECT_EQ(r["a hash in a text, then an untyped value once typed"].kind, Kind::Passed)
+      << r["a hash in a text, then an untyped value once typed"].message;
+  EXPECT_EQ(r["dates by their short prefix"].kind, Kind::Passed)
+      << r["dates by their short prefix"].message;
   EXPECT_EQ(r["an untyped number"].message,
             "mux.fbt:15: transaction 1: IN1:=5: the port is generic (ANY): give the value its "
             "type, as INT#5, LREAL#0.5 or T#1s");
   EXPECT_EQ(r["outside the generic type"].message,
-            "mux.fbt:18: transaction 1: K:=LREAL#0.0: the port is ANY_INT, which takes no LREAL");
+            "mux.fbt:29: transaction 1: K:=LREAL#0.0: the port is ANY_INT, which takes no LREAL");
 }
 
 TEST(ServiceSequences, PrimitivesOnAPlugDriveAndCheckTheAdaptersPorts) {

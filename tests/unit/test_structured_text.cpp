@@ -540,12 +540,12 @@ TEST(StructuredText, ACallOnLiteralsOnlyIsBuiltForTheTypeItsUseAsksFor) {
   EXPECT_EQ(v.i, 4);
   // The deferred build's own checks, for the type asked for.
   EXPECT_NE(v.error("lr := ROL(77, 1);").find("ROL of LREAL (a bit string)"), std::string::npos);
-  EXPECT_NE(v.error("i := WSTRING#7;").find("WSTRING"), std::string::npos);
+  EXPECT_EQ(v.error("i := WSTRING#7;"), "line 1, column 6: WSTRING#7 is not a value of WSTRING");
 }
 
 TEST(StructuredText, CharAndWcharAreCharactersNotNumbers) {
   Vars v;
-  // Literals: 'a' and CHAR#'a', "é" and WCHAR#"$00E9"? ($hh escapes in ST give bytes).
+  // Literals: 'a' and CHAR#'a' for a CHAR, "é" (its UTF-8 bytes) for a WCHAR.
   v.run("c := 'a'; b := c = 'a'; b2 := c < CHAR#'b';");
   EXPECT_EQ(v.ch, 'a');
   EXPECT_TRUE(v.b);
@@ -577,6 +577,13 @@ TEST(StructuredText, CharAndWcharAreCharactersNotNumbers) {
   EXPECT_NE(v.error("usi := c;").find("convert it: CHAR_TO_USINT"), std::string::npos);
   EXPECT_NE(v.error("c := CHAR#'ab';").find("CHAR# before one character"), std::string::npos);
   EXPECT_NE(v.error("ws := CHAR_TO_WSTRING(c);").find("not offered"), std::string::npos);
+  EXPECT_EQ(v.error("c := \"a\";"),
+            "line 1, column 6: 'C' is CHAR: its literal is in 'single quotes'");
+  // Among characters, a string literal in the functions is a character too, as in c = 'a'.
+  v.b = true;
+  v.run("c := 'q'; b2 := EQ(c, 'q', CHAR#'q'); c := SEL(b, c, 'z');");
+  EXPECT_EQ(v.ch, 'z');
+  EXPECT_TRUE(v.b2);
   EXPECT_NE(v.error("lr := CHAR_TO_LREAL(c);").find("an integer, a bit string or a string"),
             std::string::npos);
 }
@@ -600,8 +607,9 @@ TEST(StructuredText, ArraysOfStringsInVarTemp) {
   v.str = "";
   ASSERT_TRUE(code->run(f)) << f.message;
   EXPECT_EQ(v.str, "ab|c|abc|");  // names[1] began at 'ab' again, not 'zz'
-  EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF STRING := ['a', 1]; END_VAR").find("line 1"),
-            std::string::npos);
+  EXPECT_EQ(v.error("VAR_TEMP b : ARRAY [0..1] OF STRING := ['a', 1]; END_VAR"),
+            "line 1, column 46: the array's element is STRING; 1 is a number (write a STRING "
+            "literal)");
 }
 
 TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimension) {
@@ -648,6 +656,10 @@ TEST(StructuredText, ArraysInVarTempWithBoundsInitialValuesAndMoreThanOneDimensi
   EXPECT_EQ(f.line, 3);
   // What is refused, and named.
   EXPECT_NE(v.error("VAR_TEMP b : ARRAY [3..1] OF INT; END_VAR").find("no range"),
+            std::string::npos);
+  std::string deep = "VAR_TEMP b : ARRAY [0..0";
+  for (int d = 1; d < 17; ++d) deep += ", 0..0";
+  EXPECT_NE(v.error(deep + "] OF INT; END_VAR").find("an ARRAY of more than 16 dimensions"),
             std::string::npos);
   EXPECT_NE(v.error("VAR_TEMP b : ARRAY [0..1] OF POSE; END_VAR").find("an elementary type"),
             std::string::npos);

@@ -345,6 +345,12 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
     EXPECT_EQ(t->element()->lower_bound(), 1);
     EXPECT_EQ(t->element()->length(), 3);
   }
+  array_type("GRID_DEEP", "1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1");  // 17 dimensions
+  TypeLibrary deep_types;
+  auto deep = TypeLoader({dir}).load_file(dir / "GRID_DEEP.fbt", deep_types);
+  ASSERT_FALSE(deep);
+  EXPECT_NE(deep.error().message.find("more than 16 dimensions"), std::string::npos)
+      << deep.error().message;
   array_type("GRID_BAD", "2, 0..x");
   TypeLibrary bad_types;
   auto bad = TypeLoader({dir}).load_file(dir / "GRID_BAD.fbt", bad_types);

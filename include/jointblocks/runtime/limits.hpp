@@ -12,6 +12,8 @@ namespace jb::rt {
 inline constexpr int kMaxGenericPorts = 256;
 /// Elements of one array type, and the magnitude of its bounds.
 inline constexpr long long kMaxArrayElements = 1 << 20;
+/// Dimensions of one array (an ArraySize "0..1, 0..2", ARRAY [0..1, 0..2] in VAR_TEMP).
+inline constexpr std::size_t kMaxArrayDimensions = 16;
 /// Bytes of one value (an array, a struct): 1 MiB.
 inline constexpr std::size_t kMaxValueBytes = std::size_t{1} << 20;
 /// Blocks a system or a type expands to, counting the blocks inside composites.
