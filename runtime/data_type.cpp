@@ -372,12 +372,18 @@ bool parse_string(std::string_view s, std::string& out, char quote) {
         out += '\t';
         break;
       default: {
-        if (i + 1 >= s.size()) return false;
+        // $hh in a STRING is a byte; $hhhh in a WSTRING a character, kept as its UTF-8 (as the
+        // ST lexer reads both).
+        const std::size_t digits = quote == '"' ? 4 : 2;
+        if (i + digits > s.size()) return false;
         unsigned v = 0;
-        auto [p, ec] = std::from_chars(s.data() + i, s.data() + i + 2, v, 16);
-        if (ec != std::errc() || p != s.data() + i + 2) return false;
-        out += static_cast<char>(v);
-        ++i;
+        auto [p, ec] = std::from_chars(s.data() + i, s.data() + i + digits, v, 16);
+        if (ec != std::errc() || p != s.data() + i + digits) return false;
+        if (digits == 4)
+          out += utf8_of_wchar(static_cast<std::uint16_t>(v));
+        else
+          out += static_cast<char>(v);
+        i += digits - 1;
       }
     }
   }

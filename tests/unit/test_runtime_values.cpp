@@ -39,6 +39,8 @@ TEST(Literals, Elementary) {
   EXPECT_EQ(parse("STRING", "'it$'s $$5$N'").as<std::string>(), "it's $5\n");
   EXPECT_EQ(parse("STRING", "unquoted").as<std::string>(), "unquoted");
   EXPECT_EQ(parse("WSTRING", "\"wide\"").as<std::string>(), "wide");
+  EXPECT_EQ(parse("WSTRING", "\"$00E9t$20AC\"").as<std::string>(), "\xC3\xA9t\xE2\x82\xAC");
+  EXPECT_NE(error_of("WSTRING", "\"$E9\"").find("not a valid WSTRING"), std::string::npos);
 }
 
 TEST(Literals, CharactersAreOneCharacterNotANumber) {
