@@ -1,5 +1,7 @@
 #include "lexer.hpp"
 
+#include "jointblocks/runtime/data_type.hpp"
+
 #include <cctype>
 #include <charconv>
 #include <cstdlib>
@@ -37,20 +39,6 @@ bool moment_prefix(const std::string& p, bool& date) {
       return true;
     }
   return false;
-}
-
-/// Appends code point `cp` as UTF-8.
-void utf8(std::string& out, unsigned cp) {
-  if (cp < 0x80) {
-    out += static_cast<char>(cp);
-  } else if (cp < 0x800) {
-    out += static_cast<char>(0xC0 | (cp >> 6));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  } else {
-    out += static_cast<char>(0xE0 | (cp >> 12));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  }
 }
 
 }  // namespace
@@ -172,7 +160,7 @@ Result<std::vector<Token>> tokenize(std::string_view s) {
           cp = cp * 16 + static_cast<unsigned>(digit_value(s[q]));
         }
         if (wide)
-          utf8(text, cp);
+          text += rt::utf8_of_wchar(static_cast<std::uint16_t>(cp));  // as a port's value reads
         else
           text += static_cast<char>(cp);
         j += 1 + static_cast<std::size_t>(width);
