@@ -1,6 +1,7 @@
 // The XML loader against real files written by the 4diac IDE (../shared/iec61499) and the
 // project's own test systems: parsing, interfaces, composites, systems, and every error.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -167,10 +168,16 @@ TEST(XmlLoader, SkillsSysNamesTheTypeItCannotRun) {
   EXPECT_NE(sys.error().message.find("unknown block type 'IAS_Skill_Full'"), std::string::npos);
 }
 
+/// A folder of this test process's own: ctest runs tests in parallel, each in a process, and two
+/// writing one t.sys read each other's (seen in CI).
+fs::path own_dir(const std::string& name) {
+  return fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+}
+
 /// Writes a system around an application body and loads it.
 Result<std::unique_ptr<System>> load_app(const std::string& body,
                                          const std::string& mapping_extra = "") {
-  const fs::path dir = fs::temp_directory_path() / "jb_xml_tests";
+  const fs::path dir = own_dir("jb_xml_tests");
   fs::create_directories(dir);
   const fs::path file = dir / "t.sys";
   std::ofstream(file)
@@ -252,7 +259,7 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
   // Every number that sizes something is bounded and parsed strictly; a type that contains
   // itself, or expands without end, is refused. Each of these crashed, hung or exhausted memory
   // before (an uncaught std::out_of_range from stoi; 10^8 ports; endless recursion).
-  const fs::path dir = fs::temp_directory_path() / "jb_xml_tests";
+  const fs::path dir = own_dir("jb_xml_tests");
   fs::create_directories(dir);
   std::ofstream(dir / "SELF.fbt") << "<FBType Name=\"SELF\"><InterfaceList/><FBNetwork>\n"
                                      "<FB Name=\"x\" Type=\"SELF\"/></FBNetwork></FBType>";
@@ -362,7 +369,7 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
 }
 
 TEST(XmlLoader, TypeFileErrors) {
-  const fs::path dir = fs::temp_directory_path() / "jb_xml_types";
+  const fs::path dir = own_dir("jb_xml_types");
   fs::create_directories(dir);
   std::ofstream(dir / "BAD_WITH.fbt")
       << "<FBType Name=\"BAD_WITH\"><InterfaceList><EventInputs>\n<Event Name=\"E\"><With "
