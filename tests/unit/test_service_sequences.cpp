@@ -33,6 +33,28 @@ std::map<std::string, SequenceOutcome> run_all(const TypeService& service,
   return out;
 }
 
+/// Each sequence of an ST block's own file text on a fresh instance of that block: name ->
+/// outcome (empty, with a failure recorded, if the text does not load).
+std::map<std::string, SequenceOutcome> run_all_of_text(const char* fbt, const std::string& file) {
+  std::map<std::string, SequenceOutcome> out;
+  auto service = parse_service(fbt, file);
+  EXPECT_TRUE(service) << (service ? "" : service.error().message);
+  TypeLibrary types;
+  auto tf = parse_type_file(fbt, file, types);
+  EXPECT_TRUE(tf) << (tf ? "" : tf.error().message);
+  if (!service || !tf) return out;
+  const st::StType type{tf->name, file, tf->interface, tf->body, tf->arrays};
+  for (const ServiceSequence& s : service->sequences) {
+    auto block = st::make_block(type);
+    EXPECT_TRUE(block) << (block ? "" : block.error().message);
+    if (!block) continue;
+    (*block)->set_identity(tf->name, tf->name);
+    BlockHarness h(std::move(*block));
+    out[s.name] = run_sequence(*service, s, h);
+  }
+  return out;
+}
+
 TEST(ServiceSequences, AssignmentsAsTheIdeWritesThem) {
   auto a = parse_assignments("PV:=5;Q:=FALSE; S := 'a;b$'c' ;");
   ASSERT_TRUE(a) << a.error().message;
@@ -171,28 +193,14 @@ TEST(ServiceSequences, AStructuredTextBlockAndItsFault) {
 <InputPrimitive Event="REQ" Interface="Div" Parameters="A:=1;B:=0;"/>
 <OutputPrimitive Event="CNF" Interface="Div" Parameters="Q:=0;"/></ServiceTransaction>
 </ServiceSequence></Service></FBType>)";
-  auto service = parse_service(fbt, "Div.fbt");
-  ASSERT_TRUE(service) << service.error().message;
-  TypeLibrary types;
-  auto tf = parse_type_file(fbt, "Div.fbt", types);
-  ASSERT_TRUE(tf) << tf.error().message;
-  const st::StType type{tf->name, "Div.fbt", tf->interface, tf->body, tf->arrays};
-  for (const ServiceSequence& s : service->sequences) {
-    auto block = st::make_block(type);
-    ASSERT_TRUE(block) << block.error().message;
-    (*block)->set_identity("Div", "Div");
-    BlockHarness h(std::move(*block));
-    const SequenceOutcome o = run_sequence(*service, s, h);
-    if (s.name == "divides") {
-      EXPECT_EQ(o.kind, Kind::Passed) << o.message;
-    } else {
-      EXPECT_EQ(o.kind, Kind::Failed);
-      EXPECT_NE(o.message.find("transaction 1: the block stopped: algorithm REQ, line 1: "
-                               "division by zero"),
-                std::string::npos)
-          << o.message;
-    }
-  }
+  auto r = run_all_of_text(fbt, "Div.fbt");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r["divides"].kind, Kind::Passed) << r["divides"].message;
+  EXPECT_EQ(r["by zero"].kind, Kind::Failed);
+  EXPECT_NE(r["by zero"].message.find("transaction 1: the block stopped: algorithm REQ, line 1: "
+                                      "division by zero"),
+            std::string::npos)
+      << r["by zero"].message;
 }
 
 TEST(ServiceSequences, NaNIsASequencesLiteralForRealsAndAnExpectedNaNIsMetByOne) {
@@ -218,20 +226,8 @@ TEST(ServiceSequences, NaNIsASequencesLiteralForRealsAndAnExpectedNaNIsMetByOne)
 <ServiceSequence Name="an INT has no NaN"><ServiceTransaction>
 <InputPrimitive Event="REQ" Interface="Pass" Parameters="N:=NaN;"/></ServiceTransaction>
 </ServiceSequence></Service></FBType>)";
-  auto service = parse_service(fbt, "Pass.fbt");
-  ASSERT_TRUE(service) << service.error().message;
-  TypeLibrary types;
-  auto tf = parse_type_file(fbt, "Pass.fbt", types);
-  ASSERT_TRUE(tf) << tf.error().message;
-  const st::StType type{tf->name, "Pass.fbt", tf->interface, tf->body, tf->arrays};
-  std::map<std::string, SequenceOutcome> r;
-  for (const ServiceSequence& s : service->sequences) {
-    auto block = st::make_block(type);
-    ASSERT_TRUE(block) << block.error().message;
-    (*block)->set_identity("Pass", "Pass");
-    BlockHarness h(std::move(*block));
-    r[s.name] = run_sequence(*service, s, h);
-  }
+  auto r = run_all_of_text(fbt, "Pass.fbt");
+  ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r["a NaN goes through"].kind, Kind::Passed) << r["a NaN goes through"].message;
   EXPECT_EQ(r["a number is no NaN"].kind, Kind::Failed);
   EXPECT_EQ(r["a number is no NaN"].message.rfind("transaction 1: expected CNF with Y:=NaN, got "
