@@ -155,7 +155,11 @@ class Parser {
           if (!t) return t.error();
           p.type = *t;
           p.initial = attr(v, "InitialValue");
-          if (!p.initial.empty() && !p.type->is_any()) {
+          const DataType* base = p.type;
+          while (base->element()) base = base->element();
+          // A port of a type defined nowhere keeps its initial value's text: the stand-in type
+          // refuses values where the port is used, not where it is declared.
+          if (!p.initial.empty() && !p.type->is_any() && !base->unresolved()) {
             Value probe(*p.type);
             if (auto err = p.type->parse(p.initial, probe.data()); !err.empty())
               return error(v, "InitialValue: " + err);
@@ -179,8 +183,12 @@ class Parser {
             auto it = std::find_if(data.begin(), data.end(),
                                    [&](const DataPortInfo& d) { return d.name == var; });
             if (it == data.end()) {
-              return error(w, "event " + p.name + " is WITH '" + var + "', which is not a " +
-                                  (&data == &iface.data_inputs ? "data input" : "data output"));
+              // As the IDE takes it (its own io/IE.fbt has CNF WITH an 'IN' it never declares):
+              // a WITH that names no port of the event's side means nothing, and is left out.
+              log::warn(at(w).str() + ": event " + p.name + " is WITH '" + var +
+                        "', which is not a " +
+                        (&data == &iface.data_inputs ? "data input" : "data output") + ": ignored");
+              continue;
             }
             p.with.push_back(static_cast<int>(it - data.begin()));
           }
@@ -272,8 +280,15 @@ class Parser {
           cs.source = attr(c, "Source");
           cs.destination = attr(c, "Destination");
           cs.where = at(c, "Connection \"" + cs.source + "\" -> \"" + cs.destination + "\"");
-          if (cs.source.empty() || cs.destination.empty())
-            return error(c, "a Connection needs Source and Destination");
+          if (cs.source.empty() || cs.destination.empty()) {
+            // The IDE keeps a connection whose end was deleted as an error marker and never
+            // deploys it: neither does this runtime.
+            log::warn(cs.where.str() + ": a connection with no " +
+                      (cs.source.empty() ? "source" : "destination") +
+                      " (the IDE's error "
+                      "marker): not deployed");
+            continue;
+          }
           spec.connections.push_back(std::move(cs));
         }
       }

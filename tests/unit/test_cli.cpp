@@ -233,7 +233,7 @@ TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
   // Bad input: a precise one-line message, exit code 2.
   const CommandResult bad = run("check " + test::external("iec61499/Skills.sys"));
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("unknown block type 'IAS_Skill_Full'"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("type 'String2LocalizedText'"), std::string::npos) << bad.out;
   // A tree that is not a chain.
   const CommandResult panda = run("robot info " + test::external("robots/franka_panda/panda.urdf"));
   EXPECT_EQ(panda.code, 2) << panda.out;

@@ -163,9 +163,13 @@ TEST(XmlLoader, SkillsSysNamesTheTypeItCannotRun) {
   JB_REQUIRE_EXTERNAL("iec61499/Skills.sys");
   auto sys = System::load(kShared / "Skills.sys");
   ASSERT_FALSE(sys);
-  EXPECT_NE(sys.error().message.find("Skills.sys:8: FB \"IAS_Skill_Full\""), std::string::npos)
+  // Its skill types are in the skills example project beside it; one of them uses an OPC UA
+  // service FB of that project's own FORTE, which this runtime does not have.
+  EXPECT_NE(sys.error().message.find("SServer.sub:82: FB \"String2LocalizedText\""),
+            std::string::npos)
       << sys.error().message;
-  EXPECT_NE(sys.error().message.find("unknown block type 'IAS_Skill_Full'"), std::string::npos);
+  EXPECT_NE(sys.error().message.find("is a service interface FB with no C++ implementation"),
+            std::string::npos);
 }
 
 /// A folder of this test process's own: ctest runs tests in parallel, each in a process, and two
@@ -380,12 +384,11 @@ TEST(XmlLoader, TypeFileErrors) {
          "Type=\"FLOAT99\"/>"
          "</InputVars></InterfaceList><FBNetwork/></FBType>";
   TypeLibrary types;
+  // A WITH naming no data port is dropped with a warning, as the IDE takes its own io/IE.fbt.
   auto a = load_type_file(dir / "BAD_WITH.fbt", types);
-  ASSERT_FALSE(a);
-  EXPECT_NE(a.error().message.find(
-                "BAD_WITH.fbt:2: With: event E is WITH 'NOPE', which is not a data input"),
-            std::string::npos)
-      << a.error().message;
+  ASSERT_TRUE(a) << a.error().message;
+  ASSERT_EQ(a->interface.event_inputs.size(), 1u);
+  EXPECT_TRUE(a->interface.event_inputs[0].with.empty());
   auto b = load_type_file(dir / "BAD_TYPE.fbt", types);
   ASSERT_FALSE(b);
   EXPECT_NE(
