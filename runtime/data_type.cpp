@@ -579,7 +579,7 @@ struct TypeTable {
     // 4diac's generic type names, resolved at connect time like ANY.
     for (const char* any :
          {"ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT", "ANY_BIT",
-          "ANY_STRING", "ANY_CHAR", "ANY_CHARS", "ANY_DATE", "ANY_DERIVED"}) {
+          "ANY_STRING", "ANY_CHAR", "ANY_CHARS", "ANY_DATE", "ANY_DERIVED", "ANY_STRUCT"}) {
       add(any, TypeKind::Any, 0, 1, true);
     }
   }
@@ -661,6 +661,7 @@ bool DataType::accepts(const DataType& t) const {
   const bool bits = k == TypeKind::Bool || (k >= TypeKind::Byte && k <= TypeKind::Lword);
   if (name_ == "ANY") return true;
   if (name_ == "ANY_DERIVED") return !t.is_elementary();
+  if (name_ == "ANY_STRUCT") return k == TypeKind::Struct;
   if (name_ == "ANY_ELEMENTARY") return t.is_elementary();
   if (name_ == "ANY_MAGNITUDE") return number || k == TypeKind::Time;
   if (name_ == "ANY_NUM") return number;

@@ -98,8 +98,9 @@ void BlockHarness::set(std::string_view input, const Value& value) {
     }
     ch = std::make_unique<DataChannel>(*value.type());
     block_->connect_data_input(i, ch.get());
-    // Generic outputs follow the inputs' type where the block says so; give untyped ones a channel
+    // Generic outputs follow the inputs' type where the block says so; give typed ones a channel
     // now.
+    block_->type_outputs_from_inputs();
     const auto& iface = block_->interface();
     for (std::size_t o = 0; o < iface.data_outputs.size(); ++o) {
       if (!iface.data_outputs[o].type->is_any()) block_->data_output_channel(static_cast<int>(o));
@@ -126,8 +127,20 @@ std::vector<EmittedEvent> BlockHarness::fire(std::string_view event_input) {
     throw std::invalid_argument(block_->type_name() + " has no event input '" +
                                 std::string(event_input) + "'");
   }
+  finish_typing();
   resource_->enqueue(EventTarget{block_, static_cast<std::uint32_t>(e)});
   return collect();
+}
+
+void BlockHarness::finish_typing() {
+  if (typed_) return;
+  typed_ = true;
+  block_->type_inputs_from_siblings();
+  if (auto r = block_->finish_typing(); !r) throw std::invalid_argument(r.error().message);
+  const auto& iface = block_->interface();
+  for (std::size_t o = 0; o < iface.data_outputs.size(); ++o)
+    if (!iface.data_outputs[o].type->is_any()) block_->data_output_channel(static_cast<int>(o));
+  block_->finish_wiring();
 }
 
 std::vector<EmittedEvent> BlockHarness::advance(Time dt) {

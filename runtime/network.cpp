@@ -6,6 +6,7 @@
 #include <functional>
 #include <set>
 #include <tuple>
+#include <utility>
 
 namespace jb::rt {
 
@@ -105,6 +106,8 @@ class Builder {
       if (auto r = collect_connections(*c, owner); !r) return r.error();
     }
     if (auto r = wire_data(); !r) return r.error();
+    if (auto r = resolve_pending_links(); !r) return r.error();
+    if (auto r = finish_typing(); !r) return r.error();
     if (auto r = apply_deferred_parameters(); !r) return r.error();
     if (auto r = wire_events(); !r) return r.error();
     for (Node* n : leaves_) n->leaf->finish_wiring();
@@ -420,6 +423,65 @@ class Builder {
     return true;
   }
 
+  /// Connections between two generic ports, typed once one end is: an output from its block's
+  /// inputs (F_ADD's OUT from IN1 and IN2, through a chain of generic blocks), an input from its
+  /// siblings (a loop of generic blocks), and at last an output nothing else types by its
+  /// class's default (F_LEN's ANY_INT OUT into an F_ADD: LINT). Two C++ generic ports that
+  /// none of these types are an error naming the connection.
+  Result<bool> resolve_pending_links() {
+    while (!pending_links_.empty()) {
+      std::vector<PendingLink> open;
+      bool progress = false;
+      for (const PendingLink& l : std::exchange(pending_links_, {})) {
+        const int o = l.src->leaf->interface().find_data_output(l.out_port);
+        if (l.src->leaf->data_output_type(o).is_any() &&
+            l.dst->leaf->data_input_type(l.input).is_any()) {
+          open.push_back(l);
+          continue;
+        }
+        if (auto r = connect_channel(*l.c, *l.src, l.out_port, *l.dst, l.input); !r) return r;
+        progress = true;
+      }
+      pending_links_.insert(pending_links_.end(), open.begin(), open.end());
+      if (progress || pending_links_.empty()) continue;
+      for (Node* n : leaves_) progress = n->leaf->type_outputs_from_inputs() > 0 || progress;
+      if (progress) continue;
+      for (const PendingLink& l : pending_links_) {
+        l.dst->leaf->type_inputs_from_siblings();
+        progress = !l.dst->leaf->data_input_type(l.input).is_any() || progress;
+      }
+      if (progress) continue;
+      for (const PendingLink& l : pending_links_) {
+        const int o = l.src->leaf->interface().find_data_output(l.out_port);
+        const DataType& cls = l.src->leaf->data_output_type(o);
+        progress = l.src->leaf->resolve_generic_output(o, st::generic_default(cls)) || progress;
+      }
+      if (progress) continue;
+      const PendingLink& l = pending_links_.front();
+      return error(*l.c->where, "both ends are generic (ANY): " + l.src->path + "." + l.out_port +
+                                    " -> " + l.dst->path + "; connect a typed port to one of them");
+    }
+    return true;
+  }
+
+  /// Every generic port typed (an input left open like its siblings, else by its untyped
+  /// literal's form: TRUE a BOOL, 2.5 an LREAL, 'a' a STRING; else its class's default), and
+  /// the blocks whose code depends on their types compiled.
+  Result<bool> finish_typing() {
+    for (Node* n : leaves_) n->leaf->type_inputs_from_siblings();
+    for (const DeferredParameter& d : deferred_parameters_) {
+      const DataType& t = d.node->leaf->data_input_type(d.input);
+      if (!t.is_any()) continue;
+      if (const DataType* lt = st::literal_type(d.parameter->value, t))
+        d.node->leaf->resolve_generic_input(d.input, *lt);
+    }
+    for (Node* n : leaves_) {
+      auto r = n->leaf->finish_typing();
+      if (!r) return error(n->spec ? n->spec->where : SourceLocation{}, r.error().message);
+    }
+    return true;
+  }
+
   /// Untyped literals on generic inputs, once wiring has typed the inputs, by their own
   /// connection or a sibling's (F_AND's IN1 connected to a BOOL types IN2 too). One still generic
   /// stays empty, as it would unset.
@@ -486,8 +548,9 @@ class Builder {
       dt = st;  // an untyped parameter on it is applied by apply_deferred_parameters()
     }
     if (st->is_any() && dt->is_any()) {
-      return error(*c.where, "both ends are generic (ANY): " + src.path + "." + out_port + " -> " +
-                                 dst.path + "; connect a typed port to one of them");
+      // Typed later, from either end (resolve_pending_links): F_ADD -> F_ADD types itself.
+      pending_links_.push_back({&c, &src, out_port, &dst, input});
+      return true;
     }
     if (st != dt) {
       return error(*c.where,
@@ -585,6 +648,14 @@ class Builder {
     const ParameterSpec* parameter;
   };
   std::vector<DeferredParameter> deferred_parameters_;
+  struct PendingLink {
+    const ScopedConnection* c;
+    Node* src;
+    std::string out_port;
+    Node* dst;
+    int input;
+  };
+  std::vector<PendingLink> pending_links_;
   std::vector<std::pair<const NetworkSpec*, Node*>> pending_scopes_;
   std::vector<ScopedConnection> connections_;
   std::vector<std::pair<Resource*, std::unique_ptr<DataChannel>>> mirrors_;

@@ -105,7 +105,7 @@ void register_event_state_blocks(TypeRegistry& r);
 void register_console_blocks(TypeRegistry& r);
 void register_system_test_blocks(TypeRegistry& r);
 void register_conversion_blocks(TypeRegistry& r);
-void register_function_blocks(TypeRegistry& r);
+void register_function_library(TypeRegistry& r);  // blocks/iec61131
 void register_local_comm_blocks(TypeRegistry& r);
 void register_csv_writer(TypeRegistry& r);
 
@@ -116,7 +116,7 @@ void register_standard_event_blocks(TypeRegistry& r) {
   register_console_blocks(r);
   register_system_test_blocks(r);
   register_conversion_blocks(r);
-  register_function_blocks(r);
+  register_function_library(r);
   register_local_comm_blocks(r);
   register_csv_writer(r);
 }

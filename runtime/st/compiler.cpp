@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "bcd.hpp"
 #include "elements.hpp"
 #include "jointblocks/runtime/limits.hpp"
 #include "jointblocks/runtime/value.hpp"
@@ -170,6 +171,18 @@ TypeKind engine_kind(const rt::DataType& t) {
     default:
       return t.kind();
   }
+}
+
+bool converts_implicitly(const rt::DataType& from, const rt::DataType& to) {
+  if (&from == &to) return true;
+  if (!from.is_elementary() || !to.is_elementary() || from.is_any() || to.is_any()) return false;
+  return implicit(engine_kind(from), engine_kind(to));
+}
+
+const rt::DataType* wider_of(const rt::DataType& a, const rt::DataType& b) {
+  if (converts_implicitly(a, b)) return &b;
+  if (converts_implicitly(b, a)) return &a;
+  return nullptr;
 }
 
 const Scope::Variable* Scope::find(std::string_view name) const {
@@ -1499,8 +1512,9 @@ class Compiler {
           std::make_unique<ConcatDateTod>(kDateAndTime, std::move(*d), std::move(*tod), name.line),
           name);
     }
-    // X_TO_Y and TRUNC.
-    if (const auto sep = n.find("_TO_"); sep != std::string::npos) {
+    if (auto r = bcd_call(name, args)) return std::move(*r);
+    // X_TO_Y and TRUNC; 4diac 3.0's X_AS_STRING and STRING_AS_X are X_TO_STRING, STRING_TO_X.
+    if (const auto sep = as_or_to(n); sep != std::string::npos) {
       const auto from = type_named(n.substr(0, sep));
       const auto to = type_named(n.substr(sep + 4));
       if (!from || !to) return error_at(name, "unknown function '" + n + "'");
@@ -1635,6 +1649,45 @@ class Compiler {
     auto node = build(*type);
     if (!node) return node.error();
     return typed(std::move(*node), name);
+  }
+
+  /// Where a conversion's name splits: at "_TO_", or at "_AS_" with a STRING or WSTRING on one
+  /// side (4diac 3.0's names for the same functions); npos if it is none.
+  static std::size_t as_or_to(const std::string& n) {
+    if (const auto sep = n.find("_TO_"); sep != std::string::npos) return sep;
+    const auto sep = n.find("_AS_");
+    if (sep == std::string::npos) return sep;
+    const std::string a = n.substr(0, sep), b = n.substr(sep + 4);
+    return a == "STRING" || a == "WSTRING" || b == "STRING" || b == "WSTRING" ? sep
+                                                                              : std::string::npos;
+  }
+
+  /// USINT_TO_BCD_BYTE, UINT_TO_BCD_WORD, UDINT_TO_BCD_DWORD, ULINT_TO_BCD_LWORD and back
+  /// (BYTE_BCD_TO_USINT...); nothing if `name` is none of them.
+  std::optional<Result<Expr>> bcd_call(const Token& name, std::vector<Expr>& args) {
+    struct Pair {
+      const char* number;
+      const char* bits;
+      TypeKind n, b;
+      int width;
+    };
+    static constexpr Pair kPairs[] = {
+        {"USINT", "BYTE", TypeKind::Usint, TypeKind::Byte, 8},
+        {"UINT", "WORD", TypeKind::Uint, TypeKind::Word, 16},
+        {"UDINT", "DWORD", TypeKind::Udint, TypeKind::Dword, 32},
+        {"ULINT", "LWORD", TypeKind::Ulint, TypeKind::Lword, 64},
+    };
+    for (const Pair& p : kPairs) {
+      const bool encode = name.text == std::string(p.number) + "_TO_BCD_" + p.bits;
+      if (!encode && name.text != std::string(p.bits) + "_BCD_TO_" + p.number) continue;
+      if (args.size() != 1) return Result<Expr>(error_at(name, name.text + " takes one argument"));
+      auto x = coerce(std::move(args[0]), encode ? p.n : p.b, name.text + "'s argument");
+      if (!x) return Result<Expr>(x.error());
+      return Result<Expr>(typed(
+          std::make_unique<Bcd>(encode ? p.b : p.n, encode, p.width, std::move(*x), name.line),
+          name));
+    }
+    return std::nullopt;
   }
 
   /// A typed expression of a string type (an error naming `what` otherwise).

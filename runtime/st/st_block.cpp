@@ -38,6 +38,13 @@ std::string located(const rt::SourceLocation& w, const std::string& what) {
   return w.file + ":" + std::to_string(w.line) + ": " + what;
 }
 
+/// Whether every type generic class `inner` takes, `outer` takes too (ANY_INT within ANY_NUM).
+bool class_within(const rt::DataType& inner, const rt::DataType& outer) {
+  for (const rt::DataType* t : rt::builtin_types())
+    if (t->is_elementary() && !t->is_any() && inner.accepts(*t) && !outer.accepts(*t)) return false;
+  return true;
+}
+
 /// A transition's condition split: its event (empty: none) and its guard (empty: none; "1" is
 /// none).
 struct SplitCondition {
@@ -45,6 +52,9 @@ struct SplitCondition {
 };
 SplitCondition split(const std::string& condition, const rt::BlockInterface& iface) {
   const std::string c = trim(condition);
+  // A guard alone, as the IDE writes it when the transition waits for no event: "[K = 0]".
+  if (c.size() >= 2 && c.front() == '[' && c.back() == ']')
+    return {{}, trim(c.substr(1, c.size() - 2))};
   const auto open = c.find('[');
   if (open != std::string::npos && c.back() == ']') {
     const std::string head = trim(c.substr(0, open));
@@ -160,48 +170,255 @@ class StBlock final : public rt::Block {
   Result<bool> build(const StType& declared) {
     auto expanded = with_adapter_ports(declared);
     if (!expanded) return expanded.error();
-    StType t = declared;
-    t.interface = std::move(*expanded);
-    for (const auto* list : {&t.interface.plugs, &t.interface.sockets})
+    auto t = std::make_shared<StType>(declared);
+    t->interface = std::move(*expanded);
+    for (const auto* list : {&t->interface.plugs, &t->interface.sockets})
       for (const rt::AdapterPortInfo& a : *list) declare_adapter(a.name, a.adapter_type, a.plug);
-    const FbBody& body = *t.body;
-    simple_ = body.simple;
-    arrays_ = t.arrays;
-    name_for_faults_ = t.name;
-    // Ports and variables: storage per value (a deque keeps their addresses).
-    Scope scope;
-    auto add_value = [&](const rt::DataType& type, const std::string& initial,
-                         const std::string& what) -> Result<void*> {
-      values_.emplace_back(type);
-      void* p = values_.back().data();
-      if (!initial.empty()) {
-        if (auto err = type.parse(initial, p); !err.empty())
-          return Error{t.file + ": " + t.name + ": " + what + ": " + err};
+    simple_ = t->body->simple;
+    arrays_ = t->arrays;
+    name_for_faults_ = t->name;
+    // Ports: storage per value (a deque keeps their addresses). A generic port (ANY_NUM...) has
+    // none until wiring types it (resolve_generic_*; docs/runtime.md, "Generic ports").
+    bool generic = false;
+    for (const auto& in : t->interface.data_inputs) {
+      in_class_.push_back(in.type->is_any() ? in.type : nullptr);
+      if (in.type->is_any()) {
+        generic = true;
+        declare_data_input(in.name, *in.type, nullptr, in.initial);
+        continue;
       }
-      return p;
-    };
-    for (const auto& in : t.interface.data_inputs) {
-      auto p = add_value(*in.type, in.initial, "input " + in.name);
+      auto p = add_value(*t, *in.type, in.initial, "input " + in.name);
       if (!p) return p.error();
       declare_data_input(in.name, *in.type, *p, in.initial);
-      scope.add(in.name, engine_kind(*in.type), *p, in.type);
     }
-    for (const auto& out : t.interface.data_outputs) {
-      auto p = add_value(*out.type, out.initial, "output " + out.name);
+    for (const auto& out : t->interface.data_outputs) {
+      out_class_.push_back(out.type->is_any() ? out.type : nullptr);
+      if (out.type->is_any()) {
+        generic = true;
+        declare_data_output(out.name, *out.type, nullptr, out.initial);
+        continue;
+      }
+      auto p = add_value(*t, *out.type, out.initial, "output " + out.name);
       if (!p) return p.error();
       declare_data_output(out.name, *out.type, *p, out.initial);
-      scope.add(out.name, engine_kind(*out.type), *p, out.type);
+    }
+    for (const auto& e : t->interface.event_inputs) declare_event_input(e.name, e.with);
+    for (const auto& e : t->interface.event_outputs) declare_event_output(e.name, e.with);
+    type_ = std::move(t);
+    if (generic) return true;  // compiled by finish_typing(), once the ports have their types
+    return compile();
+  }
+
+  bool resolve_generic_input(int i, const rt::DataType& type) override {
+    const rt::DataType* cls = in_class_[static_cast<std::size_t>(i)];
+    if (!cls || !data_input_type(i).is_any()) return Block::resolve_generic_input(i, type);
+    if (!cls->accepts(type)) return false;
+    const auto& port = interface().data_inputs[static_cast<std::size_t>(i)];
+    auto p = add_value(*type_, type, port.initial, "input " + port.name);
+    if (!p) return false;
+    set_input_storage(i, type, *p);
+    return true;
+  }
+  bool resolve_generic_output(int i, const rt::DataType& type) override {
+    const rt::DataType* cls = out_class_[static_cast<std::size_t>(i)];
+    if (!cls || !data_output_type(i).is_any()) return Block::resolve_generic_output(i, type);
+    if (!cls->accepts(type)) return false;
+    const auto& port = interface().data_outputs[static_cast<std::size_t>(i)];
+    auto p = add_value(*type_, type, port.initial, "output " + port.name);
+    if (!p) return false;
+    set_output_storage(i, type, *p);
+    return true;
+  }
+
+  int type_outputs_from_inputs() override {
+    int typed = 0;
+    for (std::size_t o = 0; o < out_class_.size(); ++o) {
+      if (!out_class_[o] || !data_output_type(static_cast<int>(o)).is_any()) continue;
+      const auto from = sources_of_output(o);
+      if (from.empty()) continue;
+      const rt::DataType* common = nullptr;
+      bool open = false;
+      for (int i : from) {
+        const rt::DataType& it = data_input_type(i);
+        if (it.is_any()) open = true;
+        if (open) break;
+        common = common ? wider_of(*common, it) : &it;
+        if (!common) break;
+      }
+      if (open || !common) continue;  // wait for the inputs; a mix is finish_typing()'s error
+      if (resolve_generic_output(static_cast<int>(o), *common)) ++typed;
+    }
+    return typed;
+  }
+
+  void type_inputs_from_siblings() override {
+    for (std::size_t i = 0; i < in_class_.size(); ++i) {
+      if (!in_class_[i] || !data_input_type(static_cast<int>(i)).is_any()) continue;
+      const rt::DataType* common = nullptr;
+      for (std::size_t k = 0; k < in_class_.size(); ++k) {
+        if (k == i || in_class_[k] != in_class_[i]) continue;
+        const rt::DataType& kt = data_input_type(static_cast<int>(k));
+        if (kt.is_any()) continue;
+        common = common ? wider_of(*common, kt) : &kt;
+        if (!common) break;
+      }
+      // None typed: an output this input gives its type to, typed from downstream (F_MUX_2's
+      // OUT into a BOOL makes its open INs BOOL, as FORTE's one type for them all).
+      for (std::size_t o = 0; !common && o < out_class_.size(); ++o) {
+        if (!out_class_[o] || data_output_type(static_cast<int>(o)).is_any()) continue;
+        const auto from = sources_of_output(o);
+        if (std::find(from.begin(), from.end(), static_cast<int>(i)) != from.end())
+          common = &data_output_type(static_cast<int>(o));
+      }
+      if (common) resolve_generic_input(static_cast<int>(i), *common);
+    }
+  }
+
+  Result<bool> finish_typing() override {
+    if (compiled_) return true;
+    const auto& iface = interface();
+    for (std::size_t i = 0; i < in_class_.size(); ++i)
+      if (in_class_[i] && data_input_type(static_cast<int>(i)).is_any())
+        resolve_generic_input(static_cast<int>(i), generic_default(*in_class_[i]));
+    type_outputs_from_inputs();
+    for (std::size_t o = 0; o < out_class_.size(); ++o) {
+      if (!out_class_[o] || !data_output_type(static_cast<int>(o)).is_any()) continue;
+      // Its inputs have no common type (BOOL and INT), or none gives it one (F_LEN's OUT).
+      const auto from = sources_of_output(o);
+      for (std::size_t a = 0; a < from.size(); ++a)
+        for (std::size_t b = a + 1; b < from.size(); ++b) {
+          const rt::DataType& ta = data_input_type(from[a]);
+          const rt::DataType& tb = data_input_type(from[b]);
+          if (!wider_of(ta, tb))
+            return Error{"block '" + name() + "' (" + type_name() +
+                         "): " + iface.data_inputs[static_cast<std::size_t>(from[a])].name +
+                         " is " + ta.name() + " and " +
+                         iface.data_inputs[static_cast<std::size_t>(from[b])].name + " is " +
+                         tb.name() +
+                         ": no implicit conversion joins them (IEC 61131-3 widens only within "
+                         "a kind: INT and DINT give DINT, INT and REAL give REAL); convert one"};
+        }
+      resolve_generic_output(static_cast<int>(o), generic_default(*out_class_[o]));
+    }
+    if (auto r = compile(); !r) {
+      std::string types;
+      for (std::size_t i = 0; i < iface.data_inputs.size(); ++i)
+        if (in_class_[i])
+          types += " " + iface.data_inputs[i].name + ": " + iface.data_inputs[i].type->name() + ",";
+      for (std::size_t o = 0; o < iface.data_outputs.size(); ++o)
+        if (out_class_[o])
+          types +=
+              " " + iface.data_outputs[o].name + ": " + iface.data_outputs[o].type->name() + ",";
+      if (!types.empty()) types.pop_back();
+      return Error{"block '" + name() + "' (" + type_name() + ", typed" + types +
+                   "): " + r.error().message};
+    }
+    return true;
+  }
+
+  const std::string& fault() const { return fault_; }
+
+ protected:
+  void on_event(int event) override {
+    if (!fault_.empty()) return;  // stopped by a fault
+    if (simple_) {
+      const int a = event_algorithm_[static_cast<std::size_t>(event)];
+      if (a >= 0 && !run(a)) return;
+      if (event < static_cast<int>(interface().event_outputs.size())) emit(event);
+      return;
+    }
+    const Flat& f =
+        flat_[static_cast<std::size_t>(state_) * event_count_ + static_cast<std::size_t>(event)];
+    if (!f.known) [[unlikely]] {
+      walk(event);
+      return;
+    }
+    // What this event does from this state is known: no transition to evaluate.
+    for (const Action& a : f.actions) {
+      if (a.algorithm >= 0 && !run(a.algorithm)) [[unlikely]]
+        return;
+      if (a.output >= 0) emit(a.output);
+    }
+    state_ = f.end;
+  }
+
+ private:
+  Result<void*> add_value(const StType& t, const rt::DataType& type, const std::string& initial,
+                          const std::string& what) {
+    values_.emplace_back(type);
+    void* p = values_.back().data();
+    if (!initial.empty()) {
+      if (auto err = type.parse(initial, p); !err.empty())
+        return Error{t.file + ": " + t.name + ": " + what + ": " + err};
+    }
+    return p;
+  }
+
+  /// The inputs a generic output takes its type from: those of its own class (F_ADD's IN1 and
+  /// IN2 for OUT, all ANY_MAGNITUDE; F_MUX's INs, not K), else those whose class lies inside its
+  /// class (F_MOD's ANY_INT inputs for its ANY_NUM OUT); none for F_LEN's ANY_INT OUT of an
+  /// ANY_STRING.
+  std::vector<int> sources_of_output(std::size_t o) const {
+    std::vector<int> same, inside;
+    for (std::size_t i = 0; i < in_class_.size(); ++i) {
+      if (!in_class_[i]) continue;
+      if (in_class_[i] == out_class_[o])
+        same.push_back(static_cast<int>(i));
+      else if (class_within(*in_class_[i], *out_class_[o]))
+        inside.push_back(static_cast<int>(i));
+    }
+    return same.empty() ? inside : same;
+  }
+
+  /// A built-in type's algorithm with its ports' types written in (StType::typed_template).
+  std::string fill_in_types(const std::string& text) const {
+    std::string out;
+    std::size_t at = 0;
+    for (auto open = text.find("${"); open != std::string::npos; open = text.find("${", at)) {
+      const auto close = text.find('}', open);
+      const auto colon = text.find(':', open);
+      out += text.substr(at, open - at);
+      at = close + 1;
+      const std::string what = text.substr(open + 2, colon - open - 2);
+      const std::string port = text.substr(colon + 1, close - colon - 1);
+      const int i = interface().find_data_input(port);
+      const std::string type = i >= 0 ? data_input_type(i).name() : "?";
+      if (what == "T")
+        out += type;
+      else if (type == "STRING")
+        out += port;
+      else
+        out += type + "_TO_STRING(" + port + ")";
+    }
+    return out + text.substr(at);
+  }
+
+  /// Types, once every port has one: the scope of the code, the algorithms compiled for this
+  /// instance's storage, and (basic FBs) the ECC.
+  Result<bool> compile() {
+    compiled_ = true;
+    const StType& t = *type_;
+    const FbBody& body = *t.body;
+    Scope scope;
+    const auto& iface = interface();
+    for (std::size_t i = 0; i < iface.data_inputs.size(); ++i) {
+      const rt::DataType& dt = data_input_type(static_cast<int>(i));
+      scope.add(iface.data_inputs[i].name, engine_kind(dt), data_input_storage(static_cast<int>(i)),
+                &dt);
+    }
+    for (std::size_t o = 0; o < iface.data_outputs.size(); ++o) {
+      const rt::DataType& dt = data_output_type(static_cast<int>(o));
+      scope.add(iface.data_outputs[o].name, engine_kind(dt),
+                data_output_storage(static_cast<int>(o)), &dt);
     }
     for (const auto& v : body.internals) {
-      auto p = add_value(*v.type, v.initial, "internal variable " + v.name);
+      auto p = add_value(t, *v.type, v.initial, "internal variable " + v.name);
       if (!p) return p.error();
       scope.add(v.name, engine_kind(*v.type), *p, v.type);
     }
-    for (const auto& e : t.interface.event_inputs) declare_event_input(e.name, e.with);
-    for (const auto& e : t.interface.event_outputs) declare_event_output(e.name, e.with);
     // Algorithms, compiled for this instance's storage.
     for (const auto& a : body.algorithms) {
-      auto code = compile_algorithm(a.text, scope);
+      auto code = compile_algorithm(t.typed_template ? fill_in_types(a.text) : a.text, scope);
       if (!code)
         return Error{located(a.where, "algorithm " + a.name + ": " + code.error().message)};
       algorithms_.push_back(std::move(*code));
@@ -248,33 +465,6 @@ class StBlock final : public rt::Block {
     return true;
   }
 
-  const std::string& fault() const { return fault_; }
-
- protected:
-  void on_event(int event) override {
-    if (!fault_.empty()) return;  // stopped by a fault
-    if (simple_) {
-      const int a = event_algorithm_[static_cast<std::size_t>(event)];
-      if (a >= 0 && !run(a)) return;
-      if (event < static_cast<int>(interface().event_outputs.size())) emit(event);
-      return;
-    }
-    const Flat& f =
-        flat_[static_cast<std::size_t>(state_) * event_count_ + static_cast<std::size_t>(event)];
-    if (!f.known) [[unlikely]] {
-      walk(event);
-      return;
-    }
-    // What this event does from this state is known: no transition to evaluate.
-    for (const Action& a : f.actions) {
-      if (a.algorithm >= 0 && !run(a.algorithm)) [[unlikely]]
-        return;
-      if (a.output >= 0) emit(a.output);
-    }
-    state_ = f.end;
-  }
-
- private:
   /// The ECC walked at run time: from a state and event whose path takes a guard (out of line:
   /// the flattened path above stays small).
   [[gnu::noinline]] void walk(int event) {
@@ -390,6 +580,9 @@ class StBlock final : public rt::Block {
   }
 
   bool simple_ = false;
+  bool compiled_ = false;
+  std::shared_ptr<const StType> type_;  ///< with its adapters' ports, as the instance declares it
+  std::vector<const rt::DataType*> in_class_, out_class_;  ///< per port: its generic class or null
   std::string name_for_faults_;
   std::vector<std::shared_ptr<const rt::DataType>> arrays_;  ///< before values_: outlives them
   std::deque<rt::Value> values_;
@@ -406,6 +599,46 @@ class StBlock final : public rt::Block {
 };
 
 }  // namespace
+
+const rt::DataType& generic_default(const rt::DataType& cls) {
+  const std::string n = upper(cls.name());
+  const char* pick = "LINT";
+  if (n == "ANY_REAL")
+    pick = "LREAL";
+  else if (n == "ANY_UNSIGNED")
+    pick = "ULINT";
+  else if (n == "ANY_BIT")
+    pick = "LWORD";
+  else if (n == "ANY_STRING" || n == "ANY_CHARS")
+    pick = "STRING";
+  else if (n == "ANY_CHAR")
+    pick = "CHAR";
+  else if (n == "ANY_DURATION")
+    pick = "TIME";
+  else if (n == "ANY_DATE")
+    pick = "DATE_AND_TIME";
+  const rt::DataType* t = rt::find_builtin_type(pick);
+  return t && cls.accepts(*t) ? *t : *rt::find_builtin_type("LINT");
+}
+
+const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls) {
+  const std::string v = upper(trim(literal));
+  const char* pick = nullptr;
+  if (v.empty()) return nullptr;
+  if (v == "TRUE" || v == "FALSE")
+    pick = "BOOL";
+  else if (v.front() == '\'')
+    pick = "STRING";
+  else if (v.front() == '"')
+    pick = "WSTRING";
+  else if (v.rfind("T#", 0) == 0 || v.rfind("TIME#", 0) == 0 || v.rfind("LT#", 0) == 0)
+    pick = "TIME";
+  else if (v.find('#') == std::string::npos && v.find_first_of(".E") != std::string::npos)
+    pick = "LREAL";
+  const rt::DataType* t = pick ? rt::find_builtin_type(pick) : &generic_default(cls);
+  if (t && !pick && !t->is_integer() && !t->is_numeric()) t = rt::find_builtin_type("LINT");
+  return t && cls.accepts(*t) ? t : nullptr;
+}
 
 Result<std::unique_ptr<rt::Block>> make_block(const StType& type) {
   auto b = std::make_unique<StBlock>();

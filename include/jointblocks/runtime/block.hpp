@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/data_type.hpp"
 #include "jointblocks/runtime/value.hpp"
 
@@ -150,6 +151,16 @@ class alignas(kCacheLine) Block {
   /// Fixes the type of a generic (ANY) data port from what it is connected to.
   virtual bool resolve_generic_input(int i, const DataType& type);
   virtual bool resolve_generic_output(int i, const DataType& type);
+  /// Generic outputs typed from the inputs already typed (F_ADD's OUT from IN1 and IN2), so
+  /// that a chain of generic blocks types itself; how many were typed now.
+  virtual int type_outputs_from_inputs() { return 0; }
+  /// Generic inputs nothing connects typed like their siblings of the same class (F_ADD's IN2
+  /// left open takes IN1's type); called once every connection is made.
+  virtual void type_inputs_from_siblings() {}
+  /// The end of typing, before events are wired: every generic port still open takes a type
+  /// (its class's default) and a block whose code depends on its ports' types compiles it. An
+  /// error names the block and the types that do not go together.
+  virtual Result<bool> finish_typing() { return true; }
   /// Builds the sampling tables; called once after all connections are made.
   void finish_wiring();
   bool input_connected(int i) const {

@@ -53,12 +53,16 @@ class BlockHarness {
  private:
   class Probe;
   std::vector<EmittedEvent> collect();
+  /// Before the first event: generic ports nothing set take their types (the block's
+  /// finish_typing(), as a network's loader calls it), and every output gets its channel.
+  void finish_typing();
 
   Device device_;
   Resource* resource_;
   Block* block_;
   std::vector<std::unique_ptr<DataChannel>> input_channels_;
   std::unique_ptr<Probe> probe_;
+  bool typed_ = false;
 };
 
 }  // namespace jb::rt

@@ -37,6 +37,15 @@ bool supported(TypeKind t);
 /// as ULINT (DATE, TIME_OF_DAY and DATE_AND_TIME compute and check as their own types).
 TypeKind engine_kind(const rt::DataType& t);
 
+/// IEC 61131-3's implicit conversions (Ed. 3, table 11), the rule the compiler applies in
+/// expressions and assignments: whether a value of `from` goes where a `to` is wanted with no
+/// conversion function (INT to DINT, UINT to DINT or REAL, REAL to LREAL, BYTE to WORD), never
+/// narrowing and never across kinds (BOOL to INT, STRING to REAL).
+bool converts_implicitly(const rt::DataType& from, const rt::DataType& to);
+/// The common type of `a` and `b` under that rule (the one the other converts to); null if
+/// neither converts to the other.
+const rt::DataType* wider_of(const rt::DataType& a, const rt::DataType& b);
+
 /// The variables a piece of code may name (case-insensitively, as IEC identifiers are), each
 /// with its storage: the runtime's layout of its type (bool, std::int16_t, float, rt::Word...).
 class Scope {

@@ -39,6 +39,10 @@ struct StType {
   /// The adapter types of its plugs, then of its sockets, in the interface's order (the
   /// TypeLoader finds them; see TypeLoader::st_type).
   std::vector<std::shared_ptr<const rt::AdapterType>> adapters = {};
+  /// The algorithms name their ports' types, filled in once wiring has typed them: `${T:IN1}`
+  /// is IN1's type (INT), `${STRING:IN1}` IN1 made a STRING (IN1 itself, WSTRING_TO_STRING(IN1),
+  /// INT_TO_STRING(IN1)). Only the built-in function library's types are written so.
+  bool typed_template = false;
 };
 
 inline constexpr int kMaxTransitions = 1000;  ///< per input event
@@ -50,6 +54,15 @@ Result<bool> check_type(const StType& type);
 /// A new instance, its algorithms compiled against its own variables: an error names the file,
 /// the algorithm and the line and column inside it.
 Result<std::unique_ptr<rt::Block>> make_block(const StType& type);
+
+/// The type a generic port of class `cls` (ANY_NUM, ANY_BIT...) takes when nothing types it:
+/// LINT for the classes of numbers, LREAL for ANY_REAL, LWORD for ANY_BIT, STRING for
+/// ANY_STRING, TIME for ANY_DURATION, DATE_AND_TIME for ANY_DATE (docs/runtime.md).
+const rt::DataType& generic_default(const rt::DataType& cls);
+/// The type an untyped literal on a generic port of class `cls` has by its form: TRUE a BOOL,
+/// 2.5 an LREAL, 'a' a STRING, "a" a WSTRING, T#1s a TIME, 7 the class's default; null if the
+/// class takes no such value.
+const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls);
 
 /// Whether `block` is one of these, and if it has faulted, why (empty: running).
 const std::string* st_fault(const rt::Block& block);
