@@ -3,6 +3,7 @@
 
 #include "jointblocks/runtime/remote_links.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <set>
 #include <tuple>
@@ -445,6 +446,16 @@ class Builder {
       pending_links_.insert(pending_links_.end(), open.begin(), open.end());
       if (progress || pending_links_.empty()) continue;
       for (Node* n : leaves_) progress = n->leaf->type_outputs_from_inputs() > 0 || progress;
+      if (progress) continue;
+      // A source none of whose inputs waits for a link: its open inputs are typed like their
+      // siblings (F_ADD's IN2 := 1 beside a DINT IN1), and then its outputs can be.
+      for (const PendingLink& l : pending_links_) {
+        const bool waits = std::any_of(pending_links_.begin(), pending_links_.end(),
+                                       [&](const PendingLink& o) { return o.dst == l.src; });
+        if (waits) continue;
+        l.src->leaf->type_inputs_from_siblings();
+        progress = l.src->leaf->type_outputs_from_inputs() > 0 || progress;
+      }
       if (progress) continue;
       for (const PendingLink& l : pending_links_) {
         l.dst->leaf->type_inputs_from_siblings();

@@ -90,6 +90,18 @@ bool TypeRegistry::contains(std::string_view name) const {
   return find(name, nullptr, &why) != nullptr || !why.empty();
 }
 
+bool TypeRegistry::fits(std::string_view name) const {
+  if (types_.count(name)) return true;
+  for (auto us = name.find('_'); us != std::string_view::npos; us = name.find('_', us + 1)) {
+    const auto numbers = generic_numbers(name.substr(us));
+    if (!numbers) continue;
+    auto range = generics_.equal_range(name.substr(0, us));
+    for (auto it = range.first; it != range.second; ++it)
+      if (static_cast<int>(numbers->size()) == it->second.numbers) return true;
+  }
+  return false;
+}
+
 Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name) const {
   std::vector<int> counts;
   std::string why;

@@ -588,7 +588,8 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
         }
       }
     }
-    if (types.registry->contains(b.type)) {
+    if (types.registry->contains(b.type) &&
+        (types.registry->fits(b.type) || find(b.type, ".fbt").empty())) {
       // Adapters a C++ block declares.
       auto made = types.registry->create(b.type);
       if (!made) return Error{b.where.str() + ": block '" + b.name + "': " + made.error().message};

@@ -26,7 +26,8 @@ struct FunctionSpec {
   std::string outputs;
   std::string algorithm;
   std::string comment;
-  std::string with = {};  ///< REQ's WITH, where the library's order is not the inputs' one
+  std::string with = {};           ///< REQ's WITH, where the library's order is not the inputs' one
+  bool one_type_per_class = true;  ///< false: APPEND_STRING's inputs, each of its own type
 };
 
 std::vector<DataPortInfo> ports_of(const std::string& text) {
@@ -70,6 +71,7 @@ std::shared_ptr<const st::StType> st_type_of(const FunctionSpec& f) {
   body->algorithms.push_back({"REQ", f.algorithm, "ST", SourceLocation{t->file, 1, "REQ"}});
   t->body = std::move(body);
   t->typed_template = true;
+  t->one_type_per_class = f.one_type_per_class;
   return t;
 }
 
@@ -318,7 +320,8 @@ void add_append_string(TypeRegistry& r) {
         }
         const std::string body =
             count == 1 ? "OUT := " + args + ";" : "OUT := CONCAT(" + args + ");";
-        FunctionSpec f{"APPEND_STRING_" + std::to_string(count), inputs, "OUT:STRING", body, ""};
+        FunctionSpec f{
+            "APPEND_STRING_" + std::to_string(count), inputs, "OUT:STRING", body, "", "", false};
         auto b = st::make_block(*st_type_of(f));
         return b ? std::move(b).value() : nullptr;
       },

@@ -280,24 +280,20 @@ class StBlock final : public rt::Block {
     for (std::size_t i = 0; i < in_class_.size(); ++i)
       if (in_class_[i] && data_input_type(static_cast<int>(i)).is_any())
         resolve_generic_input(static_cast<int>(i), generic_default(*in_class_[i]));
+    if (type_->one_type_per_class) {
+      for (std::size_t a = 0; a < in_class_.size(); ++a)
+        for (std::size_t b = a + 1; b < in_class_.size(); ++b)
+          if (in_class_[a] && in_class_[a] == in_class_[b])
+            if (auto e = no_common_type(static_cast<int>(a), static_cast<int>(b))) return *e;
+    }
     type_outputs_from_inputs();
     for (std::size_t o = 0; o < out_class_.size(); ++o) {
       if (!out_class_[o] || !data_output_type(static_cast<int>(o)).is_any()) continue;
       // Its inputs have no common type (BOOL and INT), or none gives it one (F_LEN's OUT).
       const auto from = sources_of_output(o);
       for (std::size_t a = 0; a < from.size(); ++a)
-        for (std::size_t b = a + 1; b < from.size(); ++b) {
-          const rt::DataType& ta = data_input_type(from[a]);
-          const rt::DataType& tb = data_input_type(from[b]);
-          if (!wider_of(ta, tb))
-            return Error{"block '" + name() + "' (" + type_name() +
-                         "): " + iface.data_inputs[static_cast<std::size_t>(from[a])].name +
-                         " is " + ta.name() + " and " +
-                         iface.data_inputs[static_cast<std::size_t>(from[b])].name + " is " +
-                         tb.name() +
-                         ": no implicit conversion joins them (IEC 61131-3 widens only within "
-                         "a kind: INT and DINT give DINT, INT and REAL give REAL); convert one"};
-        }
+        for (std::size_t b = a + 1; b < from.size(); ++b)
+          if (auto e = no_common_type(from[a], from[b])) return *e;
       resolve_generic_output(static_cast<int>(o), generic_default(*out_class_[o]));
     }
     if (auto r = compile(); !r) {
@@ -368,6 +364,19 @@ class StBlock final : public rt::Block {
         inside.push_back(static_cast<int>(i));
     }
     return same.empty() ? inside : same;
+  }
+
+  /// The error for inputs `a` and `b` if no implicit conversion joins their types.
+  std::optional<Error> no_common_type(int a, int b) const {
+    const rt::DataType& ta = data_input_type(a);
+    const rt::DataType& tb = data_input_type(b);
+    if (wider_of(ta, tb)) return std::nullopt;
+    const auto& ins = interface().data_inputs;
+    return Error{"block '" + name() + "' (" + type_name() +
+                 "): " + ins[static_cast<std::size_t>(a)].name + " is " + ta.name() + " and " +
+                 ins[static_cast<std::size_t>(b)].name + " is " + tb.name() +
+                 ": no implicit conversion joins them (IEC 61131-3 widens only within a kind: "
+                 "INT and DINT give DINT, INT and REAL give REAL); convert one"};
   }
 
   /// A built-in type's algorithm with its ports' types written in (StType::typed_template).

@@ -50,6 +50,9 @@ class TypeRegistry {
                    std::string comment = {});
 
   bool contains(std::string_view name) const;
+  /// Whether `name` is a type of its own or has as many numbers as a family of its prefix
+  /// takes: 4diac's F_MUX_2_2 (an event multiplexer) is no F_MUX_n, and its file may define it.
+  bool fits(std::string_view name) const;
   /// A new block of type `name`, with its declaration completed; Error if the name is unknown.
   Result<std::unique_ptr<Block>> create(const std::string& name) const;
   std::vector<const BlockTypeInfo*> types() const;

@@ -43,6 +43,9 @@ struct StType {
   /// is IN1's type (INT), `${STRING:IN1}` IN1 made a STRING (IN1 itself, WSTRING_TO_STRING(IN1),
   /// INT_TO_STRING(IN1)). Only the built-in function library's types are written so.
   bool typed_template = false;
+  /// Generic inputs of one class take one common type, as IEC 61131-3's functions have them
+  /// (F_EQ's IN1 and IN2, F_SEL's IN0 and IN1): a BOOL with an INT is an error naming both.
+  bool one_type_per_class = false;
 };
 
 inline constexpr int kMaxTransitions = 1000;  ///< per input event

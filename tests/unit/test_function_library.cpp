@@ -1,0 +1,356 @@
+// The IEC 61131-3 function library as blocks (blocks/iec61131/function_library.cpp): every
+// block's interface against the 4diac IDE's library files of both generations, and each family's
+// behaviour with values worked out by hand from IEC 61131-3 and, where the standard leaves the
+// choice, from FORTE's source (src/core/iec61131_functions.h,
+// src/core/datatypes/convert/BcdConvertFunctions.h).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "external_data.hpp"
+#include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/type_registry.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+
+namespace jb::rt {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The name the IDE's files use for a type (they write DATE_AND_TIME where we may say DT).
+std::string canonical(const DataType* t) {
+  static const std::map<std::string, std::string> kAlias = {
+      {"DT", "DATE_AND_TIME"}, {"TOD", "TIME_OF_DAY"}, {"LDT", "DATE_AND_TIME"}};
+  const auto it = kAlias.find(t->name());
+  return it == kAlias.end() ? t->name() : it->second;
+}
+
+std::string describe(const BlockInterface& i) {
+  std::string s;
+  auto events = [&](const std::vector<EventPortInfo>& ev, const std::vector<DataPortInfo>& data) {
+    for (const auto& e : ev) {
+      s += e.name + "(";
+      for (int w : e.with) s += data[static_cast<std::size_t>(w)].name + ",";
+      s += ") ";
+    }
+  };
+  events(i.event_inputs, i.data_inputs);
+  s += "-> ";
+  events(i.event_outputs, i.data_outputs);
+  s += "| ";
+  for (const auto& d : i.data_inputs) s += d.name + ":" + canonical(d.type) + " ";
+  s += "| ";
+  for (const auto& d : i.data_outputs) s += d.name + ":" + canonical(d.type) + " ";
+  return s;
+}
+
+TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
+  JB_REQUIRE_EXTERNAL("iec61499/typelibrary-3.0");
+  JB_REQUIRE_EXTERNAL("iec61499/typelibrary-2.x");
+  const fs::path root = test::external_root() / "iec61499";
+  std::set<std::string> compared;
+  int files = 0;
+  for (const char* dir : {"typelibrary-3.0/iec61131-3-1.0.0", "typelibrary-2.x/iec61131-3",
+                          "typelibrary-3.0/utils-1.0.0", "typelibrary-2.x/utils"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(root / dir)) {
+      if (entry.path().extension() != ".fbt") continue;
+      const std::string name = entry.path().stem().string();
+      if (!builtin_registry().fits(name)) continue;
+      // In utils, the library's one function (the rest are event and service blocks).
+      if (entry.path().string().find("utils") != std::string::npos &&
+          name.rfind("APPEND_STRING_", 0) != 0)
+        continue;
+      TypeLibrary types;
+      auto tf = load_type_file(entry.path(), types);
+      ASSERT_TRUE(tf) << tf.error().message;
+      auto made = builtin_registry().create(name);
+      ASSERT_TRUE(made) << name;
+      // Names, order, types and WITH, port for port.
+      EXPECT_EQ(describe((*made)->interface()), describe(tf->interface)) << entry.path();
+      compared.insert(name);
+      ++files;
+    }
+  }
+  // The generic functions the issue names, in both libraries' spellings.
+  for (const char* n : {"F_ADD",
+                        "F_SUB",
+                        "F_MUL",
+                        "F_DIV",
+                        "F_MOD",
+                        "F_EXPT",
+                        "F_MOVE",
+                        "F_ABS",
+                        "F_SQRT",
+                        "F_GT",
+                        "F_GE",
+                        "F_LT",
+                        "F_LE",
+                        "F_NE",
+                        "F_SEL",
+                        "F_MAX",
+                        "F_MIN",
+                        "F_LIMIT",
+                        "F_MUX_2",
+                        "F_MUX_4",
+                        "F_SHL",
+                        "F_ROR",
+                        "AND_2",
+                        "OR_16",
+                        "XOR_10",
+                        "F_AND_3",
+                        "F_ADD_3",
+                        "ADD_4",
+                        "F_CONCAT",
+                        "F_LEN",
+                        "F_LEFT",
+                        "F_MID",
+                        "F_FIND",
+                        "F_REPLACE",
+                        "APPEND_STRING_3",
+                        "F_INT_AS_STRING",
+                        "F_STRING_AS_LREAL",
+                        "F_UINT_TO_BCD_WORD",
+                        "F_DWORD_BCD_TO_UDINT",
+                        "F_INT_TO_STRING"})
+    EXPECT_TRUE(compared.count(n)) << n << " was not compared with a library file";
+  EXPECT_GT(files, 500);  // the 3.0 and the 2.x files of the same names, each compared
+}
+
+Value typed(const char* type, const char* literal) {
+  std::string err;
+  Value v = Value::parse(*find_builtin_type(type), literal, err);
+  EXPECT_TRUE(err.empty()) << type << " " << literal << ": " << err;
+  return v;
+}
+
+/// OUT of `type` after REQ with the inputs given as typed values.
+Value out_of(const char* type, std::initializer_list<std::pair<const char*, Value>> inputs) {
+  auto h = BlockHarness::create(type).value();
+  for (const auto& [port, v] : inputs) h->set(port, v);
+  const auto events = h->fire("REQ");
+  EXPECT_EQ(events.size(), 1u) << type;
+  return h->output("OUT");
+}
+
+TEST(FunctionLibrary, ArithmeticWidensTheInputsAndFollowsForteOnADivisionByZero) {
+  // INT + DINT is DINT: 30000 + 5000 does not wrap as an INT would.
+  Value sum = out_of("F_ADD", {{"IN1", typed("INT", "30000")}, {"IN2", typed("DINT", "5000")}});
+  EXPECT_EQ(sum.type()->name(), "DINT");
+  EXPECT_EQ(sum.as<std::int32_t>(), 35000);
+  // INT + INT stays INT and wraps (two's complement): 30000 + 5000 - 65536.
+  EXPECT_EQ(out_of("F_ADD", {{"IN1", typed("INT", "30000")}, {"IN2", typed("INT", "5000")}})
+                .as<std::int16_t>(),
+            -30536);
+  EXPECT_EQ(out_of("F_SUB", {{"IN1", typed("TIME", "T#1s")}, {"IN2", typed("TIME", "T#250ms")}})
+                .as<std::int64_t>(),
+            750'000'000);
+  EXPECT_EQ(
+      out_of("F_MUL", {{"IN1", typed("REAL", "1.5")}, {"IN2", typed("REAL", "4.0")}}).as<float>(),
+      6.0f);
+  // Integer division truncates towards zero; by zero FORTE gives 0, integers and reals alike.
+  EXPECT_EQ(out_of("F_DIV", {{"IN1", typed("DINT", "-7")}, {"IN2", typed("DINT", "2")}})
+                .as<std::int32_t>(),
+            -3);
+  EXPECT_EQ(out_of("F_DIV", {{"IN1", typed("DINT", "7")}, {"IN2", typed("DINT", "0")}})
+                .as<std::int32_t>(),
+            0);
+  EXPECT_EQ(out_of("F_DIV", {{"IN1", typed("LREAL", "1.0")}, {"IN2", typed("LREAL", "0.0")}})
+                .as<double>(),
+            0.0);
+  EXPECT_EQ(
+      out_of("F_MOD", {{"IN1", typed("INT", "-7")}, {"IN2", typed("INT", "3")}}).as<std::int16_t>(),
+      -1);
+  EXPECT_EQ(
+      out_of("F_MOD", {{"IN1", typed("INT", "7")}, {"IN2", typed("INT", "0")}}).as<std::int16_t>(),
+      0);
+  EXPECT_EQ(out_of("F_EXPT", {{"IN1", typed("LREAL", "2.0")}, {"IN2", typed("LREAL", "10.0")}})
+                .as<double>(),
+            1024.0);
+  EXPECT_EQ(
+      out_of("ADD_3",
+             {{"IN1", typed("SINT", "1")}, {"IN2", typed("INT", "2")}, {"IN3", typed("DINT", "3")}})
+          .as<std::int32_t>(),
+      6);
+  EXPECT_EQ(out_of("F_MOVE", {{"IN", typed("STRING", "'moved'")}}).as<std::string>(), "moved");
+}
+
+TEST(FunctionLibrary, ComparisonAndSelection) {
+  EXPECT_TRUE(out_of("F_GT", {{"IN1", typed("INT", "3")}, {"IN2", typed("DINT", "2")}}).as<bool>());
+  EXPECT_TRUE(out_of("F_LE", {{"IN1", typed("STRING", "'abc'")}, {"IN2", typed("STRING", "'abd'")}})
+                  .as<bool>());
+  EXPECT_FALSE(
+      out_of("F_NE", {{"IN1", typed("LREAL", "0.5")}, {"IN2", typed("REAL", "0.5")}}).as<bool>());
+  EXPECT_EQ(
+      out_of("F_LIMIT",
+             {{"MN", typed("INT", "0")}, {"IN", typed("INT", "15")}, {"MX", typed("INT", "10")}})
+          .as<std::int16_t>(),
+      10);
+  EXPECT_EQ(out_of("F_MAX", {{"IN1", typed("UINT", "7")}, {"IN2", typed("UDINT", "70000")}})
+                .as<std::uint32_t>(),
+            70000u);
+  EXPECT_EQ(
+      out_of("F_SEL",
+             {{"G", typed("BOOL", "TRUE")}, {"IN0", typed("INT", "1")}, {"IN1", typed("INT", "2")}})
+          .as<std::int16_t>(),
+      2);
+  // F_MUX_3: K counts from 0; past the inputs OUT stays as it was (and CNF still goes out).
+  auto m = BlockHarness::create("F_MUX_3").value();
+  m->set("K", typed("USINT", "2"));
+  m->set("IN1", typed("LREAL", "1.0"));
+  m->set("IN2", typed("LREAL", "2.0"));
+  m->set("IN3", typed("LREAL", "3.0"));
+  m->fire("REQ");
+  EXPECT_EQ(m->output("OUT").as<double>(), 3.0);
+  m->set("K", typed("USINT", "3"));
+  EXPECT_EQ(m->fire("REQ").size(), 1u);
+  EXPECT_EQ(m->output("OUT").as<double>(), 3.0);
+}
+
+TEST(FunctionLibrary, BitwiseShiftsAndNumerical) {
+  EXPECT_EQ(out_of("AND_4", {{"IN1", typed("BYTE", "16#FF")},
+                             {"IN2", typed("BYTE", "16#F0")},
+                             {"IN3", typed("BYTE", "16#3C")},
+                             {"IN4", typed("BYTE", "16#FE")}})
+                .as<Byte>()
+                .bits,
+            0x30);
+  EXPECT_EQ(out_of("XOR_3", {{"IN1", typed("BOOL", "TRUE")},
+                             {"IN2", typed("BOOL", "TRUE")},
+                             {"IN3", typed("BOOL", "TRUE")}})
+                .as<bool>(),
+            true);
+  EXPECT_EQ(
+      out_of("F_SHL", {{"IN", typed("BYTE", "16#81")}, {"N", typed("INT", "1")}}).as<Byte>().bits,
+      0x02);
+  EXPECT_EQ(
+      out_of("F_ROL", {{"IN", typed("BYTE", "16#81")}, {"N", typed("INT", "1")}}).as<Byte>().bits,
+      0x03);
+  EXPECT_EQ(out_of("F_ROR", {{"IN", typed("WORD", "16#0001")}, {"N", typed("UINT", "1")}})
+                .as<Word>()
+                .bits,
+            0x8000);
+  EXPECT_EQ(out_of("F_ABS", {{"IN", typed("INT", "-5")}}).as<std::int16_t>(), 5);
+  EXPECT_EQ(out_of("F_SQRT", {{"IN", typed("LREAL", "2.0")}}).as<double>(), std::sqrt(2.0));
+  EXPECT_EQ(out_of("F_LOG", {{"IN", typed("LREAL", "1000.0")}}).as<double>(), 3.0);
+  EXPECT_EQ(out_of("F_SIN", {{"IN", typed("REAL", "0.0")}}).as<float>(), 0.0f);
+}
+
+TEST(FunctionLibrary, CharacterStringsCountFromOne) {
+  auto s = [](const char* v) { return typed("STRING", v); };
+  auto i = [](const char* v) { return typed("INT", v); };
+  EXPECT_EQ(out_of("F_CONCAT", {{"IN1", s("'ab'")}, {"IN2", s("'cd'")}}).as<std::string>(), "abcd");
+  EXPECT_EQ(out_of("F_LEFT", {{"IN", s("'hello'")}, {"L", i("2")}}).as<std::string>(), "he");
+  EXPECT_EQ(out_of("F_RIGHT", {{"IN", s("'hello'")}, {"L", i("3")}}).as<std::string>(), "llo");
+  EXPECT_EQ(out_of("F_MID", {{"IN", s("'hello'")}, {"L", i("2")}, {"P", i("2")}}).as<std::string>(),
+            "el");
+  EXPECT_EQ(out_of("F_INSERT", {{"IN1", s("'abc'")}, {"IN2", s("'XY'")}, {"P", i("1")}})
+                .as<std::string>(),
+            "aXYbc");
+  EXPECT_EQ(
+      out_of("F_DELETE", {{"IN", s("'abcde'")}, {"L", i("2")}, {"P", i("2")}}).as<std::string>(),
+      "ade");
+  EXPECT_EQ(
+      out_of("F_REPLACE", {{"IN1", s("'abcde'")}, {"IN2", s("'XY'")}, {"L", i("2")}, {"P", i("2")}})
+          .as<std::string>(),
+      "aXYde");
+  // F_LEN and F_FIND: their ANY_INT OUT takes the type of what it feeds (here nothing: LINT).
+  Value len = out_of("F_LEN", {{"IN", s("'hello'")}});
+  EXPECT_EQ(len.type()->name(), "LINT");
+  EXPECT_EQ(len.as<std::int64_t>(), 5);
+  EXPECT_EQ(out_of("F_FIND", {{"IN1", s("'hello'")}, {"IN2", s("'ll'")}}).as<std::int64_t>(), 3);
+  EXPECT_EQ(
+      out_of("APPEND_STRING_3",
+             {{"IN_1", s("'x='")}, {"IN_2", typed("INT", "5")}, {"IN_3", typed("BOOL", "TRUE")}})
+          .as<std::string>(),
+      "x=5TRUE");
+}
+
+TEST(FunctionLibrary, Conversions) {
+  EXPECT_EQ(out_of("F_INT_TO_REAL", {{"IN", typed("INT", "3")}}).as<float>(), 3.0f);
+  EXPECT_EQ(out_of("F_REAL_TO_INT", {{"IN", typed("REAL", "2.7")}}).as<std::int16_t>(), 3);
+  EXPECT_EQ(out_of("F_REAL_TO_INT", {{"IN", typed("REAL", "-2.7")}}).as<std::int16_t>(), -3);
+  // Narrowing wraps, as FORTE's casts do: 70000 - 65536.
+  EXPECT_EQ(out_of("F_DINT_TO_INT", {{"IN", typed("DINT", "70000")}}).as<std::int16_t>(), 4464);
+  EXPECT_EQ(out_of("F_INT_AS_STRING", {{"IN", typed("INT", "-42")}}).as<std::string>(), "-42");
+  EXPECT_EQ(out_of("F_STRING_AS_INT", {{"IN", typed("STRING", "'123'")}}).as<std::int16_t>(), 123);
+  EXPECT_EQ(out_of("F_BYTE_BCD_TO_USINT", {{"IN", typed("BYTE", "16#42")}}).as<std::uint8_t>(), 42);
+  EXPECT_EQ(out_of("F_UINT_TO_BCD_WORD", {{"IN", typed("UINT", "1234")}}).as<Word>().bits, 0x1234);
+  EXPECT_EQ(
+      out_of("F_DWORD_BCD_TO_UDINT", {{"IN", typed("DWORD", "16#12345678")}}).as<std::uint32_t>(),
+      12345678u);
+  EXPECT_EQ(out_of("F_TIME_IN_MS_TO_LINT", {{"IN", typed("TIME", "T#1.5s")}}).as<std::int64_t>(),
+            1500);
+}
+
+/// A folder of this test process's own, removed with everything in it at the end.
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("jb_fnlib_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+Result<std::unique_ptr<System>> load_app(const TempDir& dir, const std::string& body) {
+  const fs::path file = dir.path / "t.sys";
+  std::ofstream out(file);
+  out << "<?xml version=\"1.0\"?>\n<System Name=\"T\">\n<Application "
+         "Name=\"A\"><SubAppNetwork>\n"
+      << body
+      << "\n</SubAppNetwork></Application>\n<Device Name=\"D\" "
+         "Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork/>"
+         "</Resource></Device>\n";
+  // Every block mapped to the one resource.
+  for (std::size_t at = body.find("<FB Name=\""); at != std::string::npos;
+       at = body.find("<FB Name=\"", at + 1)) {
+    const auto start = at + 10;
+    const std::string fb = body.substr(start, body.find('"', start) - start);
+    out << "<Mapping From=\"A." << fb << "\" To=\"D.R." << fb << "\"/>\n";
+  }
+  out << "</System>\n";
+  out.close();
+  SystemOptions opt;
+  opt.manual_clock = true;
+  return System::load(file, opt);
+}
+
+TEST(FunctionLibrary, AChainOfGenericBlocksTypesItselfFromItsTypedEnds) {
+  TempDir dir;
+  // INT#2 + DINT#40 is a DINT; that DINT + 1 (an untyped literal, typed like its sibling) too,
+  // and so is the product of that and 2: three generic blocks in a row, typed from one end.
+  auto sys = load_app(dir, R"(
+<FB Name="A" Type="F_ADD"><Parameter Name="IN1" Value="INT#2"/><Parameter Name="IN2" Value="DINT#40"/></FB>
+<FB Name="B" Type="F_ADD"><Parameter Name="IN2" Value="1"/></FB>
+<FB Name="C" Type="F_MUL"><Parameter Name="IN2" Value="2"/></FB>
+<DataConnections>
+<Connection Source="A.OUT" Destination="B.IN1"/>
+<Connection Source="B.OUT" Destination="C.IN1"/>
+</DataConnections>
+<EventConnections>
+<Connection Source="A.CNF" Destination="B.REQ"/>
+<Connection Source="B.CNF" Destination="C.REQ"/>
+</EventConnections>)");
+  ASSERT_TRUE(sys) << sys.error().message;
+  Block* c = (*sys)->find("A.C");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->data_output_type(0).name(), "DINT");
+  EXPECT_EQ((*sys)->find("A.B")->data_input_type(1).name(), "DINT");
+}
+
+TEST(FunctionLibrary, InputsOfNoCommonTypeAreAnErrorNamingTheBlockAndBothTypes) {
+  TempDir dir;
+  auto sys = load_app(dir, R"(
+<FB Name="Eq" Type="F_EQ"><Parameter Name="IN1" Value="BOOL#TRUE"/><Parameter Name="IN2" Value="INT#1"/></FB>)");
+  ASSERT_FALSE(sys);
+  const std::string& m = sys.error().message;
+  EXPECT_NE(m.find("t.sys:5: FB \"Eq\""), std::string::npos) << m;
+  EXPECT_NE(m.find("'A.Eq' (F_EQ)"), std::string::npos) << m;
+  EXPECT_NE(m.find("IN1 is BOOL and IN2 is INT"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace jb::rt
