@@ -3,6 +3,7 @@ add_library(jb_runtime
   data_type.cpp
   value.cpp
   wire_format.cpp
+  implicit_conversion.cpp
   remote_links.cpp
   comm_bus.cpp
   block.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <new>
 
+#include "jointblocks/runtime/implicit_conversion.hpp"
 #include "jointblocks/runtime/resource.hpp"
 
 namespace jb::rt {
@@ -33,6 +34,16 @@ int BlockInterface::find_data_output(std::string_view n) const {
 void DataChannel::forward_to_mirrors() const {
   for (const Mirror& m : mirrors_) {
     DataChannel* target = m.channel;
+    if (m.convert && m.resource == nullptr) {
+      convert_implicitly(type(), value_.data(), target->type(), target->data());
+      continue;
+    }
+    if (m.convert) {
+      m.resource->post([target, snapshot = value_]() {
+        convert_implicitly(*snapshot.type(), snapshot.data(), target->type(), target->data());
+      });
+      continue;
+    }
     m.resource->post(
         [target, snapshot = value_]() { target->type().copy(target->data(), snapshot.data()); });
   }

@@ -1,7 +1,9 @@
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/st/st_block.hpp"
 
+#include "jointblocks/runtime/implicit_conversion.hpp"
 #include "jointblocks/runtime/remote_links.hpp"
+#include "jointblocks/st/program.hpp"
 
 #include <algorithm>
 #include <functional>
@@ -424,6 +426,27 @@ class Builder {
     return true;
   }
 
+  /// A connection whose source converts implicitly to its destination's type (INT to DINT,
+  /// UINT to REAL): the destination reads a channel of its own type, written from the source's
+  /// on every publish. Between processes the wire carries the source's type and nothing
+  /// converts it on the way yet: that is refused, naming the conversion block to use instead.
+  Result<bool> connect_converting(const ScopedConnection& c, Node& src, int o, Node& dst, int input,
+                                  const DataType& to) {
+    const DataType& from = src.leaf->data_output_type(o);
+    if (remote_device(src.resource) || remote_device(dst.resource))
+      return error(*c.where, "an implicit conversion from " + from.name() + " to " + to.name() +
+                                 " between processes is not supported yet: convert with F_" +
+                                 from.name() + "_TO_" + to.name() + " on one side");
+    DataChannel* ch = src.leaf->data_output_channel(o);
+    auto converted = std::make_unique<DataChannel>(to);
+    convert_implicitly(from, ch->data(), to, converted->data());
+    ch->add_converting_mirror(src.resource == dst.resource ? nullptr : dst.resource,
+                              converted.get());
+    dst.leaf->connect_data_input(input, converted.get());
+    mirrors_.emplace_back(dst.resource, std::move(converted));
+    return true;
+  }
+
   /// Connections between two generic ports, typed once one end is: an output from its block's
   /// inputs (F_ADD's OUT from IN1 and IN2, through a chain of generic blocks), an input from its
   /// siblings (a loop of generic blocks), and at last an output nothing else types by its
@@ -563,6 +586,8 @@ class Builder {
       pending_links_.push_back({&c, &src, out_port, &dst, input});
       return true;
     }
+    if (st != dt && st::converts_implicitly(*st, *dt))
+      return connect_converting(c, src, o, dst, input, *dt);
     if (st != dt) {
       return error(*c.where,
                    "type mismatch: " + src.path + "." + out_port + " is " + st->name() + ", " +

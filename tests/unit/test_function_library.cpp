@@ -352,5 +352,51 @@ TEST(FunctionLibrary, InputsOfNoCommonTypeAreAnErrorNamingTheBlockAndBothTypes) 
   EXPECT_NE(m.find("IN1 is BOOL and IN2 is INT"), std::string::npos) << m;
 }
 
+Value output_of(Block* b, const char* port) {
+  const int o = b->interface().find_data_output(port);
+  Value v(b->data_output_type(o));
+  v.type()->copy(v.data(), b->data_output_storage(o));
+  return v;
+}
+
+TEST(ImplicitConversions, AConnectionWidensAsIec61131AllowsAndRefusesANarrowing) {
+  TempDir dir;
+  // UINT 7 into a REAL input, INT -3 into a DINT one: each arrives exact.
+  auto sys = load_app(dir, R"(
+<FB Name="S" Type="E_RESTART"/>
+<FB Name="U" Type="F_LREAL_TO_UINT"><Parameter Name="IN" Value="7.0"/></FB>
+<FB Name="R" Type="F_REAL_TO_LREAL"/>
+<FB Name="I" Type="F_LREAL_TO_INT"><Parameter Name="IN" Value="-3.0"/></FB>
+<FB Name="D" Type="F_DINT_TO_LREAL"/>
+<EventConnections>
+<Connection Source="S.COLD" Destination="U.REQ"/>
+<Connection Source="U.CNF" Destination="R.REQ"/>
+<Connection Source="R.CNF" Destination="I.REQ"/>
+<Connection Source="I.CNF" Destination="D.REQ"/>
+</EventConnections>
+<DataConnections>
+<Connection Source="U.OUT" Destination="R.IN"/>
+<Connection Source="I.OUT" Destination="D.IN"/>
+</DataConnections>)");
+  ASSERT_TRUE(sys) << sys.error().message;
+  (*sys)->start_manual();
+  (*sys)->run_until_idle();
+  EXPECT_EQ(output_of((*sys)->find("A.R"), "OUT").as<double>(), 7.0);
+  EXPECT_EQ(output_of((*sys)->find("A.D"), "OUT").as<double>(), -3.0);
+  (*sys)->stop();
+
+  // DINT into INT narrows: an error naming both ends and both types.
+  auto bad = load_app(dir, R"(
+<FB Name="D" Type="F_LREAL_TO_DINT"/>
+<FB Name="I" Type="F_INT_TO_LREAL"/>
+<DataConnections>
+<Connection Source="D.OUT" Destination="I.IN"/>
+</DataConnections>)");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("type mismatch: A.D.OUT is DINT, A.I.IN is INT"),
+            std::string::npos)
+      << bad.error().message;
+}
+
 }  // namespace
 }  // namespace jb::rt

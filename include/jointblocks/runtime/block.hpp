@@ -55,6 +55,12 @@ class DataChannel {
   void add_mirror(Resource* resource, DataChannel* mirror) {
     mirrors_.push_back({resource, mirror});
   }
+  /// A channel of another type this one's value is converted into on every publish (an
+  /// implicit conversion on a connection: implicit_conversion.hpp); `resource` null: in this
+  /// resource, at once (no allocation), else carried to that resource's thread as a mirror is.
+  void add_converting_mirror(Resource* resource, DataChannel* mirror) {
+    mirrors_.push_back({resource, mirror, true});
+  }
   bool has_mirrors() const { return !mirrors_.empty(); }
   void forward_to_mirrors() const;
 
@@ -62,6 +68,7 @@ class DataChannel {
   struct Mirror {
     Resource* resource;
     DataChannel* channel;
+    bool convert = false;
   };
   Value value_;
   std::vector<Mirror> mirrors_;
