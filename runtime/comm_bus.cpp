@@ -1,5 +1,6 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 
+#include <cctype>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -156,6 +157,15 @@ Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*>
   if (at != message.size())
     return Error{"received more values than the " + std::to_string(out.size()) + " outputs"};
   return true;
+}
+
+std::string unsupported_protocol(std::string_view id) {
+  std::size_t k = 0;
+  while (k < id.size() && (std::isalnum(static_cast<unsigned char>(id[k])) || id[k] == '_')) ++k;
+  if (k == 0 || k >= id.size() || id[k] != '[') return {};
+  std::string protocol(id.substr(0, k));
+  for (char& c : protocol) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return protocol == "loc" ? std::string() : protocol;
 }
 
 }  // namespace jb::rt

@@ -555,6 +555,17 @@ int check(const RunArgs& a) {
     std::cout << "  application " << u.name << ": " << u.blocks << " blocks and " << u.connections
               << " connections check out; mapped to no device\n";
   }
+  // A communication block whose ID names a protocol this runtime does not speak loads, and its
+  // INIT will fail: said here, so that nothing seems to communicate that does not.
+  for (const auto& [path, b] : (*sys)->blocks()) {
+    const int id = b->interface().find_data_input("ID");
+    if (id < 0 || b->data_input_type(id).kind() != jb::rt::TypeKind::Wstring) continue;
+    const auto& text = *static_cast<const std::string*>(b->data_input_storage(id));
+    if (const std::string p = jb::rt::unsupported_protocol(text); !p.empty())
+      std::cout << "  warning: " << path << " (" << b->type_name() << "): ID " << text
+                << " names protocol '" << p
+                << "', which this runtime does not speak: its INIT will fail (QO = FALSE)\n";
+  }
   if (a.device.empty() && fs::path(a.file).extension() != ".fboot") {
     auto carried = carried_connections(a);
     if (!carried) {

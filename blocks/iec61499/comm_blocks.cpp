@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
@@ -66,6 +67,21 @@ class CommBlock : public BasicBlock {
     return std::make_shared<Mailbox>(*resource(), std::move(receive));
   }
 
+  /// INIT with an ID of a protocol this runtime does not speak (opc_ua[...], fbdk[]...): QO
+  /// FALSE and a STATUS that names it, so that nothing seems to communicate that does not.
+  bool refuse_foreign_protocol(EventOut& inito) {
+    if (!*QI) return false;
+    const std::string p = unsupported_protocol(*ID);
+    if (p.empty()) return false;
+    QO = false;
+    STATUS = "protocol '" + p + "' (ID " + *ID +
+             ") is not supported by this runtime: an ID with no protocol or loc[...] runs on its "
+             "own bus (docs/compatibility.md)";
+    log::warn(name() + ": " + *STATUS);
+    inito();
+    return true;
+  }
+
   std::vector<std::unique_ptr<AnyIn>> sd_;
   std::vector<std::unique_ptr<AnyOut>> rd_;
 };
@@ -88,6 +104,7 @@ class Subscriber final : public CommBlock {
   void on(const EventIn& e) override {
     if (&e != INIT.get()) return;  // RSP: nothing to acknowledge
     leave();
+    if (refuse_foreign_protocol(*INITO)) return;
     if (*QI) {
       box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
         QO = take(m);
@@ -127,6 +144,10 @@ class Publisher final : public CommBlock {
  private:
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
+      if (refuse_foreign_protocol(*INITO)) {
+        ready_ = false;
+        return;
+      }
       ready_ = *QI;
       if (ready_) comm_bus().advertise(*ID);
       QO = *QI;
@@ -175,6 +196,7 @@ class Server final : public CommBlock {
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
       leave();
+      if (refuse_foreign_protocol(*INITO)) return;
       bool joined = false;
       if (*QI) {
         auto box = mailbox([this](std::span<const std::byte> m, std::uint64_t token) {
@@ -231,6 +253,8 @@ class Client final : public CommBlock {
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
       leave();
+      ready_ = false;
+      if (refuse_foreign_protocol(*INITO)) return;
       ready_ = *QI;
       if (ready_) {
         comm_bus().advertise_requests(*ID);

@@ -1,0 +1,98 @@
+// What 4diac's files and FORTE's conventions ask of the runtime beyond the function library
+// (docs/compatibility.md): communication IDs by their protocol, guard-only transitions, the
+// IDE's error markers.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+
+#include "jointblocks/runtime/comm_bus.hpp"
+#include "jointblocks/runtime/harness.hpp"
+#include "jointblocks/runtime/system.hpp"
+
+namespace jb::rt {
+namespace {
+
+namespace fs = std::filesystem;
+
+Value wstring(const char* text) {
+  std::string err;
+  Value v = Value::parse(*find_builtin_type("WSTRING"), std::string("\"") + text + "\"", err);
+  EXPECT_TRUE(err.empty()) << err;
+  return v;
+}
+
+TEST(Compatibility, AnIdOfAProtocolThisRuntimeDoesNotSpeakFailsInit) {
+  EXPECT_EQ(unsupported_protocol("opc_ua[READ,1:/Objects/x]"), "opc_ua");
+  EXPECT_EQ(unsupported_protocol("fbdk[].ip[225.0.0.1:61499]"), "fbdk");
+  EXPECT_EQ(unsupported_protocol("MQTT[tcp://localhost:1883, id, topic]"), "mqtt");
+  EXPECT_EQ(unsupported_protocol("loc[Channel1]"), "");
+  EXPECT_EQ(unsupported_protocol("225.0.0.1:61499"), "");  // FORTE's fbdk; here the bus
+  EXPECT_EQ(unsupported_protocol("plain"), "");
+  for (const char* type : {"PUBLISH_1", "SUBSCRIBE_1", "CLIENT_1", "SERVER_1"}) {
+    auto h = BlockHarness::create(type).value();
+    h->set("QI", Value::of(true));
+    h->set("ID", wstring("http[localhost:8080/x]"));
+    const auto out = h->fire("INIT");
+    ASSERT_EQ(out.size(), 1u) << type;
+    EXPECT_EQ(out[0].event, "INITO");
+    EXPECT_FALSE(out[0]["QO"].as<bool>()) << type;
+    EXPECT_NE(out[0]["STATUS"].as<std::string>().find("protocol 'http'"), std::string::npos)
+        << out[0]["STATUS"].as<std::string>();
+    // loc[] is this runtime's own bus.
+    h->set("ID", wstring("loc[compat_test]"));
+    EXPECT_TRUE(h->fire("INIT")[0]["QO"].as<bool>()) << type;
+  }
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("jb_compat_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+TEST(Compatibility, AGuardOnlyTransitionAndADanglingConnection) {
+  TempDir dir;
+  // A basic FB with a transition that has only a guard, as the IDE writes it ("[K = 1]"): REQ
+  // takes START to S1 (K := K + 1), and then the eventless "[K = 1]" goes on to S2 (K := K + 10).
+  std::ofstream(dir.path / "GUARDED.fbt") << R"(<?xml version="1.0" encoding="UTF-8"?>
+<FBType Name="GUARDED"><InterfaceList>
+<EventInputs><Event Name="REQ"/></EventInputs><EventOutputs><Event Name="CNF"><With Var="K"/></Event></EventOutputs>
+<OutputVars><VarDeclaration Name="K" Type="INT"/></OutputVars></InterfaceList>
+<BasicFB><ECC>
+<ECState Name="START"/><ECState Name="S1"><ECAction Algorithm="ONE"/></ECState>
+<ECState Name="S2"><ECAction Algorithm="TEN" Output="CNF"/></ECState>
+<ECTransition Source="START" Destination="S1" Condition="REQ"/>
+<ECTransition Source="S1" Destination="S2" Condition="[K = 1]"/>
+<ECTransition Source="S2" Destination="START" Condition="1"/>
+</ECC>
+<Algorithm Name="ONE"><ST><![CDATA[K := K + 1;]]></ST></Algorithm>
+<Algorithm Name="TEN"><ST><![CDATA[K := K + 10;]]></ST></Algorithm>
+</BasicFB></FBType>)";
+  // The application also holds a connection with no source: the IDE's marker of a deleted end.
+  std::ofstream(dir.path / "t.sys") << R"(<?xml version="1.0"?>
+<System Name="T"><Application Name="A"><SubAppNetwork>
+<FB Name="S" Type="E_RESTART"/>
+<FB Name="G" Type="GUARDED"/>
+<EventConnections><Connection Source="S.COLD" Destination="G.REQ"/>
+<Connection Source="" Destination="G.REQ"/></EventConnections>
+</SubAppNetwork></Application>
+<Device Name="D" Type="FORTE_PC"><Resource Name="R" Type="EMB_RES"><FBNetwork/></Resource></Device>
+<Mapping From="A.S" To="D.R.S"/><Mapping From="A.G" To="D.R.G"/>
+</System>)";
+  SystemOptions opt;
+  opt.manual_clock = true;
+  auto sys = System::load(dir.path / "t.sys", opt);
+  ASSERT_TRUE(sys) << sys.error().message;
+  Block* g = (*sys)->find("A.G");
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->incoming_event_connections(), 1);  // S.COLD only
+  (*sys)->start_manual();
+  (*sys)->run_until_idle();
+  EXPECT_EQ(*static_cast<const std::int16_t*>(g->data_output_storage(0)), 11);
+  (*sys)->stop();
+}
+
+}  // namespace
+}  // namespace jb::rt
