@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/xml_loader.hpp"
 
+#include "jointblocks/runtime/function_library.hpp"
+
 #include "jointblocks/st/st_block.hpp"
 
 #include <tinyxml2.h>
@@ -557,6 +559,26 @@ Result<std::shared_ptr<const st::StType>> TypeLoader::st_type(const TypeFile& tf
   return std::shared_ptr<const st::StType>(std::move(type));
 }
 
+Result<bool> TypeLoader::library_function_behind_file(const BlockSpec& b, TypeLibrary& types) {
+  // A library file with no body of its own (2.x's FB_CTU.fbt, an interface FORTE implements in
+  // C++) and a built-in function of its name: the built-in's ST runs behind the file's own
+  // interface, so that a library generation whose WITH lists differ keeps its own.
+  auto lib = library_function(b.type);
+  if (!lib) return false;
+  const fs::path file = find(b.type, ".fbt");
+  if (file.empty()) return false;
+  auto tf = load_file(file, types);
+  if (!tf || tf->composite || tf->body) return false;
+  auto t = std::make_shared<st::StType>(*lib);
+  t->interface = tf->interface;
+  t->file = file.string();
+  t->arrays = tf->arrays;
+  if (auto r = st::check_type(*t); !r)
+    return Error{b.where.str() + ": block '" + b.name + "': " + r.error().message};
+  types.interpreted.emplace(b.type, std::move(t));
+  return true;
+}
+
 Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
   for (const BlockSpec& b : spec.blocks) {
     if (auto r = resolve_block(b, types); !r) return r;
@@ -588,6 +610,7 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
         }
       }
     }
+    if (auto r = library_function_behind_file(b, types); !r || *r) return r;
     if (types.registry->contains(b.type) &&
         (types.registry->fits(b.type) || find(b.type, ".fbt").empty())) {
       // Adapters a C++ block declares.

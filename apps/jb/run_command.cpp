@@ -1,6 +1,7 @@
 #include "run_command.hpp"
 
 #include "cli_support.hpp"
+#include "coverage_command.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/common/xml_escape.hpp"
@@ -78,6 +79,7 @@ struct RunArgs {
   std::vector<std::string> type_dirs;
   bool prefer_type_files = false;
   std::string export_dir;
+  std::string coverage_dir;
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
   std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
@@ -861,8 +863,14 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   types_cmd->add_option("--export", args->export_dir,
                         "write .fbt/.dtp interface files here for the 4diac IDE");
   types_cmd->add_option("--types", args->type_dirs, "more directories of type files to list");
+  types_cmd->add_option("--coverage", args->coverage_dir,
+                        "load and start every type of this library as a one-block system and "
+                        "report, per folder, how many run, and why each other one does not");
   types_cmd->callback([&exit_code, args] {
-    exit_code = args->export_dir.empty() ? list_types(*args) : export_types(*args);
+    if (!args->coverage_dir.empty())
+      exit_code = type_coverage(args->coverage_dir);
+    else
+      exit_code = args->export_dir.empty() ? list_types(*args) : export_types(*args);
   });
 }
 

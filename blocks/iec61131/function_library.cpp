@@ -7,11 +7,15 @@
 // is wired (docs/runtime.md, "Generic ports"); the interfaces are the library's .fbt port for
 // port (test_function_library).
 #include <algorithm>
+#include <functional>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "jointblocks/runtime/function_library.hpp"
+#include "jointblocks/runtime/limits.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/st/st_block.hpp"
 
@@ -28,6 +32,7 @@ struct FunctionSpec {
   std::string comment;
   std::string with = {};           ///< REQ's WITH, where the library's order is not the inputs' one
   bool one_type_per_class = true;  ///< false: APPEND_STRING's inputs, each of its own type
+  std::string internals = {};      ///< internal variables: "MEM:BOOL:=TRUE N:INT"
 };
 
 std::vector<DataPortInfo> ports_of(const std::string& text) {
@@ -41,7 +46,10 @@ std::vector<DataPortInfo> ports_of(const std::string& text) {
     const auto colon = item.find(':');
     DataPortInfo p;
     p.name = item.substr(0, colon);
-    p.type = find_builtin_type(item.substr(colon + 1));
+    const auto init = item.find(":=", colon + 1);
+    p.type = find_builtin_type(
+        item.substr(colon + 1, init == std::string::npos ? std::string::npos : init - colon - 1));
+    if (init != std::string::npos) p.initial = item.substr(init + 2);
     out.push_back(std::move(p));
   }
   return out;
@@ -68,6 +76,8 @@ std::shared_ptr<const st::StType> st_type_of(const FunctionSpec& f) {
   t->interface.event_outputs.push_back(std::move(cnf));
   auto body = std::make_shared<st::FbBody>();
   body->simple = true;
+  for (const DataPortInfo& v : ports_of(f.internals))
+    body->internals.push_back({v.name, v.type, v.initial, SourceLocation{t->file, 1, v.name}});
   body->algorithms.push_back({"REQ", f.algorithm, "ST", SourceLocation{t->file, 1, "REQ"}});
   t->body = std::move(body);
   t->typed_template = true;
@@ -75,8 +85,20 @@ std::shared_ptr<const st::StType> st_type_of(const FunctionSpec& f) {
   return t;
 }
 
+/// Every function's type by name, and the families' makers by prefix: filled once, when the
+/// built-in registry is made, and constant after (library_function() reads them).
+struct Table {
+  std::map<std::string, std::shared_ptr<const st::StType>, std::less<>> types;
+  std::map<std::string, std::function<FunctionSpec(int)>, std::less<>> families;
+};
+Table& table() {
+  static Table t;
+  return t;
+}
+
 void add(TypeRegistry& r, FunctionSpec f) {
   auto type = st_type_of(f);
+  table().types.emplace(f.name, type);
   r.add_factory(
       f.name,
       [type](const std::string&) -> std::unique_ptr<Block> {
@@ -85,6 +107,19 @@ void add(TypeRegistry& r, FunctionSpec f) {
         return b ? std::move(b).value() : nullptr;
       },
       f.comment);
+}
+
+/// A family PREFIX_n (ADD_3, AND_8, F_MUX_4): `make(n)` gives the function of n inputs.
+void add_family(TypeRegistry& r, const std::string& prefix, std::string comment,
+                std::function<FunctionSpec(int)> make) {
+  table().families.emplace(prefix, make);
+  r.add_generic(
+      prefix, 1,
+      [make](std::span<const int> n) -> std::unique_ptr<Block> {
+        auto b = st::make_block(*st_type_of(make(std::max(n[0], 1))));
+        return b ? std::move(b).value() : nullptr;
+      },
+      std::move(comment));
 }
 
 /// "IN1:T IN2:T ... INn:T" and "IN1 op IN2 op ... INn".
@@ -159,23 +194,17 @@ void add_comparison_and_selection(TypeRegistry& r) {
           "OUT := IN0 if G is FALSE, IN1 if TRUE", "G IN1 IN0"});
   // K counts from 0, as FORTE's; a K past the inputs leaves OUT as it was (FORTE logs it and
   // sends no CNF: here CNF goes out, with OUT unchanged).
-  r.add_generic(
-      "F_MUX", 1,
-      [](std::span<const int> n) -> std::unique_ptr<Block> {
-        const int count = std::max(n[0], 1);
-        std::string args;
-        for (int k = 1; k <= count; ++k) args += ", IN" + std::to_string(k);
-        FunctionSpec f{"F_MUX_" + std::to_string(count),
-                       "K:ANY_INT " + numbered(count, "ANY"),
-                       "OUT:ANY",
-                       "IF K >= 0 AND K < " + std::to_string(count) + " THEN OUT := MUX(K" + args +
-                           "); END_IF;",
-                       "",
-                       numbered(count, "ANY") + "K"};
-        auto b = st::make_block(*st_type_of(f));
-        return b ? std::move(b).value() : nullptr;
-      },
-      "OUT := IN(K+1), K counted from 0");
+  add_family(r, "F_MUX", "OUT := IN(K+1), K counted from 0", [](int count) {
+    std::string args;
+    for (int k = 1; k <= count; ++k) args += ", IN" + std::to_string(k);
+    return FunctionSpec{
+        "F_MUX_" + std::to_string(count),
+        "K:ANY_INT " + numbered(count, "ANY"),
+        "OUT:ANY",
+        "IF K >= 0 AND K < " + std::to_string(count) + " THEN OUT := MUX(K" + args + "); END_IF;",
+        "",
+        numbered(count, "ANY") + "K"};
+  });
 }
 
 void add_bitwise(TypeRegistry& r) {
@@ -189,27 +218,15 @@ void add_bitwise(TypeRegistry& r) {
             "OUT := " + chained(3, op) + ";",
             std::string("OUT := IN1 ") + op + " IN2 " + op + " IN3"});
     const std::string o = op;
-    r.add_generic(
-        o, 1,
-        [o](std::span<const int> n) -> std::unique_ptr<Block> {
-          const int count = std::max(n[0], 1);
-          FunctionSpec f{o + "_" + std::to_string(count), numbered(count, "ANY_BIT"), "OUT:ANY_BIT",
-                         "OUT := " + chained(count, o) + ";", ""};
-          auto b = st::make_block(*st_type_of(f));
-          return b ? std::move(b).value() : nullptr;
-        },
-        "OUT := IN1 " + o + " ... " + o + " INn");
+    add_family(r, o, "OUT := IN1 " + o + " ... " + o + " INn", [o](int count) {
+      return FunctionSpec{o + "_" + std::to_string(count), numbered(count, "ANY_BIT"),
+                          "OUT:ANY_BIT", "OUT := " + chained(count, o) + ";", ""};
+    });
   }
-  r.add_generic(
-      "ADD", 1,
-      [](std::span<const int> n) -> std::unique_ptr<Block> {
-        const int count = std::max(n[0], 1);
-        FunctionSpec f{"ADD_" + std::to_string(count), numbered(count, "ANY_MAGNITUDE"),
-                       "OUT:ANY_MAGNITUDE", "OUT := " + chained(count, "+") + ";", ""};
-        auto b = st::make_block(*st_type_of(f));
-        return b ? std::move(b).value() : nullptr;
-      },
-      "OUT := IN1 + ... + INn");
+  add_family(r, "ADD", "OUT := IN1 + ... + INn", [](int count) {
+    return FunctionSpec{"ADD_" + std::to_string(count), numbered(count, "ANY_MAGNITUDE"),
+                        "OUT:ANY_MAGNITUDE", "OUT := " + chained(count, "+") + ";", ""};
+  });
   for (const char* s : {"SHL", "SHR", "ROL", "ROR"})
     add(r, {std::string("F_") + s, "IN:ANY_BIT N:ANY_INT", "OUT:ANY_BIT",
             std::string("OUT := ") + s + "(IN, N);", std::string("OUT := ") + s + "(IN, N)"});
@@ -305,13 +322,53 @@ void add_bcd(TypeRegistry& r) {
   }
 }
 
+/// The standard function blocks whose state is their variables: counters (IEC 61131-3's CTU,
+/// CTD, CTUD, evaluated on each REQ as 4diac's FB_ versions are, for INT and the other integer
+/// types of the libraries), bistables and edge detectors.
+void add_standard_fbs(TypeRegistry& r) {
+  struct Range {
+    const char *suffix, *type, *max, *min;
+  };
+  static constexpr Range kRanges[] = {
+      {"", "INT", "32767", "-32768"},
+      {"_DINT", "DINT", "2147483647", "-2147483648"},
+      {"_LINT", "LINT", "9223372036854775807", "-9223372036854775807 - 1"},
+      {"_UDINT", "UDINT", "4294967295", "0"},
+      {"_ULINT", "ULINT", "18446744073709551615", "0"},
+  };
+  for (const Range& k : kRanges) {
+    const std::string t = k.type, up = std::string("CV < ") + k.max,
+                      down = std::string("CV > ") + k.min;
+    add(r, {std::string("FB_CTU") + k.suffix, "CU:BOOL R:BOOL PV:" + t, "Q:BOOL CV:" + t,
+            "IF R THEN CV := 0; ELSIF CU AND " + up + " THEN CV := CV + 1; END_IF; Q := CV >= PV;",
+            "up-counter", "CU R"});
+    add(r,
+        {std::string("FB_CTD") + k.suffix, "CD:BOOL LD:BOOL PV:" + t, "Q:BOOL CV:" + t,
+         "IF LD THEN CV := PV; ELSIF CD AND " + down + " THEN CV := CV - 1; END_IF; Q := CV <= 0;",
+         "down-counter", "CD PV LD"});
+    add(r, {std::string("FB_CTUD") + k.suffix, "CU:BOOL CD:BOOL R:BOOL LD:BOOL PV:" + t,
+            "QU:BOOL QD:BOOL CV:" + t,
+            "IF R THEN CV := 0; ELSIF LD THEN CV := PV; ELSIF NOT (CU AND CD) THEN IF CU AND " +
+                up + " THEN CV := CV + 1; ELSIF CD AND " + down +
+                " THEN CV := CV - 1; END_IF; END_IF; QU := CV >= PV; QD := CV <= 0;",
+            "up-down counter"});
+  }
+  add(r, {"FB_RS", "S:BOOL R1:BOOL", "Q1:BOOL", "Q1 := NOT R1 AND (S OR Q1);",
+          "reset-dominant bistable"});
+  add(r, {"FB_SR", "S1:BOOL R:BOOL", "Q1:BOOL", "Q1 := S1 OR (NOT R AND Q1);",
+          "set-dominant bistable"});
+  add(r, {"FB_R_TRIG", "CLK:BOOL", "Q:BOOL", "Q := CLK AND NOT M; M := CLK;", "rising edge", "",
+          true, "M:BOOL"});
+  // M starts TRUE, so that a CLK FALSE at the first REQ is no falling edge.
+  add(r, {"FB_F_TRIG", "CLK:BOOL", "Q:BOOL", "Q := NOT CLK AND NOT M; M := NOT CLK;",
+          "falling edge", "", true, "M:BOOL:=TRUE"});
+}
+
 /// 4diac's APPEND_STRING_n (utils): OUT := the inputs one after the other, each a STRING as
 /// itself, a WSTRING in UTF-8, anything else as its literal text (FORTE's toString).
 void add_append_string(TypeRegistry& r) {
-  r.add_generic(
-      "APPEND_STRING", 1,
-      [](std::span<const int> n) -> std::unique_ptr<Block> {
-        const int count = std::max(n[0], 1);
+  add_family(
+      r, "APPEND_STRING", "OUT := IN_1, ..., IN_n as text, one after the other", [](int count) {
         std::string inputs, args;
         for (int k = 1; k <= count; ++k) {
           const std::string p = "IN_" + std::to_string(k);
@@ -320,18 +377,35 @@ void add_append_string(TypeRegistry& r) {
         }
         const std::string body =
             count == 1 ? "OUT := " + args + ";" : "OUT := CONCAT(" + args + ");";
-        FunctionSpec f{
+        return FunctionSpec{
             "APPEND_STRING_" + std::to_string(count), inputs, "OUT:STRING", body, "", "", false};
-        auto b = st::make_block(*st_type_of(f));
-        return b ? std::move(b).value() : nullptr;
-      },
-      "OUT := IN_1, ..., IN_n as text, one after the other");
+      });
 }
 
 }  // namespace
 
+std::shared_ptr<const st::StType> library_function(std::string_view name) {
+  const Table& t = table();
+  if (auto it = t.types.find(name); it != t.types.end()) return it->second;
+  const auto us = name.rfind('_');
+  if (us == std::string_view::npos || us + 1 >= name.size()) return nullptr;
+  int n = 0;
+  for (char c : name.substr(us + 1)) {
+    if (c < '0' || c > '9' || n > kMaxGenericPorts) return nullptr;
+    n = n * 10 + (c - '0');
+  }
+  if (n < 1 || n > kMaxGenericPorts) return nullptr;
+  if (auto it = t.families.find(name.substr(0, us)); it != t.families.end())
+    return st_type_of(it->second(n));
+  return nullptr;
+}
+
+void register_standard_timers(TypeRegistry& r);  // timers.cpp
+
 void register_function_library(TypeRegistry& r) {
+  register_standard_timers(r);
   add_append_string(r);
+  add_standard_fbs(r);
   add_arithmetic(r);
   add_comparison_and_selection(r);
   add_bitwise(r);

@@ -33,6 +33,13 @@ class TimedBlock : public BasicBlock {
   TimerService::Handle pending_ = 0;
 };
 
+/// A DT of zero or less is FORTE's one timer tick, 1 ms at its default 1000 ticks a second
+/// (src/arch/timerha.cpp corrects a null interval to one tick): never a timer that fires at once,
+/// or one that floods the queue.
+Time effective(Time dt) {
+  return dt.ns > 0 ? dt : Time{1'000'000};
+}
+
 /// EO once, DT after START; a START while pending is ignored; STOP cancels.
 class E_DELAY final : public TimedBlock {
  public:
@@ -42,13 +49,32 @@ class E_DELAY final : public TimedBlock {
   EventOut EO{*this, "EO"};
   void on(const EventIn& e) override {
     if (&e == &START) {
-      if (!active_ && timers()) arm(Time{timers()->now().ns + DT->ns});
+      if (!active_ && timers()) arm(Time{timers()->now().ns + effective(*DT).ns});
     } else {
       disarm();
     }
   }
   void on_internal(int) override {
     if (!active_) return;  // cancelled after it was posted
+    active_ = false;
+    EO();
+  }
+};
+
+/// E_DELAY that starts again: a START while pending cancels it and waits DT from now (FORTE's
+/// E_RDELAY).
+class E_RDELAY final : public TimedBlock {
+ public:
+  In<Time> DT{*this, "DT"};
+  EventIn START{*this, "START", {&DT}};
+  EventIn STOP{*this, "STOP"};
+  EventOut EO{*this, "EO"};
+  void on(const EventIn& e) override {
+    disarm();
+    if (&e == &START && timers()) arm(Time{timers()->now().ns + effective(*DT).ns});
+  }
+  void on_internal(int) override {
+    if (!active_) return;
     active_ = false;
     EO();
   }
@@ -63,8 +89,8 @@ class E_CYCLE final : public TimedBlock {
   EventOut EO{*this, "EO"};
   void on(const EventIn& e) override {
     if (&e == &START) {
-      if (!active_ && timers() && DT->ns > 0) {
-        period_ = *DT;
+      if (!active_ && timers()) {
+        period_ = effective(*DT);
         arm(Time{timers()->now().ns + period_.ns});
       }
     } else {
@@ -96,6 +122,7 @@ class E_RESTART final : public BasicBlock {
 
 void register_event_timing_blocks(TypeRegistry& r) {
   r.add<E_DELAY>("E_DELAY", "delayed propagation of an event");
+  r.add<E_RDELAY>("E_RDELAY", "delayed propagation of an event, restarted by each START");
   r.add<E_CYCLE>("E_CYCLE", "periodic event");
   r.add<E_RESTART>("E_RESTART", "events at the start (COLD) and stop (STOP) of its resource");
 }
@@ -105,7 +132,7 @@ void register_event_state_blocks(TypeRegistry& r);
 void register_console_blocks(TypeRegistry& r);
 void register_system_test_blocks(TypeRegistry& r);
 void register_conversion_blocks(TypeRegistry& r);
-void register_function_library(TypeRegistry& r);  // blocks/iec61131
+void register_function_library(TypeRegistry& r);  // function_library.hpp
 void register_local_comm_blocks(TypeRegistry& r);
 void register_csv_writer(TypeRegistry& r);
 

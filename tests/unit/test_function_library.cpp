@@ -13,6 +13,7 @@
 #include <set>
 
 #include "external_data.hpp"
+#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
@@ -71,8 +72,16 @@ TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
       ASSERT_TRUE(tf) << tf.error().message;
       auto made = builtin_registry().create(name);
       ASSERT_TRUE(made) << name;
-      // Names, order, types and WITH, port for port.
-      EXPECT_EQ(describe((*made)->interface()), describe(tf->interface)) << entry.path();
+      // Names, order, types and WITH, port for port: 3.0's exactly. A 2.x file that differs
+      // (its counters' WITH lists) is an interface with no body, behind which the loader runs
+      // the built-in's ST, so that the file's own interface is the block's.
+      if (describe((*made)->interface()) != describe(tf->interface)) {
+        EXPECT_NE(std::string(dir).find("2.x"), std::string::npos)
+            << entry.path() << ": " << describe((*made)->interface()) << " vs "
+            << describe(tf->interface);
+        EXPECT_FALSE(tf->body) << entry.path();
+        EXPECT_NE(library_function(name), nullptr) << entry.path();
+      }
       compared.insert(name);
       ++files;
     }
@@ -120,6 +129,32 @@ TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
                         "F_INT_TO_STRING"})
     EXPECT_TRUE(compared.count(n)) << n << " was not compared with a library file";
   EXPECT_GT(files, 500);  // the 3.0 and the 2.x files of the same names, each compared
+}
+
+TEST(FunctionLibrary, ALibraryFileWithNoBodyKeepsItsOwnInterface) {
+  JB_REQUIRE_EXTERNAL("iec61499/typelibrary-2.x");
+  // 2.x's FB_CTUD samples CD, PV, LD, CU, R on REQ and sends QU, CV, QD; 3.0's (the built-in's)
+  // samples them in another order and sends QU, QD, CV. With 2.x on the type path, 2.x's holds.
+  const fs::path lib = test::external_root() / "iec61499/typelibrary-2.x";
+  const fs::path dir = fs::temp_directory_path() / ("jb_fnlib_2x_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "t.sys")
+        << "<System Name=\"T\"><Application Name=\"A\"><SubAppNetwork><FB Name=\"C\" "
+           "Type=\"FB_CTUD\"/></SubAppNetwork></Application><Device Name=\"D\" "
+           "Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork/></Resource>"
+           "</Device><Mapping From=\"A.C\" To=\"D.R.C\"/></System>";
+  }
+  SystemOptions opt;
+  opt.manual_clock = true;
+  opt.type_path = {lib};
+  auto sys = System::load(dir / "t.sys", opt);
+  fs::remove_all(dir);
+  ASSERT_TRUE(sys) << sys.error().message;
+  const BlockInterface& i = (*sys)->find("A.C")->interface();
+  EXPECT_EQ(describe(i),
+            "REQ(CD,PV,LD,CU,R,) -> CNF(QU,CV,QD,) | CU:BOOL CD:BOOL R:BOOL LD:BOOL "
+            "PV:INT | QU:BOOL QD:BOOL CV:INT ");
 }
 
 Value typed(const char* type, const char* literal) {

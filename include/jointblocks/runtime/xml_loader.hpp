@@ -59,6 +59,8 @@ class TypeLoader {
  private:
   std::filesystem::path find(const std::string& name, const char* extension) const;
   Result<bool> resolve_block(const BlockSpec& block, TypeLibrary& types);
+  /// A built-in library function behind an interface-only file of its name; false: none.
+  Result<bool> library_function_behind_file(const BlockSpec& block, TypeLibrary& types);
   std::vector<std::filesystem::path> search_path_;
   bool prefer_files_ = false;
   std::vector<std::string> composite_stack_;  ///< composites whose bodies are being resolved
