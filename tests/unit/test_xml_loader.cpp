@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "external_data.hpp"
+#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
@@ -68,6 +69,9 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
     if (path.extension() != ".fbt") continue;
     const std::string name = path.stem().string();
     if (!builtin_registry().contains(name)) continue;
+    // The function library's types are test_function_library's (against both IDE libraries,
+    // and behind a file of another interface, the file's).
+    if (library_function(name)) continue;
     names_compared.push_back(name);
     TypeLibrary types;
     auto tf = load_type_file(path, types);
@@ -102,9 +106,8 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
   EXPECT_GE(compared, 20);
   // The generic communication blocks of every shape the IDE ships: PUBLISH_n, SUBSCRIBE_n,
   // CLIENT_n / SERVER_n (n each way), CLIENT_m_n / SERVER_m_n (m SD inputs, n RD outputs).
-  for (const char* name : {"E_CTU", "F_EQ", "F_NOT", "F_AND", "F_OR", "F_XOR", "F_MUX_2",
-                           "PUBLISH_3", "SUBSCRIBE_21", "CLIENT_0", "CLIENT_3", "CLIENT_3_2",
-                           "CLIENT_0_21", "SERVER_1", "SERVER_3_5", "SERVER_4_1"}) {
+  for (const char* name : {"E_CTU", "PUBLISH_3", "SUBSCRIBE_21", "CLIENT_0", "CLIENT_3",
+                           "CLIENT_3_2", "CLIENT_0_21", "SERVER_1", "SERVER_3_5", "SERVER_4_1"}) {
     EXPECT_NE(std::find(names_compared.begin(), names_compared.end(), name), names_compared.end())
         << name;
   }
