@@ -1,11 +1,11 @@
 #include "coverage_command.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
 #include <vector>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -107,15 +107,15 @@ int type_coverage(const std::string& dir_arg) {
   int types = 0, known = 0, run = 0;
   std::printf("%-28s %6s %6s %6s %8s\n", "FOLDER", "TYPES", "KNOWN", "RUN", "MISSING");
   for (const auto& [name, f] : folders) {
-    std::printf("%-28s %6d %6d %6d %8d\n", name.c_str(), f.types, f.known, f.run,
-                f.types - f.run);
+    std::printf("%-28s %6d %6d %6d %8d\n", name.c_str(), f.types, f.known, f.run, f.types - f.run);
     types += f.types;
     known += f.known;
     run += f.run;
   }
   std::printf("%-28s %6d %6d %6d %8d\n", "total", types, known, run, types - run);
   for (const auto& [name, f] : folders)
-    for (const auto& [file, why] : f.missing) std::printf("missing %s: %s\n", file.c_str(), why.c_str());
+    for (const auto& [file, why] : f.missing)
+      std::printf("missing %s: %s\n", file.c_str(), why.c_str());
   return 0;
 }
 
