@@ -27,6 +27,7 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/conversion_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61131/function_library.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61131/timers.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61131/random.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/comm_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
 )

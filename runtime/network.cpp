@@ -1,4 +1,6 @@
 #include "jointblocks/runtime/network.hpp"
+
+#include "jointblocks/common/log.hpp"
 #include "jointblocks/st/st_block.hpp"
 
 #include "jointblocks/runtime/implicit_conversion.hpp"
@@ -275,7 +277,14 @@ class Builder {
   }
 
   Result<bool> collect_connections(const NetworkSpec& net, Node* owner) {
+    std::set<std::tuple<ConnectionKind, std::string, std::string>> seen;
     for (const ConnectionSpec& c : net.connections) {
+      // The IDE can write one connection twice (OPCUATests.sys holds 28 such): FORTE makes it
+      // once, and so does this runtime, with a warning.
+      if (!seen.insert({c.kind, c.source, c.destination}).second) {
+        log::warn(c.where.str() + ": the same connection again: made once");
+        continue;
+      }
       auto s = parse_end(c.source, owner, c.where);
       if (!s) return s.error();
       auto d = parse_end(c.destination, owner, c.where);

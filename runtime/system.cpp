@@ -29,6 +29,8 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);
   if (!sys) return sys.error();
   for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
+  for (auto& [name, t] : sys->data_types.data_types) types.data_types[name] = t;
+  types.owned.insert(types.owned.end(), sys->data_types.owned.begin(), sys->data_types.owned.end());
   // With a transport, one device runs here and the others in other processes: the whole network
   // is built (theirs in resources that never run) and what crosses is carried.
   const bool distributed = options.transport != nullptr && !options.device.empty();
@@ -111,6 +113,9 @@ Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
     auto sys = load_system_file(file, types);
     if (!sys) return sys.error();
     for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
+    for (auto& [name, t] : sys->data_types.data_types) types.data_types[name] = t;
+    types.owned.insert(types.owned.end(), sys->data_types.owned.begin(),
+                       sys->data_types.owned.end());
     std::set<std::string> mapped;
     for (const MappingSpec& m : sys->mappings) mapped.insert(m.from.substr(0, m.from.find('.')));
     std::vector<std::filesystem::path> path = {

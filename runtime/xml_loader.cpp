@@ -707,13 +707,24 @@ Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
 
 Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& path,
                                      const TypeLibrary& types) {
-  Parser p(path.string(), [&types](const std::string& n, const SourceLocation&, std::string&) {
-    return types.find_data_type(n);
-  });
+  SystemSpec sys;
+  // A data type a subapplication's interface names is the library's, or a .dtp beside the
+  // system (found as the IDE finds it: in the project's folders).
+  TypeLoader dtp_loader({path.parent_path().empty() ? fs::path(".") : path.parent_path()});
+  Parser p(path.string(),
+           [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
+             if (const DataType* t = types.find_data_type(n)) return t;
+             if (const DataType* t = sys.data_types.find_data_type(n)) return t;
+             if (path.parent_path().empty() && !fs::exists(path)) return nullptr;  // text only
+             if (auto r = dtp_loader.resolve_data_type(n, w, sys.data_types); !r) {
+               err = r.error().message;
+               return nullptr;
+             }
+             return sys.data_types.find_data_type(n);
+           });
   if (std::string(root->Name()) != "System") {
     return p.error(root, "expected a <System> element, found <" + std::string(root->Name()) + ">");
   }
-  SystemSpec sys;
   sys.file = path;
   sys.name = attr(root, "Name");
   std::set<std::string> app_names, device_names;
@@ -911,10 +922,19 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
   for (const MappingSpec& m : sys.mappings) {
     const auto d1 = m.to.find('.');
     const auto d2 = d1 == std::string::npos ? std::string::npos : m.to.find('.', d1 + 1);
-    if (d2 == std::string::npos) return Error{m.where.str() + ": To must be Device.Resource.FB"};
+    if (d1 == std::string::npos)
+      return Error{m.where.str() + ": To must be Device.Resource or Device.Resource.FB"};
+    if (d2 == std::string::npos) {
+      // The IDE 3.x form: the block keeps its application path, which the resource's network
+      // uses to name it ("App.FB.INIT").
+      placed[m.from] = m.to;
+      mapped_name[m.to + "." + m.from] = m.from;
+      continue;
+    }
     placed[m.from] = m.to.substr(0, d2);
     mapped_name[m.to] = m.from;
   }
+  std::set<std::string> unmapped;  // "App.FB" of a partly mapped application: not deployed
   bool found_app = application.empty();
   bool found_dev = device.empty();
   for (const DeviceSpec& d : sys.devices) found_dev = found_dev || d.name == device;
@@ -933,8 +953,11 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
       q.name = app.name + "." + b.name;
       auto it = placed.find(q.name);
       if (it == placed.end()) {
-        return Error{b.where.str() + ": block '" + q.name +
-                     "' is not mapped to a resource (add a Mapping)"};
+        // As the IDE deploys it: what is mapped runs, this does not (nor its connections).
+        log::warn(b.where.str() + ": block '" + q.name +
+                  "' is mapped to no resource: it is not deployed, nor are its connections");
+        unmapped.insert(q.name);
+        continue;
       }
       q.resource = it->second;
       if (!device.empty() && q.resource.substr(0, q.resource.find('.')) != device) continue;
@@ -944,6 +967,10 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
       ConnectionSpec q = c;
       q.source = app.name + "." + c.source;
       q.destination = app.name + "." + c.destination;
+      auto block = [&](const std::string& end) {
+        return app.name + "." + end.substr(0, end.find('.'));
+      };
+      if (unmapped.count(block(c.source)) || unmapped.count(block(c.destination))) continue;
       out.connections.push_back(std::move(q));
     }
   }
@@ -967,11 +994,14 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
       // With --app, a resource that holds none of the app's blocks does not run.
       if (!application.empty() && !any_app_block) continue;
       auto qualify = [&](const std::string& end) -> std::string {
-        const auto dot = end.find('.');
-        const std::string fb = dot == std::string::npos ? end : end.substr(0, dot);
-        const std::string rest = dot == std::string::npos ? "" : end.substr(dot);
-        if (auto it = mapped_name.find(prefix + "." + fb); it != mapped_name.end())
-          return it->second + rest;
+        // The longest front of the end that names a mapped block ("FB" in the 2.x form,
+        // "App.FB" in the 3.x one); else a block of the resource's own.
+        for (auto dot = end.rfind('.'); dot != std::string::npos && dot > 0;
+             dot = end.rfind('.', dot - 1)) {
+          if (auto it = mapped_name.find(prefix + "." + end.substr(0, dot));
+              it != mapped_name.end())
+            return it->second + end.substr(dot);
+        }
         return prefix + "." + end;
       };
       for (const BlockSpec& b : r.network.blocks) {

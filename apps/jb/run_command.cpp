@@ -528,9 +528,38 @@ Result<std::vector<std::string>> carried_connections(const RunArgs& a) {
   return out;
 }
 
+/// A file of several applications whose whole does not load: each application on its own, as
+/// `--app` would run it (an error in one keeps no other from running). 0 with a line for each:
+/// the file is read; what does not load here is said, as a warning. -1: not such a file.
+int check_each_application(const RunArgs& a, const std::string& whole_error) {
+  if (!a.app.empty() || !a.device.empty() || fs::path(a.file).extension() != ".sys") return -1;
+  TypeLibrary types;
+  auto spec = load_system_file(a.file, types);
+  if (!spec || spec->applications.size() < 2) return -1;
+  std::cout << a.file << ": the whole does not load (" << whole_error
+            << "); each application on its own:\n";
+  std::size_t ok = 0;
+  for (const ApplicationSpec& app : spec->applications) {
+    RunArgs one = a;
+    one.app = app.name;
+    auto sys = load(one, true);
+    if (sys) {
+      ++ok;
+      std::cout << "  application " << app.name << ": ok (" << (*sys)->block_count()
+                << " blocks in " << (*sys)->resources().size() << " resources)\n";
+    } else {
+      std::cout << "  warning: application " << app.name
+                << " does not load here: " << sys.error().message << '\n';
+    }
+  }
+  std::cout << "  " << ok << " of " << spec->applications.size() << " applications load\n";
+  return 0;
+}
+
 int check(const RunArgs& a) {
   auto sys = load(a, true);
   if (!sys) {
+    if (const int each = check_each_application(a, sys.error().message); each >= 0) return each;
     std::cerr << "jb check: " << sys.error().message << '\n';
     return 2;
   }

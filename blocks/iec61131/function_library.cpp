@@ -401,9 +401,11 @@ std::shared_ptr<const st::StType> library_function(std::string_view name) {
 }
 
 void register_standard_timers(TypeRegistry& r);  // timers.cpp
+void register_random(TypeRegistry& r);           // random.cpp
 
 void register_function_library(TypeRegistry& r) {
   register_standard_timers(r);
+  register_random(r);
   add_append_string(r);
   add_standard_fbs(r);
   add_arithmetic(r);

@@ -1,5 +1,10 @@
 // IEC 61499-1 Annex A event blocks that route events: E_SPLIT, E_MERGE, E_REND, E_PERMIT,
-// E_SWITCH, E_SELECT. Interfaces (port names, WITH) as in the 4diac type library.
+// E_SWITCH, E_SELECT, and FORTE's generic E_DEMUX_n and E_MUX_n. Interfaces (port names, WITH) as
+// in the 4diac type library.
+#include <memory>
+#include <span>
+#include <vector>
+
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
@@ -79,9 +84,58 @@ class E_SELECT final : public Basic<E_SELECT> {
   }
 };
 
+/// FORTE's generic E_DEMUX_n: EI with K sends EO(K+1) (EO1 for K = 0); a K past the outputs
+/// sends nothing, as FORTE.
+class E_DEMUX_N final : public BasicBlock {
+ public:
+  explicit E_DEMUX_N(int n) {
+    for (int k = 1; k <= n; ++k)
+      eo_.push_back(std::make_unique<EventOut>(*this, "EO" + std::to_string(k)));
+  }
+  In<std::uint16_t> K{*this, "K"};
+  EventIn EI{*this, "EI", {&K}};
+  void on(const EventIn&) override {
+    if (*K < eo_.size()) (*eo_[*K])();
+  }
+
+ private:
+  std::vector<std::unique_ptr<EventOut>> eo_;
+};
+
+/// FORTE's generic E_MUX_n: EIk sends EO with K = k - 1.
+class E_MUX_N final : public BasicBlock {
+ public:
+  explicit E_MUX_N(int n) {
+    for (int k = 1; k <= n; ++k)
+      ei_.push_back(std::make_unique<EventIn>(*this, "EI" + std::to_string(k)));
+  }
+  Out<std::uint16_t> K{*this, "K"};
+  EventOut EO{*this, "EO", {&K}};
+  void on(const EventIn& e) override {
+    for (std::size_t k = 0; k < ei_.size(); ++k)
+      if (&e == ei_[k].get()) K = static_cast<std::uint16_t>(k);
+    EO();
+  }
+
+ private:
+  std::vector<std::unique_ptr<EventIn>> ei_;
+};
+
 }  // namespace
 
 void register_event_routing_blocks(TypeRegistry& r) {
+  r.add_generic(
+      "E_DEMUX", 1,
+      [](std::span<const int> n) -> std::unique_ptr<Block> {
+        return std::make_unique<E_DEMUX_N>(n[0]);
+      },
+      "EI to EO(K+1): EO1 for K = 0 (FORTE's generic E_DEMUX)");
+  r.add_generic(
+      "E_MUX", 1,
+      [](std::span<const int> n) -> std::unique_ptr<Block> {
+        return std::make_unique<E_MUX_N>(n[0]);
+      },
+      "EIk to EO with K = k - 1 (FORTE's generic E_MUX)");
   r.add<E_SPLIT>("E_SPLIT", "splits one event into two, EO1 first");
   r.add<E_MERGE>("E_MERGE", "merges two events into one");
   r.add<E_REND>("E_REND", "rendezvous of EI1 and EI2, reset by R");

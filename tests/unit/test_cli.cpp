@@ -231,9 +231,17 @@ TEST(Cli, RunsForteSystemTestsAndNamesWhatItCannotRun) {
   EXPECT_EQ(pass.code, 0) << pass.out;
   EXPECT_NE(pass.out.find("1 passed, 0 failed"), std::string::npos) << pass.out;
   // Bad input: a precise one-line message, exit code 2.
+  // A file of several applications: each checked on its own, what does not load here said.
   const CommandResult bad = run("check " + test::external("iec61499/Skills.sys"));
-  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.code, 0) << bad.out;
+  EXPECT_NE(bad.out.find("warning: application SkillsApp does not load here"), std::string::npos)
+      << bad.out;
   EXPECT_NE(bad.out.find("type 'String2LocalizedText'"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("1 of 2 applications load"), std::string::npos) << bad.out;
+  // One application's error is an error.
+  const CommandResult one =
+      run("check " + test::external("iec61499/Skills.sys") + " --app SkillsApp");
+  EXPECT_EQ(one.code, 2) << one.out;
   // A tree that is not a chain.
   const CommandResult panda = run("robot info " + test::external("robots/franka_panda/panda.urdf"));
   EXPECT_EQ(panda.code, 2) << panda.out;

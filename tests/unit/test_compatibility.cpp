@@ -94,5 +94,40 @@ TEST(Compatibility, AGuardOnlyTransitionAndADanglingConnection) {
   (*sys)->stop();
 }
 
+TEST(Compatibility, BothMappingFormsAndAPartlyMappedApplication) {
+  TempDir dir;
+  // X mapped as the IDE 2.x writes it (Device.Resource.FB, and again in the resource's
+  // network), Y as 3.x does (Device.Resource: the resource's network names it A.Y), Z not at
+  // all: X and Y run, Z and its connection are not deployed.
+  std::ofstream(dir.path / "t.sys") << R"(<?xml version="1.0"?>
+<System Name="T"><Application Name="A"><SubAppNetwork>
+<FB Name="X" Type="E_CTU"><Parameter Name="PV" Value="1"/></FB>
+<FB Name="Y" Type="E_CTU"/>
+<FB Name="Z" Type="E_CTU"/>
+<EventConnections><Connection Source="X.CUO" Destination="Z.CU"/></EventConnections>
+</SubAppNetwork></Application>
+<Device Name="D" Type="FORTE_PC"><Resource Name="R" Type="EMB_RES"><FBNetwork>
+<FB Name="START" Type="E_RESTART"/><FB Name="X" Type="E_CTU"/>
+<EventConnections><Connection Source="START.COLD" Destination="X.CU"/>
+<Connection Source="START.COLD" Destination="A.Y.CU"/></EventConnections>
+</FBNetwork></Resource></Device>
+<Mapping From="A.X" To="D.R.X"/><Mapping From="A.Y" To="D.R"/>
+</System>)";
+  SystemOptions opt;
+  opt.manual_clock = true;
+  auto sys = System::load(dir.path / "t.sys", opt);
+  ASSERT_TRUE(sys) << sys.error().message;
+  EXPECT_EQ((*sys)->find("A.Z"), nullptr);
+  (*sys)->start_manual();
+  (*sys)->run_until_idle();
+  for (const char* b : {"A.X", "A.Y"}) {
+    Block* blk = (*sys)->find(b);
+    ASSERT_NE(blk, nullptr) << b;
+    const int cv = blk->interface().find_data_output("CV");
+    EXPECT_EQ(*static_cast<const std::uint16_t*>(blk->data_output_storage(cv)), 1) << b;
+  }
+  (*sys)->stop();
+}
+
 }  // namespace
 }  // namespace jb::rt

@@ -244,8 +244,6 @@ TEST(XmlLoader, EveryErrorNamesFileLineAndElement) {
        map({"X", "Y", "Z"}),
        "t.sys:6: Connection \"Z.Q\" -> \"Y.PERMIT\": data input A.Y.PERMIT already has a "
        "connection"},
-      {"missing mapping", "<FB Name=\"X\" Type=\"E_SR\"/>\n<FB Name=\"Y\" Type=\"E_SR\"/>",
-       map({"X"}), "t.sys:5: FB \"Y\": block 'A.Y' is not mapped to a resource"},
       {"duplicate", "<FB Name=\"X\" Type=\"E_SR\"/>\n<FB Name=\"X\" Type=\"E_RS\"/>", map({"X"}),
        "t.sys:5: FB \"X\": a block named 'A.X' already exists"},
       {"bad literal",

@@ -107,6 +107,9 @@ struct SystemSpec {
   std::map<std::string, std::shared_ptr<CompositeType>> subapps;
   /// The array types the subapplications' interfaces use (ArraySize).
   std::vector<std::shared_ptr<const DataType>> arrays;
+  /// The data types of .dtp files beside the system that those interfaces name (OPCUATests'
+  /// LocalizedText), loaded as the file is read; the system's library takes them.
+  TypeLibrary data_types;
 };
 
 /// Parses a .sys file (structure only; types are resolved when it is built).
