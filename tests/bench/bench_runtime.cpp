@@ -73,6 +73,46 @@ BENCHMARK(BM_DispatchPassThroughChainShuffled)
     ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
+/// A ring of n blocks of `type` (REQ -> CNF, OUT -> the next IN1 or IN), each carrying a DINT:
+/// F_ADD (generic, typed DINT by its IN2 := DINT#1 at load time, run by the ST engine) against
+/// DINT2DINT (a C++ block with the same event and one data port each way).
+void dispatch_data_ring(benchmark::State& st, const char* type, const char* in) {
+  const int n = static_cast<int>(st.range(0));
+  NetworkSpec s;
+  for (int i = 0; i < n; ++i) {
+    BlockSpec b{"B" + std::to_string(i), type, {}, {}, {}};
+    if (std::string(type) == "F_ADD") b.parameters.push_back({"IN2", "DINT#1", {}});
+    s.blocks.push_back(std::move(b));
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::string from = "B" + std::to_string(i), to = "B" + std::to_string((i + 1) % n);
+    s.connections.push_back({ConnectionKind::Event, from + ".CNF", to + ".REQ", {}});
+    s.connections.push_back({ConnectionKind::Data, from + ".OUT", to + "." + in, {}});
+  }
+  Device device("bench", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  Placement placement;
+  placement.default_resource = &res;
+  auto built = build_network(s, types, placement);
+  if (!built) {
+    st.SkipWithError(built.error().message.c_str());
+    return;
+  }
+  res.enqueue(EventTarget{built->find("B0"), 0});
+  dispatch_batches(st, res);
+}
+
+void BM_DispatchGenericAddChain(benchmark::State& st) {
+  dispatch_data_ring(st, "F_ADD", "IN1");
+}
+BENCHMARK(BM_DispatchGenericAddChain)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+void BM_DispatchTypedDataChain(benchmark::State& st) {
+  dispatch_data_ring(st, "DINT2DINT", "IN");
+}
+BENCHMARK(BM_DispatchTypedDataChain)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
 /// Two blocks passing a MAT6 back and forth: each event publishes and samples 288 bytes.
 class MatrixRelay final : public BasicBlock {
  public:

@@ -332,6 +332,46 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   EXPECT_EQ(counter.locks(), 0);
 }
 
+TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {
+  // A ring of generic blocks typed at load time (F_ADD, F_MUL and F_LIMIT LREAL) and typed ones
+  // (F_LREAL_TO_DINT's DINT widened on its connection into F_LINT_TO_LREAL's LINT): once built,
+  // their events allocate nothing.
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types;
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  s.blocks.push_back({"ADD", "F_ADD", {{"IN2", "DINT#1", {}}}, {}, {}});
+  s.blocks.push_back({"MUL", "F_MUL", {{"IN2", "LREAL#0.5", {}}}, {}, {}});
+  s.blocks.push_back({"LIM", "F_LIMIT", {{"MN", "0.0", {}}, {"MX", "1.0E6", {}}}, {}, {}});
+  s.blocks.push_back({"CONV", "F_LREAL_TO_DINT", {}, {}, {}});
+  s.blocks.push_back({"WIDE", "F_LINT_TO_LREAL", {}, {}, {}});
+  auto link = [&](const char* from, const char* to, const char* out, const char* in) {
+    s.connections.push_back(
+        {ConnectionKind::Event, std::string(from) + ".CNF", std::string(to) + ".REQ", {}});
+    s.connections.push_back(
+        {ConnectionKind::Data, std::string(from) + "." + out, std::string(to) + "." + in, {}});
+  };
+  link("ADD", "MUL", "OUT", "IN1");
+  link("MUL", "LIM", "OUT", "IN");
+  link("LIM", "CONV", "OUT", "IN");
+  link("CONV", "WIDE", "OUT", "IN");  // DINT into LINT: widened on the connection
+  link("WIDE", "ADD", "OUT", "IN1");
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  EXPECT_EQ(built->find("ADD")->data_output_type(0).name(), "LREAL");
+  EXPECT_EQ(built->find("WIDE")->data_input_type(0).name(), "LINT");
+  res.start_manual();
+  res.enqueue(EventTarget{built->find("ADD"), 0});
+  res.run_until_idle(1000);  // warm up
+  AllocationCounter counter;
+  EXPECT_EQ(res.run_until_idle(100000), 100000u);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+}
+
 TEST(NoAllocation, ThePathPlannerFromItsFirstRequest) {
   // The path is built at INIT; the first REQ only sets the orientation to hold, in place.
   using namespace rt;
