@@ -56,6 +56,12 @@ std::string BasicBlock::complete_declaration() {
 
 void BasicBlock::same_type(std::initializer_list<const InPort*> inputs,
                            std::initializer_list<const OutPort*> outputs) {
+  same_type(std::span<const InPort* const>(inputs.begin(), inputs.size()),
+            std::span<const OutPort* const>(outputs.begin(), outputs.size()));
+}
+
+void BasicBlock::same_type(std::span<const InPort* const> inputs,
+                           std::span<const OutPort* const> outputs) {
   Declaration::TypeGroup g;
   for (const InPort* p : inputs) g.inputs.push_back(p->index());
   for (const OutPort* p : outputs) g.outputs.push_back(p->index());

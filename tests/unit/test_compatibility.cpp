@@ -129,5 +129,41 @@ TEST(Compatibility, BothMappingFormsAndAPartlyMappedApplication) {
   (*sys)->stop();
 }
 
+TEST(Compatibility, TheUtilsLibrarysArrayAndSelectionBlocks) {
+  // SET_AT_INDEX: element 1 (from 0) of an ARRAY [1..3] OF INT replaced; past the end, QO FALSE.
+  const auto array = std::shared_ptr<DataType>(
+      DataType::make_array("ARRAY [1..3] OF INT", find_builtin_type("INT"), 1, 3));
+  std::string err;
+  Value a = Value::parse(*array, "[10, 20, 30]", err);
+  ASSERT_TRUE(err.empty()) << err;
+  auto set = BlockHarness::create("SET_AT_INDEX").value();
+  set->set("IN_ARRAY", a);
+  set->set("INDEX", Value::of(std::uint16_t{1}));
+  set->set("VALUE", Value::of(std::int16_t{-5}));
+  auto out = set->fire("REQ");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0]["QO"].as<bool>());
+  EXPECT_EQ(array->format(out[0]["OUT_ARRAY"].data()), "[10, -5, 30]");
+  set->set("INDEX", Value::of(std::uint16_t{3}));
+  EXPECT_FALSE(set->fire("REQ")[0]["QO"].as<bool>());
+  // F_SEL_E_3: the event names the input.
+  auto sel = BlockHarness::create("F_SEL_E_3").value();
+  for (int k = 0; k < 3; ++k)
+    sel->set("IN" + std::to_string(k), Value::of(static_cast<std::int32_t>(100 + k)));
+  EXPECT_EQ(sel->fire("REQ2")[0]["OUT"].as<std::int32_t>(), 102);
+  EXPECT_EQ(sel->fire("REQ0")[0]["OUT"].as<std::int32_t>(), 100);
+  // F_MUX_2_2: EI2 copies the second group; QO and STATUS say it matched.
+  auto mux = BlockHarness::create("F_MUX_2_2").value();
+  mux->set("IN_1_1", Value::of(1.0));
+  mux->set("IN_1_2", Value::of(true));
+  mux->set("IN_2_1", Value::of(2.0));
+  mux->set("IN_2_2", Value::of(false));
+  const auto m = mux->fire("EI2");
+  EXPECT_EQ(m[0]["OUT_1"].as<double>(), 2.0);
+  EXPECT_FALSE(m[0]["OUT_2"].as<bool>());
+  EXPECT_TRUE(m[0]["QO"].as<bool>());
+  EXPECT_EQ(m[0]["STATUS"].as<std::string>(), "OK");
+}
+
 }  // namespace
 }  // namespace jb::rt

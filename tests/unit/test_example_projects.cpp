@@ -28,21 +28,21 @@ constexpr Row kRows[] = {
       {"examples/skills/Skills.sys", "test", ""},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest1RegisterUnregister", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest2DoubleRegister", "type 'ANYToJSON'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest3RegisterMoreServices", "type 'GET_STRUCT_VALUE'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest3RegisterMoreServices", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest0CleanALL", "type 'PUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest4SameServiceTwice", "type 'SUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest5VersionAndMetadata", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest6RegisterMoreServiceSubApp", "type 'SUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest7OrchestrationNoRules", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest8OrchestrationWithRules", "%orchStoreEndpoint% is not in the virtual DNS"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest1RegisterUnregister", "type 'GET_AT_INDEX'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest2DoubleRegister", "type 'GET_AT_INDEX'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest3RegisterMoreServices", "type 'GET_STRUCT_VALUE'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest1RegisterUnregister", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest2DoubleRegister", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest3RegisterMoreServices", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest0CleanALL", "type 'PUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest4SameServiceTwice", "type 'SUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest5VersionAndMetadata", "type 'GET_STRUCT_VALUE'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest5VersionAndMetadata", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest6RegisterMoreServiceSubApp", "type 'SUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest7OrchestrationNoRules", "type 'GET_STRUCT_VALUE'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest7OrchestrationNoRules", "type 'OrchestrationForm2OrchestrationForm'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest8OrchestrationWithRules", "type 'SUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest9PublishSubscribe", "type 'SUBL_0'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest9PublishSubscribe", "type 'SUBL_0'"},
@@ -129,15 +129,15 @@ TEST(ExampleProjects, TheCoverageOfBothLibrariesDoesNotFall) {
   EXPECT_EQ(v3["events-1.0.0"], 34);
   EXPECT_EQ(v3["net-1.0.0"], 26);
   EXPECT_GE(v3["convert-1.0.0"], 15);
-  EXPECT_GE(v3["utils-1.0.0"], 16);
-  EXPECT_GE(v3["total"], 482);
+  EXPECT_GE(v3["utils-1.0.0"], 25);
+  EXPECT_GE(v3["total"], 492);
   auto v2 = coverage(test::external("iec61499/typelibrary-2.x"));
   EXPECT_EQ(v2["iec61131-3"], 352);
   EXPECT_EQ(v2["events"], 26);
   EXPECT_EQ(v2["net"], 26);
   EXPECT_GE(v2["convert"], 15);
-  EXPECT_GE(v2["utils"], 16);
-  EXPECT_GE(v2["total"], 435);
+  EXPECT_GE(v2["utils"], 21);
+  EXPECT_GE(v2["total"], 441);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include <cassert>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -168,6 +169,7 @@ class BasicBlock : public Block {
   /// Generic ports that always have one type (F_EQ's IN1 and IN2): typing one types all.
   void same_type(std::initializer_list<const InPort*> inputs,
                  std::initializer_list<const OutPort*> outputs = {});
+  void same_type(std::span<const InPort* const> inputs, std::span<const OutPort* const> outputs);
   /// Internal events (timers, transports) numbered from internal_event_base().
   virtual void on_internal(int /*id*/) {}
   std::uint32_t internal_event_base() const {
