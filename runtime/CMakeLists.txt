@@ -14,7 +14,12 @@ add_library(jb_runtime
   harness.cpp
   service_sequence.cpp
   network.cpp
-  xml_loader.cpp
+  xml/parser.cpp
+  xml/type_loader.cpp
+  xml/system_file.cpp
+  xml/boot_file.cpp
+  xml/system_network.cpp
+  xml/type_writer.cpp
   system.cpp
   st/lexer.cpp
   st/compiler.cpp

@@ -26,8 +26,10 @@
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
+#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/runtime/type_writer.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
@@ -612,65 +614,6 @@ int check(const RunArgs& a) {
   return 0;
 }
 
-void write_interface(std::ostream& os, const BlockInterface& iface) {
-  auto events = [&](const char* tag, const std::vector<EventPortInfo>& evs,
-                    const std::vector<DataPortInfo>& data) {
-    if (evs.empty()) return;
-    os << "    <" << tag << ">\n";
-    for (const auto& e : evs) {
-      os << "      <Event Name=\"" << xml_escape(e.name) << "\" Type=\"Event\">\n";
-      for (int w : e.with)
-        os << "        <With Var=\"" << xml_escape(data[static_cast<std::size_t>(w)].name)
-           << "\"/>\n";
-      os << "      </Event>\n";
-    }
-    os << "    </" << tag << ">\n";
-  };
-  auto vars = [&](const char* tag, const std::vector<DataPortInfo>& data) {
-    if (data.empty()) return;
-    os << "    <" << tag << ">\n";
-    for (const auto& d : data) {
-      os << "      <VarDeclaration Name=\"" << xml_escape(d.name) << "\" Type=\""
-         << xml_escape(d.type->name()) << "\"";
-      if (!d.initial.empty()) os << " InitialValue=\"" << xml_escape(d.initial) << "\"";
-      os << "/>\n";
-    }
-    os << "    </" << tag << ">\n";
-  };
-  os << "  <InterfaceList>\n";
-  // Adapter ports are written as Plugs/Sockets, not as their flattened events and data.
-  auto not_adapter = [&](const std::string& n) {
-    const auto dot = n.find('.');
-    return dot == std::string::npos;
-  };
-  BlockInterface plain;
-  for (const auto& e : iface.event_inputs)
-    if (not_adapter(e.name)) plain.event_inputs.push_back(e);
-  for (const auto& e : iface.event_outputs)
-    if (not_adapter(e.name)) plain.event_outputs.push_back(e);
-  events("EventInputs", plain.event_inputs, iface.data_inputs);
-  events("EventOutputs", plain.event_outputs, iface.data_outputs);
-  std::vector<DataPortInfo> ins, outs;
-  for (const auto& d : iface.data_inputs)
-    if (not_adapter(d.name)) ins.push_back(d);
-  for (const auto& d : iface.data_outputs)
-    if (not_adapter(d.name)) outs.push_back(d);
-  vars("InputVars", ins);
-  vars("OutputVars", outs);
-  auto adapters = [&](const char* tag, const std::vector<AdapterPortInfo>& a) {
-    if (a.empty()) return;
-    os << "    <" << tag << ">\n";
-    for (const auto& p : a) {
-      os << "      <AdapterDeclaration Name=\"" << xml_escape(p.name) << "\" Type=\""
-         << xml_escape(p.adapter_type) << "\"/>\n";
-    }
-    os << "    </" << tag << ">\n";
-  };
-  adapters("Plugs", iface.plugs);
-  adapters("Sockets", iface.sockets);
-  os << "  </InterfaceList>\n";
-}
-
 int export_types(const RunArgs& a) {
   std::error_code ec;
   fs::create_directories(a.export_dir, ec);
@@ -684,13 +627,8 @@ int export_types(const RunArgs& a) {
     if (t->generic) continue;  // a family (PUBLISH_n): the IDE has its own generic types
     auto b = registry.create(t->name);
     if (!b) continue;
-    std::ostringstream os;
-    os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << xml_escape(t->name)
-       << "\" Comment=\"" << xml_escape(t->comment)
-       << "\">\n  <Identification Standard=\"61499-2\"/>\n"
-       << "  <VersionInfo Organization=\"jointblocks\" Version=\"1.0\" Author=\"jb types "
-          "--export\"/>\n";
-    write_interface(os, (*b)->interface());
+    // The IEC 61131-3 functions are the IDE's own library's types: it has their files.
+    if (library_function(t->name)) continue;
     // The block's service sequences (its unit tests, docs/testing.md), from its file in the
     // repository, so that the IDE shows them.
     std::string service =
@@ -703,8 +641,8 @@ int export_types(const RunArgs& a) {
       if (from != std::string::npos && to != std::string::npos && to > from)
         service = "  " + text.substr(from, to + 10 - from) + "\n";
     }
-    os << service << "</FBType>\n";
-    if (auto w = write_file(fs::path(a.export_dir) / (t->name + ".fbt"), os.str()); !w) {
+    const std::string text = fbt_text(t->name, t->comment, (*b)->interface(), service);
+    if (auto w = write_file(fs::path(a.export_dir) / (t->name + ".fbt"), text); !w) {
       std::cerr << "jb types: " << w.error().message << '\n';
       return 1;
     }
@@ -724,15 +662,9 @@ int export_types(const RunArgs& a) {
     ++n;
   }
   for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"}) {
-    const DataType* t = find_builtin_type(name);
-    std::ostringstream os;
-    os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"" << name
-       << "\" Comment=\"jointblocks robot type, "
-       << "column-major as Eigen\">\n  <Identification Standard=\"61499-2\"/>\n  <ArrayType "
-          "BaseType=\"LREAL\">\n"
-       << "    <Subrange LowerLimit=\"0\" UpperLimit=\"" << t->length() - 1
-       << "\"/>\n  </ArrayType>\n</DataType>\n";
-    if (auto w = write_file(fs::path(a.export_dir) / (std::string(name) + ".dtp"), os.str()); !w) {
+    const std::string text =
+        array_dtp_text(*find_builtin_type(name), "jointblocks robot type, column-major as Eigen");
+    if (auto w = write_file(fs::path(a.export_dir) / (std::string(name) + ".dtp"), text); !w) {
       std::cerr << "jb types: " << w.error().message << '\n';
       return 1;
     }

@@ -1,0 +1,99 @@
+// A FORTE boot file (.fboot: one management request a line, CREATE / WRITE / START) read into a
+// SystemSpec.
+#include "jointblocks/runtime/function_library.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/st/st_block.hpp"
+#include "parser.hpp"
+
+#include <fstream>
+#include <tuple>
+
+namespace jb::rt {
+
+using namespace xml;
+
+Result<SystemSpec> load_boot_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return Error{path.string() + ": cannot open the file"};
+  SystemSpec sys;
+  sys.file = path;
+  sys.name = path.stem().string();
+  DeviceSpec dev;
+  dev.name = path.stem().string();
+  dev.where = SourceLocation{path.string(), 0, "device"};
+  std::string line;
+  int line_no = 0;
+  auto find_resource = [&](const std::string& name) -> ResourceSpec* {
+    for (auto& r : dev.resources) {
+      if (r.name == name) return &r;
+    }
+    return nullptr;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto semi = line.find(';');
+    const std::string at = path.string() + ":" + std::to_string(line_no);
+    if (semi == std::string::npos) return Error{at + ": expected 'destination;<Request ...>'"};
+    const std::string dest = line.substr(0, semi);
+    tinyxml2::XMLDocument doc;
+    const std::string xml = line.substr(semi + 1);
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement() ||
+        std::string(doc.RootElement()->Name()) != "Request") {
+      return Error{at + ": not a <Request> element"};
+    }
+    const XMLElement* req = doc.RootElement();
+    const std::string action = attr(req, "Action");
+    const XMLElement* fb = req->FirstChildElement("FB");
+    const XMLElement* conn = req->FirstChildElement("Connection");
+    const SourceLocation where{path.string(), line_no, "Request " + attr(req, "ID") + " " + action};
+    if (action == "START") continue;  // everything starts together once built
+    if (dest.empty()) {
+      if (action != "CREATE" || !fb)
+        return Error{where.str() + ": the device takes only CREATE FB (a resource)"};
+      ResourceSpec r;
+      r.name = attr(fb, "Name");
+      r.type = attr(fb, "Type");
+      r.where = where;
+      if (r.name.empty()) return Error{where.str() + ": missing attribute Name"};
+      if (find_resource(r.name))
+        return Error{where.str() + ": a second resource named '" + r.name + "'"};
+      if (r.type == "EMB_RES")
+        r.network.blocks.push_back(BlockSpec{"START", "E_RESTART", {}, where, {}});
+      dev.resources.push_back(std::move(r));
+      continue;
+    }
+    ResourceSpec* res = find_resource(dest);
+    if (!res) return Error{where.str() + ": no resource named '" + dest + "' (create it first)"};
+    if (action == "CREATE" && fb) {
+      BlockSpec b{attr(fb, "Name"), attr(fb, "Type"), {}, where, {}};
+      if (b.name.empty() || b.type.empty()) return Error{where.str() + ": FB needs Name and Type"};
+      res->network.blocks.push_back(std::move(b));
+    } else if (action == "CREATE" && conn) {
+      res->network.connections.push_back(ConnectionSpec{ConnectionKind::Auto, attr(conn, "Source"),
+                                                        attr(conn, "Destination"), where});
+    } else if (action == "WRITE" && conn) {
+      const std::string d = attr(conn, "Destination");
+      const auto dot = d.find('.');
+      if (dot == std::string::npos) return Error{where.str() + ": WRITE needs Destination FB.PORT"};
+      bool found = false;
+      for (auto& b : res->network.blocks) {
+        if (b.name == d.substr(0, dot)) {
+          b.parameters.push_back(ParameterSpec{d.substr(dot + 1), attr(conn, "Source"), where});
+          found = true;
+        }
+      }
+      if (!found)
+        return Error{where.str() + ": no block named '" + d.substr(0, dot) + "' in resource " +
+                     dest};
+    } else {
+      return Error{where.str() + ": management command '" + action +
+                   "' is not supported (CREATE, WRITE, START are)"};
+    }
+  }
+  sys.devices.push_back(std::move(dev));
+  return sys;
+}
+
+}  // namespace jb::rt
