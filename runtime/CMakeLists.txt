@@ -1,6 +1,9 @@
 # The function-block runtime and the IEC 61499 standard blocks.
 add_library(jb_runtime
   data_type.cpp
+  iec_literal.cpp
+  builtin_types.cpp
+  utf8.cpp
   value.cpp
   wire_format.cpp
   implicit_conversion.cpp
