@@ -26,6 +26,9 @@ add_library(jb_runtime
   system.cpp
   st/lexer.cpp
   st/compiler.cpp
+  st/compile_statements.cpp
+  st/compile_expressions.cpp
+  st/compile_calls.cpp
   st/st_block.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
