@@ -705,14 +705,6 @@ class Builder {
   std::vector<ScopedConnection> connections_;
   std::vector<std::pair<Resource*, std::unique_ptr<DataChannel>>> mirrors_;
   int depth_ = 0;
-  struct Deferred {
-    const ScopedConnection* c;
-    Node* src;
-    std::string port;
-    Node* dst;
-    int input;
-  };
-  std::vector<Deferred> deferred_;
 };
 
 }  // namespace

@@ -40,43 +40,43 @@ Time effective(Time dt) {
   return dt.ns > 0 ? dt : Time{1'000'000};
 }
 
-/// EO once, DT after START; a START while pending is ignored; STOP cancels.
-class E_DELAY final : public TimedBlock {
+/// The ports of E_DELAY and E_RDELAY, and EO once when the timer runs out.
+class OneShot : public TimedBlock {
  public:
   In<Time> DT{*this, "DT"};
   EventIn START{*this, "START", {&DT}};
   EventIn STOP{*this, "STOP"};
   EventOut EO{*this, "EO"};
-  void on(const EventIn& e) override {
-    if (&e == &START) {
-      if (!active_ && timers()) arm(Time{timers()->now().ns + effective(*DT).ns});
-    } else {
-      disarm();
-    }
-  }
   void on_internal(int) override {
     if (!active_) return;  // cancelled after it was posted
     active_ = false;
     EO();
   }
+
+ protected:
+  void arm_for_dt() {
+    if (timers()) arm(Time{timers()->now().ns + effective(*DT).ns});
+  }
+};
+
+/// EO once, DT after START; a START while pending is ignored; STOP cancels.
+class E_DELAY final : public OneShot {
+ public:
+  void on(const EventIn& e) override {
+    if (&e != &START)
+      disarm();
+    else if (!active_)
+      arm_for_dt();
+  }
 };
 
 /// E_DELAY that starts again: a START while pending cancels it and waits DT from now (FORTE's
 /// E_RDELAY).
-class E_RDELAY final : public TimedBlock {
+class E_RDELAY final : public OneShot {
  public:
-  In<Time> DT{*this, "DT"};
-  EventIn START{*this, "START", {&DT}};
-  EventIn STOP{*this, "STOP"};
-  EventOut EO{*this, "EO"};
   void on(const EventIn& e) override {
     disarm();
-    if (&e == &START && timers()) arm(Time{timers()->now().ns + effective(*DT).ns});
-  }
-  void on_internal(int) override {
-    if (!active_) return;
-    active_ = false;
-    EO();
+    if (&e == &START) arm_for_dt();
   }
 };
 
