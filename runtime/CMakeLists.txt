@@ -43,6 +43,7 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/comm_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/utility_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
 )
 target_include_directories(jb_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

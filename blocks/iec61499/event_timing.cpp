@@ -134,6 +134,7 @@ void register_system_test_blocks(TypeRegistry& r);
 void register_conversion_blocks(TypeRegistry& r);
 void register_function_library(TypeRegistry& r);  // function_library.hpp
 void register_utility_blocks(TypeRegistry& r);
+void register_local_publish_subscribe(TypeRegistry& r);
 void register_local_comm_blocks(TypeRegistry& r);
 void register_csv_writer(TypeRegistry& r);
 
@@ -146,6 +147,7 @@ void register_standard_event_blocks(TypeRegistry& r) {
   register_conversion_blocks(r);
   register_function_library(r);
   register_utility_blocks(r);
+  register_local_publish_subscribe(r);
   register_local_comm_blocks(r);
   register_csv_writer(r);
 }

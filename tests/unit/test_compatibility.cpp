@@ -165,5 +165,32 @@ TEST(Compatibility, TheUtilsLibrarysArrayAndSelectionBlocks) {
   EXPECT_EQ(m[0]["STATUS"].as<std::string>(), "OK");
 }
 
+TEST(Compatibility, PublAndSublMeetInTheProcessByTheirId) {
+  TempDir dir;
+  std::ofstream(dir.path / "t.sys") << R"(<?xml version="1.0"?>
+<System Name="T"><Application Name="A"><SubAppNetwork>
+<FB Name="S" Type="E_RESTART"/>
+<FB Name="P" Type="PUBL_1"><Parameter Name="ID" Value="&quot;compat_publ&quot;"/><Parameter Name="SD_1" Value="DINT#42"/></FB>
+<FB Name="U" Type="SUBL_1"><Parameter Name="ID" Value="&quot;compat_publ&quot;"/></FB>
+<FB Name="D" Type="DINT2DINT"/>
+<EventConnections><Connection Source="S.COLD" Destination="U.INIT"/>
+<Connection Source="U.INITO" Destination="P.INIT"/><Connection Source="P.INITO" Destination="P.REQ"/>
+<Connection Source="U.IND" Destination="D.REQ"/></EventConnections>
+<DataConnections><Connection Source="U.RD_1" Destination="D.IN"/></DataConnections>
+</SubAppNetwork></Application>
+<Device Name="D" Type="FORTE_PC"><Resource Name="R" Type="EMB_RES"><FBNetwork/></Resource></Device>
+<Mapping From="A.S" To="D.R"/><Mapping From="A.P" To="D.R"/><Mapping From="A.U" To="D.R"/><Mapping From="A.D" To="D.R"/>
+</System>)";
+  SystemOptions opt;
+  opt.manual_clock = true;
+  auto sys = System::load(dir.path / "t.sys", opt);
+  ASSERT_TRUE(sys) << sys.error().message;
+  (*sys)->start_manual();
+  (*sys)->run_until_idle();
+  Block* d = (*sys)->find("A.D");
+  EXPECT_EQ(*static_cast<const std::int32_t*>(d->data_output_storage(0)), 42);
+  (*sys)->stop();
+}
+
 }  // namespace
 }  // namespace jb::rt

@@ -29,23 +29,23 @@ constexpr Row kRows[] = {
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest1RegisterUnregister", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest2DoubleRegister", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest3RegisterMoreServices", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest0CleanALL", "type 'PUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest4SameServiceTwice", "type 'SUBL_0'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest0CleanALL", "type 'ANYToJSON'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest4SameServiceTwice", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest5VersionAndMetadata", "type 'ANYToJSON'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest6RegisterMoreServiceSubApp", "type 'SUBL_0'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest6RegisterMoreServiceSubApp", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest7OrchestrationNoRules", "type 'ANYToJSON'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest8OrchestrationWithRules", "%orchStoreEndpoint% is not in the virtual DNS"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest1RegisterUnregister", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest2DoubleRegister", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest3RegisterMoreServices", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest0CleanALL", "type 'PUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest4SameServiceTwice", "type 'SUBL_0'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest0CleanALL", "type 'ANYToJSON'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest4SameServiceTwice", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest5VersionAndMetadata", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest6RegisterMoreServiceSubApp", "type 'SUBL_0'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest6RegisterMoreServiceSubApp", "type 'ServiceRegistryEntry2ServiceRegistryEntry'"},
       {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest7OrchestrationNoRules", "type 'OrchestrationForm2OrchestrationForm'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest8OrchestrationWithRules", "type 'SUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest9PublishSubscribe", "type 'SUBL_0'"},
-      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest9PublishSubscribe", "type 'SUBL_0'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest8OrchestrationWithRules", "type 'ANYToJSON'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "OpcUaTest9PublishSubscribe", "type 'ANYToJSON'"},
+      {"examples/Arrowhead/ArrowheadTests.sys", "HTTPTest9PublishSubscribe", "type 'ANYToJSON'"},
       {"examples/OPCUATests/OPCUATests.sys", "OpcUaWrongParameters", ""},
       {"examples/OPCUATests/OPCUATests.sys", "OpcUaLocalWorking", ""},
       {"examples/OPCUATests/OPCUATests.sys", "OpcUaBothWorking", "type 'LocalizedText2LocalizedText'"},
@@ -55,7 +55,7 @@ constexpr Row kRows[] = {
       {"examples/OPCUATests/OPCUATests.sys", "ShortTests", ""},
       {"examples/OPCUATests/OPCUATests.sys", "OpcUaFailAction", ""},
       {"examples/OPCUATests/OPCUATests.sys", "OpcUaClientAuth", ""},
-      {"examples/OPCUATests/OPCUATests.sys", "DoubleResources", "type 'PUBL_0'"},
+      {"examples/OPCUATests/OPCUATests.sys", "DoubleResources", ""},
       {"examples/OPCUATests/OPCUATests.sys", "fastWrite", ""},
       {"examples/Xquery/Xquery.sys", "selfInitializationApp", ""},
       {"SystemTests/SystemTests.sys", "Timing", ""},
@@ -86,7 +86,7 @@ TEST(ExampleProjects, EveryApplicationIsHeldToItsRow) {
           << r.file << " " << r.application << ": " << sys.error().message;
     }
   }
-  EXPECT_EQ(loaded, 17);
+  EXPECT_EQ(loaded, 18);
 }
 
 TEST(ExampleProjects, XqueryRunsToItsEnd) {
