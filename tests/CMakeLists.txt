@@ -9,6 +9,7 @@ set(JB_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 
 # jb_test(name [SERIAL] sources...): SERIAL for tests of several processes whose timing is
 # part of what they check (a lockstep run of six processes on two cores shares them with nothing).
+# Every test carries a label: "unit", or "processes" (SERIAL): `ctest --preset ci -LE processes`
 function(jb_test name)
   set(serial FALSE)
   set(sources ${ARGN})
@@ -26,9 +27,10 @@ function(jb_test name)
     # base of another size when a reader goes (a sized-delete mismatch inside libfastrtps, not
     # in this project): AddressSanitizer's check for that is off for them only.
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
+      LABELS processes
       ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   endif()
 endfunction()
 
