@@ -134,9 +134,9 @@ std::vector<EmittedEvent> BlockHarness::fire(std::string_view event_input) {
 
 void BlockHarness::finish_typing() {
   if (typed_) return;
-  typed_ = true;
   block_->type_inputs_from_siblings();
   if (auto r = block_->finish_typing(); !r) throw std::invalid_argument(r.error().message);
+  typed_ = true;
   const auto& iface = block_->interface();
   for (std::size_t o = 0; o < iface.data_outputs.size(); ++o)
     if (!iface.data_outputs[o].type->is_any()) block_->data_output_channel(static_cast<int>(o));

@@ -442,7 +442,9 @@ class Builder {
   Result<bool> connect_converting(const ScopedConnection& c, Node& src, int o, Node& dst, int input,
                                   const DataType& to) {
     const DataType& from = src.leaf->data_output_type(o);
-    if (remote_device(src.resource) || remote_device(dst.resource))
+    const bool src_remote = remote_device(src.resource), dst_remote = remote_device(dst.resource);
+    if (src_remote && dst_remote) return true;  // both in another process: that one wires it
+    if (src_remote || dst_remote)
       return error(*c.where, "an implicit conversion from " + from.name() + " to " + to.name() +
                                  " between processes is not supported yet: convert with F_" +
                                  from.name() + "_TO_" + to.name() + " on one side");
@@ -459,8 +461,8 @@ class Builder {
   /// Connections between two generic ports, typed once one end is: an output from its block's
   /// inputs (F_ADD's OUT from IN1 and IN2, through a chain of generic blocks), an input from its
   /// siblings (a loop of generic blocks), and at last an output nothing else types by its
-  /// class's default (F_LEN's ANY_INT OUT into an F_ADD: LINT). Two C++ generic ports that
-  /// none of these types are an error naming the connection.
+  /// class's default (F_LEN's ANY_INT OUT into an F_ADD: LINT; a C++ block's ANY output too).
+  /// What not even that types is an error naming the connection.
   Result<bool> resolve_pending_links() {
     while (!pending_links_.empty()) {
       std::vector<PendingLink> open;
@@ -512,11 +514,18 @@ class Builder {
   /// the blocks whose code depends on their types compiled.
   Result<bool> finish_typing() {
     for (Node* n : leaves_) n->leaf->type_inputs_from_siblings();
-    for (const DeferredParameter& d : deferred_parameters_) {
-      const DataType& t = d.node->leaf->data_input_type(d.input);
-      if (!t.is_any()) continue;
-      if (const DataType* lt = st::literal_type(d.parameter->value, t))
-        d.node->leaf->resolve_generic_input(d.input, *lt);
+    // Literals by their form: those that say their kind (TRUE, 2.5, 'a', T#1s) first, so that an
+    // integer beside them takes their type (IN1 := 1 beside IN2 := 2.5: both LREAL); then the
+    // integers, as their class's default.
+    for (bool integers : {false, true}) {
+      for (const DeferredParameter& d : deferred_parameters_) {
+        const DataType& t = d.node->leaf->data_input_type(d.input);
+        if (!t.is_any()) continue;
+        if (const DataType* lt = st::literal_type(d.parameter->value, t, integers))
+          d.node->leaf->resolve_generic_input(d.input, *lt);
+      }
+      if (!integers)
+        for (Node* n : leaves_) n->leaf->type_inputs_from_siblings();
     }
     for (Node* n : leaves_) {
       auto r = n->leaf->finish_typing();
@@ -570,6 +579,8 @@ class Builder {
     const int o = src.leaf->interface().find_data_output(out_port);
     const DataType* st = &src.leaf->data_output_type(o);
     const DataType* dt = &dst.leaf->data_input_type(input);
+    if (st->is_any() && !dt->is_any()) src.leaf->type_outputs_from_inputs();  // its own first
+    st = &src.leaf->data_output_type(o);
     if (st->is_any() && !dt->is_any()) {
       if (!src.leaf->resolve_generic_output(o, *dt))
         return error(*c.where, "generic output " + src.path + "." + out_port + " (" + st->name() +

@@ -10,6 +10,7 @@
 
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
@@ -45,7 +46,7 @@ std::string run_one(const std::string& name, const fs::path& dir, const fs::path
   {
     std::ofstream sys(scratch);
     sys << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<System Name=\"COVERAGE\">\n"
-        << "<Application Name=\"A\"><SubAppNetwork>\n<FB Name=\"X\" Type=\"" << name
+        << "<Application Name=\"A\"><SubAppNetwork>\n<FB Name=\"X\" Type=\"" << xml_escape(name)
         << "\"/>\n</SubAppNetwork></Application>\n"
         << "<Device Name=\"D\" Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\">"
         << "<FBNetwork/></Resource></Device>\n<Mapping From=\"A.X\" To=\"D.R.X\"/>\n</System>\n";
@@ -80,8 +81,18 @@ int type_coverage(const std::string& dir_arg) {
       fs::temp_directory_path() / ("jb_coverage_" + std::to_string(::getpid()));
   fs::create_directories(scratch_dir);
   const fs::path scratch = scratch_dir / "coverage.sys";
-  const log::Level before = log::level();
-  log::set_level(log::Level::Off);  // the loader's warnings for each type would drown the report
+  // The loader's warnings for each type would drown the report; the scratch folder goes, and the
+  // log's level comes back, however this ends.
+  struct Restore {
+    fs::path dir;
+    log::Level level;
+    ~Restore() {
+      log::set_level(level);
+      std::error_code e;
+      fs::remove_all(dir, e);
+    }
+  } restore{scratch_dir, log::level()};
+  log::set_level(log::Level::Off);
   std::map<std::string, Folder> folders;
   for (const fs::path& f : files) {
     const fs::path rel = fs::relative(f, dir);
@@ -102,8 +113,6 @@ int type_coverage(const std::string& dir_arg) {
     else
       folder.missing.emplace_back(rel.string(), why);
   }
-  log::set_level(before);
-  fs::remove_all(scratch_dir, ec);
   int types = 0, known = 0, run = 0;
   std::printf("%-28s %6s %6s %6s %8s\n", "FOLDER", "TYPES", "KNOWN", "RUN", "MISSING");
   for (const auto& [name, f] : folders) {

@@ -31,8 +31,9 @@ struct FunctionSpec {
   std::string algorithm;
   std::string comment;
   std::string with = {};           ///< REQ's WITH, where the library's order is not the inputs' one
-  bool one_type_per_class = true;  ///< false: APPEND_STRING's inputs, each of its own type
+  bool one_type_per_class = true;  ///< false: APPEND_STRING's inputs, a string's L and P
   std::string internals = {};      ///< internal variables: "MEM:BOOL:=TRUE N:INT"
+  std::string open_inputs = {};    ///< the type of a generic input nothing types (StType)
 };
 
 std::vector<DataPortInfo> ports_of(const std::string& text) {
@@ -82,6 +83,7 @@ std::shared_ptr<const st::StType> st_type_of(const FunctionSpec& f) {
   t->body = std::move(body);
   t->typed_template = true;
   t->one_type_per_class = f.one_type_per_class;
+  if (!f.open_inputs.empty()) t->open_inputs = find_builtin_type(f.open_inputs);
   return t;
 }
 
@@ -166,12 +168,16 @@ void add_arithmetic(TypeRegistry& r) {
       {"F_SUB_TOD_TOD", "TIME_OF_DAY", "TIME_OF_DAY", "TIME", "-"},
       {"F_SUB_DATE_DATE", "DATE", "DATE", "TIME", "-"},
       {"F_MULTIME", "TIME", "ANY_NUM", "TIME", "*"},
-      {"F_DIVTIME", "TIME", "ANY_NUM", "TIME", "/"},
+
   };
   for (const Timed& t : kTimed)
     add(r,
         {t.name, std::string("IN1:") + t.in1 + " IN2:" + t.in2, std::string("OUT:") + t.out,
          std::string("OUT := IN1 ") + t.op + " IN2;", std::string("OUT := IN1 ") + t.op + " IN2"});
+  // FORTE's DIVTIME by zero gives IN1 (src/core/iec61131_functions.h).
+  add(r, {"F_DIVTIME", "IN1:TIME IN2:ANY_NUM", "OUT:TIME",
+          "IF IN2 = 0 THEN OUT := IN1; ELSE OUT := IN1 / IN2; END_IF;",
+          "OUT := IN1 / IN2 (IN1 for a zero IN2, as FORTE)"});
   add(r, {"F_CONCAT_DATE_TOD", "IN1:DATE IN2:TIME_OF_DAY", "OUT:DATE_AND_TIME",
           "OUT := CONCAT_DATE_TOD(IN1, IN2);", "OUT := the DATE IN1 at the time of day IN2"});
 }
@@ -256,9 +262,11 @@ void add_strings(TypeRegistry& r) {
       {"F_REPLACE", "IN1:ANY_STRING IN2:ANY_STRING L:ANY_INT P:ANY_INT", "OUT:ANY_STRING",
        "REPLACE(IN1, IN2, L, P)"},
   };
+  // A length and a position are integers of any type each (CONCAT of a STRING and a WSTRING is
+  // the compiler's error, naming both).
   for (const Str& s : kStr)
     add(r, {s.name, s.inputs, s.outputs, std::string("OUT := ") + s.call + ";",
-            std::string("OUT := ") + s.call});
+            std::string("OUT := ") + s.call, "", false});
 }
 
 /// F_X_TO_Y for the elementary types the IDE's libraries convert between, F_X_AS_STRING and
@@ -367,19 +375,26 @@ void add_standard_fbs(TypeRegistry& r) {
 /// 4diac's APPEND_STRING_n (utils): OUT := the inputs one after the other, each a STRING as
 /// itself, a WSTRING in UTF-8, anything else as its literal text (FORTE's toString).
 void add_append_string(TypeRegistry& r) {
-  add_family(
-      r, "APPEND_STRING", "OUT := IN_1, ..., IN_n as text, one after the other", [](int count) {
-        std::string inputs, args;
-        for (int k = 1; k <= count; ++k) {
-          const std::string p = "IN_" + std::to_string(k);
-          inputs += p + ":ANY ";
-          args += (k > 1 ? ", " : "") + std::string("${STRING:") + p + "}";
-        }
-        const std::string body =
-            count == 1 ? "OUT := " + args + ";" : "OUT := CONCAT(" + args + ");";
-        return FunctionSpec{
-            "APPEND_STRING_" + std::to_string(count), inputs, "OUT:STRING", body, "", "", false};
-      });
+  add_family(r, "APPEND_STRING", "OUT := IN_1, ..., IN_n as text, one after the other",
+             [](int count) {
+               std::string inputs, args;
+               for (int k = 1; k <= count; ++k) {
+                 const std::string p = "IN_" + std::to_string(k);
+                 inputs += p + ":ANY ";
+                 args += (k > 1 ? ", " : "") + std::string("${STRING:") + p + "}";
+               }
+               const std::string body =
+                   count == 1 ? "OUT := " + args + ";" : "OUT := CONCAT(" + args + ");";
+               return FunctionSpec{"APPEND_STRING_" + std::to_string(count),
+                                   inputs,
+                                   "OUT:STRING",
+                                   body,
+                                   "",
+                                   "",
+                                   false,
+                                   "",
+                                   "STRING"};
+             });
 }
 
 }  // namespace

@@ -48,7 +48,8 @@ class OneShot : public TimedBlock {
   EventIn STOP{*this, "STOP"};
   EventOut EO{*this, "EO"};
   void on_internal(int) override {
-    if (!active_) return;  // cancelled after it was posted
+    // Cancelled after it was posted, or (E_RDELAY) posted for a deadline a START has moved.
+    if (!active_ || (timers() && timers()->now().ns < deadline_.ns)) return;
     active_ = false;
     EO();
   }

@@ -193,7 +193,22 @@ auto Compiler::call() -> Result<Expr> {
     if (!is_real(t)) return error_at(name, "TRUNC of a real number");
     auto x = coerce(std::move(args[0]), t, "TRUNC's argument");
     if (!x) return x.error();
-    return typed(std::make_unique<Truncate>(TypeKind::Dint, std::move(*x), name.line), name);
+    // An integer of the type its use asks for (IEC 61131-3's TRUNC is ANY_REAL to ANY_INT),
+    // DINT where nothing asks.
+    auto shared = std::make_shared<NodePtr>(std::move(*x));
+    const int line = name.line;
+    Expr e;
+    e.lit = Expr::Lit::Deferred;
+    e.deferred_type = TypeKind::Dint;
+    e.build = [shared, line, name, this](TypeKind to) -> Result<NodePtr> {
+      if (!is_int(to))
+        return error_at(name, std::string("TRUNC gives an integer, not ") + name_of(to));
+      if (!*shared) return error_at(name, "TRUNC used twice");
+      return NodePtr(std::make_unique<Truncate>(to, std::move(*shared), line));
+    };
+    e.line = name.line;
+    e.column = name.column;
+    return e;
   }
   struct FnName {
     const char* name;

@@ -101,7 +101,8 @@ const rt::DataType& generic_default(const rt::DataType& cls) {
   return t && cls.accepts(*t) ? *t : *rt::find_builtin_type("LINT");
 }
 
-const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls) {
+const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls,
+                                 bool integers) {
   const std::string v = upper(trim(literal));
   const char* pick = nullptr;
   if (v.empty()) return nullptr;
@@ -115,6 +116,7 @@ const rt::DataType* literal_type(const std::string& literal, const rt::DataType&
     pick = "TIME";
   else if (v.find('#') == std::string::npos && v.find_first_of(".E") != std::string::npos)
     pick = "LREAL";
+  if (!pick && !integers) return nullptr;
   const rt::DataType* t = pick ? rt::find_builtin_type(pick) : &generic_default(cls);
   if (t && !pick && !t->is_integer() && !t->is_numeric()) t = rt::find_builtin_type("LINT");
   return t && cls.accepts(*t) ? t : nullptr;

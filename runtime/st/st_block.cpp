@@ -105,6 +105,7 @@ class StBlock final : public rt::Block {
   }
 
   void type_inputs_from_siblings() override {
+    if (type_->open_inputs) return;  // its inputs are each of its own type (APPEND_STRING)
     for (std::size_t i = 0; i < in_class_.size(); ++i) {
       if (!in_class_[i] || !data_input_type(static_cast<int>(i)).is_any()) continue;
       const rt::DataType* common = nullptr;
@@ -130,9 +131,12 @@ class StBlock final : public rt::Block {
   Result<bool> finish_typing() override {
     if (compiled_) return true;
     const auto& iface = interface();
+    type_inputs_from_siblings();  // again: literals typed since may type their siblings
     for (std::size_t i = 0; i < in_class_.size(); ++i)
       if (in_class_[i] && data_input_type(static_cast<int>(i)).is_any())
-        resolve_generic_input(static_cast<int>(i), generic_default(*in_class_[i]));
+        resolve_generic_input(static_cast<int>(i), type_->open_inputs
+                                                       ? *type_->open_inputs
+                                                       : generic_default(*in_class_[i]));
     if (type_->one_type_per_class) {
       for (std::size_t a = 0; a < in_class_.size(); ++a)
         for (std::size_t b = a + 1; b < in_class_.size(); ++b)
@@ -149,6 +153,19 @@ class StBlock final : public rt::Block {
           if (auto e = no_common_type(from[a], from[b])) return *e;
       resolve_generic_output(static_cast<int>(o), generic_default(*out_class_[o]));
     }
+    // A port a type could not be given (its initial value is no literal of it): said, not run.
+    for (std::size_t i = 0; i < in_class_.size(); ++i)
+      if (in_class_[i] && data_input_type(static_cast<int>(i)).is_any())
+        return Error{"block '" + name() + "' (" + type_name() + "): input " +
+                     iface.data_inputs[i].name + " (" + in_class_[i]->name() +
+                     ") takes no type: its initial value '" + iface.data_inputs[i].initial +
+                     "' is a value of none it could have"};
+    for (std::size_t o = 0; o < out_class_.size(); ++o)
+      if (out_class_[o] && data_output_type(static_cast<int>(o)).is_any())
+        return Error{"block '" + name() + "' (" + type_name() + "): output " +
+                     iface.data_outputs[o].name + " (" + out_class_[o]->name() +
+                     ") takes no type: its initial value '" + iface.data_outputs[o].initial +
+                     "' is a value of none it could have"};
     if (auto r = compile(); !r) {
       std::string types;
       for (std::size_t i = 0; i < iface.data_inputs.size(); ++i)
@@ -238,6 +255,7 @@ class StBlock final : public rt::Block {
     std::size_t at = 0;
     for (auto open = text.find("${"); open != std::string::npos; open = text.find("${", at)) {
       const auto close = text.find('}', open);
+      if (close == std::string::npos) break;  // not a template: left as written
       const auto colon = text.find(':', open);
       out += text.substr(at, open - at);
       at = close + 1;

@@ -6,6 +6,7 @@
 #include "parser.hpp"
 
 #include <fstream>
+#include <optional>
 #include <tuple>
 
 namespace jb::rt {
@@ -44,13 +45,16 @@ Result<SystemSpec> parse_system_root(const XMLElement* root, const fs::path& pat
   SystemSpec sys;
   // A data type a subapplication's interface names is the library's, or a .dtp beside the
   // system (found as the IDE finds it: in the project's folders).
-  TypeLoader dtp_loader({path.parent_path().empty() ? fs::path(".") : path.parent_path()});
+  std::optional<TypeLoader> dtp_loader;  // made at the first type not in the library
   Parser p(path.string(),
            [&](const std::string& n, const SourceLocation& w, std::string& err) -> const DataType* {
              if (const DataType* t = types.find_data_type(n)) return t;
              if (const DataType* t = sys.data_types.find_data_type(n)) return t;
              if (path.parent_path().empty() && !fs::exists(path)) return nullptr;  // text only
-             if (auto r = dtp_loader.resolve_data_type(n, w, sys.data_types); !r) {
+             if (!dtp_loader)
+               dtp_loader.emplace(std::vector<fs::path>{
+                   path.parent_path().empty() ? fs::path(".") : path.parent_path()});
+             if (auto r = dtp_loader->resolve_data_type(n, w, sys.data_types); !r) {
                err = r.error().message;
                return nullptr;
              }

@@ -42,7 +42,7 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     if (!application.empty() && app.name != application) continue;
     found_app = true;
     // An application none of whose blocks is mapped is not deployed (as in the 4diac IDE);
-    // one that is partly mapped is an error.
+    // of one that is partly mapped, what is mapped runs.
     bool any_mapped = false;
     for (const BlockSpec& b : app.network.blocks)
       any_mapped = any_mapped || placed.count(app.name + "." + b.name);
@@ -74,6 +74,7 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
   }
   if (!found_app) return Error{sys.file.string() + ": no application named '" + application + "'"};
+  const std::size_t app_connections = out.connections.size();  // the resources' come after
   std::set<std::string> present;
   for (const auto& b : out.blocks) present.insert(b.name);
   std::set<std::tuple<ConnectionKind, std::string, std::string>> seen;
@@ -137,11 +138,6 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
   // carried by that wiring: the IDE does not deploy such a connection, and neither do we.
   {
     std::set<std::string> resource_destinations;
-    std::size_t app_connections = 0;
-    for (const ApplicationSpec& app : sys.applications) {
-      if (application.empty() || app.name == application)
-        app_connections += app.network.connections.size();
-    }
     for (std::size_t i = app_connections; i < out.connections.size(); ++i) {
       const ConnectionSpec& c = out.connections[i];
       // A data input takes one source, so resource wiring into it always wins. An event input

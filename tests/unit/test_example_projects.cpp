@@ -104,6 +104,8 @@ TEST(ExampleProjects, XqueryRunsToItsEnd) {
 std::map<std::string, int> coverage(const std::string& dir) {
   const std::string cmd = std::string(JB_BINARY) + " types --coverage " + dir + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
+  EXPECT_NE(p, nullptr) << cmd;
+  if (!p) return {};
   std::string out;
   std::array<char, 4096> buf{};
   while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
@@ -123,7 +125,8 @@ std::map<std::string, int> coverage(const std::string& dir) {
 TEST(ExampleProjects, TheCoverageOfBothLibrariesDoesNotFall) {
   JB_REQUIRE_EXTERNAL("iec61499/typelibrary-3.0");
   JB_REQUIRE_EXTERNAL("iec61499/typelibrary-2.x");
-  // docs/compatibility.md: every type of these folders runs; the totals are the floor.
+  // docs/compatibility.md: every type of these folders runs (all of them: no more can); the
+  // other counts are floors.
   auto v3 = coverage(test::external("iec61499/typelibrary-3.0"));
   EXPECT_EQ(v3["iec61131-3-1.0.0"], 389);
   EXPECT_EQ(v3["events-1.0.0"], 34);

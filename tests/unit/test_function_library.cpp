@@ -272,7 +272,7 @@ TEST(FunctionLibrary, BitwiseShiftsAndNumerical) {
             0x8000);
   EXPECT_EQ(out_of("F_ABS", {{"IN", typed("INT", "-5")}}).as<std::int16_t>(), 5);
   EXPECT_EQ(out_of("F_SQRT", {{"IN", typed("LREAL", "2.0")}}).as<double>(), std::sqrt(2.0));
-  EXPECT_EQ(out_of("F_LOG", {{"IN", typed("LREAL", "1000.0")}}).as<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(out_of("F_LOG", {{"IN", typed("LREAL", "1000.0")}}).as<double>(), 3.0);
   EXPECT_EQ(out_of("F_SIN", {{"IN", typed("REAL", "0.0")}}).as<float>(), 0.0f);
 }
 
@@ -374,6 +374,48 @@ TEST(FunctionLibrary, AChainOfGenericBlocksTypesItselfFromItsTypedEnds) {
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->data_output_type(0).name(), "DINT");
   EXPECT_EQ((*sys)->find("A.B")->data_input_type(1).name(), "DINT");
+}
+
+TEST(FunctionLibrary, LiteralsThatSayTheirKindTypeTheirIntegerSiblings) {
+  TempDir dir;
+  // IN1 := 1 beside IN2 := 2.5 is LREAL + LREAL (not LINT + LREAL, which nothing joins); F_TRUNC
+  // gives the integer type its OUT feeds (an INT here), towards zero: -2.7 is -2.
+  auto sys = load_app(dir, R"(
+<FB Name="Add" Type="F_ADD"><Parameter Name="IN1" Value="1"/><Parameter Name="IN2" Value="2.5"/></FB>
+<FB Name="Trunc" Type="F_TRUNC"><Parameter Name="IN" Value="LREAL#-2.7"/></FB>
+<FB Name="Int" Type="INT2INT"/>
+<EventConnections><Connection Source="Add.CNF" Destination="Trunc.REQ"/>
+<Connection Source="Trunc.CNF" Destination="Int.REQ"/></EventConnections>
+<DataConnections><Connection Source="Trunc.OUT" Destination="Int.IN"/></DataConnections>)");
+  ASSERT_TRUE(sys) << sys.error().message;
+  EXPECT_EQ((*sys)->find("A.Add")->data_input_type(0).name(), "LREAL");
+  EXPECT_EQ((*sys)->find("A.Trunc")->data_output_type(0).name(), "INT");
+  Block* add = (*sys)->find("A.Add");
+  (*sys)->start_manual();
+  (*sys)->resources()[0]->enqueue(EventTarget{add, 0});
+  (*sys)->run_until_idle();
+  EXPECT_EQ(*static_cast<const double*>(add->data_output_storage(0)), 3.5);
+  EXPECT_EQ(*static_cast<const std::int16_t*>((*sys)->find("A.Int")->data_output_storage(0)), -2);
+  (*sys)->stop();
+}
+
+TEST(FunctionLibrary, ForteSChoicesForTimeByZeroOpenStringsAndIndependentLengths) {
+  // DIVTIME by zero is IN1 (FORTE's DIVTIME); an APPEND_STRING input nothing sets appends '';
+  // F_MID's L and P are integers of their own types each.
+  EXPECT_EQ(out_of("F_DIVTIME", {{"IN1", typed("TIME", "T#3s")}, {"IN2", typed("INT", "0")}})
+                .as<std::int64_t>(),
+            3'000'000'000);
+  EXPECT_EQ(out_of("F_DIVTIME", {{"IN1", typed("TIME", "T#3s")}, {"IN2", typed("INT", "2")}})
+                .as<std::int64_t>(),
+            1'500'000'000);
+  EXPECT_EQ(out_of("APPEND_STRING_3", {{"IN_1", typed("INT", "1")}, {"IN_3", typed("INT", "3")}})
+                .as<std::string>(),
+            "13");
+  EXPECT_EQ(out_of("F_MID", {{"IN", typed("STRING", "'hello'")},
+                             {"L", typed("INT", "3")},
+                             {"P", typed("UDINT", "2")}})
+                .as<std::string>(),
+            "ell");
 }
 
 TEST(FunctionLibrary, InputsOfNoCommonTypeAreAnErrorNamingTheBlockAndBothTypes) {

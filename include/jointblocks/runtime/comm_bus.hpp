@@ -98,13 +98,13 @@ class LocalCommBus : public CommBus {
   std::uint64_t next_token_ = 0;
 };
 
-/// The process's bus (the in-process one unless another was installed).
 /// The protocol an ID names if it is one this runtime does not speak: 4diac writes an ID as
 /// `protocol[parameters]` (`fbdk[].ip[225.0.0.1:61499]`, `opc_ua[...]`, `mqtt[...]`,
 /// `http[...]`, `raw[...]`); an ID with no prefix, or `loc[...]`, is this runtime's own bus
 /// (in-process or Fast DDS). Empty if the ID is one of those.
 std::string unsupported_protocol(std::string_view id);
 
+/// The process's bus (the in-process one unless another was installed).
 CommBus& comm_bus();
 /// Installs a bus for the process (null: back to the in-process one). Not thread-safe against
 /// blocks that are running: call before a system starts and after it stopped.

@@ -46,6 +46,9 @@ struct StType {
   /// Generic inputs of one class take one common type, as IEC 61131-3's functions have them
   /// (F_EQ's IN1 and IN2, F_SEL's IN0 and IN1): a BOOL with an INT is an error naming both.
   bool one_type_per_class = false;
+  /// The type a generic input takes when nothing types it, instead of its class's default
+  /// (APPEND_STRING's: STRING, so that an open input appends '', not a 0).
+  const rt::DataType* open_inputs = nullptr;
 };
 
 inline constexpr int kMaxTransitions = 1000;  ///< per input event
@@ -64,8 +67,10 @@ Result<std::unique_ptr<rt::Block>> make_block(const StType& type);
 const rt::DataType& generic_default(const rt::DataType& cls);
 /// The type an untyped literal on a generic port of class `cls` has by its form: TRUE a BOOL,
 /// 2.5 an LREAL, 'a' a STRING, "a" a WSTRING, T#1s a TIME, 7 the class's default; null if the
-/// class takes no such value.
-const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls);
+/// class takes no such value, or (`integers` false) if it is an integer, whose type its siblings
+/// may give.
+const rt::DataType* literal_type(const std::string& literal, const rt::DataType& cls,
+                                 bool integers = true);
 
 /// Whether `block` is one of these, and if it has faulted, why (empty: running).
 const std::string* st_fault(const rt::Block& block);
