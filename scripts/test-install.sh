@@ -12,7 +12,9 @@ cmake -S tests/install -B build-install/consumer -G Ninja -DCMAKE_BUILD_TYPE=Rel
 cmake --build build-install/consumer
 # The installed data (JB_DATA_DIR: the prefix's share/jointblocks, not the source tree's).
 export JB_DATA_DIR=$prefix/share/jointblocks
-build-install/consumer/consumer
+# Its scratch file goes beside the build, not to /tmp.
+mkdir -p build-install/tmp
+TMPDIR=$PWD/build-install/tmp build-install/consumer/consumer
 "$prefix"/bin/jb --version
 "$prefix"/bin/jb check "$JB_DATA_DIR"/examples/scara_line.sys
 "$prefix"/bin/jb types | grep -q "JOINT_MODULE .*$JB_DATA_DIR/types/JOINT_MODULE.fbt"

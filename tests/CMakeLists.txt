@@ -7,6 +7,11 @@ include(GoogleTest)
 set(JB_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "default folder of the external test files (iec61499/, robots/)")
 
+# The tests' scratch files (fs::temp_directory_path(), here and in the jb processes they start)
+# go to a folder of the build tree, never /tmp: TMPDIR is set for every test.
+set(JB_TEST_TMPDIR "${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${JB_TEST_TMPDIR}")
+
 # jb_test(name [SERIAL] sources...): SERIAL for tests of several processes whose timing is
 # part of what they check (a lockstep run of six processes on two cores shares them with nothing).
 # Every test carries a label: "unit", or "processes" (SERIAL): `ctest --preset ci -LE processes`
@@ -27,10 +32,11 @@ function(jb_test name)
     # base of another size when a reader goes (a sized-delete mismatch inside libfastrtps, not
     # in this project): AddressSanitizer's check for that is off for them only.
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE
-      LABELS processes
+      LABELS processes ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}"
       ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+      ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
   endif()
 endfunction()
 

@@ -161,17 +161,19 @@ TEST(Cli, RunAndCheckSystems) {
   const CommandResult r = run("run " + blinky + " --for 600ms");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("lamp TRUE\nlamp FALSE"), std::string::npos) << r.out;
-  std::filesystem::remove_all("/tmp/jb_cli_types");
-  const CommandResult export_types = run("types --export /tmp/jb_cli_types");
+  const std::string types_dir = (std::filesystem::temp_directory_path() / "jb_cli_types").string();
+  std::filesystem::remove_all(types_dir);
+  const CommandResult export_types = run("types --export " + types_dir);
   EXPECT_EQ(export_types.code, 0) << export_types.out;
   // What it wrote is E_CTU's interface, as the loader reads it back.
   rt::TypeLibrary types;
-  auto ctu = rt::load_type_file("/tmp/jb_cli_types/E_CTU.fbt", types);
+  auto ctu = rt::load_type_file(types_dir + "/E_CTU.fbt", types);
   ASSERT_TRUE(ctu) << ctu.error().message;
   EXPECT_EQ(ctu->interface.event_inputs.size(), 2u);  // CU, R
   EXPECT_EQ(ctu->interface.data_outputs.size(), 2u);  // Q, CV
   // A joint block's service sequences go with its export (the IDE draws them), and run there.
-  const CommandResult exported = run("test /tmp/jb_cli_types/RATE_LAW.fbt");
+  const CommandResult exported = run("test " + types_dir + "/RATE_LAW.fbt");
+  std::filesystem::remove_all(types_dir);
   EXPECT_EQ(exported.code, 0) << exported.out;
   EXPECT_NE(exported.out.find("3 passed, 0 failed"), std::string::npos) << exported.out;
 }
@@ -597,7 +599,8 @@ TEST(JbDemo, ALineThatTakesAJointPastItsLimitsIsRefusedBeforeTheRun) {
   const auto file = std::filesystem::temp_directory_path() / "jb_cli_scara_elbow.csv";
   const std::string args =
       " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 --seed 0.4,-0.1,-0.5,0.24 --no-plots "
-      "--no-compare --out /tmp/jb_cli_elbow";
+      "--no-compare --out " +
+      (std::filesystem::temp_directory_path() / "jb_cli_elbow").string();
   std::ofstream(file) << table;
   const CommandResult r = run("demo " + file.string() + args);
   EXPECT_EQ(r.code, 2) << r.out;
@@ -692,7 +695,8 @@ TEST(JbDemo, AFiveJointArmTracksThePositionOfItsLineAndHoldsItsRoll) {
 }
 
 TEST(JbDemo, BadArgumentsAreRefusedWithExitCode2) {
-  EXPECT_EQ(run("demo scara --M 0 --no-plots --out /tmp/jb_cli_bad").code, 2);
+  const auto bad = std::filesystem::temp_directory_path() / "jb_cli_bad";
+  EXPECT_EQ(run("demo scara --M 0 --no-plots --out " + bad.string()).code, 2);
   for (const char* args : {"--from 0.7x,0,0 --to 0,0,0", "--from 0.7,,0 --to 0,0,0",
                            "--from 0.7,0,0 --to 0,0,nan", "--seed 1,2,three"}) {
     const CommandResult strict = run(std::string("demo scara ") + args + " --no-plots");
