@@ -114,6 +114,13 @@ TEST(Ros2JointStates, ARos2ReaderSeesTheArmMoveAndItsFinalState) {
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   pq.transport().user_transports.push_back(udp);
   pq.transport().use_builtin_transports = false;
+  // The run is short (1.5 s of arm): the reader announces itself every 50 ms for 10 s, so that the
+  // simulator's participant, which starts after it, finds it at once. With Fast DDS's default (5
+  // announcements 100 ms apart, then one every 3 s) a reader whose first ones went before the
+  // simulator existed, and whose own burst the simulator's missed, met it too late about one run
+  // in ten under the sanitizers: 0 samples.
+  pq.wire_protocol().builtin.discovery_config.initial_announcements.count = 200;
+  pq.wire_protocol().builtin.discovery_config.initial_announcements.period = {0, 50'000'000u};
   fdds::DomainParticipant* participant = factory->create_participant(domain, pq);
   ASSERT_NE(participant, nullptr);
   fdds::TypeSupport type(new JointStateType());
