@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "external_data.hpp"
+#include "jointblocks/runtime/resource.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/st/st_block.hpp"
 
 namespace jb::rt {
 namespace {
@@ -97,6 +99,32 @@ TEST(ExampleProjects, XqueryRunsToItsEnd) {
   ASSERT_TRUE(sys) << sys.error().message;
   (*sys)->start_manual();
   (*sys)->run_until_idle();
+  // Worked from the file: START.COLD initialises the three CLIENTs one after the other (QI TRUE
+  // from the file, then each one's QO into the next one's QI) and then DummyRollgang; its INITO
+  // asks FetchSpeed, whose CNF asks FetchSuccessor, whose CNF asks FetchPredecessor, whose CNF
+  // is DummyRollgang's INITxq: eight events at least. No SERVER of ID virtuals::local is in the
+  // project (FORTE's xquery layer would answer it), so each request is answered that there is
+  // none: QO FALSE, and a STATUS that says so.
+  std::uint64_t events = 0;
+  for (const Resource* r : (*sys)->resources()) events += r->dispatched();
+  EXPECT_GE(events, 8u);
+  for (const char* c : {"selfInitializationApp.FetchSpeed", "selfInitializationApp.FetchSuccessor",
+                        "selfInitializationApp.FetchPredecessor"}) {
+    Block* b = (*sys)->find(c);
+    ASSERT_NE(b, nullptr) << c;
+    const int qo = b->interface().find_data_output("QO");
+    const int status = b->interface().find_data_output("STATUS");
+    EXPECT_FALSE(*static_cast<const bool*>(b->data_output_storage(qo))) << c;
+    EXPECT_EQ(*static_cast<const std::string*>(b->data_output_storage(status)),
+              "no server for ID virtuals::local")
+        << c;
+  }
+  // And no block of it stopped on a fault.
+  for (const auto& [path, b] : (*sys)->blocks()) {
+    if (const std::string* fault = st::st_fault(*b)) {
+      EXPECT_EQ(*fault, "") << path;
+    }
+  }
   (*sys)->stop();
 }
 
