@@ -30,6 +30,8 @@ add_library(jb_runtime
   st/compile_expressions.cpp
   st/compile_calls.cpp
   st/st_block.cpp
+  st/st_block_compile.cpp
+  st/st_block_typing.cpp
   st/fb_type.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp

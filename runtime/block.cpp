@@ -155,7 +155,7 @@ int Block::event_output_fanout(int i) const {
 void Block::emit_with_data_or_remote(const OutWiring& w) {
   for (std::uint32_t k = 0; k < w.publish_count; ++k) {
     const Publish& p = w.publishes[k];
-    p.type->copy(p.channel->data(), p.storage);
+    p.copy.run();
     if (p.channel->has_mirrors()) p.channel->forward_to_mirrors();
   }
   EventQueue& q = resource_->queue_;
@@ -169,7 +169,9 @@ void Block::finish_wiring() {
   for (std::size_t e = 0; e < cold_->interface.event_inputs.size(); ++e) {
     for (int d : cold_->interface.event_inputs[e].with) {
       const InputSlot& in = cold_->inputs[static_cast<std::size_t>(d)];
-      if (in.channel) sampling[e].push_back({in.type, in.storage, in.channel});
+      // An input read in place (its storage is the channel's value) needs no sampling.
+      if (in.channel && in.storage != in.channel->data())
+        sampling[e].push_back({ValueCopy::of(*in.type, in.storage, in.channel->data())});
     }
   }
   // An output WITH'd to no event is published with every event the block emits, so that
@@ -186,7 +188,16 @@ void Block::finish_wiring() {
     }
     for (int d : list) {
       OutputSlot& out = cold_->outputs[static_cast<std::size_t>(d)];
-      if (out.channel) publishing[e].push_back({out.type, out.storage, out.channel.get()});
+      if (!out.channel) continue;
+      if (out.storage == out.channel->data()) {
+        // Written in place: nothing to copy, only its mirrors (if any) to be told.
+        if (out.channel->has_mirrors())
+          publishing[e].push_back(
+              {ValueCopy{out.storage, out.storage, nullptr, 0}, out.channel.get()});
+        continue;
+      }
+      publishing[e].push_back(
+          {ValueCopy::of(*out.type, out.channel->data(), out.storage), out.channel.get()});
     }
   }
   // Flatten into one buffer.
@@ -224,8 +235,16 @@ void Block::finish_wiring() {
   for (std::size_t e = 0; e < nout; ++e) {
     std::uint32_t l = 0, r = 0;
     for (const Target& t : cold_->targets[e]) (t.remote ? r : l) += 1;
-    new (&out[e]) OutWiring{
-        publishes, static_cast<std::uint32_t>(publishing[e].size()), l, locals, remotes, r};
+    bool mirrored = false;
+    for (const Publish& x : publishing[e]) mirrored = mirrored || x.channel->has_mirrors();
+    new (&out[e]) OutWiring{publishes,
+                            static_cast<std::uint32_t>(publishing[e].size()),
+                            l,
+                            locals,
+                            remotes,
+                            r,
+                            r != 0 || mirrored,
+                            r == 0 && !mirrored && publishing[e].empty() && l == 1};
     for (const Publish& x : publishing[e]) new (publishes++) Publish(x);
     // Local and remote targets keep their relative order within each group; the loader adds a
     // block's connections in file order, and the two groups go to different queues anyway.

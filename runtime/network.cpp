@@ -539,10 +539,16 @@ class Builder {
   /// stays empty, as it would unset.
   Result<bool> apply_deferred_parameters() {
     for (const DeferredParameter& d : deferred_parameters_) {
-      const DataType& t = d.node->leaf->data_input_type(d.input);
+      Block& b = *d.node->leaf;
+      const DataType& t = b.data_input_type(d.input);
       if (t.is_any()) continue;
-      if (auto err = t.parse(d.parameter->value, d.node->leaf->data_input_storage(d.input));
-          !err.empty()) {
+      // Read in place from its connection: every event replaces the value anyway, and the
+      // channel is not the input's to write.
+      const DataChannel* ch = b.input_channel(d.input);
+      void* storage = b.data_input_storage(d.input);
+      std::string err;
+      if (ch == nullptr || ch->data() != storage) err = t.parse(d.parameter->value, storage);
+      if (!err.empty()) {
         return error(d.parameter->where,
                      "parameter " + d.node->path + "." + d.parameter->port + ": " + err);
       }

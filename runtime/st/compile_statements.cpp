@@ -221,6 +221,7 @@ auto Compiler::statement() -> Result<StatementPtr> {
   const Token target = t;
   const auto v = variable_here();
   if (!v) return error_at(t, "'" + t.text + "' is not a variable of this block");
+  if (v->read_only) return error_at(t, "'" + t.text + "' may not be written here");
   ++p_;
   auto placed = place_of(*v, target);
   if (!placed) return placed.error();
@@ -386,6 +387,7 @@ auto Compiler::for_statement() -> Result<StatementPtr> {
   if (var.kind != Tok::Ident) return fail("FOR's control variable");
   const auto v = variable(var.text);
   if (!v) return error_at(var, "'" + var.text + "' is not a variable of this block");
+  if (v->read_only) return error_at(var, "'" + var.text + "' may not be written here");
   if (!is_int(v->type))
     return error_at(var, "FOR's control variable must be an integer, '" + var.text + "' is " +
                              name_of(v->type));

@@ -148,7 +148,8 @@ auto Compiler::keyword(const std::string& w) -> bool {
 auto Compiler::variable(const std::string& name) const -> std::optional<Var> {
   for (const auto& [n, v] : temps_)
     if (n == name) return v;
-  if (const Scope::Variable* v = scope_.find(name)) return Var{v->type, v->storage, v->data_type};
+  if (const Scope::Variable* v = scope_.find(name))
+    return Var{v->type, v->storage, v->data_type, v->read_only};
   return std::nullopt;
 }
 

@@ -175,6 +175,7 @@ class Compiler {
     TypeKind type;
     void* storage;
     const rt::DataType* data_type = nullptr;  ///< arrays and structs (null for a temporary)
+    bool read_only = false;                   ///< Scope::Variable::read_only
   };
   std::optional<Var> variable(const std::string& name) const;
   /// The variable named at the current token: a name, or an adapter's port `Plug.Port` (a

@@ -152,6 +152,9 @@ class Statement {
   explicit Statement(int at) : line(at) {}
   virtual ~Statement() = default;
   virtual Flow exec(Ctx&) const = 0;
+  /// It cannot fault: it stores its value only once that is computed (a block may then write
+  /// its target in place, docs/runtime.md, "Ports in place").
+  virtual bool infallible() const { return false; }
   const int line;
 };
 

@@ -187,6 +187,7 @@ class AssignVarOpConst final : public Statement {
     *target_ = static_cast<T>(int_op<kOp, T>(static_cast<std::int64_t>(*v_), k_));
     return Flow::Normal;
   }
+  bool infallible() const override { return true; }
 
  private:
   T* target_;
@@ -204,6 +205,7 @@ class AssignVarOpVar final : public Statement {
         int_op<kOp, T>(static_cast<std::int64_t>(*v_), static_cast<std::int64_t>(*w_)));
     return Flow::Normal;
   }
+  bool infallible() const override { return true; }
 
  private:
   T* target_;

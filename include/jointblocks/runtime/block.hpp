@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -131,10 +132,7 @@ class alignas(kCacheLine) Block {
   void receive_event(std::uint32_t event) {
     if (samples_ && event < in_count_) {
       const InWiring& w = in_hot_[event];
-      for (std::uint32_t k = 0; k < w.count; ++k) {
-        const Sample& s = w.samples[k];
-        s.type->copy(s.storage, s.channel->data());
-      }
+      for (std::uint32_t k = 0; k < w.count; ++k) w.samples[k].copy.run();
     }
     on_event(static_cast<int>(event));
   }
@@ -184,6 +182,16 @@ class alignas(kCacheLine) Block {
   void* data_output_storage(int i) const {
     return cold_->outputs[static_cast<std::size_t>(i)].storage;
   }
+  /// The channel data input `i` samples, and the one data output `o` publishes into (null: not
+  /// connected). A block whose code may read an input in place, or write an output in place,
+  /// makes the channel's value its port's storage (set_*_storage): that port then costs no copy
+  /// on the hot path (finish_wiring() leaves it out).
+  DataChannel* input_channel(int i) const {
+    return cold_->inputs[static_cast<std::size_t>(i)].channel;
+  }
+  DataChannel* output_channel(int o) const {
+    return cold_->outputs[static_cast<std::size_t>(o)].channel.get();
+  }
   const DataType& data_input_type(int i) const {
     return *cold_->inputs[static_cast<std::size_t>(i)].type;
   }
@@ -199,7 +207,7 @@ class alignas(kCacheLine) Block {
   /// The block's reaction to event input `event` (its data inputs already sampled).
   virtual void on_event(int event) = 0;
   /// Emits event output `event`: publishes its WITH'd outputs and enqueues its connections.
-  void emit(int event);
+  [[gnu::always_inline]] inline void emit(int event);
 
   // Interface declaration, used by the constructors of block types.
   int declare_event_input(std::string name, std::vector<int> with = {});
@@ -255,15 +263,50 @@ class alignas(kCacheLine) Block {
     void* storage = nullptr;
     std::unique_ptr<DataChannel> channel;
   };
-  struct Sample {
-    const DataType* type;
-    void* storage;
-    const DataChannel* channel;
+  /// One value copied on the hot path, resolved at wiring time: a plain value of 1, 2, 4 or 8
+  /// bytes is copied by a move the compiler inlines (a call to memcpy costs more than the
+  /// event), anything else by its type.
+  struct ValueCopy {
+    void* dst;
+    const void* src;
+    const DataType* general;  ///< null: a plain value of `size` bytes
+    std::uint32_t size;
+    [[gnu::always_inline]] void run() const {
+      if (general != nullptr) [[unlikely]] {
+        general->copy(dst, src);
+        return;
+      }
+      switch (size) {
+        case 1:
+          std::memcpy(dst, src, 1);
+          break;
+        case 2:
+          std::memcpy(dst, src, 2);
+          break;
+        case 4:
+          std::memcpy(dst, src, 4);
+          break;
+        case 8:
+          std::memcpy(dst, src, 8);
+          break;
+        default:
+          std::memcpy(dst, src, size);
+          break;
+      }
+    }
+    static ValueCopy of(const DataType& type, void* dst, const void* src) {
+      const bool plain = type.trivially_copyable() && type.size() <= 8;
+      return {dst, src, plain ? nullptr : &type, static_cast<std::uint32_t>(type.size())};
+    }
   };
+  /// A data input sampled from its connection's channel.
+  struct Sample {
+    ValueCopy copy;  ///< channel -> input
+  };
+  /// A data output published into its connection's channel.
   struct Publish {
-    const DataType* type;
-    const void* storage;
-    DataChannel* channel;
+    ValueCopy copy;        ///< output -> channel
+    DataChannel* channel;  ///< for its mirrors (other threads, converted copies)
   };
   struct Target {
     EventTarget target;
@@ -281,6 +324,11 @@ class alignas(kCacheLine) Block {
     const EventTarget* local;
     const Target* remote;  ///< targets elsewhere, through their sinks
     std::uint32_t remote_count;
+    /// Something beyond copies and pushes: a target elsewhere, or a channel with mirrors.
+    bool general;
+    /// Nothing to publish and one target, in this resource: one push (the common case, and a
+    /// function block's whose outputs are written in place).
+    bool single;
   };
   /// What no event reads: the declaration, and the wiring as the loader declares it.
   struct Cold {

@@ -112,6 +112,8 @@ class DataType {
       copy_slow(dst, src);
     }
   }
+  /// Whether a value is its bytes (copy() is a memcpy of size()): no strings, nothing owned.
+  bool trivially_copyable() const { return trivial_; }
   bool equal(const void* a, const void* b) const;
   /// The value in IEC literal syntax (e.g. `T#1s500ms`, `'text'`, `[1.0, 2.0]`).
   std::string format(const void* p) const;

@@ -22,7 +22,7 @@ class EventQueue {
   // An event pushed into an empty queue waits in `front_`, not in the ring: a chain of events
   // (one emitted per event dispatched, the common case) never touches the ring. `front_` is
   // filled only when everything else is empty, so it is always the oldest entry: FIFO holds.
-  void push(const EventTarget& t) {
+  [[gnu::always_inline]] void push(const EventTarget& t) {
     if (front_.block == nullptr && head_ == tail_) {
       front_ = t;
       return;

@@ -176,11 +176,20 @@ void Resource::run_or_post(Action&& action) {
 // Emitting is on the hot path: inline, here where Resource is complete.
 inline void Block::emit(int event) {
   const OutWiring& w = out_hot_[event];
-  if ((w.publish_count | w.remote_count) != 0) [[unlikely]] {
-    emit_with_data_or_remote(w);  // out of line: the event-only path makes no call
+  if (w.single) [[likely]] {
+    resource_->queue_.push(w.local[0]);
     return;
   }
+  if (w.general) [[unlikely]] {
+    emit_with_data_or_remote(w);  // out of line: the path within the resource makes no call
+    return;
+  }
+  for (std::uint32_t k = 0; k < w.publish_count; ++k) w.publishes[k].copy.run();
   EventQueue& q = resource_->queue_;
+  if (w.local_count == 1) [[likely]] {
+    q.push(w.local[0]);
+    return;
+  }
   for (std::uint32_t k = 0; k < w.local_count; ++k) q.push(w.local[k]);
 }
 

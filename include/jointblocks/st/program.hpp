@@ -57,10 +57,13 @@ class Scope {
     /// Its whole type, for arrays and structs (their elements and fields are named in the code:
     /// a[i], s.x); may be null for an elementary one.
     const rt::DataType* data_type = nullptr;
+    /// The code may read it and never write it (an input read in place from its connection):
+    /// an assignment to it, or a FOR over it, is an error.
+    bool read_only = false;
   };
-  void add(std::string name, TypeKind type, void* storage,
-           const rt::DataType* data_type = nullptr) {
-    vars_.push_back({std::move(name), type, storage, data_type});
+  void add(std::string name, TypeKind type, void* storage, const rt::DataType* data_type = nullptr,
+           bool read_only = false) {
+    vars_.push_back({std::move(name), type, storage, data_type, read_only});
   }
   const Variable* find(std::string_view name) const;
   const std::vector<Variable>& variables() const { return vars_; }
