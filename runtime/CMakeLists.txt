@@ -45,6 +45,8 @@ add_library(jb_runtime
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/comm_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/utility_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/configured_blocks.cpp
+  ${PROJECT_SOURCE_DIR}/blocks/iec61499/instance_path_blocks.cpp
   ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
 )
 target_include_directories(jb_runtime PUBLIC

@@ -381,4 +381,11 @@ std::string DataType::parse(std::string_view literal, void* p) const {
   return bad;
 }
 
+bool same_type(const DataType& a, const DataType& b) {
+  if (&a == &b) return true;
+  return a.kind() == TypeKind::Array && b.kind() == TypeKind::Array &&
+         a.lower_bound() == b.lower_bound() && a.length() == b.length() &&
+         same_type(*a.element(), *b.element());
+}
+
 }  // namespace jb::rt

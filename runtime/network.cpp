@@ -201,7 +201,8 @@ class Builder {
         if (auto st = types_.interpreted.find(b.type); st != types_.interpreted.end())
           created = st::make_block(*st->second);
         else
-          created = types_.registry->create(b.type);
+          created = types_.registry->create(
+              b.type, [this](std::string_view t) { return types_.find_data_type(t); });
         if (!created) return error(b.where, "block '" + b.name + "': " + created.error().message);
         n->owned = std::move(created).value();
         n->leaf = n->owned.get();
@@ -612,6 +613,7 @@ class Builder {
       pending_links_.push_back({&c, &src, out_port, &dst, input});
       return true;
     }
+    if (st != dt && same_type(*st, *dt)) dt = st;  // arrays of two files' ArraySize
     if (st != dt && st::converts_implicitly(*st, *dt))
       return connect_converting(c, src, o, dst, input, *dt);
     if (st != dt) {

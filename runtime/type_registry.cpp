@@ -11,7 +11,8 @@ namespace jb::rt {
 void register_standard_event_blocks(TypeRegistry& r);  // blocks/iec61499
 
 void TypeRegistry::add_factory(const std::string& name, BlockFactory factory, std::string comment) {
-  types_[name] = BlockTypeInfo{name, std::move(comment), std::move(factory), false, 0, {}};
+  types_[name] =
+      BlockTypeInfo{name, std::move(comment), std::move(factory), false, 0, {}, false, {}};
 }
 
 void TypeRegistry::add_generic(const std::string& prefix, int numbers, GenericFactory factory,
@@ -26,7 +27,29 @@ void TypeRegistry::add_generic(const std::string& prefix, int numbers, GenericFa
     }
   }
   generics_.emplace(
-      prefix, BlockTypeInfo{shown, std::move(comment), {}, true, numbers, std::move(factory)});
+      prefix,
+      BlockTypeInfo{shown, std::move(comment), {}, true, numbers, std::move(factory), false, {}});
+}
+
+void TypeRegistry::add_configured(const std::string& prefix, std::string shape,
+                                  ConfiguredFactory factory, std::string comment) {
+  configured_[prefix] = BlockTypeInfo{std::move(shape),  std::move(comment), {}, false, 0, {}, true,
+                                      std::move(factory)};
+}
+
+const BlockTypeInfo* TypeRegistry::find_configured(std::string_view name,
+                                                   std::string_view* config) const {
+  for (auto us = name.find('_'); us != std::string_view::npos; us = name.find('_', us + 1)) {
+    auto it = configured_.find(name.substr(0, us));
+    if (it == configured_.end() || us + 1 >= name.size()) continue;
+    if (config) *config = name.substr(us + 1);
+    return &it->second;
+  }
+  return nullptr;
+}
+
+bool TypeRegistry::configured(std::string_view name) const {
+  return !types_.count(name) && find_configured(name, nullptr) != nullptr;
 }
 
 namespace {
@@ -87,11 +110,11 @@ const BlockTypeInfo* TypeRegistry::find(std::string_view name, std::vector<int>*
 bool TypeRegistry::contains(std::string_view name) const {
   // A generic family's name with numbers that do not fit still belongs here: create() says why.
   std::string why;
-  return find(name, nullptr, &why) != nullptr || !why.empty();
+  return find(name, nullptr, &why) != nullptr || !why.empty() || configured(name);
 }
 
 bool TypeRegistry::fits(std::string_view name) const {
-  if (types_.count(name)) return true;
+  if (types_.count(name) || configured(name)) return true;
   for (auto us = name.find('_'); us != std::string_view::npos; us = name.find('_', us + 1)) {
     const auto numbers = generic_numbers(name.substr(us));
     if (!numbers) continue;
@@ -103,11 +126,24 @@ bool TypeRegistry::fits(std::string_view name) const {
 }
 
 Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name) const {
+  return create(name, [](std::string_view n) { return find_builtin_type(n); });
+}
+
+Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name,
+                                                    const DataTypeByName& data_types) const {
   std::vector<int> counts;
   std::string why;
-  const BlockTypeInfo* info = find(name, &counts, &why);
-  if (!info) return Error{why.empty() ? "unknown block type '" + name + "'" : why};
-  std::unique_ptr<Block> b = info->generic ? info->generic_factory(counts) : info->factory(name);
+  std::unique_ptr<Block> b;
+  std::string_view config;
+  if (const BlockTypeInfo* info = find(name, &counts, &why)) {
+    b = info->generic ? info->generic_factory(counts) : info->factory(name);
+  } else if (const BlockTypeInfo* c = why.empty() ? find_configured(name, &config) : nullptr) {
+    auto made = c->configured_factory(config, data_types);
+    if (!made) return Error{"'" + name + "' (" + c->name + "): " + made.error().message};
+    b = std::move(made).value();
+  } else {
+    return Error{why.empty() ? "unknown block type '" + name + "'" : why};
+  }
   if (!b) return Error{"block type '" + name + "' could not be created"};
   b->set_identity(name, name);
   if (auto* basic = dynamic_cast<BasicBlock*>(b.get())) {
@@ -122,6 +158,7 @@ std::vector<const BlockTypeInfo*> TypeRegistry::types() const {
   std::vector<const BlockTypeInfo*> out;
   for (const auto& [n, t] : types_) out.push_back(&t);
   for (const auto& [n, t] : generics_) out.push_back(&t);
+  for (const auto& [n, t] : configured_) out.push_back(&t);
   return out;
 }
 

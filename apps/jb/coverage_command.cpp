@@ -41,19 +41,37 @@ std::string reason(const std::string& message, const fs::path& scratch) {
   return m;
 }
 
+/// The structure a STRUCT_MUX or STRUCT_DEMUX is configured with here, as the IDE configures
+/// one (its StructuredType attribute): two members of two kinds.
+constexpr const char* kStructure = "COVERAGE_PAIR";
+void write_structure(const fs::path& dir) {
+  std::ofstream(dir / (std::string(kStructure) + ".dtp"))
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"" << kStructure
+      << "\"><StructuredType><VarDeclaration Name=\"A\" Type=\"INT\"/>"
+         "<VarDeclaration Name=\"B\" Type=\"BOOL\"/></StructuredType></DataType>\n";
+}
+
 /// Whether a one-block system of `name` loads from the types of `dir` and starts; why not.
 std::string run_one(const std::string& name, const fs::path& dir, const fs::path& scratch) {
+  // A type configured by a structure (the IDE's StructMux): given one, as the IDE does.
+  const bool structured = name == "STRUCT_MUX" || name == "STRUCT_DEMUX";
   {
     std::ofstream sys(scratch);
     sys << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<System Name=\"COVERAGE\">\n"
         << "<Application Name=\"A\"><SubAppNetwork>\n<FB Name=\"X\" Type=\"" << xml_escape(name)
-        << "\"/>\n</SubAppNetwork></Application>\n"
+        << "\">"
+        << (structured
+                ? std::string("<Attribute Name=\"StructuredType\" Type=\"STRING\" Value=\"") +
+                      kStructure + "\"/>"
+                : std::string())
+        << "</FB>\n</SubAppNetwork></Application>\n"
         << "<Device Name=\"D\" Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\">"
         << "<FBNetwork/></Resource></Device>\n<Mapping From=\"A.X\" To=\"D.R.X\"/>\n</System>\n";
   }
   SystemOptions opt;
   opt.manual_clock = true;
   opt.type_path = {dir, jb::blocks::joint_types_dir()};
+  if (structured) opt.type_path.push_back(scratch.parent_path());
   opt.registry = &jb::blocks::joint_block_registry();
   auto sys = System::load(scratch, opt);
   if (!sys) return reason(sys.error().message, scratch);
@@ -81,6 +99,7 @@ int type_coverage(const std::string& dir_arg) {
       fs::temp_directory_path() / ("jb_coverage_" + std::to_string(::getpid()));
   fs::create_directories(scratch_dir);
   const fs::path scratch = scratch_dir / "coverage.sys";
+  write_structure(scratch_dir);
   // The loader's warnings for each type would drown the report; the scratch folder goes, and the
   // log's level comes back, however this ends.
   struct Restore {

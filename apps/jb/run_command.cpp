@@ -624,7 +624,8 @@ int export_types(const RunArgs& a) {
   int n = 0;
   const TypeRegistry& registry = jb::blocks::joint_block_registry();
   for (const BlockTypeInfo* t : registry.types()) {
-    if (t->generic) continue;  // a family (PUBLISH_n): the IDE has its own generic types
+    // A family (PUBLISH_n, ARRAY2VALUES_n_TYPE): the IDE has its own generic types.
+    if (t->generic || t->configured) continue;
     auto b = registry.create(t->name);
     if (!b) continue;
     // The IEC 61131-3 functions are the IDE's own library's types: it has their files.
@@ -703,7 +704,9 @@ int list_types(const RunArgs& a) {
   for (const BlockTypeInfo* t : registry.types()) {
     const bool standard = standard_names.count(t->name) > 0;
     std::printf("%-16s %-34s %s\n", t->name.c_str(),
-                t->generic ? "C++ block, generic family" : "C++ block",
+                t->generic      ? "C++ block, generic family"
+                : t->configured ? "C++ block, configured family"
+                                : "C++ block",
                 standard ? "built in: IEC 61499 standard and 4diac library blocks"
                          : "built in: jointblocks joint-module blocks");
   }

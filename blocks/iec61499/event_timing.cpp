@@ -138,6 +138,8 @@ void register_utility_blocks(TypeRegistry& r);
 void register_local_publish_subscribe(TypeRegistry& r);
 void register_local_comm_blocks(TypeRegistry& r);
 void register_csv_writer(TypeRegistry& r);
+void register_configured_blocks(TypeRegistry& r);
+void register_instance_path_blocks(TypeRegistry& r);
 
 void register_standard_event_blocks(TypeRegistry& r) {
   register_event_routing_blocks(r);
@@ -151,6 +153,8 @@ void register_standard_event_blocks(TypeRegistry& r) {
   register_local_publish_subscribe(r);
   register_local_comm_blocks(r);
   register_csv_writer(r);
+  register_configured_blocks(r);
+  register_instance_path_blocks(r);
 }
 
 }  // namespace jb::rt

@@ -245,6 +245,14 @@ class Parser {
         if (tag == "FB") {
           b.type = attr(e, "Type");
           if (b.type.empty()) return error(e, "missing attribute Type");
+          // The IDE keeps a STRUCT_MUX's or STRUCT_DEMUX's structure in an attribute and
+          // deploys the type as FORTE names it: STRUCT_MUX_1<structure>.
+          if (b.type == "STRUCT_MUX" || b.type == "STRUCT_DEMUX") {
+            for (auto* a = e->FirstChildElement("Attribute"); a;
+                 a = a->NextSiblingElement("Attribute"))
+              if (attr(a, "Name") == "StructuredType" && !attr(a, "Value").empty())
+                b.type += "_1" + attr(a, "Value");
+          }
         } else if (!attr(e, "Type").empty() && !e->FirstChildElement("SubAppNetwork")) {
           b.type = attr(e, "Type");  // an instance of a subapplication type (.sub file)
         } else {

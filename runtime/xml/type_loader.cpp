@@ -164,6 +164,25 @@ Result<bool> TypeLoader::resolve_block(const BlockSpec& b, TypeLibrary& types) {
       }
     }
     if (auto r = library_function_behind_file(b, types); !r || *r) return r;
+    if (const BlockTypeInfo* f = types.registry->configured_family(b.type))
+      return Error{b.where.str() + ": block '" + b.name + "': " + b.type +
+                   " takes its configuration in its type name, " + f->name + " (" + f->comment +
+                   "); for STRUCT_MUX and STRUCT_DEMUX the IDE writes it from the attribute "
+                   "StructuredType"};
+    if (types.registry->configured(b.type)) {
+      // Made once here to load the data types its configuration names (a structure's .dtp).
+      std::string missing;
+      auto made = types.registry->create(b.type, [&](std::string_view n) -> const DataType* {
+        const std::string name(n);
+        if (auto r = resolve_data_type(name, b.where, types); !r && missing.empty())
+          missing = r.error().message;
+        return types.find_data_type(name);
+      });
+      if (!made)
+        return Error{b.where.str() + ": block '" + b.name + "': " + made.error().message +
+                     (missing.empty() ? "" : " (" + missing + ")")};
+      return true;
+    }
     if (types.registry->contains(b.type) &&
         (types.registry->fits(b.type) || find(b.type, ".fbt").empty())) {
       // Adapters a C++ block declares.

@@ -159,16 +159,16 @@ TEST(ExampleProjects, TheCoverageOfBothLibrariesDoesNotFall) {
   EXPECT_EQ(v3["iec61131-3-1.0.0"], 389);
   EXPECT_EQ(v3["events-1.0.0"], 34);
   EXPECT_EQ(v3["net-1.0.0"], 26);
-  EXPECT_GE(v3["convert-1.0.0"], 15);
-  EXPECT_GE(v3["utils-1.0.0"], 25);
-  EXPECT_GE(v3["total"], 492);
+  EXPECT_EQ(v3["convert-1.0.0"], 17);
+  EXPECT_EQ(v3["utils-1.0.0"], 30);
+  EXPECT_GE(v3["total"], 499);
   auto v2 = coverage(test::external("iec61499/typelibrary-2.x"));
   EXPECT_EQ(v2["iec61131-3"], 352);
   EXPECT_EQ(v2["events"], 26);
   EXPECT_EQ(v2["net"], 26);
-  EXPECT_GE(v2["convert"], 15);
-  EXPECT_GE(v2["utils"], 21);
-  EXPECT_GE(v2["total"], 441);
+  EXPECT_EQ(v2["convert"], 17);
+  EXPECT_EQ(v2["utils"], 24);
+  EXPECT_GE(v2["total"], 446);
 }
 
 }  // namespace

@@ -164,6 +164,11 @@ std::optional<std::uint16_t> wchar_of_utf8(std::string_view bytes);
 /// The UTF-8 bytes of a WCHAR's code unit (a lone surrogate as U+FFFD).
 std::string utf8_of_wchar(std::uint16_t unit);
 
+/// Whether values of `a` and `b` are of one type: the same type, or arrays of the same bounds of
+/// such elements. Every type file makes its own ARRAY [0..1] OF LREAL for an ArraySize, and a
+/// port of one connects to a port of another's.
+bool same_type(const DataType& a, const DataType& b);
+
 /// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
 const DataType* find_builtin_type(std::string_view name);
 /// All built-in types (for `jb types --export`).

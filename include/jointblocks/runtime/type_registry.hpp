@@ -24,6 +24,13 @@ using BlockFactory = std::function<std::unique_ptr<Block>(const std::string& typ
 /// Makes a block of a generic family from the numbers in its name: PUBLISH_3 -> {3},
 /// CLIENT_1_2 -> {1, 2}. The registry has checked how many there are and their range.
 using GenericFactory = std::function<std::unique_ptr<Block>(std::span<const int> counts)>;
+/// Data types by name (the built-in ones, and a system's own from its .dtp files).
+using DataTypeByName = std::function<const DataType*(std::string_view name)>;
+/// Makes a block of a family configured by the rest of its name, as FORTE's generic blocks are:
+/// `ARRAY2VALUES_3_INT` -> config "3_INT", `STRUCT_MUX_1Point` -> "1Point" (the IDE's deployment
+/// writes the structure's name after "_1"). An Error says why the configuration does not fit.
+using ConfiguredFactory = std::function<Result<std::unique_ptr<Block>>(
+    std::string_view config, const DataTypeByName& data_types)>;
 
 struct BlockTypeInfo {
   std::string name;
@@ -32,6 +39,8 @@ struct BlockTypeInfo {
   bool generic = false;  ///< a family: name is a prefix followed by `numbers` numbers
   int numbers = 0;       ///< generic: how many `_n` follow the prefix
   GenericFactory generic_factory;
+  bool configured = false;  ///< a family: name is a prefix, "_", then its configuration
+  ConfiguredFactory configured_factory;
 };
 
 class TypeRegistry {
@@ -49,12 +58,26 @@ class TypeRegistry {
   void add_generic(const std::string& prefix, int numbers, GenericFactory factory,
                    std::string comment = {});
 
+  /// Registers a family `PREFIX_config` (ConfiguredFactory); `shape` names it in listings
+  /// ("ARRAY2VALUES_n_TYPE").
+  void add_configured(const std::string& prefix, std::string shape, ConfiguredFactory factory,
+                      std::string comment = {});
   bool contains(std::string_view name) const;
   /// Whether `name` is a type of its own or has as many numbers as a family of its prefix
   /// takes: 4diac's F_MUX_2_2 (an event multiplexer) is no F_MUX_n, and its file may define it.
   bool fits(std::string_view name) const;
   /// A new block of type `name`, with its declaration completed; Error if the name is unknown.
   Result<std::unique_ptr<Block>> create(const std::string& name) const;
+  /// The same, for a configured family with the data types its configuration may name.
+  Result<std::unique_ptr<Block>> create(const std::string& name,
+                                        const DataTypeByName& data_types) const;
+  /// Whether `name` is of a configured family (its data types then come from the caller).
+  bool configured(std::string_view name) const;
+  /// The configured family whose prefix is `name` itself (a STRUCT_MUX with no structure).
+  const BlockTypeInfo* configured_family(std::string_view prefix) const {
+    auto it = configured_.find(prefix);
+    return it == configured_.end() ? nullptr : &it->second;
+  }
   std::vector<const BlockTypeInfo*> types() const;
 
  private:
@@ -64,6 +87,9 @@ class TypeRegistry {
                             std::string* error = nullptr) const;
   std::map<std::string, BlockTypeInfo, std::less<>> types_;
   std::multimap<std::string, BlockTypeInfo, std::less<>> generics_;  ///< by prefix
+  std::map<std::string, BlockTypeInfo, std::less<>> configured_;     ///< by prefix
+  /// The configured family `name` is of, and its configuration; null if none.
+  const BlockTypeInfo* find_configured(std::string_view name, std::string_view* config) const;
 };
 
 /// The registry with every built-in type (standard event blocks and the project's blocks).
