@@ -35,17 +35,20 @@ void DataChannel::forward_to_mirrors() const {
   for (const Mirror& m : mirrors_) {
     DataChannel* target = m.channel;
     if (m.convert && m.resource == nullptr) {
-      convert_implicitly(type(), value_.data(), target->type(), target->data());
+      convert_implicitly(type(), data_, target->type(), target->data());
       continue;
     }
+    Value snapshot(type());
+    type().copy(snapshot.data(), data_);
     if (m.convert) {
-      m.resource->post([target, snapshot = value_]() {
+      m.resource->post([target, snapshot = std::move(snapshot)]() {
         convert_implicitly(*snapshot.type(), snapshot.data(), target->type(), target->data());
       });
       continue;
     }
-    m.resource->post(
-        [target, snapshot = value_]() { target->type().copy(target->data(), snapshot.data()); });
+    m.resource->post([target, snapshot = std::move(snapshot)]() {
+      target->type().copy(target->data(), snapshot.data());
+    });
   }
 }
 

@@ -532,6 +532,10 @@ class Builder {
       auto r = n->leaf->finish_typing();
       if (!r) return error(n->spec ? n->spec->where : SourceLocation{}, r.error().message);
     }
+    for (Node* n : leaves_) {
+      auto r = n->leaf->place_inputs_in_connections();
+      if (!r) return error(n->spec ? n->spec->where : SourceLocation{}, r.error().message);
+    }
     return true;
   }
 

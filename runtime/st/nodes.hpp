@@ -147,6 +147,18 @@ class Node {
 
 enum class Flow : std::uint8_t { Normal, Exit, Continue, Return };
 
+/// A statement that cannot fault, as a function and its operands that a block keeps beside its
+/// event and calls without the tree (StBlock's own case): the function is the statement's.
+struct Kernel {
+  void (*run)(const Kernel&) = nullptr;
+  void* target = nullptr;
+  const void* a = nullptr;
+  union {
+    const void* b = nullptr;  ///< a second variable
+    std::int64_t k;           ///< or a constant
+  };
+};
+
 class Statement {
  public:
   explicit Statement(int at) : line(at) {}
@@ -155,6 +167,8 @@ class Statement {
   /// It cannot fault: it stores its value only once that is computed (a block may then write
   /// its target in place, docs/runtime.md, "Ports in place").
   virtual bool infallible() const { return false; }
+  /// The same statement as a Kernel, if it has that form (then it is infallible too).
+  virtual bool kernel(Kernel&) const { return false; }
   const int line;
 };
 

@@ -81,6 +81,7 @@ void StBlock::stop(const std::string& why) {
   // Once, then never again: the block is stopped (not the hot path any more).
   fault_ = why;
   stopped_ = true;
+  for (SimpleEvent& e : simple_events()) e.fast = false;
   log::error(name() + " (" + name_for_faults_ + "): " + why + "; the block stops");
 }
 

@@ -10,10 +10,12 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "fb_type.hpp"
+#include "jointblocks/runtime/event_queue.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/value.hpp"
 #include "jointblocks/st/program.hpp"
@@ -40,44 +42,32 @@ class StBlock final : public rt::Block {
  protected:
   void* event_user(int event) override {
     const auto e = static_cast<std::size_t>(event);
-    return simple_ && e < simple_events_.size() ? &simple_events_[e] : nullptr;
+    return simple_ && e < event_inputs_ ? &simple_events()[e] : nullptr;
   }
 
   void on_event(int event) override {
-    // The library functions' case, a simple FB's one-statement algorithm, alone here: every
-    // other path is a call apart, so that this one saves and restores almost nothing.
-    if (stopped_ | !simple_) [[unlikely]] {
-      react(event);
+    // The library functions' case alone here: a simple FB with one input event (kept in the
+    // block itself), its one statement that cannot fault, one event pushed into an empty
+    // queue. Every other case is a call apart (react), so that this one saves nothing. The
+    // push first: the event it queues runs after this one returns, the statement done by then,
+    // and the statement is then a tail call.
+    if (event == 0 && first_event_.fast &&
+        first_event_.queue->push_if_empty({first_event_.target_block, first_event_.target_event}))
+        [[likely]] {
+      first_event_.kernel.run(first_event_.kernel);
       return;
     }
-    // What this event does, kept beside its sampling table (Block::event_user): no lookups.
-    const auto* e = static_cast<const SimpleEvent*>(event_input_user(event));
-    if (e == nullptr || e->only == nullptr) [[unlikely]] {
-      react(event);
-      return;
-    }
-    if (e->infallible) {
-      e->only->exec(unused_ctx_);  // it neither reads nor writes it
-    } else {
-      Ctx c;
-      c.fault = &scratch_;
-      e->only->exec(c);
-      if (c.failed) [[unlikely]] {
-        stop_in(e->algorithm);
-        return;
-      }
-    }
-    if (e->route.queue != nullptr) [[likely]] {
-      e->route.queue->push(e->route.target);
-    } else if (e->emits) {
-      emit(event);
-    }
+    react(event);
   }
 
   void routes_changed() override {
-    for (std::size_t k = 0; k < simple_events_.size(); ++k) {
-      SimpleEvent& e = simple_events_[k];
+    for (std::size_t k = 0; k < event_inputs_; ++k) {
+      SimpleEvent& e = simple_events()[k];
       e.route = e.emits ? direct_route(static_cast<int>(k)) : DirectRoute{};
+      e.queue = e.route.queue;
+      e.target_block = e.route.target.block;
+      e.target_event = e.route.target.event;
+      e.fast = !stopped_ && e.kernel.run != nullptr && e.route.queue != nullptr;
     }
   }
 
@@ -109,18 +99,22 @@ class StBlock final : public rt::Block {
   /// A built-in type's algorithm with its ports' types written in (StType::typed_template).
   std::string fill_in_types(const std::string& text) const;
 
-  /// Ports read or written in place of their connection's value, once the block is typed and
-  /// compiled and its connections are made (docs/runtime.md, "Ports in place"), so that they
+  /// Ports that are their connection's value (docs/runtime.md, "Ports in place"), so that they
   /// cost no copy per event:
-  /// - an input that every event input samples (is WITH): reading the channel when the code
-  ///   runs reads what sampling would have copied, as the code runs only right after an event;
   /// - an output of a simple FB whose every algorithm is one statement that cannot fault, and
-  ///   whose every event that runs one publishes it: the channel then holds, after each event,
-  ///   what publishing would have put there. A channel with mirrors (other threads, converted
-  ///   copies) keeps its publish.
-  /// The code is compiled again for the new addresses; an input it writes stays in its own
-  /// storage.
-  Result<bool> place_ports_in_connections();
+  ///   whose every event that runs one publishes it, once the block is typed and compiled: its
+  ///   connection keeps its value in the port's storage (DataChannel::relocate), where after
+  ///   each event publishing would have put the same. A channel with mirrors (other threads,
+  ///   converted copies) keeps its publish;
+  /// - then, every block typed, an input that every event input samples (is WITH) is read from
+  ///   its connection: reading it when the code runs reads what sampling would have copied, as
+  ///   the code runs only right after an event. The code is compiled again for the new
+  ///   addresses; an input it writes keeps its own storage.
+  void place_outputs_in_connections();
+  /// Before the code is compiled: the first plain ports no connection feeds (outputs, then
+  /// inputs with no connection: parameters) moved into near_, the block's own first line.
+  void move_ports_near();
+  Result<bool> place_inputs_in_connections() override;
 
   /// Types, once every port has one: the scope of the code, the algorithms compiled for this
   /// instance's storage, and (basic FBs) the ECC. Again when ports are placed in connections.
@@ -166,7 +160,55 @@ class StBlock final : public rt::Block {
   [[gnu::noinline, gnu::cold]] void stop_in(int a);
   [[gnu::noinline, gnu::cold]] void stop(const std::string& why);
 
-  // First, on the block's first cache line: what every event reads.
+  /// A simple FB's reaction to one input event: its algorithm (-1: none), the algorithm's one
+  /// statement if it has only one, and whether the event output of the same index follows.
+  struct SimpleEvent {
+    // What on_event's own case reads, first: 56 bytes, the block's second cache line.
+    Kernel kernel;                      ///< `only`'s, if it has that form (kernel.run null if not)
+    rt::EventQueue* queue = nullptr;    ///< the route's (DirectRoute), if the event is one push
+    rt::Block* target_block = nullptr;  ///< and where it goes
+    std::uint32_t target_event = 0;
+    /// `only` as a Kernel, then one push, and the block runs (routes_changed, stop).
+    bool fast = false;
+    DirectRoute route;  ///< the emitted event's route (routes_changed)
+    const Statement* only = nullptr;
+    int algorithm = -1;
+    bool emits = false;
+    bool infallible = false;  ///< `only` cannot fault (its outputs may be in place)
+  };
+  // First, right after the block's own fields, on the two lines an event reads: the first few
+  // plain values, and the SimpleEvent of a block with one input event (every library function).
+  /// The first plain values of 8 bytes or less of ports no connection feeds (an output, an
+  /// input with a parameter: F_ADD's OUT and IN2 := 1), on the block's first line; the rest are
+  /// in values_.
+  static constexpr std::size_t kNear = 2;
+  std::uint64_t near_[kNear] = {};
+  SimpleEvent first_event_;  ///< the only one of a block with one input event
+  std::size_t near_used_ = 0;
+  std::vector<SimpleEvent> more_events_;  ///< a block with several input events: all of them
+  std::size_t event_inputs_ = 0;          ///< how many SimpleEvents there are
+  std::span<SimpleEvent> simple_events() {
+    return {event_inputs_ == 1 ? &first_event_ : more_events_.data(), event_inputs_};
+  }
+  std::span<const SimpleEvent> simple_events() const {
+    return {event_inputs_ == 1 ? &first_event_ : more_events_.data(), event_inputs_};
+  }
+  void add_simple_event(const SimpleEvent& e) {
+    if (event_inputs_ == 0) {
+      first_event_ = e;
+    } else {
+      if (event_inputs_ == 1) {
+        more_events_.push_back(first_event_);
+        first_event_ = SimpleEvent{};  // no longer read (simple_events() are more_events_)
+      }
+      more_events_.push_back(e);
+    }
+    ++event_inputs_;
+  }
+  void clear_simple_events() {
+    event_inputs_ = 0;
+    more_events_.clear();
+  }
   bool simple_ = false;
   bool stopped_ = false;  ///< by a fault (`fault_` says which)
   bool compiled_ = false;
@@ -177,23 +219,12 @@ class StBlock final : public rt::Block {
   std::deque<rt::Value> values_;
   std::vector<Code> algorithms_;
   std::vector<std::string> algorithm_names_;
-  /// A simple FB's reaction to one input event: its algorithm (-1: none), the algorithm's one
-  /// statement if it has only one, and whether the event output of the same index follows.
-  struct SimpleEvent {
-    const Statement* only = nullptr;
-    int algorithm = -1;
-    bool emits = false;
-    bool infallible = false;  ///< `only` cannot fault: no fault context to make or check
-    DirectRoute route;        ///< the emitted event as one push, if it is one (routes_changed)
-  };
-  std::vector<SimpleEvent> simple_events_;  ///< per input event; stable once compiled
-  std::vector<bool> read_in_place_;         ///< per data input: its storage is its channel's
+  std::vector<bool> read_in_place_;  ///< per data input: its storage is its channel's
   std::vector<State> states_;
   std::vector<std::unique_ptr<Condition>> guards_;
   std::vector<Flat> flat_;  ///< [state * event_count_ + event]
   std::size_t event_count_ = 0;
-  Fault scratch_;   ///< where a run's fault goes (empty unless the block has stopped)
-  Ctx unused_ctx_;  ///< passed to a statement that cannot fault
+  Fault scratch_;  ///< where a run's fault goes (empty unless the block has stopped)
   int state_ = 0;
   std::string fault_;
 };

@@ -32,7 +32,7 @@ Result<bool> StBlock::compile() {
   compiled_ = true;
   algorithms_.clear();
   algorithm_names_.clear();
-  simple_events_.clear();
+  clear_simple_events();
   states_.clear();
   guards_.clear();
   const StType& t = *type_;
@@ -76,9 +76,10 @@ Result<bool> StBlock::compile() {
         const auto& code = algorithms_[static_cast<std::size_t>(x.algorithm)].statements();
         if (code.size() == 1) x.only = code.front().get();
         x.infallible = x.only != nullptr && x.only->infallible();
+        if (x.only == nullptr || !x.only->kernel(x.kernel)) x.kernel = Kernel{};
       }
       x.emits = e < t.interface.event_outputs.size();
-      simple_events_.push_back(x);
+      add_simple_event(x);
     }
     return true;
   }

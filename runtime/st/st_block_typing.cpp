@@ -74,7 +74,10 @@ void StBlock::type_inputs_from_siblings() {
 }
 
 Result<bool> StBlock::finish_typing() {
-  if (compiled_) return place_ports_in_connections();
+  if (compiled_) {
+    place_outputs_in_connections();
+    return true;
+  }
   const auto& iface = interface();
   type_inputs_from_siblings();  // again: literals typed since may type their siblings
   for (std::size_t i = 0; i < in_class_.size(); ++i)
@@ -111,6 +114,7 @@ Result<bool> StBlock::finish_typing() {
                    iface.data_outputs[o].name + " (" + out_class_[o]->name() +
                    ") takes no type: its initial value '" + iface.data_outputs[o].initial +
                    "' is a value of none it could have"};
+  move_ports_near();
   if (auto r = compile(); !r) {
     std::string types;
     for (std::size_t i = 0; i < iface.data_inputs.size(); ++i)
@@ -123,7 +127,8 @@ Result<bool> StBlock::finish_typing() {
     return Error{"block '" + name() + "' (" + type_name() + ", typed" + types +
                  "): " + r.error().message};
   }
-  return place_ports_in_connections();
+  place_outputs_in_connections();
+  return true;
 }
 
 std::vector<int> StBlock::sources_of_output(std::size_t o) const {
@@ -150,12 +155,59 @@ std::optional<Error> StBlock::no_common_type(int a, int b) const {
                "INT and DINT give DINT, INT and REAL give REAL); convert one"};
 }
 
-Result<bool> StBlock::place_ports_in_connections() {
+namespace {
+bool with(const rt::EventPortInfo& e, int d) {
+  return std::find(e.with.begin(), e.with.end(), d) != e.with.end();
+}
+}  // namespace
+
+void StBlock::move_ports_near() {
   const auto& iface = interface();
-  if (!iface.plugs.empty() || !iface.sockets.empty() || iface.event_inputs.empty()) return true;
-  auto with = [](const rt::EventPortInfo& e, int d) {
-    return std::find(e.with.begin(), e.with.end(), d) != e.with.end();
+  auto fits = [&](const rt::DataType& t) {
+    return near_used_ < kNear && t.trivially_copyable() && t.size() <= sizeof(near_[0]);
   };
+  for (int o = 0; o < static_cast<int>(iface.data_outputs.size()); ++o) {
+    const rt::DataType& t = data_output_type(o);
+    if (!fits(t)) continue;
+    void* p = &near_[near_used_++];
+    t.copy(p, data_output_storage(o));
+    set_output_storage(o, t, p);
+  }
+  for (int i = 0; i < static_cast<int>(iface.data_inputs.size()); ++i) {
+    const rt::DataType& t = data_input_type(i);
+    if (input_connected(i) || !fits(t)) continue;
+    void* p = &near_[near_used_++];
+    t.copy(p, data_input_storage(i));
+    set_input_storage(i, t, p);
+  }
+}
+
+void StBlock::place_outputs_in_connections() {
+  const auto& iface = interface();
+  if (!simple_ || !iface.plugs.empty() || !iface.sockets.empty()) return;
+  for (int o = 0; o < static_cast<int>(iface.data_outputs.size()); ++o) {
+    rt::DataChannel* ch = output_channel(o);
+    if (!ch || ch->has_mirrors() || &ch->type() != &data_output_type(o) ||
+        ch->data() == data_output_storage(o))
+      continue;
+    const bool associated = std::any_of(iface.event_outputs.begin(), iface.event_outputs.end(),
+                                        [&](const rt::EventPortInfo& e) { return with(e, o); });
+    bool published = true;
+    for (std::size_t e = 0; e < event_inputs_ && published; ++e) {
+      const SimpleEvent& x = simple_events()[e];
+      if (x.algorithm < 0) continue;  // the output unchanged: the channel holds it already
+      published = x.only != nullptr && x.only->infallible() && x.emits &&
+                  (!associated || with(iface.event_outputs[e], o));
+    }
+    // The connection's value is the port's own storage from now on.
+    if (published) ch->relocate(data_output_storage(o));
+  }
+}
+
+Result<bool> StBlock::place_inputs_in_connections() {
+  const auto& iface = interface();
+  if (!compiled_ || !iface.plugs.empty() || !iface.sockets.empty() || iface.event_inputs.empty())
+    return true;
   std::vector<std::pair<int, void*>> inputs;  // and their own storage
   for (int i = 0; i < static_cast<int>(iface.data_inputs.size()); ++i) {
     const rt::DataChannel* ch = input_channel(i);
@@ -164,29 +216,11 @@ Result<bool> StBlock::place_ports_in_connections() {
                     [&](const rt::EventPortInfo& e) { return with(e, i); }))
       inputs.emplace_back(i, data_input_storage(i));
   }
-  std::vector<int> outputs;
-  for (int o = 0; simple_ && o < static_cast<int>(iface.data_outputs.size()); ++o) {
-    const rt::DataChannel* ch = output_channel(o);
-    if (!ch || ch->has_mirrors() || &ch->type() != &data_output_type(o) ||
-        ch->data() == data_output_storage(o))
-      continue;
-    const bool associated = std::any_of(iface.event_outputs.begin(), iface.event_outputs.end(),
-                                        [&](const rt::EventPortInfo& e) { return with(e, o); });
-    bool published = true;
-    for (std::size_t e = 0; e < simple_events_.size() && published; ++e) {
-      const SimpleEvent& x = simple_events_[e];
-      if (x.algorithm < 0) continue;  // the output unchanged: the channel holds it already
-      published = x.only != nullptr && x.only->infallible() && x.emits &&
-                  (!associated || with(iface.event_outputs[e], o));
-    }
-    if (published) outputs.push_back(o);
-  }
-  if (inputs.empty() && outputs.empty()) return true;
+  if (inputs.empty()) return true;
   for (const auto& [i, own] : inputs) {
     set_input_storage(i, data_input_type(i), input_channel(i)->data());
     read_in_place_[static_cast<std::size_t>(i)] = true;
   }
-  for (int o : outputs) set_output_storage(o, data_output_type(o), output_channel(o)->data());
   if (compile()) return true;
   for (const auto& [i, own] : inputs) {  // the code writes one of them
     set_input_storage(i, data_input_type(i), own);

@@ -183,11 +183,24 @@ class AssignVarOpConst final : public Statement {
  public:
   AssignVarOpConst(void* target, const T* v, std::int64_t k, int at)
       : Statement(at), target_(static_cast<T*>(target)), v_(v), k_(k) {}
+  static void assign(T* t, T v, std::int64_t k) {
+    *t = static_cast<T>(int_op<kOp, T>(static_cast<std::int64_t>(v), k));
+  }
+  static void run(const Kernel& k) {
+    assign(static_cast<T*>(k.target), *static_cast<const T*>(k.a), k.k);
+  }
   Flow exec(Ctx&) const override {
-    *target_ = static_cast<T>(int_op<kOp, T>(static_cast<std::int64_t>(*v_), k_));
+    assign(target_, *v_, k_);
     return Flow::Normal;
   }
   bool infallible() const override { return true; }
+  bool kernel(Kernel& k) const override {
+    k.run = &run;
+    k.target = target_;
+    k.a = v_;
+    k.k = k_;
+    return true;
+  }
 
  private:
   T* target_;
@@ -200,12 +213,24 @@ class AssignVarOpVar final : public Statement {
  public:
   AssignVarOpVar(void* target, const T* v, const T* w, int at)
       : Statement(at), target_(static_cast<T*>(target)), v_(v), w_(w) {}
+  static void assign(T* t, T v, T w) {
+    *t = static_cast<T>(int_op<kOp, T>(static_cast<std::int64_t>(v), static_cast<std::int64_t>(w)));
+  }
+  static void run(const Kernel& k) {
+    assign(static_cast<T*>(k.target), *static_cast<const T*>(k.a), *static_cast<const T*>(k.b));
+  }
   Flow exec(Ctx&) const override {
-    *target_ = static_cast<T>(
-        int_op<kOp, T>(static_cast<std::int64_t>(*v_), static_cast<std::int64_t>(*w_)));
+    assign(target_, *v_, *w_);
     return Flow::Normal;
   }
   bool infallible() const override { return true; }
+  bool kernel(Kernel& k) const override {
+    k.run = &run;
+    k.target = target_;
+    k.a = v_;
+    k.b = w_;
+    return true;
+  }
 
  private:
   T* target_;

@@ -106,7 +106,7 @@ void dispatch_data_ring(benchmark::State& st, const char* type, const char* in) 
 void BM_DispatchGenericAddChain(benchmark::State& st) {
   dispatch_data_ring(st, "F_ADD", "IN1");
 }
-BENCHMARK(BM_DispatchGenericAddChain)->Arg(10)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DispatchGenericAddChain)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 void BM_DispatchTypedDataChain(benchmark::State& st) {
   dispatch_data_ring(st, "DINT2DINT", "IN");

@@ -127,6 +127,41 @@ TEST(PortsInPlace, AGenericFunctionReadsAndWritesItsConnectionsAndAddsAsIec) {
   EXPECT_EQ(output<std::int32_t>(*s, "DST", "Q"), -10);  // (-6 + 1) * 2
 }
 
+TEST(PortsInPlace, AFunctionRunsAlikeWhetherItsEventFindsTheQueueEmptyOrNot) {
+  // SRC (N = 5: 10) -> E_SPLIT -> A1 (+ 1) and A2 (+ 2), then B1 (A1 + 100), B2 (A2 + 200).
+  // A1 runs with A2's event waiting, and its own goes behind it: the other way of pushing.
+  Project p;
+  p.type("Double", kOneInOneOut, simple(algorithm("REQ", "Q := N * 2;")));
+  auto add = [](const char* name, const char* in2) {
+    return std::string("<FB Name=\"") + name +
+           "\" Type=\"F_ADD\"><Parameter Name=\"IN2\" Value=\"" + in2 + "\"/></FB>";
+  };
+  auto s = p.load("<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"SPLIT\" Type=\"E_SPLIT\"/>" +
+                      add("A1", "DINT#1") + add("A2", "DINT#2") + add("B1", "DINT#100") +
+                      add("B2", "DINT#200") +
+                      "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"SPLIT.EI\"/>"
+                      "<Connection Source=\"SPLIT.EO1\" Destination=\"A1.REQ\"/>"
+                      "<Connection Source=\"SPLIT.EO2\" Destination=\"A2.REQ\"/>"
+                      "<Connection Source=\"A1.CNF\" Destination=\"B1.REQ\"/>"
+                      "<Connection Source=\"A2.CNF\" Destination=\"B2.REQ\"/></EventConnections>"
+                      "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"A1.IN1\"/>"
+                      "<Connection Source=\"SRC.Q\" Destination=\"A2.IN1\"/>"
+                      "<Connection Source=\"A1.OUT\" Destination=\"B1.IN1\"/>"
+                      "<Connection Source=\"A2.OUT\" Destination=\"B2.IN1\"/></DataConnections>",
+                  {"SRC", "SPLIT", "A1", "A2", "B1", "B2"});
+  ASSERT_TRUE(s);
+  set_input<std::int32_t>(*s, "SRC", "N", 5);
+  fire(*s, "SRC", "REQ");
+  EXPECT_EQ(output<std::int32_t>(*s, "A1", "OUT"), 11);
+  EXPECT_EQ(output<std::int32_t>(*s, "A2", "OUT"), 12);
+  EXPECT_EQ(output<std::int32_t>(*s, "B1", "OUT"), 111);
+  EXPECT_EQ(output<std::int32_t>(*s, "B2", "OUT"), 212);
+  set_input<std::int32_t>(*s, "SRC", "N", -50);
+  fire(*s, "SRC", "REQ");
+  EXPECT_EQ(output<std::int32_t>(*s, "B1", "OUT"), 1);    // -100 + 1 + 100
+  EXPECT_EQ(output<std::int32_t>(*s, "B2", "OUT"), 102);  // -100 + 2 + 200
+}
+
 TEST(PortsInPlace, AnInputTheCodeWritesKeepsItsOwnCopy) {
   // SRC.Q fans out to B1.N and B2.N; Bump writes its input (N := N + 1). B1 runs first: were
   // its N the connection itself, B2 would read 11 and give 12. Each must see SRC's 10.

@@ -45,11 +45,18 @@ class ConnectionSink {
 /// its input when an event WITH that input arrives.
 class DataChannel {
  public:
-  explicit DataChannel(const DataType& type) : value_(type) {}
+  explicit DataChannel(const DataType& type) : value_(type), data_(value_.data()) {}
   const DataType& type() const { return *value_.type(); }
-  void* data() { return value_.data(); }
-  const void* data() const { return value_.data(); }
-  Value& value() { return value_; }
+  void* data() { return data_; }
+  const void* data() const { return data_; }
+  /// Keeps the value at `storage` from now on (its current value copied there): the output
+  /// port that writes it, so that the connection is the port itself (StBlock's outputs in
+  /// place). Before anything reads data(): the builder does it while typing, before inputs are
+  /// placed and tables are built. `storage` lives as long as the channel (its block owns both).
+  void relocate(void* storage) {
+    type().copy(storage, data_);
+    data_ = storage;
+  }
 
   /// A copy of this channel read on another thread: each publish is carried there as a value
   /// (posted to that resource ahead of the event it goes with), never shared.
@@ -72,6 +79,7 @@ class DataChannel {
     bool convert = false;
   };
   Value value_;
+  void* data_;  ///< value_'s, or the storage it was relocated to
   std::vector<Mirror> mirrors_;
 };
 
@@ -166,6 +174,10 @@ class alignas(kCacheLine) Block {
   /// (its class's default) and a block whose code depends on its ports' types compiles it. An
   /// error names the block and the types that do not go together.
   virtual Result<bool> finish_typing() { return true; }
+  /// Once every block is typed (so that every connection's value has its final place): a block
+  /// whose code may read an input straight from its connection does so from now on (docs/
+  /// runtime.md, "Ports in place"). An error is a code that no longer compiles.
+  virtual Result<bool> place_inputs_in_connections() { return true; }
   /// Builds the sampling tables; called once after all connections are made.
   void finish_wiring();
   bool input_connected(int i) const {

@@ -23,13 +23,15 @@ class EventQueue {
   // (one emitted per event dispatched, the common case) never touches the ring. `front_` is
   // filled only when everything else is empty, so it is always the oldest entry: FIFO holds.
   [[gnu::always_inline]] void push(const EventTarget& t) {
-    if (front_.block == nullptr && head_ == tail_) {
-      front_ = t;
-      return;
-    }
-    if (tail_ - head_ == capacity_) grow();
-    slots_[tail_ & mask_] = t;
-    ++tail_;
+    if (!push_if_empty(t)) [[unlikely]]
+      push_to_ring(t);
+  }
+  /// push() when the queue is empty (the event goes to the front slot); false, and nothing
+  /// pushed, when it is not: for a caller that keeps its other case out of line.
+  [[gnu::always_inline]] bool push_if_empty(const EventTarget& t) {
+    if (front_.block != nullptr || head_ != tail_) return false;
+    front_ = t;
+    return true;
   }
   bool pop(EventTarget& t) {
     if (empty()) return false;
@@ -55,6 +57,13 @@ class EventQueue {
     std::size_t c = 1;
     while (c < n) c <<= 1;
     return c;
+  }
+  // Out of line: the ring (an event emitted while others wait) is the less common case, and
+  // inlined, its registers would cost every emit a longer prologue.
+  [[gnu::noinline]] void push_to_ring(EventTarget t) {  // by value: in two registers
+    if (tail_ - head_ == capacity_) grow();
+    slots_[tail_ & mask_] = t;
+    ++tail_;
   }
   // Out of line and cold: inlined, its registers would cost every emit a longer prologue.
   [[gnu::noinline, gnu::cold]] void grow() {
