@@ -17,6 +17,8 @@ add_library(jb_runtime
   harness.cpp
   service_sequence.cpp
   network.cpp
+  network_connections.cpp
+  network_data.cpp
   xml/parser.cpp
   xml/type_loader.cpp
   xml/system_file.cpp
