@@ -4,8 +4,6 @@
 // IDE writes them (a structure chosen in the StructuredType attribute), with values worked out by
 // hand, and every wrong configuration refused with a message naming the block.
 #include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 
@@ -13,30 +11,12 @@
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
+#include "scratch_project.hpp"
 
 namespace jb::rt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string describe(const BlockInterface& i) {
-  std::string s;
-  auto events = [&](const std::vector<EventPortInfo>& ev, const std::vector<DataPortInfo>& data) {
-    for (const auto& e : ev) {
-      s += e.name + "(";
-      for (int w : e.with) s += data[static_cast<std::size_t>(w)].name + ",";
-      s += ") ";
-    }
-  };
-  events(i.event_inputs, i.data_inputs);
-  s += "-> ";
-  events(i.event_outputs, i.data_outputs);
-  s += "| ";
-  for (const auto& d : i.data_inputs) s += d.name + ":" + d.type->name() + "=" + d.initial + " ";
-  s += "| ";
-  for (const auto& d : i.data_outputs) s += d.name + ":" + d.type->name() + " ";
-  return s;
-}
 
 TEST(ConfiguredBlocks, TheLibrariesArrayAndInstancePathTypesHaveTheirFilesInterfaces) {
   JB_REQUIRE_EXTERNAL("iec61499/typelibrary-3.0");
@@ -53,46 +33,23 @@ TEST(ConfiguredBlocks, TheLibrariesArrayAndInstancePathTypesHaveTheirFilesInterf
       ASSERT_TRUE(tf) << tf.error().message;
       auto made = builtin_registry().create(name);
       ASSERT_TRUE(made) << name << ": " << made.error().message;
-      EXPECT_EQ(describe((*made)->interface()), describe(tf->interface)) << file;
+      EXPECT_EQ(test::interface_text((*made)->interface()), test::interface_text(tf->interface))
+          << file;
       ++compared;
     }
   }
   EXPECT_EQ(compared, 8);  // three array types in each library, two path types in 3.0
 }
 
-/// A folder with the structure Point (X: LREAL, Y: INT) and a system, removed at the end.
-class Project {
+/// A scratch project with the structure Point (X: LREAL, Y: INT).
+class Project : public test::ScratchProject {
  public:
-  Project() : dir_(fs::temp_directory_path() / ("jb_configured_" + std::to_string(::getpid()))) {
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "Point.dtp")
+  Project() : ScratchProject("configured") {
+    std::ofstream(dir() / "Point.dtp")
         << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<DataType Name=\"Point\"><StructuredType>"
            "<VarDeclaration Name=\"X\" Type=\"LREAL\"/><VarDeclaration Name=\"Y\" Type=\"INT\"/>"
            "</StructuredType></DataType>\n";
   }
-  ~Project() { fs::remove_all(dir_); }
-  const fs::path& dir() const { return dir_; }
-  /// The system of one application of `network` on one resource; the load's error if it fails.
-  Result<std::unique_ptr<System>> load(const std::string& network,
-                                       const std::vector<std::string>& fbs) {
-    std::ofstream sys(dir_ / "app.sys");
-    sys << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>" << network
-        << "</SubAppNetwork></Application>"
-           "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>";
-    for (const auto& fb : fbs)
-      sys << "<Mapping From=\"App." << fb << "\" To=\"PC.R." << fb << "\"/>";
-    sys << "</System>";
-    sys.close();
-    SystemOptions o;
-    o.manual_clock = true;
-    o.type_path = {dir_};
-    auto s = System::load(dir_ / "app.sys", o);
-    if (s) (*s)->start_manual();
-    return s;
-  }
-
- private:
-  fs::path dir_;
 };
 
 void fire(System& s, const std::string& fb) {
@@ -124,7 +81,8 @@ TEST(ConfiguredBlocks, AStructureMadeOfItsMembersAndTakenApartAgainAsTheIdeWrite
   ASSERT_TRUE(s) << s.error().message;
   Block* mux = (*s)->find("App.MUX");
   EXPECT_EQ(mux->type_name(), "STRUCT_MUX_1Point");  // as the IDE deploys it to FORTE
-  EXPECT_EQ(describe(mux->interface()), "REQ(X,Y,) -> CNF(OUT,) | X:LREAL= Y:INT= | OUT:Point ");
+  EXPECT_EQ(test::interface_text(mux->interface()),
+            "REQ(X,Y,) -> CNF(OUT,) | X:LREAL Y:INT | OUT:Point ");
   fire(**s, "MUX");
   EXPECT_EQ(out<double>(**s, "DEMUX", "X"), 2.5);
   EXPECT_EQ(out<std::int16_t>(**s, "DEMUX", "Y"), -7);

@@ -18,38 +18,14 @@
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
+#include "scratch_project.hpp"
 
 namespace jb::rt {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// The name the IDE's files use for a type (they write DATE_AND_TIME where we may say DT).
-std::string canonical(const DataType* t) {
-  static const std::map<std::string, std::string> kAlias = {
-      {"DT", "DATE_AND_TIME"}, {"TOD", "TIME_OF_DAY"}, {"LDT", "DATE_AND_TIME"}};
-  const auto it = kAlias.find(t->name());
-  return it == kAlias.end() ? t->name() : it->second;
-}
-
-std::string describe(const BlockInterface& i) {
-  std::string s;
-  auto events = [&](const std::vector<EventPortInfo>& ev, const std::vector<DataPortInfo>& data) {
-    for (const auto& e : ev) {
-      s += e.name + "(";
-      for (int w : e.with) s += data[static_cast<std::size_t>(w)].name + ",";
-      s += ") ";
-    }
-  };
-  events(i.event_inputs, i.data_inputs);
-  s += "-> ";
-  events(i.event_outputs, i.data_outputs);
-  s += "| ";
-  for (const auto& d : i.data_inputs) s += d.name + ":" + canonical(d.type) + " ";
-  s += "| ";
-  for (const auto& d : i.data_outputs) s += d.name + ":" + canonical(d.type) + " ";
-  return s;
-}
+using test::interface_text;
 
 TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
   JB_REQUIRE_EXTERNAL("iec61499/typelibrary-3.0");
@@ -75,10 +51,10 @@ TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
       // Names, order, types and WITH, port for port: 3.0's exactly. A 2.x file that differs
       // (its counters' WITH lists) is an interface with no body, behind which the loader runs
       // the built-in's ST, so that the file's own interface is the block's.
-      if (describe((*made)->interface()) != describe(tf->interface)) {
+      if (interface_text((*made)->interface()) != interface_text(tf->interface)) {
         EXPECT_NE(std::string(dir).find("2.x"), std::string::npos)
-            << entry.path() << ": " << describe((*made)->interface()) << " vs "
-            << describe(tf->interface);
+            << entry.path() << ": " << interface_text((*made)->interface()) << " vs "
+            << interface_text(tf->interface);
         EXPECT_FALSE(tf->body) << entry.path();
         EXPECT_NE(library_function(name), nullptr) << entry.path();
       }
@@ -152,7 +128,7 @@ TEST(FunctionLibrary, ALibraryFileWithNoBodyKeepsItsOwnInterface) {
   fs::remove_all(dir);
   ASSERT_TRUE(sys) << sys.error().message;
   const BlockInterface& i = (*sys)->find("A.C")->interface();
-  EXPECT_EQ(describe(i),
+  EXPECT_EQ(interface_text(i),
             "REQ(CD,PV,LD,CU,R,) -> CNF(QU,CV,QD,) | CU:BOOL CD:BOOL R:BOOL LD:BOOL "
             "PV:INT | QU:BOOL QD:BOOL CV:INT ");
 }

@@ -5,54 +5,20 @@
 // its connection held when an event WITH it arrived; a connection holds what its output was when
 // an event WITH it was emitted).
 #include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 
 #include "jointblocks/runtime/system.hpp"
+#include "scratch_project.hpp"
 
 namespace jb::rt {
 namespace {
 
-namespace fs = std::filesystem;
-
-/// A folder of user types and a system of them, removed at the end.
-class Project {
- public:
-  Project()
-      : dir_(fs::temp_directory_path() / ("jb_ports_in_place_" + std::to_string(::getpid()))) {
-    fs::create_directories(dir_);
-  }
-  ~Project() { fs::remove_all(dir_); }
-  void type(const std::string& name, const std::string& iface, const std::string& body) const {
-    std::ofstream(dir_ / (name + ".fbt"))
-        << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<FBType Name=\"" << name
-        << "\">\n<InterfaceList>" << iface << "</InterfaceList>\n"
-        << body << "\n</FBType>\n";
-  }
-  /// Loads `network` (FBs and connections of one application, all on one resource).
-  std::unique_ptr<System> load(const std::string& network, const std::vector<std::string>& fbs) {
-    std::ofstream sys(dir_ / "app.sys");
-    sys << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>" << network
-        << "</SubAppNetwork></Application>"
-           "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>";
-    for (const auto& fb : fbs)
-      sys << "<Mapping From=\"App." << fb << "\" To=\"PC.R." << fb << "\"/>";
-    sys << "</System>";
-    sys.close();
-    SystemOptions o;
-    o.manual_clock = true;
-    auto s = System::load(dir_ / "app.sys", o);
-    EXPECT_TRUE(s) << (s ? "" : s.error().message);
-    if (!s) return nullptr;
-    (*s)->start_manual();
-    return std::move(*s);
-  }
-
- private:
-  fs::path dir_;
-};
+/// The system `network` in the scratch project (the test fails where it does not load).
+std::unique_ptr<System> load(const test::ScratchProject& p, const std::string& network,
+                             const std::vector<std::string>& fbs) {
+  auto s = p.load(network, fbs);
+  EXPECT_TRUE(s) << (s ? "" : s.error().message);
+  return s ? std::move(*s) : nullptr;
+}
 
 /// Sends event input `event` of `fb` and runs until nothing is left to do.
 void fire(System& s, const char* fb, const char* event) {
@@ -104,9 +70,10 @@ std::string algorithm(const std::string& name, const std::string& st) {
 
 TEST(PortsInPlace, AGenericFunctionReadsAndWritesItsConnectionsAndAddsAsIec) {
   // SRC (Q := N * 2) -> F_ADD (IN2 = DINT#1) -> DST (Q := N * 2). N = 20: 40, 41, 82.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Double", kOneInOneOut, simple(algorithm("REQ", "Q := N * 2;")));
-  auto s = p.load(
+  auto s = load(
+      p,
       "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"ADD\" Type=\"F_ADD\"><Parameter Name=\"IN2\" "
       "Value=\"DINT#1\"/></FB><FB Name=\"DST\" Type=\"Double\"/>"
       "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"ADD.REQ\"/>"
@@ -130,25 +97,26 @@ TEST(PortsInPlace, AGenericFunctionReadsAndWritesItsConnectionsAndAddsAsIec) {
 TEST(PortsInPlace, AFunctionRunsAlikeWhetherItsEventFindsTheQueueEmptyOrNot) {
   // SRC (N = 5: 10) -> E_SPLIT -> A1 (+ 1) and A2 (+ 2), then B1 (A1 + 100), B2 (A2 + 200).
   // A1 runs with A2's event waiting, and its own goes behind it: the other way of pushing.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Double", kOneInOneOut, simple(algorithm("REQ", "Q := N * 2;")));
   auto add = [](const char* name, const char* in2) {
     return std::string("<FB Name=\"") + name +
            "\" Type=\"F_ADD\"><Parameter Name=\"IN2\" Value=\"" + in2 + "\"/></FB>";
   };
-  auto s = p.load("<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"SPLIT\" Type=\"E_SPLIT\"/>" +
-                      add("A1", "DINT#1") + add("A2", "DINT#2") + add("B1", "DINT#100") +
-                      add("B2", "DINT#200") +
-                      "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"SPLIT.EI\"/>"
-                      "<Connection Source=\"SPLIT.EO1\" Destination=\"A1.REQ\"/>"
-                      "<Connection Source=\"SPLIT.EO2\" Destination=\"A2.REQ\"/>"
-                      "<Connection Source=\"A1.CNF\" Destination=\"B1.REQ\"/>"
-                      "<Connection Source=\"A2.CNF\" Destination=\"B2.REQ\"/></EventConnections>"
-                      "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"A1.IN1\"/>"
-                      "<Connection Source=\"SRC.Q\" Destination=\"A2.IN1\"/>"
-                      "<Connection Source=\"A1.OUT\" Destination=\"B1.IN1\"/>"
-                      "<Connection Source=\"A2.OUT\" Destination=\"B2.IN1\"/></DataConnections>",
-                  {"SRC", "SPLIT", "A1", "A2", "B1", "B2"});
+  auto s = load(p,
+                "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"SPLIT\" Type=\"E_SPLIT\"/>" +
+                    add("A1", "DINT#1") + add("A2", "DINT#2") + add("B1", "DINT#100") +
+                    add("B2", "DINT#200") +
+                    "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"SPLIT.EI\"/>"
+                    "<Connection Source=\"SPLIT.EO1\" Destination=\"A1.REQ\"/>"
+                    "<Connection Source=\"SPLIT.EO2\" Destination=\"A2.REQ\"/>"
+                    "<Connection Source=\"A1.CNF\" Destination=\"B1.REQ\"/>"
+                    "<Connection Source=\"A2.CNF\" Destination=\"B2.REQ\"/></EventConnections>"
+                    "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"A1.IN1\"/>"
+                    "<Connection Source=\"SRC.Q\" Destination=\"A2.IN1\"/>"
+                    "<Connection Source=\"A1.OUT\" Destination=\"B1.IN1\"/>"
+                    "<Connection Source=\"A2.OUT\" Destination=\"B2.IN1\"/></DataConnections>",
+                {"SRC", "SPLIT", "A1", "A2", "B1", "B2"});
   ASSERT_TRUE(s);
   set_input<std::int32_t>(*s, "SRC", "N", 5);
   fire(*s, "SRC", "REQ");
@@ -165,17 +133,17 @@ TEST(PortsInPlace, AFunctionRunsAlikeWhetherItsEventFindsTheQueueEmptyOrNot) {
 TEST(PortsInPlace, AnInputTheCodeWritesKeepsItsOwnCopy) {
   // SRC.Q fans out to B1.N and B2.N; Bump writes its input (N := N + 1). B1 runs first: were
   // its N the connection itself, B2 would read 11 and give 12. Each must see SRC's 10.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Double", kOneInOneOut, simple(algorithm("REQ", "Q := N * 2;")));
   p.type("Bump", kOneInOneOut, simple(algorithm("REQ", "N := N + 1; Q := N;")));
-  auto s = p.load(
-      "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"B1\" Type=\"Bump\"/>"
-      "<FB Name=\"B2\" Type=\"Bump\"/>"
-      "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"B1.REQ\"/>"
-      "<Connection Source=\"B1.CNF\" Destination=\"B2.REQ\"/></EventConnections>"
-      "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"B1.N\"/>"
-      "<Connection Source=\"SRC.Q\" Destination=\"B2.N\"/></DataConnections>",
-      {"SRC", "B1", "B2"});
+  auto s = load(p,
+                "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"B1\" Type=\"Bump\"/>"
+                "<FB Name=\"B2\" Type=\"Bump\"/>"
+                "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"B1.REQ\"/>"
+                "<Connection Source=\"B1.CNF\" Destination=\"B2.REQ\"/></EventConnections>"
+                "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"B1.N\"/>"
+                "<Connection Source=\"SRC.Q\" Destination=\"B2.N\"/></DataConnections>",
+                {"SRC", "B1", "B2"});
   ASSERT_TRUE(s);
   EXPECT_FALSE(input_in_place(*s, "B1", "N"));
   set_input<std::int32_t>(*s, "SRC", "N", 5);
@@ -188,7 +156,7 @@ TEST(PortsInPlace, AnInputTheCodeWritesKeepsItsOwnCopy) {
 TEST(PortsInPlace, AnInputNotEveryEventSamplesHoldsWhatItsLastSampleSaw) {
   // Hold: REQ samples N (Q := N), SHOW samples nothing (Q := N + 0 reads the N of the last REQ).
   // SRC gives 2 to Hold's REQ, then 8 with its event going elsewhere: SHOW must still say 2.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Double", kOneInOneOut, simple(algorithm("REQ", "Q := N * 2;")));
   p.type("Hold",
          "<EventInputs><Event Name=\"REQ\"><With Var=\"N\"/></Event><Event Name=\"SHOW\"/>"
@@ -197,13 +165,14 @@ TEST(PortsInPlace, AnInputNotEveryEventSamplesHoldsWhatItsLastSampleSaw) {
          "<InputVars><VarDeclaration Name=\"N\" Type=\"DINT\"/></InputVars>"
          "<OutputVars><VarDeclaration Name=\"Q\" Type=\"DINT\"/></OutputVars>",
          simple(algorithm("REQ", "Q := N;") + algorithm("SHOW", "Q := N + 0;")));
-  auto s = p.load(
-      "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"H\" Type=\"Hold\"/>"
-      "<FB Name=\"SW\" Type=\"E_SWITCH\"/>"
-      "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"SW.EI\"/>"
-      "<Connection Source=\"SW.EO0\" Destination=\"H.REQ\"/></EventConnections>"
-      "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"H.N\"/></DataConnections>",
-      {"SRC", "H", "SW"});
+  auto s =
+      load(p,
+           "<FB Name=\"SRC\" Type=\"Double\"/><FB Name=\"H\" Type=\"Hold\"/>"
+           "<FB Name=\"SW\" Type=\"E_SWITCH\"/>"
+           "<EventConnections><Connection Source=\"SRC.CNF\" Destination=\"SW.EI\"/>"
+           "<Connection Source=\"SW.EO0\" Destination=\"H.REQ\"/></EventConnections>"
+           "<DataConnections><Connection Source=\"SRC.Q\" Destination=\"H.N\"/></DataConnections>",
+           {"SRC", "H", "SW"});
   ASSERT_TRUE(s);
   EXPECT_FALSE(input_in_place(*s, "H", "N"));
   set_input<std::int32_t>(*s, "SRC", "N", 1);
@@ -219,19 +188,20 @@ TEST(PortsInPlace, AnInputNotEveryEventSamplesHoldsWhatItsLastSampleSaw) {
 TEST(PortsInPlace, AnOutputAnEventChangesWithoutPublishingItStaysPublishedByCopy) {
   // Two: REQ (Q := Q + 1, CNF WITH Q) and SET (Q := Q + 100, SETO WITH nothing). R samples Q on
   // SETO: it must read the Q of the last CNF (1), not the 101 that SET made and never published.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Two",
          "<EventInputs><Event Name=\"REQ\"/><Event Name=\"SET\"/></EventInputs>"
          "<EventOutputs><Event Name=\"CNF\"><With Var=\"Q\"/></Event><Event Name=\"SETO\"/>"
          "</EventOutputs><OutputVars><VarDeclaration Name=\"Q\" Type=\"DINT\"/></OutputVars>",
          simple(algorithm("REQ", "Q := Q + 1;") + algorithm("SET", "Q := Q + 100;")));
   p.type("Copy", kOneInOneOut, simple(algorithm("REQ", "Q := N + 0;")));
-  auto s = p.load(
-      "<FB Name=\"T\" Type=\"Two\"/><FB Name=\"R\" Type=\"Copy\"/>"
-      "<EventConnections><Connection Source=\"T.SETO\" Destination=\"R.REQ\"/>"
-      "</EventConnections>"
-      "<DataConnections><Connection Source=\"T.Q\" Destination=\"R.N\"/></DataConnections>",
-      {"T", "R"});
+  auto s =
+      load(p,
+           "<FB Name=\"T\" Type=\"Two\"/><FB Name=\"R\" Type=\"Copy\"/>"
+           "<EventConnections><Connection Source=\"T.SETO\" Destination=\"R.REQ\"/>"
+           "</EventConnections>"
+           "<DataConnections><Connection Source=\"T.Q\" Destination=\"R.N\"/></DataConnections>",
+           {"T", "R"});
   ASSERT_TRUE(s);
   EXPECT_FALSE(output_in_place(*s, "T", "Q"));
   EXPECT_TRUE(input_in_place(*s, "R", "N"));
@@ -244,7 +214,7 @@ TEST(PortsInPlace, AnOutputAnEventChangesWithoutPublishingItStaysPublishedByCopy
 TEST(PortsInPlace, AnOutputOfCodeThatCanFaultIsPublishedByCopy) {
   // Q := X[K] faults for K out of bounds, after which the block stops with Q not published: an
   // output written in place would hand its connection whatever the failed statement stored.
-  Project p;
+  test::ScratchProject p("ports_in_place");
   p.type("Pick",
          "<EventInputs><Event Name=\"REQ\"><With Var=\"K\"/></Event></EventInputs>"
          "<EventOutputs><Event Name=\"CNF\"><With Var=\"Q\"/></Event></EventOutputs>"
@@ -254,12 +224,13 @@ TEST(PortsInPlace, AnOutputOfCodeThatCanFaultIsPublishedByCopy) {
          "InitialValue=\"[7, 8, 9]\"/></InternalVars>" +
              algorithm("REQ", "Q := X[K];") + "</SimpleFB>");
   p.type("Copy", kOneInOneOut, simple(algorithm("REQ", "Q := N + 0;")));
-  auto s = p.load(
-      "<FB Name=\"P\" Type=\"Pick\"/><FB Name=\"R\" Type=\"Copy\"/>"
-      "<EventConnections><Connection Source=\"P.CNF\" Destination=\"R.REQ\"/>"
-      "</EventConnections>"
-      "<DataConnections><Connection Source=\"P.Q\" Destination=\"R.N\"/></DataConnections>",
-      {"P", "R"});
+  auto s =
+      load(p,
+           "<FB Name=\"P\" Type=\"Pick\"/><FB Name=\"R\" Type=\"Copy\"/>"
+           "<EventConnections><Connection Source=\"P.CNF\" Destination=\"R.REQ\"/>"
+           "</EventConnections>"
+           "<DataConnections><Connection Source=\"P.Q\" Destination=\"R.N\"/></DataConnections>",
+           {"P", "R"});
   ASSERT_TRUE(s);
   EXPECT_FALSE(output_in_place(*s, "P", "Q"));
   set_input<std::int32_t>(*s, "P", "K", 2);
