@@ -8,7 +8,9 @@
 //   VALUES2ARRAY_<n>_<T> the other way (IN_1 ... IN_n to OUT); ARRAY2ARRAY_<n>_<T> copies IN to
 //   OUT (n >= 1). The library's ARRAY2VALUES_2_LREAL is the first of these.
 #include <charconv>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,7 @@ namespace {
 /// A block whose ports are made from its configuration: each is a concrete type at once.
 class ConfiguredBlock : public BasicBlock {
  protected:
+  const DataType* array_ = nullptr;  ///< ARRAY [0..n-1] OF T, for the array forms
   AnyIn& input(const std::string& name, const DataType& type) {
     ins_.push_back(std::make_unique<AnyIn>(*this, name, type));
     resolve_generic_input(ins_.back()->index(), type);
@@ -45,7 +48,6 @@ class ConfiguredBlock : public BasicBlock {
   std::vector<std::unique_ptr<AnyOut>> outs_;
   std::unique_ptr<EventIn> req_;
   std::unique_ptr<EventOut> cnf_;
-  std::shared_ptr<const DataType> array_;  ///< ARRAY [0..n-1] OF T, for the array forms
   void events() {
     req_ = std::make_unique<EventIn>(*this, "REQ", all_inputs());
     cnf_ = std::make_unique<EventOut>(*this, "CNF", all_outputs());
@@ -94,11 +96,24 @@ class StructDemux final : public ConfiguredBlock {
 
 enum class ArrayForm { ToValues, FromValues, Copy };
 
+/// ARRAY [0..n-1] OF `element` (a built-in type), made once for the process, as the built-in
+/// types are: a connection's value, a mirror on another thread, may outlive the block whose
+/// type it is.
+const DataType& array_of(const DataType& element, int n) {
+  static std::mutex mutex;
+  static auto* made = new std::map<std::pair<const DataType*, int>, std::unique_ptr<DataType>>();
+  std::lock_guard lock(mutex);
+  auto& t = (*made)[{&element, n}];
+  if (!t)
+    t = DataType::make_array("ARRAY [0.." + std::to_string(n - 1) + "] OF " + element.name(),
+                             &element, 0, n);
+  return *t;
+}
+
 class ArrayBlock final : public ConfiguredBlock {
  public:
   ArrayBlock(ArrayForm form, const DataType& element, int n) : form_(form) {
-    array_ = DataType::make_array("ARRAY [0.." + std::to_string(n - 1) + "] OF " + element.name(),
-                                  &element, 0, n);
+    array_ = &array_of(element, n);
     if (form == ArrayForm::FromValues) {
       for (int k = 1; k <= n; ++k) input("IN_" + std::to_string(k), element);
     } else {
@@ -170,6 +185,10 @@ Result<std::unique_ptr<Block>> array_block(ArrayForm form, std::string_view conf
   const DataType* t = types(name);
   if (!t) return Error{"unknown data type '" + name + "'"};
   if (t->is_any()) return Error{"'" + name + "' is a generic type, not an element type"};
+  if (find_builtin_type(name) != t)
+    return Error{"'" + name +
+                 "' is a type of the system's own files; the elements of these arrays are of a "
+                 "built-in type here (an elementary type or one of VEC3 ... MAT6)"};
   return std::unique_ptr<Block>(std::make_unique<ArrayBlock>(form, *t, n));
 }
 

@@ -136,6 +136,7 @@ TEST(ConfiguredBlocks, AWrongConfigurationIsRefusedNamingTheBlockAndWhy) {
            {"<FB Name=\"M\" Type=\"STRUCT_DEMUX_1LREAL\"/>", "'LREAL' is no structure"},
            {"<FB Name=\"M\" Type=\"ARRAY2VALUES_1_LREAL\"/>", "from 2"},
            {"<FB Name=\"M\" Type=\"VALUES2ARRAY_2_NOPE\"/>", "unknown data type 'NOPE'"},
+           {"<FB Name=\"M\" Type=\"ARRAY2VALUES_2_Point\"/>", "built-in type"},
            {"<FB Name=\"M\" Type=\"ARRAY2ARRAY_X_INT\"/>", "the number of elements"}}) {
     auto s = p.load(c.fb, {"M"});
     ASSERT_FALSE(s) << c.fb;
