@@ -10,6 +10,7 @@ required=(
   liburdfdom-dev           # URDF parsing
   libtinyxml2-dev          # IEC 61499 XML loading
   libfastrtps-dev libfastcdr-dev  # Fast DDS transport between devices
+  cyclonedds-dev cyclonedds-tools  # another vendor's DDS: the interoperability tests' peer
   libcli11-dev libspdlog-dev libfmt-dev
   nlohmann-json3-dev       # JSON summaries (written and, in tests, read)
   libgtest-dev libgmock-dev libbenchmark-dev

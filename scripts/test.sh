@@ -12,10 +12,14 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc)
 
-# Runs one ctest preset and says how many tests were skipped for missing external files.
+# Runs one ctest preset and says how many tests were skipped for missing external files; then
+# checks that the tests left nothing in their temporary folder (the build tree's test-tmp, their
+# TMPDIR) or in /tmp.
 external=${JB_EXTERNAL_DATA:-../shared}
 run_tests() {
-  local preset=$1 log status=0 skipped
+  local preset=$1 dir=$2 log status=0 skipped tmp_before left
+  tmp_before=$(ls -A /tmp | grep '^jb' | sort || true)
+  rm -rf "$dir/test-tmp" && mkdir -p "$dir/test-tmp"
   log=$(mktemp)
   ctest --preset "$preset" -j "$jobs" 2>&1 | tee "$log" || status=$?
   skipped=$(grep -c '(Skipped)' "$log" || true)
@@ -26,19 +30,30 @@ run_tests() {
     echo "== $preset: no test skipped"
   fi
   rm -f "$log"
+  left=$({
+    ls -A "$dir/test-tmp"
+    comm -13 <(echo "$tmp_before") <(ls -A /tmp | grep '^jb' | sort || true)
+  })
+  if [ -n "$left" ]; then
+    echo "== $preset: the tests left files in their temporary folder or /tmp:"
+    echo "$left" | head -20
+    status=1
+  else
+    echo "== $preset: the tests left nothing in their temporary folder"
+  fi
   return $status
 }
 
 echo "== release build (-Wall -Wextra -Werror)"
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$jobs"
-run_tests ci
+run_tests ci build
 
 if [ "${JB_SKIP_ASAN:-0}" != 1 ]; then
   echo "== address + undefined-behaviour sanitizers"
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests asan
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests asan build-asan
 fi
 
 echo "== the installed package, used by another project"

@@ -12,6 +12,10 @@ set(JB_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 set(JB_TEST_TMPDIR "${CMAKE_BINARY_DIR}/test-tmp")
 file(MAKE_DIRECTORY "${JB_TEST_TMPDIR}")
 
+# Every test program's main (unit/test_main.cpp): a temporary folder of its own, removed at exit.
+add_library(jb_test_main OBJECT unit/test_main.cpp)
+target_link_libraries(jb_test_main PRIVATE GTest::gtest jb_warnings)
+
 # jb_test(name [SERIAL] sources...): SERIAL for tests of several processes whose timing is
 # part of what they check (a lockstep run of six processes on two cores shares them with nothing).
 # Every test carries a label: "unit", or "processes" (SERIAL): `ctest --preset ci -LE processes`
@@ -23,7 +27,7 @@ function(jb_test name)
     list(REMOVE_AT sources 0)
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE jb_robot GTest::gtest GTest::gtest_main jb_warnings)
+  target_link_libraries(${name} PRIVATE jb_robot jb_test_main GTest::gtest jb_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_definitions(${name} PRIVATE
     JB_EXTERNAL_DATA_DEFAULT="${JB_EXTERNAL_DATA}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -119,6 +123,20 @@ find_package(fastrtps 2.9 REQUIRED)
 target_link_libraries(test_ros2_joint_states PRIVATE fastrtps fastcdr)
 add_dependencies(test_ros2_joint_states jb)
 target_compile_definitions(test_ros2_joint_states PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
+# Another vendor's DDS: a Cyclone DDS program (C, its types from tests/interop's IDL by Cyclone's
+# idlc) reads the joint-state feed and talks to a device over the PUBLISH/SUBSCRIBE bus.
+enable_language(C)
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET jb_interop_types DEFAULT_EXTENSIBILITY final
+  FILES interop/joint_state.idl interop/bus_message.idl)
+add_executable(cyclone_peer interop/cyclone_peer.c)
+target_link_libraries(cyclone_peer PRIVATE jb_interop_types CycloneDDS::ddsc)
+target_compile_options(cyclone_peer PRIVATE -Wall -Wextra -Werror)
+jb_test(test_cyclone_interop SERIAL unit/test_cyclone_interop.cpp)
+target_link_libraries(test_cyclone_interop PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_cyclone_interop jb cyclone_peer)
+target_compile_definitions(test_cyclone_interop PRIVATE JB_BINARY="$<TARGET_FILE:jb>"
+  CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>" JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 jb_test(test_faults SERIAL unit/test_faults.cpp)
 add_dependencies(test_faults jb)
 target_compile_definitions(test_faults PRIVATE JB_BINARY="$<TARGET_FILE:jb>")

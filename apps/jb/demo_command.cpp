@@ -34,6 +34,8 @@ struct DemoArgs : TaskArgs {
   bool distributed = false;
   bool rt = false;
   std::string watchdog;  // empty: 15ms (FOLDED) or 60ms (RING)
+  int domain = -1;       // empty: $JB_DDS_DOMAIN or 0
+  std::string ros_namespace;
 };
 
 Result<TrackingTask> make_demo_task(const DemoArgs& a) {
@@ -41,6 +43,8 @@ Result<TrackingTask> make_demo_task(const DemoArgs& a) {
   if (!made) return made.error();
   TrackingTask& t = *made;
   const auto& c = t.controller;
+  if (!a.distributed && (a.domain >= 0 || !a.ros_namespace.empty()))
+    return Error{"--domain and --ros-namespace are options of --distributed"};
   if (a.distributed) {
     std::error_code ec;
     t.distribution.enabled = true;
@@ -48,6 +52,14 @@ Result<TrackingTask> make_demo_task(const DemoArgs& a) {
     if (ec) return Error{"cannot find the jb executable: " + ec.message()};
     t.distribution.logs = fs::path(a.out) / "devices";
     t.distribution.rt = a.rt;
+    t.distribution.domain = a.domain;
+    if (a.domain < 0) {
+      const char* env = std::getenv("JB_DDS_DOMAIN");
+      t.distribution.domain = env ? std::atoi(env) : 0;
+    }
+    if (t.distribution.domain < 0 || t.distribution.domain > 232)
+      return Error{"--domain " + std::to_string(t.distribution.domain) + " is not in 0..232"};
+    t.distribution.ros_namespace = a.ros_namespace;
     // RING's M passes make a cycle about six times longer (6.3 ms median here, 14 ms worst in
     // 10 000 cycles): its default limit leaves it the folded mode's margin.
     const std::string watchdog = !a.watchdog.empty() ? a.watchdog
@@ -109,7 +121,10 @@ Stats statistics(const TrackingRecord& r) {
   }
   s.rms_dev = N ? std::sqrt(sum2 / static_cast<double>(N)) : 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    s.damped_fraction[i] /= static_cast<double>(std::max<std::size_t>(N, 1));
+    // Not recorded (NaN: null in summary.json) where the damping lives in the joint processes.
+    s.damped_fraction[i] =
+        damping_known ? s.damped_fraction[i] / static_cast<double>(std::max<std::size_t>(N, 1))
+                      : std::nan("");
     s.max_rate_ratio.push_back(s.max_rate[i] / r.limits[i].velocity);
   }
   return s;
@@ -293,6 +308,7 @@ int run_demo(const DemoArgs& a) {
   j["sim_time_s"] = r.t.empty() ? 0.0 : r.t.back() + static_cast<double>(c.dt_ns) / 1e9;
   j["control_period_s"] = static_cast<double>(c.dt_ns) / 1e9;
   j["q0"] = numbers_json(r.q0);
+  j["final_q"] = numbers_json(r.final_q);  // as doubles: read back, they are the arm's bits
   if (r.distributed) {
     const auto& d = *r.distributed;
     j["distributed"] = {{"processes", d.processes},
@@ -352,7 +368,10 @@ int run_demo(const DemoArgs& a) {
   for (std::size_t i = 0; i < s.max_tau.size(); ++i)
     std::printf(" %.2f/%.4g", s.max_tau[i], r.limits[i].effort);
   std::printf("\n  damped fraction         ");
-  for (double f : s.damped_fraction) std::printf(" %.3f", f);
+  if (!s.damped_fraction.empty() && std::isnan(s.damped_fraction[0]))
+    std::printf(" not recorded (it lives in the joint processes)");
+  else
+    for (double f : s.damped_fraction) std::printf(" %.3f", f);
   std::printf("\n  controller per cycle    median %.2f us, p99 %.2f us over %zu cycles\n",
               percentile(r.cycle_times, 0.5) * 1e6, percentile(r.cycle_times, 0.99) * 1e6,
               r.cycle_times.size());
@@ -400,6 +419,11 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--rt", args->rt,
                 "with --distributed: real-time scheduling for every process (SCHED_FIFO, not "
                 "pinned; a warning where not permitted)");
+  cmd->add_option("--domain", args->domain,
+                  "with --distributed: the DDS domain id (default $JB_DDS_DOMAIN or 0)");
+  cmd->add_option("--ros-namespace", args->ros_namespace,
+                  "with --distributed: publish the joint states as /NS/joint_states (two runs "
+                  "on one domain with the default share /joint_states)");
   cmd->callback([args, &exit_code] { exit_code = run_demo(*args); });
 }
 

@@ -36,9 +36,14 @@ struct DeployArgs {
   int domain = -1;
   std::string partition;
   std::string wait = "10s";
-  std::vector<std::string> extra;  ///< passed on to every `jb run`
-  std::string watchdog, hold;      ///< passed on (empty: jb run's defaults)
-  bool rt = false;                 ///< --rt for every device, each pinned to a CPU in turn
+  std::string watchdog, hold;  ///< passed on (empty: jb run's defaults)
+  bool rt = false;             ///< --rt for every device
+  std::vector<int> cpus;       ///< with --rt: device i pinned to cpus[i % size] (none: unpinned)
+  // Passed on to every `jb run --device` as they are.
+  std::vector<std::string> type_dirs, interfaces, peers;
+  bool prefer_type_files = false;
+  std::string joint_states_every;  ///< empty: jb run's default
+  std::string ros_namespace;
 };
 
 /// A device died or stopped answering during the run (jb run --device exits with it when it
@@ -156,8 +161,16 @@ int deploy(const DeployArgs& a) {
     if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
     if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
     if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
-    if (a.rt) argv.push_back("--rt");  // not pinned (docs/performance.md)
-    argv.insert(argv.end(), a.extra.begin(), a.extra.end());
+    if (a.rt) argv.push_back("--rt");  // not pinned unless asked (docs/performance.md)
+    if (a.rt && !a.cpus.empty())
+      argv.insert(argv.end(), {"--cpu", std::to_string(a.cpus[children.size() % a.cpus.size()])});
+    for (const auto& t : a.type_dirs) argv.insert(argv.end(), {"--types", t});
+    if (a.prefer_type_files) argv.push_back("--prefer-type-files");
+    for (const auto& i : a.interfaces) argv.insert(argv.end(), {"--interface", i});
+    for (const auto& p : a.peers) argv.insert(argv.end(), {"--peer", p});
+    if (!a.joint_states_every.empty())
+      argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
+    if (!a.ros_namespace.empty()) argv.insert(argv.end(), {"--ros-namespace", a.ros_namespace});
     auto c = spawn(d, argv);
     if (!c) {
       std::cerr << "jb deploy: " << c.error().message << '\n';
@@ -166,7 +179,7 @@ int deploy(const DeployArgs& a) {
     }
     children.push_back(std::move(*c));
   }
-  std::printf("jb deploy: %zu devices (", children.size());
+  std::printf("jb deploy: %zu %s (", children.size(), children.size() == 1 ? "device" : "devices");
   for (std::size_t i = 0; i < children.size(); ++i)
     std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(), children[i].pid);
   std::printf("), partition %s\n", partition.c_str());
@@ -273,10 +286,26 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
                   "a lockstep cycle whose torques take longer is a fault (jb run's default: 15ms)");
   cmd->add_option("--hold", args->hold,
                   "how long the simulator holds the arm after a fault (jb run's default: 1s)");
-  cmd->add_flag(
-      "--rt", args->rt,
-      "real-time scheduling for every device (SCHED_FIFO; not pinned: `jb run --cpu` pins "
-      "one)");
+  cmd->add_flag("--rt", args->rt,
+                "real-time scheduling for every device (SCHED_FIFO; not pinned unless --cpu)");
+  cmd->add_option("--cpu", args->cpus,
+                  "with --rt: pin the devices to these CPUs in turn (repeatable: the i-th device "
+                  "to the i-th, modulo their number)");
+  cmd->add_option("--types", args->type_dirs,
+                  "more directories to search for .fbt/.adp/.dtp files (for every device)");
+  cmd->add_flag("--prefer-type-files", args->prefer_type_files,
+                "a basic or simple FB's .fbt on the type path runs even where a C++ block has its "
+                "name (for every device)");
+  cmd->add_option("--interface", args->interfaces,
+                  "network address DDS may use (repeatable; default: loopback only)");
+  cmd->add_option("--peer", args->peers,
+                  "with --interface: a host to discover by unicast (repeatable)");
+  cmd->add_option("--joint-states", args->joint_states_every,
+                  "publish the simulated arm on ROS 2's /joint_states every this many cycles (0: "
+                  "not at all; jb run's default: 10)");
+  cmd->add_option("--ros-namespace", args->ros_namespace,
+                  "publish the joint states as /NS/joint_states (two deployments on one domain "
+                  "with the default share /joint_states)");
   cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
 }
 

@@ -90,6 +90,7 @@ struct RunArgs {
   std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
   std::string hold = "1s";              ///< how long the simulator holds the arm after one
   unsigned joint_states_every = 10;     ///< ROS 2's /joint_states every this many cycles (0: off)
+  std::string ros_namespace;            ///< the feed's ROS 2 namespace (empty: the global one)
   bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
   int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
 };
@@ -147,6 +148,8 @@ Result<Distribution> open_distribution(const RunArgs& a) {
   o.peers = a.peers;
   if (!o.peers.empty() && o.interfaces.empty())
     return Error{"--peer needs --interface (on loopback every process of this host is found)"};
+  if (auto topic = jb::dds::joint_state_topic(a.ros_namespace); !topic)
+    return Error{"--ros-namespace: " + topic.error().message};
   auto p = jb::dds::Participant::create(o);
   if (!p) return p.error();
   Distribution d;
@@ -231,8 +234,8 @@ int run(const RunArgs& a) {
     drives = std::move(*d);
     for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
     if (!drives->servers().empty() && a.joint_states_every > 0)
-      dds->joint_states = std::make_unique<jb::scenario::JointStateFeed>(*dds->participant, *drives,
-                                                                         a.joint_states_every);
+      dds->joint_states = std::make_unique<jb::scenario::JointStateFeed>(
+          *dds->participant, *drives, a.joint_states_every, a.ros_namespace);
   }
   if (const RemoteLinks* links = (*sys)->links(); links && !links->peers().empty()) {
     // Wait for every device this one talks to before the first event (scenario/start_barrier).
@@ -794,6 +797,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
                    "with --device: publish the simulated arm on ROS 2's /joint_states every "
                    "this many cycles (0: not at all)")
       ->capture_default_str();
+  run_cmd->add_option("--ros-namespace", args->ros_namespace,
+                      "with --device: publish the joint states as /NS/joint_states (ROS 2 topics "
+                      "know no DDS partition: two deployments on one domain need two namespaces)");
   run_cmd->add_flag("--rt", args->rt,
                     "real-time scheduling: SCHED_FIFO for this process (a warning where not "
                     "permitted)");

@@ -5,27 +5,29 @@
 namespace jb::scenario {
 
 JointStateFeed::JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives,
-                               unsigned every) {
+                               unsigned every, std::string ros_namespace) {
   for (const auto& s : drives.servers()) {
     blocks::DriveServer* server = s.get();
     const std::size_t i = servers_.size();
     servers_.push_back(server);
     publishers_.emplace_back();
-    server->on_attach([this, i, server, &participant, every](const blocks::SimulatedArm& arm) {
-      if (publishers_[i]) return;  // a second INIT: the same arm's names
-      auto p = dds::JointStatePublisher::create(participant, arm.chain().joint_names);
-      if (!p) {
-        log::warn("drive '" + server->name() +
-                  "': no /joint_states for ROS 2: " + p.error().message);
-        return;
-      }
-      publishers_[i] = std::move(*p);
-      dds::JointStatePublisher* publisher = publishers_[i].get();
-      server->observe_states(
-          [publisher](std::span<const double> q, std::span<const double> qd,
-                      std::span<const double> tau) { publisher->publish(q, qd, tau); },
-          every);
-    });
+    server->on_attach(
+        [this, i, server, &participant, every, ros_namespace](const blocks::SimulatedArm& arm) {
+          if (publishers_[i]) return;  // a second INIT: the same arm's names
+          auto p =
+              dds::JointStatePublisher::create(participant, arm.chain().joint_names, ros_namespace);
+          if (!p) {
+            log::warn("drive '" + server->name() +
+                      "': no /joint_states for ROS 2: " + p.error().message);
+            return;
+          }
+          publishers_[i] = std::move(*p);
+          dds::JointStatePublisher* publisher = publishers_[i].get();
+          server->observe_states(
+              [publisher](std::span<const double> q, std::span<const double> qd,
+                          std::span<const double> tau) { publisher->publish(q, qd, tau); },
+              every);
+        });
   }
 }
 

@@ -296,6 +296,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
       if (const std::string missing = make_realtime(50, -1); !missing.empty())
         std::fprintf(stderr, "jb: warning: --rt: %s; running without\n", missing.c_str());
     }
+    if (auto topic = dds::joint_state_topic(task.distribution.ros_namespace); !topic)
+      return topic.error();
     dds::DdsOptions dds_options;
     dds_options.domain = task.distribution.domain;
     dds_options.partition = partition;
@@ -328,7 +330,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     auto d = blocks::DriveLinks::open(**sys, *transport, std::chrono::milliseconds(200));
     if (!d) return d.error();
     drive_links = std::move(*d);
-    joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10);
+    joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10,
+                                                    task.distribution.ros_namespace);
     // Every other device: a `jb run --device` of its own, on the same file and partition.
     std::set<std::string> devices;
     for (const auto& [path, b] : (*sys)->blocks()) {
@@ -596,6 +599,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     rec.events = (*arm)->events();
     rec.cycle_times = (*arm)->cycle_times();
     rec.final_position = (*arm)->flange_pose().p;
+    rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
     rec.final_error = (rec.final_position - c.points.back()).norm();
     return rec;
   }
@@ -608,6 +612,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   rec.events = (*arm)->events();
   rec.cycle_times = (*arm)->cycle_times();
   rec.final_position = (*arm)->flange_pose().p;
+  rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
   rec.final_error = (rec.final_position - c.points.back()).norm();
   return rec;
 }

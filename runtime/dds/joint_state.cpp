@@ -1,5 +1,8 @@
 #include "jointblocks/dds/joint_state.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include <time.h>
 
 #include <cstring>
@@ -77,10 +80,34 @@ void JointStateSample::set(std::int32_t sec, std::uint32_t nanosec,
   patch(bytes_, effort_, n_, effort);
 }
 
+Result<std::string> joint_state_topic(const std::string& ros_namespace) {
+  std::string ns = ros_namespace;
+  if (!ns.empty() && ns.front() == '/') ns.erase(0, 1);
+  if (!ns.empty() && ns.back() == '/') ns.pop_back();
+  if (ns.empty()) return std::string(kJointStateTopic);
+  std::size_t start = 0;
+  while (start <= ns.size()) {
+    const std::size_t end = std::min(ns.find('/', start), ns.size());
+    const std::string token = ns.substr(start, end - start);
+    const auto bad = std::find_if_not(token.begin(), token.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (token.empty() || bad != token.end() || std::isdigit(static_cast<unsigned char>(token[0])))
+      return Error{"ROS 2 namespace '" + ros_namespace + "': '" + token +
+                   "' is not a name ROS 2 takes (letters, digits and underscores, not starting "
+                   "with a digit)"};
+    start = end + 1;
+  }
+  return "rt/" + ns + "/joint_states";
+}
+
 Result<std::unique_ptr<JointStatePublisher>> JointStatePublisher::create(
-    Participant& participant, const std::vector<std::string>& names) {
+    Participant& participant, const std::vector<std::string>& names,
+    const std::string& ros_namespace) {
+  auto topic = joint_state_topic(ros_namespace);
+  if (!topic) return topic.error();
   auto p = std::unique_ptr<JointStatePublisher>(new JointStatePublisher(names));
-  auto w = participant.foreign_writer(kJointStateTopic, kJointStateType, p->sample_.bytes().size());
+  auto w = participant.foreign_writer(*topic, kJointStateType, p->sample_.bytes().size());
   if (!w) return w.error();
   p->writer_ = *w;
   return p;

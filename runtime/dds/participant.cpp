@@ -281,8 +281,9 @@ class DdsParticipant final : public Participant {
       eprosima::fastrtps::rtps::Locator_t peer;
       eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
       q.wire_protocol().builtin.initialPeersList.push_back(peer);
-      q.wire_protocol().builtin.discovery_config.ignoreParticipantFlags =
-          eprosima::fastrtps::rtps::FILTER_DIFFERENT_HOST;
+      // No "same host" filter: the 127.0.0.1 locators already keep every datagram on this host,
+      // and Fast DDS's host check reads bytes of the GUID prefix that carry the vendor id, so it
+      // would ignore every participant of another vendor (a ROS 2 node on Cyclone DDS, Connext).
     } else {
       for (const auto& i : options_.interfaces) udp->interfaceWhiteList.push_back(i);
       udp->maxInitialPeersRange = 64;

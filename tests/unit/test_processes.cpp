@@ -198,5 +198,19 @@ TEST(Processes, ADeviceThatCannotFindItsPeersSaysWhoIsMissing) {
   EXPECT_NE(r.out.find("device B: no answer from A after 300ms"), std::string::npos) << r.out;
 }
 
+// jb deploy passes jb run's options on: a system whose types are on a path of the user's runs
+// only when each device is given it (--types; the 4diac IDE's E_TRAIN here).
+TEST(Processes, DeployPassesTheTypePathOnToEveryDevice) {
+  JB_REQUIRE_EXTERNAL("iec61499/E_TRAIN.fbt");
+  const std::string file = std::string(JB_TESTS_DIR) + "/data/train.sys";
+  const CommandResult without = run("deploy " + file + " --for 300ms");
+  EXPECT_EQ(without.code, 4) << without.out;  // a device that failed to start
+  EXPECT_NE(without.out.find("E_TRAIN"), std::string::npos) << without.out;
+  const CommandResult with =
+      run("deploy " + file + " --for 300ms --types " + test::external("iec61499"));
+  EXPECT_EQ(with.code, 0) << with.out;
+  EXPECT_NE(with.out.find("jb deploy: 1 device ("), std::string::npos) << with.out;
+}
+
 }  // namespace
 }  // namespace jb

@@ -25,6 +25,13 @@ namespace jb::dds {
 inline constexpr const char* kJointStateTopic = "rt/joint_states";
 inline constexpr const char* kJointStateType = "sensor_msgs::msg::dds_::JointState_";
 
+/// The DDS topic of /joint_states in the ROS 2 namespace `ros_namespace` ("" or "/": the
+/// global one, "rt/joint_states"; "arm1" or "/lab/arm1": "rt/arm1/joint_states",
+/// "rt/lab/arm1/joint_states"). A namespace is what keeps two deployments' feeds apart on one
+/// domain: ROS 2 topics know no DDS partition. An error names what ROS 2 would refuse in it (a
+/// token is letters, digits and underscores, not starting with a digit; no empty token).
+Result<std::string> joint_state_topic(const std::string& ros_namespace);
+
 /// A JointState sample in its serialised form (without the encapsulation header), for fixed
 /// joint names: set() fills in a time and the values.
 class JointStateSample {
@@ -45,8 +52,10 @@ class JointStateSample {
 /// Publishes an arm's joint states on ROS 2's /joint_states.
 class JointStatePublisher {
  public:
+  /// On joint_state_topic(ros_namespace).
   static Result<std::unique_ptr<JointStatePublisher>> create(Participant& participant,
-                                                             const std::vector<std::string>& names);
+                                                             const std::vector<std::string>& names,
+                                                             const std::string& ros_namespace = "");
   /// Stamps with the wall clock (CLOCK_REALTIME, as ROS 2's default clock).
   void publish(std::span<const double> position, std::span<const double> velocity,
                std::span<const double> effort);

@@ -1,6 +1,6 @@
 // ROS 2 tools see the arms a process simulates: every drive server of the process publishes its
-// arm's joint states on /joint_states (dds/joint_state.hpp) every `every`-th cycle and at the
-// end, from SIM_CONTROL's thread, after the cycle's own state message.
+// arm's joint states on /joint_states in its ROS 2 namespace (dds/joint_state.hpp) every
+// `every`-th cycle and at the end, from SIM_CONTROL's thread, after the cycle's own state message.
 #pragma once
 
 #include <memory>
@@ -14,7 +14,9 @@ namespace jb::scenario {
 class JointStateFeed {
  public:
   /// Publishers are made when SIM_CONTROL attaches its arm (INIT: the joint names are known).
-  JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives, unsigned every);
+  /// `ros_namespace` must be one joint_state_topic() takes (the caller checks it first).
+  JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives, unsigned every,
+                 std::string ros_namespace = "");
   ~JointStateFeed();
   JointStateFeed(const JointStateFeed&) = delete;
   JointStateFeed& operator=(const JointStateFeed&) = delete;

@@ -54,6 +54,7 @@ struct TrackingTask {
     std::string jb;         ///< the jb executable the other devices run in
     std::string partition;  ///< DDS partition (empty: one of its own)
     int domain = 0;
+    std::string ros_namespace;   ///< the joint-state feed's (empty: /joint_states)
     double wait_s = 30.0;        ///< how long the devices may take to find each other
     std::filesystem::path logs;  ///< where each device's output goes (<device>.log)
     double watchdog_s = 0.015;   ///< a lockstep cycle that takes longer is a fault
@@ -112,7 +113,8 @@ struct TrackingRecord {
   PathTiming timing;         ///< the rehearsal before the run (empty: not checked)
   double start_error = 0.0;  ///< |flange - first point| at rest at q0, m
   Vec3 final_position = Vec3::Zero();
-  double final_error = 0.0;  ///< |flange - last point| after the run, m
+  double final_error = 0.0;     ///< |flange - last point| after the run, m
+  std::vector<double> final_q;  ///< the arm's joint positions after its last step
   std::vector<JointLimits> limits;
   std::string system_text;
   /// Set for a distributed run (whose qd_des and damping columns are NaN: those values live in
