@@ -1,5 +1,5 @@
 // FIRST_LINK and LAST_LINK: the delimiters that close the chain of joint modules and run the
-// phases of one control cycle (Section IV.A of the paper; DESIGN.md steps 2-5).
+// phases of one control cycle (Section IV.A of the paper; docs/algorithm.md).
 //
 //   LAST_LINK.KIN_BW      starts the kinematics backward phase: (identity, V_(n+1) = I) to joint n.
 //   FIRST_LINK  Tip.BWD   receives 0T_n and V_1 from joint 1 and asks for the waypoint (POSE_REQ);

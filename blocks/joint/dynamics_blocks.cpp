@@ -1,4 +1,4 @@
-// The two blocks of a joint's Dynamics composite (Section III of the paper, DESIGN.md step 5):
+// The two blocks of a joint's Dynamics composite (Section III of the paper, docs/algorithm.md):
 //   RATE_LAW  (INIT checks DT and KD: QO, STATUS) the computed-torque law: the desired rate from
 //   Kinematics, made safe for the joint
 //             (rate and position limits), and the acceleration to command,

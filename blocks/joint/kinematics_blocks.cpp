@@ -1,5 +1,5 @@
 // The two steps of the distributed inverse kinematics inside a joint's Kinematics composite
-// (Section II of the paper, DESIGN.md step 2 and 4):
+// (Section II of the paper, docs/algorithm.md):
 //   KIN_BACKWARD  from the message of joint i+1 (flange pose iT_n and V_(i+1)) and A_i(q_i):
 //                 the message for joint i-1, the damping p_i, the Jacobian column h_i and zeta_i;
 //   KIN_FORWARD   RESET takes h_i and zeta_i and sets qdot_i = 0; each REQ takes eps from joint

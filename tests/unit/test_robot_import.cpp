@@ -1,5 +1,5 @@
-// URDF and DH-table import: the real arms of ../shared/robots, fixed-joint folding, and every
-// failure path with its message.
+// URDF and DH-table import: the real arms of JB_EXTERNAL_DATA/robots, fixed-joint folding, and
+// every failure path with its message.
 #include <gtest/gtest.h>
 
 #include <cstdio>

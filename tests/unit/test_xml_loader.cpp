@@ -1,4 +1,4 @@
-// The XML loader against real files written by the 4diac IDE (../shared/iec61499) and the
+// The XML loader against real files written by the 4diac IDE (JB_EXTERNAL_DATA/iec61499) and the
 // project's own test systems: parsing, interfaces, composites, systems, and every error.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // The per-joint steps of the distributed inverse kinematics (Casalino-Turetta dynamic
-// programming, Section II of the paper; DESIGN.md, "The control cycle").
+// programming, Section II of the paper; docs/algorithm.md).
 //
 // Each step is a pure function of one joint's own parameters, its own q_i and the message its
 // neighbour sent. Nothing here allocates, locks or logs: these run inside the control cycle.

@@ -1,8 +1,8 @@
 // A function block instance: its interface (event and data ports, WITH associations, adapters)
 // and the runtime wiring the loader resolves to indices at connect time.
 //
-// Semantics (IEC 61499-1 as FORTE runs it, DESIGN.md): an event input arriving samples the data
-// inputs WITH'd to it from their connections, then the block reacts; an event output emitted
+// Semantics (IEC 61499-1 as FORTE runs it; docs/runtime.md): an event input arriving samples the
+// data inputs WITH'd to it from their connections, then the block reacts; an event output emitted
 // publishes the data outputs WITH'd to it into their connections and enqueues every connected
 // event input in the receiving resource's FIFO. Connections hold values: a block never reads
 // another block's memory.
