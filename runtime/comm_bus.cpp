@@ -97,26 +97,6 @@ void LocalCommBus::respond(const std::string&, std::uint64_t token,
   to->deliver(message);
 }
 
-namespace {
-
-std::atomic<CommBus*> g_bus{nullptr};
-
-}  // namespace
-
-CommBus& local_comm_bus() {
-  static LocalCommBus* bus = new LocalCommBus();
-  return *bus;
-}
-
-CommBus& comm_bus() {
-  CommBus* b = g_bus.load(std::memory_order_acquire);
-  return b ? *b : local_comm_bus();
-}
-
-void set_comm_bus(CommBus* bus) {
-  g_bus.store(bus, std::memory_order_release);
-}
-
 std::vector<std::byte> encode_values(std::span<const Value> values) {
   std::vector<std::byte> out;
   for (const Value& v : values) {

@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/device.hpp"
 
+#include "jointblocks/runtime/system_services.hpp"
+
 namespace jb::rt {
 
 TimerService::TimerService(bool manual)
@@ -93,8 +95,10 @@ void TimerService::thread_main() {
   }
 }
 
-Device::Device(std::string name, bool manual_clock)
-    : name_(std::move(name)), timers_(manual_clock) {}
+Device::Device(std::string name, bool manual_clock, std::shared_ptr<SystemServices> services)
+    : services_(services ? std::move(services) : std::make_shared<SystemServices>()),
+      name_(std::move(name)),
+      timers_(manual_clock) {}
 
 Device::~Device() {
   for (auto& r : resources_) r->stop();

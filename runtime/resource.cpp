@@ -2,9 +2,19 @@
 
 #include <algorithm>
 
+#include "jointblocks/runtime/device.hpp"
+#include "jointblocks/runtime/system_services.hpp"
+
 namespace jb::rt {
 
-Resource::Resource(std::string name, Device* device) : name_(std::move(name)), device_(device) {}
+Resource::Resource(std::string name, Device* device)
+    : name_(std::move(name)),
+      device_(device),
+      own_services_(device ? nullptr : std::make_shared<SystemServices>()) {}
+
+SystemServices& Resource::services() const {
+  return device_ ? device_->services() : *own_services_;
+}
 
 Resource::~Resource() {
   stop();

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "jointblocks/runtime/remote_links.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
 namespace jb::rt {
@@ -59,6 +60,8 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   if (auto r = loader.resolve(*net, types); !r) return r.error();
 
   auto out = std::unique_ptr<System>(new System());
+  out->services_ = options.services ? options.services : std::make_shared<SystemServices>();
+  out->services_->set_source_folder(std::filesystem::absolute(file).parent_path());
   types.owned.insert(types.owned.end(), sys->arrays.begin(), sys->arrays.end());
   Placement placement;
   std::set<std::string> used;
@@ -68,7 +71,7 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
     for (const ResourceSpec& r : d.resources) any = any || used.count(d.name + "." + r.name);
     if (!any) continue;
     const bool here = !distributed || d.name == options.device;
-    auto dev = std::make_unique<Device>(d.name, options.manual_clock);
+    auto dev = std::make_unique<Device>(d.name, options.manual_clock, out->services_);
     for (const ResourceSpec& r : d.resources) {
       const std::string key = d.name + "." + r.name;
       if (!used.count(key)) continue;
@@ -100,8 +103,12 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
     if (placement.remote_devices.count(b->resource())) continue;
     ends += b->type_name() == "STEST_END" && b->incoming_event_connections() > 0 ? 1 : 0;
   }
-  test_report().ends_expected.store(ends);
+  out->services_->test_report().ends_expected.store(ends);
   return out;
+}
+
+TestReport& System::test_report() const {
+  return services_->test_report();
 }
 
 Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,

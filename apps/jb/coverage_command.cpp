@@ -1,4 +1,5 @@
 #include "coverage_command.hpp"
+#include "exit_codes.hpp"
 
 #include <unistd.h>
 #include <algorithm>
@@ -88,7 +89,7 @@ int type_coverage(const std::string& dir_arg) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
     std::fprintf(stderr, "jb types --coverage: %s is not a directory\n", dir_arg.c_str());
-    return 2;
+    return kExitBadInput;
   }
   std::vector<fs::path> files;
   for (auto it = fs::recursive_directory_iterator(dir, ec);

@@ -1,4 +1,5 @@
 #include "deploy_command.hpp"
+#include "exit_codes.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -45,10 +46,6 @@ struct DeployArgs {
   std::string joint_states_every;  ///< empty: jb run's default
   std::string ros_namespace;
 };
-
-/// A device died or stopped answering during the run (jb run --device exits with it when it
-/// sees one).
-constexpr int kExitFault = 5;
 
 std::atomic<int> g_signal{0};
 void on_signal(int s) {
@@ -135,7 +132,7 @@ int deploy(const DeployArgs& a) {
   auto devices = devices_of(a);
   if (!devices) {
     std::cerr << "jb deploy: " << devices.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   // A partition of its own: two deployments on one host never see each other.
   const std::string partition =
@@ -147,7 +144,7 @@ int deploy(const DeployArgs& a) {
   const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec) {
     std::cerr << "jb deploy: cannot find the jb executable: " << ec.message() << '\n';
-    return 2;
+    return kExitBadInput;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -175,7 +172,7 @@ int deploy(const DeployArgs& a) {
     if (!c) {
       std::cerr << "jb deploy: " << c.error().message << '\n';
       for (auto& other : children) kill(other.pid, SIGTERM);
-      return 2;
+      return kExitBadInput;
     }
     children.push_back(std::move(*c));
   }
@@ -187,7 +184,8 @@ int deploy(const DeployArgs& a) {
 
   // Supervise: print, reap; once one has ended, the others get a moment to end on their own
   // (each runs to its own STEST_END or --for), then they are stopped.
-  std::string failed;  // the first device that failed (not a test's own failure: exit 1)
+  std::string failed;       // the first device that failed (not a test's own failure: exit 1)
+  std::string not_started;  // the first device whose system did not start (jb run's exit 4)
   bool tests_failed = false;
   // A device that died during the run (a signal not sent by us) or one that saw a peer fail
   // (jb run's exit 5): a fault; the others get the time to see it and hold before they stop.
@@ -209,9 +207,11 @@ int deploy(const DeployArgs& a) {
         drain(c);
         const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
         const bool test_failure = WIFEXITED(status) && WEXITSTATUS(status) == 1;
-        const bool saw_fault = WIFEXITED(status) && WEXITSTATUS(status) == kExitFault;
+        const bool saw_fault = WIFEXITED(status) && WEXITSTATUS(status) == kExitPeerFailed;
         const bool died = WIFSIGNALED(status) && !stopping;
         tests_failed = tests_failed || test_failure;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == kExitStartFailed && not_started.empty())
+          not_started = c.device;
         const auto now = std::chrono::steady_clock::now();
         if (saw_fault || died) {
           if (!fault) stop_at = now + std::chrono::seconds(3);  // the simulator holds, then ends
@@ -253,19 +253,25 @@ int deploy(const DeployArgs& a) {
   for (const auto& c : children)
     std::printf(" %s %s;", c.device.c_str(), how_it_ended(c.status).c_str());
   std::printf("\n");
+  if (!not_started.empty()) {
+    // The others saw it leave (exit 5): what failed is the start, whose reason its log gives.
+    std::printf("jb deploy: failed to start: device %s (a block's INIT failed: see its lines)\n",
+                not_started.c_str());
+    return kExitStartFailed;
+  }
   if (fault) {
     if (failed.empty())
       std::printf("jb deploy: failed during the run: a device stopped answering (see the logs)\n");
     else
       std::printf("jb deploy: failed during the run: device %s\n", failed.c_str());
-    return kExitFault;
+    return kExitPeerFailed;
   }
   if (!failed.empty()) {
     std::printf("jb deploy: failed: device %s\n", failed.c_str());
-    return 4;
+    return kExitStartFailed;
   }
   if (g_signal.load() != 0) return 0;
-  return tests_failed ? 1 : 0;
+  return tests_failed ? kExitTestsFailed : kExitOk;
 }
 
 }  // namespace

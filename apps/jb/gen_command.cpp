@@ -1,4 +1,5 @@
 #include "gen_command.hpp"
+#include "exit_codes.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +23,7 @@ int run_gen(const GenArgs& a) {
   auto task = make_task(a, "jb gen");
   if (!task) {
     std::cerr << "jb gen: " << task.error().message << "\n";
-    return 2;
+    return kExitBadInput;
   }
   const bool per_joint = a.devices == "per-joint";
   scenario::ControllerSystemOptions& c = task->controller;
@@ -35,10 +36,12 @@ int run_gen(const GenArgs& a) {
                            "simulator"
                          : ", in one device") +
               ". Run it with: " + run;
+  // MODEL relative to the file written: it runs from any folder.
+  task->system_dir = fs::path(a.output).has_parent_path() ? fs::path(a.output).parent_path() : ".";
   auto prepared = scenario::prepare_controller(*task);
   if (!prepared) {
     std::cerr << "jb gen: " << prepared.error().message << "\n";
-    return 2;
+    return kExitBadInput;
   }
   const fs::path out(a.output);
   std::error_code ec;

@@ -4,6 +4,7 @@
 
 #include "demo_command.hpp"
 #include "deploy_command.hpp"
+#include "exit_codes.hpp"
 #include "gen_command.hpp"
 #include "jointblocks/common/log.hpp"
 #include "robot_command.hpp"
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
       what = std::string("unknown command '") + argv[argc - 1] + "'";
     }
     std::cerr << "jb: " << what << " (see --help)\n";
-    return 2;
+    return jb::cli::kExitBadInput;
   }
   return exit_code;
 }

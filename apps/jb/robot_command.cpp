@@ -1,4 +1,5 @@
 #include "robot_command.hpp"
+#include "exit_codes.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -209,7 +210,7 @@ void add_robot_command(CLI::App& app, int& exit_code) {
         exit_code = 0;
       } catch (const BadInput& e) {
         std::cerr << "jb robot: " << e.message << '\n';
-        exit_code = 2;
+        exit_code = kExitBadInput;
       }
     };
   };

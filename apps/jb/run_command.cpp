@@ -1,4 +1,5 @@
 #include "run_command.hpp"
+#include "exit_codes.hpp"
 
 #include "cli_support.hpp"
 #include "coverage_command.hpp"
@@ -28,6 +29,7 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 #include "jointblocks/runtime/type_writer.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
@@ -55,10 +57,10 @@ std::string exact_joint_values(const jb::blocks::SimulatedArm& arm) {
   return q;
 }
 
-/// In one process: SIM_CONTROL made or drove at least one arm, and every one has run its
-/// CYCLES. A generated controller's system ends there, as `jb demo`'s run does.
-bool simulations_ended() {
-  const auto& registry = jb::blocks::DriveRegistry::instance();
+/// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
+/// A generated controller's system ends there, as `jb demo`'s run does.
+bool simulations_ended(const System& system) {
+  const auto& registry = jb::blocks::drive_registry(system.services());
   int arms = 0;
   for (const std::string& name : registry.names()) {
     const auto arm = registry.find_arm(name);
@@ -95,10 +97,6 @@ struct RunArgs {
   int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
 };
 
-/// What `jb run --device` exits with when a device of its system failed during the run (the
-/// simulator held the arm; the others stopped commanding). jb deploy passes it on.
-constexpr int kExitPeerFailed = 5;
-
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
 class TracePrinter : public DispatchObserver {
  public:
@@ -117,9 +115,11 @@ struct Distribution {
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
   std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
   std::unique_ptr<jb::scenario::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
+  /// The system's services, which use `bus` (the system is loaded with them).
+  std::shared_ptr<jb::rt::SystemServices> services = std::make_shared<jb::rt::SystemServices>();
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
   void close() {
-    if (bus) set_comm_bus(nullptr);
+    if (bus) services->use_comm_bus(nullptr);
     joint_states.reset();
     presence.reset();
     transport.reset();
@@ -157,14 +157,16 @@ Result<Distribution> open_distribution(const RunArgs& a) {
   const std::string system = fs::path(a.file).stem().string();
   d.transport = std::make_unique<jb::dds::DdsTransport>(*d.participant, system);
   d.bus = std::make_unique<jb::dds::DdsCommBus>(*d.participant, system);
-  set_comm_bus(d.bus.get());
+  d.services->use_comm_bus(d.bus.get());
   return d;
 }
 
 Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
-                                     Transport* transport = nullptr) {
+                                     Transport* transport = nullptr,
+                                     std::shared_ptr<SystemServices> services = nullptr) {
   SystemOptions opt;
   opt.transport = transport;
+  opt.services = std::move(services);
   opt.application = a.app;
   opt.device = a.device;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
@@ -189,7 +191,7 @@ int run(const RunArgs& a) {
     if (!limit) {
       std::cerr << "jb run: --for '" << a.duration
                 << "' is not a duration (e.g. 2s, 500ms, T#1m)\n";
-      return 2;
+      return kExitBadInput;
     }
   }
   if (a.rt) {
@@ -203,16 +205,16 @@ int run(const RunArgs& a) {
     auto d = open_distribution(a);
     if (!d) {
       std::cerr << "jb run: " << d.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     dds = std::move(*d);
   }
   // Declared before the system: the drives outlive the blocks bound to them.
   std::unique_ptr<jb::blocks::DriveLinks> drives;
-  auto sys = load(a, false, dds ? dds->transport.get() : nullptr);
+  auto sys = load(a, false, dds ? dds->transport.get() : nullptr, dds ? dds->services : nullptr);
   if (!sys) {
     std::cerr << "jb run: " << sys.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   // However this returns: the resources stop, then DDS goes (its threads call into the links,
   // the drives and the presence), and only then what those callbacks use.
@@ -229,7 +231,7 @@ int run(const RunArgs& a) {
     auto d = jb::blocks::DriveLinks::open(**sys, *dds->transport, std::chrono::milliseconds(200));
     if (!d) {
       std::cerr << "jb run: " << d.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     drives = std::move(*d);
     for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
@@ -242,13 +244,13 @@ int run(const RunArgs& a) {
     const auto wait = parse_duration(a.wait);
     if (!wait) {
       std::cerr << "jb run: --wait '" << a.wait << "' is not a duration\n";
-      return 2;
+      return kExitBadInput;
     }
     auto presence =
         jb::dds::Presence::create(*dds->participant, fs::path(a.file).stem().string(), a.device);
     if (!presence) {
       std::cerr << "jb run: " << presence.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     dds->presence = std::move(*presence);
     auto ready = jb::scenario::start_barrier(
@@ -257,7 +259,7 @@ int run(const RunArgs& a) {
     if (!ready) {
       std::cerr << "jb run: device " << a.device << ": " << ready.error().message << " after "
                 << a.wait << " (are they running, on the same --domain and --partition?)\n";
-      return 3;
+      return kExitPeersMissing;
     }
     log::info("device " + a.device + ": every peer is there");
   }
@@ -266,7 +268,7 @@ int run(const RunArgs& a) {
   if (!cycle_limit || *cycle_limit <= std::chrono::nanoseconds(0) || !hold_for) {
     std::cerr << "jb run: --watchdog '" << a.watchdog << "' or --hold '" << a.hold
               << "' is not a duration\n";
-    return 2;
+    return kExitBadInput;
   }
   jb::scenario::WatchLimits watch;
   watch.cycle = std::chrono::duration_cast<std::chrono::milliseconds>(*cycle_limit);
@@ -289,11 +291,21 @@ int run(const RunArgs& a) {
   int exit_code = 0;
   std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until;
   bool exit_loop = false;
-  while (!g_stop.load() && !test_report().end_requested.load() &&
+  while (!g_stop.load() && !(*sys)->test_report().end_requested.load() &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
+    if ((*sys)->services().start_failed()) {
+      // A block's INIT failed (its own reason): the system has not started; nothing runs on.
+      for (const auto& f : (*sys)->services().start_failures())
+        std::fprintf(stderr, "jb run: %sINIT failed: %s: %s; the system did not start\n",
+                     a.device.empty() ? "" : ("device " + a.device + ": ").c_str(), f.block.c_str(),
+                     f.reason.c_str());
+      exit_code = kExitStartFailed;
+      if (presence) presence->stop_for_failure(a.device);
+      break;
+    }
     if (!presence) {
-      if (simulations_ended()) {
+      if (simulations_ended(**sys)) {
         log::info("every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
         break;
       }
@@ -420,8 +432,9 @@ int run(const RunArgs& a) {
   if (!drives) {
     // In one process: the simulated arms SIM_CONTROL made, as the distributed devices report
     // theirs (a generated controller run here compares with `jb demo` to the last bit).
-    for (const std::string& name : jb::blocks::DriveRegistry::instance().names()) {
-      const auto arm = jb::blocks::DriveRegistry::instance().find_arm(name);
+    const auto& registry = jb::blocks::drive_registry((*sys)->services());
+    for (const std::string& name : registry.names()) {
+      const auto arm = registry.find_arm(name);
       if (!arm) continue;
       std::fprintf(stderr, "jb run: drive '%s' made %ld steps; q =%s\n", name.c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
@@ -478,14 +491,14 @@ int run(const RunArgs& a) {
                "dropped at stop\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                static_cast<unsigned long long>(events), (*sys)->resources().size(), dropped);
-  const TestReport& tests = test_report();
+  const TestReport& tests = (*sys)->test_report();
   if (tests.ends_expected.load() > 0) {
     std::fprintf(stderr, "jb run: %d of %d STEST_END blocks fired\n", tests.ends_fired.load(),
                  tests.ends_expected.load());
   }
   if (tests.total() > 0) {
     std::printf("%d passed, %d failed\n", tests.passed.load(), tests.failed.load());
-    if (tests.failed.load() > 0) return 1;
+    if (tests.failed.load() > 0) return kExitTestsFailed;
   }
   return exit_code;
 }
@@ -566,7 +579,7 @@ int check(const RunArgs& a) {
   if (!sys) {
     if (const int each = check_each_application(a, sys.error().message); each >= 0) return each;
     std::cerr << "jb check: " << sys.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   SystemOptions opt;
   opt.application = a.app;
@@ -578,7 +591,7 @@ int check(const RunArgs& a) {
       a.device.empty() ? System::check_unmapped(a.file, opt) : Result<MappingCheck>(MappingCheck{});
   if (!unmapped) {
     std::cerr << "jb check: " << unmapped.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   if (unmapped->applications > 0 && unmapped->unmapped.size() == unmapped->applications) {
     std::cout << a.file << ": ok, but no application is mapped to a device, so nothing of them "
@@ -606,7 +619,7 @@ int check(const RunArgs& a) {
     auto carried = carried_connections(a);
     if (!carried) {
       std::cerr << "jb check: " << carried.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     if (!carried->empty()) {
       std::cout << "  carried between devices when each runs in its own process ("
@@ -622,7 +635,7 @@ int export_types(const RunArgs& a) {
   fs::create_directories(a.export_dir, ec);
   if (ec) {
     std::cerr << "jb types: cannot create " << a.export_dir << ": " << ec.message() << '\n';
-    return 2;
+    return kExitBadInput;
   }
   int n = 0;
   const TypeRegistry& registry = jb::blocks::joint_block_registry();
@@ -661,7 +674,7 @@ int export_types(const RunArgs& a) {
     if (ec) {
       std::cerr << "jb types: cannot write " << entry.path().filename() << ": " << ec.message()
                 << '\n';
-      return 2;
+      return kExitBadInput;
     }
     ++n;
   }
@@ -729,7 +742,7 @@ int list_types(const RunArgs& a) {
     }
     if (ec) {
       std::cerr << "jb types: cannot read " << dir << ": " << ec.message() << '\n';
-      return 2;
+      return kExitBadInput;
     }
     std::sort(files.begin(), files.end());
     TypeLoader loader({dir});

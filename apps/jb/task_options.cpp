@@ -75,7 +75,6 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
         return Error{"--sim-model " + a.sim_model + " has " + std::to_string(sim->size()) +
                      " joints; the SCARA's controller drives 4"};
       t.sim_model = a.sim_model;
-      t.model_parameter.clear();  // SIM_CONTROL.MODEL names the file given
     }
   } else {
     t.controller_model = a.robot;

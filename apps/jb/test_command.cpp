@@ -1,4 +1,5 @@
 #include "test_command.hpp"
+#include "exit_codes.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/service_sequence.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "test_drive.hpp"
@@ -104,17 +106,14 @@ class BlockMaker {
   std::shared_ptr<const jb::st::StType> st_;
 };
 
-/// The resting drive registered for one case, and removed after it (a fresh one each case). It
-/// takes the name 'test_drive' whatever had it: jb test registers no other drive.
-struct TestDriveScope {
-  TestDriveScope() {
-    jb::blocks::DriveRegistry::instance().add(RestingTestDrive::kName,
-                                              std::make_shared<RestingTestDrive>());
-  }
-  ~TestDriveScope() { jb::blocks::DriveRegistry::instance().remove(RestingTestDrive::kName); }
-  TestDriveScope(const TestDriveScope&) = delete;
-  TestDriveScope& operator=(const TestDriveScope&) = delete;
-};
+/// A harness whose system has the resting drive 'test_drive' (a fresh one each case: every
+/// harness is a system of its own).
+std::unique_ptr<BlockHarness> harness_with_test_drive(std::unique_ptr<Block> block) {
+  auto harness = std::make_unique<BlockHarness>(std::move(block));
+  jb::blocks::drive_registry(harness->services())
+      .add(RestingTestDrive::kName, std::make_shared<RestingTestDrive>());
+  return harness;
+}
 
 bool write_junit(const std::string& file, const std::vector<CaseResult>& results) {
   std::ofstream out(file);
@@ -158,13 +157,13 @@ bool write_junit(const std::string& file, const std::vector<CaseResult>& results
 int record(const TestArgs& a, const std::vector<fs::path>& files) {
   if (files.size() != 1 || a.output.empty()) {
     std::cerr << "jb test: --record takes one type file and -o FILE\n";
-    return 2;
+    return kExitBadInput;
   }
   const fs::path& file = files[0];
   std::ifstream table_in(a.record, std::ios::binary), type_in(file, std::ios::binary);
   if (!table_in || !type_in) {
     std::cerr << "jb test: cannot read " << (table_in ? file.string() : a.record) << '\n';
-    return 2;
+    return kExitBadInput;
   }
   const std::string table((std::istreambuf_iterator<char>(table_in)),
                           std::istreambuf_iterator<char>());
@@ -174,38 +173,37 @@ int record(const TestArgs& a, const std::vector<fs::path>& files) {
   auto service = load_service(file);
   if (!rows || !service) {
     std::cerr << "jb test: " << (rows ? service.error().message : rows.error().message) << '\n';
-    return 2;
+    return kExitBadInput;
   }
   auto maker = BlockMaker::for_file(file, service->type, a);
   if (!maker) {
     std::cerr << "jb test: " << maker.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
-  TestDriveScope drive;
   auto block = maker->make();
   if (!block) {
     std::cerr << "jb test: " << block.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   (*block)->set_identity(service->type, service->type);
-  BlockHarness harness(std::move(*block));
+  auto harness = harness_with_test_drive(std::move(*block));
   const std::string interface = service->left.empty() ? service->type : service->left;
   const std::string name = a.sequence.empty() ? "recorded" : a.sequence;
-  auto seq = record_sequence(name, interface, *rows, harness);
+  auto seq = record_sequence(name, interface, *rows, *harness);
   if (!seq) {
     std::cerr << "jb test: " << a.record << ": " << seq.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   auto text = with_sequence(fbt, *seq, interface);
   if (!text) {
     std::cerr << "jb test: " << file.string() << ": " << text.error().message << '\n';
-    return 2;
+    return kExitBadInput;
   }
   std::ofstream out(a.output, std::ios::binary);
   out << *text;
   if (!out) {
     std::cerr << "jb test: cannot write " << a.output << '\n';
-    return 2;
+    return kExitBadInput;
   }
   std::printf("recorded '%s' (%zu transactions) into %s\n", name.c_str(), seq->transactions.size(),
               a.output.c_str());
@@ -221,7 +219,7 @@ int run_tests(const TestArgs& a) {
     auto f = files_of(t, path);
     if (!f) {
       std::cerr << "jb test: " << f.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     files.insert(files.end(), f->begin(), f->end());
   }
@@ -231,7 +229,7 @@ int run_tests(const TestArgs& a) {
     auto service = load_service(file);
     if (!service) {
       std::cerr << "jb test: " << service.error().message << '\n';
-      return 2;
+      return kExitBadInput;
     }
     std::optional<Result<BlockMaker>> maker;  // made at the first sequence that runs
     for (const ServiceSequence& seq : service->sequences) {
@@ -239,14 +237,13 @@ int run_tests(const TestArgs& a) {
       CaseResult r{service->type.empty() ? file.stem().string() : service->type, seq.name, {}, 0.0};
       const auto start = std::chrono::steady_clock::now();
       if (!maker) maker.emplace(BlockMaker::for_file(file, service->type, a));
-      TestDriveScope drive;
       auto block = *maker ? (*maker)->make() : Result<std::unique_ptr<Block>>((*maker).error());
       if (!block) {
         r.outcome = {SequenceOutcome::Kind::Failed, block.error().message};
       } else {
         (*block)->set_identity(service->type, service->type);
-        BlockHarness harness(std::move(*block));
-        r.outcome = run_sequence(*service, seq, harness);
+        auto harness = harness_with_test_drive(std::move(*block));
+        r.outcome = run_sequence(*service, seq, *harness);
       }
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const char* word = r.outcome.kind == SequenceOutcome::Kind::Passed   ? "passed"
@@ -268,7 +265,7 @@ int run_tests(const TestArgs& a) {
   std::fflush(stdout);
   if (!a.junit.empty() && !write_junit(a.junit, results)) {
     std::cerr << "jb test: cannot write " << a.junit << '\n';
-    return 2;
+    return kExitBadInput;
   }
   if (results.empty()) {
     std::cerr << "jb test: no service sequence to run"

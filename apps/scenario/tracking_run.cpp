@@ -25,6 +25,7 @@
 #include "jointblocks/robot/task_space.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
@@ -217,7 +218,14 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   }
   if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;
   options.q0 = q0.q;
-  options.model = task.model_parameter.empty() ? task.sim_model : task.model_parameter;
+  options.model = task.sim_model;
+  if (!task.system_dir.empty()) {
+    // Relative to the file's folder, as SIM_CONTROL resolves it: the file runs from anywhere.
+    const auto model = std::filesystem::absolute(task.sim_model).lexically_normal();
+    const auto dir = std::filesystem::absolute(task.system_dir).lexically_normal();
+    const auto relative = model.lexically_relative(dir);
+    options.model = (relative.empty() ? model : relative).generic_string();
+  }
   const long cycles = static_cast<long>(
       std::llround((duration + task.settle) * 1e9 / static_cast<double>(c.dt_ns)));
   options.cycles = static_cast<std::uint32_t>(cycles);
@@ -237,9 +245,11 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
 Result<TrackingRecord> run_tracking(const TrackingTask& task,
                                     const std::filesystem::path& system_file,
                                     const std::function<void(long, long)>& progress) {
-  auto prepared = prepare_controller(task);
+  TrackingTask here = task;
+  if (here.system_dir.empty()) here.system_dir = system_file.parent_path();
+  auto prepared = prepare_controller(here);
   if (!prepared) return prepared.error();
-  return run_tracking(task, *prepared, system_file, progress);
+  return run_tracking(here, *prepared, system_file, progress);
 }
 
 Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedController& prepared,
@@ -264,13 +274,12 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   arm_options.gravity = c.gravity;
   auto arm = SimulatedArm::create(*sim_chain, q0.q, arm_options);
   if (!arm) return Error{task.sim_model + ": " + arm.error().message};
-  DriveRegistry::instance().add(c.drive, *arm);
-  struct Unregister {
-    std::string name;
-    ~Unregister() { DriveRegistry::instance().remove(name); }
-  } unregister{c.drive};
+  // The arm is this run's system's own: another run in the process may have an arm of that name.
+  auto services = std::make_shared<rt::SystemServices>();
+  blocks::drive_registry(*services).add(c.drive, *arm);
 
   rt::SystemOptions so;
+  so.services = services;
   so.registry = &joint_block_registry();
   so.type_path = {joint_types_dir()};
   // Distributed: this process is the simulator's device; the transport and the drive link live
@@ -408,8 +417,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   }
   // In a distributed run the planner, the reference and the joints run elsewhere: the waypoint
   // and its line come from the same path computed here (the same code and numbers as the
-  // planner's), and what only the joints know (their desired rates and damping) is not
-  // recorded.
+  // planner's), and what only the joints know (their desired rates, damping and rate limits)
+  // comes with their torques (DriveServer::reported_*).
   std::optional<CartesianPath> path;
   if (distributed) {
     std::vector<PathSegment> segments;
@@ -448,7 +457,11 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   rec.x_des.reserve(N);
   rec.damped.reserve(N);
   rec.saturated.reserve(N);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const blocks::DriveServer* reporter =
+      distributed && drive_links && !drive_links->servers().empty()
+          ? drive_links->servers().front().get()
+          : nullptr;
+  if (distributed && !reporter) return Error{"the simulator's device serves no drive"};
   (*arm)->set_observer([&](const SimulatedArm& a) {
     if (rec.t.size() >= N) return;  // a hold after a fault: no more than the run's length
     rec.t.push_back(a.time());
@@ -457,11 +470,14 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
       const auto k = static_cast<std::size_t>(i);
       rec.q.push_back(a.q()[k]);
       rec.qd.push_back(a.qd()[k]);
-      rec.qd_des.push_back(distributed ? nan : *qd_des[k]);
+      const double rate = reporter ? reporter->reported_rates()[k] : *qd_des[k];
+      const double p = reporter ? reporter->reported_damping()[k] : *damping[k];
+      const bool rate_limited = reporter ? reporter->reported_limited()[k] != 0 : *limited[k];
+      rec.qd_des.push_back(rate);
       rec.tau.push_back(a.applied_torques()[k]);
-      rec.p.push_back(distributed ? nan : *damping[k]);
-      damped = damped || (!distributed && *damping[k] > 0.0);
-      if (!distributed) rec.rate_limited[k] += *limited[k] ? 1 : 0;
+      rec.p.push_back(p);
+      damped = damped || p > 0.0;
+      rec.rate_limited[k] += rate_limited ? 1 : 0;
     }
     const Vec3 x = a.flange_pose().p;
     rec.x.push_back(x);
@@ -625,7 +641,6 @@ TrackingTask paper_scara_task(const std::filesystem::path& examples) {
   TrackingTask t;
   t.controller_model = (examples / "robots" / "scara_dh.csv").string();
   t.sim_model = (examples / "robots" / "scara.urdf").string();
-  t.model_parameter = "examples/robots/scara.urdf";
   t.seed = {0.3, 0.5, 0.0, 0.2};  // elbow bent one way: the start is 0.7 mm inside the reach
   ControllerSystemOptions& c = t.controller;
   c.system = "ScaraLine";
@@ -636,7 +651,7 @@ TrackingTask paper_scara_task(const std::filesystem::path& examples) {
       "     mass properties and limits; PATH_PLANNER and ERROR_VAL at the base; SIM_CONTROL steps\n"
       "     the Bullet simulation once all four torques of a cycle are written.\n"
       "     Generated by `jb demo scara` (which runs exactly this file by default); run it alone,\n"
-      "     from the repository root, with: jb run examples/scara_line.sys";
+      "     from any folder, with: jb run examples/scara_line.sys (MODEL is relative to this file)";
   c.points = {Vec3(0.738, 0.307, 0.160), Vec3(-0.338, -0.728, 0.160)};
   c.durations = {1.0};
   c.law = "QUINTIC";

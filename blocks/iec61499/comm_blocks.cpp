@@ -9,6 +9,8 @@
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::rt {
@@ -30,6 +32,8 @@ class CommBlock : public BasicBlock {
   Out<std::string> STATUS{*this, "STATUS", wstring(), ""};
 
  protected:
+  /// Its system's bus (INIT and later: the block is on a resource by then).
+  CommBus& bus() const { return resource()->services().comm_bus(); }
   void make_inputs(int n) {
     for (int i = 1; i <= n; ++i)
       sd_.push_back(std::make_unique<AnyIn>(*this, "SD_" + std::to_string(i), any()));
@@ -112,7 +116,7 @@ class Subscriber final : public CommBlock {
         (*IND)();
       });
       id_ = *ID;
-      comm_bus().subscribe(id_, box_);
+      bus().subscribe(id_, box_);
     }
     QO = *QI;
     STATUS = *QI ? "OK" : "terminated";
@@ -122,7 +126,7 @@ class Subscriber final : public CommBlock {
   void leave() {
     if (!box_) return;
     box_->close();
-    comm_bus().unsubscribe(id_, box_.get());
+    bus().unsubscribe(id_, box_.get());
     box_.reset();
   }
   std::shared_ptr<Mailbox> box_;
@@ -149,7 +153,7 @@ class Publisher final : public CommBlock {
         return;
       }
       ready_ = *QI;
-      if (ready_) comm_bus().advertise(*ID);
+      if (ready_) bus().advertise(*ID);
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
@@ -168,7 +172,7 @@ class Publisher final : public CommBlock {
       (*CNF)();
       return;
     }
-    comm_bus().publish(*ID, m);
+    bus().publish(*ID, m);
     QO = true;
     STATUS = "OK";
     (*CNF)();
@@ -205,7 +209,7 @@ class Server final : public CommBlock {
           if (*QO) STATUS = "OK";
           (*IND)();
         });
-        joined = comm_bus().serve(*ID, box);
+        joined = bus().serve(*ID, box);
         if (joined) {
           box_ = std::move(box);
           id_ = *ID;
@@ -219,13 +223,13 @@ class Server final : public CommBlock {
     if (pending_.empty() || !*QI || !box_) return;  // a response with nobody waiting
     const std::uint64_t token = pending_.front();
     pending_.erase(pending_.begin());
-    comm_bus().respond(id_, token, message());
+    bus().respond(id_, token, message());
   }
   void on_stop() override { leave(); }
   void leave() {
     if (!box_) return;
     box_->close();
-    comm_bus().unserve(id_, box_.get());
+    bus().unserve(id_, box_.get());
     box_.reset();
     pending_.clear();
   }
@@ -257,7 +261,7 @@ class Client final : public CommBlock {
       if (refuse_foreign_protocol(*INITO)) return;
       ready_ = *QI;
       if (ready_) {
-        comm_bus().advertise_requests(*ID);
+        bus().advertise_requests(*ID);
         box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
           QO = take(m);
           if (*QO) STATUS = "OK";
@@ -269,7 +273,7 @@ class Client final : public CommBlock {
       (*INITO)();
       return;
     }
-    if (!ready_ || !*QI || !comm_bus().request(*ID, message(), box_)) {
+    if (!ready_ || !*QI || !bus().request(*ID, message(), box_)) {
       QO = false;
       STATUS = ready_ ? "no server for ID " + *ID : "not initialised";
       (*CNF)();

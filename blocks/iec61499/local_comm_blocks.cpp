@@ -1,6 +1,6 @@
 // FORTE's PUBL_n and SUBL_n (4diac's net library): publish and subscribe within one process, with
 // no QI, QO or STATUS, as FORTE's local communication layer has them. They meet on the
-// in-process bus by ID (local_comm_bus(): never Fast DDS, even where PUBLISH_n would), each
+// in-process bus by ID (its system's local bus: never Fast DDS, even where PUBLISH_n would), each
 // delivery posted to the subscriber's resource as bytes, as PUBLISH_n's are.
 #include <memory>
 #include <span>
@@ -8,6 +8,8 @@
 
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::rt {
@@ -43,7 +45,7 @@ class LocalPublisher final : public BasicBlock {
     }
     std::vector<Value> v;
     for (const auto& p : sd_) v.push_back(p->value());
-    if (!id_.empty()) local_comm_bus().publish(id_, encode_values(v));
+    if (!id_.empty()) resource()->services().local_comm_bus().publish(id_, encode_values(v));
     (*CNF)();
   }
   std::vector<std::unique_ptr<AnyIn>> sd_;
@@ -77,14 +79,14 @@ class LocalSubscriber final : public BasicBlock {
           for (auto& p : rd_) out.push_back(&p->value());
           if (decode_values(m, out)) (*IND)();  // one that does not fit its outputs is not shown
         });
-    local_comm_bus().subscribe(id_, box_);
+    resource()->services().local_comm_bus().subscribe(id_, box_);
     (*INITO)();
   }
   void on_stop() override { leave(); }
   void leave() {
     if (!box_) return;
     box_->close();
-    local_comm_bus().unsubscribe(id_, box_.get());
+    resource()->services().local_comm_bus().unsubscribe(id_, box_.get());
     box_.reset();
   }
   std::vector<std::unique_ptr<AnyOut>> rd_;

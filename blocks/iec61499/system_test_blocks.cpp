@@ -4,17 +4,18 @@
 
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/device.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::rt {
 
-TestReport& test_report() {
-  static TestReport r;
-  return r;
-}
-
 namespace {
+
+/// The report of the block's own system.
+TestReport& report_of(const Block& b) {
+  return b.resource()->services().test_report();
+}
 
 class TEST_CONDITION final : public Basic<TEST_CONDITION> {
  public:
@@ -23,12 +24,12 @@ class TEST_CONDITION final : public Basic<TEST_CONDITION> {
   EventOut CNF{*this, "CNF"};
   void on(const EventIn&) override {
     // A test block reports to the person running the tests: this line is its purpose.
-    test_report().record(name(), *check);
+    report_of(*this).record(name(), *check);
     if (*check) {
-      test_report().passed.fetch_add(1);
+      report_of(*this).passed.fetch_add(1);
       std::printf("[TEST_CONDITION_PASSED] %s passed\n", name().c_str());
     } else {
-      test_report().failed.fetch_add(1);
+      report_of(*this).failed.fetch_add(1);
       std::printf("[TEST_CONDITION_FAILED] %s failed\n", name().c_str());
     }
     std::fflush(stdout);
@@ -41,7 +42,7 @@ class STEST_END final : public Basic<STEST_END> {
  public:
   EventIn REQ{*this, "REQ"};
   void on(const EventIn&) override {
-    if (!fired_) test_report().end_fired();
+    if (!fired_) report_of(*this).end_fired();
     fired_ = true;
   }
 

@@ -1,6 +1,6 @@
 // GET_ANGLE and SET_TORQUE: a joint's drive interface (service interface blocks), bound at INIT
-// to a drive of the DriveRegistry by DRIVE (the arm's name) and JOINT (1-based axis number).
-// They are the last line of defence between the controller and the machine:
+// to a drive of their system's DriveRegistry by DRIVE (the arm's name) and JOINT (1-based axis
+// number). They are the last line of defence between the controller and the machine:
 //   GET_ANGLE  a reading that is not finite is replaced by the last good position at rest, and
 //              FAULT is set for that cycle (counted in the drive's events);
 //   SET_TORQUE a torque beyond TAU_MAX is clamped (SATURATED); one that is not finite is replaced
@@ -19,12 +19,13 @@ struct DriveBinding {
   std::shared_ptr<JointDrive> arm;
   int joint = -1;
   /// At INIT: a new binding (or none, with the reason); a failed INIT leaves no binding behind.
-  std::string init(bool qi, const std::string& drive, unsigned joint_number) {
+  std::string init(const rt::Block& owner, bool qi, const std::string& drive,
+                   unsigned joint_number) {
     arm.reset();
-    return qi ? bind(drive, joint_number) : "QI is FALSE";
+    return qi ? bind(owner, drive, joint_number) : "QI is FALSE";
   }
-  std::string bind(const std::string& drive, unsigned joint_number) {
-    arm = DriveRegistry::instance().find(drive);
+  std::string bind(const rt::Block& owner, const std::string& drive, unsigned joint_number) {
+    arm = drive_registry(owner).find(drive);
     if (!arm) return "no drive named '" + drive + "' (is SIM_CONTROL initialised first?)";
     if (joint_number < 1 || static_cast<int>(joint_number) > arm->dof()) {
       const std::string n = std::to_string(arm->dof());
@@ -54,7 +55,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      const std::string err = drive_.init(*QI, *DRIVE, *JOINT);
+      const std::string err = drive_.init(*this, *QI, *DRIVE, *JOINT);
       report_init(*this, QO, STATUS, err);
       if (drive_.arm) {
         double q = 0.0, qd = 0.0;
@@ -121,7 +122,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {
-      std::string err = drive_.init(*QI, *DRIVE, *JOINT);
+      std::string err = drive_.init(*this, *QI, *DRIVE, *JOINT);
       if (err.empty() && !(*TAU_MAX > 0.0)) {
         err = "TAU_MAX must be positive";
         drive_.arm.reset();

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include "jointblocks/runtime/block.hpp"
+#include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/system_services.hpp"
+
 namespace jb::blocks {
 
 Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
@@ -68,9 +72,12 @@ void SimulatedArm::inject_reading_fault(int joint, long from, long count) {
   fault_count_ = count;
 }
 
-DriveRegistry& DriveRegistry::instance() {
-  static DriveRegistry r;
-  return r;
+DriveRegistry& drive_registry(rt::SystemServices& services) {
+  return services.get<DriveRegistry>();
+}
+
+DriveRegistry& drive_registry(const rt::Block& block) {
+  return drive_registry(block.resource()->services());
 }
 
 void DriveRegistry::add(const std::string& name, std::shared_ptr<JointDrive> drive) {

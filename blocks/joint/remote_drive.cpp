@@ -17,7 +17,8 @@ std::string state_topic(const std::string& name) {
 std::string torque_topic(const std::string& name) {
   return "drive/" + name + "/torque";
 }
-constexpr std::size_t kTorqueBytes = 4 + 8;  // joint, torque
+// joint (u32), torque, the joint's desired rate and damping (f64), its rate law's flag (u8)
+constexpr std::size_t kTorqueBytes = 4 + 8 + 8 + 8 + 1;
 }  // namespace
 
 // ---- the simulator's side -------------------------------------------------------------------
@@ -33,6 +34,10 @@ Result<std::unique_ptr<DriveServer>> DriveServer::create(rt::Transport& transpor
   s->buffer_.resize(16 * static_cast<std::size_t>(dof));
   s->run_inline_ = transport.receives_on_own_thread();
   s->pending_ = std::make_unique<Pending[]>(static_cast<std::size_t>(dof));
+  const auto n = static_cast<std::size_t>(dof);
+  s->reported_rate_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  s->reported_damping_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  s->reported_limited_.assign(n, 0);
   auto w = transport.topic_writer(state_topic(name), s->buffer_.size());
   if (!w) return w.error();
   s->state_ = *w;
@@ -196,10 +201,12 @@ void DriveServer::begin_cycle(std::uint64_t k) {
 
 void DriveServer::receive(std::uint64_t cycle, std::span<const std::byte> bytes) {
   std::uint32_t joint = 0;
-  double tau = 0.0;
+  double tau = 0.0, rate = 0.0, damping = 0.0;
   if (bytes.size() == kTorqueBytes) {
     std::memcpy(&joint, bytes.data(), 4);
     std::memcpy(&tau, bytes.data() + 4, 8);
+    std::memcpy(&rate, bytes.data() + 12, 8);
+    std::memcpy(&damping, bytes.data() + 20, 8);
   }
   const std::uint64_t now = cycle_.load(std::memory_order_acquire);
   if (bytes.size() != kTorqueBytes || joint >= static_cast<std::uint32_t>(dof_) ||
@@ -209,6 +216,9 @@ void DriveServer::receive(std::uint64_t cycle, std::span<const std::byte> bytes)
   }
   Pending& p = pending_[joint];
   p.tau.store(tau, std::memory_order_relaxed);
+  p.rate.store(rate, std::memory_order_relaxed);
+  p.damping.store(damping, std::memory_order_relaxed);
+  p.limited.store(bytes[28] != std::byte{0}, std::memory_order_relaxed);
   p.cycle.store(cycle, std::memory_order_release);
   // Two words: the closure fits std::function's own storage (no allocation).
   if (run_inline_)
@@ -224,6 +234,9 @@ void DriveServer::apply(std::size_t joint) {
     counters_.refused.fetch_add(1, std::memory_order_relaxed);  // overtaken by the next cycle
     return;
   }
+  reported_rate_[joint] = p.rate.load(std::memory_order_relaxed);
+  reported_damping_[joint] = p.damping.load(std::memory_order_relaxed);
+  reported_limited_[joint] = p.limited.load(std::memory_order_relaxed) ? 1 : 0;
   arm_->write(static_cast<int>(joint), p.tau.load(std::memory_order_relaxed));
   counters_.torques.fetch_add(1, std::memory_order_relaxed);
   torques_in_.fetch_add(1);
@@ -242,6 +255,7 @@ Result<std::shared_ptr<RemoteDrive>> RemoteDrive::create(rt::Transport& transpor
   d->dof_ = dof;
   d->timeout_ = read_timeout;
   d->events_.resize(dof);
+  d->reports_.resize(static_cast<std::size_t>(dof));
   d->state_ = std::make_unique<State>();
   d->state_->q = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
   d->state_->qd = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
@@ -309,11 +323,21 @@ void RemoteDrive::read(int joint, std::uint64_t cycle, double& q, double& qd) co
   q = qd = std::numeric_limits<double>::quiet_NaN();
 }
 
+void RemoteDrive::report(int joint, Report r) {
+  if (joint >= 0 && joint < dof_) reports_[static_cast<std::size_t>(joint)] = r;
+}
+
 void RemoteDrive::write(int joint, std::uint64_t cycle, double tau) {
   std::byte m[kTorqueBytes];
   const auto j = static_cast<std::uint32_t>(joint);
   std::memcpy(m, &j, 4);
   std::memcpy(m + 4, &tau, 8);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Report& r = reports_[static_cast<std::size_t>(joint)];
+  const double rate = r.rate ? *r.rate : nan, damping = r.damping ? *r.damping : nan;
+  std::memcpy(m + 12, &rate, 8);
+  std::memcpy(m + 20, &damping, 8);
+  m[28] = std::byte{static_cast<unsigned char>(r.limited && *r.limited ? 1 : 0)};
   if (torque_out_->send(m, cycle)) counters_.torques.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -334,9 +358,30 @@ int joint_input(const rt::Block& b) {
 struct DriveUse {
   bool sim_here = false, sim_elsewhere = false, joints_here = false, joints_elsewhere = false;
   int dof = 0;
-  std::set<const rt::Device*> joint_devices;  ///< elsewhere
-  std::string sim_device;                     ///< elsewhere
+  std::set<const rt::Device*> joint_devices;              ///< elsewhere
+  std::string sim_device;                                 ///< elsewhere
+  std::vector<std::pair<std::string, int>> setters_here;  ///< SET_TORQUE paths, 0-based joints
 };
+
+/// Where a SET_TORQUE of a JOINT_MODULE (path "<module>.SET") finds what its joint reports with
+/// the torque: the module's desired rate and rate-limit flag (DYN.RL) and its damping (KIN.BW).
+/// Outside a JOINT_MODULE: nothing (not recorded).
+RemoteDrive::Report module_report(const rt::System& system, const std::string& setter) {
+  RemoteDrive::Report r;
+  const std::string suffix = ".SET";
+  if (setter.size() <= suffix.size() || setter.compare(setter.size() - 4, 4, suffix) != 0) return r;
+  const std::string module = setter.substr(0, setter.size() - suffix.size());
+  auto output = [&](const std::string& block, const char* port) -> const void* {
+    const rt::Block* b = system.find(module + block);
+    if (!b) return nullptr;
+    const int i = b->interface().find_data_output(port);
+    return i < 0 ? nullptr : b->data_output_storage(i);
+  };
+  r.rate = static_cast<const double*>(output(".DYN.RL", "QD_CMD"));
+  r.limited = static_cast<const bool*>(output(".DYN.RL", "LIMITED"));
+  r.damping = static_cast<const double*>(output(".KIN.BW", "P"));
+  return r;
+}
 
 }  // namespace
 
@@ -357,15 +402,18 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
       (here ? u.joints_here : u.joints_elsewhere) = true;
       u.dof = std::max(u.dof, joint_input(*b));
       if (!here && b->resource()) u.joint_devices.insert(b->resource()->device());
+      if (here && type == "SET_TORQUE") u.setters_here.emplace_back(path, joint_input(*b) - 1);
     }
   }
   auto links = std::unique_ptr<DriveLinks>(new DriveLinks());
+  links->services_ = system.shared_services();
+  DriveRegistry& registry = drive_registry(*links->services_);
   for (const auto& [name, u] : uses) {
     if (u.sim_here && u.joints_elsewhere) {
       auto s =
           DriveServer::create(transport, name, u.dof, static_cast<int>(u.joint_devices.size()));
       if (!s) return s.error();
-      DriveRegistry::instance().add_server(name, s->get());
+      registry.add_server(name, s->get());
       links->servers_.push_back(std::move(*s));
       links->server_names_.push_back(name);
       links->descriptions_.push_back("serves drive '" + name + "' (" + std::to_string(u.dof) +
@@ -373,7 +421,9 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
     } else if (u.joints_here && u.sim_elsewhere && !u.sim_here) {
       auto d = RemoteDrive::create(transport, name, u.dof, read_timeout);
       if (!d) return d.error();
-      DriveRegistry::instance().add(name, *d);
+      for (const auto& [setter, joint] : u.setters_here)
+        (*d)->report(joint, module_report(system, setter));
+      registry.add(name, *d);
       links->remotes_.push_back(*d);
       links->names_.push_back(name);
       if (!u.sim_device.empty()) links->server_devices_.push_back(u.sim_device);
@@ -385,8 +435,9 @@ Result<std::unique_ptr<DriveLinks>> DriveLinks::open(const rt::System& system,
 }
 
 DriveLinks::~DriveLinks() {
-  for (const std::string& n : server_names_) DriveRegistry::instance().remove_server(n);
-  for (const std::string& n : names_) DriveRegistry::instance().remove(n);
+  DriveRegistry& registry = drive_registry(*services_);
+  for (const std::string& n : server_names_) registry.remove_server(n);
+  for (const std::string& n : names_) registry.remove(n);
 }
 
 bool DriveLinks::connected() const {

@@ -1,14 +1,14 @@
 // SIM_CONTROL: the simulator's control block (Section V.A of the paper). INIT makes the simulated
 // arm DRIVE available to the GetAngle/SetTorque blocks: the one a host program registered under
-// that name, or a new one from MODEL (a URDF or DH table) at rest at Q0 ("q1 q2 ..."; empty:
-// zeros). START (GO = TRUE) begins the first cycle; TORQUE, fanned in from every joint's
-// SetTorque, steps the simulation once every joint of the arm has written its torque for the
-// cycle (lockstep), then CYCLE starts the next one, or DONE after CYCLES cycles (0: no end).
-// The controller's compute time of each cycle (CYCLE to the last torque) is recorded in the arm.
-// PACED = TRUE runs the arm in real time, as a real arm's drives are paced: cycle k begins k DT
-// after the first on the wall clock (a cycle whose torques come later than that begins the next
-// at once: an overrun, seen in the recorded times as a cycle longer than DT); FALSE runs it as
-// fast as the controller goes (free-running lockstep).
+// that name, or a new one from MODEL (a URDF or DH table; a relative path is relative to the
+// system file's folder) at rest at Q0 ("q1 q2 ..."; empty: zeros). START (GO = TRUE) begins the
+// first cycle; TORQUE, fanned in from every joint's SetTorque, steps the simulation once every
+// joint of the arm has written its torque for the cycle (lockstep), then CYCLE starts the next one,
+// or DONE after CYCLES cycles (0: no end). The controller's compute time of each cycle (CYCLE to
+// the last torque) is recorded in the arm. PACED = TRUE runs the arm in real time, as a real arm's
+// drives are paced: cycle k begins k DT after the first on the wall clock (a cycle whose torques
+// come later than that begins the next at once: an overrun, seen in the recorded times as a cycle
+// longer than DT); FALSE runs it as fast as the controller goes (free-running lockstep).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +19,7 @@
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/runtime/device.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "number_list.hpp"
 
 namespace jb::blocks {
@@ -145,11 +146,15 @@ class SimControl final : public rt::Basic<SimControl> {
     running_ = false;
     k_ = 0;
     release();  // an arm this block made at an earlier INIT is not reused
-    arm_ = DriveRegistry::instance().find_arm(*DRIVE);
+    arm_ = drive_registry(*this).find_arm(*DRIVE);
     if (!arm_) {
       if (MODEL->empty()) return "no arm named '" + *DRIVE + "' is registered and MODEL is empty";
-      auto chain = load_robot(*MODEL, *BASE, *TIP);
-      if (!chain) return "MODEL: " + chain.error().message;
+      // Relative to the system file's folder (the file runs from any folder).
+      const std::string model = resource()->services().resolve(*MODEL).string();
+      auto chain = load_robot(model, *BASE, *TIP);
+      if (!chain)
+        return "MODEL: " + chain.error().message +
+               (model == *MODEL ? "" : " ('" + *MODEL + "', relative to the system file's folder)");
       auto groups = parse_number_groups(*Q0, "Q0", 0);
       if (!groups) return groups.error().message;
       std::vector<double> q0;
@@ -162,14 +167,14 @@ class SimControl final : public rt::Basic<SimControl> {
       auto arm = SimulatedArm::create(*chain, q0, options);
       if (!arm) return "Q0: " + arm.error().message;
       arm_ = *arm;
-      DriveRegistry::instance().add(*DRIVE, arm_);
+      drive_registry(*this).add(*DRIVE, arm_);
       created_ = *DRIVE;
     }
     arm_->cycle_times().clear();
     arm_->set_ended(false);
     arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
     // Joints in other processes reach this arm through its server (jb run --device made one).
-    server_ = DriveRegistry::instance().server(*DRIVE);
+    server_ = drive_registry(*this).server(*DRIVE);
     if (server_) {
       if (auto err = server_->attach(arm_, *resource(), [this] { torque_written(); }); !err.empty())
         return err;
@@ -216,7 +221,7 @@ class SimControl final : public rt::Basic<SimControl> {
   void release() {
     if (server_) server_->detach();
     server_ = nullptr;
-    if (!created_.empty()) DriveRegistry::instance().remove(created_);
+    if (!created_.empty()) drive_registry(*this).remove(created_);
     created_.clear();
     arm_.reset();
   }

@@ -249,8 +249,6 @@ class Listener final : public fdds::DataReaderListener, public Reader {
   std::atomic<int> matched_{0};
 };
 
-std::atomic<bool> g_created{false};
-
 class DdsParticipant final : public Participant {
  public:
   explicit DdsParticipant(DdsOptions o) : Participant(std::move(o)) {}
@@ -259,7 +257,6 @@ class DdsParticipant final : public Participant {
       participant_->delete_contained_entities();
       fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     }
-    g_created.store(false);
   }
 
   Result<bool> start() {
@@ -409,7 +406,6 @@ Result<std::unique_ptr<Participant>> Participant::create(const DdsOptions& optio
   if (options.domain < 0 || options.domain > 232)
     return Error{"DDS domain " + std::to_string(options.domain) + " is not in 0..232"};
   if (options.partition.empty()) return Error{"the DDS partition may not be empty"};
-  if (g_created.exchange(true)) return Error{"this process already has a DDS participant"};
   auto p = std::make_unique<DdsParticipant>(options);
   if (auto r = p->start(); !r) return r.error();
   return std::unique_ptr<Participant>(std::move(p));

@@ -476,6 +476,24 @@ std::string without_comments(std::string text) {
   return text;
 }
 
+/// SIM_CONTROL's MODEL of a system file, as the file that names it resolves it (its folder).
+std::filesystem::path model_of(const std::filesystem::path& sys) {
+  const std::string text = read_file(sys);
+  const std::string key = "<Parameter Name=\"MODEL\" Value=\"&apos;";
+  const auto at = text.find(key);
+  if (at == std::string::npos) return {};
+  const auto from = at + key.size();
+  const std::filesystem::path model = text.substr(from, text.find("&apos;", from) - from);
+  return std::filesystem::weakly_canonical(sys.parent_path() / model);
+}
+
+/// The text with SIM_CONTROL's MODEL taken out (each file names it relative to its own folder).
+std::string without_model(std::string text) {
+  const auto at = text.find("<Parameter Name=\"MODEL\"");
+  if (at != std::string::npos) text.erase(at, text.find('\n', at) - at);
+  return text;
+}
+
 /// The line "drive 'arm' made N steps; q = ..." a run printed.
 std::string final_state(const std::string& out) {
   const std::size_t at = out.find("drive 'arm' made");
@@ -497,7 +515,11 @@ TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
       run("demo " + kScara + line + " --no-plots --no-compare --out " + (dir / "demo").string());
   ASSERT_EQ(demo.code, 0) << demo.out;
   const std::string generated = read_file(dir / "scara.sys");
-  EXPECT_EQ(without_comments(generated), without_comments(read_file(dir / "demo/controller.sys")));
+  EXPECT_EQ(without_model(without_comments(generated)),
+            without_model(without_comments(read_file(dir / "demo/controller.sys"))));
+  // Each names the same robot file, relative to its own folder.
+  EXPECT_EQ(model_of(dir / "scara.sys"), std::filesystem::weakly_canonical(kScara));
+  EXPECT_EQ(model_of(dir / "demo/controller.sys"), std::filesystem::weakly_canonical(kScara));
   // jb run: SIM_CONTROL builds the arm from the file's MODEL and runs every cycle; run twice,
   // the arm ends in the same state to the last bit, after the cycles the file asks for.
   const CommandResult first = run("run " + (dir / "scara.sys").string());

@@ -11,6 +11,7 @@
 #include "external_data.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
 namespace jb::rt {
@@ -25,18 +26,18 @@ struct Outcome {
 };
 
 Outcome run(const fs::path& file, const std::string& app = {}, int max_seconds = 20) {
-  test_report().reset();
   SystemOptions opt;
   opt.application = app;
   auto sys = System::load(file, opt);  // counts the STEST_END blocks the run waits for
   EXPECT_TRUE(sys) << (sys ? "" : sys.error().message);
   if (!sys) return {};
+  TestReport& report = (*sys)->test_report();  // this system's own
   (*sys)->start();
-  for (int i = 0; i < max_seconds * 200 && !test_report().end_requested.load(); ++i) {
+  for (int i = 0; i < max_seconds * 200 && !report.end_requested.load(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   (*sys)->stop();
-  return {test_report().snapshot(), test_report().end_requested.load()};
+  return {report.snapshot(), report.end_requested.load()};
 }
 
 using Conditions = std::map<std::string, bool>;
@@ -190,7 +191,6 @@ TEST(FunctionBlocks, ConversionsAndStopwatch) {
 }
 
 TEST(FunctionBlocks, TestConditionPrintsAndCounts) {
-  test_report().reset();
   auto t = BlockHarness::create("TEST_CONDITION").value();
   t->set("check", "TRUE");
   testing::internal::CaptureStdout();
@@ -200,8 +200,8 @@ TEST(FunctionBlocks, TestConditionPrintsAndCounts) {
   const std::string out = testing::internal::GetCapturedStdout();
   EXPECT_NE(out.find("[TEST_CONDITION_PASSED] TEST_CONDITION passed"), std::string::npos) << out;
   EXPECT_NE(out.find("[TEST_CONDITION_FAILED] TEST_CONDITION failed"), std::string::npos) << out;
-  EXPECT_EQ(test_report().passed.load(), 1);
-  EXPECT_EQ(test_report().failed.load(), 1);
+  EXPECT_EQ(t->services().test_report().passed.load(), 1);
+  EXPECT_EQ(t->services().test_report().failed.load(), 1);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::blocks {
@@ -305,9 +306,13 @@ class DriveBlocks : public ::testing::Test {
     auto a = SimulatedArm::create(*chain, std::vector<double>{0.1, 0.2, 0.3, 0.1});
     ASSERT_TRUE(a) << a.error().message;
     arm = *a;
-    DriveRegistry::instance().add("test_arm", arm);
   }
-  void TearDown() override { DriveRegistry::instance().remove("test_arm"); }
+  /// A block alone, in a system whose drive 'test_arm' is the fixture's arm.
+  std::unique_ptr<BlockHarness> harness(const std::string& type) {
+    auto h = blocks::harness(type);
+    if (h) drive_registry(h->services()).add("test_arm", arm);
+    return h;
+  }
   std::shared_ptr<SimulatedArm> arm;
 };
 
@@ -381,6 +386,7 @@ TEST_F(DriveBlocks, AJointModuleThatFailsASecondInitLeavesItsDriveUnbound) {
   auto resolved = loader.resolve(s, types);
   ASSERT_TRUE(resolved) << resolved.error().message;
   rt::Device device("dev", true);
+  drive_registry(device.services()).add("test_arm", arm);
   rt::Resource& res = device.add_resource("RES");
   rt::Placement placement;
   placement.default_resource = &res;
@@ -667,8 +673,8 @@ TEST(SimControl, StepsOnlyWhenEveryJointHasWritten) {
   ASSERT_TRUE(chain);
   auto arm = SimulatedArm::create(*chain, {});
   ASSERT_TRUE(arm);
-  DriveRegistry::instance().add("sim_test", *arm);
   auto h = harness("SIM_CONTROL");
+  drive_registry(h->services()).add("sim_test", *arm);
   h->set("DRIVE", "'sim_test'");
   h->set("CYCLES", "2");
   ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
@@ -684,7 +690,6 @@ TEST(SimControl, StepsOnlyWhenEveryJointHasWritten) {
   EXPECT_EQ((*arm)->steps(), 1);
   for (int j = 0; j < 4; ++j) (*arm)->write(j, 0.0);
   EXPECT_EQ(h->fire("TORQUE")[0].event, "DONE");  // CYCLES = 2
-  DriveRegistry::instance().remove("sim_test");
 }
 
 TEST(SimControl, PacedCyclesBeginAtTheirTimeNotBefore) {
@@ -694,8 +699,8 @@ TEST(SimControl, PacedCyclesBeginAtTheirTimeNotBefore) {
   ASSERT_TRUE(chain);
   auto arm = SimulatedArm::create(*chain, {});
   ASSERT_TRUE(arm);
-  DriveRegistry::instance().add("paced_test", *arm);
   auto h = harness("SIM_CONTROL");
+  drive_registry(h->services()).add("paced_test", *arm);
   h->set("DRIVE", "'paced_test'");
   h->set("DT", "T#2ms");
   h->set("CYCLES", "3");
@@ -719,7 +724,6 @@ TEST(SimControl, PacedCyclesBeginAtTheirTimeNotBefore) {
   ASSERT_EQ(third.size(), 1u);
   EXPECT_EQ(third[0].event, "CYCLE");
   EXPECT_EQ(all_torques()[0].event, "DONE");
-  DriveRegistry::instance().remove("paced_test");
 }
 
 TEST(SimControl, MakesTheArmFromItsModel) {
@@ -728,17 +732,15 @@ TEST(SimControl, MakesTheArmFromItsModel) {
   h->set("MODEL", "'" JB_EXAMPLES_DIR "/robots/scara.urdf'");
   h->set("Q0", "'0.1 0.2 0.3 0.1'");
   ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
-  auto arm = DriveRegistry::instance().find_arm("from_model");
+  auto arm = drive_registry(h->services()).find_arm("from_model");
   ASSERT_TRUE(arm);
   EXPECT_DOUBLE_EQ(arm->q()[2], 0.3);
-  DriveRegistry::instance().remove("from_model");
   h->set("Q0", "'0.1 0.2'");
   auto bad = h->fire("INIT");
   EXPECT_FALSE(bad[0]["QO"].as<bool>());
   EXPECT_NE(bad[0]["STATUS"].as<std::string>().find("2 values for a robot of 4 joints"),
             std::string::npos)
       << bad[0]["STATUS"].as<std::string>();
-  DriveRegistry::instance().remove("from_model");
 }
 
 }  // namespace

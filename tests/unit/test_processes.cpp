@@ -145,9 +145,9 @@ std::vector<std::vector<std::string>> read_csv(const std::string& file,
 TEST(Processes, TheDistributedScaraComputesWhatOneProcessComputesBitForBit) {
   // The paper's task in one process, then with every joint module, the planner and the
   // simulator in processes of their own, linked by Fast DDS in lockstep: every recorded value
-  // of every cycle (time, q, qd, torques, flange, waypoint, distance from the line) is the same
-  // text of the same double. Only the joints' desired rates and damping are not recorded by the
-  // distributed run (they stay in the joint processes).
+  // of every cycle (time, q, qd, the joints' desired rates, torques, flange, waypoint, damping,
+  // distance from the line) is the same text of the same double: the joint processes report
+  // their desired rates and damping with their torques.
   const auto dir = std::filesystem::temp_directory_path() / "jb_processes_scara";
   std::filesystem::remove_all(dir);
   const CommandResult one =
@@ -168,17 +168,20 @@ TEST(Processes, TheDistributedScaraComputesWhatOneProcessComputesBitForBit) {
   int compared = 0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     for (std::size_t c = 0; c < h1.size(); ++c) {
-      const std::string& col = h1[c];
-      if (col.rfind("qd_des", 0) == 0 || (col[0] == 'p' && col.size() <= 3) || col == "damped")
-        continue;
-      ASSERT_EQ(a[k][c], b[k][c]) << "cycle " << k << ", column " << col;
+      ASSERT_EQ(a[k][c], b[k][c]) << "cycle " << k << ", column " << h1[c];
       ++compared;
     }
   }
-  EXPECT_EQ(compared,
-            1500 * (1 + 4 * 3 + 6 + 1));  // t, q/qd/tau x4, flange and waypoint, deviation
+  // t; q, qd, qd_des, tau of 4 joints; flange and waypoint; damping of 4; deviation, damped
+  EXPECT_EQ(compared, 1500 * (1 + 4 * 4 + 6 + 4 + 2));
   const nlohmann::json summary =
       nlohmann::json::parse(std::ifstream(dir / "many" / "summary.json"));
+  const nlohmann::json alone = nlohmann::json::parse(std::ifstream(dir / "one" / "summary.json"));
+  // What the joints recorded makes the same figures: joint 1 damped in about half the cycles.
+  EXPECT_EQ(summary["damped_fraction"], alone["damped_fraction"]);
+  EXPECT_GT(alone["damped_fraction"][0].get<double>(), 0.4);
+  EXPECT_EQ(summary["max_path_deviation_undamped_mm"], alone["max_path_deviation_undamped_mm"]);
+  EXPECT_EQ(summary["safety"], alone["safety"]);
   EXPECT_EQ(summary["distributed"]["processes"], 6);
   EXPECT_EQ(summary["distributed"]["missed_cycles"], 0);
   EXPECT_EQ(summary["distributed"]["rejected_messages"], 0);
@@ -210,6 +213,30 @@ TEST(Processes, DeployPassesTheTypePathOnToEveryDevice) {
       run("deploy " + file + " --for 300ms --types " + test::external("iec61499"));
   EXPECT_EQ(with.code, 0) << with.out;
   EXPECT_NE(with.out.find("jb deploy: 1 device ("), std::string::npos) << with.out;
+}
+
+// A device whose INIT fails (its model does not load) ends the deployment with exit code 4, the
+// failed device named and its reason among its lines; the others stop.
+TEST(Processes, ADeviceThatCannotStartFailsTheDeploymentNamingItsBlock) {
+  std::string text;
+  {
+    std::ifstream in(std::string(JB_EXAMPLES_DIR) + "/scara_distributed.sys");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string key = "robots/scara.urdf";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "robots/no_such_arm.urdf");
+  const auto file = std::filesystem::temp_directory_path() / "jb_processes_bad_model.sys";
+  std::ofstream(file) << text;
+  const CommandResult r = run("deploy " + file.string() + " --for 20s");
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("[Sim] jb run: device Sim: INIT failed: ScaraDistributed.SIM: MODEL: "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("jb deploy: failed to start: device Sim"), std::string::npos) << r.out;
 }
 
 }  // namespace

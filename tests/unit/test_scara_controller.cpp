@@ -19,6 +19,7 @@
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
 #include "jointblocks/sim/bullet_arm.hpp"
 
@@ -122,8 +123,12 @@ std::vector<double> distances_from_the_line(const TrackingRecord& r, const Track
 }
 
 TEST(ScaraController, TheExampleIsExactlyWhatTheDemoRuns) {
-  const TrackingRecord& r = paper_run(450.0);
-  EXPECT_EQ(r.system_text, read(JB_EXAMPLES_DIR "/scara_line.sys"))
+  // As the demo writes it into examples/: MODEL relative to that folder.
+  TrackingTask task = paper_scara_task(JB_EXAMPLES_DIR);
+  task.system_dir = JB_EXAMPLES_DIR;
+  auto prepared = scenario::prepare_controller(task);
+  ASSERT_TRUE(prepared) << prepared.error().message;
+  EXPECT_EQ(prepared->system_text, read(JB_EXAMPLES_DIR "/scara_line.sys"))
       << "examples/scara_line.sys is out of date: regenerate it with jb demo scara and copy "
          "out/scara/controller.sys";
 }
@@ -317,8 +322,9 @@ TEST(ScaraController, ABadParameterStopsTheStartAndNamesTheBlock) {
   auto plant = load_robot(JB_EXAMPLES_DIR "/robots/scara.urdf");
   auto arm = SimulatedArm::create(*plant, {});
   ASSERT_TRUE(arm);
-  DriveRegistry::instance().add("arm", *arm);
   rt::SystemOptions options;
+  options.services = std::make_shared<rt::SystemServices>();
+  blocks::drive_registry(*options.services).add("arm", *arm);
   options.registry = &joint_block_registry();
   options.type_path = {joint_types_dir()};
   auto sys = rt::System::load(file, options);
@@ -332,7 +338,6 @@ TEST(ScaraController, ABadParameterStopsTheStartAndNamesTheBlock) {
   EXPECT_NE(status.find("ScaraLine.J2.PRM"), std::string::npos) << status;
   EXPECT_NE(status.find("mass"), std::string::npos) << status;
   (*sys)->stop();
-  DriveRegistry::instance().remove("arm");
 }
 
 TEST(ScaraController, TheSevenAxisArmFromItsUrdf) {

@@ -20,6 +20,11 @@
 #include "jointblocks/robot/chain.hpp"
 #include "jointblocks/sim/bullet_arm.hpp"
 
+namespace jb::rt {
+class Block;
+class SystemServices;
+}  // namespace jb::rt
+
 namespace jb::blocks {
 
 /// What the safety checks of the drive blocks counted (reported in the demo's summary).
@@ -116,12 +121,12 @@ class SimulatedArm final : public JointDrive {
   std::atomic<bool> ended_{false};
 };
 
-/// The process's drives by name, and the servers that carry a simulated arm's state to joints in
-/// other processes. Registration happens before a network runs or at INIT (set-up, not the
-/// control cycle); lookups at INIT.
+/// A system's drives by name, and the servers that carry a simulated arm's state to joints in
+/// other processes: one per system (in its SystemServices), so two systems of one process may
+/// each have a drive 'arm'. Registration happens before a network runs or at INIT (set-up, not
+/// the control cycle); lookups at INIT.
 class DriveRegistry {
  public:
-  static DriveRegistry& instance();
   void add(const std::string& name, std::shared_ptr<JointDrive> drive);
   std::shared_ptr<JointDrive> find(const std::string& name) const;
   /// The drive of that name if it is a simulated arm (SIM_CONTROL's).
@@ -137,5 +142,10 @@ class DriveRegistry {
   std::vector<std::pair<std::string, std::shared_ptr<JointDrive>>> drives_;
   std::vector<std::pair<std::string, DriveServer*>> servers_;
 };
+
+/// The drives of the system whose services these are (register one before the system loads).
+DriveRegistry& drive_registry(rt::SystemServices& services);
+/// The drives of the system `block` runs in (at INIT and later: it is on a resource).
+DriveRegistry& drive_registry(const rt::Block& block);
 
 }  // namespace jb::blocks

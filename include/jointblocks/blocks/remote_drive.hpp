@@ -96,6 +96,13 @@ class DriveServer {
   const DriveLinkCounters& counters() const { return counters_; }
   int dof() const { return dof_; }
   const std::string& name() const { return name_; }
+  /// What each joint reported with its torque of the cycle being stepped (RemoteDrive::report):
+  /// its desired rate (QD_CMD), its damping (P) and whether its rate law limited it (NaN, NaN,
+  /// false until it reports). Read on SIM_CONTROL's thread (the arm's observer): the torques'
+  /// own thread writes them there before the torque that steps the arm.
+  std::span<const double> reported_rates() const { return reported_rate_; }
+  std::span<const double> reported_damping() const { return reported_damping_; }
+  std::span<const char> reported_limited() const { return reported_limited_; }
   /// The arm served (null before SIM_CONTROL's INIT and after it has gone).
   const SimulatedArm* arm() const { return arm_.get(); }
 
@@ -124,7 +131,11 @@ class DriveServer {
   struct Pending {
     std::atomic<std::uint64_t> cycle{0};
     std::atomic<double> tau{0.0};
+    std::atomic<double> rate{0.0}, damping{0.0};
+    std::atomic<bool> limited{false};
   };
+  std::vector<double> reported_rate_, reported_damping_;
+  std::vector<char> reported_limited_;
   std::string name_;
   int dof_ = 0;
   int devices_ = 1;
@@ -166,6 +177,15 @@ class RemoteDrive final : public JointDrive {
   void write(int joint, std::uint64_t cycle, double tau) override;
   const DriveLinkCounters& counters() const { return counters_; }
   bool connected() const;
+  /// What the torque of `joint` is sent with, read when it is written (on that joint's thread):
+  /// the joint module's desired rate, damping and rate-limit flag, so that the simulator's side
+  /// records every column a run in one process records. Null: NaN (not recorded).
+  struct Report {
+    const double* rate = nullptr;
+    const double* damping = nullptr;
+    const bool* limited = nullptr;
+  };
+  void report(int joint, Report r);
 
  private:
   RemoteDrive() = default;
@@ -183,6 +203,7 @@ class RemoteDrive final : public JointDrive {
   rt::Transport::Inbound* state_in_ = nullptr;
   rt::Transport::Outbound* torque_out_ = nullptr;
   std::unique_ptr<State> state_;
+  std::vector<Report> reports_;
   mutable DriveLinkCounters counters_;
 };
 
@@ -207,6 +228,7 @@ class DriveLinks {
 
  private:
   DriveLinks() = default;
+  std::shared_ptr<rt::SystemServices> services_;  ///< its system's: where the drives are named
   std::vector<std::unique_ptr<DriveServer>> servers_;
   std::vector<std::shared_ptr<RemoteDrive>> remotes_;
   std::vector<std::string> names_;         ///< remote drives registered

@@ -1,8 +1,9 @@
-// One Fast DDS participant per process, and the byte-message topics the runtime's transport
-// rides on. QoS from what was measured on this machine (docs/distribution.md): best-effort,
-// keep-last (a depth that covers a burst), volatile, data-sharing off (a dead peer must not take
-// its neighbours down), UDPv4 on loopback only unless interfaces are named, a partition per
-// deployment so that two on one host never see each other. No Fast DDS type leaks out of here.
+// A Fast DDS participant (one per running device; a process may have several, each system its
+// own), and the byte-message topics the runtime's transport rides on. QoS from what was measured on
+// this machine (docs/distribution.md): best-effort, keep-last (a depth that covers a burst),
+// volatile, data-sharing off (a dead peer must not take its neighbours down), UDPv4 on loopback
+// only unless interfaces are named, a partition per deployment so that two on one host never see
+// each other. No Fast DDS type leaks out of here.
 #pragma once
 
 #include <chrono>
@@ -73,7 +74,7 @@ class Reader {
 class Participant {
  public:
   virtual ~Participant() = default;
-  /// The process's participant (created once; a second create is an error).
+  /// A participant in `options.domain` (each of a process's systems may have its own).
   static Result<std::unique_ptr<Participant>> create(const DdsOptions& options);
 
   /// A topic of messages of at most `capacity` bytes, written from this process.

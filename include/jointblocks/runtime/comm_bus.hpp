@@ -1,6 +1,7 @@
-// Where PUBLISH_n / SUBSCRIBE_n and CLIENT_m_n / SERVER_m_n find each other, by ID. A process
-// has one bus: the in-process one by default; a process that runs one device of a distributed
-// system installs one that also carries the same messages to the other processes (jb_dds).
+// Where PUBLISH_n / SUBSCRIBE_n and CLIENT_m_n / SERVER_m_n find each other, by ID. A system has
+// one bus (system_services.hpp): its own in-process one by default; a process that runs one
+// device of a distributed system gives it one that also carries the same messages to the other
+// processes (jb_dds).
 //
 // What travels is bytes: a value list in the wire format, each value preceded by its type's name
 // (checked by the receiving block against its own ports), so a message means the same in every
@@ -103,14 +104,6 @@ class LocalCommBus : public CommBus {
 /// `http[...]`, `raw[...]`); an ID with no prefix, or `loc[...]`, is this runtime's own bus
 /// (in-process or Fast DDS). Empty if the ID is one of those.
 std::string unsupported_protocol(std::string_view id);
-
-/// The process's bus (the in-process one unless another was installed).
-CommBus& comm_bus();
-/// Installs a bus for the process (null: back to the in-process one). Not thread-safe against
-/// blocks that are running: call before a system starts and after it stopped.
-void set_comm_bus(CommBus* bus);
-/// The in-process bus (what a distributed bus delivers into, too).
-CommBus& local_comm_bus();
 
 /// A value list as a bus message: per value, its type name's length (one byte), the name, the
 /// wire encoding. Empty on failure (a string too long to send).

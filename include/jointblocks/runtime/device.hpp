@@ -14,6 +14,8 @@
 
 namespace jb::rt {
 
+class SystemServices;
+
 /// Posts events to resources at points in time. Real mode runs a thread on the steady clock;
 /// manual mode (tests, the harness) moves only when advance() is called, deterministically.
 class TimerService {
@@ -50,7 +52,9 @@ class TimerService {
 
 class Device {
  public:
-  explicit Device(std::string name, bool manual_clock = false);
+  /// `services`: its system's (null: one of its own, for a device made alone).
+  explicit Device(std::string name, bool manual_clock = false,
+                  std::shared_ptr<SystemServices> services = nullptr);
   ~Device();
 
   const std::string& name() const { return name_; }
@@ -59,7 +63,12 @@ class Device {
   const std::vector<std::unique_ptr<Resource>>& resources() const { return resources_; }
   TimerService& timers() { return timers_; }
 
+  /// What the blocks of its system share (system_services.hpp).
+  SystemServices& services() const { return *services_; }
+  const std::shared_ptr<SystemServices>& shared_services() const { return services_; }
+
  private:
+  std::shared_ptr<SystemServices> services_;
   std::string name_;
   TimerService timers_;
   std::vector<std::unique_ptr<Resource>> resources_;

@@ -33,6 +33,8 @@ class BlockHarness {
   ~BlockHarness();
 
   Block& block() { return *block_; }
+  /// The services of the block's one-device system (register a drive here before INIT).
+  SystemServices& services() { return device_.services(); }
   /// Sets a data input's connection value (it is sampled when a WITH'd event arrives, as in a
   /// network). Throws std::invalid_argument naming the port for an unknown port or bad literal.
   void set(std::string_view input, std::string_view literal);

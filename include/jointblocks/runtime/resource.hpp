@@ -6,6 +6,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@
 namespace jb::rt {
 
 class Device;
+class SystemServices;
 
 /// Observes dispatch (`jb run --trace`); called on the resource thread.
 class DispatchObserver {
@@ -42,6 +44,8 @@ class Resource {
 
   const std::string& name() const { return name_; }
   Device* device() const { return device_; }
+  /// Its system's services (its device's; a resource made alone has its own).
+  SystemServices& services() const;
 
   /// Same-thread enqueue (an emitting block of this resource): the hot path.
   void enqueue(const EventTarget& t) { queue_.push(t); }
@@ -138,6 +142,7 @@ class Resource {
 
   std::string name_;
   Device* device_;
+  std::shared_ptr<SystemServices> own_services_;  ///< without a device only
   EventQueue queue_;
   InboxSink inbox_sink_{*this};
   std::vector<std::unique_ptr<DataChannel>> channels_;

@@ -13,6 +13,9 @@
 
 namespace jb::rt {
 
+class SystemServices;
+struct TestReport;
+
 struct SystemOptions {
   std::string application;  ///< run only this application (empty: all deployed ones)
   std::string device;       ///< run only this device (empty: all, in this process)
@@ -26,6 +29,9 @@ struct SystemOptions {
   /// outlive the system). Null: `device` runs alone and a connection to another device is an
   /// error.
   Transport* transport = nullptr;
+  /// What its blocks share (drives, buses, the test report): null, one of its own; given, the
+  /// caller's (which registered a drive or chose a bus before the load).
+  std::shared_ptr<SystemServices> services;
 };
 
 /// An application of a system file that no Mapping places on a device (the usual state of a
@@ -68,6 +74,11 @@ class System {
   /// Whether `b` runs in this process.
   bool runs_here(const Block* b) const;
 
+  /// What its blocks share: its drives, its buses, its test report (system_services.hpp).
+  SystemServices& services() const { return *services_; }
+  const std::shared_ptr<SystemServices>& shared_services() const { return services_; }
+  TestReport& test_report() const;
+
   /// Starts every resource's thread (E_RESTART blocks emit COLD).
   void start();
   /// Stops every resource (see Resource::stop for what happens to queued events).
@@ -79,7 +90,8 @@ class System {
  private:
   static Result<std::unique_ptr<System>> load_checked(const std::filesystem::path& file,
                                                       const SystemOptions& options);
-  std::unique_ptr<TypeLibrary> types_;  ///< first in, last out: everything points into it
+  std::shared_ptr<SystemServices> services_;  ///< outlives every block
+  std::unique_ptr<TypeLibrary> types_;        ///< first in, last out: everything points into it
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<std::unique_ptr<Device>> remote_devices_;  ///< built, never run (other processes)
   std::unique_ptr<RemoteLinks> links_;

@@ -1,5 +1,5 @@
-// The outcome of FORTE-style system tests run in this process: TEST_CONDITION blocks count here,
-// STEST_END asks the run to end.
+// The outcome of FORTE-style system tests run by one system (System::test_report()):
+// TEST_CONDITION blocks count here, STEST_END asks the run to end.
 #pragma once
 
 #include <algorithm>
@@ -45,8 +45,5 @@ struct TestReport {
     outcomes.clear();
   }
 };
-
-/// The process's report (one `jb run` is one test run).
-TestReport& test_report();
 
 }  // namespace jb::rt

@@ -30,11 +30,13 @@ enum class TimingCheck {
 struct TrackingTask {
   std::string controller_model;  ///< the robot file the controller's parameters come from
   std::string sim_model;         ///< the robot file the simulator builds (usually a URDF)
-  std::string model_parameter;   ///< SIM_CONTROL.MODEL as written in the file (empty: sim_model)
-  std::string base_link;         ///< a URDF tree's base link (empty: its root)
-  std::string tip_link;          ///< a URDF tree's tip link (empty: its only leaf)
-  std::vector<double> seed;      ///< where the start configuration's search begins
-  double settle = 0.5;           ///< seconds simulated after the path's end
+  /// The folder the system file is written to: SIM_CONTROL.MODEL names sim_model relative to it,
+  /// as SIM_CONTROL resolves it (empty: sim_model as given).
+  std::filesystem::path system_dir;
+  std::string base_link;     ///< a URDF tree's base link (empty: its root)
+  std::string tip_link;      ///< a URDF tree's tip link (empty: its only leaf)
+  std::vector<double> seed;  ///< where the start configuration's search begins
+  double settle = 0.5;       ///< seconds simulated after the path's end
   TimingCheck timing = TimingCheck::Off;
   /// Choose the task from the chain (controller.task otherwise): task_the_arm_can_hold.
   bool choose_task = false;
@@ -139,7 +141,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
 
 namespace jb::scenario {
 
-/// The paper's SCARA task (Sec. V; DESIGN.md "The SCARA"): from (738, 307, 160) mm to
+/// The paper's SCARA task (Sec. V; docs/results.md): from (738, 307, 160) mm to
 /// (-338, -728, 160) mm in 1 s with a quintic time law, M = 20, the controller's parameters from
 /// the DH table and the simulator from the URDF. `examples` is the examples/ directory.
 TrackingTask paper_scara_task(const std::filesystem::path& examples);

@@ -1,0 +1,99 @@
+// A run that cannot run says so: a block's INIT that fails for a reason of its own (a model that
+// does not load) ends `jb run` with exit code 4 and a line naming the block and the reason, before
+// any cycle; and a generated file runs from any folder, its MODEL relative to the file.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace jb {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int code;
+  std::string out;
+};
+
+CommandResult shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() / ("jb_run_outcomes_" + std::to_string(getpid()));
+  ScratchDir() { fs::create_directories(path / "elsewhere"); }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// SIM_CONTROL's MODEL value as the file has it (between &apos; quotes).
+std::string model_of(const std::string& sys) {
+  const std::string key = "<Parameter Name=\"MODEL\" Value=\"&apos;";
+  const auto at = sys.find(key);
+  if (at == std::string::npos) return "";
+  const auto from = at + key.size();
+  return sys.substr(from, sys.find("&apos;", from) - from);
+}
+
+TEST(RunOutcomes, AGeneratedFileRunsFromAnyFolderItsModelRelativeToTheFile) {
+  ScratchDir dir;
+  const fs::path file = dir.path / "other" / "long.sys";
+  const CommandResult gen =
+      shell(std::string(JB_BINARY) + " gen scara --devices per-joint -o '" + file.string() + "'");
+  ASSERT_EQ(gen.code, 0) << gen.out;
+  const std::string model = model_of(read_file(file));
+  ASSERT_FALSE(model.empty());
+  EXPECT_FALSE(fs::path(model).is_absolute()) << model;
+  EXPECT_TRUE(fs::exists(file.parent_path() / model)) << model;
+  // From another folder, by a relative path: every cycle runs.
+  const CommandResult run = shell("cd '" + (dir.path / "elsewhere").string() + "' && " + JB_BINARY +
+                                  " run ../other/long.sys --for 60s");
+  EXPECT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("drive 'arm' made 1500 steps"), std::string::npos) << run.out;
+}
+
+TEST(RunOutcomes, AModelThatDoesNotLoadFailsTheStartNamingTheBlock) {
+  ScratchDir dir;
+  std::string text = read_file(JB_EXAMPLES_DIR "/scara_line.sys");
+  const std::string model = model_of(text);
+  ASSERT_FALSE(model.empty());
+  text.replace(text.find(model), model.size(), "robots/no_such_arm.urdf");
+  const fs::path file = dir.path / "bad_model.sys";
+  std::ofstream(file) << text;
+  const CommandResult run =
+      shell(std::string(JB_BINARY) + " run '" + file.string() + "' --for 60s");
+  EXPECT_EQ(run.code, 4) << run.out;  // the README's "the system did not start"
+  EXPECT_NE(run.out.find("INIT failed: ScaraLine.SIM: MODEL: " +
+                         (dir.path / "robots/no_such_arm.urdf").string() +
+                         ": cannot open the file ('robots/no_such_arm.urdf', relative to the "
+                         "system file's folder); the system did not start"),
+            std::string::npos)
+      << run.out;
+  // It ended at once, not after --for: no arm was made, so nothing moved.
+  EXPECT_EQ(run.out.find("made "), std::string::npos) << run.out;
+}
+
+}  // namespace
+}  // namespace jb
