@@ -318,20 +318,22 @@ int run_demo(const DemoArgs& a) {
   j["final_q"] = numbers_json(r.final_q);  // as doubles: read back, they are the arm's bits
   if (r.distributed) {
     const auto& d = *r.distributed;
-    j["distributed"] = {{"processes", d.processes},
-                        {"devices", d.devices},
-                        {"cycle_us",
-                         {{"median", number(percentile(r.cycle_times, 0.5) * 1e6)},
-                          {"p99", number(percentile(r.cycle_times, 0.99) * 1e6)},
-                          {"max", number(percentile(r.cycle_times, 1.0) * 1e6)}}},
-                        {"cycles_per_s", number(d.cycles_per_s)},
-                        {"messages_per_cycle", number(d.messages_per_cycle)},
-                        {"missed_cycles", d.missed_cycles},
-                        {"rejected_messages", d.rejected_messages},
-                        {"late_events", d.late_events},
-                        {"failure", d.failure.empty() ? nlohmann::ordered_json()
-                                                      : nlohmann::ordered_json(d.failure)},
-                        {"ended", d.ended}};
+    j["distributed"] = {
+        {"processes", d.processes},
+        {"devices", d.devices},
+        {"cycle_us",
+         {{"median", number(percentile(r.cycle_times, 0.5) * 1e6)},
+          {"p99", number(percentile(r.cycle_times, 0.99) * 1e6)},
+          {"max", number(percentile(r.cycle_times, 1.0) * 1e6)}}},
+        {"cycles_per_s", number(d.cycles_per_s)},
+        {"messages_per_cycle", number(d.messages_per_cycle)},
+        {"missed_cycles", d.missed_cycles},
+        {"rejected_messages", d.rejected_messages ? nlohmann::ordered_json(*d.rejected_messages)
+                                                  : nlohmann::ordered_json()},
+        {"late_events", d.late_events},
+        {"failure",
+         d.failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(d.failure)},
+        {"ended", d.ended}};
   }
   j["safety"] = {{"torque_saturations", r.events.torque_saturations},
                  {"nonfinite_torques_held", r.events.nonfinite_torques},
@@ -381,10 +383,14 @@ int run_demo(const DemoArgs& a) {
   std::printf("\n  controller per cycle    median %.2f us, p99 %.2f us over %zu cycles\n",
               percentile(r.cycle_times, 0.5) * 1e6, percentile(r.cycle_times, 0.99) * 1e6,
               r.cycle_times.size());
-  if (r.distributed)
-    std::printf("  lockstep (%s) %.0f cycles/s, %.1f messages per cycle\n",
-                c.paced ? "paced" : "free-running", r.distributed->cycles_per_s,
-                r.distributed->messages_per_cycle);
+  if (r.distributed) {
+    char per_cycle[64] = "messages per cycle not recorded";
+    if (std::isfinite(r.distributed->messages_per_cycle))
+      std::snprintf(per_cycle, sizeof per_cycle, "%.1f messages per cycle",
+                    r.distributed->messages_per_cycle);
+    std::printf("  lockstep (%s) %.0f cycles/s, %s\n", c.paced ? "paced" : "free-running",
+                r.distributed->cycles_per_s, per_cycle);
+  }
   bool plotted = false;
   if (a.plots) {
     auto chain = load_robot(task->sim_model, task->base_link, task->tip_link);

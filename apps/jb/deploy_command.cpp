@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/scenario/device_outcome.hpp"
 
 extern char** environ;
 
@@ -149,6 +150,15 @@ int deploy(const DeployArgs& a) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
+  // Each device says how it ended in a file of its own (JSON), read when it has ended.
+  struct OutcomeDir {
+    fs::path path = fs::temp_directory_path() / ("jb_deploy_" + std::to_string(getpid()));
+    OutcomeDir() { fs::create_directories(path); }
+    ~OutcomeDir() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  } outcomes;
   std::vector<Child> children;
   for (const std::string& d : *devices) {
     std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
@@ -168,6 +178,7 @@ int deploy(const DeployArgs& a) {
     if (!a.joint_states_every.empty())
       argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
     if (!a.ros_namespace.empty()) argv.insert(argv.end(), {"--ros-namespace", a.ros_namespace});
+    argv.insert(argv.end(), {"--outcome", (outcomes.path / (d + ".json")).string()});
     auto c = spawn(d, argv);
     if (!c) {
       std::cerr << "jb deploy: " << c.error().message << '\n';
@@ -254,9 +265,13 @@ int deploy(const DeployArgs& a) {
     std::printf(" %s %s;", c.device.c_str(), how_it_ended(c.status).c_str());
   std::printf("\n");
   if (!not_started.empty()) {
-    // The others saw it leave (exit 5): what failed is the start, whose reason its log gives.
-    std::printf("jb deploy: failed to start: device %s (a block's INIT failed: see its lines)\n",
-                not_started.c_str());
+    // The others saw it leave (exit 5): what failed is the start; its outcome says why.
+    std::string why = "see its lines";
+    if (auto o = scenario::read_outcome(outcomes.path / (not_started + ".json"));
+        o && !o->start_failures.empty())
+      why = "INIT failed: " + o->start_failures.front().block + ": " +
+            o->start_failures.front().reason;
+    std::printf("jb deploy: failed to start: device %s (%s)\n", not_started.c_str(), why.c_str());
     return kExitStartFailed;
   }
   if (fault) {

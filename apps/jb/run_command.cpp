@@ -32,6 +32,7 @@
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 #include "jointblocks/runtime/type_writer.hpp"
+#include "jointblocks/scenario/device_outcome.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
@@ -95,6 +96,7 @@ struct RunArgs {
   std::string ros_namespace;            ///< the feed's ROS 2 namespace (empty: the global one)
   bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
   int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
+  std::string outcome;                  ///< where the run's outcome goes as JSON (empty: nowhere)
 };
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
@@ -184,7 +186,8 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock,
   return System::load(a.file, opt);
 }
 
-int run(const RunArgs& a) {
+/// The run; what a supervisor reads of it goes into `out` on the way (run() writes it).
+int run_here(const RunArgs& a, jb::scenario::DeviceOutcome& out) {
   std::optional<std::chrono::nanoseconds> limit;
   if (!a.duration.empty()) {
     limit = parse_duration(a.duration);
@@ -296,10 +299,12 @@ int run(const RunArgs& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
     if ((*sys)->services().start_failed()) {
       // A block's INIT failed (its own reason): the system has not started; nothing runs on.
-      for (const auto& f : (*sys)->services().start_failures())
+      for (const auto& f : (*sys)->services().start_failures()) {
         std::fprintf(stderr, "jb run: %sINIT failed: %s: %s; the system did not start\n",
                      a.device.empty() ? "" : ("device " + a.device + ": ").c_str(), f.block.c_str(),
                      f.reason.c_str());
+        out.start_failures.push_back({f.block, f.reason});
+      }
       exit_code = kExitStartFailed;
       if (presence) presence->stop_for_failure(a.device);
       break;
@@ -326,7 +331,8 @@ int run(const RunArgs& a) {
       if (!fault_seen) fault_seen = now;
       const auto f = faulted->fault();
       if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
-      log::error("device " + a.device + ": " + jb::scenario::describe(*f, watch.cycle) +
+      out.failure = jb::scenario::describe(*f, watch.cycle);
+      log::error("device " + a.device + ": " + out.failure +
                  "; holding the arm (gravity compensated, braking) for " + a.hold);
       std::fprintf(stderr,
                    "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns; the "
@@ -427,6 +433,8 @@ int run(const RunArgs& a) {
       std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
                    a.device.c_str(), server->name().c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
+      out.drives.push_back(
+          {server->name(), arm->steps(), std::vector<double>(arm->q().begin(), arm->q().end())});
     }
   }
   if (!drives) {
@@ -438,6 +446,8 @@ int run(const RunArgs& a) {
       if (!arm) continue;
       std::fprintf(stderr, "jb run: drive '%s' made %ld steps; q =%s\n", name.c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
+      out.drives.push_back(
+          {name, arm->steps(), std::vector<double>(arm->q().begin(), arm->q().end())});
     }
   }
   if (hold_until && drives) {
@@ -476,10 +486,12 @@ int run(const RunArgs& a) {
                  static_cast<unsigned long long>(c.malformed.load()),
                  static_cast<unsigned long long>(c.lost.load()),
                  static_cast<unsigned long long>(c.old_cycle.load()));
+    out.links = {c.sent.load(), c.received.load(), c.rejected(), c.lost.load(), c.old_cycle.load()};
     if (drives) {
       std::uint64_t drive_messages = 0;
       for (const auto& s : drives->servers()) drive_messages += s->counters().states.load();
       for (const auto& d : drives->remotes()) drive_messages += d->counters().torques.load();
+      out.drive_messages = drive_messages;
       std::fprintf(stderr, "jb run: device %s: %llu drive messages\n", a.device.c_str(),
                    static_cast<unsigned long long>(drive_messages));
     }
@@ -501,6 +513,19 @@ int run(const RunArgs& a) {
     if (tests.failed.load() > 0) return kExitTestsFailed;
   }
   return exit_code;
+}
+
+int run(const RunArgs& a) {
+  jb::scenario::DeviceOutcome out;
+  out.device = a.device;
+  out.exit_code = run_here(a, out);
+  if (!a.outcome.empty()) {
+    if (auto w = jb::scenario::write_outcome(out, a.outcome); !w) {
+      std::cerr << "jb run: " << w.error().message << '\n';
+      if (out.exit_code == kExitOk) return kExitBadInput;
+    }
+  }
+  return out.exit_code;
 }
 
 /// A transport that carries nothing: what `jb check` builds each device's links on, to list them.
@@ -817,6 +842,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
                     "real-time scheduling: SCHED_FIFO for this process (a warning where not "
                     "permitted)");
   run_cmd->add_option("--cpu", args->cpu, "with --rt: pin this process to this CPU");
+  run_cmd->add_option("--outcome", args->outcome,
+                      "write how the run ended as JSON to this file (for a supervisor: jb deploy, "
+                      "the distributed demo)");
   run_cmd->add_option("--app", args->app,
                       "run only this application (on the devices it is mapped to)");
   run_cmd->add_option("--for", args->duration,

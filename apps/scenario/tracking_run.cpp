@@ -26,6 +26,7 @@
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
+#include "jointblocks/scenario/device_outcome.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
@@ -352,19 +353,22 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     const std::string wait =
         std::to_string(static_cast<int>(task.distribution.wait_s * 1000)) + "ms";
     for (const std::string& device : devices) {
-      std::vector<std::string> argv = {task.distribution.jb,
-                                       "--log-level",
-                                       "info",
-                                       "run",
-                                       file,
-                                       "--device",
-                                       device,
-                                       "--partition",
-                                       partition,
-                                       "--domain",
-                                       std::to_string(task.distribution.domain),
-                                       "--wait",
-                                       wait};
+      std::vector<std::string> argv = {
+          task.distribution.jb,
+          "--log-level",
+          "info",
+          "run",
+          file,
+          "--device",
+          device,
+          "--partition",
+          partition,
+          "--domain",
+          std::to_string(task.distribution.domain),
+          "--wait",
+          wait,
+          "--outcome",
+          (task.distribution.logs / (device + ".outcome.json")).string()};
       if (task.distribution.rt) argv.push_back("--rt");
       auto child = ChildProcess::spawn(argv, task.distribution.logs / (device + ".log"));
       if (!child) return child.error();
@@ -583,30 +587,24 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
       messages += server->counters().states.load();
       rejected += server->counters().refused.load();
     }
+    // Each device reported what it sent and refused (its outcome file: JSON, not its log).
+    bool counted = true;
     for (const std::string& dev : child_devices) {
-      std::ifstream in(task.distribution.logs / (dev + ".log"));
-      std::string line;
-      while (std::getline(in, line)) {
-        unsigned long long sent = 0, received = 0, refused = 0, drive = 0;
-        if (std::sscanf(line.c_str(),
-                        "jb run: device %*s %llu messages sent, %llu received, %llu refused", &sent,
-                        &received, &refused) == 3) {
-          messages += sent;
-          rejected += refused;
-        }
-        if (const auto at = line.find(" drive messages"); at != std::string::npos) {
-          const auto start = line.rfind(' ', at - 1);
-          drive = std::strtoull(line.c_str() + start + 1, nullptr, 10);
-          messages += drive;
-        }
+      auto o = read_outcome(task.distribution.logs / (dev + ".outcome.json"));
+      if (!o || !o->links) {
+        counted = false;  // one that was killed before it could say: the totals are unknown
+        continue;
       }
+      messages += o->links->sent + o->drive_messages.value_or(0);
+      rejected += o->links->refused;
     }
     // The cycles the controller completed (after a fault, the hold's steps are not theirs).
     const long controlled = failure.empty() ? (*arm)->steps() : failed_cycle - 1;
-    d.messages_per_cycle =
-        controlled > 0 ? static_cast<double>(messages) / static_cast<double>(controlled) : 0.0;
+    d.messages_per_cycle = counted && controlled > 0
+                               ? static_cast<double>(messages) / static_cast<double>(controlled)
+                               : std::numeric_limits<double>::quiet_NaN();
     d.missed_cycles = cycles - controlled;
-    d.rejected_messages = rejected;
+    if (counted) d.rejected_messages = rejected;
     d.failure = failure;
     rec.distributed = d;
   }

@@ -356,8 +356,10 @@ class DdsParticipant final : public Participant {
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    // Keep the last 10, as a ROS 2 publisher does by default: a reader that falls behind for a
+    // moment (a loaded host) still gets every sample; one further behind loses the oldest.
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 1;
+    q.history().depth = 10;
     q.data_sharing().off();
     fdds::DataWriter* w = plain_publisher_->create_datawriter(t, q);
     if (!w) return Error{"cannot create a DDS writer for " + topic};

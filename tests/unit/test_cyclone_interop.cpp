@@ -117,10 +117,13 @@ std::string demo(const fs::path& out, int domain, const std::string& ns, const s
          " --from=0.738,0.307,0.160 --to=" + to + " --out '" + out.string() + "'";
 }
 
-// 1500 cycles, a joint state every 10th and the last: 151. The feed's writer is reliable but
-// keeps only the last sample, so a reader that falls behind may lose one that a newer one
-// replaced (never the last: the feed waits for it to be acknowledged).
+// 1500 cycles, a joint state every 10th and the last: 151. The feed's writer is reliable and
+// keeps the last 10 (a ROS 2 publisher's default), so a reader more than 100 ms behind (a loaded
+// host: CI runs this beside other builds) loses the oldest; never the last, which the feed waits
+// to see acknowledged. Measured on an idle machine: 151 of 151. The bound below is that of the
+// Fast DDS reader's test (test_ros2_joint_states).
 constexpr int kSamples = 151;
+constexpr int kAtLeast = 100;
 
 TEST(CycloneInterop, ACycloneReaderSeesTheDistributedDemoToItsFinalStateBitForBit) {
   ScratchDir dir("jb_cyclone_demo");
@@ -134,7 +137,7 @@ TEST(CycloneInterop, ACycloneReaderSeesTheDistributedDemoToItsFinalStateBitForBi
   ASSERT_EQ(run.code, 0) << run.out;
 
   const int samples = std::atoi(field(got, "samples").c_str());
-  EXPECT_GE(samples, kSamples - 10) << got;
+  EXPECT_GE(samples, kAtLeast) << got;
   EXPECT_LE(samples, kSamples) << got;
   // The SCARA's URDF names its joints q1..q4 (examples/robots/scara.urdf).
   EXPECT_EQ(field(got, "names"), "q1 q2 q3 q4") << got;

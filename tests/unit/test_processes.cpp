@@ -236,7 +236,11 @@ TEST(Processes, ADeviceThatCannotStartFailsTheDeploymentNamingItsBlock) {
   EXPECT_NE(r.out.find("[Sim] jb run: device Sim: INIT failed: ScaraDistributed.SIM: MODEL: "),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("jb deploy: failed to start: device Sim"), std::string::npos) << r.out;
+  // Read from the device's outcome (JSON), not its log.
+  EXPECT_NE(r.out.find("jb deploy: failed to start: device Sim (INIT failed: ScaraDistributed.SIM: "
+                       "MODEL: "),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace

@@ -83,11 +83,13 @@ Result<PreparedController> prepare_controller(const TrackingTask& task);
 
 /// What a distributed run saw besides the trajectory.
 struct DistributedStats {
-  int processes = 0;                    ///< devices run as processes of their own (and this one)
-  double messages_per_cycle = 0.0;      ///< every device's messages (links and drives) per cycle
-  double cycles_per_s = 0.0;            ///< lockstep cycles per second of wall time (free-running)
-  long missed_cycles = 0;               ///< cycles of the run that did not complete
-  std::uint64_t rejected_messages = 0;  ///< refused by any device (NaN, old, skipped, malformed)
+  int processes = 0;                ///< devices run as processes of their own (and this one)
+  double messages_per_cycle = 0.0;  ///< every device's messages (links and drives) per cycle
+  double cycles_per_s = 0.0;        ///< lockstep cycles per second of wall time (free-running)
+  long missed_cycles = 0;           ///< cycles of the run that did not complete
+  /// Refused by any device (NaN, old, skipped, malformed); absent where a device could not say
+  /// (it was killed), as messages_per_cycle is then NaN.
+  std::optional<std::uint64_t> rejected_messages;
   /// Events of a cycle already stepped (the joints' TORQUE_SET after their torques): ignored.
   std::uint64_t late_events = 0;
   std::vector<std::string> devices;
