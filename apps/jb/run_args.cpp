@@ -1,0 +1,34 @@
+#include "run_args.hpp"
+
+#include <filesystem>
+
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
+
+namespace jb::cli {
+
+using namespace jb::rt;
+
+Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transport* transport,
+                                     std::shared_ptr<SystemServices> services) {
+  SystemOptions opt;
+  opt.transport = transport;
+  opt.services = std::move(services);
+  opt.application = a.app;
+  opt.device = a.device;
+  for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
+  opt.prefer_type_files = a.prefer_type_files;
+  // The joint modules' adapters and composites are always on the path, after the user's own.
+  opt.type_path.push_back(jb::blocks::joint_types_dir());
+  opt.registry = &jb::blocks::joint_block_registry();
+  opt.manual_clock = manual_clock;
+  if (std::filesystem::path(a.file).extension() == ".sys") {
+    TypeLibrary types;
+    auto spec = load_system_file(a.file, types);
+    if (!spec) return spec.error();
+    if (auto r = jb::blocks::check_chain_tasks(*spec); !r) return r.error();
+  }
+  return System::load(a.file, opt);
+}
+
+}  // namespace jb::cli

@@ -1,0 +1,44 @@
+// The options `jb run`, `jb check` and `jb types` share, and the one way they load a system.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/system.hpp"
+
+namespace jb::cli {
+
+struct RunArgs {
+  std::string file;
+  std::string device;
+  std::string app;
+  std::string duration;
+  bool trace = false;
+  std::vector<std::string> type_dirs;
+  bool prefer_type_files = false;
+  std::string export_dir;
+  std::string coverage_dir;
+  int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
+  std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
+  std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
+  std::vector<std::string> peers;       ///< hosts to discover by unicast (with --interface)
+  std::string wait = "10s";             ///< how long to wait for the other devices
+  std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
+  std::string hold = "1s";              ///< how long the simulator holds the arm after one
+  unsigned joint_states_every = 10;     ///< ROS 2's /joint_states every this many cycles (0: off)
+  std::string ros_namespace;            ///< the feed's ROS 2 namespace (empty: the global one)
+  bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
+  int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
+  std::string outcome;                  ///< where the run's outcome goes as JSON (empty: nowhere)
+};
+
+/// The system of `a.file` as jb runs it: the joint blocks' types on the path after the user's,
+/// a chain's task checked before anything is built; `transport` and `services` as
+/// rt::SystemOptions has them.
+Result<std::unique_ptr<rt::System>> load(const RunArgs& a, bool manual_clock,
+                                         rt::Transport* transport = nullptr,
+                                         std::shared_ptr<rt::SystemServices> services = nullptr);
+
+}  // namespace jb::cli
