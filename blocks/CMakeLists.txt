@@ -1,7 +1,7 @@
 # The joint-module blocks: thin wrappers over the robot core (src/) in the runtime's block API.
 add_library(jb_joint_blocks
   joint/joint_blocks.cpp
-  joint/joint_drive.cpp
+  joint/simulated_arm.cpp joint/drive_registry.cpp
   joint/remote_drive.cpp
   joint/initialize.cpp
   joint/joint_transform_block.cpp

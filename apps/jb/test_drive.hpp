@@ -7,7 +7,7 @@
 #include <array>
 #include <cstddef>
 
-#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/drive.hpp"
 
 namespace jb::cli {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "joint_block_registry.hpp"
-#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/drive.hpp"
 
 namespace jb::blocks {
 namespace {

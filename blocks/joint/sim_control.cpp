@@ -14,8 +14,8 @@
 #include <cmath>
 
 #include "joint_block_registry.hpp"
-#include "jointblocks/blocks/joint_drive.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/runtime/device.hpp"

@@ -9,7 +9,7 @@
 #include <tuple>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
-#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"

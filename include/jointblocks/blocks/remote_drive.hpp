@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/runtime/resource.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/transport.hpp"

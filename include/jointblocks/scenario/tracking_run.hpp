@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "jointblocks/blocks/joint_drive.hpp"
+#include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/scenario/controller_system.hpp"
 #include "jointblocks/scenario/path_timing.hpp"
