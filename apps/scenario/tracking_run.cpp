@@ -1,5 +1,7 @@
 #include "jointblocks/scenario/tracking_run.hpp"
 
+#include "lockstep_devices.hpp"
+
 #include <Eigen/SVD>
 #include <chrono>
 #include <cmath>
@@ -343,38 +345,8 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10,
                                                     task.distribution.ros_namespace);
     // Every other device: a `jb run --device` of its own, on the same file and partition.
-    std::set<std::string> devices;
-    for (const auto& [path, b] : (*sys)->blocks()) {
-      if (!(*sys)->runs_here(b)) devices.insert(b->resource()->device()->name());
-    }
-    std::error_code ec;
-    std::filesystem::create_directories(task.distribution.logs, ec);
-    const std::string file = std::filesystem::absolute(system_file).string();
-    const std::string wait =
-        std::to_string(static_cast<int>(task.distribution.wait_s * 1000)) + "ms";
-    for (const std::string& device : devices) {
-      std::vector<std::string> argv = {
-          task.distribution.jb,
-          "--log-level",
-          "info",
-          "run",
-          file,
-          "--device",
-          device,
-          "--partition",
-          partition,
-          "--domain",
-          std::to_string(task.distribution.domain),
-          "--wait",
-          wait,
-          "--outcome",
-          (task.distribution.logs / (device + ".outcome.json")).string()};
-      if (task.distribution.rt) argv.push_back("--rt");
-      auto child = ChildProcess::spawn(argv, task.distribution.logs / (device + ".log"));
-      if (!child) return child.error();
-      children.push_back(std::move(*child));
-      child_devices.push_back(device);
-    }
+    if (auto r = spawn_devices(task, **sys, system_file, partition, children, child_devices); !r)
+      return r.error();
     auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
     if (!p) return p.error();
     presence = std::move(*p);
@@ -507,105 +479,20 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   if (!distributed) {
     (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
   } else {
-    // The simulator's resource runs on its thread; every other device in its process. Done
-    // when the arm has made every step, or a device has ended, or nothing moves for long.
     (*sys)->start();
-    long last = -1;
-    const auto wait = std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000));
-    auto quiet_since = std::chrono::steady_clock::now();
-    std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until, child_ended;
-    // The free-running rate: steps over the wall time from the first step seen to the last.
-    std::optional<std::chrono::steady_clock::time_point> first_step;
-    long first_steps = 0;
-    const blocks::DriveServer& server = *drive_links->servers().front();
-    for (;;) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      const auto now = std::chrono::steady_clock::now();
-      // A device failed: the hold is on (the arm keeps stepping); reported once the heartbeat
-      // has named the device (or after 100 ms), ended after the hold.
-      if (server.faulted()) {
-        if (!fault_seen) fault_seen = now;
-        if (!hold_until) {
-          const auto f = server.fault();
-          if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
-          failure = describe(*f, std::chrono::milliseconds(
-                                     static_cast<long>(task.distribution.watchdog_s * 1000)));
-          failed_cycle = static_cast<long>(f->cycle);
-          hold_until =
-              now + std::chrono::milliseconds(static_cast<long>(task.distribution.hold_s * 1000));
-        } else if (now >= *hold_until) {
-          break;
-        }
-        continue;
-      }
-      const long steps = (*arm)->steps();
-      if (steps > 0 && !first_step) {
-        first_step = now;
-        first_steps = steps;
-      }
-      if (steps != last && first_step && now > *first_step)
-        rate = static_cast<double>(steps - first_steps) /
-               std::chrono::duration<double>(now - *first_step).count();
-      if (steps >= cycles) break;
-      if (steps != last) {
-        last = steps;
-        quiet_since = now;
-      }
-      // A device that ended: the watchdog has its say first.
-      for (auto& ch : children)
-        if (!child_ended && ch.poll().has_value()) child_ended = now;
-      if ((child_ended && now - *child_ended > std::chrono::milliseconds(500)) ||
-          now - quiet_since > wait)
-        break;
-    }
+    rate = watch_lockstep(task, **arm, *drive_links->servers().front(), children, cycles, failure,
+                          failed_cycle);
   }
   (*sys)->stop();
   if (drive_links)
     for (const auto& server : drive_links->servers()) server->stop_watch();
   (*arm)->set_observer({});
   if (distributed) {
-    DistributedStats d;
-    d.processes = static_cast<int>(children.size()) + 1;
-    d.cycles_per_s = rate;
-    d.devices = child_devices;
-    d.devices.insert(d.devices.begin(), "Sim");
-    for (std::size_t i = 0; i < children.size(); ++i) {
-      // A device that saw the failure ends by itself; the others are stopped now.
-      const auto grace =
-          std::chrono::steady_clock::now() + std::chrono::milliseconds(failure.empty() ? 0 : 500);
-      while (!children[i].poll() && std::chrono::steady_clock::now() < grace)
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      const int status = children[i].stop();
-      d.ended.push_back(child_devices[i] + ": " + describe_wait_status(status));
-    }
-    // Each device reported what it sent and refused (its log's last lines).
-    const rt::LinkCounters& own = (*sys)->links()->counters();
-    std::uint64_t messages = own.sent.load();
-    std::uint64_t rejected = own.rejected();
-    d.late_events = own.old_cycle.load();
-    for (const auto& server : drive_links->servers()) {
-      messages += server->counters().states.load();
-      rejected += server->counters().refused.load();
-    }
-    // Each device reported what it sent and refused (its outcome file: JSON, not its log).
-    bool counted = true;
-    for (const std::string& dev : child_devices) {
-      auto o = read_outcome(task.distribution.logs / (dev + ".outcome.json"));
-      if (!o || !o->links) {
-        counted = false;  // one that was killed before it could say: the totals are unknown
-        continue;
-      }
-      messages += o->links->sent + o->drive_messages.value_or(0);
-      rejected += o->links->refused;
-    }
     // The cycles the controller completed (after a fault, the hold's steps are not theirs).
     const long controlled = failure.empty() ? (*arm)->steps() : failed_cycle - 1;
-    d.messages_per_cycle = counted && controlled > 0
-                               ? static_cast<double>(messages) / static_cast<double>(controlled)
-                               : std::numeric_limits<double>::quiet_NaN();
-    d.missed_cycles = cycles - controlled;
-    if (counted) d.rejected_messages = rejected;
-    d.failure = failure;
+    DistributedStats d = stop_and_count(task, **sys, *drive_links, children, child_devices, failure,
+                                        controlled, cycles);
+    d.cycles_per_s = rate;
     rec.distributed = d;
   }
   if (!failure.empty()) {
