@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "jointblocks/dds/participant.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/scenario/device_outcome.hpp"
 
@@ -129,78 +130,26 @@ std::string how_it_ended(int status) {
   return "ended";
 }
 
-int deploy(const DeployArgs& a) {
-  auto devices = devices_of(a);
-  if (!devices) {
-    std::cerr << "jb deploy: " << devices.error().message << '\n';
-    return kExitBadInput;
-  }
-  // A partition of its own: two deployments on one host never see each other.
-  const std::string partition =
-      !a.partition.empty()
-          ? a.partition
-          : "jb-" + fs::path(a.file).stem().string() + "-" + std::to_string(getpid()) + "-" +
-                std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
-  std::error_code ec;
-  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-  if (ec) {
-    std::cerr << "jb deploy: cannot find the jb executable: " << ec.message() << '\n';
-    return kExitBadInput;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
-  // Each device says how it ended in a file of its own (JSON), read when it has ended.
-  struct OutcomeDir {
-    fs::path path = fs::temp_directory_path() / ("jb_deploy_" + std::to_string(getpid()));
-    OutcomeDir() { fs::create_directories(path); }
-    ~OutcomeDir() {
-      std::error_code ignored;
-      fs::remove_all(path, ignored);
-    }
-  } outcomes;
-  std::vector<Child> children;
-  for (const std::string& d : *devices) {
-    std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
-                                     d,    "--partition", partition, "--wait", a.wait};
-    if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
-    if (!a.duration.empty()) argv.insert(argv.end(), {"--for", a.duration});
-    if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
-    if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
-    if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
-    if (a.rt) argv.push_back("--rt");  // not pinned unless asked (docs/performance.md)
-    if (a.rt && !a.cpus.empty())
-      argv.insert(argv.end(), {"--cpu", std::to_string(a.cpus[children.size() % a.cpus.size()])});
-    for (const auto& t : a.type_dirs) argv.insert(argv.end(), {"--types", t});
-    if (a.prefer_type_files) argv.push_back("--prefer-type-files");
-    for (const auto& i : a.interfaces) argv.insert(argv.end(), {"--interface", i});
-    for (const auto& p : a.peers) argv.insert(argv.end(), {"--peer", p});
-    if (!a.joint_states_every.empty())
-      argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
-    if (!a.ros_namespace.empty()) argv.insert(argv.end(), {"--ros-namespace", a.ros_namespace});
-    argv.insert(argv.end(), {"--outcome", (outcomes.path / (d + ".json")).string()});
-    auto c = spawn(d, argv);
-    if (!c) {
-      std::cerr << "jb deploy: " << c.error().message << '\n';
-      for (auto& other : children) kill(other.pid, SIGTERM);
-      return kExitBadInput;
-    }
-    children.push_back(std::move(*c));
-  }
-  std::printf("jb deploy: %zu %s (", children.size(), children.size() == 1 ? "device" : "devices");
-  for (std::size_t i = 0; i < children.size(); ++i)
-    std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(), children[i].pid);
-  std::printf("), partition %s\n", partition.c_str());
-  std::fflush(stdout);
+/// What supervising the devices came to.
+struct Supervision {
+  std::string failed;       ///< the first device that failed (not a test's own failure: exit 1)
+  std::string not_started;  ///< the first device whose system did not start (jb run's exit 4)
+  bool tests_failed = false;
+  bool fault = false;  ///< a device died or saw a peer fail during the run
+};
 
+/// Prints the devices' lines and reaps them until every one has ended (stopping the others
+/// when one has, or at a signal).
+Supervision supervise(std::vector<Child>& children) {
   // Supervise: print, reap; once one has ended, the others get a moment to end on their own
   // (each runs to its own STEST_END or --for), then they are stopped.
-  std::string failed;       // the first device that failed (not a test's own failure: exit 1)
-  std::string not_started;  // the first device whose system did not start (jb run's exit 4)
-  bool tests_failed = false;
+  Supervision out;
+  std::string& failed = out.failed;
+  std::string& not_started = out.not_started;
+  bool& tests_failed = out.tests_failed;
   // A device that died during the run (a signal not sent by us) or one that saw a peer fail
   // (jb run's exit 5): a fault; the others get the time to see it and hold before they stop.
-  bool fault = false;
+  bool& fault = out.fault;
   std::optional<std::chrono::steady_clock::time_point> stop_at;
   bool stopping = false;
   for (;;) {
@@ -255,6 +204,74 @@ int deploy(const DeployArgs& a) {
         if (c.running) kill(c.pid, SIGKILL);
     }
   }
+  return out;
+}
+
+int deploy(const DeployArgs& a) {
+  auto devices = devices_of(a);
+  if (!devices) {
+    std::cerr << "jb deploy: " << devices.error().message << '\n';
+    return kExitBadInput;
+  }
+  // A partition of its own: two deployments on one host never see each other.
+  const std::string partition =
+      !a.partition.empty() ? a.partition : dds::own_partition(fs::path(a.file).stem().string());
+  std::error_code ec;
+  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) {
+    std::cerr << "jb deploy: cannot find the jb executable: " << ec.message() << '\n';
+    return kExitBadInput;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+  // Each device says how it ended in a file of its own (JSON), read when it has ended.
+  struct OutcomeDir {
+    fs::path path = fs::temp_directory_path() / ("jb_deploy_" + std::to_string(getpid()));
+    OutcomeDir() { fs::create_directories(path); }
+    ~OutcomeDir() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  } outcomes;
+  std::vector<Child> children;
+  for (const std::string& d : *devices) {
+    std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
+                                     d,    "--partition", partition, "--wait", a.wait};
+    if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
+    if (!a.duration.empty()) argv.insert(argv.end(), {"--for", a.duration});
+    if (a.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(a.domain)});
+    if (!a.watchdog.empty()) argv.insert(argv.end(), {"--watchdog", a.watchdog});
+    if (!a.hold.empty()) argv.insert(argv.end(), {"--hold", a.hold});
+    if (a.rt) argv.push_back("--rt");  // not pinned unless asked (docs/performance.md)
+    if (a.rt && !a.cpus.empty())
+      argv.insert(argv.end(), {"--cpu", std::to_string(a.cpus[children.size() % a.cpus.size()])});
+    for (const auto& t : a.type_dirs) argv.insert(argv.end(), {"--types", t});
+    if (a.prefer_type_files) argv.push_back("--prefer-type-files");
+    for (const auto& i : a.interfaces) argv.insert(argv.end(), {"--interface", i});
+    for (const auto& p : a.peers) argv.insert(argv.end(), {"--peer", p});
+    if (!a.joint_states_every.empty())
+      argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
+    if (!a.ros_namespace.empty()) argv.insert(argv.end(), {"--ros-namespace", a.ros_namespace});
+    argv.insert(argv.end(), {"--outcome", (outcomes.path / (d + ".json")).string()});
+    auto c = spawn(d, argv);
+    if (!c) {
+      std::cerr << "jb deploy: " << c.error().message << '\n';
+      for (auto& other : children) kill(other.pid, SIGTERM);
+      return kExitBadInput;
+    }
+    children.push_back(std::move(*c));
+  }
+  std::printf("jb deploy: %zu %s (", children.size(), children.size() == 1 ? "device" : "devices");
+  for (std::size_t i = 0; i < children.size(); ++i)
+    std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(), children[i].pid);
+  std::printf("), partition %s\n", partition.c_str());
+  std::fflush(stdout);
+
+  const Supervision ended = supervise(children);
+  const std::string& failed = ended.failed;
+  const std::string& not_started = ended.not_started;
+  const bool tests_failed = ended.tests_failed, fault = ended.fault;
   for (auto& c : children) {
     drain(c);
     if (!c.partial.empty()) std::printf("[%s] %s\n", c.device.c_str(), c.partial.c_str());

@@ -299,9 +299,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   long failed_cycle = 0;  // the cycle that did not complete
   std::string partition = task.distribution.partition;
   if (distributed) {
-    if (partition.empty())
-      partition = "jb-demo-" + std::to_string(::getpid()) + "-" +
-                  std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+    if (partition.empty()) partition = dds::own_partition("demo");
     if (task.distribution.rt) {
       // Before the participant's and the resources' threads: they inherit it. Not pinned: a
       // process pinned to a busy CPU waits there while the other idles (docs/performance.md).

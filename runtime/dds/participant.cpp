@@ -16,7 +16,10 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -29,6 +32,11 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 std::string topic_name(const std::string& system, const std::string& what) {
   return "jb/" + system + "/" + what;
+}
+
+std::string own_partition(const std::string& name) {
+  return "jb-" + name + "-" + std::to_string(::getpid()) + "-" +
+         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
 }
 
 namespace {

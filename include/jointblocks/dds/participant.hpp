@@ -104,5 +104,8 @@ class Participant {
 
 /// The topic names this project uses: "jb/<system>/<what>" (ROS 2's own topics start "rt/").
 std::string topic_name(const std::string& system, const std::string& what);
+/// A partition no other run has: "jb-<name>-<pid>-<steady clock>" (a deployment's or a
+/// distributed demo's own, so that two on one host never see each other).
+std::string own_partition(const std::string& name);
 
 }  // namespace jb::dds
