@@ -20,40 +20,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command.hpp"
 #include "jointblocks/common/child_process.hpp"
 
 namespace jb {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-  int code;
-  std::string out;
-};
-
-CommandResult shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-/// A folder of the test's own under the temporary folder, gone when the test ends.
-struct ScratchDir {
-  fs::path path;
-  explicit ScratchDir(const std::string& name)
-      : path(fs::temp_directory_path() / (name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using test::CommandResult;
+using test::ScratchDir;
+using test::shell;
 
 std::string read_file(const fs::path& f) {
   std::ifstream in(f);

@@ -29,12 +29,15 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 
 namespace jb {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
+using test::CommandResult;
+using test::shell;
 
 // sensor_msgs/msg/JointState, from its IDL (with std_msgs/Header, builtin_interfaces/Time).
 struct JointState {
@@ -89,20 +92,6 @@ class Collector final : public fdds::DataReaderListener {
   std::mutex mutex;
   std::vector<JointState> samples;
 };
-
-struct CommandResult {
-  int code;
-  std::string out;
-};
-
-CommandResult shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 TEST(Ros2JointStates, ARos2ReaderSeesTheArmMoveAndItsFinalState) {
   const int domain = 100 + getpid() % 100;  // nothing else of this machine on it

@@ -13,32 +13,18 @@
 #include <sstream>
 #include <string>
 
+#include "command.hpp"
+
 namespace jb {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CommandResult;
+using test::shell;
 
-struct CommandResult {
-  int code;
-  std::string out;
-};
-
-CommandResult shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() / ("jb_run_outcomes_" + std::to_string(getpid()));
-  ScratchDir() { fs::create_directories(path / "elsewhere"); }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+/// A scratch folder with an empty folder "elsewhere" to run from.
+struct Scratch : test::ScratchDir {
+  Scratch() : ScratchDir("jb_run_outcomes") { fs::create_directories(path / "elsewhere"); }
 };
 
 std::string read_file(const fs::path& p) {
@@ -58,7 +44,7 @@ std::string model_of(const std::string& sys) {
 }
 
 TEST(RunOutcomes, AGeneratedFileRunsFromAnyFolderItsModelRelativeToTheFile) {
-  ScratchDir dir;
+  Scratch dir;
   const fs::path file = dir.path / "other" / "long.sys";
   const CommandResult gen =
       shell(std::string(JB_BINARY) + " gen scara --devices per-joint -o '" + file.string() + "'");
@@ -75,7 +61,7 @@ TEST(RunOutcomes, AGeneratedFileRunsFromAnyFolderItsModelRelativeToTheFile) {
 }
 
 TEST(RunOutcomes, AModelThatDoesNotLoadFailsTheStartNamingTheBlock) {
-  ScratchDir dir;
+  Scratch dir;
   std::string text = read_file(JB_EXAMPLES_DIR "/scara_line.sys");
   const std::string model = model_of(text);
   ASSERT_FALSE(model.empty());

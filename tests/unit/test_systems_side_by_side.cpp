@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "command.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
 
 namespace jb {
@@ -17,15 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using scenario::TrackingRecord;
 using scenario::TrackingTask;
-
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() / ("jb_side_by_side_" + std::to_string(getpid()));
-  ScratchDir() { fs::create_directories(path); }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 Result<TrackingRecord> run(const TrackingTask& task, const fs::path& file) {
   return scenario::run_tracking(task, file);
@@ -41,7 +33,7 @@ void expect_same_run(const TrackingRecord& a, const TrackingRecord& b, const cha
 }
 
 TEST(SystemsSideBySide, TwoScaraSystemsWithTheSameDriveNameRunAtOnceEachToItsOwnResult) {
-  ScratchDir dir;
+  test::ScratchDir dir("jb_side_by_side");
   const TrackingTask task = scenario::paper_scara_task(JB_EXAMPLES_DIR);
   auto alone = run(task, dir.path / "alone.sys");
   ASSERT_TRUE(alone) << alone.error().message;
@@ -65,7 +57,7 @@ TEST(SystemsSideBySide, TwoScaraSystemsWithTheSameDriveNameRunAtOnceEachToItsOwn
 }
 
 TEST(SystemsSideBySide, AnInProcessSystemAndADistributedOneRunAtOnce) {
-  ScratchDir dir;
+  test::ScratchDir dir("jb_side_by_side");
   const TrackingTask task = scenario::paper_scara_task(JB_EXAMPLES_DIR);
   auto alone = run(task, dir.path / "alone.sys");
   ASSERT_TRUE(alone) << alone.error().message;
