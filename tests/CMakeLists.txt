@@ -153,6 +153,12 @@ idlc_generate(TARGET jb_interop_types DEFAULT_EXTENSIBILITY final
 add_executable(cyclone_peer interop/cyclone_peer.c)
 target_link_libraries(cyclone_peer PRIVATE jb_interop_types CycloneDDS::ddsc)
 target_compile_options(cyclone_peer PRIVATE -Wall -Wextra -Werror)
+# Another vendor's program, not this project's code: never instrumented, so that what the
+# sanitizers would say of Cyclone DDS's own allocations cannot fail a test of jb.
+if(JB_SANITIZE)
+  target_compile_options(cyclone_peer PRIVATE -fno-sanitize=all)
+  target_link_options(cyclone_peer PRIVATE -fno-sanitize=all)
+endif()
 jb_test(test_cyclone_interop SERIAL SLOW unit/test_cyclone_interop.cpp)
 target_link_libraries(test_cyclone_interop PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cyclone_interop jb cyclone_peer)
