@@ -47,7 +47,7 @@ void SimulatedArm::write(int joint, std::uint64_t, double tau) {
   tau_[i] = tau;
   if (!has_tau_[i]) {
     has_tau_[i] = 1;
-    ++written_;
+    written_.fetch_add(1, std::memory_order_release);
   }
 }
 
@@ -59,7 +59,7 @@ void SimulatedArm::step() {
   ++steps_;
   arm_->get_state(q_, qd_);
   for (auto& h : has_tau_) h = 0;
-  written_ = 0;
+  written_.store(0, std::memory_order_relaxed);
 }
 
 void SimulatedArm::inject_reading_fault(int joint, long from, long count) {

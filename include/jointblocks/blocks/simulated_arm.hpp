@@ -41,7 +41,10 @@ class SimulatedArm final : public JointDrive {
   bool ended() const { return ended_.load(std::memory_order_acquire); }
   void set_ended(bool e) { ended_.store(e, std::memory_order_release); }
   /// True when every joint has a torque for this step.
-  bool all_torques_written() const { return written_ == n_; }
+  /// Joints on other resources of the process (one device per joint module, run in one
+  /// process) write from their own threads: each its own torque, then this count (release);
+  /// SIM_CONTROL's thread reads it (acquire) before it steps.
+  bool all_torques_written() const { return written_.load(std::memory_order_acquire) == n_; }
   /// Steps the simulation with the torques written (then clears them) and refreshes the state.
   void step();
 
@@ -69,7 +72,7 @@ class SimulatedArm final : public JointDrive {
   std::unique_ptr<BulletArm> arm_;
   int n_ = 0;
   long steps_ = 0;
-  int written_ = 0;
+  std::atomic<int> written_{0};
   std::vector<double> q_, qd_, tau_, applied_;
   std::vector<char> has_tau_;
   std::function<void(const SimulatedArm&)> observer_;
