@@ -38,8 +38,8 @@ JointStateFeed::~JointStateFeed() {
   }
   // The last state is what a ROS 2 tool most wants: it is reliable, let it arrive.
   for (const auto& p : publishers_)
-    if (p && !p->flush(std::chrono::milliseconds(500)))
-      log::warn("/joint_states: a reader did not acknowledge the last state within 500 ms");
+    if (p && !p->flush(std::chrono::seconds(2)))
+      log::warn("/joint_states: a reader did not acknowledge the last state within 2 s");
 }
 
 std::uint64_t JointStateFeed::published() const {

@@ -86,9 +86,12 @@ std::string final_q(const fs::path& run) {
   return out;
 }
 
+/// The distributed demo to `to`. Its watchdog is not what these tests check (test_faults does):
+/// 2 s, since two demos at once are twelve processes on this machine's two cores, where a cycle
+/// was once held 200 ms (CI) with every device alive.
 std::string demo(const fs::path& out, int domain, const std::string& ns, const std::string& to) {
   return std::string(JB_BINARY) +
-         " demo scara --distributed --no-plots --no-compare --watchdog 200ms --domain " +
+         " demo scara --distributed --no-plots --no-compare --watchdog 2s --domain " +
          std::to_string(domain) + " --ros-namespace " + ns +
          " --from=0.738,0.307,0.160 --to=" + to + " --out '" + out.string() + "'";
 }
