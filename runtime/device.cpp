@@ -10,6 +10,10 @@ TimerService::TimerService(bool manual)
 }
 
 TimerService::~TimerService() {
+  shutdown();
+}
+
+void TimerService::shutdown() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
@@ -101,6 +105,7 @@ Device::Device(std::string name, bool manual_clock, std::shared_ptr<SystemServic
       timers_(manual_clock) {}
 
 Device::~Device() {
+  timers_.shutdown();
   for (auto& r : resources_) r->stop();
 }
 

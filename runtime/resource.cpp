@@ -77,7 +77,7 @@ std::size_t Resource::dispatch_queue(std::size_t max_events) {
       ++n;
     }
   }
-  dispatched_.fetch_add(n, std::memory_order_relaxed);
+  dispatched_.fetch_add(n, std::memory_order_release);
   return n;
 }
 

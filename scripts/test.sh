@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test of jointblocks: the release build with warnings as errors,
-# then the same tests under AddressSanitizer and UBSan, then a small project built against the
-# installed package, then the formatting check.
-# Usage: scripts/test.sh            (JB_SKIP_ASAN=1 to skip the sanitizer build)
+# then the same tests under AddressSanitizer and UBSan, then the tests that start threads under
+# ThreadSanitizer, then a small project built against the installed package, then the
+# formatting check.
+# Usage: scripts/test.sh            (JB_SKIP_ASAN=1, JB_SKIP_TSAN=1 to skip a sanitizer build)
 # Tests that need files from outside the repository (the 4diac IDE's, public robot descriptions;
 # tests/README.md) find them under JB_EXTERNAL_DATA (default ../shared) and are skipped, with a
 # line saying what is missing, where they are absent; JB_REQUIRE_EXTERNAL_DATA=1 (CI) makes a
@@ -54,6 +55,13 @@ if [ "${JB_SKIP_ASAN:-0}" != 1 ]; then
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests asan build-asan
+fi
+
+if [ "${JB_SKIP_TSAN:-0}" != 1 ]; then
+  echo "== thread sanitizer (the tests that start threads; tests/CMakeLists.txt names them)"
+  cmake --preset tsan >/dev/null
+  cmake --build --preset tsan -j "$jobs"
+  TSAN_OPTIONS=second_deadlock_stack=1 run_tests tsan build-tsan
 fi
 
 echo "== the installed package, used by another project"

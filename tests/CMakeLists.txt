@@ -25,6 +25,20 @@ target_link_libraries(jb_test_main PRIVATE GTest::gtest jb_warnings)
 #              -L and -LE take a regular expression: `-L slow` selects these, `-L processes`
 #              and `-LE processes` take them with the others (gtest_discover_tests gives a test
 #              one label value only).
+# The programs whose tests start threads of this project's own (resources, drives, the test's
+# threads) and create no DDS participant: the ThreadSanitizer build (JB_TSAN, preset tsan) builds
+# and runs these only (target jb_tsan_tests). Left out, with the reason: every program that starts
+# jb processes or creates a participant (Debian's Fast DDS is not built with TSan: its threads'
+# synchronisation is invisible to it, so every report would be about Fast DDS);
+# test_no_allocation (it replaces malloc, as TSan does); the programs with no thread.
+set(JB_TSAN_TESTS test_resource test_network test_distribution test_service_sequences
+    test_standard_blocks test_standard_fbs test_st_blocks test_compatibility
+    test_function_library test_forte_system_tests test_joint_blocks test_scara_controller
+    test_systems_side_by_side)
+if(JB_TSAN)
+  add_custom_target(jb_tsan_tests)
+endif()
+
 function(jb_test name)
   set(serial FALSE)
   set(label unit)
@@ -52,7 +66,15 @@ function(jb_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_definitions(${name} PRIVATE
     JB_EXTERNAL_DATA_DEFAULT="${JB_EXTERNAL_DATA}" JB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  if(serial)
+  if(JB_TSAN)
+    if(NOT name IN_LIST JB_TSAN_TESTS)
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+      return()
+    endif()
+    add_dependencies(jb_tsan_tests ${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${label}
+      ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
+  elseif(serial)
     # These run Fast DDS. Its 2.9 statistics module deletes a StatisticsReaderImpl through a
     # base of another size when a reader goes (a sized-delete mismatch inside libfastrtps, not
     # in this project): AddressSanitizer's check for that is off for them only.
@@ -155,7 +177,7 @@ target_link_libraries(cyclone_peer PRIVATE jb_interop_types CycloneDDS::ddsc)
 target_compile_options(cyclone_peer PRIVATE -Wall -Wextra -Werror)
 # Another vendor's program, not this project's code: never instrumented, so that what the
 # sanitizers would say of Cyclone DDS's own allocations cannot fail a test of jb.
-if(JB_SANITIZE)
+if(JB_SANITIZE OR JB_TSAN)
   target_compile_options(cyclone_peer PRIVATE -fno-sanitize=all)
   target_link_options(cyclone_peer PRIVATE -fno-sanitize=all)
 endif()

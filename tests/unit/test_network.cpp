@@ -5,6 +5,7 @@
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/event_queue.hpp"
 #include "jointblocks/runtime/network.hpp"
+#include "read_on.hpp"
 
 namespace jb::rt {
 namespace {
@@ -379,8 +380,11 @@ TEST(Network, ResourcesOnTheirOwnThreads) {
   r2.start();
   r1.start();
   // C1 counts until 65535 feeding itself; every CUO crosses to R2 with its Q value.
-  for (int i = 0; i < 2000 && output(built->find("C2"), "CV").as<std::uint16_t>() < 65533; ++i) {
+  // C2's output read on R2's thread while it runs (a block's data are its resource thread's).
+  std::uint16_t seen = 0;
+  for (int i = 0; i < 2000 && seen < 65533; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    seen = read_on(r2, [&] { return output(built->find("C2"), "CV").as<std::uint16_t>(); });
   }
   r1.stop();
   r2.stop();

@@ -102,19 +102,26 @@ TEST(Resource, ABusyResourceTakesATransportsWorkInOrderOnItsOwnThread) {
     std::unique_lock lock(m);
     ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(5), [&] { return entered; }));
   }
-  std::vector<int> order;
+  std::vector<int> order;  // the resource thread's; read here after stop() joined it
+  std::atomic<int> ran{0};
   std::thread transport([&] {
-    rig.resource.post([&] { order.push_back(1); });
-    rig.resource.run_or_post([&] { order.push_back(2); });  // busy: queued behind 1
+    rig.resource.post([&] {
+      order.push_back(1);
+      ran.fetch_add(1);
+    });
+    rig.resource.run_or_post([&] {  // busy: queued behind 1
+      order.push_back(2);
+      ran.fetch_add(1);
+    });
   });
   transport.join();
-  EXPECT_TRUE(order.empty());  // nothing ran beside the event being dispatched
+  EXPECT_EQ(ran.load(), 0);  // nothing ran beside the event being dispatched
   {
     std::lock_guard lock(m);
     release = true;
   }
   cv.notify_all();
-  for (int i = 0; i < 5000 && order.size() < 2; ++i)
+  for (int i = 0; i < 5000 && ran.load() < 2; ++i)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   rig.resource.stop();
   EXPECT_EQ(order, (std::vector<int>{1, 2}));

@@ -9,6 +9,7 @@
 
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "read_on.hpp"
 
 namespace jb::rt {
 namespace {
@@ -183,8 +184,13 @@ TEST(StandardBlocks, E_RESTART_EmitsColdOnceAtStartAndStopAtStop) {
         b->data_output_storage(b->interface().find_data_output("CV")));
   };
   (*sys)->start();
-  for (int i = 0; i < 400 && cv("Cold") == 0; ++i)
+  // Read on the resource's thread while it runs (its blocks' data are that thread's).
+  Resource& r = *(*sys)->resources().at(0);
+  std::uint16_t cold = 0;
+  for (int i = 0; i < 400 && cold == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    cold = read_on(r, [&] { return cv("Cold"); });
+  }
   (*sys)->stop();
   EXPECT_EQ(cv("Cold"), 1);
   EXPECT_EQ(cv("Warm"), 0);

@@ -31,6 +31,9 @@ class TimerService {
   /// Manual mode: moves the clock by `dt`, posting every timer that falls due, in time order.
   void advance(Time dt);
   bool manual() const { return manual_; }
+  /// Ends the clock's thread: no timer fires after it returns. A device calls it before its
+  /// resources go, so that a timer falling due then is never posted to a resource being freed.
+  void shutdown();
 
  private:
   void thread_main();

@@ -105,7 +105,8 @@ class Resource {
   /// Manual mode: on_start() of every block (the thread does this itself).
   void start_manual();
 
-  std::uint64_t dispatched() const { return dispatched_.load(std::memory_order_relaxed); }
+  /// Acquire: what the counted events did is visible to the thread that sees the count.
+  std::uint64_t dispatched() const { return dispatched_.load(std::memory_order_acquire); }
   /// The control cycle this resource is in (0: none): set by the block that starts a cycle
   /// (SIM_CONTROL) and by messages of a later cycle from other processes; carried by every
   /// message it sends. Read and written on the resource's thread only.
