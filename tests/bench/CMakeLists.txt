@@ -21,3 +21,6 @@ target_link_libraries(bench_link PRIVATE jb_dds benchmark::benchmark jb_warnings
 
 add_executable(bench_st bench_st.cpp)
 target_link_libraries(bench_st PRIVATE jb_runtime benchmark::benchmark jb_warnings)
+
+add_executable(bench_cycle_pattern bench_cycle_pattern.cpp)
+target_link_libraries(bench_cycle_pattern PRIVATE jb_dds benchmark::benchmark jb_warnings)
