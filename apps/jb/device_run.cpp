@@ -265,7 +265,7 @@ int DeviceRun::arm_watchdog() {
     for (const auto& server : drives->servers())
       server->watch(std::chrono::duration_cast<std::chrono::microseconds>(*limit_of_cycle),
                     std::chrono::milliseconds(1),
-                    [p = presence] { return jb::scenario::silent_peer(*p, 3); });
+                    [p = presence] { return jb::scenario::silent_peer(*p, 3, true); });
   }
   return kExitOk;
 }
@@ -280,7 +280,10 @@ int DeviceRun::watch_until_end() {
   start = std::chrono::steady_clock::now();
   while (!g_stop.load() && !sys->test_report().end_requested.load() &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(presence ? 1 : 5));
+    // What needs acting on at once does not wait for this loop: the simulator's watchdog holds
+    // the arm on its own thread. This loop reports and ends the run: every 10 ms is soon enough
+    // (it was 1 ms: a thousand wake-ups a second in each of six processes on two cores).
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (sys->services().start_failed()) {
       // A block's INIT failed (its own reason): the system has not started; nothing runs on.
       for (const auto& f : sys->services().start_failures()) {

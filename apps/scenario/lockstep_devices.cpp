@@ -121,7 +121,9 @@ double watch_lockstep(const TrackingTask& task, const SimulatedArm& arm,
   std::optional<std::chrono::steady_clock::time_point> first_step;
   long first_steps = 0;
   for (;;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // The watchdog holds the arm on its own thread; this loop reports and ends: 10 ms apart is
+    // soon enough, and leaves the two cores to the cycle (it was 1 ms).
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto now = std::chrono::steady_clock::now();
     // A device failed: the hold is on (the arm keeps stepping); reported once the heartbeat
     // has named the device (or after 100 ms), ended after the hold.

@@ -5,19 +5,22 @@
 
 namespace jb::scenario {
 
-std::string silent_peer(const dds::Presence& presence, int beats) {
+std::string silent_peer(const dds::Presence& presence, int beats, bool cycle_stalled) {
   using Liveness = dds::ProcessIdentity::Liveness;
   std::string who;
   std::chrono::milliseconds longest{0};
   for (const std::string& p : presence.known()) {
     if (presence.left(p)) continue;
     const auto s = presence.silent_for(p);
-    if (s < dds::Presence::kBeat) continue;
+    // A stalled cycle asks the kernel of every peer of this machine at once: a process killed
+    // a moment ago has not missed its beat yet (they are 20 ms apart).
+    if (s < dds::Presence::kBeat && !cycle_stalled) continue;
     // Silent. On this machine the kernel says whether it is gone (then a beat missed is enough)
     // or only held (steal time, a busy core: not blamed; the stuck limit catches one that stays
     // so). Elsewhere `beats` missed decide.
     const Liveness alive = presence.liveness(p);
     if (alive == Liveness::Gone) return p;
+    if (s < dds::Presence::kBeat) continue;
     if (alive == Liveness::Unknown && s >= beats * dds::Presence::kBeat && s > longest) {
       longest = s;
       who = p;

@@ -361,7 +361,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
       server->watch(
           std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
           std::chrono::microseconds(static_cast<long>(c.dt_ns / 1000)),
-          [heard] { return silent_peer(*heard, 3); });
+          [heard] { return silent_peer(*heard, 3, true); });
   }
 
   const std::string app = c.application + ".";

@@ -78,8 +78,16 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         std::clamp(limit / 20, std::chrono::microseconds(100), std::chrono::microseconds(1000));
     const std::int64_t tick_ns = static_cast<std::int64_t>(tick.count()) * 1000;
     while (!stop_.load()) {
-      const std::int64_t slept_at = monotonic_ns();
-      std::this_thread::sleep_for(tick);
+      // While cycles complete, the next look is when the cycle in progress would be late (a
+      // third of the limit after it began): one wake-up per third of the limit, not one per
+      // tick. Past that point (a late cycle, a fault, the start), every tick.
+      std::int64_t wake_at = monotonic_ns() + tick_ns;
+      if (!faulted()) {
+        const std::uint64_t k = cycle_.load(std::memory_order_acquire);
+        const std::int64_t began = cycle_began_.load(std::memory_order_acquire);
+        if (k > 1 && began > 0) wake_at = std::max(wake_at, began + limit_ns / 3);
+      }
+      std::this_thread::sleep_for(std::chrono::nanoseconds(wake_at - monotonic_ns()));
       const std::int64_t now = monotonic_ns();
       if (!faulted()) {
         const std::uint64_t k = cycle_.load(std::memory_order_acquire);
@@ -123,7 +131,7 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         f.cycle_began_ns = k == 0 ? now : began;
         f.last_torque_ns = last_torque_.load();
         f.stuck = silent.empty();
-        f.watchdog_late_ns = std::max<std::int64_t>(0, now - slept_at - tick_ns);
+        f.watchdog_late_ns = std::max<std::int64_t>(0, now - wake_at);
         {
           std::lock_guard lock(fault_mutex_);
           fault_ = std::move(f);

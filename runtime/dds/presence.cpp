@@ -56,10 +56,23 @@ Result<std::unique_ptr<Presence>> Presence::create(Participant& participant,
   return p;
 }
 
+void Presence::wake() {
+  {
+    std::lock_guard lock(wake_mutex_);
+    changed_ = true;
+  }
+  wake_.notify_one();
+}
+
+void Presence::set_state(State s) {
+  if (state_.exchange(s) != s) wake();
+}
+
 Presence::~Presence() {
   // Leaving on purpose: said a few times (best-effort), so that no peer takes it for a failure.
   state_.store(State::Stopping);
   stop_.store(true);
+  wake();
   if (thread_.joinable()) thread_.join();
   std::vector<std::byte> m = message();
   m[0] = static_cast<std::byte>(State::Stopping);
@@ -89,6 +102,7 @@ void Presence::stop_for_failure(const std::string& failed) {
   failure_ = failed;
   failed_.store(true);
   state_.store(State::Stopping);
+  wake();
 }
 
 std::string Presence::stopped_for(const std::string& device) const {
@@ -110,7 +124,9 @@ void Presence::beat() {
     }
     m[0] = static_cast<std::byte>(state);
     writer_->write(m, 0);
-    std::this_thread::sleep_for(kBeat);
+    std::unique_lock lock(wake_mutex_);
+    wake_.wait_for(lock, kBeat, [this] { return changed_; });
+    changed_ = false;
   }
 }
 

@@ -1,5 +1,6 @@
-// Who of a distributed system is there. Every process publishes, every 5 ms (kBeat) from a thread
-// of its own, its device's name and state on "jb/<system>/presence"; every process keeps when it
+// Who of a distributed system is there. Every process publishes, every 20 ms (kBeat) and at once
+// when its state changes, from a thread of its own, its device's name and state on
+// "jb/<system>/presence"; every process keeps when it
 // last heard of each device and in which state. Two uses:
 //  - the start barrier: a device starts only once every device it talks to reports READY (all
 //    of that device's own channels matched), because a DDS writer can see its reader before the
@@ -10,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -25,7 +27,11 @@ namespace jb::dds {
 
 class Presence {
  public:
-  static constexpr std::chrono::milliseconds kBeat{5};
+  /// Every beat is a sample each peer's receive thread wakes for, and renews the writer's DDS
+  /// lease on Fast DDS's event thread: 20 ms, not 5, left that traffic a quarter of what it was
+  /// (docs/performance.md). A dead process of this machine is found when a cycle stalls, from
+  /// /proc, not from a missed beat (scenario/peer_watch.hpp).
+  static constexpr std::chrono::milliseconds kBeat{20};
   enum class State : std::uint8_t { Waiting = 1, Ready = 2, Running = 3, Stopping = 4 };
 
   static Result<std::unique_ptr<Presence>> create(Participant& participant,
@@ -33,7 +39,8 @@ class Presence {
                                                   const std::string& device);
   ~Presence();
 
-  void set_state(State s) { state_.store(s); }
+  /// Said at once (the start barrier waits for it), then with every beat.
+  void set_state(State s);
   /// This device stops because `failed` failed: from now on it says Stopping with that name, so
   /// that a device which never heard of `failed` (it is no peer of it, or was killed before
   /// discovery reached it) does not take this stop for an end on purpose.
@@ -67,6 +74,10 @@ class Presence {
   std::string device_;
   std::atomic<State> state_{State::Waiting};
   std::atomic<bool> stop_{false};
+  std::mutex wake_mutex_;  ///< with wake_: the beat thread sleeps on it until a beat or a change
+  std::condition_variable wake_;
+  bool changed_ = false;  ///< under wake_mutex_
+  void wake();
   std::thread thread_;
   struct Seen {
     std::mutex mutex;

@@ -22,11 +22,12 @@ struct WatchLimits {
 };
 
 /// The device of the system (any this process has heard of, not only its own peers) that has
-/// failed: one of this machine whose process is gone once it has missed a heartbeat; one of
-/// another machine silent longest once it has missed `beats`. Empty if every one beats, if a
-/// silent one's process still runs here (held by the scheduler, or stuck: the stuck limit
-/// decides), or if it left on purpose.
-std::string silent_peer(const dds::Presence& presence, int beats = 2);
+/// failed: one of this machine whose process is gone once it has missed a heartbeat, or at once
+/// when `cycle_stalled` (a watchdog's question: the kernel is asked of every peer, a few µs
+/// each, so only then); one of another machine silent longest once it has missed `beats`.
+/// Empty if every one beats, if a silent one's process still runs here (held by the scheduler,
+/// or stuck: the stuck limit decides), or if it left on purpose.
+std::string silent_peer(const dds::Presence& presence, int beats = 2, bool cycle_stalled = false);
 
 /// A device of the system that has failed: silent for longer than `silence` (any device heard
 /// of: a joint two links away is a fault too), or the DDS liveliness of its presence writer
