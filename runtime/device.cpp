@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/device.hpp"
 
+#include <sys/prctl.h>
+
 #include "jointblocks/runtime/system_services.hpp"
 
 namespace jb::rt {
@@ -33,12 +35,12 @@ Time TimerService::now() const {
 }
 
 TimerService::Handle TimerService::schedule_at(Time when, Resource* resource,
-                                               const EventTarget& target) {
+                                               const EventTarget& target, Delivery how) {
   Handle h;
   {
     std::lock_guard lock(mutex_);
     h = next_handle_++;
-    entries_.emplace(when.ns, Entry{h, resource, target});
+    entries_.emplace(when.ns, Entry{h, resource, target, how});
   }
   cv_.notify_all();
   return h;
@@ -80,6 +82,9 @@ void TimerService::advance(Time dt) {
 }
 
 void TimerService::thread_main() {
+  // Linux lets a normal thread's timed waits end up to 50 us late (its timer slack) to batch
+  // wake-ups; a timer of this clock is a cycle's start: 1 ns.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   std::unique_lock lock(mutex_);
   while (!stop_) {
     if (entries_.empty()) {
@@ -94,7 +99,10 @@ void TimerService::thread_main() {
     Entry e = entries_.begin()->second;
     entries_.erase(entries_.begin());
     lock.unlock();
-    e.resource->post(e.target);
+    if (e.how == Delivery::RunIfIdle)
+      e.resource->run_or_post([r = e.resource, t = e.target] { r->enqueue(t); });
+    else
+      e.resource->post(e.target);
     lock.lock();
   }
 }

@@ -169,6 +169,17 @@ nlohmann::ordered_json demo_summary(const std::string& robot, const TrackingTask
   j["paced"] = c.paced;
   j["overruns"] = std::count_if(r.cycle_times.begin(), r.cycle_times.end(),
                                 [&](double t) { return t > period_s; });
+  // Paced: how late the cycles began after their times (null when not paced: not recorded).
+  if (c.paced && !r.start_lateness.empty()) {
+    j["paced_start_late_us"] = {
+        {"median", number(percentile(r.start_lateness, 0.5) * 1e6)},
+        {"p99", number(percentile(r.start_lateness, 0.99) * 1e6)},
+        {"max", number(percentile(r.start_lateness, 1.0) * 1e6)},
+        {"over_1ms", std::count_if(r.start_lateness.begin(), r.start_lateness.end(),
+                                   [](double t) { return t > 1e-3; })}};
+  } else {
+    j["paced_start_late_us"] = nullptr;
+  }
   j["sim_time_s"] = r.t.empty() ? 0.0 : r.t.back() + static_cast<double>(c.dt_ns) / 1e9;
   j["control_period_s"] = static_cast<double>(c.dt_ns) / 1e9;
   j["q0"] = numbers_json(r.q0);
@@ -251,6 +262,14 @@ void print_demo_summary(const scenario::ControllerSystemOptions& c, const Tracki
                     r.distributed->messages_per_cycle);
     std::printf("  lockstep (%s) %.0f cycles/s, %s\n", c.paced ? "paced" : "free-running",
                 r.distributed->cycles_per_s, per_cycle);
+  }
+  if (c.paced && !r.start_lateness.empty()) {
+    const auto late = std::count_if(r.start_lateness.begin(), r.start_lateness.end(),
+                                    [](double t) { return t > 1e-3; });
+    std::printf(
+        "  paced start after its time median %.1f us, p99 %.1f us, max %.1f us; %ld over 1 ms\n",
+        percentile(r.start_lateness, 0.5) * 1e6, percentile(r.start_lateness, 0.99) * 1e6,
+        percentile(r.start_lateness, 1.0) * 1e6, static_cast<long>(late));
   }
 }
 

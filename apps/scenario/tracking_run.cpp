@@ -497,6 +497,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     // What was recorded up to the fault and during the hold; the caller reports the failure.
     rec.events = (*arm)->events();
     rec.cycle_times = (*arm)->cycle_times();
+    rec.start_lateness = (*arm)->start_lateness();
     rec.final_position = (*arm)->flange_pose().p;
     rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
     rec.final_error = (rec.final_position - c.points.back()).norm();
@@ -510,6 +511,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   }
   rec.events = (*arm)->events();
   rec.cycle_times = (*arm)->cycle_times();
+  rec.start_lateness = (*arm)->start_lateness();
   rec.final_position = (*arm)->flange_pose().p;
   rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
   rec.final_error = (rec.final_position - c.points.back()).norm();

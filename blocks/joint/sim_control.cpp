@@ -113,7 +113,8 @@ class SimControl final : public rt::Basic<SimControl> {
       if (timers()->now().ns < due) {
         // On time: the next cycle at its time (the device's timer posts it back here).
         timers()->schedule_at(rt::Time{due}, resource(),
-                              rt::EventTarget{this, internal_event_base()});
+                              rt::EventTarget{this, internal_event_base()},
+                              rt::TimerService::Delivery::RunIfIdle);
         return;
       }
     }
@@ -134,6 +135,12 @@ class SimControl final : public rt::Basic<SimControl> {
     // Cycle numbers start at 1: every message of the cycle carries it, and a drive in another
     // process answers with that cycle's state, published here first.
     const std::uint64_t cycle = k_ + 1;
+    if (*PACED) {  // how late it begins after its time (the timer's wake-up, this thread's turn)
+      auto& late = arm_->start_lateness();
+      const std::int64_t due = paced_from_ + static_cast<std::int64_t>(k_) * DT->ns;
+      if (late.size() < late.capacity())
+        late.push_back(static_cast<double>(timers()->now().ns - due) / 1e9);
+    }
     resource()->set_cycle(cycle);
     if (server_) server_->begin_cycle(cycle);
     T = arm_->time();
@@ -173,6 +180,8 @@ class SimControl final : public rt::Basic<SimControl> {
     arm_->cycle_times().clear();
     arm_->set_ended(false);
     arm_->cycle_times().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
+    arm_->start_lateness().clear();
+    if (*PACED) arm_->start_lateness().reserve(*CYCLES != 0 ? *CYCLES : 1u << 20);
     // Joints in other processes reach this arm through its server (jb run --device made one).
     server_ = drive_registry(*this).server(*DRIVE);
     if (server_) {

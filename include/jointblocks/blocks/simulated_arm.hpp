@@ -65,6 +65,10 @@ class SimulatedArm final : public JointDrive {
   /// Controller compute time per cycle, as SimControl measured it (seconds).
   std::vector<double>& cycle_times() { return cycle_times_; }
   const std::vector<double>& cycle_times() const { return cycle_times_; }
+  /// PACED: how late each cycle began after its time on the wall clock (seconds; empty when
+  /// not paced), as SimControl measured it.
+  std::vector<double>& start_lateness() { return start_lateness_; }
+  const std::vector<double>& start_lateness() const { return start_lateness_; }
 
  private:
   SimulatedArm() = default;
@@ -80,6 +84,7 @@ class SimulatedArm final : public JointDrive {
   long fault_from_ = 0;
   long fault_count_ = 0;
   std::vector<double> cycle_times_;
+  std::vector<double> start_lateness_;
   std::atomic<bool> ended_{false};
 };
 

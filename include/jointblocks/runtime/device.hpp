@@ -25,8 +25,16 @@ class TimerService {
   ~TimerService();
 
   Time now() const;
+  /// How a timer that falls due reaches its resource.
+  enum class Delivery {
+    Post,       ///< posted: the resource's thread runs it (the clock's thread moves on at once)
+    RunIfIdle,  ///< run on the clock's thread if the resource is idle (Resource::run_or_post):
+                ///< one thread wake-up, not two. For a resource's one paced timer (SIM_CONTROL
+                ///< PACED): the clock's thread is held for the burst it starts.
+  };
   /// Posts `target` to `resource` at `when` (absolute, on this service's clock).
-  Handle schedule_at(Time when, Resource* resource, const EventTarget& target);
+  Handle schedule_at(Time when, Resource* resource, const EventTarget& target,
+                     Delivery how = Delivery::Post);
   void cancel(Handle h);
   /// Manual mode: moves the clock by `dt`, posting every timer that falls due, in time order.
   void advance(Time dt);
@@ -41,6 +49,7 @@ class TimerService {
     Handle handle;
     Resource* resource;
     EventTarget target;
+    Delivery how = Delivery::Post;
   };
   bool manual_;
   std::chrono::steady_clock::time_point epoch_;

@@ -111,6 +111,7 @@ struct TrackingRecord {
   std::vector<char> saturated;    ///< ErrorVal limited the correction this cycle
   std::vector<int> rate_limited;  ///< per joint: cycles its RATE_LAW clamped the desired rate
   std::vector<double> cycle_times;
+  std::vector<double> start_lateness;  ///< paced: each cycle's start after its time, s
   DriveEvents events;
   std::vector<double> q0;
   double duration = 0.0;     ///< the path's, s (what --duration auto chose)
