@@ -24,3 +24,7 @@ target_link_libraries(bench_st PRIVATE jb_runtime benchmark::benchmark jb_warnin
 
 add_executable(bench_cycle_pattern bench_cycle_pattern.cpp)
 target_link_libraries(bench_cycle_pattern PRIVATE jb_dds benchmark::benchmark jb_warnings)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(bench_cycle_pattern PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(bench_cycle_pattern jb)
+target_compile_definitions(bench_cycle_pattern PRIVATE JB_BINARY="$<TARGET_FILE:jb>")

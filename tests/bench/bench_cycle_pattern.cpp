@@ -3,9 +3,11 @@
 // in the same causal order (13 hops on the critical path, docs/performance.md), sized as the
 // real ones, over jb_dds's transport (what `jb demo scara --distributed` uses) and over raw UDP
 // datagrams on loopback (one blocking receive thread a process: the transport's floor). What the
-// SCARA costs beyond these is this project's, not the transport's: compare a run of this with
-// `jb demo scara --distributed` on the same idle machine (scripts/bench-distributed.sh).
-//   build/bin/bench_cycle_pattern            (10 000 cycles each, after a warm-up)
+// SCARA costs beyond these is this project's, not the transport's. The same program then runs
+// `jb demo scara --distributed` for 10 s free-running and 10 s paced at 1 kHz, so that the three
+// are measured side by side (on an idle machine: six processes share the two cores).
+//   build/bin/bench_cycle_pattern            (10 000 pattern cycles each, after a warm-up)
+//   build/bin/bench_cycle_pattern --benchmark_filter=Pattern   (the pattern only)
 // This program is also its own five helpers (re-executed with --pattern-role=...).
 #include <benchmark/benchmark.h>
 
@@ -24,8 +26,12 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -184,7 +190,7 @@ double percentile(std::vector<double> v, double p) {
 
 std::string g_self;  // this program's path, for the helpers
 
-void BM_FoldedCycle(benchmark::State& state, const char* transport) {
+void BM_FoldedPattern(benchmark::State& state, const char* transport) {
   const bool udp = std::string(transport) == "udp";
   const std::string partition = jb::dds::own_partition("bench-pattern");
   // UDP: every process's socket made here, so that each knows the others' ports at start.
@@ -292,14 +298,63 @@ void BM_FoldedCycle(benchmark::State& state, const char* transport) {
   state.counters["cycles_per_s"] = static_cast<double>(us.size()) / wall;
   state.counters["lost"] = lost;
 }
-BENCHMARK_CAPTURE(BM_FoldedCycle, fast_dds, "dds")
+BENCHMARK_CAPTURE(BM_FoldedPattern, fast_dds, "dds")
     ->Iterations(10000)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_FoldedCycle, raw_udp, "udp")
+BENCHMARK_CAPTURE(BM_FoldedPattern, raw_udp, "udp")
     ->Iterations(10000)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+
+// --- the distributed SCARA itself, in the same run
+// ------------------------------------------------
+
+/// `jb demo scara --distributed` (its own six processes) for `seconds`, its summary's lockstep
+/// figures as this benchmark's counters: the same three as the pattern's, to compare in one run.
+void BM_DistributedScara(benchmark::State& state, bool paced) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("jb_bench_scara_" + std::to_string(getpid()));
+  const double seconds = 10;
+  nlohmann::json summary;
+  for (auto _ : state) {
+    const std::string command = std::string(JB_BINARY) +
+                                " demo scara --distributed --no-plots --no-compare --duration " +
+                                std::to_string(seconds) + (paced ? " --paced" : "") + " --out '" +
+                                dir.string() + "' > /dev/null 2>&1";
+    if (std::system(command.c_str()) != 0) {
+      state.SkipWithError(("failed: " + command).c_str());
+      break;
+    }
+    std::ifstream in(dir / "summary.json");
+    summary = nlohmann::json::parse(in, nullptr, false);
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  if (summary.is_discarded() || !summary.contains("distributed")) {
+    state.SkipWithError("no summary.json");
+    return;
+  }
+  const auto& d = summary["distributed"];
+  state.counters["cycle_median_us"] = d["cycle_us"]["median"].get<double>();
+  state.counters["cycle_p99_us"] = d["cycle_us"]["p99"].get<double>();
+  state.counters["cycles_per_s"] = d["cycles_per_s"].get<double>();
+  state.counters["missed"] = d["missed_cycles"].get<double>();
+  if (paced && summary["paced_start_late_us"].is_object()) {
+    state.counters["start_late_p99_us"] = summary["paced_start_late_us"]["p99"].get<double>();
+    state.counters["start_late_max_us"] = summary["paced_start_late_us"]["max"].get<double>();
+    state.counters["started_over_1ms_late"] =
+        summary["paced_start_late_us"]["over_1ms"].get<double>();
+  }
+}
+BENCHMARK_CAPTURE(BM_DistributedScara, free_running, false)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_DistributedScara, paced, true)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 std::string arg(int argc, char** argv, const std::string& key) {
   for (int i = 1; i < argc; ++i) {
