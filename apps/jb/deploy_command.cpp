@@ -1,10 +1,8 @@
 #include "deploy_command.hpp"
 #include "exit_codes.hpp"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,11 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/participant.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/scenario/device_outcome.hpp"
-
-extern char** environ;
 
 namespace jb::cli {
 namespace {
@@ -57,9 +54,8 @@ void on_signal(int s) {
 /// One supervised `jb run --device` process.
 struct Child {
   std::string device;
-  pid_t pid = -1;
-  int out = -1;         ///< its stdout and stderr, one pipe
-  std::string partial;  ///< an unfinished line
+  ChildProcess process;  ///< its stdout and stderr, one pipe
+  std::string partial;   ///< an unfinished line
   bool running = true;
   int status = 0;
   std::string state = "starting";
@@ -82,39 +78,14 @@ Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
 }
 
 Result<Child> spawn(const std::string& device, const std::vector<std::string>& argv) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return Error{std::string("pipe: ") + std::strerror(errno)};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
-  std::vector<char*> args;
-  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (r != 0) {
-    close(fds[0]);
-    return Error{"cannot start " + argv[0] + ": " + std::strerror(r)};
-  }
-  fcntl(fds[0], F_SETFL, O_NONBLOCK);
-  Child c;
-  c.device = device;
-  c.pid = pid;
-  c.out = fds[0];
-  return c;
+  auto process = ChildProcess::spawn_piped(argv);
+  if (!process) return process.error();
+  return Child{device, std::move(*process), {}, true, 0, "starting"};
 }
 
 /// Prints what a child wrote, line by line, prefixed with its device.
 void drain(Child& c) {
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(c.out, buf, sizeof buf);
-    if (n <= 0) break;
-    c.partial.append(buf, static_cast<std::size_t>(n));
-  }
+  c.process.read_output(c.partial);
   for (auto nl = c.partial.find('\n'); nl != std::string::npos; nl = c.partial.find('\n')) {
     const std::string line = c.partial.substr(0, nl);
     c.partial.erase(0, nl + 1);
@@ -122,12 +93,6 @@ void drain(Child& c) {
     if (line.find("every peer is there") != std::string::npos) c.state = "running";
   }
   std::fflush(stdout);
-}
-
-std::string how_it_ended(int status) {
-  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by ") + strsignal(WTERMSIG(status));
-  return "ended";
 }
 
 /// What supervising the devices came to.
@@ -155,13 +120,13 @@ Supervision supervise(std::vector<Child>& children) {
   for (;;) {
     std::vector<pollfd> fds;
     for (auto& c : children)
-      if (c.out >= 0) fds.push_back({c.out, POLLIN, 0});
+      if (c.process.output() >= 0) fds.push_back({c.process.output(), POLLIN, 0});
     if (!fds.empty()) poll(fds.data(), fds.size(), 50);
     for (auto& c : children) {
-      if (c.out >= 0) drain(c);
+      drain(c);
       if (!c.running) continue;
-      int status = 0;
-      if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      if (const auto ended = c.process.poll()) {
+        const int status = *ended;
         c.running = false;
         c.status = status;
         drain(c);
@@ -180,7 +145,7 @@ Supervision supervise(std::vector<Child>& children) {
         if (!ok && !test_failure && !saw_fault && failed.empty() && !stopping) {
           failed = c.device;
           std::printf("jb deploy: device %s failed (%s)%s\n", c.device.c_str(),
-                      how_it_ended(status).c_str(),
+                      describe_wait_status(status).c_str(),
                       died ? "; the others hold and stop" : "; stopping the others");
           if (!died) stop_at = now;
         } else if (saw_fault && !stopping) {
@@ -197,11 +162,11 @@ Supervision supervise(std::vector<Child>& children) {
         (g_signal.load() != 0 || (stop_at && std::chrono::steady_clock::now() >= *stop_at))) {
       stopping = true;
       for (auto& c : children)
-        if (c.running) kill(c.pid, SIGTERM);
+        if (c.running) c.process.signal(SIGTERM);
       stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     } else if (stopping && std::chrono::steady_clock::now() >= *stop_at) {
       for (auto& c : children)
-        if (c.running) kill(c.pid, SIGKILL);
+        if (c.running) c.process.signal(SIGKILL);
     }
   }
   return out;
@@ -257,14 +222,15 @@ int deploy(const DeployArgs& a) {
     auto c = spawn(d, argv);
     if (!c) {
       std::cerr << "jb deploy: " << c.error().message << '\n';
-      for (auto& other : children) kill(other.pid, SIGTERM);
+      for (auto& other : children) other.process.signal(SIGTERM);
       return kExitBadInput;
     }
     children.push_back(std::move(*c));
   }
   std::printf("jb deploy: %zu %s (", children.size(), children.size() == 1 ? "device" : "devices");
   for (std::size_t i = 0; i < children.size(); ++i)
-    std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(), children[i].pid);
+    std::printf("%s%s pid %d", i ? ", " : "", children[i].device.c_str(),
+                children[i].process.pid());
   std::printf("), partition %s\n", partition.c_str());
   std::fflush(stdout);
 
@@ -275,11 +241,10 @@ int deploy(const DeployArgs& a) {
   for (auto& c : children) {
     drain(c);
     if (!c.partial.empty()) std::printf("[%s] %s\n", c.device.c_str(), c.partial.c_str());
-    close(c.out);
   }
   std::printf("jb deploy:");
   for (const auto& c : children)
-    std::printf(" %s %s;", c.device.c_str(), how_it_ended(c.status).c_str());
+    std::printf(" %s %s;", c.device.c_str(), describe_wait_status(c.status).c_str());
   std::printf("\n");
   if (!not_started.empty()) {
     // The others saw it leave (exit 5): what failed is the start; its outcome says why.

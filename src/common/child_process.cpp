@@ -33,8 +33,46 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv,
   return ChildProcess(pid);
 }
 
+Result<ChildProcess> ChildProcess::spawn_piped(const std::vector<std::string>& argv) {
+  if (argv.empty()) return Error{"nothing to start"};
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return Error{std::string("pipe: ") + std::strerror(errno)};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  std::vector<char*> args;
+  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  if (r != 0) {
+    close(fds[0]);
+    return Error{"cannot start " + argv[0] + ": " + std::strerror(r)};
+  }
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  return ChildProcess(pid, fds[0]);
+}
+
 ChildProcess::~ChildProcess() {
   if (pid_ > 0 && !status_) stop(500);
+  if (out_ >= 0) close(out_);
+}
+
+void ChildProcess::read_output(std::string& to) {
+  if (out_ < 0) return;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(out_, buf, sizeof buf);
+    if (n <= 0) return;
+    to.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+void ChildProcess::signal(int sig) {
+  if (pid_ > 0 && !poll()) ::kill(pid_, sig);
 }
 
 std::optional<int> ChildProcess::poll() {
