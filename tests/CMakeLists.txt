@@ -195,6 +195,7 @@ add_dependencies(test_systems_side_by_side jb)
 target_compile_definitions(test_systems_side_by_side PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 jb_test(test_faults SERIAL SLOW unit/test_faults.cpp)
 add_dependencies(test_faults jb)
+target_link_libraries(test_faults PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_faults PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 
 # DART: an optional second dynamics oracle (and the benchmarks' reference).

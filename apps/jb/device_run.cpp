@@ -23,6 +23,7 @@
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/scenario/fault_hold.hpp"
 #include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 #include "jointblocks/scenario/start_barrier.hpp"
@@ -167,12 +168,11 @@ class DeviceRun {
   std::optional<Distribution> dds;
   std::unique_ptr<jb::blocks::DriveLinks> drives;  ///< outlives the blocks bound to its drives
   std::unique_ptr<System> sys;
-  std::chrono::nanoseconds hold_for{};
+  std::optional<jb::scenario::FaultHold> fault_hold;  ///< the simulator's fault to its hold's end
   jb::scenario::WatchLimits watch;
   jb::dds::Presence* presence = nullptr;
   TracePrinter trace;
   std::chrono::steady_clock::time_point start;
-  std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until;
   int exit_code = kExitOk;
 };
 
@@ -257,8 +257,8 @@ int DeviceRun::arm_watchdog() {
               << "' is not a duration\n";
     return kExitBadInput;
   }
-  hold_for = *hold;
   watch.cycle = std::chrono::duration_cast<std::chrono::milliseconds>(*limit_of_cycle);
+  fault_hold.emplace(watch.cycle, *hold);
   presence = dds ? dds->presence.get() : nullptr;
   if (presence && drives) {
     // The simulator's watchdog on the cycle numbers, the heartbeat naming whom to blame.
@@ -309,30 +309,34 @@ int DeviceRun::watch_until_end() {
 }
 
 DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now) {
-  if (hold_until) return now >= *hold_until ? Verdict::End : Verdict::Go;
-  // The simulator: a cycle that did not complete. Reported once the heartbeat has named the
-  // device (or after 100 ms without: a stuck one); the hold has begun already.
-  const jb::blocks::DriveServer* faulted = nullptr;
+  // The simulator: a cycle that did not complete (scenario/fault_hold.hpp: when it is reported,
+  // when the hold ends); the hold has begun already.
+  std::vector<const jb::blocks::DriveServer*> servers;
   if (drives)
-    for (const auto& server : drives->servers())
-      if (server->faulted()) faulted = server.get();
-  if (faulted) {
-    if (!fault_seen) fault_seen = now;
-    const auto f = faulted->fault();
-    if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) return Verdict::Go;
-    out.failure = jb::scenario::describe(*f, watch.cycle);
-    log::error("device " + a.device + ": " + out.failure +
-               "; holding the arm (gravity compensated, braking) for " + a.hold);
-    std::fprintf(stderr,
-                 "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns; the "
-                 "watchdog woke %lld ns late)\n",
-                 a.device.c_str(), static_cast<long long>(f->detected_ns),
-                 static_cast<long long>(f->cycle_began_ns),
-                 static_cast<long long>(f->watchdog_late_ns));
-    exit_code = kExitPeerFailed;
-    presence->stop_for_failure(f->who.empty() ? a.device : f->who);
-    hold_until = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(hold_for);
-    return Verdict::Go;
+    for (const auto& server : drives->servers()) servers.push_back(server.get());
+  switch (fault_hold->look(servers, now)) {
+    case jb::scenario::FaultHold::Step::None:
+      break;
+    case jb::scenario::FaultHold::Step::Naming:
+    case jb::scenario::FaultHold::Step::Holding:
+      return Verdict::Go;
+    case jb::scenario::FaultHold::Step::Over:
+      return Verdict::End;
+    case jb::scenario::FaultHold::Step::Reported: {
+      const auto& f = fault_hold->fault();
+      out.failure = fault_hold->failure();
+      log::error("device " + a.device + ": " + out.failure +
+                 "; holding the arm (gravity compensated, braking) for " + a.hold);
+      std::fprintf(stderr,
+                   "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns; the "
+                   "watchdog woke %lld ns late)\n",
+                   a.device.c_str(), static_cast<long long>(f->detected_ns),
+                   static_cast<long long>(f->cycle_began_ns),
+                   static_cast<long long>(f->watchdog_late_ns));
+      exit_code = kExitPeerFailed;
+      presence->stop_for_failure(f->who.empty() ? a.device : f->who);
+      return Verdict::Go;
+    }
   }
   // Any device: a peer that stopped beating, or whose liveliness lapsed (before the ends on
   // purpose below: a simulator that held after a fault and left must not end this one's run
@@ -462,7 +466,7 @@ void DeviceRun::report_drives() {
           {name, arm->steps(), std::vector<double>(arm->q().begin(), arm->q().end())});
     }
   }
-  if (hold_until && drives) {
+  if (fault_hold && fault_hold->reported() && drives) {
     // What the hold left: the arm's speed and whether every torque it applied was finite.
     for (const auto& server : drives->servers()) {
       const jb::blocks::SimulatedArm* arm = server->arm();

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "jointblocks/scenario/device_outcome.hpp"
+#include "jointblocks/scenario/fault_hold.hpp"
 #include "jointblocks/scenario/peer_watch.hpp"
 
 namespace jb::scenario {
@@ -116,7 +117,10 @@ double watch_lockstep(const TrackingTask& task, const SimulatedArm& arm,
   long last = -1;
   const auto wait = std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000));
   auto quiet_since = std::chrono::steady_clock::now();
-  std::optional<std::chrono::steady_clock::time_point> fault_seen, hold_until, child_ended;
+  std::optional<std::chrono::steady_clock::time_point> child_ended;
+  FaultHold fault_hold(
+      std::chrono::milliseconds(static_cast<long>(task.distribution.watchdog_s * 1000)),
+      std::chrono::milliseconds(static_cast<long>(task.distribution.hold_s * 1000)));
   // The free-running rate: steps over the wall time from the first step seen to the last.
   std::optional<std::chrono::steady_clock::time_point> first_step;
   long first_steps = 0;
@@ -125,23 +129,15 @@ double watch_lockstep(const TrackingTask& task, const SimulatedArm& arm,
     // soon enough, and leaves the two cores to the cycle (it was 1 ms).
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto now = std::chrono::steady_clock::now();
-    // A device failed: the hold is on (the arm keeps stepping); reported once the heartbeat
-    // has named the device (or after 100 ms), ended after the hold.
-    if (server.faulted()) {
-      if (!fault_seen) fault_seen = now;
-      if (!hold_until) {
-        const auto f = server.fault();
-        if (f->who.empty() && now - *fault_seen < std::chrono::milliseconds(100)) continue;
-        failure = describe(
-            *f, std::chrono::milliseconds(static_cast<long>(task.distribution.watchdog_s * 1000)));
-        failed_cycle = static_cast<long>(f->cycle);
-        hold_until =
-            now + std::chrono::milliseconds(static_cast<long>(task.distribution.hold_s * 1000));
-      } else if (now >= *hold_until) {
-        break;
-      }
-      continue;
+    // A device failed: the hold is on (the arm keeps stepping); reported and ended as
+    // scenario/fault_hold.hpp says, as `jb run --device` does.
+    const FaultHold::Step step = fault_hold.look({&server}, now);
+    if (step == FaultHold::Step::Over) break;
+    if (step == FaultHold::Step::Reported) {
+      failure = fault_hold.failure();
+      failed_cycle = static_cast<long>(fault_hold.fault()->cycle);
     }
+    if (step != FaultHold::Step::None) continue;
     const long steps = arm.steps();
     if (steps > 0 && !first_step) {
       first_step = now;

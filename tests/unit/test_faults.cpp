@@ -14,11 +14,17 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
 
 namespace jb {
 namespace {
@@ -88,10 +94,10 @@ KillOutcome deploy_and_kill(const std::string& victim, std::chrono::milliseconds
 TEST(Faults, EveryKilledJointIsSeenWithin20msAndTheRestHoldAndReportIt) {
   const std::vector<std::string> joints = {"Joint1", "Joint2", "Joint3", "Joint4"};
   const std::vector<std::string> devices = {"Sim", "Task", "Joint1", "Joint2", "Joint3", "Joint4"};
-  // The line takes 1500 cycles (about 1.0-1.5 s here): kills spread over its first part,
-  // reproducibly.
+  // The line takes 1500 cycles (0.65-0.75 s here free-running at 2 000-2 300 cycles/s): kills
+  // spread over its first part, reproducibly, and before its end up to 3 700 cycles/s.
   std::mt19937 rng(61499);
-  std::uniform_int_distribution<int> delay_ms(50, 800);
+  std::uniform_int_distribution<int> delay_ms(50, 400);
   long long worst_ns = 0;
   // A fault reported before the kill is a false alarm: a process of the healthy run held for
   // over 15 ms. On this shared VM the hypervisor does that now and then (docs/distribution.md
@@ -170,6 +176,83 @@ TEST(Faults, EveryKilledJointIsSeenWithin20msAndTheRestHoldAndReportIt) {
   }
   std::printf("worst detection: %.2f ms after the kill; %d false alarm(s) before a kill\n",
               static_cast<double>(worst_ns) / 1e6, false_alarms);
+}
+
+/// The pid of the child of `parent` whose command line holds "--device" then `device`, or -1.
+pid_t device_child(pid_t parent, const std::string& device) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename();
+    if (name.empty() || !std::isdigit(static_cast<unsigned char>(name[0]))) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
+    std::ifstream cmd(e.path() / "cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    if (args.find(std::string("--device") + '\0' + device + '\0') != std::string::npos)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+
+// `jb demo scara --distributed` watches its own devices (scenario/lockstep_devices.cpp), with the
+// same fault policy as `jb run --device` (scenario/fault_hold.hpp): a joint killed mid-run ends
+// the demo with the fault code, the report names the device, and the arm was held.
+TEST(Faults, AJointKilledUnderJbDemoDistributedIsReportedAndTheArmHeld) {
+  test::ScratchDir dir("jb_fault_demo");
+  const std::string out_dir = (dir.path / "run").string();
+  const std::string log = (dir.path / "demo.log").string();
+  const pid_t demo = fork();
+  if (demo == 0) {
+    freopen(log.c_str(), "w", stdout);
+    dup2(fileno(stdout), STDERR_FILENO);
+    execl(JB_BINARY, JB_BINARY, "demo", "scara", "--distributed", "--duration", "20", "--no-plots",
+          "--no-compare", "--out", out_dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(demo, 0);
+  pid_t victim = -1;
+  for (int i = 0; i < 200 && victim < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    victim = device_child(demo, "Joint2");
+  }
+  ASSERT_GT(victim, 0) << "no Joint2 process under the demo";
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the start, then cycles
+  kill(victim, SIGKILL);
+  int status = 0;
+  for (int i = 0; i < 600 && waitpid(demo, &status, WNOHANG) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  if (waitpid(demo, &status, WNOHANG) == 0) {
+    kill(demo, SIGKILL);
+    waitpid(demo, &status, 0);
+    FAIL() << "jb demo did not end within 60 s of the kill";
+  }
+  std::ifstream in(log);
+  const std::string printed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << printed;
+  EXPECT_EQ(WEXITSTATUS(status), kExitFault) << printed;
+  EXPECT_NE(printed.find("jb demo: a device failed: "), std::string::npos) << printed;
+  EXPECT_NE(printed.find("device Joint2 stopped beating"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("Joint2: killed by Killed"), std::string::npos) << printed;
+  // summary.json: the failure, and the held arm's last state, every value a number (a value
+  // that was not finite would be written null).
+  std::ifstream summary(dir.path / "run" / "summary.json");
+  const auto j = nlohmann::json::parse(summary, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << printed;
+  const auto failure = j["distributed"]["failure"];
+  ASSERT_TRUE(failure.is_string()) << j.dump(1);
+  EXPECT_NE(failure.get<std::string>().find("device Joint2 stopped beating"), std::string::npos)
+      << failure;
+  ASSERT_EQ(j["final_q"].size(), 4u) << j.dump(1);
+  for (const auto& q : j["final_q"]) EXPECT_TRUE(q.is_number()) << j["final_q"];
 }
 
 }  // namespace
