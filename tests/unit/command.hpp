@@ -27,6 +27,15 @@ inline CommandResult shell(const std::string& cmd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+/// SIM_CONTROL's MODEL value as a system file's text has it (between &apos; quotes), or "".
+inline std::string model_of(const std::string& sys_text) {
+  const std::string key = "<Parameter Name=\"MODEL\" Value=\"&apos;";
+  const auto at = sys_text.find(key);
+  if (at == std::string::npos) return "";
+  const auto from = at + key.size();
+  return sys_text.substr(from, sys_text.find("&apos;", from) - from);
+}
+
 /// `<temporary folder>/<name>_<pid>`, made empty at the start and removed at the end.
 struct ScratchDir {
   std::filesystem::path path;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "command.hpp"
 #include "external_data.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
@@ -19,19 +20,11 @@
 namespace jb {
 namespace {
 
-struct CommandResult {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using test::CommandResult;
 
+/// `jb ARGS` through the shell, its stdout and stderr together.
 CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(JB_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::shell(std::string(JB_BINARY) + " " + args);
 }
 
 /// The JSON document a command printed (or wrote), parsed by a JSON library.
@@ -478,12 +471,8 @@ std::string without_comments(std::string text) {
 
 /// SIM_CONTROL's MODEL of a system file, as the file that names it resolves it (its folder).
 std::filesystem::path model_of(const std::filesystem::path& sys) {
-  const std::string text = read_file(sys);
-  const std::string key = "<Parameter Name=\"MODEL\" Value=\"&apos;";
-  const auto at = text.find(key);
-  if (at == std::string::npos) return {};
-  const auto from = at + key.size();
-  const std::filesystem::path model = text.substr(from, text.find("&apos;", from) - from);
+  const std::string model = test::model_of(read_file(sys));
+  if (model.empty()) return {};
   return std::filesystem::weakly_canonical(sys.parent_path() / model);
 }
 

@@ -116,6 +116,8 @@ TEST(CycloneInterop, ACycloneReaderSeesTheDistributedDemoToItsFinalStateBitForBi
   ASSERT_EQ(run.code, 0) << run.out;
 
   const int samples = std::atoi(field(got, "samples").c_str());
+  // Printed, so that docs/distribution.md's count is reproduced by running this test.
+  std::printf("Cyclone DDS read %d of %d joint-state samples\n", samples, kSamples);
   EXPECT_GE(samples, kAtLeast) << got;
   EXPECT_LE(samples, kSamples) << got;
   // The SCARA's URDF names its joints q1..q4 (examples/robots/scara.urdf).

@@ -18,24 +18,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command.hpp"
 #include "external_data.hpp"
 
 namespace jb {
 namespace {
 
-struct CommandResult {
-  int code;
-  std::string out;
-};
+using test::CommandResult;
 
+/// `jb ARGS` through the shell, its stdout and stderr together.
 CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(JB_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::shell(std::string(JB_BINARY) + " " + args);
 }
 
 // (No std::regex here: GCC 12's libstdc++ regex trips -Wmaybe-uninitialized under ASan.)

@@ -34,14 +34,7 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
-/// SIM_CONTROL's MODEL value as the file has it (between &apos; quotes).
-std::string model_of(const std::string& sys) {
-  const std::string key = "<Parameter Name=\"MODEL\" Value=\"&apos;";
-  const auto at = sys.find(key);
-  if (at == std::string::npos) return "";
-  const auto from = at + key.size();
-  return sys.substr(from, sys.find("&apos;", from) - from);
-}
+using test::model_of;
 
 TEST(RunOutcomes, AGeneratedFileRunsFromAnyFolderItsModelRelativeToTheFile) {
   Scratch dir;
