@@ -388,9 +388,14 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   }
   // The joints of a remote drive: its simulator's device has ended on purpose (said
   // STOPPING): the lockstep's clock has stopped, the run is over here too.
+  // (Left with no failure named: a STOPPING that names one may have arrived since the check
+  // above; the next look reports it.)
+  const auto ended_on_purpose = [&](const std::string& d) {
+    return presence->left(d) && presence->stopped_for(d).empty();
+  };
   if (drives)
     for (const std::string& sim : drives->server_devices())
-      if (presence->left(sim)) {
+      if (ended_on_purpose(sim)) {
         log::info("device " + a.device + ": device " + sim +
                   " (the simulator) has ended: the run ends");
         return Verdict::End;
@@ -399,7 +404,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   if (const RemoteLinks* links = sys->links(); links && !links->peers().empty()) {
     const auto peers = links->peers();
     if (std::all_of(peers.begin(), peers.end(),
-                    [&](const std::string& p) { return presence->left(p); })) {
+                    [&](const std::string& p) { return ended_on_purpose(p); })) {
       log::info("device " + a.device + ": every device it talks to has ended: the run ends");
       return Verdict::End;
     }

@@ -1,6 +1,8 @@
 #include "jointblocks/scenario/tracking_run.hpp"
 
 #include "lockstep_devices.hpp"
+#include "simulator_device.hpp"
+#include "tracking_record.hpp"
 
 #include <Eigen/SVD>
 #include <chrono>
@@ -40,31 +42,6 @@ using blocks::joint_block_registry;
 using blocks::joint_types_dir;
 
 namespace {
-
-/// Read access to one data output of a built block (the recorder's view; no copies).
-template <class T>
-Result<const T*> output_of(const rt::System& sys, const std::string& path, const char* port) {
-  rt::Block* b = sys.find(path);
-  if (!b) return Error{"the controller has no block '" + path + "'"};
-  const int i = b->interface().find_data_output(port);
-  if (i < 0) return Error{"block '" + path + "' has no output " + port};
-  return static_cast<const T*>(b->data_output_storage(i));
-}
-
-/// Every STATUS output that is neither empty nor OK: why a controller did not start.
-std::string failed_statuses(const rt::System& sys, const std::vector<std::string>& paths) {
-  std::string out;
-  for (const auto& path : paths) {
-    rt::Block* b = sys.find(path);
-    if (!b) continue;
-    const int i = b->interface().find_data_output("STATUS");
-    if (i < 0) continue;
-    const auto& s = *static_cast<const std::string*>(b->data_output_storage(i));
-    if (s.empty() || s == "OK" || s.find("QI is FALSE") != std::string::npos) continue;
-    out += (out.empty() ? "" : "; ") + s;
-  }
-  return out;
-}
 
 /// The largest position error of a kinematic rehearsal of the path from q0 (the same DP,
 /// tracking law and rate limits, integrated without dynamics): how well a start suits the path.
@@ -285,134 +262,37 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   so.services = services;
   so.registry = &joint_block_registry();
   so.type_path = {joint_types_dir()};
-  // Distributed: this process is the simulator's device; the transport and the drive link live
-  // until the system has stopped (declared first, they go last).
+  // Distributed: this process is the simulator's device (simulator_device.hpp); declared before
+  // the system, it outlives it, and the guard below closes its DDS side after the system stops.
   const bool distributed = task.distribution.enabled;
-  std::unique_ptr<dds::Participant> participant;
-  std::unique_ptr<dds::DdsTransport> transport;
-  std::unique_ptr<blocks::DriveLinks> drive_links;
-  std::unique_ptr<JointStateFeed> joint_states;  // ROS 2's /joint_states, every 10th cycle
-  std::unique_ptr<dds::Presence> presence;
-  std::vector<ChildProcess> children;
-  std::vector<std::string> child_devices;
+  SimulatorDevice device;
   std::string failure;    // a device that failed during the run (the watchdog's report)
   long failed_cycle = 0;  // the cycle that did not complete
-  std::string partition = task.distribution.partition;
-  if (distributed) {
-    if (partition.empty()) partition = dds::own_partition("demo");
-    if (task.distribution.rt) {
-      // Before the participant's and the resources' threads: they inherit it. Not pinned: a
-      // process pinned to a busy CPU waits there while the other idles (docs/performance.md).
-      if (const std::string missing = make_realtime(50, -1); !missing.empty())
-        std::fprintf(stderr, "jb: warning: --rt: %s; running without\n", missing.c_str());
-    }
-    if (auto topic = dds::joint_state_topic(task.distribution.ros_namespace); !topic)
-      return topic.error();
-    dds::DdsOptions dds_options;
-    dds_options.domain = task.distribution.domain;
-    dds_options.partition = partition;
-    auto p = dds::Participant::create(dds_options);
-    if (!p) return p.error();
-    participant = std::move(*p);
-    transport = std::make_unique<dds::DdsTransport>(*participant, system_file.stem().string());
-    so.device = "Sim";
-    so.transport = transport.get();
-  }
+  if (distributed)
+    if (auto r = device.open(task, system_file, so); !r) return r.error();
   auto sys = rt::System::load(system_file, so);
   if (!sys) return sys.error();
-  // However this returns: the system stops, then DDS goes (its threads call into the links,
-  // drives and presence), and only then what those callbacks use.
-  struct DdsLast {
+  struct Closer {
+    SimulatorDevice& device;
     rt::System& system;
-    std::unique_ptr<JointStateFeed>& joint_states;
-    std::unique_ptr<dds::Presence>& presence;
-    std::unique_ptr<dds::DdsTransport>& transport;
-    std::unique_ptr<dds::Participant>& participant;
-    ~DdsLast() {
-      system.stop();
-      joint_states.reset();
-      presence.reset();
-      transport.reset();
-      participant.reset();
-    }
-  } dds_last{**sys, joint_states, presence, transport, participant};
-  if (distributed) {
-    auto d = blocks::DriveLinks::open(**sys, *transport, std::chrono::milliseconds(200));
-    if (!d) return d.error();
-    drive_links = std::move(*d);
-    joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10,
-                                                    task.distribution.ros_namespace);
-    // Every other device: a `jb run --device` of its own, on the same file and partition.
-    if (auto r = spawn_devices(task, **sys, system_file, partition, children, child_devices); !r)
-      return r.error();
-    auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
-    if (!p) return p.error();
-    presence = std::move(*p);
-    auto ready = start_barrier(
-        *(*sys)->links(), drive_links.get(), *presence,
-        std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
-    if (!ready)
-      return Error{"the simulator's device: " + ready.error().message + " after " +
-                   std::to_string(task.distribution.wait_s) + " s (see " +
-                   task.distribution.logs.string() + ")"};
-    // The watchdog on the cycle numbers (the heartbeat names whom to blame).
-    dds::Presence* heard = presence.get();
-    for (const auto& server : drive_links->servers())
-      server->watch(
-          std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
-          std::chrono::microseconds(static_cast<long>(c.dt_ns / 1000)),
-          [heard] { return silent_peer(*heard, 3, true); });
-  }
+    ~Closer() { device.close(system); }
+  } closer{device, **sys};
+  if (distributed)
+    if (auto r = device.start(task, **sys, system_file, c.dt_ns); !r) return r.error();
+  const std::unique_ptr<blocks::DriveLinks>& drive_links = device.drive_links;
 
-  const std::string app = c.application + ".";
-  auto xd = output_of<Mat4>(**sys, app + "PLAN", "XD");
-  auto line_o = output_of<Vec3>(**sys, app + "PLAN", "LINE_O");
-  auto line_d = output_of<Vec3>(**sys, app + "PLAN", "LINE_D");
-  auto sat = output_of<bool>(**sys, app + "ERR", "SATURATED");
-  if (!xd) return xd.error();
-  if (!line_o) return line_o.error();
-  if (!line_d) return line_d.error();
-  if (!sat) return sat.error();
-  std::vector<const double*> qd_des, damping;
-  std::vector<const bool*> limited;
-  std::vector<std::string> status_blocks = {app + "SIM", app + "PLAN", app + "FIRST"};
-  for (int i = 0; i < n; ++i) {
-    const std::string j = app + "J" + std::to_string(i + 1);
-    auto a = output_of<double>(**sys, j + ".DYN.RL", "QD_CMD");
-    auto b = output_of<double>(**sys, j + ".KIN.BW", "P");
-    if (!a) return a.error();
-    if (!b) return b.error();
-    auto l = output_of<bool>(**sys, j + ".DYN.RL", "LIMITED");
-    if (!l) return l.error();
-    qd_des.push_back(*a);
-    damping.push_back(*b);
-    limited.push_back(*l);
-    for (const char* part : {".GET", ".PRM", ".SET"}) status_blocks.push_back(j + part);
-  }
+  auto probes = find_probes(**sys, c.application, n);
+  if (!probes) return probes.error();
   // In a distributed run the planner, the reference and the joints run elsewhere: the waypoint
   // and its line come from the same path computed here (the same code and numbers as the
   // planner's), and what only the joints know (their desired rates, damping and rate limits)
   // comes with their torques (DriveServer::reported_*).
   std::optional<CartesianPath> path;
   if (distributed) {
-    std::vector<PathSegment> segments;
-    const TimeLaw law = c.law == "COSINE"   ? TimeLaw::Cosine
-                        : c.law == "LINEAR" ? TimeLaw::Linear
-                                            : TimeLaw::Quintic;
-    for (std::size_t s = 0; s + 1 < c.points.size(); ++s) {
-      PathSegment seg;
-      seg.from.p = c.points[s];
-      seg.to.p = c.points[s + 1];
-      seg.duration = c.durations.size() == 1 ? c.durations[0] : c.durations[s];
-      seg.law = law;
-      segments.push_back(seg);
-    }
-    auto made = CartesianPath::create(std::move(segments));
+    auto made = reference_path(c, *controller_chain, q0.q);
     if (!made) return made.error();
     path = std::move(*made);
-    path->hold_orientation(forward_kinematics(*controller_chain, q0.q).R);
   }
-  const double dt = static_cast<double>(c.dt_ns) / 1e9;
 
   if (task.prepare) task.prepare(**arm);
   rec.n = n;
@@ -423,63 +303,21 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   rec.timing = prepared.timing;
   rec.start_error = q0.position_error;
   for (const auto& j : sim_chain->joints) rec.limits.push_back(j.limits);
-  const auto N = static_cast<std::size_t>(cycles);
-  const auto nn = static_cast<std::size_t>(n);
-  for (auto* v : {&rec.t, &rec.deviation}) v->reserve(N);
-  for (auto* v : {&rec.q, &rec.qd, &rec.qd_des, &rec.tau, &rec.p}) v->reserve(N * nn);
-  rec.x.reserve(N);
-  rec.x_des.reserve(N);
-  rec.damped.reserve(N);
-  rec.saturated.reserve(N);
   const blocks::DriveServer* reporter =
       distributed && drive_links && !drive_links->servers().empty()
           ? drive_links->servers().front().get()
           : nullptr;
   if (distributed && !reporter) return Error{"the simulator's device serves no drive"};
-  (*arm)->set_observer([&](const SimulatedArm& a) {
-    if (rec.t.size() >= N) return;  // a hold after a fault: no more than the run's length
-    rec.t.push_back(a.time());
-    bool damped = false;
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      rec.q.push_back(a.q()[k]);
-      rec.qd.push_back(a.qd()[k]);
-      const double rate = reporter ? reporter->reported_rates()[k] : *qd_des[k];
-      const double p = reporter ? reporter->reported_damping()[k] : *damping[k];
-      const bool rate_limited = reporter ? reporter->reported_limited()[k] != 0 : *limited[k];
-      rec.qd_des.push_back(rate);
-      rec.tau.push_back(a.applied_torques()[k]);
-      rec.p.push_back(p);
-      damped = damped || p > 0.0;
-      rec.rate_limited[k] += rate_limited ? 1 : 0;
-    }
-    const Vec3 x = a.flange_pose().p;
-    rec.x.push_back(x);
-    Waypoint w;
-    if (distributed) {
-      const Waypoint here = path->at(static_cast<double>(a.steps()) * dt);
-      rec.x_des.push_back(here.pose.p);
-      w.line_origin = here.line_origin;
-      w.line_direction = here.line_direction;
-    } else {
-      rec.x_des.push_back((**xd).topRightCorner<3, 1>());
-      w.line_origin = **line_o;
-      w.line_direction = **line_d;
-    }
-    rec.deviation.push_back(distance_from_line(x, w));
-    rec.damped.push_back(damped ? 1 : 0);
-    rec.saturated.push_back(**sat ? 1 : 0);
-    const long k = a.steps() + 1;
-    if (progress && k % 100 == 0) progress(k, cycles);
-  });
+  (*arm)->set_observer(
+      cycle_recorder(rec, *probes, reporter, path ? &*path : nullptr, c, cycles, progress));
 
   double rate = 0.0;  // distributed: cycles per second of wall time
   if (!distributed) {
     (*sys)->start_manual();  // runs the initialisation and every cycle, then returns
   } else {
     (*sys)->start();
-    rate = watch_lockstep(task, **arm, *drive_links->servers().front(), children, cycles, failure,
-                          failed_cycle);
+    rate = watch_lockstep(task, **arm, *drive_links->servers().front(), device.children, cycles,
+                          failure, failed_cycle);
   }
   (*sys)->stop();
   if (drive_links)
@@ -488,33 +326,23 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   if (distributed) {
     // The cycles the controller completed (after a fault, the hold's steps are not theirs).
     const long controlled = failure.empty() ? (*arm)->steps() : failed_cycle - 1;
-    DistributedStats d = stop_and_count(task, **sys, *drive_links, children, child_devices, failure,
-                                        controlled, cycles);
+    DistributedStats d = stop_and_count(task, **sys, *drive_links, device.children,
+                                        device.child_devices, failure, controlled, cycles);
     d.cycles_per_s = rate;
     rec.distributed = d;
   }
   if (!failure.empty()) {
     // What was recorded up to the fault and during the hold; the caller reports the failure.
-    rec.events = (*arm)->events();
-    rec.cycle_times = (*arm)->cycle_times();
-    rec.start_lateness = (*arm)->start_lateness();
-    rec.final_position = (*arm)->flange_pose().p;
-    rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
-    rec.final_error = (rec.final_position - c.points.back()).norm();
+    finish_record(rec, **arm, c);
     return rec;
   }
 
   if ((*arm)->steps() != cycles) {
-    std::string why = failed_statuses(**sys, status_blocks);
+    std::string why = failed_statuses(**sys, probes->status_blocks);
     return Error{"the controller ran " + std::to_string((*arm)->steps()) + " of " +
                  std::to_string(cycles) + " cycles" + (why.empty() ? "" : ": " + why)};
   }
-  rec.events = (*arm)->events();
-  rec.cycle_times = (*arm)->cycle_times();
-  rec.start_lateness = (*arm)->start_lateness();
-  rec.final_position = (*arm)->flange_pose().p;
-  rec.final_q.assign((*arm)->q().begin(), (*arm)->q().end());
-  rec.final_error = (rec.final_position - c.points.back()).norm();
+  finish_record(rec, **arm, c);
   return rec;
 }
 

@@ -1,0 +1,75 @@
+#include "simulator_device.hpp"
+
+#include <cstdio>
+
+#include "jointblocks/common/realtime.hpp"
+#include "jointblocks/scenario/peer_watch.hpp"
+#include "jointblocks/scenario/start_barrier.hpp"
+#include "lockstep_devices.hpp"
+
+namespace jb::scenario {
+
+Result<bool> SimulatorDevice::open(const TrackingTask& task,
+                                   const std::filesystem::path& system_file,
+                                   rt::SystemOptions& so) {
+  partition = task.distribution.partition;
+  if (partition.empty()) partition = dds::own_partition("demo");
+  if (task.distribution.rt) {
+    // Before the participant's and the resources' threads: they inherit it. Not pinned: a
+    // process pinned to a busy CPU waits there while the other idles (docs/performance.md).
+    if (const std::string missing = make_realtime(50, -1); !missing.empty())
+      std::fprintf(stderr, "jb: warning: --rt: %s; running without\n", missing.c_str());
+  }
+  if (auto topic = dds::joint_state_topic(task.distribution.ros_namespace); !topic)
+    return topic.error();
+  dds::DdsOptions dds_options;
+  dds_options.domain = task.distribution.domain;
+  dds_options.partition = partition;
+  auto p = dds::Participant::create(dds_options);
+  if (!p) return p.error();
+  participant = std::move(*p);
+  transport = std::make_unique<dds::DdsTransport>(*participant, system_file.stem().string());
+  so.device = "Sim";
+  so.transport = transport.get();
+  return true;
+}
+
+Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system,
+                                    const std::filesystem::path& system_file,
+                                    std::int64_t period_ns) {
+  auto d = blocks::DriveLinks::open(system, *transport, std::chrono::milliseconds(200));
+  if (!d) return d.error();
+  drive_links = std::move(*d);
+  joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10,
+                                                  task.distribution.ros_namespace);
+  // Every other device: a `jb run --device` of its own, on the same file and partition.
+  if (auto r = spawn_devices(task, system, system_file, partition, children, child_devices); !r)
+    return r.error();
+  auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
+  if (!p) return p.error();
+  presence = std::move(*p);
+  auto ready =
+      start_barrier(*system.links(), drive_links.get(), *presence,
+                    std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
+  if (!ready)
+    return Error{"the simulator's device: " + ready.error().message + " after " +
+                 std::to_string(task.distribution.wait_s) + " s (see " +
+                 task.distribution.logs.string() + ")"};
+  // The watchdog on the cycle numbers (the heartbeat names whom to blame).
+  dds::Presence* heard = presence.get();
+  for (const auto& server : drive_links->servers())
+    server->watch(std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
+                  std::chrono::microseconds(static_cast<long>(period_ns / 1000)),
+                  [heard] { return silent_peer(*heard, 3, true); });
+  return true;
+}
+
+void SimulatorDevice::close(rt::System& system) {
+  system.stop();
+  joint_states.reset();
+  presence.reset();
+  transport.reset();
+  participant.reset();
+}
+
+}  // namespace jb::scenario
