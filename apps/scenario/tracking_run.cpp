@@ -75,6 +75,110 @@ double rehearse(const Chain& chain, std::span<const double> q0, const Controller
 
 }  // namespace
 
+namespace {
+
+/// The start: the path's first point, at rest; from the seed if there is one, else the best of
+/// starts found from spread-out seeds.
+Result<PoseSolution> choose_start(const TrackingTask& task, const Chain& sim_chain,
+                                  const Chain& controller_chain, const ControllerSystemOptions& c,
+                                  double duration) {
+  // In the orientation of the seed if it can be, else in whatever orientation reaches it.
+  auto start_at = [&](std::span<const double> seed) {
+    Pose start = forward_kinematics(sim_chain, seed);
+    start.p = c.points.front();
+    PoseSolution s = solve_pose(sim_chain, start, seed);
+    if (!(s.position_error < 1e-6 && s.orientation_error < 1e-6))
+      s = solve_pose(sim_chain, start, seed, 500, /*position_only=*/true);
+    return s;
+  };
+  PoseSolution q0;
+  if (!task.seed.empty()) {
+    q0 = start_at(task.seed);
+  } else {
+    // No seed: among starts found from spread-out seeds, the one whose kinematic rehearsal of
+    // the path tracks it best (then the one farthest from a singularity).
+    std::mt19937 random(7);
+    int outside_limits = 0;  // starts that reach the first point, but not the rest
+    double best = -1.0;
+    double best_error = std::numeric_limits<double>::infinity();
+    for (int trial = 0; trial < 32; ++trial) {
+      std::vector<double> seed;
+      for (const auto& j : sim_chain.joints) {
+        const double lo = std::isfinite(j.limits.lower) ? j.limits.lower : -3.14;
+        const double hi = std::isfinite(j.limits.upper) ? j.limits.upper : 3.14;
+        seed.push_back(std::uniform_real_distribution<double>(lo, hi)(random));
+      }
+      PoseSolution s = start_at(seed);
+      if (!(s.position_error < 1e-6)) continue;
+      // With the timing checked, a start from which the path leaves a joint's limits is no
+      // start (the check would refuse it).
+      if (task.timing != TimingCheck::Off &&
+          rehearse_timing(controller_chain, s.q, c).outside_joint >= 0) {
+        ++outside_limits;
+        continue;
+      }
+      const double error = rehearse(sim_chain, s.q, c, duration);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian(sim_chain, s.q));
+      const double sigma = svd.singularValues().minCoeff();
+      if (error < best_error - 1e-6 || (error < best_error + 1e-6 && sigma > best)) {
+        best = sigma;
+        best_error = std::min(best_error, error);
+        q0 = std::move(s);
+      }
+    }
+    if (best < 0.0 && outside_limits > 0)
+      return Error{"none of the " + std::to_string(outside_limits) +
+                   " starts found on the path's first point keeps every joint within its "
+                   "limits along the path; give a start to search from (--seed)"};
+    if (best < 0.0) q0.position_error = std::numeric_limits<double>::infinity();
+  }
+  if (!(q0.position_error < 1e-6)) {
+    return Error{
+        "the path's first point is out of reach (no configuration places the flange "
+        "there; closest " +
+        std::to_string(q0.position_error * 1e3) + " mm); choose another start or --seed"};
+  }
+
+  return q0;
+}
+
+/// The timing check (TimingCheck): whether the path can be followed within the joints' rate
+/// limits in its durations; Auto stretches them to the shortest that can, Check refuses.
+Result<PathTiming> fit_timing(const TrackingTask& task, const Chain& controller_chain,
+                              const PoseSolution& q0, ControllerSystemOptions& options,
+                              double& duration) {
+  PathTiming timing;
+  if (task.timing != TimingCheck::Off) {
+    timing = rehearse_timing(controller_chain, q0.q, options);
+    if (task.timing == TimingCheck::Auto || timing.worst_ratio > 1.0 || timing.outside_joint >= 0) {
+      auto scale = shortest_duration_scale(controller_chain, q0.q, options);
+      if (!scale) return scale.error();
+      if (task.timing == TimingCheck::Check && timing.worst_joint >= 0 &&
+          timing.worst_ratio > 1.0) {
+        const auto i = static_cast<std::size_t>(timing.worst_joint);
+        const JointModel& j = controller_chain.joints[i];
+        char text[400];
+        std::snprintf(text, sizeof text,
+                      "the line cannot be followed in %g s: joint '%s' would need %.3g %s at "
+                      "t = %.3f s, above its limit of %.3g; it can in %.2f s (--duration %.2f, "
+                      "or --duration auto)",
+                      duration, controller_chain.joint_names[i].c_str(), timing.worst_rate,
+                      j.is_revolute() ? "rad/s" : "m/s", timing.worst_time, j.limits.velocity,
+                      duration * *scale, duration * *scale);
+        return Error{text};
+      }
+      if (task.timing == TimingCheck::Auto) {
+        for (double& d : options.durations) d *= *scale;
+        duration = path_duration(options);
+        timing = rehearse_timing(controller_chain, q0.q, options);
+      }
+    }
+  }
+  return timing;
+}
+
+}  // namespace
+
 Result<PreparedController> prepare_controller(const TrackingTask& task) {
   auto controller_chain = load_robot(task.controller_model, task.base_link, task.tip_link);
   if (!controller_chain) return controller_chain.error();
@@ -110,94 +214,13 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   for (std::size_t s = 0; s + 1 < c.points.size(); ++s)
     duration += c.durations.size() == 1 ? c.durations[0] : c.durations.at(s);
 
-  // The start: the first point, at rest; in the orientation of the seed if it can be, else in
-  // whatever orientation reaches it.
-  auto start_at = [&](std::span<const double> seed) {
-    Pose start = forward_kinematics(*sim_chain, seed);
-    start.p = c.points.front();
-    PoseSolution s = solve_pose(*sim_chain, start, seed);
-    if (!(s.position_error < 1e-6 && s.orientation_error < 1e-6))
-      s = solve_pose(*sim_chain, start, seed, 500, /*position_only=*/true);
-    return s;
-  };
-  PoseSolution q0;
-  if (!task.seed.empty()) {
-    q0 = start_at(task.seed);
-  } else {
-    // No seed: among starts found from spread-out seeds, the one whose kinematic rehearsal of
-    // the path tracks it best (then the one farthest from a singularity).
-    std::mt19937 random(7);
-    int outside_limits = 0;  // starts that reach the first point, but not the rest
-    double best = -1.0;
-    double best_error = std::numeric_limits<double>::infinity();
-    for (int trial = 0; trial < 32; ++trial) {
-      std::vector<double> seed;
-      for (const auto& j : sim_chain->joints) {
-        const double lo = std::isfinite(j.limits.lower) ? j.limits.lower : -3.14;
-        const double hi = std::isfinite(j.limits.upper) ? j.limits.upper : 3.14;
-        seed.push_back(std::uniform_real_distribution<double>(lo, hi)(random));
-      }
-      PoseSolution s = start_at(seed);
-      if (!(s.position_error < 1e-6)) continue;
-      // With the timing checked, a start from which the path leaves a joint's limits is no
-      // start (the check would refuse it).
-      if (task.timing != TimingCheck::Off &&
-          rehearse_timing(*controller_chain, s.q, c).outside_joint >= 0) {
-        ++outside_limits;
-        continue;
-      }
-      const double error = rehearse(*sim_chain, s.q, c, duration);
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian(*sim_chain, s.q));
-      const double sigma = svd.singularValues().minCoeff();
-      if (error < best_error - 1e-6 || (error < best_error + 1e-6 && sigma > best)) {
-        best = sigma;
-        best_error = std::min(best_error, error);
-        q0 = std::move(s);
-      }
-    }
-    if (best < 0.0 && outside_limits > 0)
-      return Error{"none of the " + std::to_string(outside_limits) +
-                   " starts found on the path's first point keeps every joint within its "
-                   "limits along the path; give a start to search from (--seed)"};
-    if (best < 0.0) q0.position_error = std::numeric_limits<double>::infinity();
-  }
-  if (!(q0.position_error < 1e-6)) {
-    return Error{
-        "the path's first point is out of reach (no configuration places the flange "
-        "there; closest " +
-        std::to_string(q0.position_error * 1e3) + " mm); choose another start or --seed"};
-  }
-
+  auto q0 = choose_start(task, *sim_chain, *controller_chain, c, duration);
+  if (!q0) return q0.error();
   ControllerSystemOptions options = c;
-  PathTiming timing;
-  if (task.timing != TimingCheck::Off) {
-    timing = rehearse_timing(*controller_chain, q0.q, options);
-    if (task.timing == TimingCheck::Auto || timing.worst_ratio > 1.0 || timing.outside_joint >= 0) {
-      auto scale = shortest_duration_scale(*controller_chain, q0.q, options);
-      if (!scale) return scale.error();
-      if (task.timing == TimingCheck::Check && timing.worst_joint >= 0 &&
-          timing.worst_ratio > 1.0) {
-        const auto i = static_cast<std::size_t>(timing.worst_joint);
-        const JointModel& j = controller_chain->joints[i];
-        char text[400];
-        std::snprintf(text, sizeof text,
-                      "the line cannot be followed in %g s: joint '%s' would need %.3g %s at "
-                      "t = %.3f s, above its limit of %.3g; it can in %.2f s (--duration %.2f, "
-                      "or --duration auto)",
-                      duration, controller_chain->joint_names[i].c_str(), timing.worst_rate,
-                      j.is_revolute() ? "rad/s" : "m/s", timing.worst_time, j.limits.velocity,
-                      duration * *scale, duration * *scale);
-        return Error{text};
-      }
-      if (task.timing == TimingCheck::Auto) {
-        for (double& d : options.durations) d *= *scale;
-        duration = path_duration(options);
-        timing = rehearse_timing(*controller_chain, q0.q, options);
-      }
-    }
-  }
+  auto timing = fit_timing(task, *controller_chain, *q0, options, duration);
+  if (!timing) return timing.error();
   if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;
-  options.q0 = q0.q;
+  options.q0 = q0->q;
   options.model = task.sim_model;
   if (!task.system_dir.empty()) {
     // Relative to the file's folder, as SIM_CONTROL resolves it: the file runs from anywhere.
@@ -215,10 +238,10 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   out.system_text = controller_system_xml(*controller_chain, options);
   out.controller_chain = std::move(*controller_chain);
   out.sim_chain = std::move(*sim_chain);
-  out.q0 = std::move(q0);
+  out.q0 = std::move(*q0);
   out.options = std::move(options);
   out.cycles = cycles;
-  out.timing = timing;
+  out.timing = *timing;
   return out;
 }
 
