@@ -12,12 +12,32 @@ namespace jb::rt {
 
 using namespace xml;
 
-Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& application,
-                                   const std::string& device) {
+namespace {
+
+/// A system's network as it is put together: the mapping read first, then the applications'
+/// blocks and connections, then each resource's own, then what does not run dropped. One
+/// function per step; they share what the steps before found.
+struct NetworkAssembly {
+  const SystemSpec& sys;
+  const std::string& application;
+  const std::string& device;
   NetworkSpec out;
+  std::map<std::string, std::string> placed;       ///< "App.FB" -> "Dev.Res"
+  std::map<std::string, std::string> mapped_name;  ///< "Dev.Res.FB" -> "App.FB"
+  std::set<std::string> unmapped;  ///< "App.FB" of a partly mapped application: not deployed
+  std::set<std::string> present;   ///< every block that runs
+  std::set<std::tuple<ConnectionKind, std::string, std::string>> seen;
+  std::size_t app_connections = 0;  ///< the applications' connections come first
+
+  Result<bool> read_mapping();
+  Result<bool> add_applications();
+  void add_resource_networks();
+  void drop_connections_the_resources_carry();
+  Result<bool> keep_connections_that_run();
+};
+
+Result<bool> NetworkAssembly::read_mapping() {
   // Mapped application blocks: "App.FB" -> "Dev.Res".
-  std::map<std::string, std::string> placed;       // "App.FB" -> "Dev.Res"
-  std::map<std::string, std::string> mapped_name;  // "Dev.Res.FB" -> "App.FB"
   for (const MappingSpec& m : sys.mappings) {
     const auto d1 = m.to.find('.');
     const auto d2 = d1 == std::string::npos ? std::string::npos : m.to.find('.', d1 + 1);
@@ -33,7 +53,10 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     placed[m.from] = m.to.substr(0, d2);
     mapped_name[m.to] = m.from;
   }
-  std::set<std::string> unmapped;  // "App.FB" of a partly mapped application: not deployed
+  return true;
+}
+
+Result<bool> NetworkAssembly::add_applications() {
   bool found_app = application.empty();
   bool found_dev = device.empty();
   for (const DeviceSpec& d : sys.devices) found_dev = found_dev || d.name == device;
@@ -74,11 +97,13 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
   }
   if (!found_app) return Error{sys.file.string() + ": no application named '" + application + "'"};
-  const std::size_t app_connections = out.connections.size();  // the resources' come after
-  std::set<std::string> present;
+  app_connections = out.connections.size();
   for (const auto& b : out.blocks) present.insert(b.name);
-  std::set<std::tuple<ConnectionKind, std::string, std::string>> seen;
   for (const auto& c : out.connections) seen.insert({c.kind, c.source, c.destination});
+  return true;
+}
+
+void NetworkAssembly::add_resource_networks() {
   for (const DeviceSpec& d : sys.devices) {
     if (!device.empty() && d.name != device) continue;
     for (const ResourceSpec& r : d.resources) {
@@ -124,15 +149,9 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
       }
     }
   }
-  // Drop connections whose ends are not running (another application or device).
-  auto block_of = [&](const std::string& end) -> bool {
-    for (auto pos = end.rfind('.'); pos != std::string::npos && pos > 0;
-         pos = end.rfind('.', pos - 1)) {
-      if (present.count(end.substr(0, pos))) return true;
-      if (pos == 0) break;
-    }
-    return false;
-  };
+}
+
+void NetworkAssembly::drop_connections_the_resources_carry() {
   // An application connection between blocks in different resources whose destination the
   // resources wire explicitly (a SUBSCRIBE or SERVER in the resource, as 4diac users do) is
   // carried by that wiring: the IDE does not deploy such a connection, and neither do we.
@@ -167,8 +186,20 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
     out.connections = std::move(kept);
   }
+}
+
+Result<bool> NetworkAssembly::keep_connections_that_run() {
+  // Drop connections whose ends are not running (another application or device).
+  auto block_of = [&](const std::string& end) -> bool {
+    for (auto pos = end.rfind('.'); pos != std::string::npos && pos > 0;
+         pos = end.rfind('.', pos - 1)) {
+      if (present.count(end.substr(0, pos))) return true;
+      if (pos == 0) break;
+    }
+    return false;
+  };
   if (application.empty() && device.empty())
-    return out;  // nothing filtered: the builder checks every end
+    return true;  // nothing filtered: the builder checks every end
   std::vector<ConnectionSpec> kept;
   for (auto& c : out.connections) {
     const bool s_here = block_of(c.source), d_here = block_of(c.destination);
@@ -181,7 +212,20 @@ Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& app
     }
   }
   out.connections = std::move(kept);
-  return out;
+  return true;
+}
+
+}  // namespace
+
+Result<NetworkSpec> system_network(const SystemSpec& sys, const std::string& application,
+                                   const std::string& device) {
+  NetworkAssembly a{sys, application, device, {}, {}, {}, {}, {}, {}, 0};
+  if (auto r = a.read_mapping(); !r) return r.error();
+  if (auto r = a.add_applications(); !r) return r.error();
+  a.add_resource_networks();
+  a.drop_connections_the_resources_carry();
+  if (auto r = a.keep_connections_that_run(); !r) return r.error();
+  return std::move(a.out);
 }
 
 }  // namespace jb::rt
