@@ -178,10 +178,9 @@ std::string check_before_urdfdom(const tinyxml2::XMLDocument& doc, const std::st
   return {};
 }
 
-}  // namespace
-
-Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
-                               const UrdfChainOptions& options) {
+/// The document checked (check_before_urdfdom), then parsed by urdfdom.
+Result<urdf::ModelInterfaceSharedPtr> parse_with_urdfdom(const std::string& xml,
+                                                         const std::string& where) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     return Error{where + ":" + std::to_string(doc.ErrorLineNum()) + ": not a valid URDF (" +
@@ -214,11 +213,22 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
                    (console.text().empty() ? std::string() : " (" + console.text() + ")")};
     }
   }
+  return model;
+}
 
-  const urdf::LinkConstSharedPtr root = model->getRoot();
+/// The base and tip links (the options', else the root and the one leaf) and the joints from
+/// the one down to the other.
+struct JointPath {
+  std::string base_name;
+  urdf::LinkConstSharedPtr tip;
+  std::vector<urdf::JointConstSharedPtr> joints;
+};
+Result<JointPath> joint_path(const urdf::ModelInterface& m, const UrdfChainOptions& options,
+                             const std::string& where) {
+  const urdf::LinkConstSharedPtr root = m.getRoot();
   if (!root) return Error{where + ": the URDF has no root link"};
   std::string base_name = options.base_link.empty() ? root->name : options.base_link;
-  const urdf::LinkConstSharedPtr base = model->getLink(base_name);
+  const urdf::LinkConstSharedPtr base = m.getLink(base_name);
   if (!base) return Error{where + ": no link named '" + base_name + "' (base)"};
 
   urdf::LinkConstSharedPtr tip;
@@ -236,9 +246,9 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
                    "' is not a chain: it branches into " + std::to_string(leaves.size()) +
                    " leaves (" + list + "); name the tip link (--tip)"};
     }
-    tip = model->getLink(leaves.front());
+    tip = m.getLink(leaves.front());
   } else {
-    tip = model->getLink(options.tip_link);
+    tip = m.getLink(options.tip_link);
     if (!tip) return Error{where + ": no link named '" + options.tip_link + "' (tip)"};
   }
 
@@ -249,9 +259,24 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
       return Error{where + ": link '" + tip->name + "' is not below link '" + base_name + "'"};
     }
     path.push_back(l->parent_joint);
-    l = model->getLink(l->parent_joint->parent_link_name);
+    l = m.getLink(l->parent_joint->parent_link_name);
   }
   std::reverse(path.begin(), path.end());
+  return JointPath{base_name, tip, std::move(path)};
+}
+
+}  // namespace
+
+Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
+                               const UrdfChainOptions& options) {
+  auto parsed = parse_with_urdfdom(xml, where);
+  if (!parsed) return parsed.error();
+  const urdf::ModelInterfaceSharedPtr model = *parsed;
+  auto found = joint_path(*model, options, where);
+  if (!found) return found.error();
+  const std::string& base_name = found->base_name;
+  const urdf::LinkConstSharedPtr tip = found->tip;
+  const std::vector<urdf::JointConstSharedPtr>& path = found->joints;
 
   Chain chain;
   chain.name = model->getName();
