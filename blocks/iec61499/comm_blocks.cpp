@@ -34,6 +34,12 @@ class CommBlock : public BasicBlock {
  protected:
   /// Its system's bus (INIT and later: the block is on a resource by then).
   CommBus& bus() const { return resource()->services().comm_bus(); }
+  /// Empty if `m` fits the bus, else why not (the block's STATUS).
+  std::string too_large(const std::vector<std::byte>& m) const {
+    if (m.size() <= bus().max_message()) return {};
+    return "a message of " + std::to_string(m.size()) + " bytes, over the bus's " +
+           std::to_string(bus().max_message());
+  }
   void make_inputs(int n) {
     for (int i = 1; i <= n; ++i)
       sd_.push_back(std::make_unique<AnyIn>(*this, "SD_" + std::to_string(i), any()));
@@ -166,9 +172,10 @@ class Publisher final : public CommBlock {
       return;
     }
     const std::vector<std::byte> m = message();
-    if (m.empty()) {
+    const std::string over = m.empty() ? "a value too large to send" : too_large(m);
+    if (!over.empty()) {
       QO = false;
-      STATUS = "a value too large to send";
+      STATUS = over;
       (*CNF)();
       return;
     }
@@ -223,7 +230,15 @@ class Server final : public CommBlock {
     if (pending_.empty() || !*QI || !box_) return;  // a response with nobody waiting
     const std::uint64_t token = pending_.front();
     pending_.erase(pending_.begin());
-    bus().respond(id_, token, message());
+    const std::vector<std::byte> m = message();
+    if (const std::string over = too_large(m); !over.empty()) {
+      // Not sent, and said so in QO and STATUS (RSP has no event of its own to answer with);
+      // the client hears nothing, as of a server that does not answer.
+      QO = false;
+      STATUS = over;
+      return;
+    }
+    bus().respond(id_, token, m);
   }
   void on_stop() override { leave(); }
   void leave() {
@@ -273,9 +288,11 @@ class Client final : public CommBlock {
       (*INITO)();
       return;
     }
-    if (!ready_ || !*QI || !bus().request(*ID, message(), box_)) {
+    const std::vector<std::byte> m = ready_ && *QI ? message() : std::vector<std::byte>{};
+    const std::string over = ready_ && *QI ? too_large(m) : std::string();
+    if (!ready_ || !*QI || !over.empty() || !bus().request(*ID, m, box_)) {
       QO = false;
-      STATUS = ready_ ? "no server for ID " + *ID : "not initialised";
+      STATUS = !ready_ ? "not initialised" : !over.empty() ? over : "no server for ID " + *ID;
       (*CNF)();
     }
   }

@@ -1,5 +1,6 @@
 #include "jointblocks/dds/dds_comm_bus.hpp"
 
+#include <array>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -51,12 +52,14 @@ void DdsCommBus::reader(const std::string& what, MessageHandler handler) {
 
 void DdsCommBus::send(Writer* w, std::uint64_t origin, std::uint64_t token,
                       std::span<const std::byte> m) {
+  // The blocks refuse a message over max_message() before it gets here (STATUS); the header
+  // and the message go out of a buffer on the stack: no allocation per message.
   if (!w || m.size() > kCapacity) return;
-  std::vector<std::byte> buf(kHeader + m.size());
+  std::array<std::byte, kHeader + kCapacity> buf;
   std::memcpy(buf.data(), &origin, 8);
   std::memcpy(buf.data() + 8, &token, 8);
   std::memcpy(buf.data() + kHeader, m.data(), m.size());
-  w->write(buf, 0);
+  w->write(std::span<const std::byte>(buf.data(), kHeader + m.size()), 0);
 }
 
 void DdsCommBus::advertise(const std::string& id) {

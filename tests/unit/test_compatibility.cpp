@@ -10,6 +10,7 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 
 namespace jb::rt {
 namespace {
@@ -44,6 +45,40 @@ TEST(Compatibility, AnIdOfAProtocolThisRuntimeDoesNotSpeakFailsInit) {
     h->set("ID", wstring("loc[compat_test]"));
     EXPECT_TRUE(h->fire("INIT")[0]["QO"].as<bool>()) << type;
   }
+}
+
+/// A bus that carries messages of at most 32 bytes (Fast DDS's carries 8 192) and counts what
+/// it was given to send.
+struct SmallBus final : LocalCommBus {
+  std::size_t max_message() const override { return 32; }
+  void publish(const std::string& id, std::span<const std::byte> m) override {
+    ++published;
+    LocalCommBus::publish(id, m);
+  }
+  int published = 0;
+};
+
+TEST(Compatibility, AMessageOverTheBusesLimitIsRefusedWithAStatusNeverDroppedInSilence) {
+  SmallBus bus;
+  auto h = BlockHarness::create("PUBLISH_1").value();
+  h->services().use_comm_bus(&bus);
+  h->set("QI", Value::of(true));
+  h->set("ID", wstring("small_bus"));
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  // "abc": [len 6]["STRING"][wire value] fits 32 bytes; 40 characters do not.
+  h->set("SD_1", Value::of(std::string("abc")));
+  auto ok = h->fire("REQ");
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_TRUE(ok[0]["QO"].as<bool>()) << ok[0]["STATUS"].as<std::string>();
+  EXPECT_EQ(bus.published, 1);
+  h->set("SD_1", Value::of(std::string(40, 'x')));
+  auto refused = h->fire("REQ");
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].event, "CNF");
+  EXPECT_FALSE(refused[0]["QO"].as<bool>());
+  const std::string status = refused[0]["STATUS"].as<std::string>();
+  EXPECT_NE(status.find("over the bus's 32"), std::string::npos) << status;
+  EXPECT_EQ(bus.published, 1);  // nothing given to the bus
 }
 
 struct TempDir {

@@ -24,6 +24,7 @@ class DdsCommBus final : public rt::LocalCommBus {
 
   DdsCommBus(Participant& participant, std::string system);
 
+  std::size_t max_message() const override { return kCapacity; }
   void subscribe(const std::string& id, std::shared_ptr<rt::Mailbox> box) override;
   void publish(const std::string& id, std::span<const std::byte> message) override;
   bool serve(const std::string& id, std::shared_ptr<rt::Mailbox> requests) override;

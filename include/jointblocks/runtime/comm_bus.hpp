@@ -64,6 +64,9 @@ class CommBus {
   /// A PUBLISH (or a CLIENT) of `id` is here and will send: a bus that reaches other processes
   /// prepares its way there now, at INIT, so that the first message is not lost to discovery.
   virtual void advertise(const std::string& /*id*/) {}
+  /// The largest message this bus carries (bytes): a block refuses a larger one with a STATUS
+  /// (a bus never drops one in silence).
+  virtual std::size_t max_message() const { return SIZE_MAX; }
   virtual void advertise_requests(const std::string& /*id*/) {}
 };
 
