@@ -15,6 +15,22 @@ extern char** environ;
 
 namespace jb {
 
+namespace {
+
+/// posix_spawn of argv (argv[0] a path, no shell) with `actions`, which it destroys; `pid` set.
+/// Returns 0 or the error number.
+int spawn_with(const std::vector<std::string>& argv, posix_spawn_file_actions_t& actions,
+               pid_t& pid) {
+  std::vector<char*> args;
+  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
+  args.push_back(nullptr);
+  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return r;
+}
+
+}  // namespace
+
 Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv,
                                          const std::filesystem::path& log) {
   if (argv.empty()) return Error{"nothing to start"};
@@ -23,13 +39,9 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& argv,
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> args;
-  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
-  args.push_back(nullptr);
   pid_t pid = -1;
-  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (r != 0) return Error{"cannot start " + argv[0] + ": " + std::strerror(r)};
+  if (const int r = spawn_with(argv, actions, pid); r != 0)
+    return Error{"cannot start " + argv[0] + ": " + std::strerror(r)};
   return ChildProcess(pid);
 }
 
@@ -41,12 +53,8 @@ Result<ChildProcess> ChildProcess::spawn_piped(const std::vector<std::string>& a
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
-  std::vector<char*> args;
-  for (const auto& s : argv) args.push_back(const_cast<char*>(s.c_str()));
-  args.push_back(nullptr);
   pid_t pid = -1;
-  const int r = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const int r = spawn_with(argv, actions, pid);
   close(fds[1]);
   if (r != 0) {
     close(fds[0]);
