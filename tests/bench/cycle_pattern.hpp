@@ -75,10 +75,12 @@ inline Message decode(std::span<const std::byte> b) {
   return m;
 }
 
-/// Who receives a message (the state: all four joints).
-inline std::vector<int> receivers(const Message& m) {
-  if (m.kind == Kind::State) return {1, 2, 3, 4};
-  return {m.to};
+/// Who receives a message (the state: all four joints). No allocation: the floor it measures
+/// must cost what a datagram costs, nothing of the benchmark's own.
+inline std::span<const int> receivers(const Message& m) {
+  static constexpr int kJoints[] = {1, 2, 3, 4};
+  if (m.kind == Kind::State) return kJoints;
+  return {&m.to, 1};
 }
 
 /// Every (from, to) pair with a channel of its own (the state has a topic instead).
