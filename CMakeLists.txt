@@ -71,17 +71,19 @@ add_subdirectory(apps)
 
 # The package: libraries, headers, jb, the joint modules' type files, the examples, and a CMake
 # config so that another project writes find_package(jointblocks) and links
-# jointblocks::runtime, jointblocks::robot, jointblocks::joint_blocks (tests/install shows one).
+# jointblocks::runtime, jointblocks::standard_blocks, jointblocks::robot, jointblocks::joint_blocks
+# (tests/install shows one).
 set(JB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/jointblocks)
 set_target_properties(jb_common PROPERTIES EXPORT_NAME common)
 set_target_properties(jb_robot PROPERTIES EXPORT_NAME robot)
 set_target_properties(jb_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(jb_runtime PROPERTIES EXPORT_NAME runtime)
+set_target_properties(jb_standard_blocks PROPERTIES EXPORT_NAME standard_blocks)
 set_target_properties(jb_joint_blocks PROPERTIES EXPORT_NAME joint_blocks)
 set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
 set_target_properties(jb_dds PROPERTIES EXPORT_NAME dds)
-install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_joint_blocks jb_scenario jb_bullet jb_dds
+install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_standard_blocks jb_joint_blocks jb_scenario jb_bullet jb_dds
   EXPORT jointblocksTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,4 +1,5 @@
-# The function-block runtime and the IEC 61499 standard blocks.
+# The function-block runtime: values, blocks, resources, devices, networks from XML, the ST
+# engine. It knows no block type of its own: a system is loaded with a TypeRegistry.
 add_library(jb_runtime
   data_type.cpp
   iec_literal.cpp
@@ -35,21 +36,6 @@ add_library(jb_runtime
   st/st_block_compile.cpp
   st/st_block_typing.cpp
   st/fb_type.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_routing.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_state.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/event_timing.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/console.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/system_test_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/conversion_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61131/function_library.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61131/timers.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61131/random.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/comm_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/csv_writer.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/utility_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/configured_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/instance_path_blocks.cpp
-  ${PROJECT_SOURCE_DIR}/blocks/iec61499/local_comm_blocks.cpp
 )
 target_include_directories(jb_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

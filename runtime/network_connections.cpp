@@ -147,7 +147,7 @@ Result<bool> Builder::wire_events() {
             const int ei = d.node->leaf->interface().find_event_input(d.port);
             const auto* sd = remote_device(n->resource);
             const auto* dd = remote_device(d.node->resource);
-            if ((sd || dd) && d.node->leaf->event_carried_by_drive(ei)) continue;
+            if ((sd || dd) && d.node->leaf->event_carried_elsewhere(ei)) continue;
             if (sd && !dd) {
               placement_.links->local_event(
                   n->leaf, static_cast<int>(o), *sd, d.node->resource,

@@ -9,6 +9,18 @@
 
 namespace jb::rt {
 
+namespace {
+
+/// The runtime core has no block type of its own: a load names the registry it uses.
+Error no_registry(const std::filesystem::path& file) {
+  return Error{file.string() +
+               ": no block types to load it with: SystemOptions::registry is not set "
+               "(jb::blocks::standard_registry() holds the standard blocks, "
+               "jb::blocks::joint_block_registry() those and the joint modules')"};
+}
+
+}  // namespace
+
 Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
                                              const SystemOptions& options) {
   // The load boundary: every error below is a value; an exception that still escapes (a bug, or
@@ -24,6 +36,7 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
                                                      const SystemOptions& options) {
   // The types (from .dtp files, arrays from ArraySize) live as long as the system: ports and
   // connections point to them.
+  if (!options.registry) return no_registry(file);
   auto library = std::make_unique<TypeLibrary>();
   TypeLibrary& types = *library;
   types.registry = options.registry;
@@ -115,6 +128,7 @@ Result<MappingCheck> System::check_unmapped(const std::filesystem::path& file,
                                             const SystemOptions& options) {
   try {
     if (file.extension() == ".fboot") return MappingCheck{};
+    if (!options.registry) return no_registry(file);
     TypeLibrary types;
     types.registry = options.registry;
     auto sys = load_system_file(file, types);

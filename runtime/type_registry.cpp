@@ -1,18 +1,64 @@
 #include "jointblocks/runtime/type_registry.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <optional>
 
 #include "jointblocks/runtime/basic_block.hpp"
+#include "jointblocks/st/st_block.hpp"
 
 namespace jb::rt {
 
-void register_standard_event_blocks(TypeRegistry& r);  // blocks/iec61499
-
 void TypeRegistry::add_factory(const std::string& name, BlockFactory factory, std::string comment) {
-  types_[name] =
-      BlockTypeInfo{name, std::move(comment), std::move(factory), false, 0, {}, false, {}};
+  BlockTypeInfo info;
+  info.name = name;
+  info.comment = std::move(comment);
+  info.factory = std::move(factory);
+  types_[name] = std::move(info);
+}
+
+namespace {
+
+/// A block of an ST type the registry holds: the type compiled when it was made (the library's
+/// tests make every one), so a failure here is the registry's own bug, reported by create().
+std::unique_ptr<Block> st_block(const st::StType& type) {
+  auto b = st::make_block(type);
+  return b ? std::move(b).value() : nullptr;
+}
+
+}  // namespace
+
+void TypeRegistry::add_st_type(const std::string& name, std::shared_ptr<const st::StType> type,
+                               std::string comment) {
+  add_factory(
+      name, [type](const std::string&) { return st_block(*type); }, std::move(comment));
+  types_[name].st_type = [type](std::span<const int>) { return type; };
+}
+
+void TypeRegistry::add_st_family(const std::string& prefix,
+                                 std::function<std::shared_ptr<const st::StType>(int n)> make,
+                                 std::string comment) {
+  add_generic(
+      prefix, 1,
+      [make](std::span<const int> n) -> std::unique_ptr<Block> {
+        auto type = make(std::max(n[0], 1));
+        return type ? st_block(*type) : nullptr;
+      },
+      std::move(comment));
+  auto range = generics_.equal_range(prefix);
+  for (auto it = range.first; it != range.second; ++it) {
+    if (it->second.numbers != 1) continue;
+    it->second.st_type = [make](std::span<const int> n) {
+      return n[0] < 1 ? nullptr : make(n[0]);
+    };
+  }
+}
+
+std::shared_ptr<const st::StType> TypeRegistry::st_type(std::string_view name) const {
+  std::vector<int> counts;
+  const BlockTypeInfo* info = find(name, &counts);
+  return info && info->st_type ? info->st_type(counts) : nullptr;
 }
 
 void TypeRegistry::add_generic(const std::string& prefix, int numbers, GenericFactory factory,
@@ -26,15 +72,23 @@ void TypeRegistry::add_generic(const std::string& prefix, int numbers, GenericFa
       break;
     }
   }
-  generics_.emplace(
-      prefix,
-      BlockTypeInfo{shown, std::move(comment), {}, true, numbers, std::move(factory), false, {}});
+  BlockTypeInfo info;
+  info.name = shown;
+  info.comment = std::move(comment);
+  info.generic = true;
+  info.numbers = numbers;
+  info.generic_factory = std::move(factory);
+  generics_.emplace(prefix, std::move(info));
 }
 
 void TypeRegistry::add_configured(const std::string& prefix, std::string shape,
                                   ConfiguredFactory factory, std::string comment) {
-  configured_[prefix] = BlockTypeInfo{std::move(shape),  std::move(comment), {}, false, 0, {}, true,
-                                      std::move(factory)};
+  BlockTypeInfo info;
+  info.name = std::move(shape);
+  info.comment = std::move(comment);
+  info.configured = true;
+  info.configured_factory = std::move(factory);
+  configured_[prefix] = std::move(info);
 }
 
 const BlockTypeInfo* TypeRegistry::find_configured(std::string_view name,
@@ -160,15 +214,6 @@ std::vector<const BlockTypeInfo*> TypeRegistry::types() const {
   for (const auto& [n, t] : generics_) out.push_back(&t);
   for (const auto& [n, t] : configured_) out.push_back(&t);
   return out;
-}
-
-TypeRegistry& builtin_registry() {
-  static TypeRegistry* r = [] {
-    auto* reg = new TypeRegistry();
-    register_standard_event_blocks(*reg);
-    return reg;
-  }();
-  return *r;
 }
 
 }  // namespace jb::rt

@@ -121,6 +121,7 @@ int type_coverage(const std::string& dir_arg) {
                                  : rel.begin()->string()];
     ++folder.types;
     TypeLibrary types;
+    types.registry = &jb::blocks::joint_block_registry();
     auto tf = load_type_file(f, types);
     if (!tf) {
       folder.missing.emplace_back(rel.string(), "its file does not load: " + tf.error().message);

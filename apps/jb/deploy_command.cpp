@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/participant.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
@@ -64,6 +65,7 @@ struct Child {
 /// The devices of `file` that would run (those holding blocks of the selected applications).
 Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
   rt::TypeLibrary types;
+  types.registry = &jb::blocks::joint_block_registry();
   auto sys = rt::load_system_file(a.file, types);
   if (!sys) return sys.error();
   auto net = rt::system_network(*sys, a.app, "");

@@ -24,6 +24,7 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transp
   opt.manual_clock = manual_clock;
   if (std::filesystem::path(a.file).extension() == ".sys") {
     TypeLibrary types;
+    types.registry = &jb::blocks::joint_block_registry();
     auto spec = load_system_file(a.file, types);
     if (!spec) return spec.error();
     if (auto r = jb::blocks::check_chain_tasks(*spec); !r) return r.error();

@@ -31,7 +31,6 @@
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"

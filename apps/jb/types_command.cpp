@@ -9,7 +9,7 @@
 #include "cli_support.hpp"
 #include "exit_codes.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
-#include "jointblocks/runtime/function_library.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/type_writer.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
@@ -34,7 +34,7 @@ int export_types(const RunArgs& a) {
     auto b = registry.create(t->name);
     if (!b) continue;
     // The IEC 61131-3 functions are the IDE's own library's types: it has their files.
-    if (library_function(t->name)) continue;
+    if (registry.st_type(t->name)) continue;
     // The block's service sequences (its unit tests, docs/testing.md), from its file in the
     // repository, so that the IDE shows them.
     std::string service =
@@ -108,7 +108,7 @@ const char* kind_name(TypeFile::Kind k) {
 int list_types(const RunArgs& a) {
   const TypeRegistry& registry = jb::blocks::joint_block_registry();
   std::set<std::string> standard_names;
-  for (const BlockTypeInfo* t : builtin_registry().types()) standard_names.insert(t->name);
+  for (const BlockTypeInfo* t : jb::blocks::standard_registry().types()) standard_names.insert(t->name);
   std::printf("%-16s %-34s %s\n", "TYPE", "KIND", "FROM");
   for (const BlockTypeInfo* t : registry.types()) {
     const bool standard = standard_names.count(t->name) > 0;
@@ -143,6 +143,7 @@ int list_types(const RunArgs& a) {
       const std::string name = f.stem().string();
       if (registry.contains(name)) continue;  // its C++ implementation wins (listed above)
       TypeLibrary types;
+      types.registry = &jb::blocks::joint_block_registry();
       auto tf = loader.load_file(f, types);
       std::string kind = tf ? kind_name(tf->kind) : "unreadable file", why;
       if (tf && tf->body) {

@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/limits.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/st/st_block.hpp"
@@ -87,41 +86,15 @@ std::shared_ptr<const st::StType> st_type_of(const FunctionSpec& f) {
   return t;
 }
 
-/// Every function's type by name, and the families' makers by prefix: filled once, when the
-/// built-in registry is made, and constant after (library_function() reads them).
-struct Table {
-  std::map<std::string, std::shared_ptr<const st::StType>, std::less<>> types;
-  std::map<std::string, std::function<FunctionSpec(int)>, std::less<>> families;
-};
-Table& table() {
-  static Table t;
-  return t;
-}
-
-void add(TypeRegistry& r, FunctionSpec f) {
-  auto type = st_type_of(f);
-  table().types.emplace(f.name, type);
-  r.add_factory(
-      f.name,
-      [type](const std::string&) -> std::unique_ptr<Block> {
-        // The type is this file's: it compiles (test_function_library makes every one).
-        auto b = st::make_block(*type);
-        return b ? std::move(b).value() : nullptr;
-      },
-      f.comment);
+void add(TypeRegistry& r, const FunctionSpec& f) {
+  r.add_st_type(f.name, st_type_of(f), f.comment);
 }
 
 /// A family PREFIX_n (ADD_3, AND_8, F_MUX_4): `make(n)` gives the function of n inputs.
 void add_family(TypeRegistry& r, const std::string& prefix, std::string comment,
                 std::function<FunctionSpec(int)> make) {
-  table().families.emplace(prefix, make);
-  r.add_generic(
-      prefix, 1,
-      [make](std::span<const int> n) -> std::unique_ptr<Block> {
-        auto b = st::make_block(*st_type_of(make(std::max(n[0], 1))));
-        return b ? std::move(b).value() : nullptr;
-      },
-      std::move(comment));
+  r.add_st_family(
+      prefix, [make](int n) { return st_type_of(make(n)); }, std::move(comment));
 }
 
 /// "IN1:T IN2:T ... INn:T" and "IN1 op IN2 op ... INn".
@@ -398,22 +371,6 @@ void add_append_string(TypeRegistry& r) {
 }
 
 }  // namespace
-
-std::shared_ptr<const st::StType> library_function(std::string_view name) {
-  const Table& t = table();
-  if (auto it = t.types.find(name); it != t.types.end()) return it->second;
-  const auto us = name.rfind('_');
-  if (us == std::string_view::npos || us + 1 >= name.size()) return nullptr;
-  int n = 0;
-  for (char c : name.substr(us + 1)) {
-    if (c < '0' || c > '9' || n > kMaxGenericPorts) return nullptr;
-    n = n * 10 + (c - '0');
-  }
-  if (n < 1 || n > kMaxGenericPorts) return nullptr;
-  if (auto it = t.families.find(name.substr(0, us)); it != t.families.end())
-    return st_type_of(it->second(n));
-  return nullptr;
-}
 
 void register_standard_timers(TypeRegistry& r);  // timers.cpp
 void register_random(TypeRegistry& r);           // random.cpp

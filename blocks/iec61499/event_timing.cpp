@@ -128,33 +128,4 @@ void register_event_timing_blocks(TypeRegistry& r) {
   r.add<E_RESTART>("E_RESTART", "events at the start (COLD) and stop (STOP) of its resource");
 }
 
-void register_event_routing_blocks(TypeRegistry& r);
-void register_event_state_blocks(TypeRegistry& r);
-void register_console_blocks(TypeRegistry& r);
-void register_system_test_blocks(TypeRegistry& r);
-void register_conversion_blocks(TypeRegistry& r);
-void register_function_library(TypeRegistry& r);  // function_library.hpp
-void register_utility_blocks(TypeRegistry& r);
-void register_local_publish_subscribe(TypeRegistry& r);
-void register_local_comm_blocks(TypeRegistry& r);
-void register_csv_writer(TypeRegistry& r);
-void register_configured_blocks(TypeRegistry& r);
-void register_instance_path_blocks(TypeRegistry& r);
-
-void register_standard_event_blocks(TypeRegistry& r) {
-  register_event_routing_blocks(r);
-  register_event_state_blocks(r);
-  register_event_timing_blocks(r);
-  register_console_blocks(r);
-  register_system_test_blocks(r);
-  register_conversion_blocks(r);
-  register_function_library(r);
-  register_utility_blocks(r);
-  register_local_publish_subscribe(r);
-  register_local_comm_blocks(r);
-  register_csv_writer(r);
-  register_configured_blocks(r);
-  register_instance_path_blocks(r);
-}
-
 }  // namespace jb::rt

@@ -1,5 +1,7 @@
 #include "jointblocks/blocks/joint_blocks.hpp"
 
+#include "jointblocks/blocks/standard_blocks.hpp"
+
 #include "joint_block_registry.hpp"
 
 #include "jointblocks/common/data_dir.hpp"
@@ -20,7 +22,7 @@ void register_joint_blocks(rt::TypeRegistry& r) {
 
 const rt::TypeRegistry& joint_block_registry() {
   static const rt::TypeRegistry* r = [] {
-    auto* reg = new rt::TypeRegistry(rt::builtin_registry());
+    auto* reg = new rt::TypeRegistry(standard_registry());
     register_joint_blocks(*reg);
     return reg;
   }();

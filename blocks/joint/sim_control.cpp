@@ -52,7 +52,7 @@ class SimControl final : public rt::Basic<SimControl> {
 
   /// A joint in another process writes its torque through the drive, whose server calls
   /// torque_written(): its TORQUE_SET event would only arrive after the step, for nothing.
-  bool event_carried_by_drive(int event) const override { return event == TORQUE.index(); }
+  bool event_carried_elsewhere(int event) const override { return event == TORQUE.index(); }
 
   void on(const rt::EventIn& e) override {
     if (&e == &INIT) {

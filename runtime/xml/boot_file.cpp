@@ -1,6 +1,5 @@
 // A FORTE boot file (.fboot: one management request a line, CREATE / WRITE / START) read into a
 // SystemSpec.
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "parser.hpp"

@@ -1,6 +1,5 @@
 // A .sys file read into a SystemSpec (applications, devices, resources, mappings), type files from
 // text, and the IDE's virtual DNS.
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "parser.hpp"

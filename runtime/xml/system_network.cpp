@@ -1,6 +1,5 @@
 // The network a system deploys: its applications' blocks placed by the mappings (both IDE forms),
 // its resources' own blocks and connections, filtered to one application or device.
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "parser.hpp"

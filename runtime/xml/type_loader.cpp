@@ -1,6 +1,5 @@
 // Types by name: a type file found on the type path, loaded once, and what it needs (adapters, data
 // types, composites' bodies); the C++ registry first, or an ST type behind a library file.
-#include "jointblocks/runtime/function_library.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "parser.hpp"
@@ -116,7 +115,7 @@ Result<bool> TypeLoader::library_function_behind_file(const BlockSpec& b, TypeLi
   // A library file with no body of its own (2.x's FB_CTU.fbt, an interface FORTE implements in
   // C++) and a built-in function of its name: the built-in's ST runs behind the file's own
   // interface, so that a library generation whose WITH lists differ keeps its own.
-  auto lib = library_function(b.type);
+  auto lib = types.registry->st_type(b.type);
   if (!lib) return false;
   const fs::path file = find(b.type, ".fbt");
   if (file.empty()) return false;
@@ -133,6 +132,9 @@ Result<bool> TypeLoader::library_function_behind_file(const BlockSpec& b, TypeLi
 }
 
 Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
+  if (!types.registry)
+    return Error{"TypeLibrary::registry is not set: the runtime core has no block type of its "
+                 "own (jb::blocks::standard_registry() holds the standard ones)"};
   for (const BlockSpec& b : spec.blocks) {
     if (auto r = resolve_block(b, types); !r) return r;
   }

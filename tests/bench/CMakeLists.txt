@@ -9,7 +9,7 @@ if(DART_FOUND)
 endif()
 
 add_executable(bench_runtime bench_runtime.cpp)
-target_link_libraries(bench_runtime PRIVATE jb_runtime benchmark::benchmark jb_warnings)
+target_link_libraries(bench_runtime PRIVATE jb_standard_blocks benchmark::benchmark jb_warnings)
 
 add_executable(bench_controller bench_controller.cpp)
 target_link_libraries(bench_controller PRIVATE jb_joint_blocks jb_scenario benchmark::benchmark jb_warnings)
@@ -20,7 +20,7 @@ add_executable(bench_link bench_link.cpp)
 target_link_libraries(bench_link PRIVATE jb_dds benchmark::benchmark jb_warnings)
 
 add_executable(bench_st bench_st.cpp)
-target_link_libraries(bench_st PRIVATE jb_runtime benchmark::benchmark jb_warnings)
+target_link_libraries(bench_st PRIVATE jb_standard_blocks benchmark::benchmark jb_warnings)
 
 add_executable(bench_cycle_pattern bench_cycle_pattern.cpp)
 target_link_libraries(bench_cycle_pattern PRIVATE jb_dds benchmark::benchmark jb_warnings)

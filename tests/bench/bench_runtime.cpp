@@ -3,6 +3,7 @@
 //   build/bin/bench_runtime --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/system.hpp"
@@ -49,6 +50,7 @@ void dispatch_ring(benchmark::State& st, bool shuffled) {
   Device device("bench", true);
   Resource& res = device.add_resource("RES");
   TypeLibrary types;
+  types.registry = &jb::blocks::standard_registry();
   Placement placement;
   placement.default_resource = &res;
   auto built = build_network(merge_ring(n, shuffled), types, placement);
@@ -92,6 +94,7 @@ void dispatch_data_ring(benchmark::State& st, const char* type, const char* in) 
   Device device("bench", true);
   Resource& res = device.add_resource("RES");
   TypeLibrary types;
+  types.registry = &jb::blocks::standard_registry();
   Placement placement;
   placement.default_resource = &res;
   auto built = build_network(s, types, placement);
@@ -128,7 +131,7 @@ class MatrixRelay final : public BasicBlock {
 };
 
 void BM_DispatchWithMat6Sample(benchmark::State& st) {
-  TypeRegistry reg = builtin_registry();
+  TypeRegistry reg = jb::blocks::standard_registry();
   reg.add<MatrixRelay>("MATRIX_RELAY");
   TypeLibrary types;
   types.registry = &reg;
@@ -159,6 +162,7 @@ void BM_BuildNetwork(benchmark::State& st) {
     Device device("bench", true);
     Resource& res = device.add_resource("RES");
     TypeLibrary types;
+    types.registry = &jb::blocks::standard_registry();
     Placement placement;
     placement.default_resource = &res;
     auto built = build_network(spec, types, placement);
@@ -192,6 +196,7 @@ void BM_LoadAndStartSystemFile(benchmark::State& st) {
     os << "</System>\n";
   }
   SystemOptions opt;
+  opt.registry = &jb::blocks::standard_registry();
   opt.manual_clock = true;
   for (auto _ : st) {
     auto sys = System::load(file, opt);

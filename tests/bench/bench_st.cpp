@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/block.hpp"
 #include "jointblocks/runtime/device.hpp"
 #include "jointblocks/runtime/resource.hpp"
@@ -41,6 +42,7 @@ rt::Block* counter_block() {
          "<Algorithm Name=\"count\"><ST Text=\"CV := CV + 1;\"/></Algorithm></BasicFB>"
          "</FBType>";
   rt::TypeLibrary types;
+  types.registry = &jb::blocks::standard_registry();
   auto tf = rt::load_type_file(file, types);
   if (!tf) return nullptr;
   auto b = st::make_block(st::StType{tf->name, file.string(), tf->interface, tf->body, tf->arrays});
@@ -63,7 +65,7 @@ void BM_StBasicFbCounterEvent(benchmark::State& state) {
 BENCHMARK(BM_StBasicFbCounterEvent);
 
 void BM_CppCounterEvent(benchmark::State& state) {
-  auto made = rt::builtin_registry().create("E_CTU");
+  auto made = jb::blocks::standard_registry().create("E_CTU");
   if (!made) {
     state.SkipWithError("no E_CTU");
     return;

@@ -6,6 +6,6 @@ function(jb_fuzz_target name)
   target_link_libraries(${name} PRIVATE ${ARGN})
 endfunction()
 
-jb_fuzz_target(fuzz_xml_loader jb_runtime)
+jb_fuzz_target(fuzz_xml_loader jb_standard_blocks)
 jb_fuzz_target(fuzz_robot_import jb_robot)
 jb_fuzz_target(fuzz_structured_text jb_runtime)

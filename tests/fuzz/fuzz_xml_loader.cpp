@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
@@ -12,6 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace jb::rt;
   const std::string_view xml(reinterpret_cast<const char*>(data), size);
   TypeLibrary types;
+  types.registry = &jb::blocks::standard_registry();
   (void)parse_type_file(xml, "fuzz.fbt", types);
   auto sys = parse_system(xml, "fuzz.sys", types);
   if (!sys) return 0;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "jointblocks/runtime/system.hpp"
+#include "standard_options.hpp"
 
 namespace jb::test {
 
@@ -48,7 +49,7 @@ class ScratchProject {
       sys << "<Mapping From=\"App." << fb << "\" To=\"PC.R." << fb << "\"/>";
     sys << "</System>";
     sys.close();
-    rt::SystemOptions o;
+    rt::SystemOptions o = jb::test::standard_options();
     o.manual_clock = true;
     o.type_path = {dir_};
     auto s = rt::System::load(dir_ / "app.sys", o);

@@ -16,6 +16,7 @@
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "test_chains.hpp"
+#include "standard_options.hpp"
 
 namespace jb {
 namespace {
@@ -159,7 +160,7 @@ TEST(Cli, RunAndCheckSystems) {
   const CommandResult export_types = run("types --export " + types_dir);
   EXPECT_EQ(export_types.code, 0) << export_types.out;
   // What it wrote is E_CTU's interface, as the loader reads it back.
-  rt::TypeLibrary types;
+  rt::TypeLibrary types = jb::test::standard_types();
   auto ctu = rt::load_type_file(types_dir + "/E_CTU.fbt", types);
   ASSERT_TRUE(ctu) << ctu.error().message;
   EXPECT_EQ(ctu->interface.event_inputs.size(), 2u);  // CU, R

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -32,7 +34,7 @@ TEST(Compatibility, AnIdOfAProtocolThisRuntimeDoesNotSpeakFailsInit) {
   EXPECT_EQ(unsupported_protocol("225.0.0.1:61499"), "");  // FORTE's fbdk; here the bus
   EXPECT_EQ(unsupported_protocol("plain"), "");
   for (const char* type : {"PUBLISH_1", "SUBSCRIBE_1", "CLIENT_1", "SERVER_1"}) {
-    auto h = BlockHarness::create(type).value();
+    auto h = BlockHarness::create(type, jb::blocks::standard_registry()).value();
     h->set("QI", Value::of(true));
     h->set("ID", wstring("http[localhost:8080/x]"));
     const auto out = h->fire("INIT");
@@ -60,7 +62,7 @@ struct SmallBus final : LocalCommBus {
 
 TEST(Compatibility, AMessageOverTheBusesLimitIsRefusedWithAStatusNeverDroppedInSilence) {
   SmallBus bus;
-  auto h = BlockHarness::create("PUBLISH_1").value();
+  auto h = BlockHarness::create("PUBLISH_1", jb::blocks::standard_registry()).value();
   h->services().use_comm_bus(&bus);
   h->set("QI", Value::of(true));
   h->set("ID", wstring("small_bus"));
@@ -116,7 +118,7 @@ TEST(Compatibility, AGuardOnlyTransitionAndADanglingConnection) {
 <Device Name="D" Type="FORTE_PC"><Resource Name="R" Type="EMB_RES"><FBNetwork/></Resource></Device>
 <Mapping From="A.S" To="D.R.S"/><Mapping From="A.G" To="D.R.G"/>
 </System>)";
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   auto sys = System::load(dir.path / "t.sys", opt);
   ASSERT_TRUE(sys) << sys.error().message;
@@ -148,7 +150,7 @@ TEST(Compatibility, BothMappingFormsAndAPartlyMappedApplication) {
 </FBNetwork></Resource></Device>
 <Mapping From="A.X" To="D.R.X"/><Mapping From="A.Y" To="D.R"/>
 </System>)";
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   auto sys = System::load(dir.path / "t.sys", opt);
   ASSERT_TRUE(sys) << sys.error().message;
@@ -171,7 +173,7 @@ TEST(Compatibility, TheUtilsLibrarysArrayAndSelectionBlocks) {
   std::string err;
   Value a = Value::parse(*array, "[10, 20, 30]", err);
   ASSERT_TRUE(err.empty()) << err;
-  auto set = BlockHarness::create("SET_AT_INDEX").value();
+  auto set = BlockHarness::create("SET_AT_INDEX", jb::blocks::standard_registry()).value();
   set->set("IN_ARRAY", a);
   set->set("INDEX", Value::of(std::uint16_t{1}));
   set->set("VALUE", Value::of(std::int16_t{-5}));
@@ -182,13 +184,13 @@ TEST(Compatibility, TheUtilsLibrarysArrayAndSelectionBlocks) {
   set->set("INDEX", Value::of(std::uint16_t{3}));
   EXPECT_FALSE(set->fire("REQ")[0]["QO"].as<bool>());
   // F_SEL_E_3: the event names the input.
-  auto sel = BlockHarness::create("F_SEL_E_3").value();
+  auto sel = BlockHarness::create("F_SEL_E_3", jb::blocks::standard_registry()).value();
   for (int k = 0; k < 3; ++k)
     sel->set("IN" + std::to_string(k), Value::of(static_cast<std::int32_t>(100 + k)));
   EXPECT_EQ(sel->fire("REQ2")[0]["OUT"].as<std::int32_t>(), 102);
   EXPECT_EQ(sel->fire("REQ0")[0]["OUT"].as<std::int32_t>(), 100);
   // F_MUX_2_2: EI2 copies the second group; QO and STATUS say it matched.
-  auto mux = BlockHarness::create("F_MUX_2_2").value();
+  auto mux = BlockHarness::create("F_MUX_2_2", jb::blocks::standard_registry()).value();
   mux->set("IN_1_1", Value::of(1.0));
   mux->set("IN_1_2", Value::of(true));
   mux->set("IN_2_1", Value::of(2.0));
@@ -216,7 +218,7 @@ TEST(Compatibility, PublAndSublMeetInTheProcessByTheirId) {
 <Device Name="D" Type="FORTE_PC"><Resource Name="R" Type="EMB_RES"><FBNetwork/></Resource></Device>
 <Mapping From="A.S" To="D.R"/><Mapping From="A.P" To="D.R"/><Mapping From="A.U" To="D.R"/><Mapping From="A.D" To="D.R"/>
 </System>)";
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   auto sys = System::load(dir.path / "t.sys", opt);
   ASSERT_TRUE(sys) << sys.error().message;

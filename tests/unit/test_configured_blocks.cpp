@@ -8,10 +8,12 @@
 #include <fstream>
 
 #include "external_data.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "scratch_project.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -28,10 +30,10 @@ TEST(ConfiguredBlocks, TheLibrariesArrayAndInstancePathTypesHaveTheirFilesInterf
                              "GetInstancePath", "GetInstancePathAndName"}) {
       const fs::path file = root / dir / (std::string(name) + ".fbt");
       if (!fs::exists(file)) continue;  // the instance-path blocks are 3.0's only
-      TypeLibrary types;
+      TypeLibrary types = jb::test::standard_types();
       auto tf = load_type_file(file, types);
       ASSERT_TRUE(tf) << tf.error().message;
-      auto made = builtin_registry().create(name);
+      auto made = jb::blocks::standard_registry().create(name);
       ASSERT_TRUE(made) << name << ": " << made.error().message;
       EXPECT_EQ(test::interface_text((*made)->interface()), test::interface_text(tf->interface))
           << file;

@@ -14,6 +14,7 @@
 #include "jointblocks/runtime/remote_links.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "memory_transport.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -28,7 +29,7 @@ T output(const System& s, const char* block, const char* port) {
 }
 
 std::unique_ptr<System> load_device(const fs::path& file, const char* device, Transport& t) {
-  SystemOptions o;
+  SystemOptions o = jb::test::standard_options();
   o.device = device;
   o.transport = &t;
   o.manual_clock = true;
@@ -47,7 +48,7 @@ void run_all(const std::vector<System*>& systems) {
 TEST(Distribution, TwoDevicesInTwoSystemsComputeWhatOneProcessComputes) {
   const fs::path file = fs::path(JB_TESTS_DIR) / "data" / "two_devices.sys";
   // The reference: both devices in one process.
-  SystemOptions one;
+  SystemOptions one = jb::test::standard_options();
   one.manual_clock = true;
   auto whole = System::load(file, one);
   ASSERT_TRUE(whole) << whole.error().message;

@@ -14,6 +14,7 @@
 #include "jointblocks/runtime/resource.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/st/st_block.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -75,7 +76,7 @@ TEST(ExampleProjects, EveryApplicationIsHeldToItsRow) {
   JB_REQUIRE_EXTERNAL("iec61499/examples");
   int loaded = 0;
   for (const Row& r : kRows) {
-    SystemOptions opt;
+    SystemOptions opt = jb::test::standard_options();
     opt.manual_clock = true;
     opt.application = r.application;
     auto sys = System::load(test::external_root() / "iec61499" / r.file, opt);
@@ -93,7 +94,7 @@ TEST(ExampleProjects, EveryApplicationIsHeldToItsRow) {
 
 TEST(ExampleProjects, XqueryRunsToItsEnd) {
   JB_REQUIRE_EXTERNAL("iec61499/examples/Xquery/Xquery.sys");
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   auto sys = System::load(test::external_root() / "iec61499/examples/Xquery/Xquery.sys", opt);
   ASSERT_TRUE(sys) << sys.error().message;

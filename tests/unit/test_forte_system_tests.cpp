@@ -9,10 +9,12 @@
 #include <thread>
 
 #include "external_data.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -26,7 +28,7 @@ struct Outcome {
 };
 
 Outcome run(const fs::path& file, const std::string& app = {}, int max_seconds = 20) {
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.application = app;
   auto sys = System::load(file, opt);  // counts the STEST_END blocks the run waits for
   EXPECT_TRUE(sys) << (sys ? "" : sys.error().message);
@@ -104,7 +106,7 @@ TEST(ForteSystemTests, EverySystemTestApplicationButTiming) {
   fs::current_path(here);
   // Every TEST_CONDITION of the file (subapplications included; Timing has none) reported: the
   // table above leaves no application or condition out.
-  TypeLibrary types;
+  TypeLibrary types = jb::test::standard_types();
   auto sys = load_system_file(kSystemTests, types);
   ASSERT_TRUE(sys) << sys.error().message;
   std::function<std::size_t(const NetworkSpec&)> count = [&](const NetworkSpec& net) {
@@ -129,7 +131,7 @@ TEST(ForteSystemTests, EverySystemTestApplicationButTiming) {
 }
 
 TEST(FunctionBlocks, F_EQ_TypedByItsInputs) {
-  auto h = BlockHarness::create("F_EQ").value();
+  auto h = BlockHarness::create("F_EQ", jb::blocks::standard_registry()).value();
   h->set("IN1", Value::of(std::int32_t{26}));
   h->set("IN2", Value::of(std::int32_t{26}));
   EXPECT_TRUE(h->fire("REQ")[0]["OUT"].as<bool>());
@@ -138,16 +140,16 @@ TEST(FunctionBlocks, F_EQ_TypedByItsInputs) {
 }
 
 TEST(FunctionBlocks, F_NOT_and_F_MUX_2) {
-  auto n = BlockHarness::create("F_NOT").value();
+  auto n = BlockHarness::create("F_NOT", jb::blocks::standard_registry()).value();
   n->set("IN", Value::of(true));
   EXPECT_FALSE(n->fire("REQ")[0]["OUT"].as<bool>());
   n->set("IN", Value::of(false));
   EXPECT_TRUE(n->fire("REQ")[0]["OUT"].as<bool>());
-  auto w = BlockHarness::create("F_NOT").value();
+  auto w = BlockHarness::create("F_NOT", jb::blocks::standard_registry()).value();
   w->set("IN", Value::of(Word{0x00FF}));
   EXPECT_EQ(w->fire("REQ")[0]["OUT"].as<Word>().bits, 0xFF00);
 
-  auto m = BlockHarness::create("F_MUX_2").value();
+  auto m = BlockHarness::create("F_MUX_2", jb::blocks::standard_registry()).value();
   m->set("IN1", Value::of(1.5));
   m->set("IN2", Value::of(2.5));
   m->set("K", Value::of(std::uint16_t{0}));
@@ -165,7 +167,7 @@ TEST(FunctionBlocks, F_AND_F_OR_F_XOR_OnBoolAndOnBits) {
   for (const Case& c :
        {Case{"F_AND", true, false, false, 0x00F0}, Case{"F_OR", true, true, false, 0x0FFF},
         Case{"F_XOR", false, true, false, 0x0F0F}}) {
-    auto b = BlockHarness::create(c.type).value();
+    auto b = BlockHarness::create(c.type, jb::blocks::standard_registry()).value();
     b->set("IN1", Value::of(true));
     b->set("IN2", Value::of(true));
     EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.tt) << c.type;
@@ -173,7 +175,7 @@ TEST(FunctionBlocks, F_AND_F_OR_F_XOR_OnBoolAndOnBits) {
     EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.tf) << c.type;
     b->set("IN1", Value::of(false));
     EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.ff) << c.type;
-    auto w = BlockHarness::create(c.type).value();  // typed WORD by its inputs
+    auto w = BlockHarness::create(c.type, jb::blocks::standard_registry()).value();  // typed WORD by its inputs
     w->set("IN1", Value::of(Word{0x00FF}));
     w->set("IN2", Value::of(Word{0x0FF0}));
     EXPECT_EQ(w->fire("REQ")[0]["OUT"].as<Word>().bits, c.word) << c.type;
@@ -181,17 +183,17 @@ TEST(FunctionBlocks, F_AND_F_OR_F_XOR_OnBoolAndOnBits) {
 }
 
 TEST(FunctionBlocks, ConversionsAndStopwatch) {
-  auto c = BlockHarness::create("DINT2DINT").value();
+  auto c = BlockHarness::create("DINT2DINT", jb::blocks::standard_registry()).value();
   c->set("IN", "DINT#-7");
   EXPECT_EQ(c->fire("REQ")[0]["OUT"].as<std::int32_t>(), -7);
-  auto s = BlockHarness::create("E_STOPWATCH").value();
+  auto s = BlockHarness::create("E_STOPWATCH", jb::blocks::standard_registry()).value();
   s->fire("START");
   s->advance(Time{42'000'000});
   EXPECT_EQ(s->fire("STOP")[0]["TD"].as<Time>().ns, 42'000'000);
 }
 
 TEST(FunctionBlocks, TestConditionPrintsAndCounts) {
-  auto t = BlockHarness::create("TEST_CONDITION").value();
+  auto t = BlockHarness::create("TEST_CONDITION", jb::blocks::standard_registry()).value();
   t->set("check", "TRUE");
   testing::internal::CaptureStdout();
   t->fire("REQ");

@@ -13,12 +13,13 @@
 #include <set>
 
 #include "external_data.hpp"
-#include "jointblocks/runtime/function_library.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "scratch_project.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -38,15 +39,15 @@ TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
     for (const auto& entry : fs::recursive_directory_iterator(root / dir)) {
       if (entry.path().extension() != ".fbt") continue;
       const std::string name = entry.path().stem().string();
-      if (!builtin_registry().fits(name)) continue;
+      if (!jb::blocks::standard_registry().fits(name)) continue;
       // In utils, the library's one function (the rest are event and service blocks).
       if (entry.path().string().find("utils") != std::string::npos &&
           name.rfind("APPEND_STRING_", 0) != 0)
         continue;
-      TypeLibrary types;
+      TypeLibrary types = jb::test::standard_types();
       auto tf = load_type_file(entry.path(), types);
       ASSERT_TRUE(tf) << tf.error().message;
-      auto made = builtin_registry().create(name);
+      auto made = jb::blocks::standard_registry().create(name);
       ASSERT_TRUE(made) << name;
       // Names, order, types and WITH, port for port: 3.0's exactly. A 2.x file that differs
       // (its counters' WITH lists) is an interface with no body, behind which the loader runs
@@ -56,7 +57,7 @@ TEST(FunctionLibrary, EveryBuiltInFunctionHasTheInterfaceOfBothLibraries) {
             << entry.path() << ": " << interface_text((*made)->interface()) << " vs "
             << interface_text(tf->interface);
         EXPECT_FALSE(tf->body) << entry.path();
-        EXPECT_NE(library_function(name), nullptr) << entry.path();
+        EXPECT_NE(jb::blocks::standard_registry().st_type(name), nullptr) << entry.path();
       }
       compared.insert(name);
       ++files;
@@ -121,7 +122,7 @@ TEST(FunctionLibrary, ALibraryFileWithNoBodyKeepsItsOwnInterface) {
            "Type=\"FORTE_PC\"><Resource Name=\"R\" Type=\"EMB_RES\"><FBNetwork/></Resource>"
            "</Device><Mapping From=\"A.C\" To=\"D.R.C\"/></System>";
   }
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   opt.type_path = {lib};
   auto sys = System::load(dir / "t.sys", opt);
@@ -142,7 +143,7 @@ Value typed(const char* type, const char* literal) {
 
 /// OUT of `type` after REQ with the inputs given as typed values.
 Value out_of(const char* type, std::initializer_list<std::pair<const char*, Value>> inputs) {
-  auto h = BlockHarness::create(type).value();
+  auto h = BlockHarness::create(type, jb::blocks::standard_registry()).value();
   for (const auto& [port, v] : inputs) h->set(port, v);
   const auto events = h->fire("REQ");
   EXPECT_EQ(events.size(), 1u) << type;
@@ -211,7 +212,7 @@ TEST(FunctionLibrary, ComparisonAndSelection) {
           .as<std::int16_t>(),
       2);
   // F_MUX_3: K counts from 0; past the inputs OUT stays as it was (and CNF still goes out).
-  auto m = BlockHarness::create("F_MUX_3").value();
+  auto m = BlockHarness::create("F_MUX_3", jb::blocks::standard_registry()).value();
   m->set("K", typed("USINT", "2"));
   m->set("IN1", typed("LREAL", "1.0"));
   m->set("IN2", typed("LREAL", "2.0"));
@@ -324,7 +325,7 @@ Result<std::unique_ptr<System>> load_app(const TempDir& dir, const std::string& 
   }
   out << "</System>\n";
   out.close();
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   return System::load(file, opt);
 }

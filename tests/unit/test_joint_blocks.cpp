@@ -757,6 +757,7 @@ TEST(JointBlockTypes, TheTypeFilesInTheRepositoryAreTheBlocksInterfaces) {
     const std::string name = entry.path().stem().string();
     if (entry.path().extension() != ".fbt" || !joint_block_registry().contains(name)) continue;
     rt::TypeLibrary types;
+    types.registry = &joint_block_registry();
     auto tf = rt::load_type_file(entry.path(), types);
     ASSERT_TRUE(tf) << tf.error().message;
     auto made = joint_block_registry().create(name);
@@ -805,6 +806,7 @@ TEST(ChainDelimiters, FirstLinksTaskMustBeLastLinksInTheFile) {
         "<FB Name=\"LAST\" Type=\"LAST_LINK\">\n" +
         param(last_task) + "</FB>\n" + connections + "</SubAppNetwork></Application></System>";
     rt::TypeLibrary types;
+    types.registry = &joint_block_registry();
     auto s = rt::parse_system(text, "arm.sys", types);
     if (!s) return Result<bool>(Error{"the test's file does not parse: " + s.error().message});
     return check_chain_tasks(*s);

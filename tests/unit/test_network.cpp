@@ -2,10 +2,12 @@
 // wiring error with its location. Nothing is built when something is wrong.
 #include <gtest/gtest.h>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/event_queue.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "read_on.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -28,7 +30,7 @@ ConnectionSpec ad(std::string s, std::string d) {
 struct Rig {
   Device device{"dev", true};
   Resource& res = device.add_resource("RES");
-  TypeLibrary types;
+  TypeLibrary types = jb::test::standard_types();
   Placement placement;
   Rig() {
     placement.default_resource = &res;
@@ -161,7 +163,7 @@ std::shared_ptr<AdapterType> ping_adapter() {
 
 /// A rig that knows the PING adapter and its two blocks.
 struct PingRig : Rig {
-  TypeRegistry reg = builtin_registry();
+  TypeRegistry reg = jb::blocks::standard_registry();
   PingRig() {
     reg.add<PingPlug>("PING_PLUG");
     reg.add<PingSocket>("PING_SOCKET");
@@ -240,7 +242,7 @@ TEST(BlockLayout, APassThroughBlockIsTwoCacheLinesStartingOnOne) {
   // The hot fields, the EventIns and the EventOut's inline route; the rest lies behind cold_.
   EXPECT_EQ(alignof(PassThrough), kCacheLine);
   EXPECT_EQ(sizeof(PassThrough), 2 * kCacheLine);
-  auto merge = builtin_registry().create("E_MERGE");
+  auto merge = jb::blocks::standard_registry().create("E_MERGE");
   ASSERT_TRUE(merge);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(merge->get()) % kCacheLine, 0u);
 }
@@ -248,7 +250,7 @@ TEST(BlockLayout, APassThroughBlockIsTwoCacheLinesStartingOnOne) {
 TEST(EventQueue, IsFirstInFirstOutThroughItsFrontSlotAndItsGrowth) {
   std::vector<std::unique_ptr<Block>> blocks;
   for (int i = 0; i < 8; ++i)
-    blocks.push_back(std::move(builtin_registry().create("E_MERGE")).value());
+    blocks.push_back(std::move(jb::blocks::standard_registry().create("E_MERGE")).value());
   auto target = [&](int i) { return EventTarget{blocks[static_cast<std::size_t>(i)].get(), 0}; };
   EventQueue q(4);
   EXPECT_TRUE(q.empty());
@@ -307,7 +309,7 @@ class DispatchLog final : public DispatchObserver {
 
 TEST(Network, EveryKindOfEventOutputKeepsTheQueueInOrder) {
   Rig rig;
-  TypeRegistry reg = builtin_registry();
+  TypeRegistry reg = jb::blocks::standard_registry();
   reg.add<FourWays>("FOUR_WAYS");
   rig.types.registry = &reg;
   NetworkSpec s;
@@ -368,7 +370,7 @@ TEST(Network, ResourcesOnTheirOwnThreads) {
   Resource& r2 = device.add_resource("R2");
   Placement placement;
   placement.resources = {{"dev.R1", &r1}, {"dev.R2", &r2}};
-  TypeLibrary types;
+  TypeLibrary types = jb::test::standard_types();
   NetworkSpec s;
   s.blocks = {fb("START", "E_RESTART", {}, "dev.R1"),
               fb("C1", "E_CTU", {{"PV", "3", {}}}, "dev.R1"), fb("SW", "E_SWITCH", {}, "dev.R2"),
@@ -455,7 +457,7 @@ TEST(Network, EveryWiringErrorNamesWhereAndBuildsNothing) {
   // Unmapped, with no default resource.
   Device d("dev", true);
   Placement p;
-  TypeLibrary t;
+  TypeLibrary t = jb::test::standard_types();
   auto r = build_network({{fb("A", "E_CTU")}, {}}, t, p);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("not mapped to any resource"), std::string::npos);

@@ -33,6 +33,7 @@
 #include "jointblocks/scenario/tracking_run.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "test_chains.hpp"
+#include "standard_options.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -224,7 +225,7 @@ TEST(NoAllocation, AStructuredTextBlocksEventsFlattenedAndWalked) {
       "END_CASE;\nT := T + T#1ms;\nEND_ALGORITHM]]></ST></Algorithm>"
       "<Algorithm Name=\"tick\"><ST Text=\"SUM := SUM + 1;\"/></Algorithm>"
       "<Algorithm Name=\"big\"><ST Text=\"BIGS := BIGS + 1;\"/></Algorithm></BasicFB></FBType>";
-  rt::TypeLibrary types;
+  rt::TypeLibrary types = jb::test::standard_types();
   auto tf = rt::parse_type_file(fbt, "Busy.fbt", types);
   ASSERT_TRUE(tf) << tf.error().message;
   st::StType type{tf->name, "Busy.fbt", tf->interface, tf->body, tf->arrays};
@@ -304,7 +305,7 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   using namespace rt;
   Device device("dev", true);
   Resource& res = device.add_resource("RES");
-  TypeLibrary types;
+  TypeLibrary types = jb::test::standard_types();
   Placement placement;
   placement.default_resource = &res;
   NetworkSpec s;
@@ -339,7 +340,7 @@ TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {
   using namespace rt;
   Device device("dev", true);
   Resource& res = device.add_resource("RES");
-  TypeLibrary types;
+  TypeLibrary types = jb::test::standard_types();
   Placement placement;
   placement.default_resource = &res;
   NetworkSpec s;
@@ -491,7 +492,7 @@ std::filesystem::path ping_pong_system() {
 }
 
 std::unique_ptr<rt::System> load_device(const char* device, rt::Transport& t) {
-  rt::SystemOptions o;
+  rt::SystemOptions o = jb::test::standard_options();
   o.device = device;
   o.transport = &t;
   o.manual_clock = true;

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "external_data.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/service_sequence.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
@@ -25,7 +26,7 @@ std::map<std::string, SequenceOutcome> run_all(const TypeService& service,
                                                const std::string& type) {
   std::map<std::string, SequenceOutcome> out;
   for (const ServiceSequence& s : service.sequences) {
-    auto h = BlockHarness::create(type);
+    auto h = BlockHarness::create(type, jb::blocks::standard_registry());
     EXPECT_TRUE(h) << (h ? "" : h.error().message);
     if (!h) continue;
     out[s.name] = run_sequence(service, s, **h);
@@ -359,7 +360,7 @@ TEST(ServiceSequences, ARecordingReplaysAsASequenceThatPasses) {
   EXPECT_EQ((*table)[1].values, (std::vector<std::pair<std::string, std::string>>{{"PV", "2"}}));
   EXPECT_TRUE((*table)[2].values.empty());  // an empty cell sets nothing
   EXPECT_EQ((*table)[4].line, 7);
-  auto h = BlockHarness::create("E_CTU");
+  auto h = BlockHarness::create("E_CTU", jb::blocks::standard_registry());
   ASSERT_TRUE(h);
   auto seq = record_sequence("pinned", "E_CTU", *table, **h);
   ASSERT_TRUE(seq) << seq.error().message;
@@ -380,7 +381,7 @@ TEST(ServiceSequences, ARecordingReplaysAsASequenceThatPasses) {
     auto back = parse_service(*text, "E_CTU.fbt");
     ASSERT_TRUE(back) << back.error().message << "\n" << *text;
     ASSERT_EQ(back->sequences.size(), service.find("other") != std::string::npos ? 2u : 1u);
-    auto fresh = BlockHarness::create("E_CTU");
+    auto fresh = BlockHarness::create("E_CTU", jb::blocks::standard_registry());
     ASSERT_TRUE(fresh);
     const SequenceOutcome o = run_sequence(*back, back->sequences.back(), **fresh);
     EXPECT_EQ(o.kind, Kind::Passed) << o.message << "\n" << *text;
@@ -388,7 +389,7 @@ TEST(ServiceSequences, ARecordingReplaysAsASequenceThatPasses) {
   // A port the block does not have, and a table with no header: named by line.
   auto bad = parse_input_table("event,PRESET\nCU,3\n", "in.csv");
   ASSERT_TRUE(bad);
-  auto fresh = BlockHarness::create("E_CTU");
+  auto fresh = BlockHarness::create("E_CTU", jb::blocks::standard_registry());
   ASSERT_TRUE(fresh);
   auto r = record_sequence("x", "E_CTU", *bad, **fresh);
   ASSERT_FALSE(r);

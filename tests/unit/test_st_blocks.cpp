@@ -9,11 +9,13 @@
 #include <random>
 
 #include "external_data.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
+#include "standard_options.hpp"
 
 namespace jb::st {
 namespace {
@@ -225,11 +227,11 @@ TEST(StBlocks, FortesOwnBasicFbsRunFromTheirFilesAsOurCppBlocksDo) {
       rt::TypeLibrary types;
       auto tf = rt::load_type_file(entry.path(), types);
       // Service FBs naming types of other libraries (E_LDU's VSTYLE) are not what this is about.
-      if (!tf || !tf->body || !rt::builtin_registry().contains(tf->name)) continue;
+      if (!tf || !tf->body || !jb::blocks::standard_registry().contains(tf->name)) continue;
       SCOPED_TRACE(entry.path().filename().string());
       auto interpreted = from_fbt(entry.path().string());
       ASSERT_TRUE(interpreted);
-      auto native = rt::builtin_registry().create(tf->name);
+      auto native = jb::blocks::standard_registry().create(tf->name);
       ASSERT_TRUE(native) << native.error().message;
       (*native)->set_identity("C", tf->name);
       rt::BlockHarness cpp(std::move(*native));
@@ -558,7 +560,7 @@ TEST(StBlocks, AFileRunsInsteadOfTheCppBlockOfItsNameOnlyWhenAskedTo) {
                         "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
                         "<Mapping From=\"App.C\" To=\"PC.R.C\"/></System>";
   for (bool prefer : {false, true}) {
-    rt::SystemOptions o;
+    rt::SystemOptions o = jb::test::standard_options();
     o.manual_clock = true;
     o.prefer_type_files = prefer;
     auto s = rt::System::load(sys, o);
@@ -580,7 +582,7 @@ TEST(StBlocks, AFileRunsInsteadOfTheCppBlockOfItsNameOnlyWhenAskedTo) {
          "</EventInputs></InterfaceList><SimpleFB><Algorithm Name=\"CU\"><Other Language=\"LD\" "
          "Text=\"\"/></Algorithm></SimpleFB></FBType>";
   std::ofstream(other / "own_ctu.sys") << std::ifstream(sys).rdbuf();
-  rt::SystemOptions o;
+  rt::SystemOptions o = jb::test::standard_options();
   o.manual_clock = true;
   o.prefer_type_files = true;
   auto s = rt::System::load(other / "own_ctu.sys", o);
@@ -673,7 +675,7 @@ TEST(StBlocks, ASystemOfUserDrawnBlocksRunsFromItsFiles) {
          "<Device Name=\"PC\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
          "<Mapping From=\"App.D\" To=\"PC.R.D\"/><Mapping From=\"App.X\" To=\"PC.R.X\"/>"
          "</System>";
-  rt::SystemOptions o;
+  rt::SystemOptions o = jb::test::standard_options();
   o.manual_clock = true;
   auto s = rt::System::load(sys, o);
   ASSERT_TRUE(s) << s.error().message;
@@ -781,7 +783,7 @@ TEST(StBlocks, APlugAndASocketDrawnInTheIdeTalkOverAnAdapterConnection) {
          "<Mapping From=\"App.P\" To=\"PC.R.P\"/><Mapping From=\"App.Q\" To=\"PC.R.Q\"/>"
          "<Mapping From=\"App.M\" To=\"PC.R.M\"/><Mapping From=\"App.E\" To=\"PC.R.E\"/>"
          "</System>";
-  rt::SystemOptions o;
+  rt::SystemOptions o = jb::test::standard_options();
   o.manual_clock = true;
   o.type_path = {dir};
   auto s = rt::System::load(sys, o);

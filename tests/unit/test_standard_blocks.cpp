@@ -7,15 +7,17 @@
 #include <functional>
 #include <thread>
 
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "read_on.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
 
 std::unique_ptr<BlockHarness> harness(const std::string& type) {
-  auto h = BlockHarness::create(type);
+  auto h = BlockHarness::create(type, jb::blocks::standard_registry());
   EXPECT_TRUE(h) << (h ? "" : h.error().message);
   return std::move(h).value();
 }
@@ -176,7 +178,7 @@ TEST(StandardBlocks, E_RESTART_EmitsColdOnceAtStartAndStopAtStop) {
          "</Resource></Device><Mapping From=\"A.Cold\" To=\"D.R.Cold\"/><Mapping "
          "From=\"A.Warm\" To=\"D.R.Warm\"/><Mapping From=\"A.Stop\" To=\"D.R.Stop\"/>"
          "</System>";
-  auto sys = System::load(file);
+  auto sys = System::load(file, jb::test::standard_options());
   ASSERT_TRUE(sys) << sys.error().message;
   auto cv = [&](const char* block) {
     Block* b = (*sys)->find(std::string("A.") + block);
@@ -212,7 +214,7 @@ TEST(Harness, NamesTheBadPort) {
   EXPECT_NE(pv.find("PV"), std::string::npos) << pv;
   EXPECT_NE(pv.find("-1"), std::string::npos) << pv;
   EXPECT_NE(message([&] { h->fire("XX"); }).find("XX"), std::string::npos);
-  auto none = BlockHarness::create("NO_SUCH_TYPE");
+  auto none = BlockHarness::create("NO_SUCH_TYPE", jb::blocks::standard_registry());
   ASSERT_FALSE(none);
   EXPECT_NE(none.error().message.find("NO_SUCH_TYPE"), std::string::npos);
 }

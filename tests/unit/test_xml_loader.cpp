@@ -9,9 +9,10 @@
 #include <thread>
 
 #include "external_data.hpp"
-#include "jointblocks/runtime/function_library.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
+#include "standard_options.hpp"
 
 namespace jb::rt {
 namespace {
@@ -68,15 +69,15 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
   for (const fs::path& path : files) {
     if (path.extension() != ".fbt") continue;
     const std::string name = path.stem().string();
-    if (!builtin_registry().contains(name)) continue;
+    if (!jb::blocks::standard_registry().contains(name)) continue;
     // The function library's types are test_function_library's (against both IDE libraries,
     // and behind a file of another interface, the file's).
-    if (library_function(name)) continue;
+    if (jb::blocks::standard_registry().st_type(name)) continue;
     names_compared.push_back(name);
     TypeLibrary types;
     auto tf = load_type_file(path, types);
     ASSERT_TRUE(tf) << tf.error().message;
-    auto made = builtin_registry().create(name);
+    auto made = jb::blocks::standard_registry().create(name);
     ASSERT_TRUE(made);
     const BlockInterface& ours = (*made)->interface();
     const BlockInterface& ref = tf->interface;
@@ -115,7 +116,7 @@ TEST(XmlLoader, BuiltInStandardBlocksHaveThe4diacInterfaces) {
 
 TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
   JB_REQUIRE_EXTERNAL("iec61499/E_TRAIN.fbt");
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   opt.type_path = {kShared};  // E_TRAIN.fbt
   auto sys = System::load(kData / "train.sys", opt);
@@ -128,7 +129,7 @@ TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
 }
 
 TEST(XmlLoader, SeveralResourcesAndDevicesInOneProcess) {
-  auto sys = System::load(kData / "two_devices.sys");
+  auto sys = System::load(kData / "two_devices.sys", jb::test::standard_options());
   ASSERT_TRUE(sys) << sys.error().message;
   EXPECT_EQ((*sys)->resources().size(), 3u);
   (*sys)->start();
@@ -144,7 +145,7 @@ TEST(XmlLoader, SeveralResourcesAndDevicesInOneProcess) {
 
 TEST(XmlLoader, ClientAndServerCarryDataBothWays) {
   // CLIENT_2_1 -> SERVER_1_2 across two devices: two values there, one back, twice.
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   auto sys = System::load(kData / "client_server.sys", opt);
   ASSERT_TRUE(sys) << sys.error().message;
@@ -164,7 +165,7 @@ TEST(XmlLoader, ClientAndServerCarryDataBothWays) {
 
 TEST(XmlLoader, SkillsSysNamesTheTypeItCannotRun) {
   JB_REQUIRE_EXTERNAL("iec61499/Skills.sys");
-  auto sys = System::load(kShared / "Skills.sys");
+  auto sys = System::load(kShared / "Skills.sys", jb::test::standard_options());
   ASSERT_FALSE(sys);
   // Its skill types are in the skills example project beside it; one of them uses an OPC UA
   // service FB of that project's own FORTE, which this runtime does not have.
@@ -194,7 +195,7 @@ Result<std::unique_ptr<System>> load_app(const std::string& body,
          "Name=\"R\" "
          "Type=\"EMB_RES\"><FBNetwork/></Resource></Device>\n"
       << mapping_extra << "\n</System>\n";
-  SystemOptions opt;
+  SystemOptions opt = jb::test::standard_options();
   opt.manual_clock = true;
   return System::load(file, opt);
 }
@@ -333,7 +334,7 @@ TEST(XmlLoader, MalformedInputIsAnErrorNeverACrash) {
                         << c.type
                         << "\"/></SubAppNetwork></Application><Device Name=\"D\"><Resource "
                            "Name=\"R\"/></Device><Mapping From=\"A.X\" To=\"D.R.X\"/></System>";
-    auto sys = System::load(file);
+    auto sys = System::load(file, jb::test::standard_options());
     ASSERT_FALSE(sys) << c.type;
     EXPECT_NE(sys.error().message.find(c.expected), std::string::npos)
         << c.type << ":\n  got " << sys.error().message;

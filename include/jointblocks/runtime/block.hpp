@@ -157,10 +157,11 @@ class alignas(kCacheLine) Block {
   /// no target of its own: how a link to another process rides on the block's events.
   void add_remote_sink(int event_output, ConnectionSink* sink);
   /// Whether an event into input `event` from a device in another process is already carried by
-  /// something else than a link, so that no link between the processes carries it (both ends
-  /// decide alike: every process builds the whole network). SIM_CONTROL's TORQUE is: a joint in
-  /// another process writes its torque through the drive, whose server tells SIM_CONTROL.
-  virtual bool event_carried_by_drive(int /*event*/) const { return false; }
+  /// a channel of the block's own, so that no link between the processes carries it (both ends
+  /// decide alike: every process builds the whole network). The runtime knows no such channel;
+  /// a library's block says which of its inputs one carries (the joint blocks' SIM_CONTROL: its
+  /// TORQUE, which a joint in another process raises through the drive's server).
+  virtual bool event_carried_elsewhere(int /*event*/) const { return false; }
   /// Fixes the type of a generic (ANY) data port from what it is connected to.
   virtual bool resolve_generic_input(int i, const DataType& type);
   virtual bool resolve_generic_output(int i, const DataType& type);

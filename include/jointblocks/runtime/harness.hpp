@@ -28,7 +28,7 @@ struct EmittedEvent {
 class BlockHarness {
  public:
   static Result<std::unique_ptr<BlockHarness>> create(
-      const std::string& type, const TypeRegistry& registry = builtin_registry());
+      const std::string& type, const TypeRegistry& registry);
   explicit BlockHarness(std::unique_ptr<Block> block);
   ~BlockHarness();
 

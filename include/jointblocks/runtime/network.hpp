@@ -85,7 +85,7 @@ struct CompositeType {
 
 /// The types a network may use beyond the C++ registry.
 struct TypeLibrary {
-  const TypeRegistry* registry = &builtin_registry();
+  const TypeRegistry* registry = nullptr;  ///< the C++ block types (required)
   /// Basic and simple FBs from their .fbt, run by the Structured Text engine.
   std::map<std::string, std::shared_ptr<const st::StType>, std::less<>> interpreted;
   std::map<std::string, std::shared_ptr<const CompositeType>, std::less<>> composites;

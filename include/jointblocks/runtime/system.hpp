@@ -24,7 +24,10 @@ struct SystemOptions {
   /// where a C++ block type has its name; by default the C++ type wins.
   bool prefer_type_files = false;
   bool manual_clock = false;  ///< virtual time (tests): advance with Device::timers().advance()
-  const TypeRegistry* registry = &builtin_registry();
+  /// The C++ block types it may use (jb::blocks::standard_registry() for a 4diac project,
+  /// jb::blocks::joint_block_registry() with the joint modules). Required: the runtime core
+  /// has no block type of its own, and a load without one is refused.
+  const TypeRegistry* registry = nullptr;
   /// With `device`: the other devices run in other processes, reached through this (it must
   /// outlive the system). Null: `device` runs alone and a connection to another device is an
   /// error.

@@ -15,6 +15,10 @@
 #include "jointblocks/runtime/block.hpp"
 #include "jointblocks/runtime/limits.hpp"
 
+namespace jb::st {
+struct StType;
+}
+
 namespace jb::rt {
 
 class BasicBlock;
@@ -31,6 +35,10 @@ using DataTypeByName = std::function<const DataType*(std::string_view name)>;
 /// writes the structure's name after "_1"). An Error says why the configuration does not fit.
 using ConfiguredFactory = std::function<Result<std::unique_ptr<Block>>(
     std::string_view config, const DataTypeByName& data_types)>;
+/// The Structured Text a type of the IEC 61131-3 library runs, from the numbers of its name
+/// (none for a type of its own); null where the numbers do not make one.
+using StTypeMaker =
+    std::function<std::shared_ptr<const st::StType>(std::span<const int> counts)>;
 
 struct BlockTypeInfo {
   std::string name;
@@ -41,6 +49,9 @@ struct BlockTypeInfo {
   GenericFactory generic_factory;
   bool configured = false;  ///< a family: name is a prefix, "_", then its configuration
   ConfiguredFactory configured_factory;
+  /// Set where the type is an ST type (add_st_type): the loader runs that ST behind a library
+  /// file of the same name that has no body of its own.
+  StTypeMaker st_type;
 };
 
 class TypeRegistry {
@@ -62,6 +73,15 @@ class TypeRegistry {
   /// ("ARRAY2VALUES_n_TYPE").
   void add_configured(const std::string& prefix, std::string shape, ConfiguredFactory factory,
                       std::string comment = {});
+  /// Registers a type that is Structured Text (an IEC 61131-3 function or FB): its blocks are
+  /// made from `type`, and st_type() gives it to the loader.
+  void add_st_type(const std::string& name, std::shared_ptr<const st::StType> type,
+                   std::string comment = {});
+  /// The same for a family PREFIX_n of ST types (ADD_3, AND_8): `make(n)`, n >= 1, gives the
+  /// type of n inputs (a block of PREFIX_0 gets the type of one).
+  void add_st_family(const std::string& prefix,
+                     std::function<std::shared_ptr<const st::StType>(int n)> make,
+                     std::string comment = {});
   bool contains(std::string_view name) const;
   /// Whether `name` is a type of its own or has as many numbers as a family of its prefix
   /// takes: 4diac's F_MUX_2_2 (an event multiplexer) is no F_MUX_n, and its file may define it.
@@ -79,6 +99,8 @@ class TypeRegistry {
     return it == configured_.end() ? nullptr : &it->second;
   }
   std::vector<const BlockTypeInfo*> types() const;
+  /// The Structured Text of type `name` if it is an ST type (AND_5 too); null otherwise.
+  std::shared_ptr<const st::StType> st_type(std::string_view name) const;
 
  private:
   /// The type of that name; for a generic family also the numbers of the name (or, in
@@ -91,8 +113,5 @@ class TypeRegistry {
   /// The configured family `name` is of, and its configuration; null if none.
   const BlockTypeInfo* find_configured(std::string_view name, std::string_view* config) const;
 };
-
-/// The registry with every built-in type (standard event blocks and the project's blocks).
-TypeRegistry& builtin_registry();
 
 }  // namespace jb::rt
