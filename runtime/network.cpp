@@ -200,8 +200,9 @@ Result<bool> Builder::apply_parameters(Node& n) {
 Result<BuiltNetwork> build_network(const NetworkSpec& spec, const TypeLibrary& types,
                                    const Placement& placement) {
   if (!types.registry)
-    return Error{"build_network: TypeLibrary::registry is not set (the runtime core has no "
-                 "block type of its own; jb::blocks::standard_registry() holds the standard ones)"};
+    return Error{
+        "build_network: TypeLibrary::registry is not set (the runtime core has no "
+        "block type of its own; jb::blocks::standard_registry() holds the standard ones)"};
   detail::Builder b(types, placement);
   return b.build(spec);
 }

@@ -49,9 +49,7 @@ void TypeRegistry::add_st_family(const std::string& prefix,
   auto range = generics_.equal_range(prefix);
   for (auto it = range.first; it != range.second; ++it) {
     if (it->second.numbers != 1) continue;
-    it->second.st_type = [make](std::span<const int> n) {
-      return n[0] < 1 ? nullptr : make(n[0]);
-    };
+    it->second.st_type = [make](std::span<const int> n) { return n[0] < 1 ? nullptr : make(n[0]); };
   }
 }
 

@@ -108,7 +108,8 @@ const char* kind_name(TypeFile::Kind k) {
 int list_types(const RunArgs& a) {
   const TypeRegistry& registry = jb::blocks::joint_block_registry();
   std::set<std::string> standard_names;
-  for (const BlockTypeInfo* t : jb::blocks::standard_registry().types()) standard_names.insert(t->name);
+  for (const BlockTypeInfo* t : jb::blocks::standard_registry().types())
+    standard_names.insert(t->name);
   std::printf("%-16s %-34s %s\n", "TYPE", "KIND", "FROM");
   for (const BlockTypeInfo* t : registry.types()) {
     const bool standard = standard_names.count(t->name) > 0;

@@ -133,8 +133,9 @@ Result<bool> TypeLoader::library_function_behind_file(const BlockSpec& b, TypeLi
 
 Result<bool> TypeLoader::resolve(const NetworkSpec& spec, TypeLibrary& types) {
   if (!types.registry)
-    return Error{"TypeLibrary::registry is not set: the runtime core has no block type of its "
-                 "own (jb::blocks::standard_registry() holds the standard ones)"};
+    return Error{
+        "TypeLibrary::registry is not set: the runtime core has no block type of its "
+        "own (jb::blocks::standard_registry() holds the standard ones)"};
   for (const BlockSpec& b : spec.blocks) {
     if (auto r = resolve_block(b, types); !r) return r;
   }

@@ -1,5 +1,5 @@
-// The options and type library a test of the standard blocks loads with: the runtime core has no block
-// type of its own, so each load names the registry (here the standard blocks alone).
+// The options and type library a test of the standard blocks loads with: the runtime core has no
+// block type of its own, so each load names the registry (here the standard blocks alone).
 #pragma once
 
 #include "jointblocks/blocks/standard_blocks.hpp"

@@ -15,8 +15,8 @@
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
-#include "test_chains.hpp"
 #include "standard_options.hpp"
+#include "test_chains.hpp"
 
 namespace jb {
 namespace {

@@ -175,7 +175,8 @@ TEST(FunctionBlocks, F_AND_F_OR_F_XOR_OnBoolAndOnBits) {
     EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.tf) << c.type;
     b->set("IN1", Value::of(false));
     EXPECT_EQ(b->fire("REQ")[0]["OUT"].as<bool>(), c.ff) << c.type;
-    auto w = BlockHarness::create(c.type, jb::blocks::standard_registry()).value();  // typed WORD by its inputs
+    auto w = BlockHarness::create(c.type, jb::blocks::standard_registry())
+                 .value();  // typed WORD by its inputs
     w->set("IN1", Value::of(Word{0x00FF}));
     w->set("IN2", Value::of(Word{0x0FF0}));
     EXPECT_EQ(w->fire("REQ")[0]["OUT"].as<Word>().bits, c.word) << c.type;

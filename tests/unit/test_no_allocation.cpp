@@ -32,8 +32,8 @@
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
 #include "jointblocks/st/st_block.hpp"
-#include "test_chains.hpp"
 #include "standard_options.hpp"
+#include "test_chains.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -78,11 +78,13 @@ TEST(StandardFbs, CountersStopAtTheirTypesBoundsBistablesAndEdges) {
   ctud->set("CD", Value::of(true));
   EXPECT_EQ(ctud->fire("REQ")[0]["CV"].as<std::int16_t>(), 1);
 
-  auto rs = BlockHarness::create("FB_RS", jb::blocks::standard_registry()).value();  // reset dominates
+  auto rs =
+      BlockHarness::create("FB_RS", jb::blocks::standard_registry()).value();  // reset dominates
   rs->set("S", Value::of(true));
   rs->set("R1", Value::of(true));
   EXPECT_FALSE(rs->fire("REQ")[0]["Q1"].as<bool>());
-  auto sr = BlockHarness::create("FB_SR", jb::blocks::standard_registry()).value();  // set dominates
+  auto sr =
+      BlockHarness::create("FB_SR", jb::blocks::standard_registry()).value();  // set dominates
   sr->set("S1", Value::of(true));
   sr->set("R", Value::of(true));
   EXPECT_TRUE(sr->fire("REQ")[0]["Q1"].as<bool>());

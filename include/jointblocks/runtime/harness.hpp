@@ -27,8 +27,8 @@ struct EmittedEvent {
 
 class BlockHarness {
  public:
-  static Result<std::unique_ptr<BlockHarness>> create(
-      const std::string& type, const TypeRegistry& registry);
+  static Result<std::unique_ptr<BlockHarness>> create(const std::string& type,
+                                                      const TypeRegistry& registry);
   explicit BlockHarness(std::unique_ptr<Block> block);
   ~BlockHarness();
 

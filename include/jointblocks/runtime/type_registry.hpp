@@ -37,8 +37,7 @@ using ConfiguredFactory = std::function<Result<std::unique_ptr<Block>>(
     std::string_view config, const DataTypeByName& data_types)>;
 /// The Structured Text a type of the IEC 61131-3 library runs, from the numbers of its name
 /// (none for a type of its own); null where the numbers do not make one.
-using StTypeMaker =
-    std::function<std::shared_ptr<const st::StType>(std::span<const int> counts)>;
+using StTypeMaker = std::function<std::shared_ptr<const st::StType>(std::span<const int> counts)>;
 
 struct BlockTypeInfo {
   std::string name;
