@@ -1,2 +1,1 @@
-add_subdirectory(scenario)
 add_subdirectory(jb)

@@ -4,5 +4,5 @@ add_executable(jb main.cpp robot_command.cpp run_command.cpp run_args.cpp check_
   cli_support.cpp deploy_command.cpp test_command.cpp coverage_command.cpp)
 target_compile_definitions(jb PRIVATE JB_VERSION="${PROJECT_VERSION}")
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(jb PRIVATE jb_robot jb_runtime jb_joint_blocks jb_scenario jb_dds CLI11::CLI11
+target_link_libraries(jb PRIVATE jb_robot jb_runtime jb_joint_blocks jb_distributed jb_scenario jb_dds CLI11::CLI11
   nlohmann_json::nlohmann_json jb_warnings)

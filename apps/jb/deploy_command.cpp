@@ -22,8 +22,8 @@
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/participant.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
-#include "jointblocks/scenario/device_outcome.hpp"
 
 namespace jb::cli {
 namespace {
@@ -251,7 +251,7 @@ int deploy(const DeployArgs& a) {
   if (!not_started.empty()) {
     // The others saw it leave (exit 5): what failed is the start; its outcome says why.
     std::string why = "see its lines";
-    if (auto o = scenario::read_outcome(outcomes.path / (not_started + ".json"));
+    if (auto o = distributed::read_outcome(outcomes.path / (not_started + ".json"));
         o && !o->start_failures.empty())
       why = "INIT failed: " + o->start_failures.front().block + ": " +
             o->start_failures.front().reason;

@@ -20,13 +20,13 @@
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/fault_hold.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
-#include "jointblocks/scenario/fault_hold.hpp"
-#include "jointblocks/scenario/joint_state_feed.hpp"
-#include "jointblocks/scenario/peer_watch.hpp"
-#include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::cli {
 
@@ -82,7 +82,7 @@ struct Distribution {
   std::unique_ptr<jb::dds::DdsTransport> transport;
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
   std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
-  std::unique_ptr<jb::scenario::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
+  std::unique_ptr<jb::distributed::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
   /// The system's services, which use `bus` (the system is loaded with them).
   std::shared_ptr<jb::rt::SystemServices> services = std::make_shared<jb::rt::SystemServices>();
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
@@ -135,7 +135,7 @@ Result<Distribution> open_distribution(const RunArgs& a) {
 /// presence), and only then what those callbacks use (members are destroyed in reverse order).
 class DeviceRun {
  public:
-  DeviceRun(const RunArgs& args, jb::scenario::DeviceOutcome& outcome) : a(args), out(outcome) {}
+  DeviceRun(const RunArgs& args, jb::distributed::DeviceOutcome& outcome) : a(args), out(outcome) {}
   ~DeviceRun() {
     if (sys) sys->stop();
     if (dds) dds->close();
@@ -163,13 +163,14 @@ class DeviceRun {
   void report_links();
 
   const RunArgs& a;
-  jb::scenario::DeviceOutcome& out;
+  jb::distributed::DeviceOutcome& out;
   std::optional<std::chrono::nanoseconds> limit;  ///< --for
   std::optional<Distribution> dds;
   std::unique_ptr<jb::blocks::DriveLinks> drives;  ///< outlives the blocks bound to its drives
   std::unique_ptr<System> sys;
-  std::optional<jb::scenario::FaultHold> fault_hold;  ///< the simulator's fault to its hold's end
-  jb::scenario::WatchLimits watch;
+  std::optional<jb::distributed::FaultHold>
+      fault_hold;  ///< the simulator's fault to its hold's end
+  jb::distributed::WatchLimits watch;
   jb::dds::Presence* presence = nullptr;
   TracePrinter trace;
   std::chrono::steady_clock::time_point start;
@@ -215,7 +216,7 @@ int DeviceRun::open() {
     drives = std::move(*d);
     for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
     if (!drives->servers().empty() && a.joint_states_every > 0)
-      dds->joint_states = std::make_unique<jb::scenario::JointStateFeed>(
+      dds->joint_states = std::make_unique<jb::distributed::JointStateFeed>(
           *dds->participant, *drives, a.joint_states_every, a.ros_namespace);
   }
   return kExitOk;
@@ -223,7 +224,7 @@ int DeviceRun::open() {
 
 int DeviceRun::await_peers() {
   if (const RemoteLinks* links = sys->links(); links && !links->peers().empty()) {
-    // Wait for every device this one talks to before the first event (scenario/start_barrier).
+    // Wait for every device this one talks to before the first event (distributed/start_barrier).
     const auto wait = parse_duration(a.wait);
     if (!wait) {
       std::cerr << "jb run: --wait '" << a.wait << "' is not a duration\n";
@@ -236,7 +237,7 @@ int DeviceRun::await_peers() {
       return kExitBadInput;
     }
     dds->presence = std::move(*made);
-    auto ready = jb::scenario::start_barrier(
+    auto ready = jb::distributed::start_barrier(
         *links, drives.get(), *dds->presence,
         std::chrono::duration_cast<std::chrono::milliseconds>(*wait), &g_stop);
     if (!ready) {
@@ -265,7 +266,7 @@ int DeviceRun::arm_watchdog() {
     for (const auto& server : drives->servers())
       server->watch(std::chrono::duration_cast<std::chrono::microseconds>(*limit_of_cycle),
                     std::chrono::milliseconds(1),
-                    [p = presence] { return jb::scenario::silent_peer(*p, 3, true); });
+                    [p = presence] { return jb::distributed::silent_peer(*p, 3, true); });
   }
   return kExitOk;
 }
@@ -309,20 +310,20 @@ int DeviceRun::watch_until_end() {
 }
 
 DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now) {
-  // The simulator: a cycle that did not complete (scenario/fault_hold.hpp: when it is reported,
+  // The simulator: a cycle that did not complete (distributed/fault_hold.hpp: when it is reported,
   // when the hold ends); the hold has begun already.
   std::vector<const jb::blocks::DriveServer*> servers;
   if (drives)
     for (const auto& server : drives->servers()) servers.push_back(server.get());
   switch (fault_hold->look(servers, now)) {
-    case jb::scenario::FaultHold::Step::None:
+    case jb::distributed::FaultHold::Step::None:
       break;
-    case jb::scenario::FaultHold::Step::Naming:
-    case jb::scenario::FaultHold::Step::Holding:
+    case jb::distributed::FaultHold::Step::Naming:
+    case jb::distributed::FaultHold::Step::Holding:
       return Verdict::Go;
-    case jb::scenario::FaultHold::Step::Over:
+    case jb::distributed::FaultHold::Step::Over:
       return Verdict::End;
-    case jb::scenario::FaultHold::Step::Reported: {
+    case jb::distributed::FaultHold::Step::Reported: {
       const auto& f = fault_hold->fault();
       out.failure = fault_hold->failure();
       log::error("device " + a.device + ": " + out.failure +
@@ -342,7 +343,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   // purpose below: a simulator that held after a fault and left must not end this one's run
   // as if it were done).
   if (sys->links() && now - start > watch.silence) {
-    if (auto p = jb::scenario::failed_peer(*presence, watch.silence)) {
+    if (auto p = jb::distributed::failed_peer(*presence, watch.silence)) {
       log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
                  "); this device sends nothing more and stops");
       exit_code = kExitPeerFailed;
@@ -377,7 +378,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   }
   // A device that is silent or gone (not yet failed by the 100 ms above) keeps this one from
   // ending on purpose: a peer that stops because of it says STOPPING too.
-  if (!jb::scenario::silent_peer(*presence, 3).empty()) return Verdict::Go;
+  if (!jb::distributed::silent_peer(*presence, 3).empty()) return Verdict::Go;
   // The simulator's device: every arm it serves has run its CYCLES (as in one process).
   if (drives && !drives->servers().empty() &&
       std::all_of(drives->servers().begin(), drives->servers().end(),
@@ -524,7 +525,7 @@ void DeviceRun::report_links() {
 
 }  // namespace
 
-int run_device(const RunArgs& a, jb::scenario::DeviceOutcome& out) {
+int run_device(const RunArgs& a, jb::distributed::DeviceOutcome& out) {
   return DeviceRun(a, out).run();
 }
 

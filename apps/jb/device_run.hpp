@@ -2,12 +2,12 @@
 // others over DDS, the start barrier, the watchdog and the hold, the end), run to its outcome.
 #pragma once
 
-#include "jointblocks/scenario/device_outcome.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
 #include "run_args.hpp"
 
 namespace jb::cli {
 
 /// Runs `a`; returns its exit code (exit_codes.hpp), what a supervisor reads of the run in `out`.
-int run_device(const RunArgs& a, jb::scenario::DeviceOutcome& out);
+int run_device(const RunArgs& a, jb::distributed::DeviceOutcome& out);
 
 }  // namespace jb::cli

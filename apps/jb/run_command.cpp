@@ -30,15 +30,15 @@
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 #include "jointblocks/runtime/type_writer.hpp"
-#include "jointblocks/scenario/device_outcome.hpp"
-#include "jointblocks/scenario/joint_state_feed.hpp"
-#include "jointblocks/scenario/peer_watch.hpp"
-#include "jointblocks/scenario/start_barrier.hpp"
 #include "jointblocks/st/st_block.hpp"
 
 namespace jb::cli {
@@ -49,11 +49,11 @@ namespace fs = std::filesystem;
 using namespace jb::rt;
 
 int run(const RunArgs& a) {
-  jb::scenario::DeviceOutcome out;
+  jb::distributed::DeviceOutcome out;
   out.device = a.device;
   out.exit_code = run_device(a, out);
   if (!a.outcome.empty()) {
-    if (auto w = jb::scenario::write_outcome(out, a.outcome); !w) {
+    if (auto w = jb::distributed::write_outcome(out, a.outcome); !w) {
       std::cerr << "jb run: " << w.error().message << '\n';
       if (out.exit_code == kExitOk) return kExitBadInput;
     }

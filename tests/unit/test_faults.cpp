@@ -204,7 +204,7 @@ pid_t device_child(pid_t parent, const std::string& device) {
 }
 
 // `jb demo scara --distributed` watches its own devices (scenario/lockstep_devices.cpp), with the
-// same fault policy as `jb run --device` (scenario/fault_hold.hpp): a joint killed mid-run ends
+// same fault policy as `jb run --device` (distributed/fault_hold.hpp): a joint killed mid-run ends
 // the demo with the fault code, the report names the device, and the arm was held.
 TEST(Faults, AJointKilledUnderJbDemoDistributedIsReportedAndTheArmHeld) {
   test::ScratchDir dir("jb_fault_demo");

@@ -30,7 +30,7 @@ class Presence {
   /// Every beat is a sample each peer's receive thread wakes for, and renews the writer's DDS
   /// lease on Fast DDS's event thread: 20 ms, not 5, left that traffic a quarter of what it was
   /// (docs/performance.md). A dead process of this machine is found when a cycle stalls, from
-  /// /proc, not from a missed beat (scenario/peer_watch.hpp).
+  /// /proc, not from a missed beat (distributed/peer_watch.hpp).
   static constexpr std::chrono::milliseconds kBeat{20};
   enum class State : std::uint8_t { Waiting = 1, Ready = 2, Running = 3, Stopping = 4 };
 

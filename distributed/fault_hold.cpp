@@ -1,8 +1,8 @@
-#include "jointblocks/scenario/fault_hold.hpp"
+#include "jointblocks/distributed/fault_hold.hpp"
 
-#include "jointblocks/scenario/peer_watch.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 FaultHold::Step FaultHold::look(const std::vector<const blocks::DriveServer*>& servers,
                                 Clock::time_point now) {
@@ -20,4 +20,4 @@ FaultHold::Step FaultHold::look(const std::vector<const blocks::DriveServer*>& s
   return Step::Reported;
 }
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

@@ -1,9 +1,9 @@
-#include "jointblocks/scenario/peer_watch.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 std::string silent_peer(const dds::Presence& presence, int beats, bool cycle_stalled) {
   using Liveness = dds::ProcessIdentity::Liveness;
@@ -60,4 +60,4 @@ std::string describe(const blocks::DriveFault& f, std::chrono::milliseconds limi
          "; detected " + after + " after the cycle began";
 }
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

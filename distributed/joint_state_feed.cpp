@@ -1,8 +1,8 @@
-#include "jointblocks/scenario/joint_state_feed.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
 
 #include "jointblocks/common/log.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 JointStateFeed::JointStateFeed(dds::Participant& participant, const blocks::DriveLinks& drives,
                                unsigned every, std::string ros_namespace) {
@@ -49,4 +49,4 @@ std::uint64_t JointStateFeed::published() const {
   return n;
 }
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

@@ -24,16 +24,16 @@
 #include "jointblocks/common/realtime.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/task_space.hpp"
 #include "jointblocks/robot/tracking.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/system_services.hpp"
-#include "jointblocks/scenario/device_outcome.hpp"
-#include "jointblocks/scenario/joint_state_feed.hpp"
-#include "jointblocks/scenario/peer_watch.hpp"
-#include "jointblocks/scenario/start_barrier.hpp"
 
 namespace jb::scenario {
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "jointblocks/common/realtime.hpp"
-#include "jointblocks/scenario/peer_watch.hpp"
-#include "jointblocks/scenario/start_barrier.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
 #include "lockstep_devices.hpp"
 
 namespace jb::scenario {
@@ -40,17 +40,17 @@ Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system
   auto d = blocks::DriveLinks::open(system, *transport, std::chrono::milliseconds(200));
   if (!d) return d.error();
   drive_links = std::move(*d);
-  joint_states = std::make_unique<JointStateFeed>(*participant, *drive_links, 10,
-                                                  task.distribution.ros_namespace);
+  joint_states = std::make_unique<distributed::JointStateFeed>(*participant, *drive_links, 10,
+                                                               task.distribution.ros_namespace);
   // Every other device: a `jb run --device` of its own, on the same file and partition.
   if (auto r = spawn_devices(task, system, system_file, partition, children, child_devices); !r)
     return r.error();
   auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
   if (!p) return p.error();
   presence = std::move(*p);
-  auto ready =
-      start_barrier(*system.links(), drive_links.get(), *presence,
-                    std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
+  auto ready = distributed::start_barrier(
+      *system.links(), drive_links.get(), *presence,
+      std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
   if (!ready)
     return Error{"the simulator's device: " + ready.error().message + " after " +
                  std::to_string(task.distribution.wait_s) + " s (see " +
@@ -60,7 +60,7 @@ Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system
   for (const auto& server : drive_links->servers())
     server->watch(std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
                   std::chrono::microseconds(static_cast<long>(period_ns / 1000)),
-                  [heard] { return silent_peer(*heard, 3, true); });
+                  [heard] { return distributed::silent_peer(*heard, 3, true); });
   return true;
 }
 

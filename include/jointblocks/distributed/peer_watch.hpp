@@ -13,7 +13,7 @@
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/runtime/remote_links.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 /// How long a watchdog waits for a cycle's torques, and how long a peer may be silent.
 struct WatchLimits {
@@ -45,4 +45,4 @@ std::optional<PeerFailure> failed_peer(const dds::Presence& presence,
 /// complete within 15 ms (...): no device stopped beating (one is stuck); ...".
 std::string describe(const blocks::DriveFault& fault, std::chrono::milliseconds limit);
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

@@ -15,8 +15,8 @@
 #include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
 #include "jointblocks/runtime/system.hpp"
-#include "jointblocks/scenario/joint_state_feed.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
 
 namespace jb::scenario {
@@ -26,7 +26,8 @@ struct SimulatorDevice {
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::DdsTransport> transport;
   std::unique_ptr<blocks::DriveLinks> drive_links;
-  std::unique_ptr<JointStateFeed> joint_states;  ///< ROS 2's /joint_states, every 10th cycle
+  std::unique_ptr<distributed::JointStateFeed>
+      joint_states;  ///< ROS 2's /joint_states, every 10th cycle
   std::unique_ptr<dds::Presence> presence;
   std::vector<ChildProcess> children;  ///< every other device, a `jb run --device` each
   std::vector<std::string> child_devices;

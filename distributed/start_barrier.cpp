@@ -1,8 +1,8 @@
-#include "jointblocks/scenario/start_barrier.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
 
 #include <thread>
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 Result<bool> start_barrier(const rt::RemoteLinks& links, const blocks::DriveLinks* drives,
                            dds::Presence& presence, std::chrono::milliseconds timeout,
@@ -35,4 +35,4 @@ Result<bool> start_barrier(const rt::RemoteLinks& links, const blocks::DriveLink
   return true;
 }
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

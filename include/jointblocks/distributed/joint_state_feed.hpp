@@ -9,7 +9,7 @@
 #include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/dds/joint_state.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 class JointStateFeed {
  public:
@@ -28,4 +28,4 @@ class JointStateFeed {
   std::vector<std::unique_ptr<dds::JointStatePublisher>> publishers_;  ///< one per server
 };
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

@@ -1,9 +1,9 @@
-#include "jointblocks/scenario/device_outcome.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 Result<bool> write_outcome(const DeviceOutcome& o, const std::filesystem::path& file) {
   nlohmann::ordered_json j;
@@ -60,4 +60,4 @@ Result<DeviceOutcome> read_outcome(const std::filesystem::path& file) {
   }
 }
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

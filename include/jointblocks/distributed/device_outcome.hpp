@@ -12,7 +12,7 @@
 
 #include "jointblocks/common/result.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 struct DeviceOutcome {
   std::string device;
@@ -41,4 +41,4 @@ Result<bool> write_outcome(const DeviceOutcome& outcome, const std::filesystem::
 /// Reads one written by write_outcome (an error names the file and what is wrong).
 Result<DeviceOutcome> read_outcome(const std::filesystem::path& file);
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

@@ -12,7 +12,7 @@
 
 #include "jointblocks/blocks/remote_drive.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 class FaultHold {
  public:
@@ -50,4 +50,4 @@ class FaultHold {
   std::optional<blocks::DriveFault> fault_;
 };
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed

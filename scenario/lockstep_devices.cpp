@@ -7,9 +7,9 @@
 #include <set>
 #include <thread>
 
-#include "jointblocks/scenario/device_outcome.hpp"
-#include "jointblocks/scenario/fault_hold.hpp"
-#include "jointblocks/scenario/peer_watch.hpp"
+#include "jointblocks/distributed/device_outcome.hpp"
+#include "jointblocks/distributed/fault_hold.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
 
 namespace jb::scenario {
 
@@ -87,7 +87,7 @@ DistributedStats stop_and_count(const TrackingTask& task, const rt::System& syst
   // Each device reported what it sent and refused (its outcome file: JSON, not its log).
   bool counted = true;
   for (const std::string& dev : child_devices) {
-    auto o = read_outcome(task.distribution.logs / (dev + ".outcome.json"));
+    auto o = distributed::read_outcome(task.distribution.logs / (dev + ".outcome.json"));
     if (!o || !o->links) {
       counted = false;  // one that was killed before it could say: the totals are unknown
       continue;
@@ -118,7 +118,7 @@ double watch_lockstep(const TrackingTask& task, const SimulatedArm& arm,
   const auto wait = std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000));
   auto quiet_since = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> child_ended;
-  FaultHold fault_hold(
+  distributed::FaultHold fault_hold(
       std::chrono::milliseconds(static_cast<long>(task.distribution.watchdog_s * 1000)),
       std::chrono::milliseconds(static_cast<long>(task.distribution.hold_s * 1000)));
   // The free-running rate: steps over the wall time from the first step seen to the last.
@@ -130,14 +130,14 @@ double watch_lockstep(const TrackingTask& task, const SimulatedArm& arm,
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto now = std::chrono::steady_clock::now();
     // A device failed: the hold is on (the arm keeps stepping); reported and ended as
-    // scenario/fault_hold.hpp says, as `jb run --device` does.
-    const FaultHold::Step step = fault_hold.look({&server}, now);
-    if (step == FaultHold::Step::Over) break;
-    if (step == FaultHold::Step::Reported) {
+    // distributed/fault_hold.hpp says, as `jb run --device` does.
+    const distributed::FaultHold::Step step = fault_hold.look({&server}, now);
+    if (step == distributed::FaultHold::Step::Over) break;
+    if (step == distributed::FaultHold::Step::Reported) {
       failure = fault_hold.failure();
       failed_cycle = static_cast<long>(fault_hold.fault()->cycle);
     }
-    if (step != FaultHold::Step::None) continue;
+    if (step != distributed::FaultHold::Step::None) continue;
     const long steps = arm.steps();
     if (steps > 0 && !first_step) {
       first_step = now;

@@ -11,7 +11,7 @@
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/runtime/remote_links.hpp"
 
-namespace jb::scenario {
+namespace jb::distributed {
 
 /// Waits (up to `timeout`, or until `cancel` is set) for both; an error names the devices that
 /// are not there. On success the presence says Running.
@@ -19,4 +19,4 @@ Result<bool> start_barrier(const rt::RemoteLinks& links, const blocks::DriveLink
                            dds::Presence& presence, std::chrono::milliseconds timeout,
                            const std::atomic<bool>* cancel = nullptr);
 
-}  // namespace jb::scenario
+}  // namespace jb::distributed
