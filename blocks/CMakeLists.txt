@@ -24,6 +24,7 @@ target_link_libraries(jb_standard_blocks PUBLIC jb_runtime PRIVATE $<BUILD_INTER
 # The joint-module blocks: thin wrappers over the robot core (src/) in the runtime's block API.
 add_library(jb_joint_blocks
   joint/joint_blocks.cpp
+  joint/robot_types.cpp
   joint/simulated_arm.cpp joint/drive_registry.cpp
   joint/remote_drive.cpp
   joint/initialize.cpp

@@ -40,5 +40,5 @@ add_library(jb_runtime
 target_include_directories(jb_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(jb_runtime PUBLIC Eigen3::Eigen Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:jb_warnings>)
+target_link_libraries(jb_runtime PUBLIC Threads::Threads jb_common PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:jb_warnings>)
 add_subdirectory(dds)

@@ -1,4 +1,4 @@
-// The elementary types, the robot types and 4diac's generic type names, made once (one object
+// The elementary types and 4diac's generic type names, made once (one object
 // per name: ports and values compare types by address), and the C++ type of each.
 #include <map>
 #include <memory>
@@ -40,7 +40,7 @@ struct TypeTable {
     add("DWORD", TypeKind::Dword, 4, 4, true);
     add("LWORD", TypeKind::Lword, 8, 8, true);
     add("REAL", TypeKind::Real, 4, 4, true);
-    const DataType* lreal = add("LREAL", TypeKind::Lreal, 8, 8, true);
+    add("LREAL", TypeKind::Lreal, 8, 8, true);
     add("TIME", TypeKind::Time, 8, 8, true);
     // Dates and times of day: nanoseconds since 1970-01-01 (DATE_AND_TIME), since midnight
     // (TIME_OF_DAY), or the midnight of the day (DATE), as FORTE keeps them.
@@ -62,11 +62,6 @@ struct TypeTable {
     add("STRING", TypeKind::String, sizeof(std::string), alignof(std::string), false);
     add("WSTRING", TypeKind::Wstring, sizeof(std::string), alignof(std::string), false);
     add("ANY", TypeKind::Any, 0, 1, true);
-    add(DataType::make_array("VEC3", lreal, 0, 3));
-    add(DataType::make_array("MAT3", lreal, 0, 9));
-    add(DataType::make_array("VEC6", lreal, 0, 6));
-    add(DataType::make_array("POSE", lreal, 0, 16));
-    add(DataType::make_array("MAT6", lreal, 0, 36));
     // 4diac's generic type names, resolved at connect time like ANY.
     for (const char* any :
          {"ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT", "ANY_BIT",
@@ -116,11 +111,6 @@ JB_TYPE_OF(float, "REAL")
 JB_TYPE_OF(double, "LREAL")
 JB_TYPE_OF(Time, "TIME")
 JB_TYPE_OF(std::string, "STRING")
-JB_TYPE_OF(Vec3, "VEC3")
-JB_TYPE_OF(Mat3, "MAT3")
-JB_TYPE_OF(Vec6, "VEC6")
-JB_TYPE_OF(Mat4, "POSE")
-JB_TYPE_OF(Mat6, "MAT6")
 #undef JB_TYPE_OF
 
 }  // namespace jb::rt

@@ -26,6 +26,7 @@ std::string SourceLocation::str() const {
 
 const DataType* TypeLibrary::find_data_type(std::string_view name) const {
   if (const DataType* t = find_builtin_type(name)) return t;
+  if (const DataType* t = registry ? registry->data_type(name) : nullptr) return t;
   if (auto it = data_types.find(name); it != data_types.end()) return it->second.get();
   return nullptr;
 }

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <optional>
 
+#include "iec_literal.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/st/st_block.hpp"
 
@@ -178,7 +179,25 @@ bool TypeRegistry::fits(std::string_view name) const {
 }
 
 Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name) const {
-  return create(name, [](std::string_view n) { return find_builtin_type(n); });
+  return create(name, [this](std::string_view n) {
+    const DataType* t = find_builtin_type(n);
+    return t ? t : data_type(n);
+  });
+}
+
+void TypeRegistry::add_data_type(const DataType& type) {
+  data_types_[literal::upper(type.name())] = &type;
+}
+
+const DataType* TypeRegistry::data_type(std::string_view name) const {
+  auto it = data_types_.find(literal::upper(name));
+  return it == data_types_.end() ? nullptr : it->second;
+}
+
+std::vector<const DataType*> TypeRegistry::data_types() const {
+  std::vector<const DataType*> out;
+  for (const auto& [n, t] : data_types_) out.push_back(t);
+  return out;
 }
 
 Result<std::unique_ptr<Block>> TypeRegistry::create(const std::string& name,

@@ -1,5 +1,7 @@
 #include "jointblocks/runtime/value.hpp"
 
+#include <algorithm>
+#include <initializer_list>
 #include <new>
 #include <utility>
 

@@ -67,10 +67,9 @@ int export_types(const RunArgs& a) {
     }
     ++n;
   }
-  for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"}) {
-    const std::string text =
-        array_dtp_text(*find_builtin_type(name), "jointblocks robot type, column-major as Eigen");
-    if (auto w = write_file(fs::path(a.export_dir) / (std::string(name) + ".dtp"), text); !w) {
+  for (const DataType* t : registry.data_types()) {
+    const std::string text = array_dtp_text(*t, "jointblocks robot type, column-major as Eigen");
+    if (auto w = write_file(fs::path(a.export_dir) / (t->name() + ".dtp"), text); !w) {
       std::cerr << "jb types: " << w.error().message << '\n';
       return 1;
     }
@@ -120,8 +119,9 @@ int list_types(const RunArgs& a) {
                 standard ? "built in: IEC 61499 standard and 4diac library blocks"
                          : "built in: jointblocks joint-module blocks");
   }
-  for (const char* name : {"VEC3", "MAT3", "VEC6", "POSE", "MAT6"})
-    std::printf("%-16s %-34s %s\n", name, "data type (C++)", "built in: jointblocks robot types");
+  for (const DataType* t : registry.data_types())
+    std::printf("%-16s %-34s %s\n", t->name().c_str(), "data type (C++)",
+                "built in: jointblocks robot types");
   std::vector<fs::path> dirs;
   for (const auto& d : a.type_dirs) dirs.emplace_back(d);
   dirs.push_back(jb::blocks::joint_types_dir());

@@ -187,8 +187,8 @@ Result<std::unique_ptr<Block>> array_block(ArrayForm form, std::string_view conf
   if (t->is_any()) return Error{"'" + name + "' is a generic type, not an element type"};
   if (find_builtin_type(name) != t)
     return Error{"'" + name +
-                 "' is a type of the system's own files; the elements of these arrays are of a "
-                 "built-in type here (an elementary type or one of VEC3 ... MAT6)"};
+                 "' is not an elementary built-in type; the elements of these arrays are of one "
+                 "here (a structure or a library's named array, as VEC3, is not)"};
   return std::unique_ptr<Block>(std::make_unique<ArrayBlock>(form, *t, n));
 }
 

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/resource.hpp"

@@ -1,5 +1,6 @@
 #include "jointblocks/blocks/joint_blocks.hpp"
 
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/blocks/standard_blocks.hpp"
 
 #include "joint_block_registry.hpp"
@@ -9,6 +10,7 @@
 namespace jb::blocks {
 
 void register_joint_blocks(rt::TypeRegistry& r) {
+  register_robot_types(r);
   register_initialize(r);
   register_joint_transform(r);
   register_kinematics_steps(r);

@@ -7,6 +7,7 @@
 #include <string>
 #include <type_traits>
 
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/robot/chain.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 

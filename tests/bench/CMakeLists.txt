@@ -9,7 +9,7 @@ if(DART_FOUND)
 endif()
 
 add_executable(bench_runtime bench_runtime.cpp)
-target_link_libraries(bench_runtime PRIVATE jb_standard_blocks benchmark::benchmark jb_warnings)
+target_link_libraries(bench_runtime PRIVATE jb_joint_blocks benchmark::benchmark jb_warnings)
 
 add_executable(bench_controller bench_controller.cpp)
 target_link_libraries(bench_controller PRIVATE jb_joint_blocks jb_scenario benchmark::benchmark jb_warnings)

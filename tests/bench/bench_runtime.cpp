@@ -3,6 +3,7 @@
 //   build/bin/bench_runtime --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/network.hpp"
@@ -118,6 +119,8 @@ BENCHMARK(BM_DispatchTypedDataChain)->Arg(10)->Arg(1000)->Unit(benchmark::kMicro
 
 /// Two blocks passing a MAT6 back and forth: each event publishes and samples 288 bytes.
 class MatrixRelay final : public BasicBlock {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+
  public:
   In<Mat6> IN{*this, "IN"};
   EventIn REQ{*this, "REQ", {&IN}};

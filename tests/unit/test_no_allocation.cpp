@@ -23,6 +23,7 @@
 #include <new>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
@@ -167,7 +168,7 @@ class AllocationCounter {
 };
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
-  const rt::DataType& mat6_type = rt::type_of<rt::Mat6>();  // builds the type table first
+  const rt::DataType& mat6_type = rt::type_of<Mat6>();  // builds the type table first
   // operator new counts once, and once more where the malloc below it is counted too.
   const long per_new = kCountsMalloc ? 2 : 1;
   AllocationCounter c;

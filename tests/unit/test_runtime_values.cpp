@@ -3,21 +3,33 @@
 
 #include <memory>
 
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/runtime/value.hpp"
 
 namespace jb::rt {
 namespace {
 
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat4 = Eigen::Matrix4d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// A built-in type, or one of the joint blocks' robot types (VEC6, POSE...).
+const DataType* type_named(const char* name) {
+  const DataType* t = find_builtin_type(name);
+  return t ? t : blocks::joint_block_registry().data_type(name);
+}
+
 Value parse(const char* type, const char* literal) {
   std::string err;
-  Value v = Value::parse(*find_builtin_type(type), literal, err);
+  Value v = Value::parse(*type_named(type), literal, err);
   EXPECT_EQ(err, "") << type << " " << literal;
   return v;
 }
 
 std::string error_of(const char* type, const char* literal) {
   std::string err;
-  (void)Value::parse(*find_builtin_type(type), literal, err);
+  (void)Value::parse(*type_named(type), literal, err);
   return err;
 }
 
@@ -123,8 +135,10 @@ TEST(Literals, ArraysAndRobotTypes) {
   const Value partial = parse("VEC6", "[1.0, 2.0]");
   EXPECT_EQ(partial.as<Vec6>()(1), 2.0);
   EXPECT_EQ(partial.as<Vec6>()(2), 0.0);
-  EXPECT_EQ(find_builtin_type("POSE")->size(), sizeof(Mat4));
-  EXPECT_EQ(find_builtin_type("MAT6")->size(), sizeof(Mat6));
+  EXPECT_EQ(type_named("POSE")->size(), sizeof(Mat4));
+  EXPECT_EQ(type_named("MAT6")->size(), sizeof(Mat6));
+  EXPECT_EQ(&type_of<Mat6>(), type_named("mat6"));  // one object per name, any case
+  EXPECT_EQ(find_builtin_type("VEC6"), nullptr);    // the joint blocks', not the runtime's
   EXPECT_EQ(Value::of(Vec6::Ones().eval()).to_string(), "[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]");
 }
 

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/runtime/value.hpp"
 #include "jointblocks/runtime/wire_format.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
@@ -74,12 +76,14 @@ TEST(WireFormat, EveryBuiltInTypeRoundTrips) {
     expect_round_trip(*t, rng);
     ++checked;
   }
-  EXPECT_GE(checked, 25);  // the elementary types, the dates, VEC3, MAT3, VEC6, POSE, MAT6
+  EXPECT_GE(checked, 20);  // the elementary types and the dates
+  for (const DataType* t : blocks::robot_types()) expect_round_trip(*t, rng);  // VEC3 ... MAT6
 }
 
 TEST(WireFormat, ArraysAndStructsFromATypeFile) {
   // A struct of the kinds a .dtp holds: numbers, a bool, a string, an array, a nested struct.
   TypeLibrary types;
+  types.registry = &blocks::joint_block_registry();  // the file's POSE is the joint blocks' type
   auto inner = parse_type_file(
       "<DataType Name=\"INNER\"><StructuredType><VarDeclaration Name=\"on\" Type=\"BOOL\"/>"
       "<VarDeclaration Name=\"t\" Type=\"TIME\"/></StructuredType></DataType>",
@@ -102,7 +106,8 @@ TEST(WireFormat, ArraysAndStructsFromATypeFile) {
 
 TEST(WireFormat, ABrokenMessageIsRefusedWithItsReason) {
   const DataType& lreal = *find_builtin_type("LREAL");
-  const DataType& vec3 = *find_builtin_type("VEC3");
+  using Vec3 = Eigen::Vector3d;
+  const DataType& vec3 = type_of<Vec3>();
   const DataType& boolean = *find_builtin_type("BOOL");
   const DataType& text = *find_builtin_type("STRING");
   std::vector<std::byte> buf(64);

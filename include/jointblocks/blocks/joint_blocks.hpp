@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/common/result.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
@@ -12,8 +13,9 @@ struct SystemSpec;
 
 namespace jb::blocks {
 
-/// Adds INITIALIZE, JOINT_TRANSFORM, KIN_BACKWARD, KIN_FORWARD, RATE_LAW, RNE_STEP, GET_ANGLE,
-/// SET_TORQUE, FIRST_LINK, LAST_LINK, ERROR_VAL, PATH_PLANNER and SIM_CONTROL.
+/// Adds the robot value types (robot_types.hpp) and INITIALIZE, JOINT_TRANSFORM, KIN_BACKWARD,
+/// KIN_FORWARD, RATE_LAW, RNE_STEP, GET_ANGLE, SET_TORQUE, FIRST_LINK, LAST_LINK, ERROR_VAL,
+/// PATH_PLANNER and SIM_CONTROL.
 void register_joint_blocks(rt::TypeRegistry& registry);
 
 /// The standard blocks and the joint-module blocks: what `jb` runs networks with.

@@ -27,7 +27,8 @@ class BasicBlock;
 template <class T>
 inline constexpr std::size_t port_alignment = sizeof(T) >= kCacheLine ? kCacheLine : alignof(T);
 
-/// The zero of a port's C++ type: Eigen's fixed-size types are not zeroed by `T{}`.
+/// The zero of a port's C++ type: a type with a static Zero() (Eigen's fixed-size ones, which
+/// `T{}` leaves unset) gets that.
 template <class T>
 T zero_value() {
   if constexpr (requires { T::Zero(); }) {

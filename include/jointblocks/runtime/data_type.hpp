@@ -1,10 +1,10 @@
 // IEC 61131-3 data types as the runtime sees them: a descriptor per type that knows the size,
 // alignment and the operations on a value in raw storage. Block code uses plain C++ types
-// (bool, int16_t, double, std::string, Eigen vectors); the runtime moves values through the
+// (bool, int16_t, double, std::string; a library its own, as the joint blocks their Eigen
+// vectors through type_of<T>()); the runtime moves values through the
 // descriptor, so a connection never needs to know the C++ type.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -67,13 +67,6 @@ struct Time {
   bool operator==(const Time&) const = default;
   auto operator<=>(const Time&) const = default;
 };
-
-/// The robot types: named arrays of LREAL laid out exactly as the Eigen fixed-size types.
-using Vec3 = Eigen::Vector3d;              ///< VEC3  = ARRAY [0..2] OF LREAL
-using Mat3 = Eigen::Matrix3d;              ///< MAT3  = ARRAY [0..8] OF LREAL, column-major
-using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< VEC6  = ARRAY [0..5] OF LREAL
-using Mat4 = Eigen::Matrix4d;              ///< POSE  = ARRAY [0..15] OF LREAL, column-major
-using Mat6 = Eigen::Matrix<double, 6, 6>;  ///< MAT6  = ARRAY [0..35] OF LREAL, column-major
 
 class DataType {
  public:
@@ -169,7 +162,8 @@ std::string utf8_of_wchar(std::uint16_t unit);
 /// port of one connects to a port of another's.
 bool same_type(const DataType& a, const DataType& b);
 
-/// The elementary types, the robot types and ANY, by IEC name (case-insensitive); null if unknown.
+/// The elementary types and the generic ones (ANY...), by IEC name (case-insensitive); null if
+/// unknown. A library's own named types (the joint blocks' VEC3...MAT6) are in its registry.
 const DataType* find_builtin_type(std::string_view name);
 /// All built-in types (for `jb types --export`).
 std::vector<const DataType*> builtin_types();

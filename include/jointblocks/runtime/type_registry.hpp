@@ -101,6 +101,13 @@ class TypeRegistry {
   /// The Structured Text of type `name` if it is an ST type (AND_5 too); null otherwise.
   std::shared_ptr<const st::StType> st_type(std::string_view name) const;
 
+  /// Registers a named data type of a library's own (the joint blocks' VEC3): files and
+  /// configured blocks find it by name (case-insensitive) beside the built-in ones. `type` must
+  /// outlive the registry; it is the one object of that name (ports compare types by address).
+  void add_data_type(const DataType& type);
+  const DataType* data_type(std::string_view name) const;
+  std::vector<const DataType*> data_types() const;
+
  private:
   /// The type of that name; for a generic family also the numbers of the name (or, in
   /// `error`, why they do not fit).
@@ -109,6 +116,7 @@ class TypeRegistry {
   std::map<std::string, BlockTypeInfo, std::less<>> types_;
   std::multimap<std::string, BlockTypeInfo, std::less<>> generics_;  ///< by prefix
   std::map<std::string, BlockTypeInfo, std::less<>> configured_;     ///< by prefix
+  std::map<std::string, const DataType*, std::less<>> data_types_;   ///< by upper-case name
   /// The configured family `name` is of, and its configuration; null if none.
   const BlockTypeInfo* find_configured(std::string_view name, std::string_view* config) const;
 };
