@@ -1,0 +1,122 @@
+// The phases of `jb run` (device_run.hpp) as one class: device_run.cpp opens, waits for the
+// peers and arms the watchdog; device_watch.cpp watches the run to its end; device_report.cpp
+// reports it. Only those three files include this.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "device_run.hpp"
+#include "exit_codes.hpp"
+#include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/common/log.hpp"
+#include "jointblocks/common/realtime.hpp"
+#include "jointblocks/dds/dds_comm_bus.hpp"
+#include "jointblocks/dds/dds_transport.hpp"
+#include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/fault_hold.hpp"
+#include "jointblocks/distributed/joint_state_feed.hpp"
+#include "jointblocks/distributed/peer_watch.hpp"
+#include "jointblocks/distributed/start_barrier.hpp"
+#include "jointblocks/runtime/system.hpp"
+#include "jointblocks/runtime/system_services.hpp"
+#include "jointblocks/runtime/test_report.hpp"
+
+namespace jb::cli {
+
+/// The arm's joint values, each to the last bit (" %.17g" each): runs compare them as text.
+std::string exact_joint_values(const jb::blocks::SimulatedArm& arm);
+/// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
+/// A generated controller's system ends there, as `jb demo`'s run does.
+bool simulations_ended(const rt::System& system);
+/// Set by SIGINT and SIGTERM: the run ends as it would at its --for.
+std::atomic<bool>& stop_requested();
+
+/// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
+class TracePrinter : public rt::DispatchObserver {
+ public:
+  void dispatched(const rt::Resource& r, const rt::EventTarget& t) override {
+    const auto& iface = t.block->interface();
+    const char* ev = t.event < iface.event_inputs.size() ? iface.event_inputs[t.event].name.c_str()
+                                                         : "(internal)";
+    std::printf("[%s] %s.%s\n", r.name().c_str(), t.block->name().c_str(), ev);
+  }
+};
+
+/// The DDS participant and transport of a process that runs one device of a system.
+struct Distribution {
+  std::unique_ptr<jb::dds::Participant> participant;
+  std::unique_ptr<jb::dds::DdsTransport> transport;
+  std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
+  std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
+  std::unique_ptr<jb::distributed::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
+  /// The system's services, which use `bus` (the system is loaded with them).
+  std::shared_ptr<jb::rt::SystemServices> services = std::make_shared<jb::rt::SystemServices>();
+  /// In this order: no more messages in (the participant's threads stop), then the bus goes.
+  void close() {
+    if (bus) services->use_comm_bus(nullptr);
+    joint_states.reset();
+    presence.reset();
+    transport.reset();
+    participant.reset();
+    bus.reset();
+  }
+  Distribution() = default;
+  Distribution(Distribution&&) = default;
+  Distribution& operator=(Distribution&&) = default;
+  ~Distribution() { close(); }
+};
+
+/// The run's phases, in order: open (DDS, the system, its drive links and joint-state feed),
+/// the start barrier, the watchdog, the watch until the run ends, the report. However it ends,
+/// the resources stop first, then DDS goes (its threads call into the links, the drives and the
+/// presence), and only then what those callbacks use (members are destroyed in reverse order).
+class DeviceRun {
+ public:
+  DeviceRun(const RunArgs& args, jb::distributed::DeviceOutcome& outcome) : a(args), out(outcome) {}
+  ~DeviceRun() {
+    if (sys) sys->stop();
+    if (dds) dds->close();
+  }
+  DeviceRun(const DeviceRun&) = delete;
+  DeviceRun& operator=(const DeviceRun&) = delete;
+
+  int run() {
+    if (const int c = open(); c != kExitOk) return c;
+    if (const int c = await_peers(); c != kExitOk) return c;
+    if (const int c = arm_watchdog(); c != kExitOk) return c;
+    return report_end(watch_until_end());
+  }
+
+ private:
+  enum class Verdict { Go, End };
+  int open();
+  int await_peers();
+  int arm_watchdog();
+  int watch_until_end();
+  /// A distributed device's view of the run now: a fault, a failed or departed peer, the end.
+  Verdict verdict(std::chrono::steady_clock::time_point now);
+  int report_end(int exit_code);
+  void report_drives();
+  void report_links();
+
+  const RunArgs& a;
+  jb::distributed::DeviceOutcome& out;
+  std::optional<std::chrono::nanoseconds> limit;  ///< --for
+  std::optional<Distribution> dds;
+  std::unique_ptr<jb::blocks::DriveLinks> drives;  ///< outlives the blocks bound to its drives
+  std::unique_ptr<rt::System> sys;
+  std::optional<jb::distributed::FaultHold>
+      fault_hold;  ///< the simulator's fault to its hold's end
+  jb::distributed::WatchLimits watch;
+  jb::dds::Presence* presence = nullptr;
+  TracePrinter trace;
+  std::chrono::steady_clock::time_point start;
+  int exit_code = kExitOk;
+};
+
+}  // namespace jb::cli

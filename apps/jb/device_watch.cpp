@@ -1,0 +1,164 @@
+// `jb run`'s watch: the resources started, the run watched until it ends (a fault, a failed or
+// departed peer, the tests' end, --for, a signal).
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "device_run_phases.hpp"
+
+namespace jb::cli {
+
+namespace fs = std::filesystem;
+using namespace jb::rt;
+
+namespace {
+
+void on_signal(int) {
+  stop_requested().store(true);
+}
+
+}  // namespace
+
+int DeviceRun::watch_until_end() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  for (Resource* r : sys->resources()) {
+    if (a.trace) r->set_observer(&trace);
+  }
+  for (Resource* r : sys->resources()) r->start();
+  start = std::chrono::steady_clock::now();
+  while (!stop_requested().load() && !sys->test_report().end_requested.load() &&
+         (!limit || std::chrono::steady_clock::now() - start < *limit)) {
+    // What needs acting on at once does not wait for this loop: the simulator's watchdog holds
+    // the arm on its own thread. This loop reports and ends the run: every 10 ms is soon enough
+    // (it was 1 ms: a thousand wake-ups a second in each of six processes on two cores).
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (sys->services().start_failed()) {
+      // A block's INIT failed (its own reason): the system has not started; nothing runs on.
+      for (const auto& f : sys->services().start_failures()) {
+        std::fprintf(stderr, "jb run: %sINIT failed: %s: %s; the system did not start\n",
+                     a.device.empty() ? "" : ("device " + a.device + ": ").c_str(), f.block.c_str(),
+                     f.reason.c_str());
+        out.start_failures.push_back({f.block, f.reason});
+      }
+      exit_code = kExitStartFailed;
+      if (presence) presence->stop_for_failure(a.device);
+      break;
+    }
+    if (!presence) {
+      if (simulations_ended(*sys)) {
+        log::info("every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
+        break;
+      }
+      continue;
+    }
+    if (verdict(std::chrono::steady_clock::now()) == Verdict::End) break;
+  }
+  return exit_code;
+}
+
+DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now) {
+  // The simulator: a cycle that did not complete (distributed/fault_hold.hpp: when it is reported,
+  // when the hold ends); the hold has begun already.
+  std::vector<const jb::blocks::DriveServer*> servers;
+  if (drives)
+    for (const auto& server : drives->servers()) servers.push_back(server.get());
+  switch (fault_hold->look(servers, now)) {
+    case jb::distributed::FaultHold::Step::None:
+      break;
+    case jb::distributed::FaultHold::Step::Naming:
+    case jb::distributed::FaultHold::Step::Holding:
+      return Verdict::Go;
+    case jb::distributed::FaultHold::Step::Over:
+      return Verdict::End;
+    case jb::distributed::FaultHold::Step::Reported: {
+      const auto& f = fault_hold->fault();
+      out.failure = fault_hold->failure();
+      log::error("device " + a.device + ": " + out.failure +
+                 "; holding the arm (gravity compensated, braking) for " + a.hold);
+      std::fprintf(stderr,
+                   "jb run: device %s: fault at monotonic %lld ns (cycle began %lld ns; the "
+                   "watchdog woke %lld ns late)\n",
+                   a.device.c_str(), static_cast<long long>(f->detected_ns),
+                   static_cast<long long>(f->cycle_began_ns),
+                   static_cast<long long>(f->watchdog_late_ns));
+      exit_code = kExitPeerFailed;
+      presence->stop_for_failure(f->who.empty() ? a.device : f->who);
+      return Verdict::Go;
+    }
+  }
+  // Any device: a peer that stopped beating, or whose liveliness lapsed (before the ends on
+  // purpose below: a simulator that held after a fault and left must not end this one's run
+  // as if it were done).
+  if (sys->links() && now - start > watch.silence) {
+    if (auto p = jb::distributed::failed_peer(*presence, watch.silence)) {
+      log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
+                 "); this device sends nothing more and stops");
+      exit_code = kExitPeerFailed;
+      presence->stop_for_failure(p->device);
+      return Verdict::End;
+    }
+  }
+  // Any device: one that stopped because of a failure says so (a device this one never heard
+  // of may have failed: killed before discovery reached here, or no peer of this one).
+  {
+    std::string failed, by;
+    for (const std::string& d : presence->known())
+      if (presence->left(d))
+        if (std::string f = presence->stopped_for(d); !f.empty()) {
+          failed = std::move(f);
+          by = d;
+          break;
+        }
+    if (!failed.empty()) {
+      // Named itself: a fault with no device to blame (a stuck cycle). Named this one: it
+      // was taken for failed (held too long); the run failed all the same.
+      const std::string what =
+          failed == by ? "device " + by + " stopped on a fault (a device is stuck)"
+          : failed == a.device
+              ? "device " + by + " took this device for failed (it was held or stuck)"
+              : "device " + failed + " failed (reported by " + by + ")";
+      log::error("device " + a.device + ": " + what + "; this device sends nothing more and stops");
+      exit_code = kExitPeerFailed;
+      presence->stop_for_failure(failed);
+      return Verdict::End;
+    }
+  }
+  // A device that is silent or gone (not yet failed by the 100 ms above) keeps this one from
+  // ending on purpose: a peer that stops because of it says STOPPING too.
+  if (!jb::distributed::silent_peer(*presence, 3).empty()) return Verdict::Go;
+  // The simulator's device: every arm it serves has run its CYCLES (as in one process).
+  if (drives && !drives->servers().empty() &&
+      std::all_of(drives->servers().begin(), drives->servers().end(),
+                  [](const auto& server) { return server->all_run(); })) {
+    log::info("device " + a.device +
+              ": every simulated arm has run its CYCLES (SIM_CONTROL DONE): the run ends");
+    return Verdict::End;
+  }
+  // The joints of a remote drive: its simulator's device has ended on purpose (said
+  // STOPPING): the lockstep's clock has stopped, the run is over here too.
+  // (Left with no failure named: a STOPPING that names one may have arrived since the check
+  // above; the next look reports it.)
+  const auto ended_on_purpose = [&](const std::string& d) {
+    return presence->left(d) && presence->stopped_for(d).empty();
+  };
+  if (drives)
+    for (const std::string& sim : drives->server_devices())
+      if (ended_on_purpose(sim)) {
+        log::info("device " + a.device + ": device " + sim +
+                  " (the simulator) has ended: the run ends");
+        return Verdict::End;
+      }
+  // Any device: every device it talks to has ended on purpose: nothing more can come.
+  if (const RemoteLinks* links = sys->links(); links && !links->peers().empty()) {
+    const auto peers = links->peers();
+    if (std::all_of(peers.begin(), peers.end(),
+                    [&](const std::string& p) { return ended_on_purpose(p); })) {
+      log::info("device " + a.device + ": every device it talks to has ended: the run ends");
+      return Verdict::End;
+    }
+  }
+  return Verdict::Go;
+}
+
+}  // namespace jb::cli
