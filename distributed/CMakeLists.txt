@@ -3,7 +3,7 @@
 # outcome as its supervisor reads it. `jb run --device`, `jb deploy` and the scenario's
 # distributed run build on it.
 add_library(jb_distributed start_barrier.cpp peer_watch.cpp fault_hold.cpp joint_state_feed.cpp
-  device_outcome.cpp)
+  device_outcome.cpp device_supervisor.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(jb_distributed PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

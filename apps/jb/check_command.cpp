@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "exit_codes.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/transport.hpp"

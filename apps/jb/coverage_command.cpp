@@ -1,5 +1,5 @@
 #include "coverage_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
 #include <unistd.h>
 #include <algorithm>

@@ -1,5 +1,5 @@
 #include "demo_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
 #include <algorithm>
 #include <cmath>

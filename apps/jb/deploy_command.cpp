@@ -1,7 +1,6 @@
 #include "deploy_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +22,7 @@
 #include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/participant.hpp"
 #include "jointblocks/distributed/device_outcome.hpp"
+#include "jointblocks/distributed/device_supervisor.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::cli {
@@ -52,16 +52,6 @@ void on_signal(int s) {
   g_signal.store(s);
 }
 
-/// One supervised `jb run --device` process.
-struct Child {
-  std::string device;
-  ChildProcess process;  ///< its stdout and stderr, one pipe
-  std::string partial;   ///< an unfinished line
-  bool running = true;
-  int status = 0;
-  std::string state = "starting";
-};
-
 /// The devices of `file` that would run (those holding blocks of the selected applications).
 Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
   rt::TypeLibrary types;
@@ -76,101 +66,6 @@ Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
   for (const auto& d : sys->devices)
     if (used.count(d.name)) out.push_back(d.name);  // file order
   if (out.empty()) return Error{a.file + ": no device has anything to run"};
-  return out;
-}
-
-Result<Child> spawn(const std::string& device, const std::vector<std::string>& argv) {
-  auto process = ChildProcess::spawn_piped(argv);
-  if (!process) return process.error();
-  return Child{device, std::move(*process), {}, true, 0, "starting"};
-}
-
-/// Prints what a child wrote, line by line, prefixed with its device.
-void drain(Child& c) {
-  c.process.read_output(c.partial);
-  for (auto nl = c.partial.find('\n'); nl != std::string::npos; nl = c.partial.find('\n')) {
-    const std::string line = c.partial.substr(0, nl);
-    c.partial.erase(0, nl + 1);
-    std::printf("[%s] %s\n", c.device.c_str(), line.c_str());
-    if (line.find("every peer is there") != std::string::npos) c.state = "running";
-  }
-  std::fflush(stdout);
-}
-
-/// What supervising the devices came to.
-struct Supervision {
-  std::string failed;       ///< the first device that failed (not a test's own failure: exit 1)
-  std::string not_started;  ///< the first device whose system did not start (jb run's exit 4)
-  bool tests_failed = false;
-  bool fault = false;  ///< a device died or saw a peer fail during the run
-};
-
-/// Prints the devices' lines and reaps them until every one has ended (stopping the others
-/// when one has, or at a signal).
-Supervision supervise(std::vector<Child>& children) {
-  // Supervise: print, reap; once one has ended, the others get a moment to end on their own
-  // (each runs to its own STEST_END or --for), then they are stopped.
-  Supervision out;
-  std::string& failed = out.failed;
-  std::string& not_started = out.not_started;
-  bool& tests_failed = out.tests_failed;
-  // A device that died during the run (a signal not sent by us) or one that saw a peer fail
-  // (jb run's exit 5): a fault; the others get the time to see it and hold before they stop.
-  bool& fault = out.fault;
-  std::optional<std::chrono::steady_clock::time_point> stop_at;
-  bool stopping = false;
-  for (;;) {
-    std::vector<pollfd> fds;
-    for (auto& c : children)
-      if (c.process.output() >= 0) fds.push_back({c.process.output(), POLLIN, 0});
-    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
-    for (auto& c : children) {
-      drain(c);
-      if (!c.running) continue;
-      if (const auto ended = c.process.poll()) {
-        const int status = *ended;
-        c.running = false;
-        c.status = status;
-        drain(c);
-        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-        const bool test_failure = WIFEXITED(status) && WEXITSTATUS(status) == 1;
-        const bool saw_fault = WIFEXITED(status) && WEXITSTATUS(status) == kExitPeerFailed;
-        const bool died = WIFSIGNALED(status) && !stopping;
-        tests_failed = tests_failed || test_failure;
-        if (WIFEXITED(status) && WEXITSTATUS(status) == kExitStartFailed && not_started.empty())
-          not_started = c.device;
-        const auto now = std::chrono::steady_clock::now();
-        if (saw_fault || died) {
-          if (!fault) stop_at = now + std::chrono::seconds(3);  // the simulator holds, then ends
-          fault = true;
-        }
-        if (!ok && !test_failure && !saw_fault && failed.empty() && !stopping) {
-          failed = c.device;
-          std::printf("jb deploy: device %s failed (%s)%s\n", c.device.c_str(),
-                      describe_wait_status(status).c_str(),
-                      died ? "; the others hold and stop" : "; stopping the others");
-          if (!died) stop_at = now;
-        } else if (saw_fault && !stopping) {
-          std::printf("jb deploy: device %s saw a device fail and stopped (see its log)\n",
-                      c.device.c_str());
-        }
-        if (!stop_at) stop_at = now + std::chrono::seconds(3);
-      }
-    }
-    const bool all_done =
-        std::none_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
-    if (all_done) break;
-    if (!stopping &&
-        (g_signal.load() != 0 || (stop_at && std::chrono::steady_clock::now() >= *stop_at))) {
-      stopping = true;
-      for (auto& c : children)
-        if (c.running) c.process.signal(SIGTERM);
-      stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    } else if (stopping && std::chrono::steady_clock::now() >= *stop_at) {
-      for (auto& c : children)
-        if (c.running) c.process.signal(SIGKILL);
-    }
-  }
   return out;
 }
 
@@ -201,7 +96,7 @@ int deploy(const DeployArgs& a) {
       fs::remove_all(path, ignored);
     }
   } outcomes;
-  std::vector<Child> children;
+  std::vector<distributed::SupervisedDevice> children;
   for (const std::string& d : *devices) {
     std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
                                      d,    "--partition", partition, "--wait", a.wait};
@@ -221,7 +116,7 @@ int deploy(const DeployArgs& a) {
       argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
     if (!a.ros_namespace.empty()) argv.insert(argv.end(), {"--ros-namespace", a.ros_namespace});
     argv.insert(argv.end(), {"--outcome", (outcomes.path / (d + ".json")).string()});
-    auto c = spawn(d, argv);
+    auto c = distributed::SupervisedDevice::spawn(d, argv);
     if (!c) {
       std::cerr << "jb deploy: " << c.error().message << '\n';
       for (auto& other : children) other.process.signal(SIGTERM);
@@ -236,12 +131,12 @@ int deploy(const DeployArgs& a) {
   std::printf("), partition %s\n", partition.c_str());
   std::fflush(stdout);
 
-  const Supervision ended = supervise(children);
+  const distributed::Supervision ended = distributed::supervise(children, "jb deploy", g_signal);
   const std::string& failed = ended.failed;
   const std::string& not_started = ended.not_started;
   const bool tests_failed = ended.tests_failed, fault = ended.fault;
   for (auto& c : children) {
-    drain(c);
+    c.drain();
     if (!c.partial.empty()) std::printf("[%s] %s\n", c.device.c_str(), c.partial.c_str());
   }
   std::printf("jb deploy:");

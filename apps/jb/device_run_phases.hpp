@@ -11,8 +11,8 @@
 #include <optional>
 
 #include "device_run.hpp"
-#include "exit_codes.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/common/realtime.hpp"
 #include "jointblocks/dds/dds_comm_bus.hpp"

@@ -1,5 +1,5 @@
 #include "gen_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -4,8 +4,8 @@
 
 #include "demo_command.hpp"
 #include "deploy_command.hpp"
-#include "exit_codes.hpp"
 #include "gen_command.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/common/log.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       what = std::string("unknown command '") + argv[argc - 1] + "'";
     }
     std::cerr << "jb: " << what << " (see --help)\n";
-    return jb::cli::kExitBadInput;
+    return jb::kExitBadInput;
   }
   return exit_code;
 }

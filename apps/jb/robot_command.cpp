@@ -1,5 +1,5 @@
 #include "robot_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,7 +1,7 @@
 #include "run_command.hpp"
 #include "check_command.hpp"
 #include "device_run.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 #include "run_args.hpp"
 #include "types_command.hpp"
 

@@ -1,5 +1,5 @@
 #include "test_command.hpp"
-#include "exit_codes.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 
 #include <algorithm>
 #include <chrono>

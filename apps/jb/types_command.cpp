@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "cli_support.hpp"
-#include "exit_codes.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/standard_blocks.hpp"
+#include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/runtime/type_writer.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"

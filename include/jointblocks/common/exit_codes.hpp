@@ -2,7 +2,7 @@
 // script, `jb deploy` reading its devices, CI) reads the same number the same way everywhere.
 #pragma once
 
-namespace jb::cli {
+namespace jb {
 
 enum ExitCode : int {
   kExitOk = 0,
@@ -13,4 +13,4 @@ enum ExitCode : int {
   kExitPeerFailed = 5,    ///< a device failed during the run (the arm was held, then the run ended)
 };
 
-}  // namespace jb::cli
+}  // namespace jb
