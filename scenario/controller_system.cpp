@@ -180,6 +180,82 @@ class Writer {
   std::map<std::string, std::string> device_;
 };
 
+/// A JOINT_MODULE's parameters: its joint (DH row or frames), its link, its limits and the
+/// controller's gains, every number written to the last bit.
+std::vector<std::pair<std::string, std::string>> joint_module_parameters(
+    const Chain& chain, int i, bool dh, const std::string& dt, const ControllerSystemOptions& o) {
+  const JointModel& j = chain.joints[static_cast<std::size_t>(i)];
+  std::vector<std::pair<std::string, std::string>> p;
+  p.emplace_back("IS_REVOLUTE", j.is_revolute() ? "TRUE" : "FALSE");
+  if (dh) {
+    const DhParameters& r = chain.dh_rows[static_cast<std::size_t>(i)];
+    p.emplace_back("KIND", "'DH'");
+    p.emplace_back("THETA", exact_literal(r.theta));
+    p.emplace_back("D", exact_literal(r.d));
+    p.emplace_back("A", exact_literal(r.a));
+    p.emplace_back("ALPHA", exact_literal(r.alpha));
+  } else {
+    p.emplace_back("KIND", "'FRAMES'");
+    p.emplace_back("BEFORE", pose(j.before));
+    p.emplace_back("AFTER", pose(j.after));
+  }
+  const Mat3& I = j.link.inertia;
+  const double inertia[6] = {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)};
+  p.emplace_back("MASS", exact_literal(j.link.mass));
+  p.emplace_back("COM", vec3(j.link.com));
+  p.emplace_back("INERTIA", list(inertia, 6));
+  p.emplace_back("Q_MIN", exact_literal(j.limits.lower));
+  p.emplace_back("Q_MAX", exact_literal(j.limits.upper));
+  p.emplace_back("QD_MAX", exact_literal(j.limits.velocity));
+  p.emplace_back("TAU_MAX", exact_literal(j.limits.effort));
+  p.emplace_back("LAMBDA", exact_literal(o.lambda));
+  p.emplace_back("THRESHOLD", exact_literal(o.threshold));
+  p.emplace_back("DRIVE", quoted(o.drive));
+  p.emplace_back("JOINT", std::to_string(i + 1));
+  p.emplace_back("DT", dt);
+  p.emplace_back("KD", exact_literal(o.kd));
+  return p;
+}
+
+/// The controller's connections: the initialisation chain, the cycle from the simulator's
+/// tick, and the adapters between neighbours only.
+void connect_controller(Writer& w, int n) {
+  std::vector<std::string> joints;
+  for (int i = 0; i < n; ++i) joints.push_back("J" + std::to_string(i + 1));
+  // Initialisation, in a chain: each block only if the one before succeeded (QI <- QO); the
+  // last one's QO lets the simulator start.
+  std::vector<std::string> init = {"SIM"};
+  init.insert(init.end(), joints.begin(), joints.end());
+  init.insert(init.end(), {"PLAN", "ERR", "FIRST"});
+  for (std::size_t k = 0; k + 1 < init.size(); ++k) {
+    w.event(init[k] + ".INITO", init[k + 1] + ".INIT");
+    w.data(init[k] + ".QO", init[k + 1] + ".QI");
+  }
+  w.event("FIRST.INITO", "SIM.START");
+  w.data("FIRST.QO", "SIM.GO");
+  // The cycle: the simulator's tick starts the backward phase at the tip.
+  w.event("SIM.CYCLE", "LAST.KIN_BW");
+  w.event("FIRST.POSE_REQ", "PLAN.REQ");
+  w.data("FIRST.POSE", "PLAN.POSE");
+  w.data("FIRST.POSE", "ERR.POSE");
+  w.event("PLAN.CNF", "ERR.REQ");
+  for (const char* port : {"XD", "XD_DOT", "LINE_O", "LINE_D"})
+    w.data(std::string("PLAN.") + port, std::string("ERR.") + port);
+  w.event("ERR.CNF", "FIRST.ERR");
+  w.data("ERR.XREF", "FIRST.XREF");
+  w.event("LAST.RING", "FIRST.RING");
+  w.data("LAST.EPS_N", "FIRST.EPS_N");
+  for (const auto& j : joints) w.event(j + ".TORQUE_SET", "SIM.TORQUE");
+  // Neighbours only: one kinematics and one dynamics adapter connection per pair.
+  std::vector<std::string> chain_order = {"FIRST"};
+  chain_order.insert(chain_order.end(), joints.begin(), joints.end());
+  chain_order.push_back("LAST");
+  for (std::size_t k = 0; k + 1 < chain_order.size(); ++k) {
+    w.adapter(chain_order[k] + ".Tip", chain_order[k + 1] + ".Base");
+    w.adapter(chain_order[k] + ".DynTip", chain_order[k + 1] + ".DynBase");
+  }
+}
+
 }  // namespace
 
 std::string controller_system_xml(const Chain& chain, const ControllerSystemOptions& o) {
@@ -230,37 +306,9 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   if (o.task != Vec6::Ones()) first.emplace_back("TASK", list(o.task.data(), 6));
   w.fb("FIRST", "FIRST_LINK", 1500, 300, first);
   for (int i = 0; i < n; ++i) {
-    const JointModel& j = chain.joints[static_cast<std::size_t>(i)];
     const std::string name = "J" + std::to_string(i + 1);
-    std::vector<std::pair<std::string, std::string>> p;
-    p.emplace_back("IS_REVOLUTE", j.is_revolute() ? "TRUE" : "FALSE");
-    if (dh) {
-      const DhParameters& r = chain.dh_rows[static_cast<std::size_t>(i)];
-      p.emplace_back("KIND", "'DH'");
-      p.emplace_back("THETA", exact_literal(r.theta));
-      p.emplace_back("D", exact_literal(r.d));
-      p.emplace_back("A", exact_literal(r.a));
-      p.emplace_back("ALPHA", exact_literal(r.alpha));
-    } else {
-      p.emplace_back("KIND", "'FRAMES'");
-      p.emplace_back("BEFORE", pose(j.before));
-      p.emplace_back("AFTER", pose(j.after));
-    }
-    const Mat3& I = j.link.inertia;
-    const double inertia[6] = {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)};
-    p.emplace_back("MASS", exact_literal(j.link.mass));
-    p.emplace_back("COM", vec3(j.link.com));
-    p.emplace_back("INERTIA", list(inertia, 6));
-    p.emplace_back("Q_MIN", exact_literal(j.limits.lower));
-    p.emplace_back("Q_MAX", exact_literal(j.limits.upper));
-    p.emplace_back("QD_MAX", exact_literal(j.limits.velocity));
-    p.emplace_back("TAU_MAX", exact_literal(j.limits.effort));
-    p.emplace_back("LAMBDA", exact_literal(o.lambda));
-    p.emplace_back("THRESHOLD", exact_literal(o.threshold));
-    p.emplace_back("DRIVE", quoted(o.drive));
-    p.emplace_back("JOINT", std::to_string(i + 1));
-    p.emplace_back("DT", dt);
-    p.emplace_back("KD", exact_literal(o.kd));
+    const std::vector<std::pair<std::string, std::string>> p =
+        joint_module_parameters(chain, i, dh, dt, o);
     const std::string joint_name =
         static_cast<std::size_t>(i) < chain.joint_names.size() ? chain.joint_names[i] : name;
     w.fb(name, "JOINT_MODULE", 2100 + 700 * i, 300, p, "joint " + joint_name);
@@ -281,40 +329,7 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
     w.place("LAST", "Joint" + std::to_string(n));
   }
 
-  std::vector<std::string> joints;
-  for (int i = 0; i < n; ++i) joints.push_back("J" + std::to_string(i + 1));
-  // Initialisation, in a chain: each block only if the one before succeeded (QI <- QO); the
-  // last one's QO lets the simulator start.
-  std::vector<std::string> init = {"SIM"};
-  init.insert(init.end(), joints.begin(), joints.end());
-  init.insert(init.end(), {"PLAN", "ERR", "FIRST"});
-  for (std::size_t k = 0; k + 1 < init.size(); ++k) {
-    w.event(init[k] + ".INITO", init[k + 1] + ".INIT");
-    w.data(init[k] + ".QO", init[k + 1] + ".QI");
-  }
-  w.event("FIRST.INITO", "SIM.START");
-  w.data("FIRST.QO", "SIM.GO");
-  // The cycle: the simulator's tick starts the backward phase at the tip.
-  w.event("SIM.CYCLE", "LAST.KIN_BW");
-  w.event("FIRST.POSE_REQ", "PLAN.REQ");
-  w.data("FIRST.POSE", "PLAN.POSE");
-  w.data("FIRST.POSE", "ERR.POSE");
-  w.event("PLAN.CNF", "ERR.REQ");
-  for (const char* port : {"XD", "XD_DOT", "LINE_O", "LINE_D"})
-    w.data(std::string("PLAN.") + port, std::string("ERR.") + port);
-  w.event("ERR.CNF", "FIRST.ERR");
-  w.data("ERR.XREF", "FIRST.XREF");
-  w.event("LAST.RING", "FIRST.RING");
-  w.data("LAST.EPS_N", "FIRST.EPS_N");
-  for (const auto& j : joints) w.event(j + ".TORQUE_SET", "SIM.TORQUE");
-  // Neighbours only: one kinematics and one dynamics adapter connection per pair.
-  std::vector<std::string> chain_order = {"FIRST"};
-  chain_order.insert(chain_order.end(), joints.begin(), joints.end());
-  chain_order.push_back("LAST");
-  for (std::size_t k = 0; k + 1 < chain_order.size(); ++k) {
-    w.adapter(chain_order[k] + ".Tip", chain_order[k + 1] + ".Base");
-    w.adapter(chain_order[k] + ".DynTip", chain_order[k + 1] + ".DynBase");
-  }
+  connect_controller(w, n);
   return w.text(o);
 }
 
