@@ -274,11 +274,20 @@ std::map<std::string, std::size_t> RemoteLinks::batch_capacities(
 
 Result<bool> RemoteLinks::open(Transport& transport) {
   // Links numbered per device pair in key order: (source path, event output) within a device.
-  std::map<std::string, std::uint32_t> next_out, next_in;
   for (auto& [key, p] : pending_out_) std::sort(p.outputs.begin(), p.outputs.end());
   for (auto& [key, p] : pending_in_) std::sort(p.outputs.begin(), p.outputs.end());
+  form_outgoing();
+  form_incoming(transport.receives_on_own_thread());
+  // The sinks were added after the builder flattened the blocks' tables: flatten those again.
+  std::set<Block*> senders;
+  for (const auto& o : outgoing_) senders.insert(o->src);
+  for (Block* b : senders) b->finish_wiring();
+  return open_channels(transport);
+}
+
+void RemoteLinks::form_outgoing() {
+  std::map<std::string, std::uint32_t> next_out;
   const auto out_capacity = batch_capacities(pending_out_);
-  const auto in_capacity = batch_capacities(pending_in_);
   std::map<std::pair<std::string, Resource*>, Batch*> batches;
   for (auto& [key, p] : pending_out_) {
     const std::string& device = std::get<2>(key);
@@ -313,6 +322,11 @@ Result<bool> RemoteLinks::open(Transport& transport) {
     p.src->add_remote_sink(std::get<1>(key), o.get());
     outgoing_.push_back(std::move(o));
   }
+}
+
+void RemoteLinks::form_incoming(bool run_inline) {
+  std::map<std::string, std::uint32_t> next_in;
+  const auto in_capacity = batch_capacities(pending_in_);
   for (auto& [key, p] : pending_in_) {
     const std::string& device = std::get<2>(key);
     auto in = std::make_unique<Incoming>();
@@ -334,7 +348,7 @@ Result<bool> RemoteLinks::open(Transport& transport) {
       in->values.push_back(std::move(v));
     }
     for (const auto& [r, t] : p.targets) in->targets.emplace_back(resource_index(r), t);
-    in->run_inline = transport.receives_on_own_thread();
+    in->run_inline = run_inline;
     if (in->resources.empty()) continue;  // read by nothing that runs here (cannot happen)
     for (auto& slot : in->slots) slot.bytes.resize(bytes);
     auto& ch = in_channels_[device];
@@ -351,10 +365,9 @@ Result<bool> RemoteLinks::open(Transport& transport) {
     ch->links[id] = in.get();
     incoming_.push_back(std::move(in));
   }
-  // The sinks were added after the builder flattened the blocks' tables: flatten those again.
-  std::set<Block*> senders;
-  for (const auto& o : outgoing_) senders.insert(o->src);
-  for (Block* b : senders) b->finish_wiring();
+}
+
+Result<bool> RemoteLinks::open_channels(Transport& transport) {
   for (auto& [device, ch] : out_channels_) {
     auto o = transport.outbound(local_, device, ch->capacity);
     if (!o) return o.error();

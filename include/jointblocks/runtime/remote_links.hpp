@@ -109,6 +109,11 @@ class RemoteLinks {
 
   /// Per device: the largest message a channel to or from it carries (a batch of one burst).
   static std::map<std::string, std::size_t> batch_capacities(const std::map<Key, Pending>& links);
+  // open()'s steps: the outgoing links and their batches, the incoming links, then one channel
+  // each way per device pair on the transport.
+  void form_outgoing();
+  void form_incoming(bool run_inline);
+  Result<bool> open_channels(Transport& transport);
 
   std::string local_;
   std::map<Key, Pending> pending_out_, pending_in_;
