@@ -208,132 +208,153 @@ Result<std::vector<std::pair<std::string, std::string>>> parse_assignments(std::
   return out;
 }
 
-SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& sequence,
-                             BlockHarness& harness) {
+namespace {
+
+/// The block's own side: a primitive there is an event of the block itself; an adapter's name
+/// is that plug's or socket's (its ports are `Plug.Port`); the environment's is not driven.
+std::optional<std::string> port_prefix(const BlockInterface& iface, const ServicePrimitive& p) {
+  for (const auto* list : {&iface.plugs, &iface.sockets})
+    for (const AdapterPortInfo& a : *list)
+      if (a.name == p.interface) return a.name + ".";
+  if (environment_side(p.interface)) return std::nullopt;
+  return std::string();
+}
+
+std::string located(const ServicePrimitive& p, const std::string& what) {
+  return p.where.file + ":" + std::to_string(p.where.line) + ": " + what;
+}
+
+/// Transaction `t` driven and checked: nullopt if it passed, else how it failed or why it was
+/// skipped.
+std::optional<SequenceOutcome> run_transaction(const TypeService& service,
+                                               const ServiceTransaction& tr, std::size_t t,
+                                               BlockHarness& harness) {
   using Kind = SequenceOutcome::Kind;
   const BlockInterface& iface = harness.block().interface();
-  // The block's own side: a primitive there is an event of the block itself; an adapter's name
-  // is that plug's or socket's (its ports are `Plug.Port`); the environment's is not driven.
-  auto port_prefix = [&](const ServicePrimitive& p) -> std::optional<std::string> {
-    for (const auto* list : {&iface.plugs, &iface.sockets})
-      for (const AdapterPortInfo& a : *list)
-        if (a.name == p.interface) return a.name + ".";
-    if (environment_side(p.interface)) return std::nullopt;
-    return std::string();
-  };
-  auto located = [](const ServicePrimitive& p, const std::string& what) {
-    return p.where.file + ":" + std::to_string(p.where.line) + ": " + what;
-  };
-  for (std::size_t t = 0; t < sequence.transactions.size(); ++t) {
-    const ServiceTransaction& tr = sequence.transactions[t];
-    const std::string which = "transaction " + std::to_string(t + 1);
-    if (tr.input.event.empty())
-      return {Kind::Skipped, which +
-                                 " has no input primitive (the block acts by itself, after "
-                                 "time): a test does not drive it yet"};
-    const auto in_prefix = port_prefix(tr.input);
-    if (!in_prefix)
-      return {Kind::Skipped, which + " comes from the " + tr.input.interface +
-                                 " side, which a test does not drive"};
-    auto inputs = parse_assignments(tr.input.parameters);
-    if (!inputs)
-      return {Kind::Skipped, which + ": Parameters=\"" + tr.input.parameters +
-                                 "\" describe rather than give values: " + inputs.error().message};
-    // The inputs, checked and parsed as their ports' types before anything is set.
-    for (const auto& [port, literal] : *inputs) {
-      const std::string name = *in_prefix + port;
-      const int i = iface.find_data_input(name);
-      if (i < 0)
-        return {Kind::Failed,
-                located(tr.input, which + ": " + service.type + " has no data input " + name)};
-      std::string err;
-      // A generic input a literal has typed already is of that type from then on.
-      Value v = parse_sequence_value(harness.block().data_input_type(i), literal, err);
-      if (!err.empty())
-        return {Kind::Failed, located(tr.input, which + ": " + name + ":=" + literal + ": " + err)};
-      try {
-        harness.set(name, v);
-      } catch (const std::invalid_argument& e) {  // a generic port of another type already
-        return {Kind::Failed, located(tr.input, which + ": " + e.what())};
-      }
+  const std::string which = "transaction " + std::to_string(t + 1);
+  if (tr.input.event.empty())
+    return SequenceOutcome{Kind::Skipped,
+                           which +
+                               " has no input primitive (the block acts by itself, after "
+                               "time): a test does not drive it yet"};
+  const auto in_prefix = port_prefix(iface, tr.input);
+  if (!in_prefix)
+    return SequenceOutcome{Kind::Skipped, which + " comes from the " + tr.input.interface +
+                                              " side, which a test does not drive"};
+  auto inputs = parse_assignments(tr.input.parameters);
+  if (!inputs)
+    return SequenceOutcome{Kind::Skipped,
+                           which + ": Parameters=\"" + tr.input.parameters +
+                               "\" describe rather than give values: " + inputs.error().message};
+  // The inputs, checked and parsed as their ports' types before anything is set.
+  for (const auto& [port, literal] : *inputs) {
+    const std::string name = *in_prefix + port;
+    const int i = iface.find_data_input(name);
+    if (i < 0)
+      return SequenceOutcome{Kind::Failed, located(tr.input, which + ": " + service.type +
+                                                                 " has no data input " + name)};
+    std::string err;
+    // A generic input a literal has typed already is of that type from then on.
+    Value v = parse_sequence_value(harness.block().data_input_type(i), literal, err);
+    if (!err.empty())
+      return SequenceOutcome{Kind::Failed,
+                             located(tr.input, which + ": " + name + ":=" + literal + ": " + err)};
+    try {
+      harness.set(name, v);
+    } catch (const std::invalid_argument& e) {  // a generic port of another type already
+      return SequenceOutcome{Kind::Failed, located(tr.input, which + ": " + e.what())};
     }
-    const std::string event = *in_prefix + tr.input.event;
-    if (iface.find_event_input(event) < 0)
-      return {Kind::Failed,
-              located(tr.input, which + ": " + service.type + " has no event input " + event)};
-    const std::vector<EmittedEvent> got = harness.fire(event);
-    if (const std::string* fault = st::st_fault(harness.block()); fault && !fault->empty())
-      return {Kind::Failed, which + ": the block stopped: " + *fault};
-    // The value an event carried (WITH), or else the output as the block holds it.
-    auto actual_value = [&](const EmittedEvent& e, const std::string& port) {
-      auto carried = e.data.find(port);
-      return carried != e.data.end() ? carried->second : harness.output(port);
-    };
-    // What the block's own side must show, in order (the environment's is not observed).
-    std::vector<const ServicePrimitive*> expected;
-    for (const ServicePrimitive& o : tr.outputs) {
-      const auto prefix = port_prefix(o);
-      if (prefix) expected.push_back(&o);
-    }
-    auto describe_got = [&](std::size_t k, const std::vector<std::string>& ports) {
-      return k < got.size() ? show_event(got[k], ports) : std::string("nothing");
-    };
-    for (std::size_t k = 0; k < expected.size(); ++k) {
-      const ServicePrimitive& o = *expected[k];
-      const std::string prefix = *port_prefix(o);
-      const std::string out_event = prefix + o.event;
-      if (iface.find_event_output(out_event) < 0)
-        return {Kind::Failed,
-                located(o, which + ": " + service.type + " has no event output " + out_event)};
-      auto values = parse_assignments(o.parameters);
-      if (!values)
-        return {Kind::Skipped,
-                which + ": Parameters=\"" + o.parameters +
-                    "\" describe rather than give values: " + values.error().message};
-      std::vector<std::string> ports;
-      std::string want = out_event;
-      std::string listed;
-      // Every listed output checked and parsed as its port's type before any is compared.
-      std::vector<Value> expected_values;
-      for (const auto& [port, literal] : *values) {
-        const std::string name = prefix + port;
-        ports.push_back(name);
-        listed += (listed.empty() ? "" : ";") + name + ":=" + literal;
-        const int i = iface.find_data_output(name);
-        if (i < 0)
-          return {Kind::Failed,
-                  located(o, which + ": " + service.type + " has no data output " + name)};
-        // A generic output is of the type the block gave it (its inputs', say), where it has one.
-        std::string err;
-        expected_values.push_back(
-            parse_sequence_value(harness.block().data_output_type(i), literal, err));
-        if (!err.empty())
-          return {Kind::Failed, located(o, which + ": " + name + ":=" + literal + ": " + err)};
-      }
-      if (!listed.empty()) want += " with " + listed;
-      if (k >= got.size() || got[k].event != out_event)
-        return {Kind::Failed, which + ": expected " + want + ", got " + describe_got(k, ports)};
-      for (std::size_t v = 0; v < ports.size(); ++v) {
-        const Value actual = actual_value(got[k], ports[v]);
-        const Value& expect_v = expected_values[v];
-        if (!shows(actual, expect_v)) {
-          std::string seen;
-          for (const std::string& p : ports)
-            seen += (seen.empty() ? "" : ";") + show(p, actual_value(got[k], p));
-          return {Kind::Failed,
-                  which + ": expected " + want + ", got " + out_event + " with " + seen};
-        }
-      }
-    }
-    if (got.size() > expected.size())
-      return {Kind::Failed, which + ": expected " +
-                                (expected.empty() ? std::string("no output event, got ")
-                                                  : std::to_string(expected.size()) +
-                                                        " event(s), then came an extra ") +
-                                describe_got(expected.size(), {}) +
-                                (got.size() > expected.size() + 1 ? " and more" : "")};
   }
-  return {Kind::Passed, {}};
+  const std::string event = *in_prefix + tr.input.event;
+  if (iface.find_event_input(event) < 0)
+    return SequenceOutcome{Kind::Failed, located(tr.input, which + ": " + service.type +
+                                                               " has no event input " + event)};
+  const std::vector<EmittedEvent> got = harness.fire(event);
+  if (const std::string* fault = st::st_fault(harness.block()); fault && !fault->empty())
+    return SequenceOutcome{Kind::Failed, which + ": the block stopped: " + *fault};
+  // The value an event carried (WITH), or else the output as the block holds it.
+  auto actual_value = [&](const EmittedEvent& e, const std::string& port) {
+    auto carried = e.data.find(port);
+    return carried != e.data.end() ? carried->second : harness.output(port);
+  };
+  // What the block's own side must show, in order (the environment's is not observed).
+  std::vector<const ServicePrimitive*> expected;
+  for (const ServicePrimitive& o : tr.outputs) {
+    const auto prefix = port_prefix(iface, o);
+    if (prefix) expected.push_back(&o);
+  }
+  auto describe_got = [&](std::size_t k, const std::vector<std::string>& ports) {
+    return k < got.size() ? show_event(got[k], ports) : std::string("nothing");
+  };
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const ServicePrimitive& o = *expected[k];
+    const std::string prefix = *port_prefix(iface, o);
+    const std::string out_event = prefix + o.event;
+    if (iface.find_event_output(out_event) < 0)
+      return SequenceOutcome{Kind::Failed, located(o, which + ": " + service.type +
+                                                          " has no event output " + out_event)};
+    auto values = parse_assignments(o.parameters);
+    if (!values)
+      return SequenceOutcome{Kind::Skipped,
+                             which + ": Parameters=\"" + o.parameters +
+                                 "\" describe rather than give values: " + values.error().message};
+    std::vector<std::string> ports;
+    std::string want = out_event;
+    std::string listed;
+    // Every listed output checked and parsed as its port's type before any is compared.
+    std::vector<Value> expected_values;
+    for (const auto& [port, literal] : *values) {
+      const std::string name = prefix + port;
+      ports.push_back(name);
+      listed += (listed.empty() ? "" : ";") + name + ":=" + literal;
+      const int i = iface.find_data_output(name);
+      if (i < 0)
+        return SequenceOutcome{
+            Kind::Failed, located(o, which + ": " + service.type + " has no data output " + name)};
+      // A generic output is of the type the block gave it (its inputs', say), where it has one.
+      std::string err;
+      expected_values.push_back(
+          parse_sequence_value(harness.block().data_output_type(i), literal, err));
+      if (!err.empty())
+        return SequenceOutcome{Kind::Failed,
+                               located(o, which + ": " + name + ":=" + literal + ": " + err)};
+    }
+    if (!listed.empty()) want += " with " + listed;
+    if (k >= got.size() || got[k].event != out_event)
+      return SequenceOutcome{Kind::Failed,
+                             which + ": expected " + want + ", got " + describe_got(k, ports)};
+    for (std::size_t v = 0; v < ports.size(); ++v) {
+      const Value actual = actual_value(got[k], ports[v]);
+      const Value& expect_v = expected_values[v];
+      if (!shows(actual, expect_v)) {
+        std::string seen;
+        for (const std::string& p : ports)
+          seen += (seen.empty() ? "" : ";") + show(p, actual_value(got[k], p));
+        return SequenceOutcome{
+            Kind::Failed, which + ": expected " + want + ", got " + out_event + " with " + seen};
+      }
+    }
+  }
+  if (got.size() > expected.size())
+    return SequenceOutcome{Kind::Failed,
+                           which + ": expected " +
+                               (expected.empty() ? std::string("no output event, got ")
+                                                 : std::to_string(expected.size()) +
+                                                       " event(s), then came an extra ") +
+                               describe_got(expected.size(), {}) +
+                               (got.size() > expected.size() + 1 ? " and more" : "")};
+  return std::nullopt;
+}
+
+}  // namespace
+
+SequenceOutcome run_sequence(const TypeService& service, const ServiceSequence& sequence,
+                             BlockHarness& harness) {
+  for (std::size_t t = 0; t < sequence.transactions.size(); ++t) {
+    if (auto failed = run_transaction(service, sequence.transactions[t], t, harness))
+      return *failed;
+  }
+  return {SequenceOutcome::Kind::Passed, {}};
 }
 
 }  // namespace jb::rt
