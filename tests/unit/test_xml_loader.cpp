@@ -128,6 +128,18 @@ TEST(XmlLoader, Composites4diacAndOwnRunWithTimers) {
   EXPECT_EQ(output((*sys)->find("App.Twice.Ctr"), "CV").as<std::uint16_t>(), 6);
 }
 
+TEST(XmlLoader, ALoadWithoutARegistryIsRefusedNamingTheFileAndWhatIsMissing) {
+  // The runtime core has no block type of its own: a load that names no registry runs nothing.
+  const auto sys = System::load(kData / "two_devices.sys", SystemOptions{});
+  ASSERT_FALSE(sys);
+  EXPECT_NE(sys.error().message.find("two_devices.sys"), std::string::npos);
+  EXPECT_NE(sys.error().message.find("SystemOptions::registry is not set"), std::string::npos)
+      << sys.error().message;
+  const auto check = System::check_unmapped(kData / "two_devices.sys", SystemOptions{});
+  ASSERT_FALSE(check);
+  EXPECT_NE(check.error().message.find("SystemOptions::registry"), std::string::npos);
+}
+
 TEST(XmlLoader, SeveralResourcesAndDevicesInOneProcess) {
   auto sys = System::load(kData / "two_devices.sys", jb::test::standard_options());
   ASSERT_TRUE(sys) << sys.error().message;
