@@ -15,6 +15,7 @@ file(MAKE_DIRECTORY "${JB_TEST_TMPDIR}")
 # Every test program's main (unit/test_main.cpp): a temporary folder of its own, removed at exit.
 add_library(jb_test_main OBJECT unit/test_main.cpp)
 target_link_libraries(jb_test_main PRIVATE GTest::gtest jb_warnings)
+target_include_directories(jb_test_main PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # jb_test(name [SERIAL] [SYSTEM] [SLOW] sources...). Every test carries one label:
 #   unit       one part in one process (the default): `ctest --preset ci -L unit`, about 10 s

@@ -111,5 +111,3 @@ void BM_LoadGeneratedSystem(benchmark::State& state) {
 BENCHMARK(BM_LoadGeneratedSystem)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -191,5 +191,3 @@ BENCHMARK(BM_DartInverseDynamics)->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace jb
-
-BENCHMARK_MAIN();

@@ -215,5 +215,3 @@ BENCHMARK(BM_LoadAndStartSystemFile)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace jb::rt
-
-BENCHMARK_MAIN();

@@ -130,5 +130,3 @@ void BM_CppTenStatements(benchmark::State& state) {
 BENCHMARK(BM_CppTenStatements);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -5,25 +5,10 @@
 // folder is empty after the tests.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <string>
-#include <system_error>
+#include "own_temp_dir.hpp"
 
 int main(int argc, char** argv) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path parent = fs::temp_directory_path(ec);
-  fs::path own;
-  if (!ec) {
-    own = parent / ("jb_test_" + std::to_string(getpid()));
-    fs::create_directories(own, ec);
-    if (!ec) setenv("TMPDIR", own.c_str(), 1);
-  }
+  const jb::test::OwnTempDir scratch("jb_test");
   testing::InitGoogleTest(&argc, argv);
-  const int result = RUN_ALL_TESTS();
-  if (!own.empty()) fs::remove_all(own, ec);
-  return result;
+  return RUN_ALL_TESTS();
 }
