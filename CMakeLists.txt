@@ -65,6 +65,7 @@ if(JB_FUZZ)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(modules)
 add_subdirectory(runtime)
 add_subdirectory(blocks)
 add_subdirectory(distributed)
@@ -78,6 +79,7 @@ add_subdirectory(apps)
 set(JB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/jointblocks)
 set_target_properties(jb_common PROPERTIES EXPORT_NAME common)
 set_target_properties(jb_robot PROPERTIES EXPORT_NAME robot)
+set_target_properties(jb_modules PROPERTIES EXPORT_NAME modules)
 set_target_properties(jb_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(jb_runtime PROPERTIES EXPORT_NAME runtime)
 set_target_properties(jb_standard_blocks PROPERTIES EXPORT_NAME standard_blocks)
@@ -86,7 +88,7 @@ set_target_properties(jb_distributed PROPERTIES EXPORT_NAME distributed)
 set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
 set_target_properties(jb_dds PROPERTIES EXPORT_NAME dds)
-install(TARGETS jb_common jb_robot jb_sim jb_runtime jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_bullet jb_dds
+install(TARGETS jb_common jb_robot jb_modules jb_sim jb_runtime jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_bullet jb_dds
   EXPORT jointblocksTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

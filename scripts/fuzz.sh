@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds a libFuzzer target with clang (build-fuzz/) and runs it on a corpus seeded from the
 # project's files, the seeds of tests/fuzz/seeds and, where present, the external test files.
-# Usage: scripts/fuzz.sh [xml|robot|st] [SECONDS]   (default: xml, 60 s; crashes in build-fuzz/crashes/)
+# Usage: scripts/fuzz.sh [xml|robot|st|module] [SECONDS]   (default: xml, 60 s; crashes in build-fuzz/crashes/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target=${1:-xml}
@@ -10,7 +10,8 @@ case "$target" in
   xml) binary=fuzz_xml_loader ;;
   robot) binary=fuzz_robot_import ;;
   st) binary=fuzz_structured_text ;;
-  *) echo "usage: scripts/fuzz.sh [xml|robot|st] [SECONDS]" >&2; exit 2 ;;
+  module) binary=fuzz_module_description ;;
+  *) echo "usage: scripts/fuzz.sh [xml|robot|st|module] [SECONDS]" >&2; exit 2 ;;
 esac
 external=${JB_EXTERNAL_DATA:-../shared}
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -23,6 +24,8 @@ if [ "$target" = xml ]; then
     tests/fuzz/seeds/xml/* "$corpus"/ 2>/dev/null || true
   cp -n "$external"/iec61499/*.fbt "$external"/iec61499/*.adp "$external"/iec61499/*.sys \
     "$corpus"/ 2>/dev/null || true
+elif [ "$target" = module ]; then
+  cp -n examples/modules/*/*.module tests/fuzz/seeds/module/* "$corpus"/ 2>/dev/null || true
 elif [ "$target" = st ]; then
   cp -n tests/fuzz/seeds/st/* "$corpus"/ 2>/dev/null || true
   # The algorithms of the IDE's and FORTE's files, each as a seed of its own.

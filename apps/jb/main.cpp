@@ -7,6 +7,7 @@
 #include "gen_command.hpp"
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/common/log.hpp"
+#include "module_command.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
 #include "test_command.hpp"
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   jb::cli::add_run_commands(app, exit_code);
   jb::cli::add_demo_command(app, exit_code);
   jb::cli::add_gen_command(app, exit_code);
+  jb::cli::add_module_command(app, exit_code);
   jb::cli::add_deploy_command(app, exit_code);
   jb::cli::add_test_command(app, exit_code);
   try {

@@ -339,6 +339,7 @@ Result<Chain> parse_urdf_chain(const std::string& xml, const std::string& where,
     }
     chain.joints.push_back(joint_from_origin_axis(type, pending * origin, axis, {}, limits));
     chain.joint_names.push_back(J.name);
+    chain.link_names.push_back(child->name);
     pending = Pose::identity();
     moving = Folded{};
     moving_link = child->name;

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +43,12 @@ std::vector<double> numbers_after(const std::string& json, const std::string& ke
     return {};
   }
   return j.at(key).get<std::vector<double>>();
+}
+
+/// A number as text that reads back to the same double.
+std::string modules_text(double v) {
+  char buf[40];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
 std::string read_file(const std::filesystem::path& p) {
@@ -530,6 +537,82 @@ TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("out of reach"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.sys"));
+}
+
+/// `jb robot id` of a robot file at one state, as numbers.
+std::vector<double> torques(const std::string& robot, const std::vector<double>& q,
+                            const std::vector<double>& qd, const std::vector<double>& qdd) {
+  auto list = [](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ",") + modules_text(x);
+    return s;
+  };
+  const CommandResult r = run("robot id " + robot + " --q " + list(q) + " --qd " + list(qd) +
+                              " --qdd " + list(qdd) + " --json");
+  EXPECT_EQ(r.code, 0) << r.out;
+  return numbers_after(r.out, "tau");
+}
+
+TEST(JbModule, SplitThenJoinGivesTheSameTorquesAndTheSameController) {
+  const auto dir = std::filesystem::temp_directory_path() / "jb_cli_module";
+  std::filesystem::remove_all(dir);
+  std::mt19937 rng(2);
+  for (const char* file : {"robots/scara.urdf", "robots/iiwa14_dh.csv"}) {
+    const std::string robot = test::examples(file);
+    const std::string stem = std::filesystem::path(file).stem().string();
+    const CommandResult split = run("module split " + robot + " -o " + (dir / stem).string());
+    ASSERT_EQ(split.code, 0) << split.out;
+    const CommandResult join =
+        run("module join " + (dir / stem).string() + " -o " + (dir / (stem + ".urdf")).string());
+    ASSERT_EQ(join.code, 0) << join.out;
+    const int n = load_robot(robot)->size();
+    for (int trial = 0; trial < 5; ++trial) {
+      const auto q = test::random_vector(n, rng, 1.0);
+      const auto qd = test::random_vector(n, rng, 2.0);
+      const auto qdd = test::random_vector(n, rng, 4.0);
+      const auto a = torques(robot, q, qd, qdd);
+      const auto b = torques((dir / (stem + ".urdf")).string(), q, qd, qdd);
+      ASSERT_EQ(a.size(), b.size());
+      double scale = 1.0;
+      for (double t : a) scale = std::max(scale, std::abs(t));
+      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-12 * scale) << file;
+    }
+  }
+  // The modules in chain order, each on the one before.
+  const CommandResult check = run("module check " + (dir / "scara").string());
+  ASSERT_EQ(check.code, 0) << check.out;
+  const auto at = [&](const char* s) { return check.out.find(s); };
+  EXPECT_LT(at("1. q1"), at("2. q2")) << check.out;
+  EXPECT_LT(at("2. q2"), at("3. q3")) << check.out;
+  EXPECT_LT(at("3. q3"), at("4. q4")) << check.out;
+  EXPECT_NE(at("prismatic  on q3"), std::string::npos) << check.out;
+  // jb gen writes a controller for the joined arm, as for any URDF.
+  const CommandResult gen =
+      run("gen " + (dir / "scara.urdf").string() +
+          " --from 0.738,0.307,0.160 --to -0.338,-0.728,0.160 -o " + (dir / "joined.sys").string());
+  EXPECT_EQ(gen.code, 0) << gen.out;
+
+  // A module file with a negative mass: refused, naming the file and the field.
+  const auto q2 = dir / "scara" / "02_q2.module";
+  std::string text = read_file(q2);
+  text.replace(text.find("<mass value=\"3\"/>"), 17, "<mass value=\"-3\"/>");
+  { std::ofstream(dir / "bad.module") << text; }
+  const CommandResult bad = run("module check " + (dir / "bad.module").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find((dir / "bad.module").string() + ": module 'q2': link mass -3 kg is not "
+                                                         "positive"),
+            std::string::npos)
+      << bad.out;
+  // Without q2 the chain has a gap: refused, nothing joined.
+  std::filesystem::remove(q2);
+  const CommandResult gap =
+      run("module join " + (dir / "scara").string() + " -o " + (dir / "gap.urdf").string());
+  EXPECT_EQ(gap.code, 2) << gap.out;
+  EXPECT_NE(gap.out.find("attaches to 'q2', which is not present: the chain has a gap"),
+            std::string::npos)
+      << gap.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "gap.urdf"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JbGen, ThePandaThroughItsTipLinkInTheDurationItCanFollow) {

@@ -3,6 +3,7 @@
 
 #include "dart_chain.hpp"
 #include "external_data.hpp"
+#include "jointblocks/modules/arm_assembly.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/urdf_import.hpp"
@@ -11,9 +12,11 @@
 namespace jb {
 namespace {
 
-void compare(const Chain& c, std::mt19937& rng, const char* what) {
+/// Our inverse dynamics of `c` against DART's of `dart_model` (default: `c` itself).
+void compare(const Chain& c, std::mt19937& rng, const char* what,
+             const Chain* dart_model = nullptr) {
   const Vec3 g(0, 0, -9.81);
-  auto skel = test::make_dart_skeleton(c, g);
+  auto skel = test::make_dart_skeleton(dart_model ? *dart_model : c, g);
   const int n = c.size();
   for (int trial = 0; trial < 20; ++trial) {
     const auto q = test::random_vector(n, rng, 2.0);
@@ -42,6 +45,33 @@ TEST(DartOracle, RandomChainsScaraAndSevenDofArms) {
   compare(*load_robot(test::examples("robots/scara.urdf")), rng, "scara");
   compare(*load_robot(test::examples("robots/ur5_dh.csv")), rng, "ur5");
   compare(*load_robot(test::examples("robots/iiwa14_dh.csv")), rng, "iiwa 14 (DH)");
+}
+
+/// The arm that the chain's module files form (split, each file's text read back, joined).
+Chain as_modules(const Chain& c) {
+  auto split = modules::split_chain(c, "chain");
+  EXPECT_TRUE(split) << (split ? "" : split.error().message);
+  std::vector<modules::SourcedModule> present;
+  for (const auto& m : *split) {
+    auto back = modules::parse_module(modules::module_xml(m), m.id);
+    EXPECT_TRUE(back);
+    present.push_back({*back, m.id});
+  }
+  auto arm = modules::assemble(present);
+  EXPECT_TRUE(arm) << (arm ? "" : arm.error().message);
+  auto joined = modules::assembled_chain(*arm, c.name);
+  EXPECT_TRUE(joined) << (joined ? "" : joined.error().message);
+  return *joined;
+}
+
+TEST(DartOracle, ArmsJoinedFromTheirModulesMoveAsTheOriginals) {
+  // DART computes the dynamics of the arm joined from the module files; ours, of the original.
+  std::mt19937 rng(41);
+  for (const char* file : {"robots/scara.urdf", "robots/iiwa14_dh.csv", "robots/ur5_dh.csv"}) {
+    const Chain original = *load_robot(test::examples(file));
+    const Chain joined = as_modules(original);
+    compare(original, rng, file, &joined);
+  }
 }
 
 TEST(DartOracle, AChainWithMasslessLinks) {

@@ -83,6 +83,8 @@ struct Chain {
   std::string tip_link;
   std::vector<JointModel> joints;
   std::vector<std::string> joint_names;
+  /// The name of the link each joint moves, where the model names links (a URDF); else empty.
+  std::vector<std::string> link_names;
   /// The DH rows the chain was made from (a DH table), one per joint; empty for a URDF.
   std::vector<DhParameters> dh_rows;
   /// What the import decided that a user should know (e.g. a link without <inertial> taken as
