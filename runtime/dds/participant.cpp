@@ -2,6 +2,8 @@
 // with the QoS the header describes.
 #include "jointblocks/dds/participant.hpp"
 
+#include "record_topic.hpp"
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
@@ -375,6 +377,35 @@ class DdsParticipant final : public Participant {
     return foreign_writers_.back().get();
   }
 
+  Result<RecordWriter*> record_writer(const std::string& topic, std::size_t capacity,
+                                      std::chrono::milliseconds lease) override {
+    std::lock_guard lock(mutex_);
+    auto t = make_record_topic(topic, capacity);
+    if (!t) return t.error();
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+    detail::record_qos(q, lease);
+    fdds::DataWriter* w = publisher_->create_datawriter(*t, q);
+    if (!w) return Error{"cannot create a DDS writer for " + topic};
+    record_writers_.push_back(
+        std::make_unique<detail::DdsRecordWriter>(w, record_types_.at(capacity), capacity));
+    return record_writers_.back().get();
+  }
+
+  Result<Reader*> record_reader(const std::string& topic, std::size_t capacity,
+                                std::chrono::milliseconds lease, RecordHandler on_record) override {
+    std::lock_guard lock(mutex_);
+    auto t = make_record_topic(topic, capacity);
+    if (!t) return t.error();
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+    detail::record_qos(q, lease);
+    record_listeners_.push_back(
+        std::make_unique<detail::RecordListener>(record_types_.at(capacity), std::move(on_record)));
+    fdds::DataReader* r = subscriber_->create_datareader(*t, q, record_listeners_.back().get(),
+                                                         fdds::StatusMask::all());
+    if (!r) return Error{"cannot create a DDS reader for " + topic};
+    return static_cast<Reader*>(record_listeners_.back().get());
+  }
+
   int matched_writers() const override {
     int n = 0;
     for (const auto& l : listeners_) n += l->matched();
@@ -397,6 +428,21 @@ class DdsParticipant final : public Participant {
     return t;
   }
 
+  Result<fdds::Topic*> make_record_topic(const std::string& name, std::size_t capacity) {
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    auto type = record_types_.find(capacity);
+    if (type == record_types_.end()) {
+      type = record_types_.emplace(capacity, detail::record_type(capacity)).first;
+      if (type->second.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+        return Error{"cannot register the DDS record type"};
+    }
+    fdds::Topic* t =
+        participant_->create_topic(name, type->second.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (!t) return Error{"cannot create the DDS topic " + name};
+    topics_[name] = t;
+    return t;
+  }
+
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -407,6 +453,9 @@ class DdsParticipant final : public Participant {
   std::vector<fdds::TypeSupport> foreign_types_;
   std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
   std::vector<std::unique_ptr<Listener>> listeners_;
+  std::map<std::size_t, fdds::TypeSupport> record_types_;
+  std::vector<std::unique_ptr<detail::DdsRecordWriter>> record_writers_;
+  std::vector<std::unique_ptr<detail::RecordListener>> record_listeners_;
   std::mutex mutex_;
 };
 

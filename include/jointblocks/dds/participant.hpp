@@ -13,6 +13,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "jointblocks/common/result.hpp"
@@ -71,6 +72,33 @@ class Reader {
   virtual int matched() const = 0;
 };
 
+/// A record of a keyed topic as it arrives (valid during the callback only): the latest bytes
+/// of its key, or that the key is gone (its writer withdrew it, left, or its lease lapsed).
+struct RecordView {
+  std::string_view key;
+  std::span<const std::byte> bytes;  ///< empty when gone
+  bool alive = true;
+  std::uint64_t writer = 0;
+};
+/// Called on a DDS thread for every record a reader takes, and for every key that goes.
+using RecordHandler = std::function<void(const RecordView&)>;
+
+/// The writer of a keyed topic: one record per key, the last one kept for late readers.
+class RecordWriter {
+ public:
+  virtual ~RecordWriter() = default;
+  /// Publishes `bytes` (at most the topic's capacity) as the record of `key` (at most
+  /// kMaxRecordKey bytes); false if DDS refused it.
+  virtual bool publish(std::string_view key, std::span<const std::byte> bytes) = 0;
+  /// Withdraws the record of `key`: readers see it go.
+  virtual bool withdraw(std::string_view key) = 0;
+  virtual int matched() const = 0;
+  /// Waits up to `timeout` until every matched reader acknowledged what was written.
+  virtual bool acknowledged(std::chrono::milliseconds timeout) = 0;
+};
+
+inline constexpr std::size_t kMaxRecordKey = 64;
+
 class Participant {
  public:
   virtual ~Participant() = default;
@@ -93,6 +121,15 @@ class Participant {
   /// default profile expects.
   virtual Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
                                          std::size_t capacity) = 0;
+  /// A keyed topic of records (docs/modules.md): reliable, transient-local, keep-last 1 per key,
+  /// so that a reader that joins late receives the last record of every key still there; the
+  /// writers' liveliness is leased (`lease`), so a reader learns that a key's process is gone
+  /// within it. Records of at most `capacity` bytes, in the deployment's partition.
+  virtual Result<RecordWriter*> record_writer(const std::string& topic, std::size_t capacity,
+                                              std::chrono::milliseconds lease) = 0;
+  virtual Result<Reader*> record_reader(const std::string& topic, std::size_t capacity,
+                                        std::chrono::milliseconds lease,
+                                        RecordHandler on_record) = 0;
   /// Writers of readers' topics currently matched, over all readers.
   virtual int matched_writers() const = 0;
   const DdsOptions& options() const { return options_; }
