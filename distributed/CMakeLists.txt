@@ -3,9 +3,9 @@
 # outcome as its supervisor reads it. `jb run --device`, `jb deploy` and the scenario's
 # distributed run build on it.
 add_library(jb_distributed start_barrier.cpp peer_watch.cpp fault_hold.cpp joint_state_feed.cpp
-  device_outcome.cpp device_supervisor.cpp)
+  device_outcome.cpp device_supervisor.cpp module_announcement.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(jb_distributed PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(jb_distributed PUBLIC jb_joint_blocks jb_dds
+target_link_libraries(jb_distributed PUBLIC jb_joint_blocks jb_dds jb_modules
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:jb_warnings>)

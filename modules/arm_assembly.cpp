@@ -2,6 +2,7 @@
 #include "jointblocks/modules/arm_assembly.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -207,6 +208,26 @@ Result<Chain> assembled_chain(const AssembledArm& arm, const std::string& robot_
   std::string ids;
   for (const auto& m : arm.modules) ids += (ids.empty() ? "" : " ") + m.description.id;
   return parse_urdf_chain(joined_urdf(arm, robot_name), "the arm joined from " + ids);
+}
+
+std::string describe_arm(const AssembledArm& arm) {
+  std::string out = "an arm of " + std::to_string(arm.modules.size()) + " modules, base to tool:\n";
+  for (std::size_t k = 0; k < arm.modules.size(); ++k) {
+    const SourcedModule& m = arm.modules[k];
+    const ModuleDescription& d = m.description;
+    const char* type = d.type == JointType::Prismatic ? "prismatic"
+                       : d.continuous                 ? "continuous"
+                                                      : "revolute";
+    char line[512];
+    std::snprintf(line, sizeof line, "  %zu. %-12s joint %-10s %-10s on %s%s%s  (%s)\n", k + 1,
+                  d.id.c_str(), d.joint_name.c_str(), type, d.attach_to.c_str(),
+                  d.attach_output.empty() ? "" : ".", d.attach_output.c_str(), m.source.c_str());
+    out += line;
+  }
+  char tail[256];
+  std::snprintf(tail, sizeof tail, "  tool flange: %s; reach from joint 1 at most %.3f m\n",
+                arm.tip_link().c_str(), reach_bound(arm));
+  return out + tail;
 }
 
 double reach_bound(const AssembledArm& arm) {

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "assemble_command.hpp"
 #include "demo_command.hpp"
 #include "deploy_command.hpp"
 #include "gen_command.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   jb::cli::add_demo_command(app, exit_code);
   jb::cli::add_gen_command(app, exit_code);
   jb::cli::add_module_command(app, exit_code);
+  jb::cli::add_assemble_command(app, exit_code);
   jb::cli::add_deploy_command(app, exit_code);
   jb::cli::add_test_command(app, exit_code);
   try {

@@ -10,6 +10,7 @@
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/modules/arm_assembly.hpp"
 #include "jointblocks/robot/dh_table.hpp"
+#include "module_run_command.hpp"
 
 namespace jb::cli {
 
@@ -117,19 +118,7 @@ int run_check(const ModuleArgs& a) {
     std::cerr << "jb module check: " << chain.error().message << "\n";
     return kExitBadInput;
   }
-  std::printf("an arm of %zu modules, base to tool:\n", arm->modules.size());
-  for (std::size_t k = 0; k < arm->modules.size(); ++k) {
-    const auto& m = arm->modules[k];
-    const auto& d = m.description;
-    const char* type = d.type == JointType::Prismatic ? "prismatic"
-                       : d.continuous                 ? "continuous"
-                                                      : "revolute";
-    std::printf("  %zu. %-12s joint %-10s %-10s on %s%s%s  (%s)\n", k + 1, d.id.c_str(),
-                d.joint_name.c_str(), type, d.attach_to.c_str(), d.attach_output.empty() ? "" : ".",
-                d.attach_output.c_str(), m.source.c_str());
-  }
-  std::printf("  tool flange: %s; reach from joint 1 at most %.3f m\n", arm->tip_link().c_str(),
-              modules::reach_bound(*arm));
+  std::fputs(modules::describe_arm(*arm).c_str(), stdout);
   return 0;
 }
 
@@ -161,6 +150,7 @@ void add_module_command(CLI::App& app, int& exit_code) {
   check->add_option("modules", args->inputs, "module files, or folders of .module files")
       ->required();
   check->callback([args, &exit_code] { exit_code = run_check(*args); });
+  add_module_run_command(module, exit_code);
 }
 
 }  // namespace jb::cli

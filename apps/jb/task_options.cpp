@@ -152,6 +152,13 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
       ->capture_default_str();
   cmd->add_option("--sim-model", a.sim_model,
                   "the robot file the simulator builds (default: ROBOT)");
+  add_line_options(cmd, a);
+  cmd->add_option("--base", a.base,
+                  "the base link of the chain in a URDF tree (default: its root)");
+  cmd->add_option("--tip", a.tip, "the tip link of a branching URDF tree");
+}
+
+void add_line_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_option("--M", a.iterations, "DP iterations per cycle")->capture_default_str();
   cmd->add_option("--nu", a.nu, "weight of the orthogonal error (eq. 10), 1/s")
       ->capture_default_str();
@@ -195,9 +202,6 @@ void add_task_options(CLI::App* cmd, TaskArgs& a) {
                 "without it the lockstep is free-running");
   cmd->add_option("--from", a.from, "start point x,y,z in metres");
   cmd->add_option("--to", a.to, "end point x,y,z in metres");
-  cmd->add_option("--base", a.base,
-                  "the base link of the chain in a URDF tree (default: its root)");
-  cmd->add_option("--tip", a.tip, "the tip link of a branching URDF tree");
   cmd->add_option("--seed", a.seed,
                   "joint values the search for the start configuration begins at");
 }

@@ -33,6 +33,9 @@ struct TaskArgs {
 
 /// Registers the options on `cmd` (the robot as its first positional argument).
 void add_task_options(CLI::App* cmd, TaskArgs& a);
+/// The options of the line and the controller only, for a command that finds its robot
+/// elsewhere (`jb assemble`: from the modules present).
+void add_line_options(CLI::App* cmd, TaskArgs& a);
 
 /// The task the options describe, checked (exit code 2 material). `generator` names the command
 /// in the generated file's comment.

@@ -6,6 +6,7 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -263,6 +264,11 @@ class DdsParticipant final : public Participant {
  public:
   explicit DdsParticipant(DdsOptions o) : Participant(std::move(o)) {}
   ~DdsParticipant() override {
+    // Two participants of one process taken down at once (two devices of `jb assemble`, each
+    // ending on its thread) were seen to deadlock inside Fast DDS 2.9, each deletion waiting
+    // for its event thread: one at a time.
+    static std::mutex one_at_a_time;
+    std::lock_guard lock(one_at_a_time);
     if (participant_) {
       participant_->delete_contained_entities();
       fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -270,6 +276,16 @@ class DdsParticipant final : public Participant {
   }
 
   Result<bool> start() {
+    // Every message goes through the transport, between the participants of one process too.
+    // Fast DDS 2.9's in-process shortcut lets one participant's threads call into another's
+    // readers, and two participants of one process (two devices of `jb assemble`) deadlock when
+    // one is created or deleted while the other delivers to it. Set before the first participant.
+    static std::once_flag no_intraprocess;
+    std::call_once(no_intraprocess, [] {
+      eprosima::fastrtps::LibrarySettingsAttributes library;
+      library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+    });
     // No profile file from the working directory (it would change QoS behind the user's back)
     // unless the user names one.
     if (std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr)

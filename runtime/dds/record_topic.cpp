@@ -101,6 +101,10 @@ eprosima::fastrtps::Duration_t duration(std::chrono::milliseconds ms) {
 
 template <class Qos>
 void common(Qos& q, std::chrono::milliseconds lease) {
+  // Records are few and rare, and their capacity large (a placement holds a system file): one
+  // sample preallocated, not Fast DDS's default 100 of the capacity each (100 MB for a 1 MB
+  // topic). (Its dynamic memory policy was tried: a withdrawal then never reached the reader.)
+  q.resource_limits().allocated_samples = 1;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -185,18 +189,26 @@ void RecordListener::on_data_available(fdds::DataReader* reader) {
   while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
     const std::uint64_t writer = writer_id(info.publication_handle);
     if (info.valid_data) {
-      const std::string key(sample_->key, sample_->key_length);
-      keys_[info.instance_handle] = Key{key, info.publication_handle};
-      on_record_(RecordView{key, std::span<const std::byte>(sample_->data.get(), sample_->length),
+      Key& k = keys_[info.instance_handle];
+      k.key.assign(sample_->key, sample_->key_length);
+      if (std::find(k.writers.begin(), k.writers.end(), info.publication_handle) ==
+          k.writers.end()) {
+        k.writers.push_back(info.publication_handle);
+      }
+      on_record_(RecordView{k.key, std::span<const std::byte>(sample_->data.get(), sample_->length),
                             true, writer});
       continue;
     }
-    // No data: the instance's state changed (disposed, or no writer is left for it).
+    // No data: the instance's state changed (disposed or unregistered by this writer).
     if (info.instance_state == fdds::ALIVE_INSTANCE_STATE) continue;
     auto it = keys_.find(info.instance_handle);
     if (it == keys_.end()) continue;  // a key this reader never had, or already gone
+    auto& ws = it->second.writers;
+    const auto w = std::find(ws.begin(), ws.end(), info.publication_handle);
+    if (w == ws.end()) continue;
+    ws.erase(w);
     const std::string key = it->second.key;
-    keys_.erase(it);
+    if (ws.empty()) keys_.erase(it);
     on_record_(RecordView{key, {}, false, writer});
   }
 }
@@ -204,12 +216,15 @@ void RecordListener::on_data_available(fdds::DataReader* reader) {
 void RecordListener::writer_gone(const fdds::InstanceHandle_t& writer) {
   std::lock_guard lock(mutex_);
   for (auto it = keys_.begin(); it != keys_.end();) {
-    if (it->second.writer != writer) {
+    auto& ws = it->second.writers;
+    const auto w = std::find(ws.begin(), ws.end(), writer);
+    if (w == ws.end()) {
       ++it;
       continue;
     }
+    ws.erase(w);
     const std::string key = it->second.key;
-    it = keys_.erase(it);
+    it = ws.empty() ? keys_.erase(it) : std::next(it);
     on_record_(RecordView{key, {}, false, writer_id(writer)});
   }
 }

@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "jointblocks/dds/participant.hpp"
 
@@ -65,12 +66,12 @@ class RecordListener final : public fdds::DataReaderListener, public Reader {
   int matched() const override { return matched_.load(); }
 
  private:
-  /// Every key whose last record came from `writer` goes (Fast DDS marks such instances "no
+  /// The records of every key that `writer` wrote go (Fast DDS marks such instances "no
   /// writers" but gives the reader no sample to take when it has taken them all).
   void writer_gone(const fdds::InstanceHandle_t& writer);
   struct Key {
     std::string key;
-    fdds::InstanceHandle_t writer;
+    std::vector<fdds::InstanceHandle_t> writers;  ///< that wrote it and have not gone
   };
   RecordHandler on_record_;
   std::unique_ptr<Record> sample_;

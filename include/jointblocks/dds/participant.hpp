@@ -73,7 +73,8 @@ class Reader {
 };
 
 /// A record of a keyed topic as it arrives (valid during the callback only): the latest bytes
-/// of its key, or that the key is gone (its writer withdrew it, left, or its lease lapsed).
+/// of its key from `writer`, or that this writer's record of the key is gone (it withdrew it,
+/// left, or its lease lapsed). Two writers of one key are told apart by `writer`.
 struct RecordView {
   std::string_view key;
   std::span<const std::byte> bytes;  ///< empty when gone

@@ -54,6 +54,10 @@ std::string joined_urdf(const AssembledArm& arm, const std::string& robot_name);
 /// The chain of the joined URDF (load_urdf_chain of joined_urdf's text).
 Result<Chain> assembled_chain(const AssembledArm& arm, const std::string& robot_name);
 
+/// The arm in lines a person reads: the modules in order with their joints, types, mounts and
+/// sources, the tool flange and the reach bound (`jb module check`, `jb assemble`).
+std::string describe_arm(const AssembledArm& arm);
+
 /// An upper bound of the arm's reach from its first joint's frame: the lengths of the offsets
 /// from the first joint to the tool flange, prismatic joints at their largest extension.
 double reach_bound(const AssembledArm& arm);

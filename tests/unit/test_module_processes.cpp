@@ -1,0 +1,207 @@
+// Plug and produce with real processes: every joint module a `jb module run` started with only
+// its own file, one `jb assemble` holding the body and the planner, Fast DDS between them on
+// loopback. The arm assembled runs the controller `jb gen` writes for the joined URDF and gives
+// the same q to the last bit (the SCARA and a 7-joint arm); what is not an arm is refused and
+// nothing moves.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include "command.hpp"
+#include "jointblocks/common/child_process.hpp"
+#include "test_chains.hpp"
+
+namespace jb {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kJb = JB_BINARY;
+const std::string kScaraLine = "--from 0.738,0.307,0.160 --to -0.338,-0.728,0.160";
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The "drive 'arm' made N steps; q = ..." line of a run's output.
+std::string final_state(const std::string& out) {
+  const auto at = out.find("drive 'arm' made");
+  if (at == std::string::npos) return "(no final state in: " + out + ")";
+  return out.substr(at, out.find('\n', at) - at);
+}
+
+/// A robot name no other run on this host uses.
+std::string robot_name(const std::string& what) {
+  return what + std::to_string(::getpid());
+}
+
+/// One `jb module run` per file, its output into DIR/<file>.log.
+std::vector<ChildProcess> start_modules(const std::vector<fs::path>& files,
+                                        const std::string& robot, const fs::path& dir) {
+  std::vector<ChildProcess> out;
+  for (const auto& f : files) {
+    auto p = ChildProcess::spawn(
+        {kJb, "module", "run", f.string(), "--robot", robot, "--wait", "60s"},
+        dir / (f.filename().string() + "." + std::to_string(out.size()) + ".log"));
+    EXPECT_TRUE(p) << p.error().message;
+    out.push_back(std::move(*p));
+  }
+  return out;
+}
+
+std::vector<fs::path> module_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".module") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// Assembles the arm of `files`, runs its line, and checks it against `jb gen` + `jb run` of the
+/// joined URDF: the same system (but for the comment and MODEL's path) and the same final q.
+void expect_assembled_as_generated(const std::vector<fs::path>& files, const std::string& line,
+                                   const std::string& what) {
+  const test::ScratchDir dir("jb_assemble_" + what);
+  const std::string robot = robot_name(what);
+  auto modules = start_modules(files, robot, dir.path);
+  // The watchdog is test_faults' subject; here nine processes share two cores, and a process
+  // held by the host for longer than a lockstep cycle's 15 ms is not what is checked.
+  const test::CommandResult assembled =
+      test::shell(kJb + " assemble --robot " + robot + " --modules " +
+                  std::to_string(files.size()) + " " + line + " --watchdog 2s --out " +
+                  (dir.path / "out").string());
+  if (assembled.code != 0) {
+    for (auto& m : modules) m.stop(5000);
+    std::string logs;
+    for (const auto& e : fs::directory_iterator(dir.path)) {
+      if (e.path().extension() == ".log") logs += "--- " + e.path().filename().string() + "\n" + read_file(e.path());
+    }
+    FAIL() << assembled.out << "\nthe modules' logs:\n" << logs;
+  }
+  EXPECT_NE(assembled.out.find("an arm of " + std::to_string(files.size()) + " modules"),
+            std::string::npos)
+      << assembled.out;
+  for (auto& m : modules) {
+    const int status = m.stop(20000);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe_wait_status(status);
+  }
+  const fs::path urdf = dir.path / "out" / (robot + ".urdf");
+  const test::CommandResult gen = test::shell(kJb + " gen " + urdf.string() + " " + line +
+                                              " --devices per-joint -o " +
+                                              (dir.path / "gen" / "controller.sys").string());
+  ASSERT_EQ(gen.code, 0) << gen.out;
+  auto without_comments_and_model = [](std::string s) {
+    for (std::size_t a; (a = s.find("<!--")) != std::string::npos;)
+      s.erase(a, s.find("-->", a) + 3 - a);
+    const auto m = s.find("Name=\"MODEL\"");
+    if (m != std::string::npos) s.erase(m, s.find("/>", m) - m);
+    return s;
+  };
+  EXPECT_EQ(without_comments_and_model(read_file(dir.path / "out" / "controller.sys")),
+            without_comments_and_model(read_file(dir.path / "gen" / "controller.sys")));
+  // The same controller in one process, from jb gen's file: the same q to the last bit.
+  const test::CommandResult single = test::shell(kJb + " run " + (dir.path / "gen" / "controller.sys").string());
+  ASSERT_EQ(single.code, 0) << single.out;
+  EXPECT_EQ(final_state(assembled.out), final_state(single.out));
+  EXPECT_NE(final_state(single.out).find("made "), std::string::npos) << single.out;
+}
+
+TEST(ModuleProcesses, TheScaraAssembledFromItsModulesRunsAsJbGenWritesIt) {
+  expect_assembled_as_generated(module_files(test::examples("modules/scara")), kScaraLine,
+                                "scara");
+}
+
+TEST(ModuleProcesses, ASevenJointArmAssembledFromItsModulesRunsAsJbGenWritesIt) {
+  const test::ScratchDir split("jb_assemble_split");
+  const test::CommandResult r = test::shell(kJb + " module split " +
+                                            test::examples("robots/iiwa14_dh.csv") + " -o " +
+                                            split.path.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto files = module_files(split.path);
+  ASSERT_EQ(files.size(), 7u);
+  expect_assembled_as_generated(files, "--from 0.55,-0.3,0.45 --to 0.45,0.35,0.6 --duration 2",
+                                "iiwa");
+}
+
+/// Runs `jb assemble` on the modules of `files` (waiting 5 s for `expect` of them), `during`
+/// meanwhile, and returns its result; the modules are stopped after it, and none of them may
+/// have run a device.
+test::CommandResult refused_assembly(const std::vector<fs::path>& files, int expect,
+                                     const std::string& what,
+                                     const std::function<void(std::vector<ChildProcess>&)>& during =
+                                         {}) {
+  const test::ScratchDir dir("jb_refused_" + what);
+  const std::string robot = robot_name(what);
+  auto modules = start_modules(files, robot, dir.path);
+  auto assembling = std::async(std::launch::async, [&] {
+    return test::shell(kJb + " assemble --robot " + robot + " --modules " +
+                       std::to_string(expect) + " --wait 5s " + kScaraLine + " --out " +
+                       (dir.path / "out").string());
+  });
+  if (during) during(modules);
+  const test::CommandResult r = assembling.get();
+  for (auto& m : modules) m.stop(5000);
+  for (const auto& e : fs::directory_iterator(dir.path)) {
+    if (e.path().extension() != ".log") continue;
+    const std::string log = read_file(e.path());
+    EXPECT_EQ(log.find("placed as"), std::string::npos) << e.path() << "\n" << log;
+  }
+  EXPECT_FALSE(fs::exists(dir.path / "out" / "controller.sys"));
+  return r;
+}
+
+TEST(ModuleProcesses, AGapADuplicateAndALapsedModuleAreRefusedAndNothingMoves) {
+  const fs::path scara = test::examples("modules/scara");
+  const auto all = module_files(scara);
+  // q2 missing: a gap.
+  auto gap = refused_assembly({all[0], all[2], all[3]}, 3, "gap");
+  EXPECT_EQ(gap.code, 2) << gap.out;
+  EXPECT_NE(gap.out.find("attaches to 'q2', which is not present: the chain has a gap"),
+            std::string::npos)
+      << gap.out;
+  EXPECT_NE(gap.out.find("nothing moves"), std::string::npos) << gap.out;
+  // Two processes with q1's file: one identifier, two modules.
+  auto duplicate = refused_assembly({all[0], all[0], all[1], all[2], all[3]}, 5, "duplicate");
+  EXPECT_EQ(duplicate.code, 2) << duplicate.out;
+  EXPECT_NE(duplicate.out.find("have the same identifier"), std::string::npos) << duplicate.out;
+  // q2's process killed while the assembler waits (for a fifth module): its lease lapses, and
+  // the chain has a gap.
+  auto lapsed = refused_assembly(all, 5, "lapsed", [](std::vector<ChildProcess>& modules) {
+    std::this_thread::sleep_for(2000ms);  // every module announced and heard
+    modules[1].kill();
+  });
+  EXPECT_EQ(lapsed.code, 2) << lapsed.out;
+  EXPECT_NE(lapsed.out.find("attaches to 'q2', which is not present"), std::string::npos)
+      << lapsed.out;
+  EXPECT_NE(lapsed.out.find("module 'q2' (pid "), std::string::npos) << lapsed.out;
+  EXPECT_NE(lapsed.out.find("its lease of 500 ms lapsed"), std::string::npos) << lapsed.out;
+}
+
+TEST(ModuleProcesses, ABadModuleFileIsNeverAnnounced) {
+  const test::ScratchDir dir("jb_bad_module");
+  std::string text = read_file(test::examples("modules/scara/02_q2.module"));
+  text.replace(text.find("velocity=\"12\""), 13, "velocity=\"0\"");
+  { std::ofstream(dir.path / "q2.module") << text; }
+  const test::CommandResult r = test::shell(kJb + " module run " + (dir.path / "q2.module").string() +
+                                            " --robot " + robot_name("bad"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("q2.module: module 'q2': joint limit velocity 0 is not a positive rate"),
+            std::string::npos)
+      << r.out;
+}
+
+}  // namespace
+}  // namespace jb
