@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace jb::distributed {
@@ -45,8 +46,8 @@ std::optional<std::string> field(const std::string& line, const std::string& key
 }
 
 std::optional<ModuleState> state_of(const std::string& name) {
-  for (auto s : {ModuleState::Waiting, ModuleState::Placed, ModuleState::Running,
-                 ModuleState::Ended}) {
+  for (auto s :
+       {ModuleState::Waiting, ModuleState::Placed, ModuleState::Running, ModuleState::Ended}) {
     if (name == state_name(s)) return s;
   }
   return std::nullopt;
@@ -56,6 +57,18 @@ std::optional<ModuleState> state_of(const std::string& name) {
 
 std::string robot_partition(const std::string& robot) {
   return "jb-robot-" + robot;
+}
+
+Result<std::unique_ptr<dds::Participant>> robot_participant(
+    const std::string& robot, int domain, const std::vector<std::string>& interfaces,
+    const std::vector<std::string>& peers) {
+  dds::DdsOptions o;
+  const char* env = std::getenv("JB_DDS_DOMAIN");
+  o.domain = domain >= 0 ? domain : (env ? std::atoi(env) : 0);
+  o.partition = robot_partition(robot);
+  o.interfaces = interfaces;
+  o.peers = peers;
+  return dds::Participant::create(o);
 }
 
 const char* state_name(ModuleState s) {
@@ -104,8 +117,8 @@ ModuleAnnouncer::~ModuleAnnouncer() {
 }
 
 bool ModuleAnnouncer::publish() {
-  const std::string payload = std::string(kAnnouncementHeader) + "\nstate " +
-                              state_name(state_) + "\nsource " + source_ + "\n" + text_;
+  const std::string payload = std::string(kAnnouncementHeader) + "\nstate " + state_name(state_) +
+                              "\nsource " + source_ + "\n" + text_;
   return writer_->publish(id_, as_bytes(payload));
 }
 
@@ -117,13 +130,13 @@ bool ModuleAnnouncer::set_state(ModuleState s) {
 // --- the directory ---
 
 Result<std::unique_ptr<ModuleDirectory>> ModuleDirectory::create(dds::Participant& participant,
-                                                                  const std::string& robot) {
+                                                                 const std::string& robot) {
   std::unique_ptr<ModuleDirectory> d(new ModuleDirectory());
   // The participant's thread may call after the directory is gone: it holds the shared part.
   auto shared = d->shared_;
-  auto r = participant.record_reader(dds::topic_name(robot, "modules"), kAnnouncementBytes,
-                                     kModuleLease,
-                                     [shared](const dds::RecordView& v) { on_record(*shared, v); });
+  auto r =
+      participant.record_reader(dds::topic_name(robot, "modules"), kAnnouncementBytes, kModuleLease,
+                                [shared](const dds::RecordView& v) { on_record(*shared, v); });
   if (!r) return r.error();
   return d;
 }
@@ -163,8 +176,8 @@ void ModuleDirectory::on_record(Shared& shared, const dds::RecordView& r) {
     if (!d) {
       m.refused = d.error().message;
     } else if (d->id != id) {
-      m.refused = "module '" + id + "' announced by " + m.source + " describes module '" + d->id +
-                  "'";
+      m.refused =
+          "module '" + id + "' announced by " + m.source + " describes module '" + d->id + "'";
     } else {
       m.description = std::move(d).value();
     }
@@ -209,9 +222,9 @@ const Placement::Slot* Placement::slot_of(const std::string& id) const {
 
 std::string encode_placement(const Placement& p) {
   std::ostringstream x;
-  x << kPlacementHeader << "\ngeneration " << p.generation << "\npartition " << p.partition
-    << "\n";
-  for (const auto& s : p.modules) x << "module " << s.id << " " << s.device << " " << s.digest << "\n";
+  x << kPlacementHeader << "\ngeneration " << p.generation << "\npartition " << p.partition << "\n";
+  for (const auto& s : p.modules)
+    x << "module " << s.id << " " << s.device << " " << s.digest << "\n";
   x << "system\n" << p.system;
   return x.str();
 }
@@ -240,7 +253,8 @@ Result<Placement> decode_placement(const std::string& text) {
     if (!m) return Error{"a placement with the line '" + line + "'"};
     std::istringstream in(*m);
     Placement::Slot s;
-    if (!(in >> s.id >> s.device >> s.digest)) return Error{"a placement with the line '" + line + "'"};
+    if (!(in >> s.id >> s.device >> s.digest))
+      return Error{"a placement with the line '" + line + "'"};
     p.modules.push_back(std::move(s));
   }
   if (line != "system") return Error{"a placement without its system"};
@@ -251,8 +265,8 @@ Result<Placement> decode_placement(const std::string& text) {
 Result<std::unique_ptr<PlacementWriter>> PlacementWriter::create(dds::Participant& participant,
                                                                  const std::string& robot) {
   std::unique_ptr<PlacementWriter> w(new PlacementWriter());
-  auto r = participant.record_writer(dds::topic_name(robot, "placement"), kPlacementBytes,
-                                     kModuleLease);
+  auto r =
+      participant.record_writer(dds::topic_name(robot, "placement"), kPlacementBytes, kModuleLease);
   if (!r) return r.error();
   w->writer_ = *r;
   return w;
@@ -271,19 +285,18 @@ Result<std::unique_ptr<PlacementReader>> PlacementReader::create(dds::Participan
                                                                  const std::string& robot) {
   std::unique_ptr<PlacementReader> reader(new PlacementReader());
   auto shared = reader->shared_;
-  auto r = participant.record_reader(
-      dds::topic_name(robot, "placement"), kPlacementBytes, kModuleLease,
-      [shared](const dds::RecordView& v) {
-        std::lock_guard lock(shared->mutex);
-        if (!v.alive) {
-          shared->latest.reset();
-        } else if (auto p = decode_placement(as_text(v.bytes))) {
-          shared->latest = std::move(p).value();
-        } else {
-          shared->malformed = p.error().message;
-        }
-        shared->changed.notify_all();
-      });
+  auto r = participant.record_reader(dds::topic_name(robot, "placement"), kPlacementBytes,
+                                     kModuleLease, [shared](const dds::RecordView& v) {
+                                       std::lock_guard lock(shared->mutex);
+                                       if (!v.alive) {
+                                         shared->latest.reset();
+                                       } else if (auto p = decode_placement(as_text(v.bytes))) {
+                                         shared->latest = std::move(p).value();
+                                       } else {
+                                         shared->malformed = p.error().message;
+                                       }
+                                       shared->changed.notify_all();
+                                     });
   if (!r) return r.error();
   return reader;
 }
@@ -291,9 +304,8 @@ Result<std::unique_ptr<PlacementReader>> PlacementReader::create(dds::Participan
 std::optional<Placement> PlacementReader::wait_newer(std::uint64_t after,
                                                      std::chrono::milliseconds timeout) const {
   std::unique_lock lock(shared_->mutex);
-  const bool got = shared_->changed.wait_for(lock, timeout, [&] {
-    return shared_->latest && shared_->latest->generation > after;
-  });
+  const bool got = shared_->changed.wait_for(
+      lock, timeout, [&] { return shared_->latest && shared_->latest->generation > after; });
   if (!got) return std::nullopt;
   return shared_->latest;
 }

@@ -9,6 +9,7 @@
 
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/robot/urdf_import.hpp"
+#include "urdf_text.hpp"
 
 namespace jb::modules {
 
@@ -34,9 +35,7 @@ std::string output_link(const std::string& id, const std::string& output) {
   return id + "." + output;
 }
 
-std::string triple(const Vec3& v) {
-  return exact_number(v.x()) + " " + exact_number(v.y()) + " " + exact_number(v.z());
-}
+using detail::triple;
 
 std::string origin_xml(const Origin& o) {
   return "<origin xyz=\"" + triple(o.xyz) + "\" rpy=\"" + triple(o.rpy) + "\"/>";
@@ -167,28 +166,17 @@ std::string joined_urdf(const AssembledArm& arm, const std::string& robot_name) 
   std::string parent = kBaseId;
   for (std::size_t k = 0; k < arm.modules.size(); ++k) {
     const ModuleDescription& m = arm.modules[k].description;
-    const char* type = m.type == JointType::Prismatic ? "prismatic"
-                       : m.continuous                 ? "continuous"
-                                                      : "revolute";
-    x << "  <joint name=\"" << xml_escape(m.joint_name) << "\" type=\"" << type << "\">\n"
+    x << "  <joint name=\"" << xml_escape(m.joint_name) << "\" type=\""
+      << detail::joint_type_name(m) << "\">\n"
       << "    <parent link=\"" << xml_escape(parent) << "\"/>\n"
       << "    <child link=\"" << xml_escape(m.link_name) << "\"/>\n"
       << "    " << origin_xml(m.origin) << "\n"
-      << "    <axis xyz=\"" << triple(m.axis) << "\"/>\n    <limit";
-    if (!m.continuous) {
-      x << " lower=\"" << exact_number(m.limits.lower) << "\" upper=\""
-        << exact_number(m.limits.upper) << "\"";
-    }
-    x << " velocity=\"" << exact_number(m.limits.velocity) << "\" effort=\""
-      << exact_number(m.limits.effort) << "\"/>\n  </joint>\n"
+      << "    <axis xyz=\"" << triple(m.axis) << "\"/>\n"
+      << "    <limit" << detail::limit_attributes(m) << "/>\n  </joint>\n"
       << "  <link name=\"" << xml_escape(m.link_name) << "\">\n    <inertial>\n"
       << "      " << origin_xml(m.inertial_origin) << "\n"
-      << "      <mass value=\"" << exact_number(m.mass) << "\"/>\n      <inertia";
-    const char* names[] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
-    for (std::size_t i = 0; i < 6; ++i) {
-      x << " " << names[i] << "=\"" << exact_number(m.inertia[i]) << "\"";
-    }
-    x << "/>\n    </inertial>\n";
+      << "      <mass value=\"" << exact_number(m.mass) << "\"/>\n"
+      << "      <inertia" << detail::inertia_attributes(m) << "/>\n    </inertial>\n";
     for (const auto& v : m.visuals) x << "    " << v.xml << "\n";
     x << "  </link>\n";
     const ModuleOutput& out = *m.output(arm.outputs[k]);
@@ -215,9 +203,7 @@ std::string describe_arm(const AssembledArm& arm) {
   for (std::size_t k = 0; k < arm.modules.size(); ++k) {
     const SourcedModule& m = arm.modules[k];
     const ModuleDescription& d = m.description;
-    const char* type = d.type == JointType::Prismatic ? "prismatic"
-                       : d.continuous                 ? "continuous"
-                                                      : "revolute";
+    const char* type = detail::joint_type_name(d);
     char line[512];
     std::snprintf(line, sizeof line, "  %zu. %-12s joint %-10s %-10s on %s%s%s  (%s)\n", k + 1,
                   d.id.c_str(), d.joint_name.c_str(), type, d.attach_to.c_str(),

@@ -3,14 +3,45 @@
 
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/modules/module_description.hpp"
+#include "urdf_text.hpp"
 
 namespace jb::modules {
 
-namespace {
+namespace detail {
 
 std::string triple(const Vec3& v) {
   return exact_number(v.x()) + " " + exact_number(v.y()) + " " + exact_number(v.z());
 }
+
+const char* joint_type_name(const ModuleDescription& m) {
+  if (m.type == JointType::Prismatic) return "prismatic";
+  return m.continuous ? "continuous" : "revolute";
+}
+
+std::string limit_attributes(const ModuleDescription& m) {
+  std::string s;
+  if (!m.continuous) {
+    s += " lower=\"" + exact_number(m.limits.lower) + "\" upper=\"" + exact_number(m.limits.upper) +
+         "\"";
+  }
+  return s + " velocity=\"" + exact_number(m.limits.velocity) + "\" effort=\"" +
+         exact_number(m.limits.effort) + "\"";
+}
+
+std::string inertia_attributes(const ModuleDescription& m) {
+  const char* names[] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
+  std::string s;
+  for (std::size_t k = 0; k < 6; ++k) {
+    s += std::string(" ") + names[k] + "=\"" + exact_number(m.inertia[k]) + "\"";
+  }
+  return s;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::triple;
 
 /// An <origin> line, or nothing for the identity (URDF's default).
 std::string origin_line(const Origin& o, const std::string& indent) {
@@ -18,11 +49,6 @@ std::string origin_line(const Origin& o, const std::string& indent) {
   std::string s = indent + "<origin xyz=\"" + triple(o.xyz) + "\"";
   if (!o.rpy.isZero(0.0)) s += " rpy=\"" + triple(o.rpy) + "\"";
   return s + "/>\n";
-}
-
-const char* type_name(const ModuleDescription& m) {
-  if (m.type == JointType::Prismatic) return "prismatic";
-  return m.continuous ? "continuous" : "revolute";
 }
 
 }  // namespace
@@ -35,22 +61,13 @@ std::string module_xml(const ModuleDescription& m) {
     << "<module format=\"" << m.format << "\" id=\"" << m.id << "\">\n"
     << "  <attach to=\"" << m.attach_to << "\"";
   if (!m.attach_output.empty()) x << " output=\"" << m.attach_output << "\"";
-  x << "/>\n  <joint name=\"" << xml_escape(m.joint_name) << "\" type=\"" << type_name(m) << "\">\n"
+  x << "/>\n  <joint name=\"" << xml_escape(m.joint_name) << "\" type=\""
+    << detail::joint_type_name(m) << "\">\n"
     << origin_line(m.origin, "    ") << "    <axis xyz=\"" << triple(m.axis) << "\"/>\n"
-    << "    <limit";
-  if (!m.continuous) {
-    x << " lower=\"" << exact_number(m.limits.lower) << "\" upper=\""
-      << exact_number(m.limits.upper) << "\"";
-  }
-  x << " velocity=\"" << exact_number(m.limits.velocity) << "\" effort=\""
-    << exact_number(m.limits.effort) << "\"/>\n  </joint>\n"
+    << "    <limit" << detail::limit_attributes(m) << "/>\n  </joint>\n"
     << "  <link name=\"" << xml_escape(m.link_name) << "\">\n    <inertial>\n"
     << origin_line(m.inertial_origin, "      ") << "      <mass value=\"" << exact_number(m.mass)
-    << "\"/>\n      <inertia";
-  const char* names[] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
-  for (std::size_t k = 0; k < 6; ++k)
-    x << " " << names[k] << "=\"" << exact_number(m.inertia[k]) << "\"";
-  x << "/>\n    </inertial>\n";
+    << "\"/>\n      <inertia" << detail::inertia_attributes(m) << "/>\n    </inertial>\n";
   for (const auto& v : m.visuals) x << "    " << v.xml << "\n";
   x << "  </link>\n";
   for (const auto& o : m.outputs) {

@@ -23,12 +23,13 @@ using Clock = std::chrono::steady_clock;
 
 struct AssembleArgs : TaskArgs {
   std::string robot_name;
-  int expect = 0;              ///< --modules: wait for this many (0: until the announcements rest)
-  std::string wait = "10s";    ///< how long to wait for them
-  std::string quiet = "1s";    ///< without --modules: no new announcement for this long
+  int expect = 0;            ///< --modules: wait for this many (0: until the announcements rest)
+  std::string wait = "10s";  ///< how long to wait for them
+  std::string quiet = "1s";  ///< without --modules: no new announcement for this long
   std::string out = "out/assemble";
-  std::string watchdog = "15ms";  ///< the simulator's: a lockstep cycle that takes longer is a fault
-  std::string hold = "1s";        ///< how long the simulator holds the arm after one
+  std::string watchdog =
+      "15ms";               ///< the simulator's: a lockstep cycle that takes longer is a fault
+  std::string hold = "1s";  ///< how long the simulator holds the arm after one
   int domain = -1;
   std::vector<std::string> interfaces, peers;
 };
@@ -78,7 +79,7 @@ int run_devices(const AssembleArgs& a, const fs::path& system, const std::string
       RunArgs run;
       run.file = system.string();
       run.device = names[k];
-      run.domain = a.domain >= 0 ? a.domain : 0;
+      run.domain = a.domain;  // -1: $JB_DDS_DOMAIN or 0, as the announcements
       run.partition = partition;
       run.interfaces = a.interfaces;
       run.peers = a.peers;
@@ -101,12 +102,7 @@ int run_assemble(AssembleArgs a) {
     std::cerr << "jb assemble: --wait and --quiet take a duration (e.g. 10s, 500ms)\n";
     return kExitBadInput;
   }
-  dds::DdsOptions o;
-  o.domain = a.domain >= 0 ? a.domain : 0;
-  o.partition = distributed::robot_partition(a.robot_name);
-  o.interfaces = a.interfaces;
-  o.peers = a.peers;
-  auto participant = dds::Participant::create(o);
+  auto participant = distributed::robot_participant(a.robot_name, a.domain, a.interfaces, a.peers);
   if (!participant) {
     std::cerr << "jb assemble: " << participant.error().message << "\n";
     return 1;
@@ -171,8 +167,8 @@ int run_assemble(AssembleArgs a) {
   placement.system = prepared->system_text;
   for (std::size_t k = 0; k < arm->modules.size(); ++k) {
     const auto& d = arm->modules[k].description;
-    placement.modules.push_back({d.id, "Joint" + std::to_string(k + 1),
-                                 distributed::text_digest(modules::module_xml(d))});
+    placement.modules.push_back(
+        {d.id, "Joint" + std::to_string(k + 1), distributed::text_digest(modules::module_xml(d))});
   }
   if (!(*placements)->publish(placement)) {
     std::cerr << "jb assemble: the placement was not sent\n";
@@ -194,8 +190,7 @@ void add_assemble_command(CLI::App& app, int& exit_code) {
       "assemble",
       "form the arm from the joint modules that announce themselves (jb module run), and run "
       "the line-tracking task on it");
-  cmd->add_option("--robot", args->robot_name, "the arm's name (its modules' --robot)")
-      ->required();
+  cmd->add_option("--robot", args->robot_name, "the arm's name (its modules' --robot)")->required();
   cmd->add_option("--modules", args->expect,
                   "wait until this many modules announced themselves (default: until no new "
                   "one for --quiet)");
@@ -203,15 +198,14 @@ void add_assemble_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--quiet", args->quiet,
                   "without --modules: the announcements are complete once none came for this long")
       ->capture_default_str();
-  cmd->add_option("--out", args->out,
-                  "the folder of the joined URDF and the controller system")
+  cmd->add_option("--out", args->out, "the folder of the joined URDF and the controller system")
       ->capture_default_str();
   cmd->add_option("--watchdog", args->watchdog,
                   "a lockstep cycle whose torques take longer is a fault (as jb run's)")
       ->capture_default_str();
   cmd->add_option("--hold", args->hold, "how long the arm is held after a fault")
       ->capture_default_str();
-  cmd->add_option("--domain", args->domain, "DDS domain id (default 0)");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
   cmd->add_option("--interface", args->interfaces,
                   "network address DDS may use (repeatable; default: loopback only)");
   cmd->add_option("--peer", args->peers,

@@ -63,12 +63,7 @@ int run_module(const ModuleRunArgs& a) {
     std::cerr << "jb module run: --wait '" << a.wait << "' is not a duration (e.g. 30s)\n";
     return kExitBadInput;
   }
-  dds::DdsOptions o;
-  o.domain = a.domain >= 0 ? a.domain : 0;
-  o.partition = distributed::robot_partition(a.robot);
-  o.interfaces = a.interfaces;
-  o.peers = a.peers;
-  auto participant = dds::Participant::create(o);
+  auto participant = distributed::robot_participant(a.robot, a.domain, a.interfaces, a.peers);
   if (!participant) {
     std::cerr << "jb module run: " << participant.error().message << "\n";
     return 1;
@@ -92,8 +87,8 @@ int run_module(const ModuleRunArgs& a) {
     if (!p) continue;
     placed = p;
     if (!p->slot_of(m->id)) {
-      std::printf("jb module run: '%s' is not in the arm placed (generation %llu)\n",
-                  m->id.c_str(), static_cast<unsigned long long>(p->generation));
+      std::printf("jb module run: '%s' is not in the arm placed (generation %llu)\n", m->id.c_str(),
+                  static_cast<unsigned long long>(p->generation));
       continue;
     }
     break;
@@ -124,7 +119,7 @@ int run_module(const ModuleRunArgs& a) {
   RunArgs run;
   run.file = system.string();
   run.device = slot.device;
-  run.domain = o.domain;
+  run.domain = a.domain;  // as the announcements: -1 is $JB_DDS_DOMAIN or 0
   run.partition = placed->partition;
   run.interfaces = a.interfaces;
   run.peers = a.peers;
@@ -146,7 +141,7 @@ void add_module_run_command(CLI::App* module, int& exit_code) {
   cmd->add_option("file", args->file, "the module's description (.module)")->required();
   cmd->add_option("--robot", args->robot, "the arm it belongs to (its assembler's --robot)")
       ->required();
-  cmd->add_option("--domain", args->domain, "DDS domain id (default 0)");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
   cmd->add_option("--interface", args->interfaces,
                   "network address DDS may use (repeatable; default: loopback only)");
   cmd->add_option("--peer", args->peers,

@@ -30,6 +30,12 @@ inline constexpr std::size_t kPlacementBytes = 1024 * 1024;
 /// "jb-robot-<robot>": the partition of one robot's announcements and placements.
 std::string robot_partition(const std::string& robot);
 
+/// The participant of one robot's announcements and placements, in robot_partition(robot);
+/// `domain` below 0 is $JB_DDS_DOMAIN or 0, as for `jb run`.
+Result<std::unique_ptr<dds::Participant>> robot_participant(
+    const std::string& robot, int domain, const std::vector<std::string>& interfaces,
+    const std::vector<std::string>& peers);
+
 /// What a module process says it is doing.
 enum class ModuleState : std::uint8_t { Waiting, Placed, Running, Ended };
 const char* state_name(ModuleState s);
