@@ -79,15 +79,15 @@ void expect_assembled_as_generated(const std::vector<fs::path>& files, const std
   auto modules = start_modules(files, robot, dir.path);
   // The watchdog is test_faults' subject; here nine processes share two cores, and a process
   // held by the host for longer than a lockstep cycle's 15 ms is not what is checked.
-  const test::CommandResult assembled =
-      test::shell(kJb + " assemble --robot " + robot + " --modules " +
-                  std::to_string(files.size()) + " " + line + " --watchdog 2s --out " +
-                  (dir.path / "out").string());
+  const test::CommandResult assembled = test::shell(
+      kJb + " assemble --robot " + robot + " --modules " + std::to_string(files.size()) + " " +
+      line + " --watchdog 2s --out " + (dir.path / "out").string());
   if (assembled.code != 0) {
     for (auto& m : modules) m.stop(5000);
     std::string logs;
     for (const auto& e : fs::directory_iterator(dir.path)) {
-      if (e.path().extension() == ".log") logs += "--- " + e.path().filename().string() + "\n" + read_file(e.path());
+      if (e.path().extension() == ".log")
+        logs += "--- " + e.path().filename().string() + "\n" + read_file(e.path());
     }
     FAIL() << assembled.out << "\nthe modules' logs:\n" << logs;
   }
@@ -99,9 +99,9 @@ void expect_assembled_as_generated(const std::vector<fs::path>& files, const std
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe_wait_status(status);
   }
   const fs::path urdf = dir.path / "out" / (robot + ".urdf");
-  const test::CommandResult gen = test::shell(kJb + " gen " + urdf.string() + " " + line +
-                                              " --devices per-joint -o " +
-                                              (dir.path / "gen" / "controller.sys").string());
+  const test::CommandResult gen =
+      test::shell(kJb + " gen " + urdf.string() + " " + line + " --devices per-joint -o " +
+                  (dir.path / "gen" / "controller.sys").string());
   ASSERT_EQ(gen.code, 0) << gen.out;
   auto without_comments_and_model = [](std::string s) {
     for (std::size_t a; (a = s.find("<!--")) != std::string::npos;)
@@ -113,22 +113,22 @@ void expect_assembled_as_generated(const std::vector<fs::path>& files, const std
   EXPECT_EQ(without_comments_and_model(read_file(dir.path / "out" / "controller.sys")),
             without_comments_and_model(read_file(dir.path / "gen" / "controller.sys")));
   // The same controller in one process, from jb gen's file: the same q to the last bit.
-  const test::CommandResult single = test::shell(kJb + " run " + (dir.path / "gen" / "controller.sys").string());
+  const test::CommandResult single =
+      test::shell(kJb + " run " + (dir.path / "gen" / "controller.sys").string());
   ASSERT_EQ(single.code, 0) << single.out;
   EXPECT_EQ(final_state(assembled.out), final_state(single.out));
   EXPECT_NE(final_state(single.out).find("made "), std::string::npos) << single.out;
 }
 
 TEST(ModuleProcesses, TheScaraAssembledFromItsModulesRunsAsJbGenWritesIt) {
-  expect_assembled_as_generated(module_files(test::examples("modules/scara")), kScaraLine,
-                                "scara");
+  expect_assembled_as_generated(module_files(test::examples("modules/scara")), kScaraLine, "scara");
 }
 
 TEST(ModuleProcesses, ASevenJointArmAssembledFromItsModulesRunsAsJbGenWritesIt) {
   const test::ScratchDir split("jb_assemble_split");
-  const test::CommandResult r = test::shell(kJb + " module split " +
-                                            test::examples("robots/iiwa14_dh.csv") + " -o " +
-                                            split.path.string());
+  const test::CommandResult r =
+      test::shell(kJb + " module split " + test::examples("robots/iiwa14_dh.csv") + " -o " +
+                  split.path.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto files = module_files(split.path);
   ASSERT_EQ(files.size(), 7u);
@@ -139,17 +139,15 @@ TEST(ModuleProcesses, ASevenJointArmAssembledFromItsModulesRunsAsJbGenWritesIt) 
 /// Runs `jb assemble` on the modules of `files` (waiting 5 s for `expect` of them), `during`
 /// meanwhile, and returns its result; the modules are stopped after it, and none of them may
 /// have run a device.
-test::CommandResult refused_assembly(const std::vector<fs::path>& files, int expect,
-                                     const std::string& what,
-                                     const std::function<void(std::vector<ChildProcess>&)>& during =
-                                         {}) {
+test::CommandResult refused_assembly(
+    const std::vector<fs::path>& files, int expect, const std::string& what,
+    const std::function<void(std::vector<ChildProcess>&)>& during = {}) {
   const test::ScratchDir dir("jb_refused_" + what);
   const std::string robot = robot_name(what);
   auto modules = start_modules(files, robot, dir.path);
   auto assembling = std::async(std::launch::async, [&] {
-    return test::shell(kJb + " assemble --robot " + robot + " --modules " +
-                       std::to_string(expect) + " --wait 5s " + kScaraLine + " --out " +
-                       (dir.path / "out").string());
+    return test::shell(kJb + " assemble --robot " + robot + " --modules " + std::to_string(expect) +
+                       " --wait 5s " + kScaraLine + " --out " + (dir.path / "out").string());
   });
   if (during) during(modules);
   const test::CommandResult r = assembling.get();
@@ -195,8 +193,8 @@ TEST(ModuleProcesses, ABadModuleFileIsNeverAnnounced) {
   std::string text = read_file(test::examples("modules/scara/02_q2.module"));
   text.replace(text.find("velocity=\"12\""), 13, "velocity=\"0\"");
   { std::ofstream(dir.path / "q2.module") << text; }
-  const test::CommandResult r = test::shell(kJb + " module run " + (dir.path / "q2.module").string() +
-                                            " --robot " + robot_name("bad"));
+  const test::CommandResult r = test::shell(
+      kJb + " module run " + (dir.path / "q2.module").string() + " --robot " + robot_name("bad"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("q2.module: module 'q2': joint limit velocity 0 is not a positive rate"),
             std::string::npos)
