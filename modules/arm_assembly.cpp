@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "jointblocks/common/number_text.hpp"
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/robot/urdf_import.hpp"
 #include "urdf_text.hpp"
@@ -175,7 +176,7 @@ std::string joined_urdf(const AssembledArm& arm, const std::string& robot_name) 
       << "    <limit" << detail::limit_attributes(m) << "/>\n  </joint>\n"
       << "  <link name=\"" << xml_escape(m.link_name) << "\">\n    <inertial>\n"
       << "      " << origin_xml(m.inertial_origin) << "\n"
-      << "      <mass value=\"" << exact_number(m.mass) << "\"/>\n"
+      << "      <mass value=\"" << shortest_text(m.mass) << "\"/>\n"
       << "      <inertia" << detail::inertia_attributes(m) << "/>\n    </inertial>\n";
     for (const auto& v : m.visuals) x << "    " << v.xml << "\n";
     x << "  </link>\n";

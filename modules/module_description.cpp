@@ -1,8 +1,9 @@
 #include "jointblocks/modules/module_description.hpp"
 
+#include "jointblocks/common/number_text.hpp"
+
 #include <tinyxml2.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -120,16 +121,6 @@ Origin origin_of(const XMLElement* parent, const std::string& field, const At& a
   return o;
 }
 
-bool valid_id(const std::string& id) {
-  if (id.empty() || id.size() > kMaxIdLength) return false;
-  for (char c : id) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') {
-      return false;
-    }
-  }
-  return true;
-}
-
 void read_joint(const XMLElement& module, ModuleDescription& m, const At& at) {
   const XMLElement& joint = *child(module, "joint", "joint", at, true);
   only_children(joint, {"origin", "axis", "limit"}, at);
@@ -191,7 +182,7 @@ void read_outputs(const XMLElement& module, ModuleDescription& m, const At& at) 
     only_children(*o, {"origin"}, at);
     ModuleOutput out;
     out.name = required_attribute(*o, "name", "output name", at);
-    if (!valid_id(out.name)) {
+    if (!is_module_id(out.name)) {
       throw Bad{at.at(o->GetLineNum()) + "output name '" + out.name +
                 "' is not a name (letters, digits, '_', '-', '.')"};
     }
@@ -211,18 +202,11 @@ void read_outputs(const XMLElement& module, ModuleDescription& m, const At& at) 
 
 std::string check_inertia(const ModuleDescription& m) {
   if (!(m.mass > 0.0)) {
-    return "link mass " + exact_number(m.mass) + " kg is not positive (a module has mass)";
+    return "link mass " + shortest_text(m.mass) + " kg is not positive (a module has mass)";
   }
-  const Mat3 I = m.link_inertial().inertia;
-  const Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-  const Vec3 ev = es.eigenvalues();  // ascending
-  std::ostringstream os;
-  os << " (principal moments " << ev(0) << ", " << ev(1) << ", " << ev(2) << " kg m^2)";
-  if (!(ev(0) > 0.0)) return "link inertia is not positive definite" + os.str();
-  if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9)) {
-    return "link inertia violates the triangle inequality" + os.str() + ": no rigid body has it";
-  }
-  return {};
+  // The chain's own rule (src/robot/chain.cpp), and positive definite: a module has a body.
+  const std::string problem = inertial_problem(m.link_inertial(), true);
+  return problem.empty() ? problem : "link " + problem;
 }
 
 void check_values(const ModuleDescription& m, const At& at) {
@@ -230,12 +214,12 @@ void check_values(const ModuleDescription& m, const At& at) {
     throw Bad{at.at(0) + "format " + std::to_string(m.format) +
               " is not supported (this jb reads " + std::to_string(kModuleFormat) + ")"};
   }
-  if (!valid_id(m.id) || m.id == kBaseId) {
+  if (!is_module_id(m.id) || m.id == kBaseId) {
     throw Bad{at.at(0) + "id '" + m.id + "' is not an identifier (1 to " +
               std::to_string(kMaxIdLength) + " letters, digits, '_', '-', '.'; not '" + kBaseId +
               "')"};
   }
-  if (!valid_id(m.attach_to)) {
+  if (!is_module_id(m.attach_to)) {
     throw Bad{at.at(0) + "attach to '" + m.attach_to + "' is not a module identifier or '" +
               kBaseId + "'"};
   }
@@ -251,16 +235,16 @@ void check_values(const ModuleDescription& m, const At& at) {
   if (!m.continuous) {
     if (!std::isfinite(m.limits.lower) || !std::isfinite(m.limits.upper) ||
         !(m.limits.lower <= m.limits.upper)) {
-      throw Bad{at.at(0) + "joint limit lower " + exact_number(m.limits.lower) + " and upper " +
-                exact_number(m.limits.upper) + " are not an interval"};
+      throw Bad{at.at(0) + "joint limit lower " + shortest_text(m.limits.lower) + " and upper " +
+                shortest_text(m.limits.upper) + " are not an interval"};
     }
   }
   if (!(m.limits.velocity > 0.0) || !std::isfinite(m.limits.velocity)) {
-    throw Bad{at.at(0) + "joint limit velocity " + exact_number(m.limits.velocity) +
+    throw Bad{at.at(0) + "joint limit velocity " + shortest_text(m.limits.velocity) +
               " is not a positive rate"};
   }
   if (!(m.limits.effort > 0.0) || !std::isfinite(m.limits.effort)) {
-    throw Bad{at.at(0) + "joint limit effort " + exact_number(m.limits.effort) +
+    throw Bad{at.at(0) + "joint limit effort " + shortest_text(m.limits.effort) +
               " is not a positive torque or force"};
   }
   for (double v : m.inertia) {
@@ -309,6 +293,16 @@ ModuleDescription read(const std::string& text, const std::string& where) {
 }
 
 }  // namespace
+
+bool is_module_id(const std::string& s) {
+  if (s.empty() || s.size() > kMaxIdLength) return false;
+  for (char c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') {
+      return false;
+    }
+  }
+  return true;
+}
 
 Pose Origin::pose() const {
   Pose p;
@@ -374,12 +368,6 @@ Result<bool> validate_module(const ModuleDescription& m, const std::string& wher
   } catch (const Bad& bad) {
     return Error{bad.message};
   }
-}
-
-std::string exact_number(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 }  // namespace jb::modules

@@ -1,21 +1,9 @@
 // The modules of a chain (`jb module split`): one per movable joint, in URDF's convention.
-#include <cctype>
-
 #include "jointblocks/modules/arm_assembly.hpp"
 
 namespace jb::modules {
 
 namespace {
-
-bool is_identifier(const std::string& s) {
-  if (s.empty() || s.size() > 64 || s == kBaseId) return false;
-  for (char c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') {
-      return false;
-    }
-  }
-  return true;
-}
 
 std::array<double, 6> six(const Mat3& I) {
   return {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)};
@@ -41,7 +29,7 @@ Result<std::vector<ModuleDescription>> split_chain(const Chain& chain, const std
     rest = Pose{Mat3::Identity(), j.after.R.transpose() * j.after.p};
 
     ModuleDescription m;
-    m.id = is_identifier(joint) ? joint : "j" + std::to_string(i + 1);
+    m.id = is_module_id(joint) && joint != kBaseId ? joint : "j" + std::to_string(i + 1);
     m.attach_to = out.empty() ? kBaseId : out.back().id;
     m.joint_name = joint;
     m.link_name = k < chain.link_names.size() ? chain.link_names[k] : joint + "_link";

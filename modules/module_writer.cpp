@@ -1,6 +1,7 @@
 // A module description as the text of its file (the reader is module_description.cpp).
 #include <sstream>
 
+#include "jointblocks/common/number_text.hpp"
 #include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/modules/module_description.hpp"
 #include "urdf_text.hpp"
@@ -10,7 +11,7 @@ namespace jb::modules {
 namespace detail {
 
 std::string triple(const Vec3& v) {
-  return exact_number(v.x()) + " " + exact_number(v.y()) + " " + exact_number(v.z());
+  return shortest_text(v.x()) + " " + shortest_text(v.y()) + " " + shortest_text(v.z());
 }
 
 const char* joint_type_name(const ModuleDescription& m) {
@@ -21,18 +22,18 @@ const char* joint_type_name(const ModuleDescription& m) {
 std::string limit_attributes(const ModuleDescription& m) {
   std::string s;
   if (!m.continuous) {
-    s += " lower=\"" + exact_number(m.limits.lower) + "\" upper=\"" + exact_number(m.limits.upper) +
-         "\"";
+    s += " lower=\"" + shortest_text(m.limits.lower) + "\" upper=\"" +
+         shortest_text(m.limits.upper) + "\"";
   }
-  return s + " velocity=\"" + exact_number(m.limits.velocity) + "\" effort=\"" +
-         exact_number(m.limits.effort) + "\"";
+  return s + " velocity=\"" + shortest_text(m.limits.velocity) + "\" effort=\"" +
+         shortest_text(m.limits.effort) + "\"";
 }
 
 std::string inertia_attributes(const ModuleDescription& m) {
   const char* names[] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
   std::string s;
   for (std::size_t k = 0; k < 6; ++k) {
-    s += std::string(" ") + names[k] + "=\"" + exact_number(m.inertia[k]) + "\"";
+    s += std::string(" ") + names[k] + "=\"" + shortest_text(m.inertia[k]) + "\"";
   }
   return s;
 }
@@ -66,7 +67,7 @@ std::string module_xml(const ModuleDescription& m) {
     << origin_line(m.origin, "    ") << "    <axis xyz=\"" << triple(m.axis) << "\"/>\n"
     << "    <limit" << detail::limit_attributes(m) << "/>\n  </joint>\n"
     << "  <link name=\"" << xml_escape(m.link_name) << "\">\n    <inertial>\n"
-    << origin_line(m.inertial_origin, "      ") << "      <mass value=\"" << exact_number(m.mass)
+    << origin_line(m.inertial_origin, "      ") << "      <mass value=\"" << shortest_text(m.mass)
     << "\"/>\n      <inertia" << detail::inertia_attributes(m) << "/>\n    </inertial>\n";
   for (const auto& v : m.visuals) x << "    " << v.xml << "\n";
   x << "  </link>\n";

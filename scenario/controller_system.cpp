@@ -1,5 +1,7 @@
 #include "jointblocks/scenario/controller_system.hpp"
 
+#include "jointblocks/common/number_text.hpp"
+
 #include <tinyxml2.h>
 
 #include <algorithm>
@@ -14,10 +16,7 @@ namespace jb::scenario {
 
 std::string exact_literal(double v) {
   if (std::isinf(v)) return v > 0 ? "1.0E300" : "-1.0E300";  // IEC has no infinity literal
-  char buf[40];
-  // The shortest text that reads back to the same bits.
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, r.ptr);
+  std::string s = shortest_text(v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }

@@ -121,12 +121,7 @@ void common_qos(Qos& q, std::size_t depth, Liveliness liveliness) {
       liveliness == Liveliness::Leased ? kLiveliness : eprosima::fastrtps::c_TimeInfinite;
 }
 
-/// A writer's id for MessageView and LostHandler: its instance handle, folded.
-std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
-  std::uint64_t id = 1469598103934665603ull;  // FNV-1a over the 16 bytes (a GUID)
-  for (std::size_t i = 0; i < 16; ++i) id = (id ^ h.value[i]) * 1099511628211ull;
-  return id;
-}
+using detail::writer_id;
 
 /// A type another program defines: the sample is its serialised bytes (ForeignWriter writes
 /// them), behind the CDR little-endian encapsulation header.

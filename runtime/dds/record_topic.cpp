@@ -173,15 +173,11 @@ RecordListener::RecordListener(fdds::TypeSupport& type, RecordHandler on_record)
   sample_.reset(static_cast<Record*>(type.create_data()));
 }
 
-namespace {
-
 std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
-  std::uint64_t id = 1469598103934665603ull;  // as participant.cpp folds a writer's handle
+  std::uint64_t id = 1469598103934665603ull;  // FNV-1a over the 16 bytes (a GUID)
   for (std::size_t i = 0; i < 16; ++i) id = (id ^ h.value[i]) * 1099511628211ull;
   return id;
 }
-
-}  // namespace
 
 void RecordListener::on_data_available(fdds::DataReader* reader) {
   std::lock_guard lock(mutex_);

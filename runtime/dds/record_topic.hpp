@@ -22,6 +22,10 @@ namespace jb::dds::detail {
 
 namespace fdds = eprosima::fastdds::dds;
 
+/// A writer's id, as MessageView, RecordView and LostHandler give it: its handle (a GUID),
+/// folded to 64 bits.
+std::uint64_t writer_id(const fdds::InstanceHandle_t& h);
+
 /// A record in memory: its key and up to `capacity` bytes, allocated once.
 struct Record {
   std::uint32_t key_length = 0;

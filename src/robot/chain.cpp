@@ -63,9 +63,7 @@ LinkInertial transform_inertial(const LinkInertial& in, const Pose& pose) {
   return out;
 }
 
-namespace {
-
-std::string check_inertial(const LinkInertial& l) {
+std::string inertial_problem(const LinkInertial& l, bool definite) {
   if (!std::isfinite(l.mass)) return "mass is not a finite number";
   if (l.mass < 0.0) return "mass is negative (" + std::to_string(l.mass) + " kg)";
   if (!l.com.allFinite()) return "centre of mass is not finite";
@@ -76,10 +74,10 @@ std::string check_inertial(const LinkInertial& l) {
   }
   const Eigen::SelfAdjointEigenSolver<Mat3> es(l.inertia);
   const Vec3 ev = es.eigenvalues();  // ascending
-  if (ev(0) < -1e-12 * scale) {
+  if (definite ? !(ev(0) > 0.0) : ev(0) < -1e-12 * scale) {
     std::ostringstream os;
-    os << "inertia is not positive semi-definite (principal moments " << ev(0) << ", " << ev(1)
-       << ", " << ev(2) << ")";
+    os << "inertia is not positive " << (definite ? "definite" : "semi-definite")
+       << " (principal moments " << ev(0) << ", " << ev(1) << ", " << ev(2) << ")";
     return os.str();
   }
   if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9) - 1e-12 * scale) {
@@ -90,8 +88,6 @@ std::string check_inertial(const LinkInertial& l) {
   }
   return {};
 }
-
-}  // namespace
 
 Result<bool> validate_chain(const Chain& chain, const std::string& where) {
   if (chain.joints.empty()) return Error{where + ": the chain has no movable joint"};
@@ -104,7 +100,7 @@ Result<bool> validate_chain(const Chain& chain, const std::string& where) {
     const std::string name = i < static_cast<int>(chain.joint_names.size())
                                  ? chain.joint_names[static_cast<std::size_t>(i)]
                                  : "#" + std::to_string(i + 1);
-    const std::string problem = check_inertial(j.link);
+    const std::string problem = inertial_problem(j.link);
     if (!problem.empty()) {
       return Error{where + ": the link moved by joint '" + name + "': " + problem};
     }

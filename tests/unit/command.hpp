@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -25,6 +27,21 @@ inline CommandResult shell(const std::string& cmd) {
   while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// The whole text of a file ("" if it cannot be read).
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The line "drive 'arm' made N steps; q = ..." a run printed (runs compare it to the bit).
+inline std::string final_state(const std::string& out) {
+  const std::size_t at = out.find("drive 'arm' made");
+  return at == std::string::npos ? "(no final state in: " + out + ")"
+                                 : out.substr(at, out.find('\n', at) - at);
 }
 
 /// SIM_CONTROL's MODEL value as a system file's text has it (between &apos; quotes), or "".

@@ -4,7 +4,6 @@
 #include <sys/wait.h>
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +12,7 @@
 
 #include "command.hpp"
 #include "external_data.hpp"
+#include "jointblocks/common/number_text.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
@@ -45,18 +45,7 @@ std::vector<double> numbers_after(const std::string& json, const std::string& ke
   return j.at(key).get<std::vector<double>>();
 }
 
-/// A number as text that reads back to the same double.
-std::string modules_text(double v) {
-  char buf[40];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_file;
 
 const std::string kScara = test::examples("robots/scara.urdf");
 
@@ -491,11 +480,7 @@ std::string without_model(std::string text) {
   return text;
 }
 
-/// The line "drive 'arm' made N steps; q = ..." a run printed.
-std::string final_state(const std::string& out) {
-  const std::size_t at = out.find("drive 'arm' made");
-  return at == std::string::npos ? "(no final state)" : out.substr(at, out.find('\n', at) - at);
-}
+using test::final_state;
 
 TEST(JbGen, WritesTheSystemJbDemoRunsAndJbRunRunsItToTheSameLastBit) {
   const auto dir = std::filesystem::temp_directory_path() / "jb_cli_gen";
@@ -544,7 +529,7 @@ std::vector<double> torques(const std::string& robot, const std::vector<double>&
                             const std::vector<double>& qd, const std::vector<double>& qdd) {
   auto list = [](const std::vector<double>& v) {
     std::string s;
-    for (double x : v) s += (s.empty() ? "" : ",") + modules_text(x);
+    for (double x : v) s += (s.empty() ? "" : ",") + shortest_text(x);
     return s;
   };
   const CommandResult r = run("robot id " + robot + " --q " + list(q) + " --qd " + list(qd) +

@@ -31,12 +31,7 @@ using test::CommandResult;
 using test::ScratchDir;
 using test::shell;
 
-std::string read_file(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::read_file;
 
 /// The rest of the first line of `text` that starts with `key` and a space ("" if none).
 std::string field(const std::string& text, const std::string& key) {

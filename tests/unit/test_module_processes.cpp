@@ -28,19 +28,9 @@ using namespace std::chrono_literals;
 const std::string kJb = JB_BINARY;
 const std::string kScaraLine = "--from 0.738,0.307,0.160 --to -0.338,-0.728,0.160";
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_file;
 
-/// The "drive 'arm' made N steps; q = ..." line of a run's output.
-std::string final_state(const std::string& out) {
-  const auto at = out.find("drive 'arm' made");
-  if (at == std::string::npos) return "(no final state in: " + out + ")";
-  return out.substr(at, out.find('\n', at) - at);
-}
+using test::final_state;
 
 /// A robot name no other run on this host uses.
 std::string robot_name(const std::string& what) {

@@ -99,13 +99,17 @@ TEST(ModuleSplitJoin, AUrdfChainKeepsItsNamesAxesAndLinkFrames) {
   EXPECT_EQ(q4.id, "q4");
   EXPECT_EQ(q4.joint_name, "q4");
   EXPECT_EQ(q4.type, JointType::Prismatic);
-  // scara.urdf: q4's limit is lower 0, upper 0.35, velocity 1, effort 200, and its link
-  // (the quill, 1 kg) carries the flange 0.2 m below the joint... read from the file by hand.
+  // scara.urdf, read by hand: q4's limit is lower 0, upper 0.35, velocity 1, effort 200; its
+  // link, the quill, is 1 kg with the centre of mass 0.15 m below its frame; the flange sits
+  // at the quill's frame (flange_joint's origin is zero).
   EXPECT_EQ(q4.limits.lower, 0.0);
   EXPECT_EQ(q4.limits.upper, 0.35);
   EXPECT_EQ(q4.limits.velocity, 1.0);
   EXPECT_EQ(q4.limits.effort, 200.0);
   EXPECT_EQ(q4.mass, 1.0);
+  EXPECT_EQ(q4.inertial_origin.xyz, Vec3(0, 0, -0.15));
+  ASSERT_EQ(q4.outputs.size(), 1u);
+  EXPECT_TRUE(q4.outputs[0].origin.is_identity());
   EXPECT_EQ((*split)[1].link_name, "forearm");
   EXPECT_EQ((*split)[0].attach_to, kBaseId);
   EXPECT_EQ((*split)[2].attach_to, "q2");

@@ -27,12 +27,7 @@ struct Scratch : test::ScratchDir {
   Scratch() : ScratchDir("jb_run_outcomes") { fs::create_directories(path / "elsewhere"); }
 };
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_file;
 
 using test::model_of;
 

@@ -24,6 +24,10 @@ inline constexpr int kModuleFormat = 1;
 /// The identifier a module attaches to when it is mounted on the arm's base.
 inline constexpr const char* kBaseId = "base";
 
+/// Whether `s` can name a module or an output: 1 to 64 of letters, digits, '_', '-', '.'
+/// (a module's id is also never kBaseId).
+bool is_module_id(const std::string& s);
+
 /// An origin as URDF writes it: a translation, then roll-pitch-yaw about fixed x, y, z.
 struct Origin {
   Vec3 xyz = Vec3::Zero();
@@ -88,8 +92,5 @@ Result<bool> validate_module(const ModuleDescription& m, const std::string& wher
 /// The file's text; parse_module reads it back to the same description, every double to the
 /// same bits.
 std::string module_xml(const ModuleDescription& m);
-
-/// A double as text that reads back to the same bits (the shortest such text).
-std::string exact_number(double v);
 
 }  // namespace jb::modules

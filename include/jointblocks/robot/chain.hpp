@@ -100,6 +100,11 @@ LinkInertial combine_inertials(const LinkInertial& a, const LinkInertial& b);
 /// Mass properties re-expressed in another frame: `pose` maps the current frame into the new one.
 LinkInertial transform_inertial(const LinkInertial& in, const Pose& pose);
 
+/// What is wrong with mass properties, empty if nothing: a mass that is not finite or is
+/// negative, a centre or inertia not finite, an inertia not symmetric, not positive
+/// semi-definite (positive definite where `definite`), or breaking the triangle inequality.
+std::string inertial_problem(const LinkInertial& l, bool definite = false);
+
 /// Checks that a chain is fit for the algorithms: masses finite and non-negative, inertias
 /// symmetric and positive semi-definite with the triangle inequality, limits ordered.
 /// `where` prefixes messages (e.g. the file name).
