@@ -259,11 +259,6 @@ class DdsParticipant final : public Participant {
  public:
   explicit DdsParticipant(DdsOptions o) : Participant(std::move(o)) {}
   ~DdsParticipant() override {
-    // Two participants of one process taken down at once (two devices of `jb assemble`, each
-    // ending on its thread) were seen to deadlock inside Fast DDS 2.9, each deletion waiting
-    // for its event thread: one at a time.
-    static std::mutex one_at_a_time;
-    std::lock_guard lock(one_at_a_time);
     if (participant_) {
       participant_->delete_contained_entities();
       fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
