@@ -24,7 +24,13 @@ Result<bool> write_outcome(const DeviceOutcome& o, const std::filesystem::path& 
   j["failure"] = o.failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.failure);
   j["drives"] = nlohmann::ordered_json::array();
   for (const auto& d : o.drives)
-    j["drives"].push_back({{"name", d.name}, {"steps", d.steps}, {"q", d.q}});
+    j["drives"].push_back(
+        {{"name", d.name},
+         {"steps", d.steps},
+         {"q", d.q},
+         {"qd", d.qd},
+         {"first_cycle_ns", d.first_cycle_ns ? nlohmann::ordered_json(*d.first_cycle_ns)
+                                             : nlohmann::ordered_json()}});
   std::ofstream out(file);
   out << j.dump(2) << '\n';
   if (!out) return Error{file.string() + ": cannot write the device's outcome"};
@@ -51,9 +57,14 @@ Result<DeviceOutcome> read_outcome(const std::filesystem::path& file) {
       o.start_failures.push_back(
           {f.at("block").get<std::string>(), f.at("reason").get<std::string>()});
     if (const auto& f = j.at("failure"); !f.is_null()) o.failure = f.get<std::string>();
-    for (const auto& d : j.at("drives"))
-      o.drives.push_back({d.at("name").get<std::string>(), d.at("steps").get<long>(),
-                          d.at("q").get<std::vector<double>>()});
+    for (const auto& d : j.at("drives")) {
+      DeviceOutcome::Drive drive{d.at("name").get<std::string>(), d.at("steps").get<long>(),
+                                 d.at("q").get<std::vector<double>>(),
+                                 d.at("qd").get<std::vector<double>>(), std::nullopt};
+      if (const auto& f = d.at("first_cycle_ns"); !f.is_null())
+        drive.first_cycle_ns = f.get<std::int64_t>();
+      o.drives.push_back(std::move(drive));
+    }
     return o;
   } catch (const nlohmann::json::exception& e) {
     return Error{file.string() + ": not a device's outcome: " + e.what()};

@@ -13,7 +13,8 @@ FaultHold::Step FaultHold::look(const std::vector<const blocks::DriveServer*>& s
   if (!faulted) return Step::None;
   if (!seen_) seen_ = now;
   auto f = faulted->fault();
-  if (!f || (f->who.empty() && now - *seen_ < kNameWithin)) return Step::Naming;
+  if (!f || (f->who.empty() && f->requested.empty() && now - *seen_ < kNameWithin))
+    return Step::Naming;
   failure_ = describe(*f, watchdog_);
   fault_ = std::move(f);
   hold_until_ = now + std::chrono::duration_cast<Clock::duration>(hold_);

@@ -149,8 +149,11 @@ void ModuleDirectory::on_record(Shared& shared, const dds::RecordView& r) {
     auto it = shared.modules.find(key);
     if (it == shared.modules.end()) return;
     shared.departed.push_back({id, it->second.source, std::chrono::steady_clock::now()});
+    // The latest are what a refusal cites: a module plugged in and out all day is not a leak.
+    if (shared.departed.size() > kDepartedKept) shared.departed.erase(shared.departed.begin());
     shared.modules.erase(it);
     ++shared.version;
+    shared.changed_at = std::chrono::steady_clock::now();
     shared.changed.notify_all();
     return;
   }
@@ -182,6 +185,10 @@ void ModuleDirectory::on_record(Shared& shared, const dds::RecordView& r) {
       m.description = std::move(d).value();
     }
   }
+  // A new state of the same description is no change of the arm: its time is not the change's.
+  const auto old = shared.modules.find(key);
+  if (old == shared.modules.end() || old->second.text != m.text)
+    shared.changed_at = std::chrono::steady_clock::now();
   shared.modules[key] = std::move(m);
   ++shared.version;
   shared.changed.notify_all();
@@ -197,6 +204,11 @@ std::vector<AnnouncedModule> ModuleDirectory::present() const {
 std::vector<DepartedModule> ModuleDirectory::departed() const {
   std::lock_guard lock(shared_->mutex);
   return shared_->departed;
+}
+
+std::chrono::steady_clock::time_point ModuleDirectory::changed_at() const {
+  std::lock_guard lock(shared_->mutex);
+  return shared_->changed_at;
 }
 
 std::uint64_t ModuleDirectory::version() const {
@@ -301,18 +313,25 @@ Result<std::unique_ptr<PlacementReader>> PlacementReader::create(dds::Participan
   return reader;
 }
 
-std::optional<Placement> PlacementReader::wait_newer(std::uint64_t after,
+namespace {
+bool same_placement(const Placement& a, const Placement& b) {
+  return a.partition == b.partition && a.generation == b.generation;
+}
+}  // namespace
+
+std::optional<Placement> PlacementReader::wait_other(const Placement* last,
                                                      std::chrono::milliseconds timeout) const {
   std::unique_lock lock(shared_->mutex);
-  const bool got = shared_->changed.wait_for(
-      lock, timeout, [&] { return shared_->latest && shared_->latest->generation > after; });
+  const bool got = shared_->changed.wait_for(lock, timeout, [&] {
+    return shared_->latest && (!last || !same_placement(*shared_->latest, *last));
+  });
   if (!got) return std::nullopt;
   return shared_->latest;
 }
 
-bool PlacementReader::current(std::uint64_t generation) const {
+bool PlacementReader::current(const Placement& p) const {
   std::lock_guard lock(shared_->mutex);
-  return shared_->latest && shared_->latest->generation == generation;
+  return shared_->latest && same_placement(*shared_->latest, p);
 }
 
 }  // namespace jb::distributed

@@ -42,6 +42,7 @@ std::optional<PeerFailure> failed_peer(const dds::Presence& presence,
 }
 
 std::string describe(const blocks::DriveFault& f, std::chrono::milliseconds limit) {
+  if (!f.requested.empty()) return "held at cycle " + std::to_string(f.cycle) + ": " + f.requested;
   std::string joints;
   for (int j : f.missing_joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
   const double after_ms = static_cast<double>(f.detected_ns - f.cycle_began_ns) / 1e6;

@@ -263,6 +263,8 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
   Writer w;
   std::string q0;
   for (std::size_t i = 0; i < o.q0.size(); ++i) q0 += (i ? " " : "") + exact_literal(o.q0[i]);
+  std::string qd0;
+  for (std::size_t i = 0; i < o.qd0.size(); ++i) qd0 += (i ? " " : "") + exact_literal(o.qd0[i]);
   std::string points;
   for (std::size_t i = 0; i < o.points.size(); ++i) {
     const Vec3& p = o.points[i];
@@ -278,10 +280,11 @@ std::string controller_system_xml(const Chain& chain, const ControllerSystemOpti
                                                           {"MODEL", quoted(o.model)}};
   if (!o.base_link.empty()) sim.emplace_back("BASE", quoted(o.base_link));
   if (!o.tip_link.empty()) sim.emplace_back("TIP", quoted(o.tip_link));
-  sim.insert(sim.end(), {{"Q0", quoted(q0)},
-                         {"DT", dt},
-                         {"CYCLES", std::to_string(o.cycles)},
-                         {"GRAVITY", vec3(o.gravity)}});
+  sim.emplace_back("Q0", quoted(q0));
+  // Only where the arm starts moving (a re-formed arm): an arm at rest writes what it always did.
+  if (!qd0.empty()) sim.emplace_back("QD0", quoted(qd0));
+  sim.insert(sim.end(),
+             {{"DT", dt}, {"CYCLES", std::to_string(o.cycles)}, {"GRAVITY", vec3(o.gravity)}});
   if (o.paced) sim.emplace_back("PACED", "TRUE");
   w.fb("SIM", "SIM_CONTROL", 300, 100, sim,
        "the simulated arm, stepped once all torques of a cycle are written");

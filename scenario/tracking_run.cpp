@@ -92,7 +92,14 @@ Result<PoseSolution> choose_start(const TrackingTask& task, const Chain& sim_cha
     return s;
   };
   PoseSolution q0;
-  if (!task.seed.empty()) {
+  if (!task.start.empty()) {
+    // Given: checked, never moved (a re-formed arm starts exactly where it was held).
+    q0.q = task.start;
+    q0.position_error = (forward_kinematics(sim_chain, q0.q).p - c.points.front()).norm();
+    if (!(q0.position_error < 1e-6))
+      return Error{"the start given puts the flange " + std::to_string(q0.position_error * 1e3) +
+                   " mm from the path's first point"};
+  } else if (!task.seed.empty()) {
     q0 = start_at(task.seed);
   } else {
     // No seed: among starts found from spread-out seeds, the one whose kinematic rehearsal of
@@ -202,6 +209,16 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
     return Error{"the seed has " + std::to_string(task.seed.size()) + " values for a robot of " +
                  std::to_string(n) + " joints"};
   }
+  for (const auto* v : {&task.start, &task.start_rates})
+    if (!v->empty() && v->size() != static_cast<std::size_t>(n))
+      return Error{std::string(v == &task.start ? "the start" : "the start's rates") + " has " +
+                   std::to_string(v->size()) + " values for a robot of " + std::to_string(n) +
+                   " joints"};
+  if (!task.start_rates.empty() && task.start.empty())
+    return Error{"the start's rates are given without the start"};
+  for (const auto* v : {&task.start, &task.start_rates})
+    for (double x : *v)
+      if (!std::isfinite(x)) return Error{"the start and its rates must be finite"};
   if (!(task.settle >= 0.0 && task.settle < 3600.0))
     return Error{"the settling time must be between 0 and 3600 s"};
   if (c.dt_ns <= 0) return Error{"the control period must be positive"};
@@ -221,6 +238,7 @@ Result<PreparedController> prepare_controller(const TrackingTask& task) {
   if (!timing) return timing.error();
   if (task.distribution.enabled) options.devices = DeviceLayout::PerJoint;
   options.q0 = q0->q;
+  options.qd0 = task.start_rates;
   options.model = task.sim_model;
   if (!task.system_dir.empty()) {
     // Relative to the file's folder, as SIM_CONTROL resolves it: the file runs from anywhere.
@@ -275,7 +293,7 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
   BulletArmOptions arm_options;
   arm_options.time_step = static_cast<double>(c.dt_ns) / 1e9;
   arm_options.gravity = c.gravity;
-  auto arm = SimulatedArm::create(*sim_chain, q0.q, arm_options);
+  auto arm = SimulatedArm::create(*sim_chain, q0.q, arm_options, prepared.options.qd0);
   if (!arm) return Error{task.sim_model + ": " + arm.error().message};
   // The arm is this run's system's own: another run in the process may have an arm of that name.
   auto services = std::make_shared<rt::SystemServices>();

@@ -4,14 +4,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <thread>
 
+#include "arm_reformation.hpp"
 #include "cli_support.hpp"
 #include "device_run.hpp"
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/distributed/module_announcement.hpp"
 #include "jointblocks/modules/arm_assembly.hpp"
-#include "task_options.hpp"
 
 namespace jb::cli {
 
@@ -20,19 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-struct AssembleArgs : TaskArgs {
-  std::string robot_name;
-  int expect = 0;            ///< --modules: wait for this many (0: until the announcements rest)
-  std::string wait = "10s";  ///< how long to wait for them
-  std::string quiet = "1s";  ///< without --modules: no new announcement for this long
-  std::string out = "out/assemble";
-  std::string watchdog =
-      "15ms";               ///< the simulator's: a lockstep cycle that takes longer is a fault
-  std::string hold = "1s";  ///< how long the simulator holds the arm after one
-  int domain = -1;
-  std::vector<std::string> interfaces, peers;
-};
 
 /// The announcements once they are complete (--modules) or at rest, within --wait.
 std::vector<distributed::AnnouncedModule> await_modules(const distributed::ModuleDirectory& d,
@@ -55,51 +41,12 @@ std::vector<distributed::AnnouncedModule> await_modules(const distributed::Modul
   return d.present();
 }
 
-/// The modules that can be placed: every announcement that was refused is said, and left out.
-std::vector<modules::SourcedModule> usable(const std::vector<distributed::AnnouncedModule>& all) {
-  std::vector<modules::SourcedModule> out;
-  for (const auto& m : all) {
-    if (!m.description) {
-      std::cerr << "jb assemble: refused: " << m.refused << "\n";
-      continue;
-    }
-    out.push_back({*m.description, m.source});
-  }
-  return out;
-}
-
-/// Runs devices `names` of `system` in this process, each on a thread of its own; the worst
-/// exit code.
-int run_devices(const AssembleArgs& a, const fs::path& system, const std::string& partition,
-                const std::vector<std::string>& names) {
-  std::vector<int> codes(names.size(), kExitOk);
-  std::vector<std::thread> threads;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    threads.emplace_back([&, k] {
-      RunArgs run;
-      run.file = system.string();
-      run.device = names[k];
-      run.domain = a.domain;  // -1: $JB_DDS_DOMAIN or 0, as the announcements
-      run.partition = partition;
-      run.interfaces = a.interfaces;
-      run.peers = a.peers;
-      run.watchdog = a.watchdog;
-      run.hold = a.hold;
-      distributed::DeviceOutcome outcome;
-      codes[k] = run_device(run, outcome);
-    });
-  }
-  for (auto& t : threads) t.join();
-  int worst = kExitOk;
-  for (int c : codes) worst = std::max(worst, c);
-  return worst;
-}
-
 int run_assemble(AssembleArgs a) {
   const auto wait = parse_duration(a.wait);
   const auto quiet = parse_duration(a.quiet);
-  if (!wait || !quiet) {
-    std::cerr << "jb assemble: --wait and --quiet take a duration (e.g. 10s, 500ms)\n";
+  const auto regap = parse_duration(a.regap);
+  if (!wait || !quiet || !regap) {
+    std::cerr << "jb assemble: --wait, --quiet and --regap take a duration (e.g. 10s, 500ms)\n";
     return kExitBadInput;
   }
   auto participant = distributed::robot_participant(a.robot_name, a.domain, a.interfaces, a.peers);
@@ -121,65 +68,7 @@ int run_assemble(AssembleArgs a) {
               << " and the same --domain?)\n";
     return kExitPeersMissing;
   }
-  const auto present = usable(announced);
-  auto arm = modules::assemble(present);
-  if (!arm) {
-    std::cerr << "jb assemble: " << arm.error().message << "\n";
-    for (const auto& d : (*directory)->departed()) {
-      std::cerr << "  module '" << d.id << "' (" << d.source << ") went: it withdrew, ended, or "
-                << "its lease of " << distributed::kModuleLease.count() << " ms lapsed\n";
-    }
-    std::cerr << "jb assemble: no arm is placed; nothing moves\n";
-    return kExitBadInput;
-  }
-  std::printf("jb assemble: robot '%s': %s", a.robot_name.c_str(),
-              modules::describe_arm(*arm).c_str());
-
-  // The controller jb gen writes for the joined URDF, one device per joint module.
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  const fs::path urdf = fs::path(a.out) / (a.robot_name + ".urdf");
-  if (auto w = write_file(urdf, modules::joined_urdf(*arm, a.robot_name)); !w) {
-    std::cerr << "jb assemble: " << w.error().message << "\n";
-    return 1;
-  }
-  a.robot = urdf.string();
-  auto task = make_task(a, "jb assemble");
-  if (!task) {
-    std::cerr << "jb assemble: " << task.error().message << "\n";
-    return kExitBadInput;
-  }
-  task->controller.devices = scenario::DeviceLayout::PerJoint;
-  task->system_dir = a.out;
-  auto prepared = scenario::prepare_controller(*task);
-  if (!prepared) {
-    std::cerr << "jb assemble: " << prepared.error().message << "\n";
-    return kExitBadInput;
-  }
-  const fs::path system = fs::path(a.out) / "controller.sys";
-  if (auto w = write_file(system, prepared->system_text); !w) {
-    std::cerr << "jb assemble: " << w.error().message << "\n";
-    return 1;
-  }
-  distributed::Placement placement;
-  placement.generation = 1;
-  placement.partition = dds::own_partition("assemble-" + a.robot_name);
-  placement.system = prepared->system_text;
-  for (std::size_t k = 0; k < arm->modules.size(); ++k) {
-    const auto& d = arm->modules[k].description;
-    placement.modules.push_back(
-        {d.id, "Joint" + std::to_string(k + 1), distributed::text_digest(modules::module_xml(d))});
-  }
-  if (!(*placements)->publish(placement)) {
-    std::cerr << "jb assemble: the placement was not sent\n";
-    return 1;
-  }
-  std::printf("jb assemble: placed %zu modules (%s, %s); the body and the planner run here\n",
-              arm->modules.size(), urdf.string().c_str(), system.string().c_str());
-  std::fflush(stdout);
-  const int code = run_devices(a, system, placement.partition, {"Task", "Sim"});
-  (*placements)->withdraw();
-  return code;
+  return run_arm(a, **directory, **placements, announced);
 }
 
 }  // namespace
@@ -188,8 +77,8 @@ void add_assemble_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<AssembleArgs>();
   CLI::App* cmd = app.add_subcommand(
       "assemble",
-      "form the arm from the joint modules that announce themselves (jb module run), and run "
-      "the line-tracking task on it");
+      "form the arm from the joint modules that announce themselves (jb module run), run the "
+      "line-tracking task on it, and re-form it whenever a module comes, goes or is swapped");
   cmd->add_option("--robot", args->robot_name, "the arm's name (its modules' --robot)")->required();
   cmd->add_option("--modules", args->expect,
                   "wait until this many modules announced themselves (default: until no new "
@@ -203,7 +92,12 @@ void add_assemble_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--watchdog", args->watchdog,
                   "a lockstep cycle whose torques take longer is a fault (as jb run's)")
       ->capture_default_str();
-  cmd->add_option("--hold", args->hold, "how long the arm is held after a fault")
+  cmd->add_option("--hold", args->hold,
+                  "as jb run's; here a held arm stays held until it re-forms (or --regap)")
+      ->capture_default_str();
+  cmd->add_option("--regap", args->regap,
+                  "how long an arm held without a chain to re-form (a module gone from its "
+                  "middle, a fault) waits for one before the run ends (exit code 5)")
       ->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
   cmd->add_option("--interface", args->interfaces,

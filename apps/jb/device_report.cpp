@@ -52,8 +52,11 @@ void DeviceRun::report_drives() {
       std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
                    a.device.c_str(), server->name().c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
-      out.drives.push_back(
-          {server->name(), arm->steps(), std::vector<double>(arm->q().begin(), arm->q().end())});
+      std::optional<std::int64_t> first;
+      if (server->first_cycle_ns() != 0) first = server->first_cycle_ns();
+      out.drives.push_back({server->name(), arm->steps(),
+                            std::vector<double>(arm->q().begin(), arm->q().end()),
+                            std::vector<double>(arm->qd().begin(), arm->qd().end()), first});
     }
   }
   if (!drives) {
@@ -65,8 +68,9 @@ void DeviceRun::report_drives() {
       if (!arm) continue;
       std::fprintf(stderr, "jb run: drive '%s' made %ld steps; q =%s\n", name.c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
-      out.drives.push_back(
-          {name, arm->steps(), std::vector<double>(arm->q().begin(), arm->q().end())});
+      out.drives.push_back({name, arm->steps(),
+                            std::vector<double>(arm->q().begin(), arm->q().end()),
+                            std::vector<double>(arm->qd().begin(), arm->qd().end()), std::nullopt});
     }
   }
   if (fault_hold && fault_hold->reported() && drives) {

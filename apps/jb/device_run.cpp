@@ -1,5 +1,6 @@
 // `jb run`: a system, or one device of a distributed system, from its start to its outcome:
 // the helpers, the opening phases and the entry point (device_run_phases.hpp has the class).
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -14,6 +15,17 @@ using namespace jb::rt;
 std::atomic<bool>& stop_requested() {
   static std::atomic<bool> stop{false};
   return stop;
+}
+
+namespace {
+void on_stop_signal(int) {
+  stop_requested().store(true);
+}
+}  // namespace
+
+void stop_on_signals() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
 }
 
 /// The arm's joint values, each to the last bit (" %.17g" each): runs compare them as text.
@@ -134,9 +146,11 @@ int DeviceRun::await_peers() {
       return kExitBadInput;
     }
     dds->presence = std::move(*made);
-    auto ready = jb::distributed::start_barrier(
-        *links, drives.get(), *dds->presence,
-        std::chrono::duration_cast<std::chrono::milliseconds>(*wait), &stop_requested());
+    auto ready =
+        jb::distributed::start_barrier(*links, drives.get(), *dds->presence,
+                                       std::chrono::duration_cast<std::chrono::milliseconds>(*wait),
+                                       a.control ? &a.control->end : &stop_requested());
+    if (!ready && a.control && a.control->end.load()) return kExitOk;  // ended by its host
     if (!ready) {
       std::cerr << "jb run: device " << a.device << ": " << ready.error().message << " after "
                 << a.wait << " (are they running, on the same --domain and --partition?)\n";

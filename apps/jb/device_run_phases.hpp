@@ -33,8 +33,6 @@ std::string exact_joint_values(const jb::blocks::SimulatedArm& arm);
 /// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
 /// A generated controller's system ends there, as `jb demo`'s run does.
 bool simulations_ended(const rt::System& system);
-/// Set by SIGINT and SIGTERM: the run ends as it would at its --for.
-std::atomic<bool>& stop_requested();
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
 class TracePrinter : public rt::DispatchObserver {
@@ -114,6 +112,7 @@ class DeviceRun {
       fault_hold;  ///< the simulator's fault to its hold's end
   jb::distributed::WatchLimits watch;
   jb::dds::Presence* presence = nullptr;
+  bool hold_asked = false;  ///< RunControl::hold passed on to the drive servers
   TracePrinter trace;
   std::chrono::steady_clock::time_point start;
   int exit_code = kExitOk;

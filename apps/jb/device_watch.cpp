@@ -11,23 +11,16 @@ namespace jb::cli {
 namespace fs = std::filesystem;
 using namespace jb::rt;
 
-namespace {
-
-void on_signal(int) {
-  stop_requested().store(true);
-}
-
-}  // namespace
-
 int DeviceRun::watch_until_end() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   for (Resource* r : sys->resources()) {
     if (a.trace) r->set_observer(&trace);
   }
   for (Resource* r : sys->resources()) r->start();
   start = std::chrono::steady_clock::now();
+  if (a.control) a.control->started.store(true);
   while (!stop_requested().load() && !sys->test_report().end_requested.load() &&
+         !(a.control && a.control->end.load()) &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     // What needs acting on at once does not wait for this loop: the simulator's watchdog holds
     // the arm on its own thread. This loop reports and ends the run: every 10 ms is soon enough
@@ -52,7 +45,26 @@ int DeviceRun::watch_until_end() {
       }
       continue;
     }
-    if (verdict(std::chrono::steady_clock::now()) == Verdict::End) break;
+    if (a.control && drives && a.control->first_cycle_ns.load() == 0)
+      for (const auto& server : drives->servers())
+        if (const auto t = server->first_cycle_ns(); t != 0) a.control->first_cycle_ns.store(t);
+    if (a.control && a.control->hold.load() && !hold_asked && drives) {
+      for (const auto& server : drives->servers()) server->hold_now(a.control->hold_reason);
+      hold_asked = true;
+    }
+    if (verdict(std::chrono::steady_clock::now()) == Verdict::End) {
+      // Under a host the simulator does not end but for its line's end: a failed device holds
+      // the arm (if the watchdog has not yet), held until the host ends the run (it re-forms
+      // the arm from the modules still there).
+      const bool simulator = a.control && drives && !drives->servers().empty();
+      if (!simulator || std::all_of(drives->servers().begin(), drives->servers().end(),
+                                    [](const auto& s) { return s->all_run(); }))
+        break;
+      if (!a.control->faulted.load()) {
+        for (const auto& server : drives->servers()) server->hold_now("a device failed");
+        a.control->faulted.store(true);
+      }
+    }
   }
   return exit_code;
 }
@@ -73,6 +85,13 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
       return Verdict::End;
     case jb::distributed::FaultHold::Step::Reported: {
       const auto& f = fault_hold->fault();
+      if (!f->requested.empty()) {
+        // Asked for by the host (an arm about to be re-formed): no failure, nobody to blame.
+        log::info("device " + a.device + ": " + fault_hold->failure() +
+                  "; holding the arm (gravity compensated, braking)");
+        return Verdict::Go;
+      }
+      if (a.control) a.control->faulted.store(true);
       out.failure = fault_hold->failure();
       log::error("device " + a.device + ": " + out.failure +
                  "; holding the arm (gravity compensated, braking) for " + a.hold);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "cli_support.hpp"
 #include "device_run.hpp"
@@ -27,11 +28,6 @@ struct ModuleRunArgs {
   std::string out;         ///< where the placed system is written (default: a folder of its own)
 };
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) {
-  g_stop.store(true);
-}
-
 /// A folder of this process's own for the placed system, removed when the module ends.
 struct OwnFolder {
   fs::path path;
@@ -51,6 +47,54 @@ struct OwnFolder {
     if (owned) fs::remove_all(path, ec);
   }
 };
+
+/// Runs the device `slot` of placement `p` to its end: the run ends early when another
+/// placement follows this one (the arm re-formed, or the assembler went).
+int run_placed(const ModuleRunArgs& a, const modules::ModuleDescription& m,
+               const distributed::Placement& p, const distributed::Placement::Slot& slot,
+               const distributed::PlacementReader& placements,
+               distributed::ModuleAnnouncer& announcer, const fs::path& folder) {
+  announcer.set_state(distributed::ModuleState::Placed);
+  const fs::path system = folder / "controller.sys";
+  if (auto w = write_file(system, p.system); !w) {
+    std::cerr << "jb module run: " << w.error().message << "\n";
+    return 1;
+  }
+  std::printf("jb module run: module '%s' placed as %s (generation %llu)\n", m.id.c_str(),
+              slot.device.c_str(), static_cast<unsigned long long>(p.generation));
+  std::fflush(stdout);
+  RunControl control;
+  RunArgs run;
+  run.file = system.string();
+  run.device = slot.device;
+  run.domain = a.domain;  // as the announcements: -1 is $JB_DDS_DOMAIN or 0
+  run.partition = p.partition;
+  run.interfaces = a.interfaces;
+  run.peers = a.peers;
+  // The process runs one device's blocks, none of them the drive's: no joint-state feed.
+  run.joint_states_every = 0;
+  run.control = &control;
+  announcer.set_state(distributed::ModuleState::Running);
+  std::atomic<bool> finished{false};
+  std::thread watch([&] {
+    while (!finished.load()) {
+      if (!placements.current(p) || stop_requested().load()) {
+        control.end.store(true);
+        return;
+      }
+      placements.wait_other(&p, 10ms);
+    }
+  });
+  distributed::DeviceOutcome outcome;
+  const int code = run_device(run, outcome);
+  finished.store(true);
+  watch.join();
+  std::printf("jb module run: module '%s': generation %llu ended (exit code %d)\n", m.id.c_str(),
+              static_cast<unsigned long long>(p.generation), code);
+  std::fflush(stdout);
+  announcer.set_state(distributed::ModuleState::Waiting);
+  return code;
+}
 
 int run_module(const ModuleRunArgs& a) {
   auto m = modules::load_module(a.file);
@@ -75,61 +119,44 @@ int run_module(const ModuleRunArgs& a) {
               << (!placements ? placements.error().message : announcer.error().message) << "\n";
     return 1;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::printf("jb module run: module '%s' (%s) announced on robot '%s'; waiting to be placed\n",
               m->id.c_str(), a.file.c_str(), a.robot.c_str());
   std::fflush(stdout);
+  // Placed, run, and placed again for as long as the process lives: an arm re-formed keeps
+  // its modules' processes (docs/modules.md). --wait bounds only the wait for the first.
   const auto until = std::chrono::steady_clock::now() + *wait;
-  std::optional<distributed::Placement> placed;
-  while (!g_stop.load() && (*wait == 0ns || std::chrono::steady_clock::now() < until)) {
-    auto p = (*placements)->wait_newer(placed ? placed->generation : 0, 100ms);
+  const OwnFolder folder(a.out);
+  std::optional<distributed::Placement> last;
+  std::optional<int> code;  ///< the last run's (none: never placed)
+  while (!stop_requested().load()) {
+    if (!code && *wait != 0ns && std::chrono::steady_clock::now() >= until) break;
+    auto p = (*placements)->wait_other(last ? &*last : nullptr, 100ms);
     if (!p) continue;
-    placed = p;
-    if (!p->slot_of(m->id)) {
+    last = p;
+    const distributed::Placement::Slot* slot = p->slot_of(m->id);
+    if (!slot) {
       std::printf("jb module run: '%s' is not in the arm placed (generation %llu)\n", m->id.c_str(),
                   static_cast<unsigned long long>(p->generation));
+      std::fflush(stdout);
       continue;
     }
-    break;
+    if (slot->digest != distributed::text_digest((*announcer)->text())) {
+      std::cerr << "jb module run: module '" << m->id
+                << "' is placed with a description that is not its own (digest " << slot->digest
+                << ", its own " << distributed::text_digest((*announcer)->text())
+                << "): it does not run\n";
+      (*announcer)->set_state(distributed::ModuleState::Ended);
+      return kExitBadInput;
+    }
+    code = run_placed(a, *m, *p, *slot, **placements, **announcer, folder.path);
   }
-  if (!placed || !placed->slot_of(m->id)) {
-    std::printf("jb module run: module '%s' was not placed\n", m->id.c_str());
-    return g_stop.load() ? kExitOk : kExitPeersMissing;
-  }
-  const distributed::Placement::Slot& slot = *placed->slot_of(m->id);
-  if (slot.digest != distributed::text_digest((*announcer)->text())) {
-    std::cerr << "jb module run: module '" << m->id
-              << "' is placed with a description that is not its own (digest " << slot.digest
-              << ", its own " << distributed::text_digest((*announcer)->text())
-              << "): it does not run\n";
-    (*announcer)->set_state(distributed::ModuleState::Ended);
-    return kExitBadInput;
-  }
-  (*announcer)->set_state(distributed::ModuleState::Placed);
-  const OwnFolder folder(a.out);
-  const fs::path system = folder.path / "controller.sys";
-  if (auto w = write_file(system, placed->system); !w) {
-    std::cerr << "jb module run: " << w.error().message << "\n";
-    return 1;
-  }
-  std::printf("jb module run: module '%s' placed as %s (generation %llu)\n", m->id.c_str(),
-              slot.device.c_str(), static_cast<unsigned long long>(placed->generation));
-  std::fflush(stdout);
-  RunArgs run;
-  run.file = system.string();
-  run.device = slot.device;
-  run.domain = a.domain;  // as the announcements: -1 is $JB_DDS_DOMAIN or 0
-  run.partition = placed->partition;
-  run.interfaces = a.interfaces;
-  run.peers = a.peers;
-  // The process runs one device's blocks, none of them the drive's: no joint-state feed.
-  run.joint_states_every = 0;
-  (*announcer)->set_state(distributed::ModuleState::Running);
-  distributed::DeviceOutcome outcome;
-  const int code = run_device(run, outcome);
   (*announcer)->set_state(distributed::ModuleState::Ended);
-  return code;
+  if (!code) {
+    std::printf("jb module run: module '%s' was not placed\n", m->id.c_str());
+    return stop_requested().load() ? kExitOk : kExitPeersMissing;
+  }
+  return *code;
 }
 
 }  // namespace
@@ -146,7 +173,9 @@ void add_module_run_command(CLI::App* module, int& exit_code) {
                   "network address DDS may use (repeatable; default: loopback only)");
   cmd->add_option("--peer", args->peers,
                   "with --interface: a host to discover by unicast (repeatable)");
-  cmd->add_option("--wait", args->wait, "how long to wait to be placed (0: until stopped)")
+  cmd->add_option("--wait", args->wait,
+                  "how long to wait to be placed the first time (0: until stopped); once placed, "
+                  "the module stays until stopped, placed again whenever the arm re-forms")
       ->capture_default_str();
   cmd->add_option("--out", args->out,
                   "the folder the placed controller is written to (default: one of its own, "

@@ -1,6 +1,8 @@
 // The options `jb run`, `jb check` and `jb types` share, and the one way they load a system.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +11,19 @@
 #include "jointblocks/runtime/system.hpp"
 
 namespace jb::cli {
+
+/// What a host that runs devices on threads of its own (`jb assemble`, `jb module run`) tells a
+/// run, and learns of it, while it goes. Under one, a simulator that holds its arm (on a fault
+/// or asked to) does not end on its own: the host ends it, once the arm is re-formed.
+struct RunControl {
+  std::string hold_reason;           ///< why the hold is asked for (set before `hold`)
+  std::atomic<bool> hold{false};     ///< in: the simulator's device holds its arm now
+  std::atomic<bool> end{false};      ///< in: the run ends now, as at --for (a start barrier too)
+  std::atomic<bool> faulted{false};  ///< out: the simulator's device holds its arm on a fault
+  std::atomic<bool> started{false};  ///< out: past the start barrier, the resources started
+  /// out: steady_clock's nanoseconds when the simulator's first cycle began (0: not yet)
+  std::atomic<std::int64_t> first_cycle_ns{0};
+};
 
 struct RunArgs {
   std::string file;
@@ -32,6 +47,7 @@ struct RunArgs {
   bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
   int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
   std::string outcome;                  ///< where the run's outcome goes as JSON (empty: nowhere)
+  RunControl* control = nullptr;        ///< a host's, if the run has one (not an option)
 };
 
 /// The system of `a.file` as jb runs it: the joint blocks' types on the path after the user's,

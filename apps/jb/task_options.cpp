@@ -111,6 +111,18 @@ Result<TrackingTask> make_task(const TaskArgs& a, const std::string& generator) 
     if (!s) return s.error();
     t.seed = *s;
   }
+  if (!a.qd0.empty() && a.q0.empty())
+    return Error{"--qd0 without --q0: the rates are of a start given"};
+  if (!a.q0.empty()) {
+    auto q = parse_numbers(a.q0, "--q0");
+    if (!q) return q.error();
+    t.start = *q;
+  }
+  if (!a.qd0.empty()) {
+    auto qd = parse_numbers(a.qd0, "--qd0");
+    if (!qd) return qd.error();
+    t.start_rates = *qd;
+  }
   if (a.iterations < 1) return Error{"--M must be at least 1"};
   double duration = 1.0;
   if (a.duration == "auto") {
@@ -204,6 +216,9 @@ void add_line_options(CLI::App* cmd, TaskArgs& a) {
   cmd->add_option("--to", a.to, "end point x,y,z in metres");
   cmd->add_option("--seed", a.seed,
                   "joint values the search for the start configuration begins at");
+  cmd->add_option("--q0", a.q0,
+                  "the start configuration itself, not searched for (its flange on --from)");
+  cmd->add_option("--qd0", a.qd0, "with --q0: the joint rates at the start (default: at rest)");
 }
 
 }  // namespace jb::cli

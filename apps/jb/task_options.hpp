@@ -27,6 +27,7 @@ struct TaskArgs {
   std::string mode = "folded";
   std::string law = "quintic";
   std::string from, to, seed, base, tip;
+  std::string q0, qd0;        ///< the start itself and its rates (a re-formed arm's)
   std::string task = "auto";  ///< pose, xyz, or auto (from the chain)
   bool paced = false;         ///< SIM_CONTROL.PACED: the arm in real time
 };

@@ -87,38 +87,46 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         const std::int64_t began = cycle_began_.load(std::memory_order_acquire);
         if (k > 1 && began > 0) wake_at = std::max(wake_at, began + limit_ns / 3);
       }
-      std::this_thread::sleep_for(std::chrono::nanoseconds(wake_at - monotonic_ns()));
+      {
+        std::unique_lock lock(wake_mutex_);
+        wake_.wait_for(lock, std::chrono::nanoseconds(wake_at - monotonic_ns()),
+                       [this] { return stop_.load() || (hold_requested_.load() && !faulted()); });
+      }
+      if (stop_.load()) break;
       const std::int64_t now = monotonic_ns();
       if (!faulted()) {
         const std::uint64_t k = cycle_.load(std::memory_order_acquire);
         const std::int64_t began = cycle_began_.load(std::memory_order_acquire);
-        // The first cycle waits for every device's first events (the devices leave their start
-        // barriers at different moments): the start, not a fault, unless a device that was there
-        // stopped beating (a joint killed before the first step is seen as fast as mid-run).
-        const std::int64_t allowed =
-            k == 1 ? std::max<std::int64_t>(stuck_ns, 1'000'000'000) : stuck_ns;
+        const bool requested = hold_requested_.load(std::memory_order_acquire);
         std::string silent;
-        if (k == 0 || began == 0) {
-          // No cycle in progress: SIM_CONTROL has not begun stepping (the start), or is done. A
-          // device that fails before the first step is a fault all the same.
-          if (!who || all_run_.load(std::memory_order_acquire)) continue;
-          silent = who();
-          if (silent.empty()) continue;
-        } else {
-          if (torques_in_.load() >= dof_) continue;  // stepping
-          // Every torque of the cycle has arrived: the joints did their part; this process is
-          // behind (its own thread not scheduled), which is no joint's failure.
-          bool all_received = true;
-          for (int j = 0; j < dof_ && all_received; ++j)
-            all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
-          if (all_received) continue;
-          // Late past a third of the limit with a device that stopped beating (the heartbeat
-          // confirms it: a dead process is seen as soon as it is silent, however far the cycle
-          // it died in had got); or late past the stuck limit with every device beating.
-          if (now - began < allowed) {
-            if ((k != 1 && now - began < limit_ns / 3) || !who) continue;
+        if (!requested) {
+          // The first cycle waits for every device's first events (the devices leave their start
+          // barriers at different moments): the start, not a fault, unless a device that was there
+          // stopped beating (a joint killed before the first step is seen as fast as mid-run).
+          const std::int64_t allowed =
+              k == 1 ? std::max<std::int64_t>(stuck_ns, 1'000'000'000) : stuck_ns;
+          if (k == 0 || began == 0) {
+            // No cycle in progress: SIM_CONTROL has not begun stepping (the start), or is done. A
+            // device that fails before the first step is a fault all the same.
+            if (!who || all_run_.load(std::memory_order_acquire)) continue;
             silent = who();
             if (silent.empty()) continue;
+          } else {
+            if (torques_in_.load() >= dof_) continue;  // stepping
+            // Every torque of the cycle has arrived: the joints did their part; this process is
+            // behind (its own thread not scheduled), which is no joint's failure.
+            bool all_received = true;
+            for (int j = 0; j < dof_ && all_received; ++j)
+              all_received = pending_[static_cast<std::size_t>(j)].cycle.load() == k;
+            if (all_received) continue;
+            // Late past a third of the limit with a device that stopped beating (the heartbeat
+            // confirms it: a dead process is seen as soon as it is silent, however far the cycle
+            // it died in had got); or late past the stuck limit with every device beating.
+            if (now - began < allowed) {
+              if ((k != 1 && now - began < limit_ns / 3) || !who) continue;
+              silent = who();
+              if (silent.empty()) continue;
+            }
           }
         }
         DriveFault f;
@@ -134,6 +142,7 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
         f.watchdog_late_ns = std::max<std::int64_t>(0, now - wake_at);
         {
           std::lock_guard lock(fault_mutex_);
+          if (requested) f.requested = hold_reason_;
           fault_ = std::move(f);
         }
         faulted_.store(true, std::memory_order_release);
@@ -147,6 +156,18 @@ void DriveServer::watch(std::chrono::microseconds limit, std::chrono::microsecon
       if (fault_->who.empty() && who) fault_->who = who();
     }
   });
+}
+
+void DriveServer::hold_now(const std::string& why) {
+  {
+    std::lock_guard lock(fault_mutex_);
+    if (hold_reason_.empty()) hold_reason_ = why.empty() ? "a hold asked for" : why;
+  }
+  {
+    std::lock_guard lock(wake_mutex_);
+    hold_requested_.store(true, std::memory_order_release);
+  }
+  wake_.notify_all();
 }
 
 std::optional<DriveFault> DriveServer::fault() const {
@@ -175,7 +196,11 @@ std::string DriveServer::attach(std::shared_ptr<SimulatedArm> arm, rt::Resource&
 }
 
 void DriveServer::stop_watch() {
-  stop_.store(true);
+  {
+    std::lock_guard lock(wake_mutex_);
+    stop_.store(true);
+  }
+  wake_.notify_all();
   if (watchdog_.joinable()) watchdog_.join();
 }
 
@@ -199,7 +224,9 @@ void DriveServer::begin_cycle(std::uint64_t k) {
   std::memcpy(buffer_.data(), q.data(), 8 * n);
   std::memcpy(buffer_.data() + 8 * n, qd.data(), 8 * n);
   torques_in_.store(0);
-  cycle_began_.store(monotonic_ns(), std::memory_order_release);
+  const std::int64_t now = monotonic_ns();
+  cycle_began_.store(now, std::memory_order_release);
+  if (k == 1) first_cycle_ns_.store(now, std::memory_order_release);
   cycle_.store(k, std::memory_order_release);
   if (state_->send(buffer_, k)) counters_.states.fetch_add(1, std::memory_order_relaxed);
   // After the joints have theirs: what else watches does not delay the cycle.

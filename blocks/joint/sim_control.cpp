@@ -1,14 +1,15 @@
 // SIM_CONTROL: the simulator's control block (Section V.A of the paper). INIT makes the simulated
 // arm DRIVE available to the GetAngle/SetTorque blocks: the one a host program registered under
 // that name, or a new one from MODEL (a URDF or DH table; a relative path is relative to the
-// system file's folder) at rest at Q0 ("q1 q2 ..."; empty: zeros). START (GO = TRUE) begins the
-// first cycle; TORQUE, fanned in from every joint's SetTorque, steps the simulation once every
-// joint of the arm has written its torque for the cycle (lockstep), then CYCLE starts the next one,
-// or DONE after CYCLES cycles (0: no end). The controller's compute time of each cycle (CYCLE to
-// the last torque) is recorded in the arm. PACED = TRUE runs the arm in real time, as a real arm's
-// drives are paced: cycle k begins k DT after the first on the wall clock (a cycle whose torques
-// come later than that begins the next at once: an overrun, seen in the recorded times as a cycle
-// longer than DT); FALSE runs it as fast as the controller goes (free-running lockstep).
+// system file's folder) at Q0 ("q1 q2 ..."; empty: zeros) with rates QD0 (empty: at rest; an arm
+// re-formed while it moved starts where the old one was held, docs/modules.md). START (GO = TRUE)
+// begins the first cycle; TORQUE, fanned in from every joint's SetTorque, steps the simulation once
+// every joint of the arm has written its torque for the cycle (lockstep), then CYCLE starts the
+// next one, or DONE after CYCLES cycles (0: no end). The controller's compute time of each cycle
+// (CYCLE to the last torque) is recorded in the arm. PACED = TRUE runs the arm in real time, as a
+// real arm's drives are paced: cycle k begins k DT after the first on the wall clock (a cycle whose
+// torques come later than that begins the next at once: an overrun, seen in the recorded times as a
+// cycle longer than DT); FALSE runs it as fast as the controller goes (free-running lockstep).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,12 +34,13 @@ class SimControl final : public rt::Basic<SimControl> {
   rt::In<std::string> BASE{*this, "BASE"};  ///< a URDF's base link (empty: its root)
   rt::In<std::string> TIP{*this, "TIP"};    ///< a URDF tree's tip link (empty: its only leaf)
   rt::In<std::string> Q0{*this, "Q0"};
+  rt::In<std::string> QD0{*this, "QD0"};
   rt::In<rt::Time> DT{*this, "DT", "T#1ms"};
   rt::In<std::uint32_t> CYCLES{*this, "CYCLES", "0"};
   rt::In<Vec3> GRAVITY{*this, "GRAVITY", "[0.0, 0.0, -9.81]"};
   rt::In<bool> PACED{*this, "PACED", "FALSE"};
   rt::EventIn INIT{
-      *this, "INIT", {&QI, &DRIVE, &MODEL, &BASE, &TIP, &Q0, &DT, &CYCLES, &GRAVITY, &PACED}};
+      *this, "INIT", {&QI, &DRIVE, &MODEL, &BASE, &TIP, &Q0, &QD0, &DT, &CYCLES, &GRAVITY, &PACED}};
   rt::In<bool> GO{*this, "GO", "TRUE"};
   rt::EventIn START{*this, "START", {&GO}};
   rt::EventIn TORQUE{*this, "TORQUE"};
@@ -166,13 +168,17 @@ class SimControl final : public rt::Basic<SimControl> {
       if (!groups) return groups.error().message;
       std::vector<double> q0;
       for (const auto& g : *groups) q0.insert(q0.end(), g.begin(), g.end());
+      auto rate_groups = parse_number_groups(*QD0, "QD0", 0);
+      if (!rate_groups) return rate_groups.error().message;
+      std::vector<double> qd0;
+      for (const auto& g : *rate_groups) qd0.insert(qd0.end(), g.begin(), g.end());
       if (DT->ns <= 0) return "DT must be positive";
       if (!GRAVITY->allFinite()) return "GRAVITY is not finite";
       BulletArmOptions options;
       options.time_step = static_cast<double>(DT->ns) / 1e9;
       options.gravity = *GRAVITY;
-      auto arm = SimulatedArm::create(*chain, q0, options);
-      if (!arm) return "Q0: " + arm.error().message;
+      auto arm = SimulatedArm::create(*chain, q0, options, qd0);
+      if (!arm) return "Q0/QD0: " + arm.error().message;
       arm_ = *arm;
       drive_registry(*this).add(*DRIVE, arm_);
       created_ = *DRIVE;

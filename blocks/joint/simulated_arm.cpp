@@ -7,7 +7,8 @@ namespace jb::blocks {
 
 Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
                                                            std::span<const double> q0,
-                                                           const BulletArmOptions& options) {
+                                                           const BulletArmOptions& options,
+                                                           std::span<const double> qd0) {
   auto arm = BulletArm::create(chain, options);
   if (!arm) return arm.error();
   auto s = std::shared_ptr<SimulatedArm>(new SimulatedArm());
@@ -19,12 +20,17 @@ Result<std::shared_ptr<SimulatedArm>> SimulatedArm::create(const Chain& chain,
     return Error{"the initial configuration has " + std::to_string(q0.size()) +
                  " values for a robot of " + std::to_string(n) + " joints"};
   }
+  if (!qd0.empty() && qd0.size() != n) {
+    return Error{"the initial rates have " + std::to_string(qd0.size()) +
+                 " values for a robot of " + std::to_string(n) + " joints"};
+  }
   s->q_.assign(n, 0.0);
   s->qd_.assign(n, 0.0);
   s->tau_.assign(n, 0.0);
   s->applied_.assign(n, 0.0);
   s->has_tau_.assign(n, 0);
   for (std::size_t i = 0; i < q0.size(); ++i) s->q_[i] = q0[i];
+  for (std::size_t i = 0; i < qd0.size(); ++i) s->qd_[i] = qd0[i];
   s->arm_->set_state(s->q_, s->qd_);
   s->arm_->get_state(s->q_, s->qd_);
   s->events_.resize(s->n_);

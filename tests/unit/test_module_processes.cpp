@@ -126,6 +126,151 @@ TEST(ModuleProcesses, ASevenJointArmAssembledFromItsModulesRunsAsJbGenWritesIt) 
                                 "iiwa");
 }
 
+/// Waits (up to `within`) until `file` holds `text`; false if it never does.
+bool wait_for_text(const fs::path& file, const std::string& text,
+                   std::chrono::milliseconds within = 60000ms) {
+  const auto until = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < until) {
+    if (read_file(file).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+/// The assembler's line that says where generation `g` started (the options a fresh
+/// assembler takes to start there), as options.
+std::string start_of(const std::string& log, int g) {
+  const std::string key = "generation " + std::to_string(g) + ": placed";
+  const auto at = log.find(key);
+  if (at == std::string::npos) return "";
+  const auto from = log.find("its start: ", at) + 11;
+  return log.substr(from, log.find('\n', from) - from);
+}
+
+/// The last final state of the log (each generation's Sim reports one).
+std::string last_final_state(const std::string& log) {
+  const auto at = log.rfind("drive 'arm' made");
+  return at == std::string::npos ? "(none)" : final_state(log.substr(at));
+}
+
+TEST(ModuleProcesses, AQuillSwappedWhileTheArmTracksReformsItAndRunsOnAsAFreshAssembly) {
+  // The SCARA tracks its line; its quill's process is stopped (a removal at the tool: the arm
+  // re-forms at once with three modules), then a longer, heavier quill is plugged in (an
+  // addition: four again). The modules that stay keep their processes; what runs after the
+  // last change is what a fresh assembler started from that state runs, to the last bit.
+  const test::ScratchDir dir("jb_reform");
+  const std::string robot = robot_name("reform");
+  const fs::path scara = test::examples("modules/scara");
+  auto modules = start_modules(module_files(scara), robot, dir.path);
+  const std::string line = "--from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s";
+  const fs::path log = dir.path / "assemble.log";
+  auto assembler = ChildProcess::spawn({"/bin/sh", "-c",
+                                        kJb + " assemble --robot " + robot + " --modules 4 " +
+                                            line + " --out " + (dir.path / "out").string()},
+                                       log);
+  ASSERT_TRUE(assembler) << assembler.error().message;
+  ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
+  std::this_thread::sleep_for(1000ms);
+  const int q4_status = modules[3].stop(10000);
+  EXPECT_TRUE(WIFEXITED(q4_status)) << describe_wait_status(q4_status);
+  ASSERT_TRUE(wait_for_text(log, "generation 2: its first cycle")) << read_file(log);
+  std::this_thread::sleep_for(500ms);
+  auto longer = start_modules({test::examples("modules/parts/q4_long.module")}, robot, dir.path);
+  int status = 0;
+  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
+  status = *assembler->poll();
+  const std::string out = read_file(log);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_NE(out.find("change: went: q4 (pid " + std::to_string(modules[3].pid())),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("generation 2: placed 3 modules (q1 q2 q3)"), std::string::npos) << out;
+  EXPECT_NE(out.find("change: came: q4_long (pid " + std::to_string(longer[0].pid())),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("generation 3: placed 4 modules (q1 q2 q3 q4_long)"), std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("generation 4"), std::string::npos) << out;
+  // q1, q2 and q3 ran every generation in the process they started in.
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string m = read_file(
+        dir.path / (module_files(scara)[k].filename().string() + "." + std::to_string(k) + ".log"));
+    for (int g = 1; g <= 3; ++g)
+      EXPECT_NE(m.find("placed as Joint" + std::to_string(k + 1) + " (generation " +
+                       std::to_string(g) + ")"),
+                std::string::npos)
+          << m;
+  }
+  // Each re-formation recorded, from the change to the new controller's first cycle.
+  const std::string record = read_file(dir.path / "out" / "reconfigurations.json");
+  EXPECT_NE(record.find("\"modules_after\": [\n      \"q1\",\n      \"q2\",\n      \"q3\"\n    ]"),
+            std::string::npos)
+      << record;
+  EXPECT_NE(record.find("\"q4_long\""), std::string::npos) << record;
+  EXPECT_EQ(record.find("\"resumed_after_ms\": null"), std::string::npos) << record;
+  for (auto& m : modules) m.stop(5000);
+  for (auto& m : longer) m.stop(5000);
+
+  // A fresh assembler of the same four modules, started where generation 3 started.
+  const std::string start = start_of(out, 3);
+  ASSERT_NE(start.find("--qd0="), std::string::npos) << out;
+  const std::string fresh_robot = robot_name("fresh");
+  auto fresh_modules =
+      start_modules({module_files(scara)[0], module_files(scara)[1], module_files(scara)[2],
+                     test::examples("modules/parts/q4_long.module")},
+                    fresh_robot, dir.path / "out");
+  const test::CommandResult fresh =
+      test::shell(kJb + " assemble --robot " + fresh_robot + " --modules 4 " + start +
+                  " --duration 6 --watchdog 2s --out " + (dir.path / "fresh").string());
+  for (auto& m : fresh_modules) m.stop(5000);
+  ASSERT_EQ(fresh.code, 0) << fresh.out;
+  EXPECT_EQ(start_of(fresh.out, 1), start) << fresh.out;
+  EXPECT_EQ(last_final_state(out), last_final_state(fresh.out)) << out << "\n" << fresh.out;
+  EXPECT_NE(last_final_state(fresh.out).find("made 6500 steps"), std::string::npos) << fresh.out;
+}
+
+TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOrRegapEnds) {
+  // q2's process killed while the arm tracks: the rest is no arm (q3 hangs on nothing), so the
+  // arm is held; a new q2 process closes the gap and the arm re-forms with all four. Killed
+  // again with none to follow, the hold ends the run after --regap with the fault's exit code (a
+  // killed process is seen gone after the DDS participant's 2 s lease, docs/modules.md).
+  const test::ScratchDir dir("jb_regap");
+  const std::string robot = robot_name("regap");
+  const auto files = module_files(test::examples("modules/scara"));
+  auto modules = start_modules(files, robot, dir.path);
+  const fs::path log = dir.path / "assemble.log";
+  auto assembler = ChildProcess::spawn(
+      {"/bin/sh", "-c",
+       kJb + " assemble --robot " + robot +
+           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
+           "--regap 4s --out " +
+           (dir.path / "out").string()},
+      log);
+  ASSERT_TRUE(assembler) << assembler.error().message;
+  ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
+  std::this_thread::sleep_for(800ms);
+  modules[1].kill();
+  ASSERT_TRUE(wait_for_text(log, "no arm to re-form yet")) << read_file(log);
+  auto again = start_modules({files[1]}, robot, dir.path);
+  ASSERT_TRUE(wait_for_text(log, "generation 2: its first cycle")) << read_file(log);
+  std::this_thread::sleep_for(500ms);
+  again[0].kill();
+  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
+  const int status = *assembler->poll();
+  const std::string out = read_file(log);
+  for (auto& m : modules) m.stop(5000);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 5) << out;
+  EXPECT_NE(out.find("change: went: q2 (pid " + std::to_string(modules[1].pid())),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("attaches to 'q2', which is not present"), std::string::npos) << out;
+  EXPECT_NE(out.find("generation 2: placed 4 modules (q1 q2 q3 q4)"), std::string::npos) << out;
+  EXPECT_NE(out.find("came: q2 (pid " + std::to_string(again[0].pid())), std::string::npos) << out;
+  EXPECT_EQ(out.find("generation 3"), std::string::npos) << out;
+  EXPECT_NE(out.find("the arm was held for 4s (--regap)"), std::string::npos) << out;
+  EXPECT_NE(out.find("state and torques finite"), std::string::npos) << out;
+}
+
 /// Runs `jb assemble` on the modules of `files` (waiting 5 s for `expect` of them), `during`
 /// meanwhile, and returns its result; the modules are stopped after it, and none of them may
 /// have run a device.

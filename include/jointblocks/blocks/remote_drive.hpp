@@ -15,6 +15,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -48,6 +49,8 @@ struct DriveFault {
   std::int64_t cycle_began_ns = 0;
   std::int64_t last_torque_ns = 0;  ///< the last torque taken before it
   bool stuck = false;               ///< late past kStuckAfter with every device beating
+  /// Not a failure: a hold asked for (DriveServer::hold_now), and why (an arm re-formed).
+  std::string requested;
   /// How much later than its tick the watchdog woke to see it: the time the host held this
   /// process (a VM's steal time), by which the detection came later than it could have.
   std::int64_t watchdog_late_ns = 0;
@@ -115,6 +118,11 @@ class DriveServer {
              std::function<std::string()> who);
   /// Ends the watchdog (before what `who` uses goes). Idempotent; detach() calls it too.
   void stop_watch();
+  /// Begins the hold now, as the watchdog would on a fault, without one: the arm is about to
+  /// be re-formed (`why` is the fault's `requested`). Works once watch() runs; idempotent.
+  void hold_now(const std::string& why);
+  /// CLOCK_MONOTONIC (steady_clock) when SIM_CONTROL began its first cycle (0: not yet).
+  std::int64_t first_cycle_ns() const { return first_cycle_ns_.load(std::memory_order_acquire); }
   /// Whether the watchdog has seen a fault (lock-free).
   bool faulted() const { return faulted_.load(std::memory_order_acquire); }
   /// SIM_CONTROL at INIT: what holding is.
@@ -158,8 +166,14 @@ class DriveServer {
   std::function<void(const SimulatedArm&)> on_attach_;
   std::thread watchdog_;
   std::atomic<bool> stop_{false};
+  /// Wakes the watchdog's sleep (up to a third of its limit) at stop_watch() and hold_now().
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
   std::atomic<bool> faulted_{false};
   std::atomic<bool> all_run_{false};
+  std::atomic<bool> hold_requested_{false};
+  std::atomic<std::int64_t> first_cycle_ns_{0};
+  std::string hold_reason_;  ///< guarded by fault_mutex_
   mutable std::mutex fault_mutex_;
   std::optional<DriveFault> fault_;
 };

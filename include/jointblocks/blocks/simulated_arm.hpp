@@ -20,10 +20,11 @@ namespace jb::blocks {
 
 class SimulatedArm final : public JointDrive {
  public:
-  /// An arm at rest at q0 (empty: all zero).
+  /// An arm at q0 with rates qd0 (either empty: all zero; at rest unless qd0 says otherwise).
   static Result<std::shared_ptr<SimulatedArm>> create(const Chain& chain,
                                                       std::span<const double> q0,
-                                                      const BulletArmOptions& options = {});
+                                                      const BulletArmOptions& options = {},
+                                                      std::span<const double> qd0 = {});
 
   int dof() const override { return n_; }
   void read(int joint, std::uint64_t cycle, double& q, double& qd) const override;

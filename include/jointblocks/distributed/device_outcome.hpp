@@ -31,7 +31,10 @@ struct DeviceOutcome {
   struct Drive {
     std::string name;
     long steps = 0;
-    std::vector<double> q;  ///< the arm's joint positions when it ended (JSON keeps the bits)
+    std::vector<double> q;   ///< the arm's joint positions when it ended (JSON keeps the bits)
+    std::vector<double> qd;  ///< and its joint rates
+    /// CLOCK_MONOTONIC when its first cycle began (absent: none began, or not served here)
+    std::optional<std::int64_t> first_cycle_ns;
   };
   std::vector<Drive> drives;  ///< the arms this device simulated
 };

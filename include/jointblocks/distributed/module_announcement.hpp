@@ -88,8 +88,12 @@ class ModuleDirectory {
                                                          const std::string& robot);
   /// The modules alive now, in id order. Two processes announcing one id are two entries.
   std::vector<AnnouncedModule> present() const;
-  /// The modules that went since the directory started, oldest first.
+  /// The modules that went since the directory started, oldest first (the latest
+  /// kDepartedKept).
   std::vector<DepartedModule> departed() const;
+  static constexpr std::size_t kDepartedKept = 64;
+  /// When a module last came, went or announced another description (not a new state).
+  std::chrono::steady_clock::time_point changed_at() const;
   /// Counts every change (an announcement, a new state, a departure).
   std::uint64_t version() const;
   /// Waits until version() > `seen` or `timeout` passes; the version then.
@@ -105,6 +109,7 @@ class ModuleDirectory {
     std::map<std::pair<std::string, std::uint64_t>, AnnouncedModule> modules;  ///< (id, writer)
     std::vector<DepartedModule> departed;
     std::uint64_t version = 0;
+    std::chrono::steady_clock::time_point changed_at{};
   };
   std::shared_ptr<Shared> shared_ = std::make_shared<Shared>();
 };
@@ -145,10 +150,13 @@ class PlacementReader {
  public:
   static Result<std::unique_ptr<PlacementReader>> create(dds::Participant& participant,
                                                          const std::string& robot);
-  /// The placement of generation above `after`, once one arrives, or nullopt at `timeout`.
-  std::optional<Placement> wait_newer(std::uint64_t after, std::chrono::milliseconds timeout) const;
-  /// Whether the placement of `generation` is still the current one.
-  bool current(std::uint64_t generation) const;
+  /// The placement now, once there is one other than `last` (null: any), or nullopt at
+  /// `timeout`. Placements are told apart by partition and generation: a new assembler's first
+  /// is another placement, whatever its generation.
+  std::optional<Placement> wait_other(const Placement* last,
+                                      std::chrono::milliseconds timeout) const;
+  /// Whether `p` is still the placement now (not withdrawn, not followed by another).
+  bool current(const Placement& p) const;
 
  private:
   PlacementReader() = default;

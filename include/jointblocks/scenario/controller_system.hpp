@@ -25,7 +25,8 @@ struct ControllerSystemOptions {
   std::string model;                    ///< SIM_CONTROL.MODEL: the robot file the simulator loads
   std::string base_link;                ///< SIM_CONTROL.BASE: the model's base link (empty: root)
   std::string tip_link;                 ///< SIM_CONTROL.TIP: the model's tip link (empty: its leaf)
-  std::vector<double> q0;               ///< SIM_CONTROL.Q0: the start configuration (at rest)
+  std::vector<double> q0;               ///< SIM_CONTROL.Q0: the start configuration
+  std::vector<double> qd0;              ///< SIM_CONTROL.QD0: its rates (empty: at rest)
   std::vector<Vec3> points;             ///< PATH_PLANNER.POINTS (metres)
   std::vector<double> durations = {1.0};  ///< PATH_PLANNER.DURATIONS (seconds)
   std::string law = "QUINTIC";

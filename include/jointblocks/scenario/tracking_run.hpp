@@ -36,7 +36,11 @@ struct TrackingTask {
   std::string base_link;     ///< a URDF tree's base link (empty: its root)
   std::string tip_link;      ///< a URDF tree's tip link (empty: its only leaf)
   std::vector<double> seed;  ///< where the start configuration's search begins
-  double settle = 0.5;       ///< seconds simulated after the path's end
+  /// The start itself, not searched for (an arm re-formed where the old one was held): its
+  /// flange must be on the path's first point (1e-6 m). Empty: the start is searched for.
+  std::vector<double> start;
+  std::vector<double> start_rates;  ///< the start's joint rates (empty: at rest; needs `start`)
+  double settle = 0.5;              ///< seconds simulated after the path's end
   TimingCheck timing = TimingCheck::Off;
   /// Choose the task from the chain (controller.task otherwise): task_the_arm_can_hold.
   bool choose_task = false;
