@@ -68,6 +68,10 @@ Result<std::unique_ptr<dds::Participant>> robot_participant(
   o.partition = robot_partition(robot);
   o.interfaces = interfaces;
   o.peers = peers;
+  // The module's lease is the participant's: Fast DDS 2.9 renews every AUTOMATIC writer's
+  // liveliness while any writer of that kind is alive, whatever its participant (eProsima's
+  // issue 4373, fixed after 2.9), so a killed module's writer lease alone never lapses.
+  o.participant_lease = kModuleLease;
   return dds::Participant::create(o);
 }
 

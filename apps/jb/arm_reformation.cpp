@@ -189,7 +189,8 @@ Result<Formed> ArmReformation::form(const modules::AssembledArm& arm,
   if (auto w = write_file(urdf, modules::joined_urdf(arm, a_.robot_name)); !w) return w.error();
   f.args.robot = urdf.string();
   if (start) {
-    // Where the hold left each module that stays. The line: as long and as directed as the first, from the flange.
+    // Where the hold left each module that stays. The line: as long and as directed as the first,
+    // from the flange.
     auto chain = modules::assembled_chain(arm, a_.robot_name);
     if (!chain) return chain.error();
     std::vector<double> q, qd;
@@ -234,12 +235,13 @@ Result<Formed> ArmReformation::form(const modules::AssembledArm& arm,
 bool ArmReformation::start(Formed f) {
   if (!placements_.publish(f.placement)) return false;
   generation_ = f.placement.generation;
-  std::printf("jb assemble: generation %llu: placed %zu modules (%s); the body and the planner "
-              "run here; its start: --q0=%s --qd0=%s --from=%s --to=%s\n",
-              static_cast<unsigned long long>(generation_), f.arm.modules.size(),
-              listed(ids_of(f.arm)).c_str(), f.args.q0.empty() ? "(searched)" : f.args.q0.c_str(),
-              f.args.qd0.empty() ? "(at rest)" : f.args.qd0.c_str(), f.args.from.c_str(),
-              f.args.to.c_str());
+  std::printf(
+      "jb assemble: generation %llu: placed %zu modules (%s); the body and the planner "
+      "run here; its start: --q0=%s --qd0=%s --from=%s --to=%s\n",
+      static_cast<unsigned long long>(generation_), f.arm.modules.size(),
+      listed(ids_of(f.arm)).c_str(), f.args.q0.empty() ? "(searched)" : f.args.q0.c_str(),
+      f.args.qd0.empty() ? "(at rest)" : f.args.qd0.c_str(), f.args.from.c_str(),
+      f.args.to.c_str());
   std::fflush(stdout);
   run_ = std::make_unique<GenerationRun>(a_, f.system, f.placement.partition);
   if (generation_ == 1) first_start_ = Clock::now();
@@ -285,15 +287,16 @@ int ArmReformation::run(const std::vector<distributed::AnnouncedModule>& announc
 int ArmReformation::watch() {
   const auto regap = *parse_duration(a_.regap);  // checked by the caller
   std::uint64_t seen = directory_.version();
-  bool held = false;            ///< the arm is held (asked for, or on a fault)
-  Clock::time_point held_since;  ///< since when
-  std::optional<std::size_t> pending;           ///< the change whose first cycle is awaited
+  bool held = false;                   ///< the arm is held (asked for, or on a fault)
+  Clock::time_point held_since;        ///< since when
+  std::optional<std::size_t> pending;  ///< the change whose first cycle is awaited
   bool looked = false;
   for (;;) {
     const std::uint64_t now_version = directory_.wait_change(seen, 20ms);
     if (pending && run_->control.first_cycle_ns.load() != 0) {
       Change& c = changes_[*pending];
-      c.resumed_after_ms = static_cast<double>(run_->control.first_cycle_ns.load() - c.change_ns) / 1e6;
+      c.resumed_after_ms =
+          static_cast<double>(run_->control.first_cycle_ns.load() - c.change_ns) / 1e6;
       std::printf("jb assemble: generation %llu: its first cycle %.1f ms after the change\n",
                   static_cast<unsigned long long>(c.generation), *c.resumed_after_ms);
       std::fflush(stdout);
@@ -346,8 +349,7 @@ int ArmReformation::watch() {
     for (const auto& w : went) what += (what.empty() ? "" : "; ") + ("went: " + w);
     for (const auto& c : came) what += (what.empty() ? "" : "; ") + ("came: " + c);
     if (held)
-      std::printf("jb assemble: change: %s; the arm is held already (for %.0f ms)\n",
-                  what.c_str(),
+      std::printf("jb assemble: change: %s; the arm is held already (for %.0f ms)\n", what.c_str(),
                   std::chrono::duration<double, std::milli>(Clock::now() - held_since).count());
     else
       std::printf("jb assemble: change: %s; the arm is held\n", what.c_str());
@@ -398,13 +400,14 @@ int ArmReformation::watch() {
 void ArmReformation::write_record() const {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const auto& c : changes_) {
-    j.push_back({{"generation", c.generation},
-                 {"change", c.what},
-                 {"modules_before", c.before},
-                 {"modules_after", c.after},
-                 {"held_at_s", c.held_at_s},
-                 {"resumed_after_ms", c.resumed_after_ms ? nlohmann::ordered_json(*c.resumed_after_ms)
-                                                         : nlohmann::ordered_json()}});
+    j.push_back(
+        {{"generation", c.generation},
+         {"change", c.what},
+         {"modules_before", c.before},
+         {"modules_after", c.after},
+         {"held_at_s", c.held_at_s},
+         {"resumed_after_ms", c.resumed_after_ms ? nlohmann::ordered_json(*c.resumed_after_ms)
+                                                 : nlohmann::ordered_json()}});
   }
   std::ofstream(fs::path(a_.out) / "reconfigurations.json") << j.dump(2) << "\n";
 }

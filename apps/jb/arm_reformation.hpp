@@ -20,8 +20,8 @@ struct AssembleArgs : TaskArgs {
   std::string quiet = "1s";  ///< without --modules: no new announcement for this long
   std::string out = "out/assemble";
   std::string watchdog =
-      "15ms";               ///< the simulator's: a lockstep cycle that takes longer is a fault
-  std::string hold = "1s";  ///< as jb run's (a held arm stays held here until it re-forms)
+      "15ms";                 ///< the simulator's: a lockstep cycle that takes longer is a fault
+  std::string hold = "1s";    ///< as jb run's (a held arm stays held here until it re-forms)
   std::string regap = "10s";  ///< how long a held arm waits for a module to close its gap
   int domain = -1;
   std::vector<std::string> interfaces, peers;

@@ -85,6 +85,7 @@ class DeviceRun {
 
   int run() {
     if (const int c = open(); c != kExitOk) return c;
+    if (a.control) a.control->loaded.store(true);
     if (const int c = await_peers(); c != kExitOk) return c;
     if (const int c = arm_watchdog(); c != kExitOk) return c;
     return report_end(watch_until_end());

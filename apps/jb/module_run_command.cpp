@@ -28,7 +28,8 @@ struct ModuleRunArgs {
   std::string out;         ///< where the placed system is written (default: a folder of its own)
 };
 
-/// A folder of this process's own for the placed system, removed when the module ends.
+/// A folder of this process's own for the placed system, from the placement until the system
+/// is loaded (the run reads it once): a module killed while it runs leaves nothing behind.
 struct OwnFolder {
   fs::path path;
   bool owned = false;
@@ -42,10 +43,15 @@ struct OwnFolder {
     std::error_code ec;
     fs::create_directories(path, ec);
   }
-  ~OwnFolder() {
+  /// Removes it, if it is this process's own (idempotent).
+  void release() {
     std::error_code ec;
     if (owned) fs::remove_all(path, ec);
+    owned = false;
   }
+  ~OwnFolder() { release(); }
+  OwnFolder(const OwnFolder&) = delete;
+  OwnFolder& operator=(const OwnFolder&) = delete;
 };
 
 /// Runs the device `slot` of placement `p` to its end: the run ends early when another
@@ -53,9 +59,10 @@ struct OwnFolder {
 int run_placed(const ModuleRunArgs& a, const modules::ModuleDescription& m,
                const distributed::Placement& p, const distributed::Placement::Slot& slot,
                const distributed::PlacementReader& placements,
-               distributed::ModuleAnnouncer& announcer, const fs::path& folder) {
+               distributed::ModuleAnnouncer& announcer) {
   announcer.set_state(distributed::ModuleState::Placed);
-  const fs::path system = folder / "controller.sys";
+  OwnFolder folder(a.out);
+  const fs::path system = folder.path / "controller.sys";
   if (auto w = write_file(system, p.system); !w) {
     std::cerr << "jb module run: " << w.error().message << "\n";
     return 1;
@@ -77,7 +84,12 @@ int run_placed(const ModuleRunArgs& a, const modules::ModuleDescription& m,
   announcer.set_state(distributed::ModuleState::Running);
   std::atomic<bool> finished{false};
   std::thread watch([&] {
+    bool released = false;
     while (!finished.load()) {
+      if (!released && control.loaded.load()) {
+        folder.release();
+        released = true;
+      }
       if (!placements.current(p) || stop_requested().load()) {
         control.end.store(true);
         return;
@@ -126,7 +138,6 @@ int run_module(const ModuleRunArgs& a) {
   // Placed, run, and placed again for as long as the process lives: an arm re-formed keeps
   // its modules' processes (docs/modules.md). --wait bounds only the wait for the first.
   const auto until = std::chrono::steady_clock::now() + *wait;
-  const OwnFolder folder(a.out);
   std::optional<distributed::Placement> last;
   std::optional<int> code;  ///< the last run's (none: never placed)
   while (!stop_requested().load()) {
@@ -149,7 +160,7 @@ int run_module(const ModuleRunArgs& a) {
       (*announcer)->set_state(distributed::ModuleState::Ended);
       return kExitBadInput;
     }
-    code = run_placed(a, *m, *p, *slot, **placements, **announcer, folder.path);
+    code = run_placed(a, *m, *p, *slot, **placements, **announcer);
   }
   (*announcer)->set_state(distributed::ModuleState::Ended);
   if (!code) {
@@ -179,7 +190,7 @@ void add_module_run_command(CLI::App* module, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--out", args->out,
                   "the folder the placed controller is written to (default: one of its own, "
-                  "removed at the end)");
+                  "removed once the run has read it)");
   cmd->callback([args, &exit_code] { exit_code = run_module(*args); });
 }
 

@@ -20,6 +20,7 @@ struct RunControl {
   std::atomic<bool> hold{false};     ///< in: the simulator's device holds its arm now
   std::atomic<bool> end{false};      ///< in: the run ends now, as at --for (a start barrier too)
   std::atomic<bool> faulted{false};  ///< out: the simulator's device holds its arm on a fault
+  std::atomic<bool> loaded{false};   ///< out: the system file is read (it is not read again)
   std::atomic<bool> started{false};  ///< out: past the start barrier, the resources started
   /// out: steady_clock's nanoseconds when the simulator's first cycle began (0: not yet)
   std::atomic<std::int64_t> first_cycle_ns{0};

@@ -310,8 +310,14 @@ class DdsParticipant final : public Participant {
     }
     q.transport().user_transports.push_back(udp);
     q.transport().use_builtin_transports = false;
-    q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {0, 200'000'000};
-    q.wire_protocol().builtin.discovery_config.leaseDuration = {2, 0};
+    const auto lease_ns = std::chrono::nanoseconds(options_.participant_lease).count();
+    const auto period_ns = lease_ns / 10;
+    q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {
+        static_cast<std::int32_t>(period_ns / 1'000'000'000),
+        static_cast<std::uint32_t>(period_ns % 1'000'000'000)};
+    q.wire_protocol().builtin.discovery_config.leaseDuration = {
+        static_cast<std::int32_t>(lease_ns / 1'000'000'000),
+        static_cast<std::uint32_t>(lease_ns % 1'000'000'000)};
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fdds::DomainId_t>(options_.domain), q);
     if (!participant_)
@@ -471,6 +477,8 @@ Result<std::unique_ptr<Participant>> Participant::create(const DdsOptions& optio
   if (options.domain < 0 || options.domain > 232)
     return Error{"DDS domain " + std::to_string(options.domain) + " is not in 0..232"};
   if (options.partition.empty()) return Error{"the DDS partition may not be empty"};
+  if (options.participant_lease < std::chrono::milliseconds(50))
+    return Error{"a DDS participant's lease must be at least 50 ms"};
   auto p = std::make_unique<DdsParticipant>(options);
   if (auto r = p->start(); !r) return r.error();
   return std::unique_ptr<Participant>(std::move(p));

@@ -233,7 +233,7 @@ TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOr
   // q2's process killed while the arm tracks: the rest is no arm (q3 hangs on nothing), so the
   // arm is held; a new q2 process closes the gap and the arm re-forms with all four. Killed
   // again with none to follow, the hold ends the run after --regap with the fault's exit code (a
-  // killed process is seen gone after the DDS participant's 2 s lease, docs/modules.md).
+  // killed process is seen gone within the module's 500 ms lease, docs/modules.md).
   const test::ScratchDir dir("jb_regap");
   const std::string robot = robot_name("regap");
   const auto files = module_files(test::examples("modules/scara"));

@@ -110,6 +110,7 @@ TEST(RecordTopic, ALateReaderGetsTheLastRecordOfEachKeyAndSeesKeysGo) {
 void be_the_writer_process(const char* partition) {
   DdsOptions o;
   o.partition = partition;
+  o.participant_lease = 300ms;  // as the robot participants have theirs (robot_participant)
   auto p = Participant::create(o);
   if (!p) std::exit(3);
   auto w = (*p)->record_writer("jb/test/lease", 64, 300ms);
@@ -121,8 +122,12 @@ void be_the_writer_process(const char* partition) {
 TEST(RecordTopic, AKeyOfAKilledProcessGoesWithinItsLease) {
   if (const char* child = std::getenv("JB_RECORD_CHILD")) be_the_writer_process(child);
   const std::string partition = "jb-test-records-lease-" + std::to_string(::getpid());
+  // The writer's lease alone is not enough: Fast DDS 2.9 keeps it renewed while any process of
+  // the domain has an AUTOMATIC writer alive (eProsima's issue 4373; a test running beside this
+  // one has), so the participants' lease is the topic's, as robot_participant makes it.
   DdsOptions o;
   o.partition = partition;
+  o.participant_lease = 300ms;
   auto p = Participant::create(o);
   ASSERT_TRUE(p);
   Seen seen;
@@ -145,7 +150,7 @@ TEST(RecordTopic, AKeyOfAKilledProcessGoesWithinItsLease) {
   ASSERT_TRUE(heard);
   ASSERT_TRUE(within(5s, [&] { return seen.of("killed") == "(gone)"; }));
   const auto after = std::chrono::steady_clock::now() - killed_at;
-  // Within the lease and one announcement period of slack, not the participant's 2 s.
+  // Within the lease and one announcement period of slack, not the default participant's 2 s.
   EXPECT_LT(after, 1500ms) << std::chrono::duration_cast<std::chrono::milliseconds>(after).count();
   p->reset();
 }

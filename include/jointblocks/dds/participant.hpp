@@ -29,6 +29,10 @@ struct DdsOptions {
   /// without multicast; empty: multicast discovery only.
   std::vector<std::string> peers;
   std::size_t history_depth = 64;  ///< keep-last depth of every reader and writer
+  /// How long the other participants take this one for alive after its last announcement (it
+  /// announces itself ten times per lease). A process killed is seen gone within it: Fast DDS
+  /// 2.9's writer liveliness does not tell it sooner (docs/modules.md).
+  std::chrono::milliseconds participant_lease{2000};
 };
 
 /// One message as it arrives: the writer's sequence number (1, 2, ...), the cycle it belongs to
