@@ -69,7 +69,22 @@ struct HeldState {
 /// One generation's Task and Sim devices, each on a thread of its own, under one RunControl.
 class GenerationRun {
  public:
-  GenerationRun(const AssembleArgs& a, const fs::path& system, const std::string& partition) {
+  GenerationRun(const AssembleArgs& a, const fs::path& system, const std::string& partition,
+                ArmTrace::Generation* trace) {
+    if (trace) {
+      // Preallocated rows: the observer runs on SIM_CONTROL's thread and allocates nothing.
+      control.observe = [trace](std::span<const double> q, std::span<const double> qd,
+                                std::span<const double> tau) {
+        const auto n = static_cast<std::size_t>(trace->dof);
+        const std::size_t k = trace->written.load(std::memory_order_relaxed);
+        if ((k + 1) * 3 * n > trace->rows.size() || q.size() != n) return;
+        double* row = trace->rows.data() + k * 3 * n;
+        std::copy(q.begin(), q.end(), row);
+        std::copy(qd.begin(), qd.end(), row + n);
+        for (std::size_t j = 0; j < n; ++j) row[2 * n + j] = j < tau.size() ? tau[j] : 0.0;
+        trace->written.store(k + 1, std::memory_order_release);
+      };
+    }
     for (std::size_t k = 0; k < 2; ++k) {
       threads_[k] = std::thread([this, &a, system, partition, k] {
         RunArgs run;
@@ -122,6 +137,8 @@ struct Formed {
   AssembleArgs args;  ///< --from, --to, --q0, --qd0 as this generation runs them
   distributed::Placement placement;
   fs::path system;
+  double dt = 0.0;  ///< the control period (s)
+  long cycles = 0;  ///< SIM_CONTROL's CYCLES
 };
 
 /// What a re-formation was, as reconfigurations.json records it.
@@ -218,6 +235,8 @@ Result<Formed> ArmReformation::form(const modules::AssembledArm& arm,
   task->system_dir = a_.out;
   auto prepared = scenario::prepare_controller(*task);
   if (!prepared) return prepared.error();
+  f.dt = static_cast<double>(prepared->options.dt_ns) / 1e9;
+  f.cycles = prepared->cycles;
   f.system = fs::path(a_.out) / "controller.sys";
   if (auto w = write_file(f.system, prepared->system_text); !w) return w.error();
   f.placement.generation = generation_ + 1;
@@ -243,7 +262,24 @@ bool ArmReformation::start(Formed f) {
       f.args.qd0.empty() ? "(at rest)" : f.args.qd0.c_str(), f.args.from.c_str(),
       f.args.to.c_str());
   std::fflush(stdout);
-  run_ = std::make_unique<GenerationRun>(a_, f.system, f.placement.partition);
+  ArmTrace::Generation* trace = nullptr;
+  if (a_.trace) {
+    double t0 = 0.0;
+    if (!a_.trace->generations.empty()) {
+      const auto& last = a_.trace->generations.back();
+      if (last.written.load() > 0)
+        t0 = last.t0 + static_cast<double>(last.written.load() - 1) * last.dt;
+    }
+    trace = &a_.trace->generations.emplace_back();
+    trace->generation = generation_;
+    trace->modules = ids_of(f.arm);
+    trace->dof = static_cast<int>(f.arm.modules.size());
+    trace->dt = f.dt;
+    trace->t0 = t0;
+    trace->rows.assign(static_cast<std::size_t>(f.cycles + 2) * 3 * f.arm.modules.size(), 0.0);
+  }
+  run_ = std::make_unique<GenerationRun>(a_, f.system, f.placement.partition, trace);
+  if (a_.trace) a_.trace->begun.fetch_add(1);
   if (generation_ == 1) first_start_ = Clock::now();
   current_ = std::move(f);
   return true;
@@ -405,7 +441,7 @@ void ArmReformation::write_record() const {
          {"change", c.what},
          {"modules_before", c.before},
          {"modules_after", c.after},
-         {"held_at_s", c.held_at_s},
+         {"held_at_wall_s", c.held_at_s},
          {"resumed_after_ms", c.resumed_after_ms ? nlohmann::ordered_json(*c.resumed_after_ms)
                                                  : nlohmann::ordered_json()}});
   }

@@ -5,6 +5,9 @@
 // (docs/modules.md, "Reconfiguration").
 #pragma once
 
+#include <atomic>
+#include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -12,6 +15,24 @@
 #include "task_options.hpp"
 
 namespace jb::cli {
+
+/// What the simulated arm did, generation by generation (`jb demo scara --modules` records
+/// it): each generation's rows are preallocated, and written on SIM_CONTROL's thread.
+struct ArmTrace {
+  struct Generation {
+    std::uint64_t generation = 0;
+    std::vector<std::string> modules;  ///< base to tool
+    int dof = 0;
+    double dt = 0.0;  ///< the control period (s)
+    double t0 = 0.0;  ///< the arm's time at its first cycle (the generations before, summed)
+    std::vector<double> rows;  ///< per cycle begun: q, qd and the last step's torques (3 dof)
+    std::atomic<std::size_t> written{0};  ///< rows written
+  };
+  std::deque<Generation> generations;
+  /// How many generations have begun (after each is added: a reader on another thread may
+  /// then read generations[0..begun) while no change is under way).
+  std::atomic<int> begun{0};
+};
 
 struct AssembleArgs : TaskArgs {
   std::string robot_name;
@@ -25,6 +46,7 @@ struct AssembleArgs : TaskArgs {
   std::string regap = "10s";  ///< how long a held arm waits for a module to close its gap
   int domain = -1;
   std::vector<std::string> interfaces, peers;
+  ArmTrace* trace = nullptr;  ///< where the arm's states go, if anywhere (not an option)
 };
 
 /// Forms the arm of `announced`, runs it and re-forms it as its modules change, until its line

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_support.hpp"
+#include "demo_modules.hpp"
 #include "demo_plots.hpp"
 #include "demo_report.hpp"
 #include "jointblocks/common/data_dir.hpp"
@@ -34,6 +35,7 @@ struct DemoArgs : TaskArgs {
   bool plots = true;
   bool compare = true;
   bool distributed = false;
+  bool modules = false;  ///< the SCARA from its module processes, its quill swapped mid-line
   bool rt = false;
   std::string watchdog;  // empty: 15ms (FOLDED) or 60ms (RING)
   int domain = -1;       // empty: $JB_DDS_DOMAIN or 0
@@ -108,6 +110,14 @@ int fail(const std::string& message) {
 }
 
 int run_demo(const DemoArgs& a) {
+  if (a.modules) {
+    if (a.robot != "scara" || a.distributed || a.rt || !a.ros_namespace.empty()) {
+      std::cerr << "jb demo: --modules is the SCARA's (examples/modules/scara), and takes none of "
+                   "--distributed, --rt, --ros-namespace\n";
+      return kExitBadInput;
+    }
+    return run_modules_demo(a, a.out, a.plots, a.domain, a.watchdog);
+  }
   auto task = make_demo_task(a);
   if (!task) {
     std::cerr << "jb demo: " << task.error().message << "\n";
@@ -208,6 +218,10 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--distributed", args->distributed,
                 "one process per joint module (and one for the planner), linked by Fast DDS to "
                 "the simulator, which runs here, in lockstep");
+  cmd->add_flag("--modules", args->modules,
+                "the SCARA as four joint-module processes (jb module run) and the assembler "
+                "(jb assemble) here; its quill is swapped for a longer, heavier one mid-line and "
+                "the arm re-forms while it runs (summary.json's reconfiguration, modules.png)");
   cmd->add_option("--watchdog", args->watchdog,
                   "with --distributed: a lockstep cycle whose torques take longer is a fault "
                   "(default 15ms; 60ms with --mode ring)");

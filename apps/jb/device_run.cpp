@@ -124,7 +124,9 @@ int DeviceRun::open() {
     }
     drives = std::move(*d);
     for (const auto& line : drives->describe()) log::info("device " + a.device + ": " + line);
-    if (!drives->servers().empty() && a.joint_states_every > 0)
+    if (a.control && a.control->observe)
+      for (const auto& server : drives->servers()) server->observe_states(a.control->observe, 1);
+    else if (!drives->servers().empty() && a.joint_states_every > 0)
       dds->joint_states = std::make_unique<jb::distributed::JointStateFeed>(
           *dds->participant, *drives, a.joint_states_every, a.ros_namespace);
   }

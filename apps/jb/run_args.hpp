@@ -3,7 +3,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,11 @@ namespace jb::cli {
 /// run, and learns of it, while it goes. Under one, a simulator that holds its arm (on a fault
 /// or asked to) does not end on its own: the host ends it, once the arm is re-formed.
 struct RunControl {
+  /// in: the simulator's device shows the arm's state (q, qd, the torques of the last step) to
+  /// this at the start of every cycle and at the end, on SIM_CONTROL's thread (it must not
+  /// allocate or block), in place of the joint-state feed. Set before the run starts.
+  std::function<void(std::span<const double>, std::span<const double>, std::span<const double>)>
+      observe;
   std::string hold_reason;           ///< why the hold is asked for (set before `hold`)
   std::atomic<bool> hold{false};     ///< in: the simulator's device holds its arm now
   std::atomic<bool> end{false};      ///< in: the run ends now, as at --for (a start barrier too)

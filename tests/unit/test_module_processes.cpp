@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -269,6 +270,36 @@ TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOr
   EXPECT_EQ(out.find("generation 3"), std::string::npos) << out;
   EXPECT_NE(out.find("the arm was held for 4s (--regap)"), std::string::npos) << out;
   EXPECT_NE(out.find("state and torques finite"), std::string::npos) << out;
+}
+
+TEST(ModuleProcesses, TheModulesDemoSwapsTheQuillMidLineAndReportsTheReconfiguration) {
+  const test::ScratchDir dir("jb_demo_modules");
+  const test::CommandResult r = test::shell(
+      kJb + " demo scara --modules --no-plots --watchdog 2s --out " + (dir.path / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto summary = nlohmann::json::parse(read_file(dir.path / "out" / "summary.json"));
+  const auto& c = summary.at("reconfiguration");
+  ASSERT_TRUE(c.is_object()) << summary.dump(2);
+  EXPECT_EQ(c.at("modules_before"), nlohmann::json({"q1", "q2", "q3", "q4"}));
+  EXPECT_EQ(c.at("modules_after"), nlohmann::json({"q1", "q2", "q3", "q4_long"}));
+  // One change, the swap: the new quill was refused while q3's output was taken.
+  EXPECT_EQ(summary.at("reconfigurations").size(), 1u) << summary.dump(2);
+  EXPECT_NE(r.out.find("one output holds one module"), std::string::npos) << r.out;
+  // Held after 40 % of the first line's 2.5 s (2 s and the settling: the swap begins there,
+  // and the new quill's process takes its time to start), before its end, in the arm's time.
+  const double held = c.at("held_at_s").get<double>();
+  EXPECT_GT(held, 1.0) << summary.dump(2);
+  EXPECT_LT(held, 2.5) << summary.dump(2);
+  EXPECT_DOUBLE_EQ(summary.at("generations")[1].at("t0_s").get<double>(), held);
+  EXPECT_GT(c.at("resumed_after_ms").get<double>(), 0.0);
+  ASSERT_EQ(summary.at("generations").size(), 2u);
+  EXPECT_EQ(summary.at("generations")[1].at("cycles"), 2501) << summary.dump(2);
+  // The trace runs on through the swap: the second generation starts where the first held.
+  const std::string trace = read_file(dir.path / "out" / "trace.csv");
+  EXPECT_NE(trace.find("\n1.000000,1,"), std::string::npos);
+  char row[40];
+  std::snprintf(row, sizeof row, "\n%.6f,2,", held + 2.5);
+  EXPECT_NE(trace.find(row), std::string::npos) << row;
 }
 
 /// Runs `jb assemble` on the modules of `files` (waiting 5 s for `expect` of them), `during`
