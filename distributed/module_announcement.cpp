@@ -131,6 +131,20 @@ bool ModuleAnnouncer::set_state(ModuleState s) {
   return publish();
 }
 
+Result<bool> ModuleAnnouncer::describe(const modules::ModuleDescription& m) {
+  if (auto ok = modules::validate_module(m, "module '" + m.id + "'"); !ok) return ok.error();
+  if (m.id != id_)
+    return Error{"module '" + id_ + "': its file now describes module '" + m.id +
+                 "'; another module is another process"};
+  const std::string before = text_;
+  text_ = modules::module_xml(m);
+  if (!publish()) {
+    text_ = before;
+    return Error{"module '" + id_ + "': its new description was not sent"};
+  }
+  return true;
+}
+
 // --- the directory ---
 
 Result<std::unique_ptr<ModuleDirectory>> ModuleDirectory::create(dds::Participant& participant,

@@ -176,6 +176,7 @@ class ArmReformation {
   std::uint64_t generation_ = 0;
   Clock::time_point first_start_;
   std::vector<Change> changes_;
+  HeldState held_;                 ///< where the last generation that made its body left it
   Vec3 direction_ = Vec3::Zero();  ///< the line's, from --from to --to
 };
 
@@ -411,11 +412,14 @@ int ArmReformation::watch() {
     c.change_ns = ns_of(change_at);
     c.held_at_s = std::chrono::duration<double>(held_since - first_start_).count();
     run_->end();
-    HeldState state;
-    if (const auto drive = run_->arm())
+    // The state the hold left; a generation ended before its body was made (a change while it
+    // started) left none, and the one before it stands.
+    if (const auto drive = run_->arm()) {
+      held_.by_module.clear();
       for (std::size_t k = 0; k < current_->arm.modules.size() && k < drive->q.size(); ++k)
-        state.by_module[current_->arm.modules[k].description.id] = {drive->q[k], drive->qd[k]};
-    auto formed = form(*candidate, state);
+        held_.by_module[current_->arm.modules[k].description.id] = {drive->q[k], drive->qd[k]};
+    }
+    auto formed = form(*candidate, held_);
     if (!formed) {
       std::cerr << "jb assemble: the arm of " << listed(c.after)
                 << " cannot run its line from where it was held: " << formed.error().message

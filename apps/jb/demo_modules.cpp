@@ -92,8 +92,7 @@ Json reconfigurations(const ArmTrace& trace, const fs::path& record) {
       if (trace.generations[k].generation == g) {
         const auto& before = trace.generations[k - 1];
         if (before.written.load() > 0)
-          r["held_at_s"] =
-              before.t0 + static_cast<double>(before.written.load() - 1) * before.dt;
+          r["held_at_s"] = before.t0 + static_cast<double>(before.written.load() - 1) * before.dt;
       }
     r.erase("generation");
     r["generation_after"] = g;
@@ -113,10 +112,10 @@ Result<bool> plot(const fs::path& dir, const Json& changes, int dof) {
   for (const auto& c : changes) {
     if (c["held_at_s"].is_null()) continue;
     const double t = c["held_at_s"].get<double>();
-    std::string after = c["resumed_after_ms"].is_null()
-                            ? std::string("not re-formed")
-                            : std::to_string(static_cast<int>(c["resumed_after_ms"].get<double>())) +
-                                  " ms later";
+    std::string after =
+        c["resumed_after_ms"].is_null()
+            ? std::string("not re-formed")
+            : std::to_string(static_cast<int>(c["resumed_after_ms"].get<double>())) + " ms later";
     g << "set arrow from " << t << ", graph 0 to " << t << ", graph 1 nohead lw 2 lc 'red'\n"
       << "set label 'held, re-formed " << after << "' at " << t << ", graph 0.95 offset 1,0\n";
   }
@@ -156,9 +155,9 @@ int run_modules_demo(const TaskArgs& task, const std::string& out, bool plots, i
   }
   ModuleProcesses processes;
   auto start = [&](const fs::path& file) -> bool {
-    auto p = ChildProcess::spawn({jb, "module", "run", file.string(), "--robot", robot, "--domain",
-                                  std::to_string(domain)},
-                                 dir / "modules" / (file.stem().string() + ".log"));
+    auto p = ChildProcess::spawn(
+        {jb, "module", "run", file.string(), "--robot", robot, "--domain", std::to_string(domain)},
+        dir / "modules" / (file.stem().string() + ".log"));
     if (!p) std::cerr << "jb demo: " << p.error().message << "\n";
     if (p) processes.running.push_back(std::move(*p));
     return static_cast<bool>(p);
@@ -199,10 +198,11 @@ int run_modules_demo(const TaskArgs& task, const std::string& out, bool plots, i
   if (!watchdog.empty()) a.watchdog = watchdog;
   ArmTrace trace;
   a.trace = &trace;
-  std::printf("jb demo: the SCARA from four module processes (%s); the quill is swapped for %s "
-              "at 40 %% of the line\n",
-              (modules / "scara").string().c_str(),
-              (modules / "parts" / "q4_long.module").string().c_str());
+  std::printf(
+      "jb demo: the SCARA from four module processes (%s); the quill is swapped for %s "
+      "at 40 %% of the line\n",
+      (modules / "scara").string().c_str(),
+      (modules / "parts" / "q4_long.module").string().c_str());
   std::fflush(stdout);
   // The swap, at 40 % of the first generation's cycles: the new quill plugged in, then the old
   // one pulled.

@@ -1,5 +1,6 @@
 #include "module_run_command.hpp"
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,31 @@ struct ModuleRunArgs {
   std::string wait = "0";  ///< how long to wait to be placed (0: until stopped)
   std::string out;         ///< where the placed system is written (default: a folder of its own)
 };
+
+/// Set by SIGHUP: the module's file is read again and, if it changed and passes the checks,
+/// announced anew (an arm holding the module re-forms: a swap, docs/modules.md).
+std::atomic<bool> g_reread{false};
+void on_reread_signal(int) {
+  g_reread.store(true);
+}
+
+/// Reads the module's file again if SIGHUP asked; `m` becomes the new description when it is
+/// announced. A file that fails the checks, or names another module, changes nothing.
+void reread_if_asked(const ModuleRunArgs& a, modules::ModuleDescription& m,
+                     distributed::ModuleAnnouncer& announcer) {
+  if (!g_reread.exchange(false)) return;
+  auto again = modules::load_module(a.file);
+  Result<bool> done = again ? announcer.describe(*again) : Result<bool>(again.error());
+  if (!done) {
+    std::fprintf(stderr, "jb module run: %s; the module stays as it was announced\n",
+                 done.error().message.c_str());
+  } else if (modules::module_xml(*again) != modules::module_xml(m)) {
+    m = std::move(*again);
+    std::printf("jb module run: module '%s' announced its new description (%s)\n", m.id.c_str(),
+                a.file.c_str());
+  }
+  std::fflush(stdout);
+}
 
 /// A folder of this process's own for the placed system, from the placement until the system
 /// is loaded (the run reads it once): a module killed while it runs leaves nothing behind.
@@ -56,7 +82,7 @@ struct OwnFolder {
 
 /// Runs the device `slot` of placement `p` to its end: the run ends early when another
 /// placement follows this one (the arm re-formed, or the assembler went).
-int run_placed(const ModuleRunArgs& a, const modules::ModuleDescription& m,
+int run_placed(const ModuleRunArgs& a, modules::ModuleDescription& m,
                const distributed::Placement& p, const distributed::Placement::Slot& slot,
                const distributed::PlacementReader& placements,
                distributed::ModuleAnnouncer& announcer) {
@@ -86,6 +112,7 @@ int run_placed(const ModuleRunArgs& a, const modules::ModuleDescription& m,
   std::thread watch([&] {
     bool released = false;
     while (!finished.load()) {
+      reread_if_asked(a, m, announcer);
       if (!released && control.loaded.load()) {
         folder.release();
         released = true;
@@ -132,6 +159,7 @@ int run_module(const ModuleRunArgs& a) {
     return 1;
   }
   stop_on_signals();
+  std::signal(SIGHUP, on_reread_signal);
   std::printf("jb module run: module '%s' (%s) announced on robot '%s'; waiting to be placed\n",
               m->id.c_str(), a.file.c_str(), a.robot.c_str());
   std::fflush(stdout);
@@ -142,6 +170,7 @@ int run_module(const ModuleRunArgs& a) {
   std::optional<int> code;  ///< the last run's (none: never placed)
   while (!stop_requested().load()) {
     if (!code && *wait != 0ns && std::chrono::steady_clock::now() >= until) break;
+    reread_if_asked(a, *m, **announcer);
     auto p = (*placements)->wait_other(last ? &*last : nullptr, 100ms);
     if (!p) continue;
     last = p;
@@ -156,9 +185,8 @@ int run_module(const ModuleRunArgs& a) {
       std::cerr << "jb module run: module '" << m->id
                 << "' is placed with a description that is not its own (digest " << slot->digest
                 << ", its own " << distributed::text_digest((*announcer)->text())
-                << "): it does not run\n";
-      (*announcer)->set_state(distributed::ModuleState::Ended);
-      return kExitBadInput;
+                << "): it does not run, and waits for a placement of what it is\n";
+      continue;
     }
     code = run_placed(a, *m, *p, *slot, **placements, **announcer);
   }

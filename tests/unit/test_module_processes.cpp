@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -228,6 +229,106 @@ TEST(ModuleProcesses, AQuillSwappedWhileTheArmTracksReformsItAndRunsOnAsAFreshAs
   EXPECT_EQ(start_of(fresh.out, 1), start) << fresh.out;
   EXPECT_EQ(last_final_state(out), last_final_state(fresh.out)) << out << "\n" << fresh.out;
   EXPECT_NE(last_final_state(fresh.out).find("made 6500 steps"), std::string::npos) << fresh.out;
+}
+
+TEST(ModuleProcesses, AModuleInsertedBetweenTwoWhileTheArmTracksReformsTheArmAroundIt) {
+  // A short wrist (q2b) plugged in after q2: refused while q2's output holds q3. Then q3 is
+  // remounted on it: its file now says so, and SIGHUP makes its process announce that (a new
+  // description: a swap). The arm re-forms with five modules; q3 keeps its process.
+  const test::ScratchDir dir("jb_insert");
+  const std::string robot = robot_name("insert");
+  const fs::path scara = test::examples("modules/scara");
+  const std::string q2 = read_file(scara / "02_q2.module");
+  std::string q2b = q2;
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"id=\"q2\"", "id=\"q2b\""},
+           {"<attach to=\"q1\"/>", "<attach to=\"q2\"/>"},
+           {"name=\"q2\"", "name=\"q2b\""},
+           {"name=\"forearm\"", "name=\"extension\""},
+           {"<origin xyz=\"0.2 0 0\"/>", "<origin xyz=\"0.05 0 0\"/>"},
+           {"<mass value=\"3\"/>", "<mass value=\"0.5\"/>"},
+           {"<origin xyz=\"0.4 0 0\" rpy=\"3.141592653589793 -0 0\"/>",
+            "<origin xyz=\"0.1 0 0\"/>"}}) {
+    const auto at = q2b.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    q2b.replace(at, from.size(), to);
+  }
+  { std::ofstream(dir.path / "q2b.module") << q2b; }
+  const fs::path q3_file = dir.path / "03_q3.module";
+  fs::copy_file(scara / "03_q3.module", q3_file);
+  const auto files = module_files(scara);
+  auto modules = start_modules({files[0], files[1], q3_file, files[3]}, robot, dir.path);
+  const fs::path log = dir.path / "assemble.log";
+  auto assembler = ChildProcess::spawn(
+      {"/bin/sh", "-c",
+       kJb + " assemble --robot " + robot +
+           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
+           "--out " +
+           (dir.path / "out").string()},
+      log);
+  ASSERT_TRUE(assembler) << assembler.error().message;
+  ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
+  std::this_thread::sleep_for(500ms);
+  auto wrist = start_modules({dir.path / "q2b.module"}, robot, dir.path);
+  ASSERT_TRUE(wait_for_text(log, "one output holds one module")) << read_file(log);
+  std::string q3 = read_file(q3_file);
+  q3.replace(q3.find("<attach to=\"q2\"/>"), 17, "<attach to=\"q2b\"/>");
+  { std::ofstream(q3_file) << q3; }
+  ::kill(modules[2].pid(), SIGHUP);
+  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
+  const int status = *assembler->poll();
+  const std::string out = read_file(log);
+  for (auto& m : modules) m.stop(5000);
+  for (auto& m : wrist) m.stop(5000);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_NE(out.find("generation 2: placed 5 modules (q1 q2 q2b q3 q4)"), std::string::npos) << out;
+  const std::string pid3 = std::to_string(modules[2].pid());
+  EXPECT_NE(out.find("went: q3 (pid " + pid3), std::string::npos) << out;
+  EXPECT_NE(out.find("came: q3 (pid " + pid3), std::string::npos) << out;
+  const std::string q3_log = read_file(dir.path / ("03_q3.module.2.log"));
+  EXPECT_NE(q3_log.find("announced its new description"), std::string::npos) << q3_log;
+  EXPECT_NE(q3_log.find("placed as Joint3 (generation 1)"), std::string::npos) << q3_log;
+  EXPECT_NE(q3_log.find("placed as Joint4 (generation 2)"), std::string::npos) << q3_log;
+  EXPECT_NE(read_file(dir.path / "out" / (robot + ".urdf")).find("name=\"extension\""),
+            std::string::npos);
+}
+
+TEST(ModuleProcesses, TwoChangesThatOverlapAreTakenOneAfterTheOther) {
+  // The quill pulled and the longer one plugged in at once: the second change arrives while
+  // the first re-forms (or with it). Neither is lost: the arm ends with the longer quill.
+  const test::ScratchDir dir("jb_overlap");
+  const std::string robot = robot_name("overlap");
+  auto modules = start_modules(module_files(test::examples("modules/scara")), robot, dir.path);
+  const fs::path log = dir.path / "assemble.log";
+  auto assembler = ChildProcess::spawn(
+      {"/bin/sh", "-c",
+       kJb + " assemble --robot " + robot +
+           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
+           "--out " +
+           (dir.path / "out").string()},
+      log);
+  ASSERT_TRUE(assembler) << assembler.error().message;
+  ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
+  std::this_thread::sleep_for(500ms);
+  ::kill(modules[3].pid(), SIGTERM);
+  auto longer = start_modules({test::examples("modules/parts/q4_long.module")}, robot, dir.path);
+  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
+  const int status = *assembler->poll();
+  const std::string out = read_file(log);
+  for (auto& m : modules) m.stop(5000);
+  for (auto& m : longer) m.stop(5000);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  const auto last = out.rfind(": placed ");
+  ASSERT_NE(last, std::string::npos) << out;
+  EXPECT_EQ(out.find(": placed 4 modules (q1 q2 q3 q4_long)"), last) << out;
+  // Each generation starts where the one before held the arm, never at the defaults a
+  // generation ended before its body was made would leave (q1 = 0 is not on this line).
+  for (int g = 2; !start_of(out, g).empty(); ++g)
+    EXPECT_EQ(start_of(out, g).find("--q0=0,"), std::string::npos) << start_of(out, g);
+  EXPECT_NE(out.find("went: q4 (pid " + std::to_string(modules[3].pid())), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("came: q4_long (pid " + std::to_string(longer[0].pid())), std::string::npos)
+      << out;
 }
 
 TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOrRegapEnds) {

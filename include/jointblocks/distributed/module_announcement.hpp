@@ -53,6 +53,10 @@ class ModuleAnnouncer {
   ~ModuleAnnouncer();
   /// Announces the state (the description stays as it was).
   bool set_state(ModuleState s);
+  /// Announces another description of the same module (its file changed): checked as at
+  /// create(); an error names what is wrong, and the announcement stays as it was. An arm that
+  /// holds the module takes it for a swap.
+  Result<bool> describe(const modules::ModuleDescription& m);
   /// The description's text as announced (module_xml).
   const std::string& text() const { return text_; }
 
