@@ -61,7 +61,12 @@ changes = json.load(open(sys.argv[1]))
 ms = [c["resumed_after_ms"] for c in changes if c["resumed_after_ms"] is not None]
 for c in changes:
     print(f'generation {c["generation"]:3d}: {" ".join(c["modules_after"]):24s} '
-          f'{c["resumed_after_ms"] if c["resumed_after_ms"] is not None else "not recorded"} ms')
+          + (f'{c["resumed_after_ms"]:.1f} ms' if c["resumed_after_ms"] is not None
+             else 'not recorded (ended before its first cycle)'))
+if len(ms) < len(changes):
+    print(f"{len(changes) - len(ms)} changes not recorded: no figure stands for them")
+if not ms:
+    sys.exit("no change was recorded")
 ms.sort()
 print(f"{len(ms)} of {len(changes)} changes re-formed: median {statistics.median(ms):.1f} ms, "
       f"90th percentile {ms[int(0.9 * (len(ms) - 1))]:.1f} ms, largest {ms[-1]:.1f} ms")

@@ -155,6 +155,28 @@ std::string last_final_state(const std::string& log) {
   return at == std::string::npos ? "(none)" : final_state(log.substr(at));
 }
 
+/// `jb assemble --robot ROBOT --modules 4` on a short line (6 s) the arm can follow again from
+/// wherever it is held, `extra` options after it, its output into DIR/assemble.log.
+Result<ChildProcess> start_assembler(const std::string& robot, const fs::path& dir,
+                                     const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv = {kJb,          "assemble",
+                                   "--robot",    robot,
+                                   "--modules",  "4",
+                                   "--from",     "0.55,0.25,0.16",
+                                   "--to",       "0.35,0.5,0.16",
+                                   "--duration", "6",
+                                   "--watchdog", "2s",
+                                   "--out",      (dir / "out").string()};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return ChildProcess::spawn(argv, dir / "assemble.log");
+}
+
+/// Waits for `p` to end; its wait status.
+int wait_for_end(ChildProcess& p) {
+  while (!p.poll()) std::this_thread::sleep_for(50ms);
+  return *p.poll();
+}
+
 TEST(ModuleProcesses, AQuillSwappedWhileTheArmTracksReformsItAndRunsOnAsAFreshAssembly) {
   // The SCARA tracks its line; its quill's process is stopped (a removal at the tool: the arm
   // re-forms at once with three modules), then a longer, heavier quill is plugged in (an
@@ -164,12 +186,8 @@ TEST(ModuleProcesses, AQuillSwappedWhileTheArmTracksReformsItAndRunsOnAsAFreshAs
   const std::string robot = robot_name("reform");
   const fs::path scara = test::examples("modules/scara");
   auto modules = start_modules(module_files(scara), robot, dir.path);
-  const std::string line = "--from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s";
   const fs::path log = dir.path / "assemble.log";
-  auto assembler = ChildProcess::spawn({"/bin/sh", "-c",
-                                        kJb + " assemble --robot " + robot + " --modules 4 " +
-                                            line + " --out " + (dir.path / "out").string()},
-                                       log);
+  auto assembler = start_assembler(robot, dir.path);
   ASSERT_TRUE(assembler) << assembler.error().message;
   ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
   std::this_thread::sleep_for(1000ms);
@@ -178,9 +196,7 @@ TEST(ModuleProcesses, AQuillSwappedWhileTheArmTracksReformsItAndRunsOnAsAFreshAs
   ASSERT_TRUE(wait_for_text(log, "generation 2: its first cycle")) << read_file(log);
   std::this_thread::sleep_for(500ms);
   auto longer = start_modules({test::examples("modules/parts/q4_long.module")}, robot, dir.path);
-  int status = 0;
-  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
-  status = *assembler->poll();
+  const int status = wait_for_end(*assembler);
   const std::string out = read_file(log);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
   EXPECT_NE(out.find("change: went: q4 (pid " + std::to_string(modules[3].pid())),
@@ -259,13 +275,7 @@ TEST(ModuleProcesses, AModuleInsertedBetweenTwoWhileTheArmTracksReformsTheArmAro
   const auto files = module_files(scara);
   auto modules = start_modules({files[0], files[1], q3_file, files[3]}, robot, dir.path);
   const fs::path log = dir.path / "assemble.log";
-  auto assembler = ChildProcess::spawn(
-      {"/bin/sh", "-c",
-       kJb + " assemble --robot " + robot +
-           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
-           "--out " +
-           (dir.path / "out").string()},
-      log);
+  auto assembler = start_assembler(robot, dir.path);
   ASSERT_TRUE(assembler) << assembler.error().message;
   ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
   std::this_thread::sleep_for(500ms);
@@ -275,8 +285,7 @@ TEST(ModuleProcesses, AModuleInsertedBetweenTwoWhileTheArmTracksReformsTheArmAro
   q3.replace(q3.find("<attach to=\"q2\"/>"), 17, "<attach to=\"q2b\"/>");
   { std::ofstream(q3_file) << q3; }
   ::kill(modules[2].pid(), SIGHUP);
-  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
-  const int status = *assembler->poll();
+  const int status = wait_for_end(*assembler);
   const std::string out = read_file(log);
   for (auto& m : modules) m.stop(5000);
   for (auto& m : wrist) m.stop(5000);
@@ -300,20 +309,13 @@ TEST(ModuleProcesses, TwoChangesThatOverlapAreTakenOneAfterTheOther) {
   const std::string robot = robot_name("overlap");
   auto modules = start_modules(module_files(test::examples("modules/scara")), robot, dir.path);
   const fs::path log = dir.path / "assemble.log";
-  auto assembler = ChildProcess::spawn(
-      {"/bin/sh", "-c",
-       kJb + " assemble --robot " + robot +
-           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
-           "--out " +
-           (dir.path / "out").string()},
-      log);
+  auto assembler = start_assembler(robot, dir.path);
   ASSERT_TRUE(assembler) << assembler.error().message;
   ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
   std::this_thread::sleep_for(500ms);
   ::kill(modules[3].pid(), SIGTERM);
   auto longer = start_modules({test::examples("modules/parts/q4_long.module")}, robot, dir.path);
-  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
-  const int status = *assembler->poll();
+  const int status = wait_for_end(*assembler);
   const std::string out = read_file(log);
   for (auto& m : modules) m.stop(5000);
   for (auto& m : longer) m.stop(5000);
@@ -341,13 +343,7 @@ TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOr
   const auto files = module_files(test::examples("modules/scara"));
   auto modules = start_modules(files, robot, dir.path);
   const fs::path log = dir.path / "assemble.log";
-  auto assembler = ChildProcess::spawn(
-      {"/bin/sh", "-c",
-       kJb + " assemble --robot " + robot +
-           " --modules 4 --from 0.55,0.25,0.16 --to 0.35,0.5,0.16 --duration 6 --watchdog 2s "
-           "--regap 4s --out " +
-           (dir.path / "out").string()},
-      log);
+  auto assembler = start_assembler(robot, dir.path, {"--regap", "4s"});
   ASSERT_TRUE(assembler) << assembler.error().message;
   ASSERT_TRUE(wait_for_text(log, "generation 1: placed")) << read_file(log);
   std::this_thread::sleep_for(800ms);
@@ -357,8 +353,7 @@ TEST(ModuleProcesses, AModuleKilledMidChainHoldsTheArmUntilAnotherClosesTheGapOr
   ASSERT_TRUE(wait_for_text(log, "generation 2: its first cycle")) << read_file(log);
   std::this_thread::sleep_for(500ms);
   again[0].kill();
-  while (!assembler->poll()) std::this_thread::sleep_for(50ms);
-  const int status = *assembler->poll();
+  const int status = wait_for_end(*assembler);
   const std::string out = read_file(log);
   for (auto& m : modules) m.stop(5000);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 5) << out;
