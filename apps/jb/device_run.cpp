@@ -152,7 +152,12 @@ int DeviceRun::await_peers() {
         jb::distributed::start_barrier(*links, drives.get(), *dds->presence,
                                        std::chrono::duration_cast<std::chrono::milliseconds>(*wait),
                                        a.control ? &a.control->end : &stop_requested());
-    if (!ready && a.control && a.control->end.load()) return kExitOk;  // ended by its host
+    if (!ready && a.control && a.control->end.load()) {
+      // Its host ended it before it ran (the arm re-formed again): it did not run, so not 0.
+      std::cerr << "jb run: device " << a.device
+                << ": ended by its host before every peer was there; it did not run\n";
+      return kExitPeersMissing;
+    }
     if (!ready) {
       std::cerr << "jb run: device " << a.device << ": " << ready.error().message << " after "
                 << a.wait << " (are they running, on the same --domain and --partition?)\n";
