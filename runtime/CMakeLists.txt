@@ -7,6 +7,7 @@ add_library(jb_runtime
   utf8.cpp
   value.cpp
   wire_format.cpp
+  fbdk_asn1.cpp
   implicit_conversion.cpp
   remote_links.cpp
   comm_bus.cpp
