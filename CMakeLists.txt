@@ -67,6 +67,7 @@ endif()
 add_subdirectory(src)
 add_subdirectory(modules)
 add_subdirectory(runtime)
+add_subdirectory(management)
 add_subdirectory(blocks)
 add_subdirectory(distributed)
 add_subdirectory(scenario)
@@ -88,7 +89,7 @@ set_target_properties(jb_distributed PROPERTIES EXPORT_NAME distributed)
 set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
 set_target_properties(jb_dds PROPERTIES EXPORT_NAME dds)
-install(TARGETS jb_common jb_robot jb_modules jb_sim jb_runtime jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_bullet jb_dds
+install(TARGETS jb_common jb_robot jb_modules jb_sim jb_runtime jb_management jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_bullet jb_dds
   EXPORT jointblocksTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

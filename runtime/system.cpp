@@ -34,14 +34,35 @@ Result<std::unique_ptr<System>> System::load(const std::filesystem::path& file,
 
 Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path& file,
                                                      const SystemOptions& options) {
+  if (!options.registry) return no_registry(file);
+  // The types of .dtp files the system file names are read into the library it is built with.
+  TypeLibrary file_types;
+  file_types.registry = options.registry;
+  auto sys =
+      file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, file_types);
+  if (!sys) return sys.error();
+  return build_checked(std::move(sys).value(), options);
+}
+
+Result<std::unique_ptr<System>> System::build(SystemSpec spec, const SystemOptions& options) {
+  const std::filesystem::path file = spec.file;
+  try {
+    return build_checked(std::move(spec), options);
+  } catch (const std::exception& e) {
+    return Error{file.string() + ": cannot load (" + e.what() + ")"};
+  }
+}
+
+Result<std::unique_ptr<System>> System::build_checked(SystemSpec spec,
+                                                      const SystemOptions& options) {
+  const std::filesystem::path& file = spec.file;
+  if (!options.registry) return no_registry(file);
   // The types (from .dtp files, arrays from ArraySize) live as long as the system: ports and
   // connections point to them.
-  if (!options.registry) return no_registry(file);
   auto library = std::make_unique<TypeLibrary>();
   TypeLibrary& types = *library;
   types.registry = options.registry;
-  auto sys = file.extension() == ".fboot" ? load_boot_file(file) : load_system_file(file, types);
-  if (!sys) return sys.error();
+  SystemSpec* sys = &spec;
   for (auto& [name, sub] : sys->subapps) types.composites[name] = sub;
   for (auto& [name, t] : sys->data_types.data_types) types.data_types[name] = t;
   types.owned.insert(types.owned.end(), sys->data_types.owned.begin(), sys->data_types.owned.end());
@@ -55,9 +76,10 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
   }
   auto net = system_network(*sys, options.application, distributed ? "" : options.device);
   if (!net) return net.error();
-  // %NAME% in parameter values: the 4diac IDE's virtual DNS beside the system file.
+  // %NAME% in parameter values: the 4diac IDE's virtual DNS beside the system file (a system
+  // built from requests, with no file, has none).
   const auto dns_file = file.parent_path() / "virtualDNS.dns";
-  if (std::filesystem::exists(dns_file)) {
+  if (!file.empty() && std::filesystem::exists(dns_file)) {
     auto dns = load_virtual_dns(dns_file);
     if (!dns) return dns.error();
     if (auto r = substitute_dns(*net, *dns); !r) return r.error();
@@ -65,8 +87,8 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
       if (auto r = substitute_dns(sub->body, *dns); !r) return r.error();
     }
   }
-  std::vector<std::filesystem::path> path = {file.parent_path().empty() ? std::filesystem::path(".")
-                                                                        : file.parent_path()};
+  std::vector<std::filesystem::path> path;
+  if (!file.empty()) path.push_back(file.parent_path().empty() ? "." : file.parent_path());
   path.insert(path.end(), options.type_path.begin(), options.type_path.end());
   TypeLoader loader(path);
   loader.prefer_files(options.prefer_type_files);
@@ -74,7 +96,8 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
 
   auto out = std::unique_ptr<System>(new System());
   out->services_ = options.services ? options.services : std::make_shared<SystemServices>();
-  out->services_->set_source_folder(std::filesystem::absolute(file).parent_path());
+  if (!file.empty())
+    out->services_->set_source_folder(std::filesystem::absolute(file).parent_path());
   types.owned.insert(types.owned.end(), sys->arrays.begin(), sys->arrays.end());
   Placement placement;
   std::set<std::string> used;
@@ -116,7 +139,9 @@ Result<std::unique_ptr<System>> System::load_checked(const std::filesystem::path
     if (placement.remote_devices.count(b->resource())) continue;
     ends += b->type_name() == "STEST_END" && b->incoming_event_connections() > 0 ? 1 : 0;
   }
-  out->services_->test_report().ends_expected.store(ends);
+  // Systems that share their services (a device's resources deployed one by one) add theirs.
+  out->ends_expected_ = ends;
+  out->services_->test_report().ends_expected.fetch_add(ends);
   return out;
 }
 
@@ -183,6 +208,7 @@ bool System::runs_here(const Block* b) const {
 
 System::~System() {
   stop();
+  if (services_) services_->test_report().ends_expected.fetch_sub(ends_expected_);
 }
 
 void System::start() {

@@ -11,6 +11,7 @@
 #include "module_command.hpp"
 #include "robot_command.hpp"
 #include "run_command.hpp"
+#include "serve_command.hpp"
 #include "test_command.hpp"
 
 int main(int argc, char** argv) {
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   jb::cli::add_module_command(app, exit_code);
   jb::cli::add_assemble_command(app, exit_code);
   jb::cli::add_deploy_command(app, exit_code);
+  jb::cli::add_serve_commands(app, exit_code);
   jb::cli::add_test_command(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -1,5 +1,6 @@
 // A FORTE boot file (.fboot: one management request a line, CREATE / WRITE / START) read into a
 // SystemSpec.
+#include "jointblocks/runtime/management_request.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
 #include "parser.hpp"
@@ -36,24 +37,18 @@ Result<SystemSpec> load_boot_file(const fs::path& path) {
     const std::string at = path.string() + ":" + std::to_string(line_no);
     if (semi == std::string::npos) return Error{at + ": expected 'destination;<Request ...>'"};
     const std::string dest = line.substr(0, semi);
-    tinyxml2::XMLDocument doc;
-    const std::string xml = line.substr(semi + 1);
-    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement() ||
-        std::string(doc.RootElement()->Name()) != "Request") {
-      return Error{at + ": not a <Request> element"};
-    }
-    const XMLElement* req = doc.RootElement();
-    const std::string action = attr(req, "Action");
-    const XMLElement* fb = req->FirstChildElement("FB");
-    const XMLElement* conn = req->FirstChildElement("Connection");
-    const SourceLocation where{path.string(), line_no, "Request " + attr(req, "ID") + " " + action};
-    if (action == "START") continue;  // everything starts together once built
+    const ParsedRequest parsed = parse_request(std::string_view(line).substr(semi + 1));
+    if (parsed.error != MgmReason::Ready)
+      return Error{at + ": " + parsed.message + " (" + reason_text(parsed.error) + ")"};
+    const MgmRequest& req = parsed.request;
+    const SourceLocation where{path.string(), line_no, "Request " + req.id};
+    if (req.action == MgmAction::Start) continue;  // everything starts together once built
     if (dest.empty()) {
-      if (action != "CREATE" || !fb)
+      if (req.action != MgmAction::Create || req.object != MgmObject::FB)
         return Error{where.str() + ": the device takes only CREATE FB (a resource)"};
       ResourceSpec r;
-      r.name = attr(fb, "Name");
-      r.type = attr(fb, "Type");
+      r.name = req.name;
+      r.type = req.type;
       r.where = where;
       if (r.name.empty()) return Error{where.str() + ": missing attribute Name"};
       if (find_resource(r.name))
@@ -65,21 +60,21 @@ Result<SystemSpec> load_boot_file(const fs::path& path) {
     }
     ResourceSpec* res = find_resource(dest);
     if (!res) return Error{where.str() + ": no resource named '" + dest + "' (create it first)"};
-    if (action == "CREATE" && fb) {
-      BlockSpec b{attr(fb, "Name"), attr(fb, "Type"), {}, where, {}};
+    if (req.action == MgmAction::Create && req.object == MgmObject::FB) {
+      BlockSpec b{req.name, req.type, {}, where, {}};
       if (b.name.empty() || b.type.empty()) return Error{where.str() + ": FB needs Name and Type"};
       res->network.blocks.push_back(std::move(b));
-    } else if (action == "CREATE" && conn) {
-      res->network.connections.push_back(ConnectionSpec{ConnectionKind::Auto, attr(conn, "Source"),
-                                                        attr(conn, "Destination"), where});
-    } else if (action == "WRITE" && conn) {
-      const std::string d = attr(conn, "Destination");
+    } else if (req.action == MgmAction::Create && req.object == MgmObject::Connection) {
+      res->network.connections.push_back(
+          ConnectionSpec{ConnectionKind::Auto, req.source, req.destination, where});
+    } else if (req.action == MgmAction::Write && req.object == MgmObject::Connection) {
+      const std::string& d = req.destination;
       const auto dot = d.find('.');
       if (dot == std::string::npos) return Error{where.str() + ": WRITE needs Destination FB.PORT"};
       bool found = false;
       for (auto& b : res->network.blocks) {
         if (b.name == d.substr(0, dot)) {
-          b.parameters.push_back(ParameterSpec{d.substr(dot + 1), attr(conn, "Source"), where});
+          b.parameters.push_back(ParameterSpec{d.substr(dot + 1), req.source, where});
           found = true;
         }
       }
@@ -87,8 +82,9 @@ Result<SystemSpec> load_boot_file(const fs::path& path) {
         return Error{where.str() + ": no block named '" + d.substr(0, dot) + "' in resource " +
                      dest};
     } else {
-      return Error{where.str() + ": management command '" + action +
-                   "' is not supported (CREATE, WRITE, START are)"};
+      return Error{where.str() +
+                   ": this management command is not one a boot file runs here "
+                   "(CREATE, WRITE, START are; `jb serve` takes the others)"};
     }
   }
   sys.devices.push_back(std::move(dev));

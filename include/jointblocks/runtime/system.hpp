@@ -54,6 +54,10 @@ class System {
  public:
   static Result<std::unique_ptr<System>> load(const std::filesystem::path& file,
                                               const SystemOptions& options = {});
+  /// The same from a system read already (or made from management requests: `jb serve`). Its
+  /// `file` names it in messages; its folder is searched for types and a virtual DNS, none if
+  /// empty.
+  static Result<std::unique_ptr<System>> build(SystemSpec spec, const SystemOptions& options);
   /// Stops every resource first (their blocks' on_stop may still send through links).
   ~System();
 
@@ -93,6 +97,9 @@ class System {
  private:
   static Result<std::unique_ptr<System>> load_checked(const std::filesystem::path& file,
                                                       const SystemOptions& options);
+  static Result<std::unique_ptr<System>> build_checked(SystemSpec spec,
+                                                       const SystemOptions& options);
+  int ends_expected_ = 0;  ///< its STEST_END blocks, added to its services' test report
   std::shared_ptr<SystemServices> services_;  ///< outlives every block
   std::unique_ptr<TypeLibrary> types_;        ///< first in, last out: everything points into it
   std::vector<std::unique_ptr<Device>> devices_;

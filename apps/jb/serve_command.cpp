@@ -1,0 +1,133 @@
+// `jb serve`: a ManagedDevice behind a ManagementServer, its PUBLISH/SUBSCRIBE on Fast DDS so
+// that devices served by other processes meet (a bare ID; docs/compatibility.md). It ends on
+// SIGINT/SIGTERM, on a KILL of the device, or, as FORTE's system tests end, when every STEST_END
+// of what was deployed has fired: exit 1 if a TEST_CONDITION failed.
+#include "serve_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "device_run.hpp"
+#include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/common/exit_codes.hpp"
+#include "jointblocks/dds/dds_comm_bus.hpp"
+#include "jointblocks/dds/participant.hpp"
+#include "jointblocks/management/management_server.hpp"
+#include "jointblocks/runtime/test_report.hpp"
+
+namespace jb::cli {
+
+namespace {
+
+struct ServeArgs {
+  std::string host = "127.0.0.1";
+  int port = 61499;
+  std::string name = "jb";
+  std::vector<std::string> type_dirs;
+  bool prefer_type_files = false;
+  int domain = -1;
+  std::string partition;
+  bool local_bus = false;
+};
+
+int serve(const ServeArgs& a) {
+  stop_on_signals();
+  auto services = std::make_shared<rt::SystemServices>();
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::DdsCommBus> bus;
+  if (!a.local_bus) {
+    dds::DdsOptions o;
+    const char* domain = std::getenv("JB_DDS_DOMAIN");
+    o.domain = a.domain >= 0 ? a.domain : domain ? std::atoi(domain) : 0;
+    const char* partition = std::getenv("JB_DDS_PARTITION");
+    o.partition = !a.partition.empty() ? a.partition : partition ? partition : "jb-serve";
+    auto p = dds::Participant::create(o);
+    if (!p) {
+      std::cerr << "jb serve: " << p.error().message << '\n';
+      return kExitStartFailed;
+    }
+    participant = std::move(*p);
+    // Every `jb serve` of a partition meets on the same topics: a PUBLISH of one device reaches
+    // a SUBSCRIBE of the same ID on another.
+    bus = std::make_unique<dds::DdsCommBus>(*participant, "serve");
+    services->use_comm_bus(bus.get());
+  }
+  management::ManagedDeviceOptions options;
+  options.name = a.name;
+  options.registry = &blocks::joint_block_registry();
+  for (const auto& d : a.type_dirs) options.type_path.emplace_back(d);
+  options.type_path.push_back(blocks::joint_types_dir());
+  options.prefer_type_files = a.prefer_type_files;
+  options.services = services;
+  int code = kExitOk;
+  {
+    management::ManagedDevice device(options);
+    management::ServerOptions so;
+    so.host = a.host;
+    so.port = a.port;
+    auto server = management::ManagementServer::open(device, so);
+    if (!server) {
+      std::cerr << server.error().message << '\n';
+      return kExitBadInput;
+    }
+    if (a.host != "127.0.0.1" && a.host != "localhost")
+      std::cerr << "jb serve: warning: listening on " << a.host
+                << ": the management protocol has no authentication; whoever reaches this port "
+                   "can CREATE, WRITE and KILL (docs/ide.md)\n";
+    std::fprintf(stderr, "jb serve: device %s listening on %s:%d\n", a.name.c_str(), a.host.c_str(),
+                 (*server)->port());
+    std::atomic<bool> stop{false};
+    std::thread watcher([&] {
+      const rt::TestReport& tests = services->test_report();
+      while (!stop.load()) {
+        if (stop_requested().load() || device.kill_requested() || tests.end_requested.load())
+          stop.store(true);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    (*server)->run(stop);
+    stop.store(true);
+    watcher.join();
+    server->reset();
+    const rt::TestReport& tests = services->test_report();
+    if (tests.end_requested.load())
+      std::fprintf(stderr, "jb serve: %d of %d STEST_END blocks fired\n", tests.ends_fired.load(),
+                   tests.ends_expected.load());
+    if (tests.total() > 0) {
+      std::printf("%d passed, %d failed\n", tests.passed.load(), tests.failed.load());
+      if (tests.failed.load() > 0) code = kExitTestsFailed;
+    }
+    std::fflush(stdout);
+  }  // the resources stop before the bus goes
+  services->use_comm_bus(nullptr);
+  return code;
+}
+
+}  // namespace
+
+void add_serve_commands(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ServeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "serve", "a device the 4diac IDE deploys to: FORTE's management protocol on a TCP port");
+  cmd->add_option("--port", args->port, "TCP port (0: any free one, printed)")
+      ->capture_default_str();
+  cmd->add_option("--host", args->host,
+                  "address to listen on; another than loopback lets anyone on the network "
+                  "manage this device")
+      ->capture_default_str();
+  cmd->add_option("--name", args->name, "the device's name")->capture_default_str();
+  cmd->add_option("--types", args->type_dirs, "folder of type files (.fbt/.adp/.dtp), repeatable");
+  cmd->add_flag("--prefer-type-files", args->prefer_type_files,
+                "a basic or simple FB's .fbt runs where a C++ type has its name");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
+  cmd->add_option("--partition", args->partition,
+                  "DDS partition the devices meet in (default $JB_DDS_PARTITION or jb-serve)");
+  cmd->add_flag("--local-bus", args->local_bus,
+                "PUBLISH/SUBSCRIBE stay in this process (no Fast DDS)");
+  cmd->callback([args, &exit_code] { exit_code = serve(*args); });
+}
+
+}  // namespace jb::cli
