@@ -268,7 +268,7 @@ ManagedDevice::Reply ManagedDevice::query(const ManagedResource* res, const rt::
     if (r.object != MgmObject::FBType)
       return refuse(MgmReason::UnsupportedCmd,
                     "QUERY of one adapter or data type is not supported");
-    auto iface = interface_of(r.name, *scratch_types_, options_);
+    auto iface = interface_of(r.name, r.name, *scratch_types_, options_);
     if (!iface) return refuse(MgmReason::UnsupportedType, iface.error().message);
     std::string fbt = rt::fbt_text(r.name, "generated", *iface, "");
     // The IDE saves what follows the Response as a type file: the XML declaration stays out.

@@ -18,9 +18,10 @@ struct PortPath {
 };
 std::optional<PortPath> split_port(std::string_view path);
 
-/// The interface of a block of `type`: a composite's own, or that of a block built in a scratch
-/// resource that never runs. An error says why the type cannot be made (an unknown type).
-Result<rt::BlockInterface> interface_of(const std::string& type, rt::TypeLibrary& types,
+/// The interface of a block `name` of `type`: a composite's own, or that of a block built in a
+/// scratch resource that never runs. An error says why the type cannot be made (an unknown type).
+Result<rt::BlockInterface> interface_of(const std::string& name, const std::string& type,
+                                        rt::TypeLibrary& types,
                                         const ManagedDeviceOptions& options);
 
 /// Whether `port` is one of the interface's event, data or adapter ports (`Adapter.Pin` too).

@@ -25,13 +25,20 @@ std::optional<PortPath> split_port(std::string_view path) {
   return PortPath{std::string(path.substr(0, dot)), std::string(path.substr(dot + 1))};
 }
 
-Result<rt::BlockInterface> interface_of(const std::string& type, rt::TypeLibrary& types,
+Result<rt::BlockInterface> interface_of(const std::string& name, const std::string& type,
+                                        rt::TypeLibrary& types,
                                         const ManagedDeviceOptions& options) {
   rt::NetworkSpec net;
-  net.blocks.push_back(rt::BlockSpec{"probe", type, {}, {"request", 0, "FB of type " + type}, {}});
+  net.blocks.push_back(rt::BlockSpec{name, type, {}, {}, {}});
   rt::TypeLoader loader(options.type_path);
   loader.prefer_files(options.prefer_type_files);
-  if (auto r = loader.resolve(net, types); !r) return r.error();
+  if (auto r = loader.resolve(net, types); !r) {
+    // The request, not a file, is where: the log line names it already.
+    std::string why = r.error().message;
+    if (const std::string none = rt::SourceLocation{}.str() + ": "; why.rfind(none, 0) == 0)
+      why = why.substr(none.size());
+    return Error{why};
+  }
   if (auto c = types.composites.find(type); c != types.composites.end())
     return c->second->interface;
   rt::Device scratch("probe", /*manual_clock=*/true);
@@ -39,7 +46,7 @@ Result<rt::BlockInterface> interface_of(const std::string& type, rt::TypeLibrary
   placement.default_resource = &scratch.add_resource("probe");
   auto built = rt::build_network(net, types, placement);
   if (!built) return built.error();
-  const rt::Block* b = built->find("probe");
+  const rt::Block* b = built->find(name);
   if (!b) return Error{"type " + type + " builds no block"};
   return b->interface();
 }
@@ -122,9 +129,8 @@ ManagedDevice::Reply ManagedDevice::create_block(ManagedResource& res, const rt:
     return refuse(MgmReason::InvalidObject, "an FB needs Name and Type");
   if (res.interfaces.count(r.name))
     return refuse(MgmReason::InvalidState, "an FB '" + r.name + "' exists in " + res.name);
-  auto iface = interface_of(r.type, *scratch_types_, options_);
-  if (!iface)
-    return refuse(MgmReason::UnsupportedType, "FB '" + r.name + "': " + iface.error().message);
+  auto iface = interface_of(r.name, r.type, *scratch_types_, options_);
+  if (!iface) return refuse(MgmReason::UnsupportedType, iface.error().message);
   res.interfaces.emplace(r.name, std::move(iface).value());
   res.network.blocks.push_back(
       rt::BlockSpec{r.name, r.type, {}, {"request " + r.id, 0, "FB " + r.name}, {}});
