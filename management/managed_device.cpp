@@ -44,6 +44,14 @@ ManagedDevice::~ManagedDevice() {
   for (auto& r : resources_) r->system.reset();  // stops it
 }
 
+void ManagedDevice::stop_all() {
+  std::lock_guard lock(mutex_);
+  for (auto& r : resources_) {
+    if (r->system) r->system->stop();
+    if (r->state == State::Running) r->state = State::Stopped;
+  }
+}
+
 std::vector<std::pair<std::string, State>> ManagedDevice::resources() const {
   std::lock_guard lock(mutex_);
   std::vector<std::pair<std::string, State>> out;

@@ -25,6 +25,7 @@ add_library(jb_runtime
   xml/type_loader.cpp
   xml/system_file.cpp
   xml/boot_file.cpp
+  xml/boot_writer.cpp
   xml/management_request.cpp
   xml/system_network.cpp
   xml/type_writer.cpp

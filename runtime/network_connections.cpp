@@ -40,14 +40,17 @@ Result<bool> Builder::collect_connections(const NetworkSpec& net, Node* owner) {
     if (!s) return s.error();
     auto d = parse_end(c.destination, owner, c.where);
     if (!d) return d.error();
-    if (c.kind == ConnectionKind::Auto) {
+    // A boot file does not say a connection's kind: the source port does (an adapter, an event
+    // or a data port).
+    const bool auto_adapter = c.kind == ConnectionKind::Auto && find_adapter(*s) != nullptr;
+    if (c.kind == ConnectionKind::Auto && !auto_adapter) {
       const ConnectionKind k = port_index(*s, ConnectionKind::Event, true) >= 0
                                    ? ConnectionKind::Event
                                    : ConnectionKind::Data;
       connections_.push_back({k, *s, *d, &c.where});
       continue;
     }
-    if (c.kind != ConnectionKind::Adapter) {
+    if (c.kind != ConnectionKind::Adapter && !auto_adapter) {
       connections_.push_back({c.kind, *s, *d, &c.where});
       continue;
     }

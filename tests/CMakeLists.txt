@@ -205,6 +205,7 @@ target_compile_definitions(test_systems_side_by_side PRIVATE JB_BINARY="$<TARGET
 jb_test(test_serve SERIAL unit/test_serve.cpp)
 add_dependencies(test_serve jb)
 target_include_directories(test_serve PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(test_serve PRIVATE jb_standard_blocks)
 target_compile_definitions(test_serve PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
 jb_test(test_module_processes SERIAL SLOW unit/test_module_processes.cpp)
 add_dependencies(test_module_processes jb)

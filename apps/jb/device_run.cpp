@@ -42,7 +42,11 @@ std::string exact_joint_values(const jb::blocks::SimulatedArm& arm) {
 /// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
 /// A generated controller's system ends there, as `jb demo`'s run does.
 bool simulations_ended(const System& system) {
-  const auto& registry = jb::blocks::drive_registry(system.services());
+  return simulations_ended(system.services());
+}
+
+bool simulations_ended(SystemServices& services) {
+  const auto& registry = jb::blocks::drive_registry(services);
   int arms = 0;
   for (const std::string& name : registry.names()) {
     const auto arm = registry.find_arm(name);

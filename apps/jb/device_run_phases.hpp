@@ -33,6 +33,8 @@ std::string exact_joint_values(const jb::blocks::SimulatedArm& arm);
 /// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
 /// A generated controller's system ends there, as `jb demo`'s run does.
 bool simulations_ended(const rt::System& system);
+/// The same for every system that shares `services` (a served device's resources).
+bool simulations_ended(rt::SystemServices& services);
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
 class TracePrinter : public rt::DispatchObserver {

@@ -10,13 +10,18 @@
 #include <iostream>
 #include <thread>
 
+#include "cli_support.hpp"
 #include "device_run.hpp"
+#include "device_run_phases.hpp"
+#include "jointblocks/blocks/drive.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/participant.hpp"
 #include "jointblocks/management/management_server.hpp"
 #include "jointblocks/runtime/test_report.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 
 namespace jb::cli {
 
@@ -82,16 +87,35 @@ int serve(const ServeArgs& a) {
     std::atomic<bool> stop{false};
     std::thread watcher([&] {
       const rt::TestReport& tests = services->test_report();
+      std::size_t failures_shown = 0;
       while (!stop.load()) {
-        if (stop_requested().load() || device.kill_requested() || tests.end_requested.load())
+        // As `jb run` ends: a signal, every STEST_END fired, every simulated arm at its end;
+        // and as FORTE's process ends: a KILL of the device.
+        if (stop_requested().load() || device.kill_requested() || tests.end_requested.load() ||
+            simulations_ended(*services))
           stop.store(true);
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        // A block's INIT that failed for a reason of its own: said once, the device goes on
+        // (the IDE shows the block's QO).
+        const auto failures = services->start_failures();
+        for (; failures_shown < failures.size(); ++failures_shown)
+          std::fprintf(stderr, "jb serve: INIT failed: %s: %s\n",
+                       failures[failures_shown].block.c_str(),
+                       failures[failures_shown].reason.c_str());
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     });
     (*server)->run(stop);
     stop.store(true);
     watcher.join();
     server->reset();
+    device.stop_all();
+    // The state each simulated arm was left in, to the last bit, as `jb run` prints it.
+    const auto& drives = blocks::drive_registry(*services);
+    for (const std::string& name : drives.names()) {
+      if (const auto arm = drives.find_arm(name))
+        std::fprintf(stderr, "jb serve: drive '%s' made %ld steps; q =%s\n", name.c_str(),
+                     arm->steps(), exact_joint_values(*arm).c_str());
+    }
     const rt::TestReport& tests = services->test_report();
     if (tests.end_requested.load())
       std::fprintf(stderr, "jb serve: %d of %d STEST_END blocks fired\n", tests.ends_fired.load(),
@@ -104,6 +128,35 @@ int serve(const ServeArgs& a) {
   }  // the resources stop before the bus goes
   services->use_comm_bus(nullptr);
   return code;
+}
+
+struct BootArgs {
+  std::string file, device, output;
+  std::vector<std::string> resources;
+};
+
+int boot(const BootArgs& a) {
+  rt::TypeLibrary types;
+  types.registry = &blocks::joint_block_registry();
+  auto sys = rt::load_system_file(a.file, types);
+  if (!sys) {
+    std::cerr << "jb boot: " << sys.error().message << '\n';
+    return kExitBadInput;
+  }
+  auto text = rt::boot_file_text(*sys, a.device, {a.resources.begin(), a.resources.end()});
+  if (!text) {
+    std::cerr << "jb boot: " << text.error().message << '\n';
+    return kExitBadInput;
+  }
+  if (a.output.empty() || a.output == "-") {
+    std::cout << *text;
+    return kExitOk;
+  }
+  if (auto w = write_file(a.output, *text); !w) {
+    std::cerr << "jb boot: " << w.error().message << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -128,6 +181,16 @@ void add_serve_commands(CLI::App& app, int& exit_code) {
   cmd->add_flag("--local-bus", args->local_bus,
                 "PUBLISH/SUBSCRIBE stay in this process (no Fast DDS)");
   cmd->callback([args, &exit_code] { exit_code = serve(*args); });
+
+  auto b = std::make_shared<BootArgs>();
+  CLI::App* bc = app.add_subcommand(
+      "boot", "one device of a system as a FORTE boot file: the requests the 4diac IDE sends it");
+  bc->add_option("file", b->file, "system file (.sys)")->required();
+  bc->add_option("--device", b->device, "the device")->required();
+  bc->add_option("--resource", b->resources,
+                 "only this resource (repeatable; default: every resource of the device)");
+  bc->add_option("-o,--output", b->output, "the boot file (.fboot; default: standard output)");
+  bc->callback([b, &exit_code] { exit_code = boot(*b); });
 }
 
 }  // namespace jb::cli

@@ -7,12 +7,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "command.hpp"
 #include "external_data.hpp"
+#include "jointblocks/blocks/standard_blocks.hpp"
 #include "jointblocks/common/child_process.hpp"
+#include "jointblocks/runtime/xml_loader.hpp"
 #include "management_client.hpp"
 
 namespace jb {
@@ -32,9 +38,17 @@ std::optional<int> wait_end(ChildProcess& p, std::chrono::seconds limit) {
   return std::nullopt;
 }
 
-ChildProcess serve(const std::vector<std::string>& extra, const fs::path& log) {
+/// `jb serve` with `extra` options, its output into `log`; in `folder` if given (FORTE's relative
+/// paths are relative to where it runs, and so are a served device's).
+ChildProcess serve(const std::vector<std::string>& extra, const fs::path& log,
+                   const fs::path& folder = {}) {
   std::vector<std::string> argv = {kJb, "serve"};
   argv.insert(argv.end(), extra.begin(), extra.end());
+  if (!folder.empty()) {
+    std::string cmd = "cd '" + folder.string() + "' && exec";
+    for (const auto& a : argv) cmd += " '" + a + "'";
+    argv = {"/bin/sh", "-c", cmd};
+  }
   auto p = ChildProcess::spawn(argv, log);
   EXPECT_TRUE(p) << p.error().message;
   return std::move(*p);
@@ -150,6 +164,133 @@ TEST(Serve, AnotherHostThanLoopbackIsWarnedOf) {
                 .find("cannot listen on 127.0.0.1:" + std::to_string(port)),
             std::string::npos);
   a.stop();
+}
+
+/// A boot file's requests without their IDs, sorted (the IDE numbers them as it sends them).
+std::vector<std::string> requests_of(const std::string& text, const std::string& resource = "*") {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto semi = line.find(';');
+    if (semi == std::string::npos) continue;
+    const std::string dst = line.substr(0, semi);
+    // A resource's own requests, and the device's CREATE of it.
+    if (resource != "*" && dst != resource &&
+        line.find("<FB Name=\"" + resource + "\"") == std::string::npos)
+      continue;
+    const auto id = line.find(" ID=\"");
+    line.erase(id, line.find('"', id + 5) - id + 1);
+    out.push_back(line);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Boot, TheRequestsOfSystemTestsAreThoseOfFortesBootFiles) {
+  // FORTE's boot files were written by the 4diac IDE from this system: jb boot must send the same
+  // requests (IDs aside) for each of their resources.
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/SystemTests.sys");
+  rt::TypeLibrary types;
+  types.registry = &blocks::standard_registry();
+  auto sys = rt::load_system_file(test::external("iec61499/SystemTests/SystemTests.sys"), types);
+  ASSERT_TRUE(sys) << sys.error().message;
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"Client", "multiDeviceStart", "multiDevice1.fboot"},
+      {"MiddleSystem", "multiDeviceMiddle", "multiDevice2.fboot"},
+      {"Server", "multiDeviceEnd", "multiDevice3.fboot"},
+      {"DuT", "Hard_Pass_Example", "hard_pass_example.fboot"}};
+  for (const auto& [device, resource, file] : cases) {
+    JB_REQUIRE_EXTERNAL("iec61499/" + file);
+    auto text = rt::boot_file_text(*sys, device, {resource});
+    ASSERT_TRUE(text) << text.error().message;
+    EXPECT_EQ(requests_of(*text), requests_of(test::read_file(test::external("iec61499/" + file))))
+        << device << "." << resource;
+    // The resource first, its START last.
+    EXPECT_EQ(text->rfind(";<Request ID=\"0\" Action=\"CREATE\"><FB Name=\"" + resource, 0), 0u);
+    EXPECT_NE(text->find(resource + ";<Request ID=\""), std::string::npos);
+    EXPECT_EQ(text->substr(text->rfind('\n', text->size() - 2) + 1).find(resource + ";"), 0u);
+  }
+  EXPECT_FALSE(rt::boot_file_text(*sys, "NoSuchDevice"));
+  EXPECT_FALSE(rt::boot_file_text(*sys, "DuT", {"NoSuchResource"}));
+}
+
+TEST(Boot, SystemTestsDeployedDeviceByDeviceAsFortesTestsExpect) {
+  // Every device of FORTE's SystemTests, as jb boot writes it, sent to a jb serve of its own:
+  // of its 25 TEST_CONDITIONs exactly Fail_Example's SHOULD_FAIL_1 and _2 fail (as the system
+  // says they must). TimingTestRes is left out: its 12.9 billion events take a minute.
+  JB_REQUIRE_EXTERNAL("iec61499/SystemTests/SystemTests.sys");
+  test::ScratchDir dir("jb_boot_systemtests");
+  const std::string sys = test::external("iec61499/SystemTests/SystemTests.sys");
+  const std::vector<std::pair<std::string, std::string>> devices = {
+      {"DuT",
+       "--resource Hard_Pass_Example --resource Soft_Pass_Example --resource Fail_Example "
+       "--resource DeInitCommFB"},
+      {"Client", ""},
+      {"Server", ""},
+      {"CSVWriterTestDevice", ""},
+      {"MiddleSystem", ""}};
+  const std::string partition = "jb-boot-test-" + std::to_string(getpid());
+  std::vector<ChildProcess> served;
+  std::vector<int> ports;
+  for (const auto& [device, only] : devices) {
+    const auto r = test::shell(kJb + " boot " + sys + " --device " + device + " " + only + " -o " +
+                               (dir.path / (device + ".fboot")).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    ports.push_back(test::free_port());
+    served.push_back(
+        serve({"--name", device, "--port", std::to_string(ports.back()), "--partition", partition},
+              dir.path / (device + ".log"), dir.path));
+  }
+  // The servers first: a client's first request finds its server.
+  for (const std::size_t i : {2u, 1u, 0u, 3u, 4u}) {
+    test::ManagementClient ide(ports[i]);
+    ASSERT_TRUE(ide.connected());
+    EXPECT_TRUE(all_ok(ide.send_boot_file((dir.path / (devices[i].first + ".fboot")).string())))
+        << devices[i].first;
+  }
+  std::set<std::string> passed, failed;
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const auto status = wait_end(served[i], std::chrono::seconds(30));
+    const std::string log = test::read_file(dir.path / (devices[i].first + ".log"));
+    ASSERT_TRUE(status.has_value()) << devices[i].first << " did not end:\n" << log;
+    std::istringstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      for (const auto& [tag, into] : {std::pair{"[TEST_CONDITION_PASSED] ", &passed},
+                                      std::pair{"[TEST_CONDITION_FAILED] ", &failed}}) {
+        if (line.rfind(tag, 0) == 0)
+          into->insert(line.substr(std::strlen(tag), line.rfind(' ') - std::strlen(tag)));
+      }
+    }
+  }
+  EXPECT_EQ(failed, (std::set<std::string>{"DuT.Fail_Example.SHOULD_FAIL_1",
+                                           "DuT.Fail_Example.SHOULD_FAIL_2"}));
+  for (const auto& f : failed) passed.erase(f);
+  EXPECT_EQ(passed.size() + failed.size(), 25u);
+}
+
+TEST(Boot, TheScaraDeployedToAServedDeviceRunsAsJbRunRunsIt) {
+  // examples/scara_line.sys through jb boot and jb serve (in its folder, where its MODEL is):
+  // the simulated arm ends where `jb run` leaves it, to the last bit.
+  test::ScratchDir dir("jb_boot_scara");
+  const fs::path examples = JB_EXAMPLES_DIR;
+  const auto boot = test::shell(kJb + " boot " + (examples / "scara_line.sys").string() +
+                                " --device Controller -o " + (dir.path / "scara.fboot").string());
+  ASSERT_EQ(boot.code, 0) << boot.out;
+  const int port = test::free_port();
+  ChildProcess p =
+      serve({"--local-bus", "--port", std::to_string(port)}, dir.path / "serve.log", examples);
+  test::ManagementClient ide(port);
+  ASSERT_TRUE(ide.connected());
+  EXPECT_TRUE(all_ok(ide.send_boot_file((dir.path / "scara.fboot").string())));
+  const auto status = wait_end(p, std::chrono::seconds(60));
+  const std::string log = test::read_file(dir.path / "serve.log");
+  ASSERT_TRUE(status.has_value()) << log;
+  const auto run = test::shell(kJb + " run " + (examples / "scara_line.sys").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const std::string mark = "drive 'arm' made";
+  ASSERT_NE(log.find(mark), std::string::npos) << log;
+  EXPECT_EQ(test::final_state(log), test::final_state(run.out));
 }
 
 }  // namespace

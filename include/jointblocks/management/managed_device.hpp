@@ -62,6 +62,8 @@ class ManagedDevice {
   /// returns the response's text. What was refused is logged with its reason.
   std::string execute(std::string_view destination, std::string_view request);
 
+  /// Stops every running resource (the end of `jb serve`: what they did can then be read).
+  void stop_all();
   /// A KILL of the device itself was received (`jb serve` ends).
   bool kill_requested() const { return kill_requested_.load(); }
   rt::SystemServices& services() { return *services_; }

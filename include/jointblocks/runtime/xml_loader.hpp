@@ -129,6 +129,13 @@ Result<TypeFile> parse_type_file(std::string_view xml, const std::string& name,
 /// after the file.
 Result<SystemSpec> load_boot_file(const std::filesystem::path& path);
 
+/// One device of `sys` as a FORTE boot file's text: the requests the 4diac IDE sends when it
+/// deploys it (`jb boot`). Subapplications are flattened (blocks `Sub.FB`, pins joined, pin values
+/// written to the inputs they reach); a connection to another device or resource is an error.
+/// `resources` (empty: all) selects resources, as the IDE deploys the ones selected.
+Result<std::string> boot_file_text(const SystemSpec& sys, const std::string& device,
+                                   const std::set<std::string>& resources = {});
+
 /// The 4diac IDE's virtual DNS (virtualDNS.dns): the entries of its active collection.
 Result<std::map<std::string, std::string>> load_virtual_dns(const std::filesystem::path& path);
 /// Replaces every %NAME% in parameter values; an unknown name is an error naming the parameter.
