@@ -8,6 +8,8 @@ add_library(jb_standard_blocks
   iec61499/system_test_blocks.cpp
   iec61499/conversion_blocks.cpp
   iec61499/comm_blocks.cpp
+  iec61499/fbdk_ip.cpp
+  iec61499/fbdk_messages.cpp
   iec61499/csv_writer.cpp
   iec61499/utility_blocks.cpp
   iec61499/configured_blocks.cpp

@@ -140,6 +140,8 @@ Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*>
 }
 
 std::string unsupported_protocol(std::string_view id) {
+  // FORTE's IP layer is spoken (the standard blocks' fbdk_ip).
+  if (id.starts_with("fbdk[].ip[") || id.starts_with("raw[].ip[")) return {};
   std::size_t k = 0;
   while (k < id.size() && (std::isalnum(static_cast<unsigned char>(id[k])) || id[k] == '_')) ++k;
   if (k == 0 || k >= id.size() || id[k] != '[') return {};

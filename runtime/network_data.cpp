@@ -119,6 +119,16 @@ Result<bool> Builder::resolve_pending_links() {
       progress = !l.dst->leaf->data_input_type(l.input).is_any() || progress;
     }
     if (progress) continue;
+    // A literal that says its type (T#1s, 'a', 2.5, INT#5) on a generic input: that input is typed
+    // from it, and its siblings then, before a generic source falls back to its default (a
+    // SUBSCRIBE's RD_1 into F_EQ.IN1 beside IN2 := T#1s is a TIME, not a LINT).
+    for (const DeferredParameter& d : deferred_parameters_) {
+      if (!d.node->leaf->data_input_type(d.input).is_any()) continue;
+      if (const DataType* lt =
+              st::literal_type(d.parameter->value, d.node->leaf->data_input_type(d.input), false))
+        progress = d.node->leaf->resolve_generic_input(d.input, *lt) || progress;
+    }
+    if (progress) continue;
     for (const PendingLink& l : pending_links_) {
       const int o = l.src->leaf->interface().find_data_output(l.out_port);
       const DataType& cls = l.src->leaf->data_output_type(o);

@@ -4,8 +4,11 @@
 // to the receiving block's resource as bytes, into a mailbox the block closes when it leaves, so
 // no block reads another's memory and nothing reaches a block that has gone.
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "fbdk_ip.hpp"
+#include "fbdk_messages.hpp"
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/runtime/basic_block.hpp"
 #include "jointblocks/runtime/comm_bus.hpp"
@@ -77,16 +80,72 @@ class CommBlock : public BasicBlock {
     return std::make_shared<Mailbox>(*resource(), std::move(receive));
   }
 
-  /// INIT with an ID of a protocol this runtime does not speak (opc_ua[...], fbdk[]...): QO
+  // ---- FORTE's IP layer: an ID fbdk[].ip[ADDR:PORT] or raw[].ip[ADDR:PORT] --------------------
+  /// The ID names FORTE's IP layer: the block talks over sockets, not its system's bus.
+  bool ip_id() const { return fbdk::is_ip_id(*ID); }
+  /// At INIT: reads the ID and sizes the message buffer once. The STATUS if the ID or the ports
+  /// (`sd`, `rd`: the sides that travel) cannot be used, else empty.
+  std::string prepare_ip(bool sd, bool rd) {
+    auto id = fbdk::parse_ip_id(*ID);
+    if (!id) return id.error().message;
+    ip_ = *id;
+    std::vector<const DataType*> sd_types, rd_types;
+    sd_values_.clear();
+    rd_values_.clear();
+    for (const auto& p : sd_) {
+      sd_types.push_back(p->value().type());
+      sd_values_.push_back(&p->value());
+    }
+    for (auto& p : rd_) {
+      rd_types.push_back(p->value().type());
+      rd_values_.push_back(&p->value());
+    }
+    if (sd) {
+      if (auto e = fbdk::check_ports(sd_types, ip_->raw, "SD"); !e.empty()) return e;
+    }
+    if (rd) {
+      if (auto e = fbdk::check_ports(rd_types, ip_->raw, "RD"); !e.empty()) return e;
+      framer_ = fbdk::framer_for(rd_types, ip_->raw);
+    }
+    out_.assign(sd ? fbdk::message_capacity(sd_types, ip_->raw) : 0, std::byte{0});
+    return {};
+  }
+  /// SD_1..SD_n into the buffer: the message, empty if a value does not fit.
+  std::span<const std::byte> ip_message() {
+    return std::span<const std::byte>(out_.data(), fbdk::encode_message(sd_values_, ip_->raw, out_));
+  }
+  /// A message of FORTE's IP layer into RD_i; false (STATUS says why) if it does not fit.
+  bool take_ip(std::span<const std::byte> m) {
+    auto r = fbdk::decode_message(m, rd_values_, ip_->raw);
+    if (!r) STATUS = r.error().message;
+    return static_cast<bool>(r);
+  }
+  const fbdk::FbdkNetwork& network() const {
+    return resource()->services().get<fbdk::FbdkNetwork>();
+  }
+  /// INIT refused: QO FALSE, STATUS `why`, logged, INITO.
+  void init_failed(EventOut& inito, const std::string& why) {
+    QO = false;
+    STATUS = why;
+    log::warn(name() + ": " + why);
+    inito();
+  }
+  std::optional<fbdk::IpId> ip_;
+  fbdk::Framer framer_;
+  std::vector<std::byte> out_;
+  std::vector<const Value*> sd_values_;
+  std::vector<Value*> rd_values_;
+
+  /// INIT with an ID of a protocol this runtime does not speak (opc_ua[...], mqtt[...]...): QO
   /// FALSE and a STATUS that names it, so that nothing seems to communicate that does not.
   bool refuse_foreign_protocol(EventOut& inito) {
-    if (!*QI) return false;
+    if (!*QI || ip_id()) return false;
     const std::string p = unsupported_protocol(*ID);
     if (p.empty()) return false;
     QO = false;
     STATUS = "protocol '" + p + "' (ID " + *ID +
              ") is not supported by this runtime: an ID with no protocol or loc[...] runs on its "
-             "own bus (docs/compatibility.md)";
+             "own bus, fbdk[].ip[...] and raw[].ip[...] on FORTE's IP layer (docs/compatibility.md)";
     log::warn(name() + ": " + *STATUS);
     inito();
     return true;
@@ -115,7 +174,22 @@ class Subscriber final : public CommBlock {
     if (&e != INIT.get()) return;  // RSP: nothing to acknowledge
     leave();
     if (refuse_foreign_protocol(*INITO)) return;
-    if (*QI) {
+    if (*QI && ip_id()) {
+      if (const std::string why = prepare_ip(false, true); !why.empty()) return init_failed(*INITO, why);
+      box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
+        QO = take_ip(m);
+        if (*QO) STATUS = "OK";
+        (*IND)();
+      });
+      auto l = fbdk::UdpListener::open(*ip_, network(), [box = box_](std::span<const std::byte> m, std::uint64_t) {
+        box->deliver(m);
+      });
+      if (!l) {
+        leave();
+        return init_failed(*INITO, l.error().message);
+      }
+      listener_ = std::move(*l);
+    } else if (*QI) {
       box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
         QO = take(m);
         if (*QO) STATUS = "OK";
@@ -132,11 +206,16 @@ class Subscriber final : public CommBlock {
   void leave() {
     if (!box_) return;
     box_->close();
-    bus().unsubscribe(id_, box_.get());
+    if (listener_) {
+      listener_.reset();  // its thread is joined
+    } else {
+      bus().unsubscribe(id_, box_.get());
+    }
     box_.reset();
   }
   std::shared_ptr<Mailbox> box_;
   std::string id_;
+  std::unique_ptr<fbdk::UdpListener> listener_;
 };
 
 class Publisher final : public CommBlock {
@@ -154,12 +233,20 @@ class Publisher final : public CommBlock {
  private:
   void on(const EventIn& e) override {
     if (&e == INIT.get()) {
+      sender_.reset();
       if (refuse_foreign_protocol(*INITO)) {
         ready_ = false;
         return;
       }
+      if (*QI && ip_id()) {
+        ready_ = false;
+        if (const std::string why = prepare_ip(true, false); !why.empty()) return init_failed(*INITO, why);
+        auto s = fbdk::UdpSender::open(*ip_, network());
+        if (!s) return init_failed(*INITO, s.error().message);
+        sender_ = std::move(*s);
+      }
       ready_ = *QI;
-      if (ready_) bus().advertise(*ID);
+      if (ready_ && !sender_) bus().advertise(*ID);
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
@@ -168,6 +255,14 @@ class Publisher final : public CommBlock {
     if (!ready_ || !*QI) {
       QO = false;
       STATUS = ready_ ? "QI is FALSE" : "not initialised";
+      (*CNF)();
+      return;
+    }
+    if (sender_) {
+      // FORTE's IP layer: the buffer sized at INIT, one datagram; nothing allocated.
+      const auto m = ip_message();
+      QO = !m.empty() && sender_->send(m);
+      STATUS = m.empty() ? "a value too large to send" : *QO ? "OK" : "the datagram was not sent";
       (*CNF)();
       return;
     }
@@ -184,7 +279,9 @@ class Publisher final : public CommBlock {
     STATUS = "OK";
     (*CNF)();
   }
+  void on_stop() override { sender_.reset(); }
   bool ready_ = false;
+  std::unique_ptr<fbdk::UdpSender> sender_;
 };
 
 /// SERVER_m_n (4diac's naming, as CLIENT_m_n): m SD inputs (the response), n RD outputs (what
@@ -208,6 +305,28 @@ class Server final : public CommBlock {
     if (&e == INIT.get()) {
       leave();
       if (refuse_foreign_protocol(*INITO)) return;
+      if (*QI && ip_id()) {
+        if (const std::string why = prepare_ip(true, true); !why.empty()) return init_failed(*INITO, why);
+        auto box = mailbox([this](std::span<const std::byte> m, std::uint64_t connection) {
+          pending_.push_back(connection);
+          QO = take_ip(m);
+          if (*QO) STATUS = "OK";
+          (*IND)();
+        });
+        auto srv = fbdk::TcpServer::open(*ip_, framer_, [box](std::span<const std::byte> m, std::uint64_t c) {
+          box->deliver(m, c);
+        });
+        if (!srv) {
+          box->close();
+          return init_failed(*INITO, srv.error().message);
+        }
+        box_ = std::move(box);
+        tcp_ = std::move(*srv);
+        QO = true;
+        STATUS = "OK";
+        (*INITO)();
+        return;
+      }
       bool joined = false;
       if (*QI) {
         auto box = mailbox([this](std::span<const std::byte> m, std::uint64_t token) {
@@ -230,6 +349,14 @@ class Server final : public CommBlock {
     if (pending_.empty() || !*QI || !box_) return;  // a response with nobody waiting
     const std::uint64_t token = pending_.front();
     pending_.erase(pending_.begin());
+    if (tcp_) {
+      const auto m = ip_message();
+      if (m.empty() || !tcp_->respond(token, m)) {
+        QO = false;
+        STATUS = m.empty() ? "a value too large to send" : "the client has gone";
+      }
+      return;
+    }
     const std::vector<std::byte> m = message();
     if (const std::string over = too_large(m); !over.empty()) {
       // Not sent, and said so in QO and STATUS (RSP has no event of its own to answer with);
@@ -244,13 +371,18 @@ class Server final : public CommBlock {
   void leave() {
     if (!box_) return;
     box_->close();
-    bus().unserve(id_, box_.get());
+    if (tcp_) {
+      tcp_.reset();  // its thread is joined, its connections closed
+    } else {
+      bus().unserve(id_, box_.get());
+    }
     box_.reset();
     pending_.clear();
   }
   std::shared_ptr<Mailbox> box_;
   std::string id_;
   std::vector<std::uint64_t> pending_;
+  std::unique_ptr<fbdk::TcpServer> tcp_;
 };
 
 /// CLIENT_m_n: m SD inputs (the request), n RD outputs (the response); CLIENT_n has n of each.
@@ -274,6 +406,28 @@ class Client final : public CommBlock {
       leave();
       ready_ = false;
       if (refuse_foreign_protocol(*INITO)) return;
+      if (*QI && ip_id()) {
+        // FORTE's client connects at INIT: a server that is not there is QO FALSE now.
+        if (const std::string why = prepare_ip(true, true); !why.empty()) return init_failed(*INITO, why);
+        box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
+          QO = take_ip(m);
+          if (*QO) STATUS = "OK";
+          (*CNF)();
+        });
+        auto c = fbdk::TcpClient::open(*ip_, framer_, [box = box_](std::span<const std::byte> m, std::uint64_t) {
+          box->deliver(m);
+        });
+        if (!c) {
+          leave();
+          return init_failed(*INITO, c.error().message);
+        }
+        tcp_ = std::move(*c);
+        ready_ = true;
+        QO = true;
+        STATUS = "OK";
+        (*INITO)();
+        return;
+      }
       ready_ = *QI;
       if (ready_) {
         bus().advertise_requests(*ID);
@@ -288,6 +442,15 @@ class Client final : public CommBlock {
       (*INITO)();
       return;
     }
+    if (tcp_ && *QI) {
+      const auto m = ip_message();
+      if (m.empty() || !tcp_->send(m)) {
+        QO = false;
+        STATUS = m.empty() ? "a value too large to send" : "the connection to the server is closed";
+        (*CNF)();
+      }
+      return;
+    }
     const std::vector<std::byte> m = ready_ && *QI ? message() : std::vector<std::byte>{};
     const std::string over = ready_ && *QI ? too_large(m) : std::string();
     if (!ready_ || !*QI || !over.empty() || !bus().request(*ID, m, box_)) {
@@ -299,11 +462,13 @@ class Client final : public CommBlock {
   void on_stop() override { leave(); }
   void leave() {
     if (box_) box_->close();
+    tcp_.reset();  // its thread is joined
     box_.reset();
     ready_ = false;
   }
   bool ready_ = false;
   std::shared_ptr<Mailbox> box_;
+  std::unique_ptr<fbdk::TcpClient> tcp_;
 };
 
 template <class T>
