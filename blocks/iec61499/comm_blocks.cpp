@@ -112,7 +112,8 @@ class CommBlock : public BasicBlock {
   }
   /// SD_1..SD_n into the buffer: the message, empty if a value does not fit.
   std::span<const std::byte> ip_message() {
-    return std::span<const std::byte>(out_.data(), fbdk::encode_message(sd_values_, ip_->raw, out_));
+    return std::span<const std::byte>(out_.data(),
+                                      fbdk::encode_message(sd_values_, ip_->raw, out_));
   }
   /// A message of FORTE's IP layer into RD_i; false (STATUS says why) if it does not fit.
   bool take_ip(std::span<const std::byte> m) {
@@ -143,9 +144,10 @@ class CommBlock : public BasicBlock {
     const std::string p = unsupported_protocol(*ID);
     if (p.empty()) return false;
     QO = false;
-    STATUS = "protocol '" + p + "' (ID " + *ID +
-             ") is not supported by this runtime: an ID with no protocol or loc[...] runs on its "
-             "own bus, fbdk[].ip[...] and raw[].ip[...] on FORTE's IP layer (docs/compatibility.md)";
+    STATUS =
+        "protocol '" + p + "' (ID " + *ID +
+        ") is not supported by this runtime: an ID with no protocol or loc[...] runs on its "
+        "own bus, fbdk[].ip[...] and raw[].ip[...] on FORTE's IP layer (docs/compatibility.md)";
     log::warn(name() + ": " + *STATUS);
     inito();
     return true;
@@ -175,15 +177,16 @@ class Subscriber final : public CommBlock {
     leave();
     if (refuse_foreign_protocol(*INITO)) return;
     if (*QI && ip_id()) {
-      if (const std::string why = prepare_ip(false, true); !why.empty()) return init_failed(*INITO, why);
+      if (const std::string why = prepare_ip(false, true); !why.empty())
+        return init_failed(*INITO, why);
       box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
         QO = take_ip(m);
         if (*QO) STATUS = "OK";
         (*IND)();
       });
-      auto l = fbdk::UdpListener::open(*ip_, network(), [box = box_](std::span<const std::byte> m, std::uint64_t) {
-        box->deliver(m);
-      });
+      auto l = fbdk::UdpListener::open(
+          *ip_, network(),
+          [box = box_](std::span<const std::byte> m, std::uint64_t) { box->deliver(m); });
       if (!l) {
         leave();
         return init_failed(*INITO, l.error().message);
@@ -240,7 +243,8 @@ class Publisher final : public CommBlock {
       }
       if (*QI && ip_id()) {
         ready_ = false;
-        if (const std::string why = prepare_ip(true, false); !why.empty()) return init_failed(*INITO, why);
+        if (const std::string why = prepare_ip(true, false); !why.empty())
+          return init_failed(*INITO, why);
         auto s = fbdk::UdpSender::open(*ip_, network());
         if (!s) return init_failed(*INITO, s.error().message);
         sender_ = std::move(*s);
@@ -306,16 +310,17 @@ class Server final : public CommBlock {
       leave();
       if (refuse_foreign_protocol(*INITO)) return;
       if (*QI && ip_id()) {
-        if (const std::string why = prepare_ip(true, true); !why.empty()) return init_failed(*INITO, why);
+        if (const std::string why = prepare_ip(true, true); !why.empty())
+          return init_failed(*INITO, why);
         auto box = mailbox([this](std::span<const std::byte> m, std::uint64_t connection) {
           pending_.push_back(connection);
           QO = take_ip(m);
           if (*QO) STATUS = "OK";
           (*IND)();
         });
-        auto srv = fbdk::TcpServer::open(*ip_, framer_, [box](std::span<const std::byte> m, std::uint64_t c) {
-          box->deliver(m, c);
-        });
+        auto srv = fbdk::TcpServer::open(
+            *ip_, framer_,
+            [box](std::span<const std::byte> m, std::uint64_t c) { box->deliver(m, c); });
         if (!srv) {
           box->close();
           return init_failed(*INITO, srv.error().message);
@@ -408,15 +413,16 @@ class Client final : public CommBlock {
       if (refuse_foreign_protocol(*INITO)) return;
       if (*QI && ip_id()) {
         // FORTE's client connects at INIT: a server that is not there is QO FALSE now.
-        if (const std::string why = prepare_ip(true, true); !why.empty()) return init_failed(*INITO, why);
+        if (const std::string why = prepare_ip(true, true); !why.empty())
+          return init_failed(*INITO, why);
         box_ = mailbox([this](std::span<const std::byte> m, std::uint64_t) {
           QO = take_ip(m);
           if (*QO) STATUS = "OK";
           (*CNF)();
         });
-        auto c = fbdk::TcpClient::open(*ip_, framer_, [box = box_](std::span<const std::byte> m, std::uint64_t) {
-          box->deliver(m);
-        });
+        auto c = fbdk::TcpClient::open(
+            *ip_, framer_,
+            [box = box_](std::span<const std::byte> m, std::uint64_t) { box->deliver(m); });
         if (!c) {
           leave();
           return init_failed(*INITO, c.error().message);

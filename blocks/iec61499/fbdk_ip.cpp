@@ -20,7 +20,7 @@ namespace jb::rt::fbdk {
 namespace {
 
 constexpr std::size_t kMaxBuffered = 1 << 20;  ///< a stream that holds no message in this: closed
-constexpr int kPollMs = 100;                    ///< how soon a receiving thread sees its stop
+constexpr int kPollMs = 100;                   ///< how soon a receiving thread sees its stop
 
 std::string errno_text() {
   return std::strerror(errno);
@@ -156,7 +156,8 @@ Result<std::unique_ptr<UdpListener>> UdpListener::open(const IpId& id, const Fbd
     m.imr_multiaddr = a.sin_addr;
     ::inet_pton(AF_INET, net.interface.c_str(), &m.imr_interface);
     if (::setsockopt(l->fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0)
-      return Error{"cannot join " + id.host + " on interface " + net.interface + ": " + errno_text()};
+      return Error{"cannot join " + id.host + " on interface " + net.interface + ": " +
+                   errno_text()};
   }
   const int fd = l->fd_;
   UdpListener* self = l.get();
@@ -166,7 +167,8 @@ Result<std::unique_ptr<UdpListener>> UdpListener::open(const IpId& id, const Fbd
       pollfd p{fd, POLLIN, 0};
       if (::poll(&p, 1, kPollMs) <= 0) continue;
       const ssize_t n = ::recv(fd, datagram.data(), datagram.size(), 0);
-      if (n >= 0) on_message(std::span<const std::byte>(datagram.data(), static_cast<std::size_t>(n)), 0);
+      if (n >= 0)
+        on_message(std::span<const std::byte>(datagram.data(), static_cast<std::size_t>(n)), 0);
     }
   });
   return l;
@@ -179,7 +181,8 @@ UdpListener::~UdpListener() {
 
 // ---- TCP ---------------------------------------------------------------------------------------
 
-Result<std::unique_ptr<TcpClient>> TcpClient::open(const IpId& id, Framer framer, OnMessage on_message) {
+Result<std::unique_ptr<TcpClient>> TcpClient::open(const IpId& id, Framer framer,
+                                                   OnMessage on_message) {
   auto c = std::make_unique<TcpClient>();
   c->fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (c->fd_ < 0) return Error{"cannot make a TCP socket: " + errno_text()};
@@ -215,7 +218,8 @@ bool TcpClient::send(std::span<const std::byte> message) {
   return !closed_.load() && send_all(fd_, message);
 }
 
-Result<std::unique_ptr<TcpServer>> TcpServer::open(const IpId& id, Framer framer, OnMessage on_message) {
+Result<std::unique_ptr<TcpServer>> TcpServer::open(const IpId& id, Framer framer,
+                                                   OnMessage on_message) {
   auto s = std::make_unique<TcpServer>();
   s->fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (s->fd_ < 0) return Error{"cannot make a TCP socket: " + errno_text()};
@@ -263,7 +267,8 @@ void TcpServer::serve(const Framer& framer, const OnMessage& on_message) {
       if (keep) {
         buffer.insert(buffer.end(), chunk, chunk + n);
         keep = drain(buffer, framer, on_message, numbers[i]);
-        if (!keep) log::warn("fbdk server: a client sent bytes that are no message of this SERVER: closed");
+        if (!keep)
+          log::warn("fbdk server: a client sent bytes that are no message of this SERVER: closed");
       }
       if (!keep) {
         std::lock_guard lock(mutex_);

@@ -53,7 +53,8 @@ std::size_t message_capacity(std::span<const DataType* const> types, bool raw) {
   return n == 0 ? 1 : n;
 }
 
-std::size_t encode_message(std::span<const Value* const> values, bool raw, std::span<std::byte> out) {
+std::size_t encode_message(std::span<const Value* const> values, bool raw,
+                           std::span<std::byte> out) {
   if (raw) {
     const auto& s = values[0]->as<std::string>();
     if (s.size() > out.size()) return 0;
@@ -74,20 +75,23 @@ std::size_t encode_message(std::span<const Value* const> values, bool raw, std::
   return used;
 }
 
-Result<bool> decode_message(std::span<const std::byte> message, std::span<Value* const> out, bool raw) {
+Result<bool> decode_message(std::span<const std::byte> message, std::span<Value* const> out,
+                            bool raw) {
   if (raw) {
     out[0]->as<std::string>().assign(reinterpret_cast<const char*>(message.data()), message.size());
     return true;
   }
   if (out.empty()) {
     if (message.size() == 1 && std::to_integer<std::uint8_t>(message[0]) == kNull) return true;
-    return Error{"expected no values (ASN.1 NULL), received " + std::to_string(message.size()) + " bytes"};
+    return Error{"expected no values (ASN.1 NULL), received " + std::to_string(message.size()) +
+                 " bytes"};
   }
   std::size_t at = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const DataType& t = *out[i]->type();
     const Asn1Decoded d = decode_point(t, message.subspan(at), out[i]->data());
-    if (d.error != Asn1Error::None) return Error{port_name("RD", i) + " " + what_is_wrong(d.error, t, d.tag)};
+    if (d.error != Asn1Error::None)
+      return Error{port_name("RD", i) + " " + what_is_wrong(d.error, t, d.tag)};
     at += d.used;
   }
   if (at != message.size())

@@ -21,9 +21,11 @@ std::string check_ports(std::span<const DataType* const> types, bool raw, const 
 std::size_t message_capacity(std::span<const DataType* const> types, bool raw);
 /// The values' message at the front of `out`: its length, or 0 if a value does not fit (a string
 /// longer than kMaxMessageString).
-std::size_t encode_message(std::span<const Value* const> values, bool raw, std::span<std::byte> out);
+std::size_t encode_message(std::span<const Value* const> values, bool raw,
+                           std::span<std::byte> out);
 /// A message into the values (typed: a block's RD ports); the error names the port and what came.
-Result<bool> decode_message(std::span<const std::byte> message, std::span<Value* const> out, bool raw);
+Result<bool> decode_message(std::span<const std::byte> message, std::span<Value* const> out,
+                            bool raw);
 /// Where one message of these types ends in a TCP stream (its own scratch values).
 Framer framer_for(std::vector<const DataType*> types, bool raw);
 

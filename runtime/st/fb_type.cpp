@@ -109,11 +109,18 @@ const rt::DataType* literal_type(const std::string& literal, const rt::DataType&
   // A typed literal says its type, as IEC 61131-3 writes it (INT#5, T#1s, D#2024-01-31): what the
   // 4diac IDE 3 sends for an input of a generic type, so that FORTE knows the type.
   if (const auto hash = v.find('#'); hash != std::string::npos && hash > 0) {
-    static const std::pair<const char*, const char*> kShort[] = {
-        {"T", "TIME"},          {"LT", "LTIME"},         {"D", "DATE"},
-        {"LD", "LDATE"},        {"TOD", "TOD"},          {"LTOD", "LTOD"},
-        {"DT", "DT"},           {"LDT", "LDT"},          {"TIME_OF_DAY", "TOD"},
-        {"DATE_AND_TIME", "DT"}, {"LTIME_OF_DAY", "LTOD"}, {"LDATE_AND_TIME", "LDT"}};
+    static const std::pair<const char*, const char*> kShort[] = {{"T", "TIME"},
+                                                                 {"LT", "LTIME"},
+                                                                 {"D", "DATE"},
+                                                                 {"LD", "LDATE"},
+                                                                 {"TOD", "TOD"},
+                                                                 {"LTOD", "LTOD"},
+                                                                 {"DT", "DT"},
+                                                                 {"LDT", "LDT"},
+                                                                 {"TIME_OF_DAY", "TOD"},
+                                                                 {"DATE_AND_TIME", "DT"},
+                                                                 {"LTIME_OF_DAY", "LTOD"},
+                                                                 {"LDATE_AND_TIME", "LDT"}};
     std::string name = v.substr(0, hash);
     for (const auto& [a, full] : kShort) {
       if (name == a) name = full;

@@ -28,7 +28,9 @@ Value wstring(const char* text) {
 
 TEST(Compatibility, AnIdOfAProtocolThisRuntimeDoesNotSpeakFailsInit) {
   EXPECT_EQ(unsupported_protocol("opc_ua[READ,1:/Objects/x]"), "opc_ua");
-  EXPECT_EQ(unsupported_protocol("fbdk[].ip[225.0.0.1:61499]"), "fbdk");
+  EXPECT_EQ(unsupported_protocol("fbdk[].ip[225.0.0.1:61499]"), "");  // FORTE's IP layer: spoken
+  EXPECT_EQ(unsupported_protocol("raw[].ip[127.0.0.1:61499]"), "");
+  EXPECT_EQ(unsupported_protocol("fbdk[].opc[x]"), "fbdk");  // no other layer below fbdk[]
   EXPECT_EQ(unsupported_protocol("MQTT[tcp://localhost:1883, id, topic]"), "mqtt");
   EXPECT_EQ(unsupported_protocol("loc[Channel1]"), "");
   EXPECT_EQ(unsupported_protocol("225.0.0.1:61499"), "");  // FORTE's fbdk; here the bus
@@ -46,6 +48,24 @@ TEST(Compatibility, AnIdOfAProtocolThisRuntimeDoesNotSpeakFailsInit) {
     // loc[] is this runtime's own bus.
     h->set("ID", wstring("loc[compat_test]"));
     EXPECT_TRUE(h->fire("INIT")[0]["QO"].as<bool>()) << type;
+  }
+}
+
+TEST(Compatibility, AnIdOfFortesIpLayerThatCannotBeUsedSaysWhy) {
+  const std::vector<std::pair<const char*, const char*>> cases = {
+      {"fbdk[].ip[239.1.1.1]", "needs ADDR:PORT"},
+      {"fbdk[].ip[127.0.0.1:99999]", "is not a port"},
+      {"fbdk[].tcp[127.0.0.1:5000]", "fbdk[].ip[ADDR:PORT]"},
+      {"raw[].ip[no.such.host:5000]", "is not an IPv4 address"}};
+  for (const auto& [id, why] : cases) {
+    auto h = BlockHarness::create("PUBLISH_1", jb::blocks::standard_registry()).value();
+    h->set("QI", Value::of(true));
+    h->set("ID", wstring(id));
+    const auto out = h->fire("INIT");
+    ASSERT_EQ(out.size(), 1u) << id;
+    EXPECT_FALSE(out[0]["QO"].as<bool>()) << id;
+    EXPECT_NE(out[0]["STATUS"].as<std::string>().find(why), std::string::npos)
+        << id << ": " << out[0]["STATUS"].as<std::string>();
   }
 }
 
