@@ -3,6 +3,8 @@
 add_library(jb_management
   managed_device.cpp
   resource_requests.cpp
+  resource_monitor.cpp
+  watch_requests.cpp
   management_server.cpp
 )
 target_include_directories(jb_management PUBLIC

@@ -197,6 +197,7 @@ ManagedDevice::Reply ManagedDevice::change_state(ManagedResource& res, MgmAction
                       "resource '" + res.name + "' is running: STOP or KILL it first");
       // Back to what the requests made: values to their initial ones, watches and forces gone.
       res.system.reset();
+      res.monitor.reset();
       res.watches.clear();
       res.state = State::Idle;
       return {};
@@ -227,6 +228,9 @@ ManagedDevice::Reply ManagedDevice::start(ManagedResource& res) {
     return refuse(MgmReason::InvalidOperation,
                   "cannot build resource '" + res.name + "': " + sys.error().message);
   res.system = std::move(sys).value();
+  res.monitor = std::make_unique<ResourceMonitor>();
+  // The event watches made before START count from the first event.
+  for (const std::string& w : res.watches) install_event_watch(res, w, true);
   res.system->start();
   res.state = State::Running;
   log::info("device " + options_.name + ": resource " + res.name + " started (" +

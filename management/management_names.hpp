@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,13 @@ Result<rt::BlockInterface> interface_of(const std::string& name, const std::stri
 
 /// Whether `port` is one of the interface's event, data or adapter ports (`Adapter.Pin` too).
 bool has_port(const rt::BlockInterface& iface, std::string_view port);
+
+/// The block of `fb` in a started resource (null if none).
+rt::Block* running_block(const ManagedResource& res, const std::string& device,
+                         const std::string& fb);
+/// Runs `read` where the resource's blocks may be read: on its thread if it runs (waiting at
+/// most a second), here if it is stopped. Empty if it did not answer.
+std::string on_resource_thread(rt::Block& b, std::function<std::string()> read);
 
 struct TypeNames {
   std::vector<std::string> blocks, adapters, data;

@@ -209,57 +209,12 @@ ManagedDevice::Reply ManagedDevice::remove(ManagedResource& res, const rt::MgmRe
   return refuse(MgmReason::InvalidObject, "DELETE takes an FB, a Connection or a Watch");
 }
 
-namespace {
-
-/// The block of `fb` in a started resource (null if none).
-rt::Block* running_block(const ManagedResource& res, const std::string& device,
-                         const std::string& fb) {
-  return res.system ? res.system->find(device + "." + res.name + "." + fb) : nullptr;
-}
-
-/// Runs `read` where the resource's blocks may be read: on its thread if it runs (waiting at
-/// most a second), here if it is stopped. Empty if it did not answer.
-std::string on_resource_thread(rt::Block& b, std::function<std::string()> read) {
-  rt::Resource* r = b.resource();
-  if (!r || !r->running()) return read();
-  auto done = std::make_shared<std::promise<std::string>>();
-  auto result = done->get_future();
-  r->post([done, read = std::move(read)] { done->set_value(read()); });
-  if (result.wait_for(std::chrono::seconds(1)) != std::future_status::ready) return {};
-  return result.get();
-}
-
-/// A value as FORTE's watches and READ show it: its literal, XML-escaped (quotes as entities).
-std::string shown(const rt::DataType& t, const void* value) {
-  std::string out;
-  for (char c : t.format(value)) {
-    if (c == '\'') {
-      out += "&apos;";
-    } else {
-      out += xml_escape(std::string_view(&c, 1));
-    }
-  }
-  return out;
-}
-
-/// The value of a data port `port` of `b` (input or output); nothing if it has none.
-std::optional<std::string> port_value(const rt::Block& b, const std::string& port) {
-  const auto& iface = b.interface();
-  if (const int i = iface.find_data_input(port); i >= 0)
-    return shown(b.data_input_type(i), b.data_input_storage(i));
-  if (const int o = iface.find_data_output(port); o >= 0)
-    return shown(b.data_output_type(o), b.data_output_storage(o));
-  return std::nullopt;
-}
-
-}  // namespace
-
 ManagedDevice::Reply ManagedDevice::write_running(ManagedResource& res, const rt::MgmRequest& r) {
   const auto at = split_port(r.destination);
   rt::Block* b = at ? running_block(res, options_.name, at->block) : nullptr;
   if (!b)
     return refuse(MgmReason::NoSuchObject, "no FB for '" + r.destination + "' in " + res.name);
-  if (r.force) return refuse(MgmReason::UnsupportedCmd, "forcing a value is not supported yet");
+  if (r.force) return force(res, *b, at->port, r);
   const auto& iface = b->interface();
   if (r.source == "$e" || r.source == "$E") {
     const int e = iface.find_event_input(at->port);
@@ -289,84 +244,6 @@ ManagedDevice::Reply ManagedDevice::write_running(ManagedResource& res, const rt
     return refuse(MgmReason::NotReady,
                   "resource '" + res.name + "' did not take the value within 1 s");
   return {};
-}
-
-ManagedDevice::Reply ManagedDevice::watch(ManagedResource& res, const rt::MgmRequest& r) {
-  const auto at = split_port(r.source);
-  if (!at || !res.interfaces.count(at->block))
-    return refuse(MgmReason::NoSuchObject, "no FB for '" + r.source + "' in " + res.name);
-  const rt::BlockInterface& iface = res.interfaces.at(at->block);
-  const bool data = iface.find_data_input(at->port) >= 0 || iface.find_data_output(at->port) >= 0;
-  const bool event =
-      iface.find_event_input(at->port) >= 0 || iface.find_event_output(at->port) >= 0;
-  if (!data && !event)
-    return refuse(MgmReason::NoSuchObject, "FB '" + at->block + "' has no port '" + at->port + "'");
-  const auto it = std::find(res.watches.begin(), res.watches.end(), r.source);
-  if (r.action == MgmAction::Delete) {
-    if (it == res.watches.end()) return refuse(MgmReason::NoSuchObject, "no watch on " + r.source);
-    res.watches.erase(it);
-    return {};
-  }
-  if (event)
-    return refuse(MgmReason::UnsupportedCmd,
-                  "a watch on an event (its count) is not supported yet");
-  if (it == res.watches.end()) res.watches.push_back(r.source);  // a second CREATE: no change
-  return {};
-}
-
-std::string ManagedDevice::resource_watches(ManagedResource& res) {
-  // Grouped by block, in the order the watches were made, as FORTE lists them.
-  std::vector<std::pair<std::string, std::vector<std::string>>> by_block;
-  for (const std::string& w : res.watches) {
-    const auto at = split_port(w);
-    auto g = std::find_if(by_block.begin(), by_block.end(),
-                          [&](const auto& p) { return p.first == at->block; });
-    if (g == by_block.end()) {
-      by_block.push_back({at->block, {}});
-      g = by_block.end() - 1;
-    }
-    g->second.push_back(at->port);
-  }
-  std::string out;
-  for (const auto& [fb, ports] : by_block) {
-    rt::Block* b = running_block(res, options_.name, fb);
-    if (!b) continue;  // not started: FORTE has no values to show either
-    const std::string values = on_resource_thread(*b, [b, ports] {
-      std::string s;
-      for (const std::string& p : ports) {
-        const auto v = port_value(*b, p);
-        if (v) s += "<Port name=\"" + p + "\"><Data value=\"" + *v + "\" forced=\"false\"/></Port>";
-      }
-      return s;
-    });
-    if (!values.empty()) out += "<FB name=\"" + xml_escape(fb) + "\">" + values + "</FB>";
-  }
-  if (out.empty()) return {};
-  return "<Resource name=\"" + xml_escape(res.name) + "\">" + out + "</Resource>";
-}
-
-ManagedDevice::Reply ManagedDevice::read(ManagedResource& res, const rt::MgmRequest& r) {
-  if (r.object == MgmObject::Watches) return Reply{MgmReason::Ready, read_watches()};
-  if (r.object != MgmObject::Connection)
-    return refuse(MgmReason::InvalidObject, "READ takes a Connection or Watches");
-  const auto at = split_port(r.source);
-  if (!at || !res.interfaces.count(at->block))
-    return refuse(MgmReason::NoSuchObject, "no FB for '" + r.source + "'");
-  std::optional<std::string> value;
-  if (rt::Block* b = running_block(res, options_.name, at->block)) {
-    const std::string v =
-        on_resource_thread(*b, [b, port = at->port] { return port_value(*b, port).value_or(""); });
-    if (!v.empty()) value = v;
-  } else {
-    for (const auto& blk : res.network.blocks) {
-      for (const auto& p : blk.parameters) {
-        if (blk.name == at->block && p.port == at->port) value = xml_escape(p.value);
-      }
-    }
-  }
-  if (!value) return refuse(MgmReason::NoSuchObject, "no value for " + r.source);
-  return Reply{MgmReason::Ready, "  <Connection Source=\"" + xml_escape(r.source) +
-                                     "\" Destination=\"" + *value + "\" />"};
 }
 
 }  // namespace jb::management

@@ -66,7 +66,7 @@ std::size_t Resource::dispatch_queue(std::size_t max_events) {
     EventTarget t;
     while (n < max_events && queue_.pop(t)) {
       observer_->dispatched(*this, t);
-      t.block->receive_event(t.event);
+      t.block->receive_event_hooked(t.event, [&] { observer_->sampled(*this, t); });
       ++n;
     }
   } else {

@@ -153,7 +153,10 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
   ManagedDevice d(options());
   d.execute("", create_fb(1, "R", "EMB_RES"));
   ASSERT_EQ(d.execute("R", create_fb(2, "C", "E_CTU")), ok(2));
-  ASSERT_EQ(d.execute("R", connection(3, "WRITE", "2", "C.PV")), ok(3));
+  ASSERT_EQ(d.execute("R", create_fb(30, "U", "UINT2UINT")), ok(30));
+  ASSERT_EQ(d.execute("R", connection(31, "WRITE", "2", "U.IN")), ok(31));
+  ASSERT_EQ(d.execute("R", connection(32, "CREATE", "START.COLD", "U.REQ")), ok(32));
+  ASSERT_EQ(d.execute("R", connection(3, "CREATE", "U.OUT", "C.PV")), ok(3));
   const std::string watch_cv =
       "<Request ID=\"4\" Action=\"CREATE\"><Watch Source=\"C.CV\" Destination=\"*\" /></Request>";
   EXPECT_EQ(d.execute("R", watch_cv), ok(4));
@@ -182,6 +185,46 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
                 "<Request ID=\"11\" Action=\"READ\"><Connection Source=\"C.PV\" Destination=\"*\" "
                 "/></Request>"),
       "<Response ID=\"11\">\n  <Connection Source=\"C.PV\" Destination=\"5\" />\n</Response>");
+  // An event input's count, as FORTE shows it (with the device's time in ms).
+  EXPECT_EQ(d.execute("R",
+                      "<Request ID=\"20\" Action=\"CREATE\"><Watch Source=\"C.CU\" "
+                      "Destination=\"*\" /></Request>"),
+            ok(20));
+  EXPECT_EQ(d.execute("R",
+                      "<Request ID=\"21\" Action=\"CREATE\"><Watch Source=\"C.CUO\" "
+                      "Destination=\"*\" /></Request>"),
+            refused(21, "UNSUPPORTED_CMD"));  // an output's count: not kept here
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(d.execute("R", connection(22, "WRITE", "$e", "C.CU")), ok(22));
+  EXPECT_TRUE(wait_for([&] {
+    return d.execute("", read).find("<Port name=\"CU\"><Data value=\"2\" time=\"") !=
+           std::string::npos;
+  })) << d.execute("", read);
+  // PV is fed by U (2, sampled at every CU): forced to 10, CU makes CV 6 and Q FALSE; released,
+  // the next CU samples 2 again (Q TRUE).
+  EXPECT_EQ(d.execute("R", connection(23, "WRITE", "10", "C.PV", " force=\"true\"")), ok(23));
+  EXPECT_EQ(d.execute("R", connection(24, "WRITE", "$e", "C.CU")), ok(24));
+  EXPECT_TRUE(wait_for([&] {
+    const std::string w = d.execute("", read);
+    return w.find("<Port name=\"CV\"><Data value=\"6\" forced=\"false\"/>") != std::string::npos &&
+           w.find("<Port name=\"Q\"><Data value=\"FALSE\"") != std::string::npos;
+  })) << d.execute("", read);
+  EXPECT_EQ(d.execute("R",
+                      "<Request ID=\"25\" Action=\"CREATE\"><Watch Source=\"C.PV\" "
+                      "Destination=\"*\" /></Request>"),
+            ok(25));
+  EXPECT_NE(d.execute("", read).find("<Port name=\"PV\"><Data value=\"10\" forced=\"true\"/>"),
+            std::string::npos)
+      << d.execute("", read);
+  EXPECT_EQ(d.execute("R", connection(26, "WRITE", "*", "C.PV", " force=\"false\"")), ok(26));
+  EXPECT_EQ(d.execute("R", connection(27, "WRITE", "$e", "C.CU")), ok(27));
+  EXPECT_TRUE(wait_for([&] {
+    const std::string w = d.execute("", read);
+    return w.find("<Port name=\"PV\"><Data value=\"2\" forced=\"false\"/>") != std::string::npos &&
+           w.find("<Port name=\"Q\"><Data value=\"TRUE\"") != std::string::npos;
+  })) << d.execute("", read);
+  EXPECT_EQ(d.execute("R", connection(28, "WRITE", "1", "C.CV", " force=\"true\"")),
+            refused(28, "UNSUPPORTED_CMD"));  // an output
   // DELETE of a watch; RESET clears the rest: nothing left to show.
   EXPECT_EQ(d.execute("R",
                       "<Request ID=\"12\" Action=\"DELETE\"><Watch Source=\"C.Q\" "

@@ -24,6 +24,7 @@
 
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/robot_types.hpp"
+#include "jointblocks/management/resource_monitor.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
@@ -332,6 +333,52 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   EXPECT_EQ(n, 200000u);
   EXPECT_EQ(counter.count(), 0);
   EXPECT_EQ(counter.locks(), 0);
+}
+
+TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
+  // The same ring with the IDE's monitoring on (jb serve): C0.CU counted, S5.G forced TRUE.
+  // Dispatch through the monitor allocates nothing and takes no lock either.
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types = jb::test::standard_types();
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  for (int i = 0; i < 100; ++i) {
+    s.blocks.push_back({"C" + std::to_string(i), "E_CTU", {{"PV", "3", {}}}, {}, {}});
+    s.blocks.push_back({"S" + std::to_string(i), "E_SWITCH", {}, {}, {}});
+  }
+  for (int i = 0; i < 100; ++i) {
+    const std::string c = "C" + std::to_string(i), sw = "S" + std::to_string(i);
+    const std::string next = "C" + std::to_string((i + 1) % 100);
+    s.connections.push_back({ConnectionKind::Event, c + ".CUO", sw + ".EI", {}});
+    s.connections.push_back({ConnectionKind::Data, c + ".Q", sw + ".G", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO0", next + ".CU", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO1", next + ".CU", {}});
+  }
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  Block* c0 = built->find("C0");
+  Block* s5 = built->find("S5");
+  management::ResourceMonitor monitor;
+  monitor.count(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU")));
+  monitor.force(s5, s5->interface().find_data_input("G"), Value::of(true));
+  res.set_observer(&monitor);
+  res.start_manual();
+  res.enqueue(EventTarget{c0, 0});
+  res.run_until_idle(1000);  // warm up
+  AllocationCounter counter;
+  const std::size_t n = res.run_until_idle(200000);
+  EXPECT_EQ(n, 200000u);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+  // One CU of C0 per round of 200 events: the count saw every one.
+  EXPECT_NEAR(
+      monitor.counted(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU"))),
+      201000 / 200, 1);
+  EXPECT_TRUE(
+      *static_cast<const bool*>(s5->data_input_storage(s5->interface().find_data_input("G"))));
 }
 
 TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {

@@ -12,7 +12,9 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "jointblocks/management/resource_monitor.hpp"
 #include "jointblocks/runtime/management_request.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/system.hpp"
@@ -47,8 +50,9 @@ struct ManagedResource {
   /// are checked against).
   std::map<std::string, rt::BlockInterface, std::less<>> interfaces;
   State state = State::Idle;
-  std::unique_ptr<rt::System> system;  ///< from START until RESET or DELETE
-  std::vector<std::string> watches;    ///< "FB.PORT", in the order they were made
+  std::unique_ptr<ResourceMonitor> monitor;  ///< with the system: its event counts and forces
+  std::unique_ptr<rt::System> system;        ///< from START until RESET or DELETE (goes first)
+  std::vector<std::string> watches;          ///< "FB.PORT", in the order they were made
 };
 
 class ManagedDevice {
@@ -88,10 +92,17 @@ class ManagedDevice {
   Reply query(const ManagedResource* res, const rt::MgmRequest& r);
   Reply read(ManagedResource& res, const rt::MgmRequest& r);
   Reply watch(ManagedResource& res, const rt::MgmRequest& r);
+  Reply force(ManagedResource& res, rt::Block& b, const std::string& port, const rt::MgmRequest& r);
+  /// An event input's count started (on) or stopped in a started resource.
+  void install_event_watch(ManagedResource& res, const std::string& watch, bool on);
   std::string read_watches();
   /// The values of `res`'s watches as FORTE's READ Watches lays them out (empty: none).
   std::string resource_watches(ManagedResource& res);
   ManagedResource* find(std::string_view name);
+  /// Runs `change` on the monitor where the resource's blocks may be touched (its thread if it
+  /// runs), then attaches the monitor as its observer or detaches it as it has work or not.
+  /// False if the resource did not answer within a second.
+  bool with_monitor(ManagedResource& res, std::function<void(ResourceMonitor&)> change);
   /// Logs a refusal; returns the reply.
   Reply refuse(rt::MgmReason reason, const std::string& why);
 
@@ -102,6 +113,7 @@ class ManagedDevice {
   std::vector<std::unique_ptr<ManagedResource>> resources_;
   std::atomic<bool> kill_requested_{false};
   std::string context_;  ///< the request being run, for the log
+  std::chrono::steady_clock::time_point born_ = std::chrono::steady_clock::now();  ///< event times
 };
 
 const char* state_name(ManagedResource::State s);

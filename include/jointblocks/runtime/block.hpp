@@ -144,6 +144,16 @@ class alignas(kCacheLine) Block {
     }
     on_event(static_cast<int>(event));
   }
+  /// The same with a hook between sampling and running (a resource's DispatchObserver).
+  template <class Hook>
+  void receive_event_hooked(std::uint32_t event, Hook&& after_sampling) {
+    if (samples_ && event < in_count_) {
+      const InWiring& w = in_hot_[event];
+      for (std::uint32_t k = 0; k < w.count; ++k) w.samples[k].copy.run();
+    }
+    after_sampling();
+    on_event(static_cast<int>(event));
+  }
 
   // ---- wiring, done once by the loader --------------------------------------------------------
   void set_identity(std::string name, std::string type_name);

@@ -24,7 +24,11 @@ class SystemServices;
 class DispatchObserver {
  public:
   virtual ~DispatchObserver() = default;
+  /// An event is taken from the queue, before its block samples its inputs.
   virtual void dispatched(const Resource& r, const EventTarget& t) = 0;
+  /// The block has sampled its WITH'd inputs and is about to run (a forced input is written
+  /// here: monitoring).
+  virtual void sampled(const Resource& /*r*/, const EventTarget& /*t*/) {}
 };
 
 /// Holds what a burst of dispatch produced until the burst ends: a batch of messages to another
@@ -114,6 +118,8 @@ class Resource {
   void set_cycle(std::uint64_t k) { cycle_ = k; }
   std::size_t dropped_at_stop() const { return dropped_at_stop_; }
   std::size_t queue_growths() const { return queue_.growths(); }
+  /// On this resource's thread (or before it starts): every event then passes `o` (null: none;
+  /// the dispatch loop without an observer checks nothing per event).
   void set_observer(DispatchObserver* o) { observer_ = o; }
 
  private:
