@@ -42,6 +42,7 @@ struct DeployArgs {
   std::vector<int> cpus;       ///< with --rt: device i pinned to cpus[i % size] (none: unpinned)
   // Passed on to every `jb run --device` as they are.
   std::vector<std::string> type_dirs, interfaces, peers;
+  std::string fbdk_interface;
   bool prefer_type_files = false;
   std::string joint_states_every;  ///< empty: jb run's default
   std::string ros_namespace;
@@ -111,6 +112,7 @@ int deploy(const DeployArgs& a) {
     for (const auto& t : a.type_dirs) argv.insert(argv.end(), {"--types", t});
     if (a.prefer_type_files) argv.push_back("--prefer-type-files");
     for (const auto& i : a.interfaces) argv.insert(argv.end(), {"--interface", i});
+    if (!a.fbdk_interface.empty()) argv.insert(argv.end(), {"--fbdk-interface", a.fbdk_interface});
     for (const auto& p : a.peers) argv.insert(argv.end(), {"--peer", p});
     if (!a.joint_states_every.empty())
       argv.insert(argv.end(), {"--joint-states", a.joint_states_every});
@@ -196,6 +198,8 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--prefer-type-files", args->prefer_type_files,
                 "a basic or simple FB's .fbt on the type path runs even where a C++ block has its "
                 "name (for every device)");
+  cmd->add_option("--fbdk-interface", args->fbdk_interface,
+                  "passed on: where fbdk[].ip multicast leaves and joins (default 127.0.0.1)");
   cmd->add_option("--interface", args->interfaces,
                   "network address DDS may use (repeatable; default: loopback only)");
   cmd->add_option("--peer", args->peers,

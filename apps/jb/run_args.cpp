@@ -1,5 +1,10 @@
 #include "run_args.hpp"
 
+#include <arpa/inet.h>
+
+#include "jointblocks/blocks/fbdk_network.hpp"
+#include "jointblocks/runtime/system_services.hpp"
+
 #include <filesystem>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -13,7 +18,13 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transp
                                      std::shared_ptr<SystemServices> services) {
   SystemOptions opt;
   opt.transport = transport;
-  opt.services = std::move(services);
+  opt.services = services ? std::move(services) : std::make_shared<SystemServices>();
+  if (!a.fbdk_interface.empty()) {
+    in_addr ignored{};
+    if (::inet_pton(AF_INET, a.fbdk_interface.c_str(), &ignored) != 1)
+      return Error{"--fbdk-interface: '" + a.fbdk_interface + "' is not an IPv4 address"};
+    opt.services->get<jb::rt::fbdk::FbdkNetwork>().interface = a.fbdk_interface;
+  }
   opt.application = a.app;
   opt.device = a.device;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);

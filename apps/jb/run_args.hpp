@@ -46,6 +46,7 @@ struct RunArgs {
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
   std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
+  std::string fbdk_interface;           ///< where fbdk[].ip multicast goes (empty: loopback)
   std::vector<std::string> peers;       ///< hosts to discover by unicast (with --interface)
   std::string wait = "10s";             ///< how long to wait for the other devices
   std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault

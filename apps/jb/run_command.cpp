@@ -74,6 +74,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
   run_cmd->add_option("--partition", args->partition,
                       "DDS partition (default $JB_DDS_PARTITION or jb-<file name>)");
+  run_cmd->add_option("--fbdk-interface", args->fbdk_interface,
+                      "address of the interface fbdk[].ip multicast leaves and joins on "
+                      "(default 127.0.0.1: this host only)");
   run_cmd->add_option("--interface", args->interfaces,
                       "network address DDS may use (repeatable; default: loopback only)");
   run_cmd->add_option("--peer", args->peers,

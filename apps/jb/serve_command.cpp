@@ -4,6 +4,8 @@
 // of what was deployed has fired: exit 1 if a TEST_CONDITION failed.
 #include "serve_command.hpp"
 
+#include <arpa/inet.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +16,7 @@
 #include "device_run.hpp"
 #include "device_run_phases.hpp"
 #include "jointblocks/blocks/drive.hpp"
+#include "jointblocks/blocks/fbdk_network.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/simulated_arm.hpp"
 #include "jointblocks/common/exit_codes.hpp"
@@ -36,11 +39,19 @@ struct ServeArgs {
   int domain = -1;
   std::string partition;
   bool local_bus = false;
+  std::string fbdk_interface = "127.0.0.1";
 };
 
 int serve(const ServeArgs& a) {
   stop_on_signals();
   auto services = std::make_shared<rt::SystemServices>();
+  in_addr ignored{};
+  if (::inet_pton(AF_INET, a.fbdk_interface.c_str(), &ignored) != 1) {
+    std::cerr << "jb serve: --fbdk-interface: '" << a.fbdk_interface
+              << "' is not an IPv4 address\n";
+    return kExitBadInput;
+  }
+  services->get<rt::fbdk::FbdkNetwork>().interface = a.fbdk_interface;
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::DdsCommBus> bus;
   if (!a.local_bus) {
@@ -178,6 +189,9 @@ void add_serve_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--domain", args->domain, "DDS domain id (default $JB_DDS_DOMAIN or 0)");
   cmd->add_option("--partition", args->partition,
                   "DDS partition the devices meet in (default $JB_DDS_PARTITION or jb-serve)");
+  cmd->add_option("--fbdk-interface", args->fbdk_interface,
+                  "address of the interface fbdk[].ip multicast leaves and joins on")
+      ->capture_default_str();
   cmd->add_flag("--local-bus", args->local_bus,
                 "PUBLISH/SUBSCRIBE stay in this process (no Fast DDS)");
   cmd->callback([args, &exit_code] { exit_code = serve(*args); });

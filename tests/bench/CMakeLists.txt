@@ -32,3 +32,7 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(bench_cycle_pattern PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(bench_cycle_pattern jb)
 target_compile_definitions(bench_cycle_pattern PRIVATE JB_BINARY="$<TARGET_FILE:jb>")
+
+add_executable(bench_fbdk bench_fbdk.cpp bench_main.cpp)
+target_link_libraries(bench_fbdk PRIVATE jb_standard_blocks benchmark::benchmark jb_warnings)
+target_include_directories(bench_fbdk PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
