@@ -72,8 +72,24 @@ ManagedDevice::Reply ManagedDevice::refuse(MgmReason reason, const std::string& 
   return Reply{reason, {}};
 }
 
+bool ManagedDevice::quiet_for(std::chrono::milliseconds quiet) const {
+  const auto now = std::chrono::steady_clock::now().time_since_epoch();
+  return now - std::chrono::nanoseconds(last_request_ns_.load()) >= quiet;
+}
+
+int ManagedDevice::test_ends_not_started() const {
+  std::lock_guard lock(mutex_);
+  int n = 0;
+  for (const auto& r : resources_) {
+    if (r->state != State::Idle) continue;
+    for (const auto& b : r->network.blocks) n += b.type == "STEST_END" ? 1 : 0;
+  }
+  return n;
+}
+
 std::string ManagedDevice::execute(std::string_view destination, std::string_view request) {
   std::lock_guard lock(mutex_);
+  last_request_ns_.store(std::chrono::steady_clock::now().time_since_epoch().count());
   const rt::ParsedRequest parsed = rt::parse_request(request);
   const rt::MgmRequest& r = parsed.request;
   context_ = std::string(destination.empty() ? "device" : destination) + " request " + r.id;
@@ -82,12 +98,18 @@ std::string ManagedDevice::execute(std::string_view destination, std::string_vie
     return rt::short_response(r.id, parsed.error);
   }
   Reply reply;
-  if (destination.empty()) {
-    reply = device_request(r);
-  } else if (ManagedResource* res = find(destination)) {
-    reply = resource_request(*res, r);
-  } else {
-    reply = refuse(MgmReason::InvalidDst, "no resource named '" + std::string(destination) + "'");
+  try {
+    if (destination.empty()) {
+      reply = device_request(r);
+    } else if (ManagedResource* res = find(destination)) {
+      reply = resource_request(*res, r);
+    } else {
+      reply = refuse(MgmReason::InvalidDst, "no resource named '" + std::string(destination) + "'");
+    }
+  } catch (const std::exception& e) {
+    // A type or build step that throws (memory exhausted, a bug): this request fails, as
+    // FORTE's fails an instantiation, and the device goes on.
+    reply = refuse(MgmReason::Overflow, std::string("failed: ") + e.what());
   }
   if (reply.body.empty()) return rt::short_response(r.id, reply.reason);
   return rt::long_response(r.id, reply.body);

@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/common/socket_io.hpp"
 #include "jointblocks/runtime/fbdk_asn1.hpp"
 
 namespace jb::management {
@@ -23,17 +24,6 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
-bool send_all(int fd, const std::vector<std::byte>& bytes) {
-  std::size_t sent = 0;
-  while (sent < bytes.size()) {
-    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 }  // namespace
 
 Result<std::unique_ptr<ManagementServer>> ManagementServer::open(ManagedDevice& device,
@@ -42,6 +32,7 @@ Result<std::unique_ptr<ManagementServer>> ManagementServer::open(ManagedDevice& 
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(options.port));
+  if (options.host == "localhost") options.host = "127.0.0.1";
   if (::inet_pton(AF_INET, options.host.c_str(), &addr.sin_addr) != 1)
     return Error{"jb serve: --host " + options.host + " is not an IPv4 address"};
   if (options.port < 0 || options.port > 65535)
@@ -146,7 +137,15 @@ void ManagementServer::serve(int fd, std::string peer) {
         open = false;
         break;
       }
-      const std::string response = device_.execute(dst.text, req.text);
+      std::string response;
+      try {
+        response = device_.execute(dst.text, req.text);
+      } catch (const std::exception& e) {
+        // A bug or memory exhausted in one request: that request fails, the device goes on.
+        log::error("jb serve: " + peer + ": a request failed: " + e.what());
+        response =
+            rt::short_response(rt::parse_request(req.text).request.id, rt::MgmReason::Overflow);
+      }
       in.erase(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(dst.used + req.used));
       std::vector<std::byte> out;
       if (!rt::fbdk::append_string(response, out)) {

@@ -19,6 +19,7 @@ constexpr std::uint8_t kBoolFalse = kApp;
 
 bool is_long(const DataType& t) {
   const std::string& n = t.name();
+  if (n.empty() || n[0] != 'L') return false;  // TIME, DATE, TOD, DT: one compare per message
   return n == "LTIME" || n == "LDATE" || n == "LTOD" || n == "LTIME_OF_DAY" || n == "LDT" ||
          n == "LDATE_AND_TIME";
 }
@@ -283,6 +284,8 @@ Asn1Decoded decode_value(const DataType& t, std::span<const std::byte> in, void*
     case TypeKind::Time: {
       if (in.size() < 8) return {0, Asn1Error::Truncated};
       const auto us = static_cast<std::int64_t>(get_be(in.data(), 8));
+      constexpr std::int64_t kLimit = INT64_MAX / 1000;
+      if (us > kLimit || us < -kLimit) return {0, Asn1Error::OutOfRange};
       static_cast<Time*>(value)->ns = us * 1000;
       return {8};
     }

@@ -18,6 +18,9 @@ SystemServices& Resource::services() const {
 
 Resource::~Resource() {
   stop();
+  // The blocks go first, while the inbox they may still post to is here: a block that never
+  // ran (manual mode) stops its receiving threads in its destructor.
+  blocks_.clear();
 }
 
 void Resource::adopt(std::unique_ptr<Block> block) {

@@ -1,7 +1,7 @@
 # What every layer shares: the logger (off the control path).
 find_package(spdlog REQUIRED)
 add_library(jb_common common/log.cpp common/data_dir.cpp common/child_process.cpp
-  common/realtime.cpp)
+  common/realtime.cpp common/socket_io.cpp)
 target_include_directories(jb_common PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(jb_common PRIVATE JB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

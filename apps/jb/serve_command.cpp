@@ -42,6 +42,9 @@ struct ServeArgs {
   std::string fbdk_interface = "127.0.0.1";
 };
 
+/// How long a deploy must be silent before its tests or its arm count as done.
+constexpr std::chrono::milliseconds kQuiet{500};
+
 int serve(const ServeArgs& a) {
   stop_on_signals();
   auto services = std::make_shared<rt::SystemServices>();
@@ -102,8 +105,14 @@ int serve(const ServeArgs& a) {
       while (!stop.load()) {
         // As `jb run` ends: a signal, every STEST_END fired, every simulated arm at its end;
         // and as FORTE's process ends: a KILL of the device.
-        if (stop_requested().load() || device.kill_requested() || tests.end_requested.load() ||
-            simulations_ended(*services))
+        // A deploy's tests are done once every STEST_END it has made has fired and the deploy
+        // has ended (no resource made but not started, no request for half a second): a
+        // resource's STEST_END may fire before the device's next resource is even sent.
+        const int ends = tests.ends_expected.load();
+        const bool tests_done = ends > 0 && tests.ends_fired.load() >= ends &&
+                                device.test_ends_not_started() == 0 && device.quiet_for(kQuiet);
+        if (stop_requested().load() || device.kill_requested() || tests_done ||
+            (simulations_ended(*services) && device.quiet_for(kQuiet)))
           stop.store(true);
         // A block's INIT that failed for a reason of its own: said once, the device goes on
         // (the IDE shows the block's QO).
@@ -128,7 +137,7 @@ int serve(const ServeArgs& a) {
                      arm->steps(), exact_joint_values(*arm).c_str());
     }
     const rt::TestReport& tests = services->test_report();
-    if (tests.end_requested.load())
+    if (tests.ends_fired.load() > 0)
       std::fprintf(stderr, "jb serve: %d of %d STEST_END blocks fired\n", tests.ends_fired.load(),
                    tests.ends_expected.load());
     if (tests.total() > 0) {

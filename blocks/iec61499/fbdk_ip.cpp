@@ -7,6 +7,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,6 +15,7 @@
 #include <cstring>
 
 #include "jointblocks/common/log.hpp"
+#include "jointblocks/common/socket_io.hpp"
 
 namespace jb::rt::fbdk {
 
@@ -21,6 +23,36 @@ namespace {
 
 constexpr std::size_t kMaxBuffered = 1 << 20;  ///< a stream that holds no message in this: closed
 constexpr int kPollMs = 100;                   ///< how soon a receiving thread sees its stop
+/// A CLIENT's INIT waits this long for its server (on the resource's thread, as FORTE's does).
+constexpr int kConnectMs = 1000;
+/// A send to a peer that does not read fails after this, rather than stall a resource's thread.
+constexpr int kSendTimeoutMs = 200;
+
+void set_send_timeout(int fd) {
+  timeval tv{0, kSendTimeoutMs * 1000};
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+}
+
+/// connect() that gives up after `ms` (errno then ETIMEDOUT); the socket is left blocking.
+bool connect_within(int fd, const sockaddr_in& a, int ms) {
+  const int flags = ::fcntl(fd, F_GETFL, 0);
+  ::fcntl(fd, F_SETFL, flags | O_NONBLOCK);
+  int r = ::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  if (r != 0 && errno == EINPROGRESS) {
+    pollfd p{fd, POLLOUT, 0};
+    if (::poll(&p, 1, ms) == 1) {
+      int err = 0;
+      socklen_t len = sizeof err;
+      ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
+      errno = err;
+      r = err == 0 ? 0 : -1;
+    } else {
+      errno = ETIMEDOUT;
+    }
+  }
+  ::fcntl(fd, F_SETFL, flags);
+  return r == 0;
+}
 
 std::string errno_text() {
   return std::strerror(errno);
@@ -36,17 +68,6 @@ sockaddr_in address_of(const IpId& id) {
 
 std::string where(const IpId& id) {
   return id.host + ":" + std::to_string(id.port);
-}
-
-bool send_all(int fd, std::span<const std::byte> bytes) {
-  std::size_t sent = 0;
-  while (sent < bytes.size()) {
-    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
 }
 
 /// Hands on every whole message at the front of `buffer`; false if the bytes can never be one.
@@ -104,7 +125,14 @@ void Receiver::stop() {
 }
 
 void Receiver::start(std::function<void()> loop) {
-  thread_ = std::thread(std::move(loop));
+  thread_ = std::thread([loop = std::move(loop)] {
+    // What a receiving loop throws (memory exhausted) ends that thread, logged, not the process.
+    try {
+      loop();
+    } catch (const std::exception& e) {
+      log::error(std::string("fbdk: a receiving thread ended: ") + e.what());
+    }
+  });
 }
 
 // ---- UDP ---------------------------------------------------------------------------------------
@@ -145,9 +173,12 @@ Result<std::unique_ptr<UdpListener>> UdpListener::open(const IpId& id, const Fbd
   l->fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (l->fd_ < 0) return Error{"cannot make a UDP socket: " + errno_text()};
   const int one = 1;
-  // Several subscribers of one group on a host, as FORTE's do.
-  ::setsockopt(l->fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  ::setsockopt(l->fd_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
+  // Several subscribers of one group on a host, as FORTE's do. A unicast port has one: a second
+  // would silently take half of the datagrams, so its bind fails instead.
+  if (id.multicast) {
+    ::setsockopt(l->fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    ::setsockopt(l->fd_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
+  }
   sockaddr_in a = address_of(id);
   if (::bind(l->fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
     return Error{"cannot receive on " + where(id) + ": " + errno_text()};
@@ -187,10 +218,11 @@ Result<std::unique_ptr<TcpClient>> TcpClient::open(const IpId& id, Framer framer
   c->fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (c->fd_ < 0) return Error{"cannot make a TCP socket: " + errno_text()};
   sockaddr_in a = address_of(id);
-  if (::connect(c->fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+  if (!connect_within(c->fd_, a, kConnectMs))
     return Error{"cannot connect to " + where(id) + ": " + errno_text()};
   const int on = 1;
   ::setsockopt(c->fd_, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+  set_send_timeout(c->fd_);
   const int fd = c->fd_;
   TcpClient* self = c.get();
   c->start([self, fd, framer = std::move(framer), on_message = std::move(on_message)] {
@@ -255,6 +287,7 @@ void TcpServer::serve(const Framer& framer, const OnMessage& on_message) {
       if (c >= 0) {
         const int on = 1;
         ::setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+        set_send_timeout(c);
         std::lock_guard lock(mutex_);
         connections_[next++] = c;
       }

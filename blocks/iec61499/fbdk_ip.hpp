@@ -3,7 +3,7 @@
 // CLIENT/SERVER over TCP. The bytes are FORTE's fbdk ASN.1 data points (fbdk_asn1.hpp) or, for
 // raw[], a single STRING's bytes as they are. Each socket that receives has a thread of its own
 // that hands whole messages to a callback (a block's mailbox); sending is a system call on the
-// block's thread into a buffer sized at INIT (docs/fbdk.md).
+// block's thread into a buffer sized at INIT (docs/ide.md).
 //
 // Multicast leaves and joins on the interface of SystemServices' FbdkNetwork (loopback unless
 // `--fbdk-interface` names another), with loop-back on, so that devices of one host meet.

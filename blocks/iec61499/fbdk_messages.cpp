@@ -24,6 +24,8 @@ std::string what_is_wrong(Asn1Error e, const DataType& t, std::uint8_t tag) {
       return "is " + t.name() + ", received an array of another length";
     case Asn1Error::BadText:
       return "received text it cannot read";
+    case Asn1Error::OutOfRange:
+      return "received a time out of its range";
     default:
       return "has a type that does not travel";
   }

@@ -43,9 +43,21 @@ Result<SystemSpec> load_boot_file(const fs::path& path) {
     const MgmRequest& req = parsed.request;
     const SourceLocation where{path.string(), line_no, "Request " + req.id};
     if (req.action == MgmAction::Start) continue;  // everything starts together once built
+    if (dest.empty() && req.action == MgmAction::Write && req.object == MgmObject::Connection) {
+      // A resource's parameter (RES.PARAM), as the IDE writes one after the resource's CREATE.
+      const auto dot = req.destination.find('.');
+      ResourceSpec* res =
+          dot == std::string::npos ? nullptr : find_resource(req.destination.substr(0, dot));
+      if (!res)
+        return Error{where.str() + ": no resource for the parameter '" + req.destination + "'"};
+      res->parameters.push_back(ParameterSpec{req.destination.substr(dot + 1), req.source, where});
+      continue;
+    }
     if (dest.empty()) {
       if (req.action != MgmAction::Create || req.object != MgmObject::FB)
-        return Error{where.str() + ": the device takes only CREATE FB (a resource)"};
+        return Error{where.str() +
+                     ": the device takes only CREATE FB (a resource) and WRITE of a "
+                     "resource's parameter"};
       ResourceSpec r;
       r.name = req.name;
       r.type = req.type;
@@ -68,8 +80,10 @@ Result<SystemSpec> load_boot_file(const fs::path& path) {
       res->network.connections.push_back(
           ConnectionSpec{ConnectionKind::Auto, req.source, req.destination, where});
     } else if (req.action == MgmAction::Write && req.object == MgmObject::Connection) {
+      // FB.PORT, the FB's name perhaps a subapplication's path (Sub.FB): the port is after the
+      // last dot.
       const std::string& d = req.destination;
-      const auto dot = d.find('.');
+      const auto dot = d.rfind('.');
       if (dot == std::string::npos) return Error{where.str() + ": WRITE needs Destination FB.PORT"};
       bool found = false;
       for (auto& b : res->network.blocks) {

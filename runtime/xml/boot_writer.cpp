@@ -14,7 +14,9 @@ namespace jb::rt {
 
 namespace {
 
-/// A value as the IDE puts it in a WRITE: quotes and angle brackets as entities, `&` as it is.
+/// A value as the IDE puts it in a WRITE: quotes and angle brackets as entities, `&` as it is
+/// (its encodeXMLChars; jb::xml_escape, for the files this project writes, escapes `&` and not
+/// `'`).
 std::string ide_escaped(const std::string& v) {
   std::string out;
   for (char c : v) {

@@ -4,6 +4,8 @@
 
 #include <tinyxml2.h>
 
+#include "jointblocks/common/xml_escape.hpp"
+
 #include <array>
 #include <cstring>
 #include <utility>
@@ -129,7 +131,7 @@ ParsedRequest parse_request(std::string_view xml) {
 
 std::string short_response(std::string_view id, MgmReason reason) {
   std::string out = "<Response ID=\"";
-  out += id;
+  out += xml_escape(id);  // as it came, entities and all
   out += '"';
   if (reason != MgmReason::Ready) {
     out += " Reason=\"";
@@ -142,7 +144,7 @@ std::string short_response(std::string_view id, MgmReason reason) {
 
 std::string long_response(std::string_view id, std::string_view body) {
   std::string out = "<Response ID=\"";
-  out += id;
+  out += xml_escape(id);
   out += "\">\n";
   out += body;
   out += "\n</Response>";

@@ -33,16 +33,13 @@ struct Arrivals final : DispatchObserver {
 
 NetworkSpec side(const std::string& out_id, const std::string& in_id, bool echo) {
   NetworkSpec s;
-  s.blocks.push_back({"PUB",
-                      "PUBLISH_2",
-                      {{"QI", "TRUE", {}},
-                       {"ID", "'" + out_id + "'", {}},
-                       {"SD_1", "LREAL#1.5", {}},
-                       {"SD_2", "DINT#7", {}}},
-                      {},
-                      {}});
   s.blocks.push_back(
-      {"SUB", "SUBSCRIBE_2", {{"QI", "TRUE", {}}, {"ID", "'" + in_id + "'", {}}}, {}, {}});
+      {"PUB",
+       "PUBLISH_2",
+       {{"QI", "TRUE", {}}, {"ID", out_id, {}}, {"SD_1", "LREAL#1.5", {}}, {"SD_2", "DINT#7", {}}},
+       {},
+       {}});
+  s.blocks.push_back({"SUB", "SUBSCRIBE_2", {{"QI", "TRUE", {}}, {"ID", in_id, {}}}, {}, {}});
   s.blocks.push_back({"LAND", "E_CTU", {}, {}, {}});  // where an arrival is seen
   s.blocks.push_back({"X", "F_ADD", {{"IN2", "LREAL#0.0", {}}}, {}, {}});
   s.blocks.push_back({"N", "F_ADD", {{"IN2", "DINT#0", {}}}, {}, {}});

@@ -20,4 +20,24 @@ inline rt::TypeLibrary standard_types() {
   return t;
 }
 
+/// A ring of 100 standard blocks with data, for dispatch that runs on and on: E_CTU counting
+/// itself (PV 3), E_SWITCH sampling its Q, both of its outputs into the next counter.
+inline rt::NetworkSpec counting_ring() {
+  using rt::ConnectionKind;
+  rt::NetworkSpec s;
+  for (int i = 0; i < 100; ++i) {
+    s.blocks.push_back({"C" + std::to_string(i), "E_CTU", {{"PV", "3", {}}}, {}, {}});
+    s.blocks.push_back({"S" + std::to_string(i), "E_SWITCH", {}, {}, {}});
+  }
+  for (int i = 0; i < 100; ++i) {
+    const std::string c = "C" + std::to_string(i), sw = "S" + std::to_string(i);
+    const std::string next = "C" + std::to_string((i + 1) % 100);
+    s.connections.push_back({ConnectionKind::Event, c + ".CUO", sw + ".EI", {}});
+    s.connections.push_back({ConnectionKind::Data, c + ".Q", sw + ".G", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO0", next + ".CU", {}});
+    s.connections.push_back({ConnectionKind::Event, sw + ".EO1", next + ".CU", {}});
+  }
+  return s;
+}
+
 }  // namespace jb::test

@@ -22,9 +22,9 @@
 #include <mutex>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
 #include "jointblocks/blocks/robot_types.hpp"
-#include "jointblocks/management/resource_monitor.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/robot/joint_transform.hpp"
@@ -37,136 +37,13 @@
 #include "standard_options.hpp"
 #include "test_chains.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<long> g_locks{0};
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kCountsMalloc = false;
-#else
-constexpr bool kCountsMalloc = true;
-// glibc's own allocator under its internal names: the replacements below count, then forward.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t align, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, size);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(align, size);
-  return *out ? 0 : ENOMEM;
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-
-// The C library's own pthread_mutex_lock and trylock, found once before main (one thread).
-namespace {
-using MutexFn = int (*)(pthread_mutex_t*);
-MutexFn real_lock = nullptr;
-MutexFn real_trylock = nullptr;
-[[maybe_unused]] const bool g_found_locks = [] {
-  real_lock = reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, "pthread_mutex_lock"));
-  real_trylock = reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, "pthread_mutex_trylock"));
-  return real_lock != nullptr && real_trylock != nullptr;
-}();
-}  // namespace
-
-extern "C" {
-int pthread_mutex_lock(pthread_mutex_t* m) {
-  g_locks.fetch_add(1, std::memory_order_relaxed);
-  return real_lock(m);
-}
-int pthread_mutex_trylock(pthread_mutex_t* m) {
-  g_locks.fetch_add(1, std::memory_order_relaxed);
-  return real_trylock(m);
-}
-}
-#endif
-
-// These replace the global allocation functions: malloc and free are their matching pair here,
-// which GCC cannot see once it inlines them (-Wmismatched-new-delete under the sanitizer build).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-// The over-aligned forms (blocks are cache-line aligned, so are values of a line or more): the
-// library's own versions do not go through operator new(size_t), so they are counted here too.
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const auto a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (std::max<std::size_t>(size, 1) + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
-
 namespace jb {
 namespace {
 
-class AllocationCounter {
- public:
-  AllocationCounter() : start_(g_allocations.load()), locks_(g_locks.load()) {}
-  long count() const { return g_allocations.load() - start_; }
-  long locks() const { return g_locks.load() - locks_; }
-
- private:
-  long start_;
-  long locks_;
-};
+using test::AllocationCounter;
+using test::g_allocations;
+using test::g_locks;
+using test::kCountsMalloc;
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
   const rt::DataType& mat6_type = rt::type_of<Mat6>();  // builds the type table first
@@ -310,20 +187,7 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   TypeLibrary types = jb::test::standard_types();
   Placement placement;
   placement.default_resource = &res;
-  NetworkSpec s;
-  for (int i = 0; i < 100; ++i) {
-    s.blocks.push_back({"C" + std::to_string(i), "E_CTU", {{"PV", "3", {}}}, {}, {}});
-    s.blocks.push_back({"S" + std::to_string(i), "E_SWITCH", {}, {}, {}});
-  }
-  for (int i = 0; i < 100; ++i) {
-    const std::string c = "C" + std::to_string(i), sw = "S" + std::to_string(i);
-    const std::string next = "C" + std::to_string((i + 1) % 100);
-    s.connections.push_back({ConnectionKind::Event, c + ".CUO", sw + ".EI", {}});
-    s.connections.push_back({ConnectionKind::Data, c + ".Q", sw + ".G", {}});
-    s.connections.push_back({ConnectionKind::Event, sw + ".EO0", next + ".CU", {}});
-    s.connections.push_back({ConnectionKind::Event, sw + ".EO1", next + ".CU", {}});
-  }
-  auto built = build_network(s, types, placement);
+  auto built = build_network(test::counting_ring(), types, placement);
   ASSERT_TRUE(built) << built.error().message;
   res.start_manual();
   res.enqueue(EventTarget{built->find("C0"), 0});
@@ -333,52 +197,6 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   EXPECT_EQ(n, 200000u);
   EXPECT_EQ(counter.count(), 0);
   EXPECT_EQ(counter.locks(), 0);
-}
-
-TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
-  // The same ring with the IDE's monitoring on (jb serve): C0.CU counted, S5.G forced TRUE.
-  // Dispatch through the monitor allocates nothing and takes no lock either.
-  using namespace rt;
-  Device device("dev", true);
-  Resource& res = device.add_resource("RES");
-  TypeLibrary types = jb::test::standard_types();
-  Placement placement;
-  placement.default_resource = &res;
-  NetworkSpec s;
-  for (int i = 0; i < 100; ++i) {
-    s.blocks.push_back({"C" + std::to_string(i), "E_CTU", {{"PV", "3", {}}}, {}, {}});
-    s.blocks.push_back({"S" + std::to_string(i), "E_SWITCH", {}, {}, {}});
-  }
-  for (int i = 0; i < 100; ++i) {
-    const std::string c = "C" + std::to_string(i), sw = "S" + std::to_string(i);
-    const std::string next = "C" + std::to_string((i + 1) % 100);
-    s.connections.push_back({ConnectionKind::Event, c + ".CUO", sw + ".EI", {}});
-    s.connections.push_back({ConnectionKind::Data, c + ".Q", sw + ".G", {}});
-    s.connections.push_back({ConnectionKind::Event, sw + ".EO0", next + ".CU", {}});
-    s.connections.push_back({ConnectionKind::Event, sw + ".EO1", next + ".CU", {}});
-  }
-  auto built = build_network(s, types, placement);
-  ASSERT_TRUE(built) << built.error().message;
-  Block* c0 = built->find("C0");
-  Block* s5 = built->find("S5");
-  management::ResourceMonitor monitor;
-  monitor.count(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU")));
-  monitor.force(s5, s5->interface().find_data_input("G"), Value::of(true));
-  res.set_observer(&monitor);
-  res.start_manual();
-  res.enqueue(EventTarget{c0, 0});
-  res.run_until_idle(1000);  // warm up
-  AllocationCounter counter;
-  const std::size_t n = res.run_until_idle(200000);
-  EXPECT_EQ(n, 200000u);
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_EQ(counter.locks(), 0);
-  // One CU of C0 per round of 200 events: the count saw every one.
-  EXPECT_NEAR(
-      monitor.counted(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU"))),
-      201000 / 200, 1);
-  EXPECT_TRUE(
-      *static_cast<const bool*>(s5->data_input_storage(s5->interface().find_data_input("G"))));
 }
 
 TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -144,15 +145,17 @@ TEST(Serve, TwoConnectionsAtOnceAndABrokenFrameClosesOnlyItsOwn) {
 TEST(Serve, AnotherHostThanLoopbackIsWarnedOf) {
   test::ScratchDir dir("jb_serve_host");
   const int port = test::free_port();
-  ChildProcess p = serve({"--local-bus", "--host", "0.0.0.0", "--port", std::to_string(port)},
+  // 127.0.0.2 is loopback too (so nothing is opened to a network), but not 127.0.0.1: warned.
+  ChildProcess p = serve({"--local-bus", "--host", "127.0.0.2", "--port", std::to_string(port)},
                          dir.path / "serve.log");
-  test::ManagementClient ide(port);
-  ASSERT_TRUE(ide.connected());
-  EXPECT_EQ(ide.request("", "<Request ID=\"1\" Action=\"KILL\"></Request>"),
-            "<Response ID=\"1\" />");
-  ASSERT_TRUE(wait_end(p, std::chrono::seconds(10)).has_value());
-  EXPECT_NE(test::read_file(dir.path / "serve.log").find("has no authentication"),
-            std::string::npos);
+  std::string log;
+  for (int i = 0; i < 500 && log.find("listening on") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    log = test::read_file(dir.path / "serve.log");
+  }
+  EXPECT_NE(log.find("listening on 127.0.0.2:" + std::to_string(port)), std::string::npos) << log;
+  EXPECT_NE(log.find("has no authentication"), std::string::npos) << log;
+  p.stop();
   // A port in use is refused with the address named.
   ChildProcess a = serve({"--local-bus", "--port", std::to_string(port)}, dir.path / "a.log");
   test::ManagementClient wait_for_a(port);
@@ -211,6 +214,24 @@ TEST(Boot, TheRequestsOfSystemTestsAreThoseOfFortesBootFiles) {
     EXPECT_NE(text->find(resource + ";<Request ID=\""), std::string::npos);
     EXPECT_EQ(text->substr(text->rfind('\n', text->size() - 2) + 1).find(resource + ";"), 0u);
   }
+  // A subapplication's blocks (FBNuTest.E_CTU) and their values read back from the boot file, as
+  // `jb run FILE.fboot` reads it.
+  auto timing = rt::boot_file_text(*sys, "DuT", {"TimingTestRes"});
+  ASSERT_TRUE(timing) << timing.error().message;
+  test::ScratchDir dir("jb_boot_read");
+  const fs::path file = dir.path / "timing.fboot";
+  std::ofstream(file) << *timing;
+  auto read = rt::load_boot_file(file);
+  ASSERT_TRUE(read) << read.error().message;
+  bool found = false;
+  for (const auto& b : read->devices.at(0).resources.at(0).network.blocks) {
+    if (b.name != "FBNuTest.E_CTU") continue;
+    found = true;
+    ASSERT_EQ(b.parameters.size(), 1u);
+    EXPECT_EQ(b.parameters[0].port, "PV");
+    EXPECT_EQ(b.parameters[0].value, "100");
+  }
+  EXPECT_TRUE(found);
   EXPECT_FALSE(rt::boot_file_text(*sys, "NoSuchDevice"));
   EXPECT_FALSE(rt::boot_file_text(*sys, "DuT", {"NoSuchResource"}));
 }

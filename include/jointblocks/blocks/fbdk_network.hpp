@@ -1,5 +1,5 @@
 // The settings of a system's FORTE IP layer (the blocks whose ID is fbdk[].ip[...] or
-// raw[].ip[...]; docs/fbdk.md), kept in its SystemServices: `services.get<FbdkNetwork>()`.
+// raw[].ip[...]; docs/ide.md), kept in its SystemServices: `services.get<FbdkNetwork>()`.
 #pragma once
 
 #include <string>

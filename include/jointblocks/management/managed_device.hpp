@@ -66,6 +66,10 @@ class ManagedDevice {
   /// returns the response's text. What was refused is logged with its reason.
   std::string execute(std::string_view destination, std::string_view request);
 
+  /// No request has come for `quiet` (a deploy's requests come back to back).
+  bool quiet_for(std::chrono::milliseconds quiet) const;
+  /// STEST_END blocks of resources made but not started: tests still to come.
+  int test_ends_not_started() const;
   /// Stops every running resource (the end of `jb serve`: what they did can then be read).
   void stop_all();
   /// A KILL of the device itself was received (`jb serve` ends).
@@ -112,7 +116,8 @@ class ManagedDevice {
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<ManagedResource>> resources_;
   std::atomic<bool> kill_requested_{false};
-  std::string context_;  ///< the request being run, for the log
+  std::atomic<std::int64_t> last_request_ns_{0};  ///< steady clock, of the latest request
+  std::string context_;                           ///< the request being run, for the log
   std::chrono::steady_clock::time_point born_ = std::chrono::steady_clock::now();  ///< event times
 };
 

@@ -1,7 +1,7 @@
 // FORTE's `fbdk` encoding of IEC 61131-3 values: the ASN.1 (ISO/IEC 8825) subset of the IEC 61499
 // Compliance Profile for Feasibility Demonstrations, byte for byte as FORTE 3's fbdkasn1layer
 // writes and reads it. It carries PUBLISH/SUBSCRIBE and CLIENT/SERVER data of an
-// `fbdk[].ip[...]` ID and the management requests of the 4diac IDE (docs/fbdk.md).
+// `fbdk[].ip[...]` ID and the management requests of the 4diac IDE (docs/ide.md).
 //
 // A data point is a tag byte (application class, 0x40 + the type's number) and its value, big
 // endian: BOOL is its tag alone (0x41 TRUE, 0x40 FALSE); TIME and LTIME are microseconds in 8
@@ -48,6 +48,7 @@ enum class Asn1Error : std::uint8_t {
   BadLength,    ///< an ARRAY's count is not the receiving array's length
   BadText,      ///< a WSTRING that is not UTF-16, or a STRING longer than allowed
   Unsupported,  ///< the receiving type has no encoding
+  OutOfRange,   ///< a TIME whose microseconds do not fit the nanoseconds it is kept in
 };
 
 struct Asn1Decoded {

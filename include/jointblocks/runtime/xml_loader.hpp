@@ -131,7 +131,8 @@ Result<SystemSpec> load_boot_file(const std::filesystem::path& path);
 
 /// One device of `sys` as a FORTE boot file's text: the requests the 4diac IDE sends when it
 /// deploys it (`jb boot`). Subapplications are flattened (blocks `Sub.FB`, pins joined, pin values
-/// written to the inputs they reach); a connection to another device or resource is an error.
+/// written to the inputs they reach); a connection to another device or resource is not deployed
+/// (a warning names it), as the IDE does not deploy one.
 /// `resources` (empty: all) selects resources, as the IDE deploys the ones selected.
 Result<std::string> boot_file_text(const SystemSpec& sys, const std::string& device,
                                    const std::set<std::string>& resources = {});

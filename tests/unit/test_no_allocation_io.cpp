@@ -1,0 +1,115 @@
+// What the 4diac IDE's side adds to the event path allocates nothing either
+// (allocation_counter.hpp): dispatch with a watched event and a forced input (jb serve's
+// monitoring), and PUBLISH over FORTE's IP layer (fbdk[].ip: an INIT-sized buffer and one datagram
+// per REQ).
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "allocation_counter.hpp"
+#include "jointblocks/management/resource_monitor.hpp"
+#include "jointblocks/runtime/network.hpp"
+#include "jointblocks/runtime/resource.hpp"
+#include "standard_options.hpp"
+
+namespace jb {
+namespace {
+
+using test::AllocationCounter;
+
+TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
+  // The same ring with the IDE's monitoring on (jb serve): C0.CU counted, S5.G forced FALSE.
+  // Dispatch through the monitor allocates nothing and takes no lock either.
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types = jb::test::standard_types();
+  Placement placement;
+  placement.default_resource = &res;
+  auto built = build_network(test::counting_ring(), types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  Block* c0 = built->find("C0");
+  Block* s5 = built->find("S5");
+  management::ResourceMonitor monitor;
+  monitor.count(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU")));
+  // G is C5's Q, TRUE once C5 has counted to 3 and for good: forced FALSE, it stays FALSE.
+  monitor.force(s5, s5->interface().find_data_input("G"), Value::of(false));
+  res.set_observer(&monitor);
+  res.start_manual();
+  res.enqueue(EventTarget{c0, 0});
+  res.run_until_idle(1000);  // warm up
+  AllocationCounter counter;
+  const std::size_t n = res.run_until_idle(200000);
+  EXPECT_EQ(n, 200000u);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+  // One CU of C0 per round of 200 events: the count saw every one.
+  EXPECT_NEAR(
+      monitor.counted(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU"))),
+      201000 / 200, 1);
+  EXPECT_FALSE(
+      *static_cast<const bool*>(s5->data_input_storage(s5->interface().find_data_input("G"))));
+  Block* c5 = built->find("C5");  // what S5 would have sampled: TRUE
+  EXPECT_TRUE(
+      *static_cast<const bool*>(c5->data_output_storage(c5->interface().find_data_output("Q"))));
+}
+
+TEST(NoAllocation, APublishOverFortesIpLayer) {
+  // PUBLISH_2 with an fbdk[].ip ID: each REQ encodes LREAL and STRING into the buffer sized at
+  // INIT and sends one datagram (to a port of loopback nobody listens on: UDP does not care).
+  using namespace rt;
+  Device device("dev", true);
+  Resource& res = device.add_resource("RES");
+  TypeLibrary types = jb::test::standard_types();
+  Placement placement;
+  placement.default_resource = &res;
+  NetworkSpec s;
+  s.blocks.push_back({"PUB",
+                      "PUBLISH_2",
+                      {{"QI", "TRUE", {}},
+                       {"ID", "fbdk[].ip[127.0.0.1:61719]", {}},
+                       {"SD_1", "LREAL#2.5", {}},
+                       {"SD_2", "STRING#'a message'", {}}},
+                      {},
+                      {}});
+  auto built = build_network(s, types, placement);
+  ASSERT_TRUE(built) << built.error().message;
+  // What it sends is read here: the datagrams prove the IP layer, not the bus, carried them.
+  const int listener = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(61719);
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  Block* pub = built->find("PUB");
+  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
+  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
+  res.start_manual();
+  res.enqueue(EventTarget{pub, init});
+  res.run_until_idle();
+  ASSERT_TRUE(
+      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
+  for (int i = 0; i < 10; ++i) res.enqueue(EventTarget{pub, req});  // warm up
+  res.run_until_idle();
+  AllocationCounter counter;
+  for (int i = 0; i < 1000; ++i) {
+    res.enqueue(EventTarget{pub, req});
+    res.run_until_idle();
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+  EXPECT_TRUE(
+      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
+  // LREAL 2.5 and STRING 'a message', FORTE's encoding: 9 + 12 bytes.
+  unsigned char datagram[64];
+  const ssize_t n = ::recv(listener, datagram, sizeof datagram, 0);
+  ::close(listener);
+  ASSERT_EQ(n, 21);
+  EXPECT_EQ(datagram[0], 0x4B);
+  EXPECT_EQ(datagram[9], 0x50);
+}
+
+}  // namespace
+}  // namespace jb
