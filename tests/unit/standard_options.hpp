@@ -20,6 +20,19 @@ inline rt::TypeLibrary standard_types() {
   return t;
 }
 
+/// One resource of a device on a manual clock, every block placed on it: where a test builds a
+/// network of standard blocks and dispatches it by hand.
+struct ManualResource {
+  rt::Device device{"dev", true};
+  rt::Resource& res = device.add_resource("RES");
+  rt::TypeLibrary types = standard_types();
+  Result<rt::BuiltNetwork> build(const rt::NetworkSpec& spec) {
+    rt::Placement placement;
+    placement.default_resource = &res;
+    return rt::build_network(spec, types, placement);
+  }
+};
+
 /// A ring of 100 standard blocks with data, for dispatch that runs on and on: E_CTU counting
 /// itself (PV 3), E_SWITCH sampling its Q, both of its outputs into the next counter.
 inline rt::NetworkSpec counting_ring() {

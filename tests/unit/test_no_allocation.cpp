@@ -182,12 +182,9 @@ TEST(NoAllocation, EventDispatchOnceRunning) {
   // A ring of 100 blocks with data (E_CTU counting itself, E_SWITCH sampling its Q) and a
   // MAT6-free but WITH-heavy path: once built and started, dispatching allocates nothing.
   using namespace rt;
-  Device device("dev", true);
-  Resource& res = device.add_resource("RES");
-  TypeLibrary types = jb::test::standard_types();
-  Placement placement;
-  placement.default_resource = &res;
-  auto built = build_network(test::counting_ring(), types, placement);
+  test::ManualResource m;
+  Resource& res = m.res;
+  auto built = m.build(test::counting_ring());
   ASSERT_TRUE(built) << built.error().message;
   res.start_manual();
   res.enqueue(EventTarget{built->find("C0"), 0});
@@ -204,11 +201,8 @@ TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {
   // (F_LREAL_TO_DINT's DINT widened on its connection into F_LINT_TO_LREAL's LINT): once built,
   // their events allocate nothing.
   using namespace rt;
-  Device device("dev", true);
-  Resource& res = device.add_resource("RES");
-  TypeLibrary types = jb::test::standard_types();
-  Placement placement;
-  placement.default_resource = &res;
+  test::ManualResource m;
+  Resource& res = m.res;
   NetworkSpec s;
   s.blocks.push_back({"ADD", "F_ADD", {{"IN2", "DINT#1", {}}}, {}, {}});
   s.blocks.push_back({"MUL", "F_MUL", {{"IN2", "LREAL#0.5", {}}}, {}, {}});
@@ -226,7 +220,7 @@ TEST(NoAllocation, GenericFunctionBlocksAndAnImplicitConversion) {
   link("LIM", "CONV", "OUT", "IN");
   link("CONV", "WIDE", "OUT", "IN");  // DINT into LINT: widened on the connection
   link("WIDE", "ADD", "OUT", "IN1");
-  auto built = build_network(s, types, placement);
+  auto built = m.build(s);
   ASSERT_TRUE(built) << built.error().message;
   EXPECT_EQ(built->find("ADD")->data_output_type(0).name(), "LREAL");
   EXPECT_EQ(built->find("WIDE")->data_input_type(0).name(), "LINT");

@@ -23,12 +23,9 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
   // The same ring with the IDE's monitoring on (jb serve): C0.CU counted, S5.G forced FALSE.
   // Dispatch through the monitor allocates nothing and takes no lock either.
   using namespace rt;
-  Device device("dev", true);
-  Resource& res = device.add_resource("RES");
-  TypeLibrary types = jb::test::standard_types();
-  Placement placement;
-  placement.default_resource = &res;
-  auto built = build_network(test::counting_ring(), types, placement);
+  test::ManualResource m;
+  Resource& res = m.res;
+  auto built = m.build(test::counting_ring());
   ASSERT_TRUE(built) << built.error().message;
   Block* c0 = built->find("C0");
   Block* s5 = built->find("S5");
@@ -58,13 +55,10 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
 
 TEST(NoAllocation, APublishOverFortesIpLayer) {
   // PUBLISH_2 with an fbdk[].ip ID: each REQ encodes LREAL and STRING into the buffer sized at
-  // INIT and sends one datagram (to a port of loopback nobody listens on: UDP does not care).
+  // INIT and sends one datagram, to a port of loopback this test reads.
   using namespace rt;
-  Device device("dev", true);
-  Resource& res = device.add_resource("RES");
-  TypeLibrary types = jb::test::standard_types();
-  Placement placement;
-  placement.default_resource = &res;
+  test::ManualResource m;
+  Resource& res = m.res;
   NetworkSpec s;
   s.blocks.push_back({"PUB",
                       "PUBLISH_2",
@@ -74,7 +68,7 @@ TEST(NoAllocation, APublishOverFortesIpLayer) {
                        {"SD_2", "STRING#'a message'", {}}},
                       {},
                       {}});
-  auto built = build_network(s, types, placement);
+  auto built = m.build(s);
   ASSERT_TRUE(built) << built.error().message;
   // What it sends is read here: the datagrams prove the IP layer, not the bus, carried them.
   const int listener = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
