@@ -92,10 +92,13 @@ int serve(const ServeArgs& a) {
       std::cerr << server.error().message << '\n';
       return kExitBadInput;
     }
+    // One write per line: a reader of the log never sees half of it.
     if (a.host != "127.0.0.1" && a.host != "localhost")
-      std::cerr << "jb serve: warning: listening on " << a.host
-                << ": the management protocol has no authentication; whoever reaches this port "
-                   "can CREATE, WRITE and KILL (docs/ide.md)\n";
+      std::fputs(("jb serve: warning: listening on " + a.host +
+                  ": the management protocol has no authentication; whoever reaches this port "
+                  "can CREATE, WRITE and KILL (docs/ide.md)\n")
+                     .c_str(),
+                 stderr);
     std::fprintf(stderr, "jb serve: device %s listening on %s:%d\n", a.name.c_str(), a.host.c_str(),
                  (*server)->port());
     std::atomic<bool> stop{false};

@@ -149,7 +149,9 @@ TEST(Serve, AnotherHostThanLoopbackIsWarnedOf) {
   ChildProcess p = serve({"--local-bus", "--host", "127.0.0.2", "--port", std::to_string(port)},
                          dir.path / "serve.log");
   std::string log;
-  for (int i = 0; i < 500 && log.find("listening on") == std::string::npos; ++i) {
+  // The device's own line comes after the warning: once it is there, both are whole.
+  const std::string device_line = "listening on 127.0.0.2:" + std::to_string(port) + "\n";
+  for (int i = 0; i < 500 && log.find(device_line) == std::string::npos; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     log = test::read_file(dir.path / "serve.log");
   }
