@@ -414,7 +414,7 @@ Result<bool> RemoteLinks::open_channels(Transport& transport) {
 }
 
 std::vector<std::string> RemoteLinks::peers() const {
-  std::set<std::string> out;
+  std::set<std::string> out = unlinked_peers_;
   for (const auto& [d, ch] : out_channels_) out.insert(d);
   for (const auto& [d, ch] : in_channels_) out.insert(d);
   return {out.begin(), out.end()};

@@ -129,6 +129,14 @@ Result<std::unique_ptr<System>> System::build_checked(SystemSpec spec,
   out->network_ = std::move(built).value();
   out->types_ = std::move(library);
   if (out->links_) {
+    // A block here that talks by address (FORTE's IP layer) may depend on any device: all are
+    // this device's peers, waited for and watched over the presence topic as linked ones are.
+    bool by_address = false;
+    for (const auto& entry : out->network_.blocks)
+      by_address = by_address || (!placement.remote_devices.count(entry.second->resource()) &&
+                                  entry.second->talks_to_unnamed_devices());
+    if (by_address)
+      for (const auto& d : out->remote_devices_) out->links_->add_unlinked_peer(d->name());
     if (auto r = out->links_->open(*options.transport); !r) return r.error();
   }
   int ends = 0;

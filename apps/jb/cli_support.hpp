@@ -36,4 +36,8 @@ bool on_path(const std::string& program);
 /// Whether stderr is a terminal (progress is redrawn in place only there).
 bool stderr_is_terminal();
 
+/// The value at fraction `p` (0..1) of `v` sorted, nearest rank; 0 for none (callers that
+/// print it check for none first).
+double percentile(std::vector<double> v, double p);
+
 }  // namespace jb::cli

@@ -15,13 +15,6 @@ using scenario::TrackingTask;
 
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::llround(p * static_cast<double>(v.size() - 1)));
-  return v[k];
-}
-
 struct Stats {
   double max_dev = 0.0, max_dev_undamped = std::nan(""), rms_dev = 0.0;
   std::vector<double> max_rate, max_tau, damped_fraction, max_rate_ratio;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli_support.hpp"
 #include "device_run_phases.hpp"
 
 namespace jb::cli {
@@ -52,6 +53,13 @@ void DeviceRun::report_drives() {
       std::fprintf(stderr, "jb run: device %s: drive '%s' made %ld steps; q =%s\n",
                    a.device.c_str(), server->name().c_str(), arm->steps(),
                    exact_joint_values(*arm).c_str());
+      // From the state of a cycle published to its last torque taken (docs/performance.md).
+      if (const auto& t = arm->cycle_times(); !t.empty())
+        std::fprintf(stderr,
+                     "jb run: device %s: drive '%s' cycle median %.1f us, p99 %.1f us over %zu "
+                     "cycles\n",
+                     a.device.c_str(), server->name().c_str(), percentile(t, 0.5) * 1e6,
+                     percentile(t, 0.99) * 1e6, t.size());
       std::optional<std::int64_t> first;
       if (server->first_cycle_ns() != 0) first = server->first_cycle_ns();
       out.drives.push_back({server->name(), arm->steps(),
@@ -114,12 +122,22 @@ void DeviceRun::report_links() {
                  static_cast<unsigned long long>(c.old_cycle.load()));
     out.links = {c.sent.load(), c.received.load(), c.rejected(), c.lost.load(), c.old_cycle.load()};
     if (drives) {
-      std::uint64_t drive_messages = 0;
-      for (const auto& s : drives->servers()) drive_messages += s->counters().states.load();
-      for (const auto& d : drives->remotes()) drive_messages += d->counters().torques.load();
+      std::uint64_t drive_messages = 0, refused = 0, late = 0;
+      for (const auto& s : drives->servers()) {
+        drive_messages += s->counters().states.load();
+        refused += s->counters().refused.load();
+      }
+      for (const auto& d : drives->remotes()) {
+        drive_messages += d->counters().torques.load();
+        refused += d->counters().refused.load();
+        late += d->counters().late.load();
+      }
       out.drive_messages = drive_messages;
-      std::fprintf(stderr, "jb run: device %s: %llu drive messages\n", a.device.c_str(),
-                   static_cast<unsigned long long>(drive_messages));
+      // Refused: a torque or state of another cycle, NaN, malformed; late: a read that waited
+      // for its cycle's state in vain (docs/distribution.md).
+      std::fprintf(stderr, "jb run: device %s: %llu drive messages, %llu refused, %llu late\n",
+                   a.device.c_str(), static_cast<unsigned long long>(drive_messages),
+                   static_cast<unsigned long long>(refused), static_cast<unsigned long long>(late));
     }
   }
 }

@@ -34,6 +34,9 @@ class CommBlock : public BasicBlock {
   Out<bool> QO{*this, "QO"};
   Out<std::string> STATUS{*this, "STATUS", wstring(), ""};
 
+  /// An fbdk[].ip[...] or raw[].ip[...] ID names a port, not a device.
+  bool talks_to_unnamed_devices() const override { return fbdk::is_ip_id(*ID); }
+
  protected:
   /// Its system's bus (INIT and later: the block is on a resource by then).
   CommBus& bus() const { return resource()->services().comm_bus(); }

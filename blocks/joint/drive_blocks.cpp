@@ -38,6 +38,13 @@ struct DriveBinding {
   }
 };
 
+/// The cycle a drive block reads or writes for: its resource's, or kUnnumberedCycle where the
+/// messages that drive the resource carry no cycle numbers (FORTE's IP layer).
+std::uint64_t drive_cycle(const rt::Block& b) {
+  const std::uint64_t k = b.resource()->cycle();
+  return k != 0 ? k : kUnnumberedCycle;
+}
+
 class GetAngle final : public rt::Basic<GetAngle> {
  public:
   rt::In<bool> QI{*this, "QI", "TRUE"};
@@ -73,7 +80,7 @@ class GetAngle final : public rt::Basic<GetAngle> {
       return;
     }
     double q = 0.0, qd = 0.0;
-    drive_.arm->read(drive_.joint, resource()->cycle(), q, qd);
+    drive_.arm->read(drive_.joint, drive_cycle(*this), q, qd);
     if (std::isfinite(q) && std::isfinite(qd)) {
       Q = q;
       QD = qd;
@@ -146,7 +153,7 @@ class SetTorque final : public rt::Basic<SetTorque> {
       const auto j = static_cast<std::size_t>(drive_.joint);
       if (fault) ++drive_.arm->events().nonfinite_torques[j];
       if (saturated) ++drive_.arm->events().torque_saturations[j];
-      drive_.arm->write(drive_.joint, resource()->cycle(), tau);
+      drive_.arm->write(drive_.joint, drive_cycle(*this), tau);
     } else {
       fault = true;
     }

@@ -291,6 +291,7 @@ Result<std::shared_ptr<RemoteDrive>> RemoteDrive::create(rt::Transport& transpor
   d->timeout_ = read_timeout;
   d->events_.resize(dof);
   d->reports_.resize(static_cast<std::size_t>(dof));
+  d->unnumbered_.resize(static_cast<std::size_t>(dof));
   d->state_ = std::make_unique<State>();
   d->state_->q = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
   d->state_->qd = std::vector<std::atomic<double>>(static_cast<std::size_t>(dof));
@@ -336,6 +337,8 @@ void RemoteDrive::receive(std::uint64_t cycle, std::span<const std::byte> bytes)
 void RemoteDrive::read(int joint, std::uint64_t cycle, double& q, double& qd) const {
   const State& s = *state_;
   const auto i = static_cast<std::size_t>(joint);
+  const bool unnumbered = cycle == kUnnumberedCycle;
+  if (unnumbered) cycle = unnumbered_[i].written + 1;  // the state after its last torque's
   const auto deadline = std::chrono::steady_clock::now() + timeout_;
   for (int spins = 0;; ++spins) {
     const std::uint64_t v0 = s.version.load(std::memory_order_acquire);
@@ -346,6 +349,7 @@ void RemoteDrive::read(int joint, std::uint64_t cycle, double& q, double& qd) co
     if (v0 == v1 && (v0 & 1) == 0 && c >= cycle) {
       q = rq;
       qd = rqd;
+      if (unnumbered) unnumbered_[i].read = c;
       return;
     }
     // Not there yet: a short spin, then sleep in small steps until the deadline.
@@ -363,6 +367,10 @@ void RemoteDrive::report(int joint, Report r) {
 }
 
 void RemoteDrive::write(int joint, std::uint64_t cycle, double tau) {
+  if (cycle == kUnnumberedCycle) {  // the cycle of the state it read (the simulator checks it)
+    Unnumbered& u = unnumbered_[static_cast<std::size_t>(joint)];
+    cycle = u.written = u.read;
+  }
   std::byte m[kTorqueBytes];
   const auto j = static_cast<std::uint32_t>(joint);
   std::memcpy(m, &j, 4);

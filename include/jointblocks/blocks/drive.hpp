@@ -29,9 +29,17 @@ struct DriveEvents {
   }
 };
 
+/// A cycle number for a resource whose messages carry none (they came over FORTE's IP layer, not
+/// this runtime's links): a drive in another process then gives a joint the first state after
+/// the one it last sent a torque for, and takes its torque as of the state it last read. The
+/// lockstep (one torque per joint per cycle, the next state only once all are in) makes that
+/// the same cycle a numbered message would have named.
+inline constexpr std::uint64_t kUnnumberedCycle = ~std::uint64_t{0};
+
 /// One robot's joint drives, for the control cycle `cycle` (the cycle number of the resource
-/// that reads or writes; 0 outside cycles). A drive in this process (the simulated arm) has one
-/// state; a drive reached across processes (RemoteDrive) waits for the state of that cycle.
+/// that reads or writes, kUnnumberedCycle where it has none; 0 outside cycles: whatever state
+/// there is). A drive in this process (the simulated arm) has one state; a drive reached across
+/// processes (RemoteDrive) waits for the state of that cycle.
 /// Reads may return non-finite values (a failed sensor, a state that did not come); the blocks
 /// guard against them. Writes take torques already checked finite and within the effort limit.
 class JointDrive {

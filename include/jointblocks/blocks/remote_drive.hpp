@@ -218,6 +218,12 @@ class RemoteDrive final : public JointDrive {
   rt::Transport::Outbound* torque_out_ = nullptr;
   std::unique_ptr<State> state_;
   std::vector<Report> reports_;
+  /// Per joint, for reads and writes of kUnnumberedCycle: the cycle of the state last read and
+  /// of the torque last sent (each joint's blocks run on one thread, its resource's).
+  struct Unnumbered {
+    std::uint64_t read = 0, written = 0;
+  };
+  mutable std::vector<Unnumbered> unnumbered_;
   mutable DriveLinkCounters counters_;
 };
 

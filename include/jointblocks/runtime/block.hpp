@@ -172,6 +172,11 @@ class alignas(kCacheLine) Block {
   /// a library's block says which of its inputs one carries (the joint blocks' SIM_CONTROL: its
   /// TORQUE, which a joint in another process raises through the drive's server).
   virtual bool event_carried_elsewhere(int /*event*/) const { return false; }
+  /// Whether the block, as its parameters stand once the network is built, talks to devices by
+  /// an address the system does not map to a device (a PUBLISH over FORTE's IP layer reaches
+  /// whoever listens on its port). A device run cannot tell which of its peers it then depends
+  /// on, so it waits for, watches and ends with every device of the system.
+  virtual bool talks_to_unnamed_devices() const { return false; }
   /// Fixes the type of a generic (ANY) data port from what it is connected to.
   virtual bool resolve_generic_input(int i, const DataType& type);
   virtual bool resolve_generic_output(int i, const DataType& type);

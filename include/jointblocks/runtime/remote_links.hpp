@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -78,8 +79,12 @@ class RemoteLinks {
   /// Call once the network is built, before anything runs.
   Result<bool> open(Transport& transport);
 
-  /// The devices this one sends to and receives from (for waiting on them before the first
-  /// cycle).
+  /// A device this one depends on with no link of its own: one reached by an address the system
+  /// does not map (Block::talks_to_unnamed_devices). It is waited for and watched as a peer.
+  void add_unlinked_peer(const std::string& device) { unlinked_peers_.insert(device); }
+
+  /// The devices this one sends to and receives from, and its unlinked peers (for waiting on
+  /// them before the first cycle, watching them, and ending once they have).
   std::vector<std::string> peers() const;
   /// The devices one of whose channels has no other end yet (empty: all there).
   std::vector<std::string> unconnected() const;
@@ -118,6 +123,7 @@ class RemoteLinks {
   std::string local_;
   std::map<Key, Pending> pending_out_, pending_in_;
   std::map<std::string, std::unique_ptr<Channel>> out_channels_, in_channels_;  ///< by device
+  std::set<std::string> unlinked_peers_;
   std::vector<std::unique_ptr<Outgoing>> outgoing_;
   std::vector<std::unique_ptr<Batch>> batches_;
   std::vector<std::unique_ptr<Incoming>> incoming_;
