@@ -20,6 +20,14 @@ void Mailbox::deliver(std::span<const std::byte> message, std::uint64_t token) {
   });
 }
 
+void Mailbox::deliver_here_or_post(std::span<const std::byte> message, std::uint64_t token) {
+  if (!owner_.try_hold_here()) return deliver(message, token);
+  owner_.run_held([&] {
+    if (open_.load(std::memory_order_acquire)) receive_(message, token);
+  });
+  owner_.end_hold();
+}
+
 void LocalCommBus::subscribe(const std::string& id, std::shared_ptr<Mailbox> box) {
   std::lock_guard lock(mutex_);
   subscribers_.emplace(id, std::move(box));

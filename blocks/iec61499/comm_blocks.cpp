@@ -2,7 +2,8 @@
 // ID meet on the process's CommBus: in one process the in-process bus, with devices in other
 // processes a bus that carries the same messages over DDS (comm_bus.hpp). Each delivery is posted
 // to the receiving block's resource as bytes, into a mailbox the block closes when it leaves, so
-// no block reads another's memory and nothing reaches a block that has gone.
+// no block reads another's memory and nothing reaches a block that has gone. Over FORTE's IP
+// layer the socket's own thread runs a message there and then when the resource is idle.
 #include <memory>
 #include <optional>
 #include <vector>
@@ -187,9 +188,10 @@ class Subscriber final : public CommBlock {
         if (*QO) STATUS = "OK";
         (*IND)();
       });
-      auto l = fbdk::UdpListener::open(
-          *ip_, network(),
-          [box = box_](std::span<const std::byte> m, std::uint64_t) { box->deliver(m); });
+      auto l = fbdk::UdpListener::open(*ip_, network(),
+                                       [box = box_](std::span<const std::byte> m, std::uint64_t) {
+                                         box->deliver_here_or_post(m);
+                                       });
       if (!l) {
         leave();
         return init_failed(*INITO, l.error().message);
@@ -321,9 +323,10 @@ class Server final : public CommBlock {
           if (*QO) STATUS = "OK";
           (*IND)();
         });
-        auto srv = fbdk::TcpServer::open(
-            *ip_, framer_,
-            [box](std::span<const std::byte> m, std::uint64_t c) { box->deliver(m, c); });
+        auto srv = fbdk::TcpServer::open(*ip_, framer_,
+                                         [box](std::span<const std::byte> m, std::uint64_t c) {
+                                           box->deliver_here_or_post(m, c);
+                                         });
         if (!srv) {
           box->close();
           return init_failed(*INITO, srv.error().message);
@@ -423,9 +426,10 @@ class Client final : public CommBlock {
           if (*QO) STATUS = "OK";
           (*CNF)();
         });
-        auto c = fbdk::TcpClient::open(
-            *ip_, framer_,
-            [box = box_](std::span<const std::byte> m, std::uint64_t) { box->deliver(m); });
+        auto c = fbdk::TcpClient::open(*ip_, framer_,
+                                       [box = box_](std::span<const std::byte> m, std::uint64_t) {
+                                         box->deliver_here_or_post(m);
+                                       });
         if (!c) {
           leave();
           return init_failed(*INITO, c.error().message);

@@ -35,6 +35,10 @@ class Mailbox : public std::enable_shared_from_this<Mailbox> {
   Mailbox(Resource& owner, Receive receive);
   /// Any thread: the message is copied and posted to the owner.
   void deliver(std::span<const std::byte> message, std::uint64_t token = 0);
+  /// A thread of the block's own (a socket's receiving thread): if the owner is idle the message
+  /// runs here and now, with what it causes, on this thread, copying nothing (one wake-up per
+  /// message, not two, as the Fast DDS links do: docs/distribution.md); else as deliver().
+  void deliver_here_or_post(std::span<const std::byte> message, std::uint64_t token = 0);
   /// The owner's thread: nothing delivered after this runs.
   void close() { open_.store(false, std::memory_order_release); }
 
