@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test of jointblocks: the release build with warnings as errors,
-# then the same tests under AddressSanitizer and UBSan, then the tests that start threads under
+# then the same tests under AddressSanitizer and UBSan but the processes_slow ones (repeated
+# multi-process runs; tests/README.md), then the tests that start threads under
 # ThreadSanitizer, then a small project built against the installed package, then the
 # formatting check.
 # Usage: scripts/test.sh            (JB_SKIP_ASAN=1, JB_SKIP_TSAN=1 to skip a sanitizer build)

@@ -99,22 +99,42 @@ TEST(ScaraFbdk, InOneProcessItsUdpLinksGiveTheSameRun) {
   EXPECT_EQ(rest_of_line(r.out, "jb run: drive 'arm' made 1500 steps; q ="), expected) << r.out;
 }
 
+/// examples/scara_fbdk.sys in `dir` with `from` replaced by `to` (once), its model where the file
+/// says, beside it; false if `from` is not in the file.
+bool write_changed_copy(const fs::path& dir, const std::string& from, const std::string& to) {
+  std::ifstream in(std::string(JB_EXAMPLES_DIR) + "/scara_fbdk.sys");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const auto at = s.find(from);
+  if (at == std::string::npos) return false;
+  s.replace(at, from.size(), to);
+  std::ofstream(dir / "scara_fbdk.sys") << s;
+  fs::create_directory_symlink(fs::path(JB_EXAMPLES_DIR) / "robots", dir / "robots");
+  return true;
+}
+
+TEST(ScaraFbdk, ALostMessageStallsTheLockstepAndTheWatchdogHoldsTheArm) {
+  // FIRST_LINK's pose request goes to a port nobody listens on: lost, as a dropped datagram is.
+  // No link counts it; the cycle stalls with every device beating: a stuck device, held.
+  test::ScratchDir dir("jb_fbdk_scara_lost");
+  // (The first block with that ID in the file is the PUBLISH, on Joint1.)
+  const std::string id = "<Parameter Name=\"ID\" Value=\"fbdk[].ip[127.0.0.1:";
+  ASSERT_TRUE(write_changed_copy(dir.path, id + "61509]\"/>", id + "61599]\"/>"));
+  const test::CommandResult r =
+      test::shell(std::string(JB_BINARY) + " deploy '" + (dir.path / "scara_fbdk.sys").string() +
+                  "' --for 30s --hold 300ms 2>&1");
+  EXPECT_EQ(r.code, kExitFault) << r.out;
+  EXPECT_NE(r.out.find("error: device Sim: cycle 1 did not complete"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no device stopped beating (one is stuck)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("state and torques finite"), std::string::npos) << r.out;
+}
+
 TEST(ScaraFbdk, AJointKilledMidRunIsReportedAndTheArmHeld) {
-  // The file with a line of 20 000 cycles, so that the kill surely falls inside it; its model
-  // where the file says, beside it.
+  // The file with a line of 20 000 cycles, so that the kill surely falls inside it.
   test::ScratchDir dir("jb_fbdk_scara_kill");
-  {
-    std::ifstream in(std::string(JB_EXAMPLES_DIR) + "/scara_fbdk.sys");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
-    const std::string cycles = "<Parameter Name=\"CYCLES\" Value=\"1500\"/>";
-    const auto at = s.find(cycles);
-    ASSERT_NE(at, std::string::npos);
-    s.replace(at, cycles.size(), "<Parameter Name=\"CYCLES\" Value=\"20000\"/>");
-    std::ofstream(dir.path / "scara_fbdk.sys") << s;
-    fs::create_directory_symlink(fs::path(JB_EXAMPLES_DIR) / "robots", dir.path / "robots");
-  }
+  ASSERT_TRUE(write_changed_copy(dir.path, "<Parameter Name=\"CYCLES\" Value=\"1500\"/>",
+                                 "<Parameter Name=\"CYCLES\" Value=\"20000\"/>"));
   const std::string cmd = std::string(JB_BINARY) + " deploy '" +
                           (dir.path / "scara_fbdk.sys").string() + "' --for 30s --hold 300ms 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
