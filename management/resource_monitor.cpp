@@ -37,6 +37,29 @@ std::uint32_t ResourceMonitor::counted(const rt::Block* b, std::uint32_t event) 
   return 0;
 }
 
+void ResourceMonitor::count_output(rt::Block* b, std::uint32_t event) {
+  for (const auto& e : emissions_) {
+    if (e->block == b && e->event == event) return;
+  }
+  emissions_.push_back(std::make_unique<Emissions>(b, event));
+  b->attach_emission_sink(static_cast<int>(event), emissions_.back().get());
+}
+
+void ResourceMonitor::stop_counting_output(rt::Block* b, std::uint32_t event) {
+  std::erase_if(emissions_, [&](const std::unique_ptr<Emissions>& e) {
+    if (e->block != b || e->event != event) return false;
+    b->detach_emission_sink(static_cast<int>(event), e.get());
+    return true;
+  });
+}
+
+std::uint32_t ResourceMonitor::counted_output(const rt::Block* b, std::uint32_t event) const {
+  for (const auto& e : emissions_) {
+    if (e->block == b && e->event == event) return e->n;
+  }
+  return 0;
+}
+
 void ResourceMonitor::force(rt::Block* b, int input, rt::Value value) {
   release(b, input);
   b->data_input_type(input).copy(b->data_input_storage(input), value.data());
@@ -50,6 +73,48 @@ void ResourceMonitor::release(const rt::Block* b, int input) {
 bool ResourceMonitor::forced(const rt::Block* b, int input) const {
   return std::any_of(forces_.begin(), forces_.end(),
                      [&](const Force& f) { return f.block == b && f.input == input; });
+}
+
+void ResourceMonitor::OutputForce::apply() {
+  const rt::DataType& t = block->data_output_type(output);
+  void* storage = block->data_output_storage(output);
+  t.copy(storage, value.data());
+  // What its connections sample, unless that is the storage itself (an output in place).
+  if (rt::DataChannel* ch = block->output_channel(output); ch && ch->data() != storage)
+    t.copy(ch->data(), value.data());
+}
+
+bool ResourceMonitor::force_output(rt::Block* b, int output, rt::Value value) {
+  if (const rt::DataChannel* ch = b->output_channel(output); ch && ch->has_mirrors()) return false;
+  release_output(b, output);
+  auto f = std::make_unique<OutputForce>(b, output, std::move(value));
+  // The events that publish it: those WITH it, or every one if none is (Block::finish_wiring).
+  const auto& outs = b->interface().event_outputs;
+  const bool associated = std::any_of(outs.begin(), outs.end(), [&](const auto& eo) {
+    return std::find(eo.with.begin(), eo.with.end(), output) != eo.with.end();
+  });
+  for (std::size_t e = 0; e < outs.size(); ++e) {
+    if (!associated ||
+        std::find(outs[e].with.begin(), outs[e].with.end(), output) != outs[e].with.end())
+      f->events.push_back(static_cast<int>(e));
+  }
+  f->apply();
+  for (int e : f->events) b->attach_emission_sink(e, f.get());
+  output_forces_.push_back(std::move(f));
+  return true;
+}
+
+void ResourceMonitor::release_output(rt::Block* b, int output) {
+  std::erase_if(output_forces_, [&](const std::unique_ptr<OutputForce>& f) {
+    if (f->block != b || f->output != output) return false;
+    for (int e : f->events) b->detach_emission_sink(e, f.get());
+    return true;
+  });
+}
+
+bool ResourceMonitor::forced_output(const rt::Block* b, int output) const {
+  return std::any_of(output_forces_.begin(), output_forces_.end(),
+                     [&](const auto& f) { return f->block == b && f->output == output; });
 }
 
 }  // namespace jb::management

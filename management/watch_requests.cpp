@@ -1,5 +1,5 @@
 // Monitoring requests to a resource (managed_device.hpp): watches of data ports (their values)
-// and event inputs (their counts), READ, and forcing an input; and the helpers that reach a
+// and events (their counts), READ, and forcing an input or an output; and the helpers that reach a
 // started resource's blocks on its own thread.
 #include <algorithm>
 #include <chrono>
@@ -85,11 +85,8 @@ ManagedDevice::Reply ManagedDevice::force(ManagedResource& res, rt::Block& b,
   const auto& iface = b.interface();
   const int i = iface.find_data_input(port);
   if (i < 0) {
-    if (iface.find_data_output(port) >= 0)
-      return refuse(MgmReason::UnsupportedCmd,
-                    "forcing an output is not supported: force the input it feeds");
-    return refuse(MgmReason::NoSuchObject,
-                  "FB '" + b.name() + "' has no data input '" + port + "'");
+    if (const int o = iface.find_data_output(port); o >= 0) return force_output(res, b, o, r);
+    return refuse(MgmReason::NoSuchObject, "FB '" + b.name() + "' has no data port '" + port + "'");
   }
   if (!*r.force) {
     if (!with_monitor(res, [&b, i](ResourceMonitor& m) { m.release(&b, i); }))
@@ -110,19 +107,42 @@ ManagedDevice::Reply ManagedDevice::force(ManagedResource& res, rt::Block& b,
   return {};
 }
 
+ManagedDevice::Reply ManagedDevice::force_output(ManagedResource& res, rt::Block& b, int o,
+                                                 const rt::MgmRequest& r) {
+  if (!*r.force) {
+    if (!with_monitor(res, [&b, o](ResourceMonitor& m) { m.release_output(&b, o); }))
+      return refuse(MgmReason::NotReady, "resource '" + res.name + "' did not answer within 1 s");
+    return {};
+  }
+  std::string error;
+  rt::Value v = rt::Value::parse(b.data_output_type(o), r.source, error);
+  if (!error.empty()) return refuse(MgmReason::BadParams, r.destination + ": " + error);
+  auto value = std::make_shared<rt::Value>(std::move(v));
+  auto taken = std::make_shared<bool>(false);
+  if (!with_monitor(res, [&b, o, value, taken](ResourceMonitor& m) {
+        *taken = m.force_output(&b, o, *value);
+      }))
+    return refuse(MgmReason::NotReady, "resource '" + res.name + "' did not answer within 1 s");
+  if (!*taken)
+    return refuse(MgmReason::InvalidOperation,
+                  r.destination + " is carried to another resource: it cannot be forced here");
+  return {};
+}
+
 void ManagedDevice::install_event_watch(ManagedResource& res, const std::string& watch, bool on) {
   const auto at = split_port(watch);
   rt::Block* b = at ? running_block(res, options_.name, at->block) : nullptr;
   if (!b || !res.monitor) return;  // not started: START installs it
   const int e = b->interface().find_event_input(at->port);
-  if (e < 0) return;
-  const auto event = static_cast<std::uint32_t>(e);
-  with_monitor(res, [b, event, on](ResourceMonitor& m) {
-    if (on) {
-      m.count(b, event);
-    } else {
-      m.stop_counting(b, event);
-    }
+  const int o = e < 0 ? b->interface().find_event_output(at->port) : -1;
+  if (e < 0 && o < 0) return;
+  const auto event = static_cast<std::uint32_t>(e >= 0 ? e : o);
+  const bool input = e >= 0;
+  with_monitor(res, [b, event, on, input](ResourceMonitor& m) {
+    if (input && on) m.count(b, event);
+    if (input && !on) m.stop_counting(b, event);
+    if (!input && on) m.count_output(b, event);
+    if (!input && !on) m.stop_counting_output(b, event);
   });
 }
 
@@ -140,15 +160,12 @@ ManagedDevice::Reply ManagedDevice::watch(ManagedResource& res, const rt::MgmReq
   if (r.action == MgmAction::Delete) {
     if (it == res.watches.end()) return refuse(MgmReason::NoSuchObject, "no watch on " + r.source);
     res.watches.erase(it);
-    if (event_in) install_event_watch(res, r.source, false);
+    if (event_in || event_out) install_event_watch(res, r.source, false);
     return {};
   }
-  if (event_out)
-    return refuse(MgmReason::UnsupportedCmd,
-                  "a watch on an event output is not supported: watch the input it triggers");
   if (it != res.watches.end()) return {};  // a second CREATE: no change
   res.watches.push_back(r.source);
-  if (event_in) install_event_watch(res, r.source, true);
+  if (event_in || event_out) install_event_watch(res, r.source, true);
   return {};
 }
 
@@ -179,11 +196,17 @@ std::string ManagedDevice::resource_watches(ManagedResource& res) {
       for (const std::string& p : ports) {
         if (const auto v = port_value(*b, p)) {
           const int i = b->interface().find_data_input(p);
-          const bool forced = m && i >= 0 && m->forced(b, i);
+          const int o = i < 0 ? b->interface().find_data_output(p) : -1;
+          const bool forced =
+              m && ((i >= 0 && m->forced(b, i)) || (o >= 0 && m->forced_output(b, o)));
           s += "<Port name=\"" + p + "\"><Data value=\"" + *v + "\" forced=\"" +
                (forced ? "true" : "false") + "\"/></Port>";
-        } else if (const int e = b->interface().find_event_input(p); e >= 0) {
-          const auto n = m ? m->counted(b, static_cast<std::uint32_t>(e)) : 0;
+        } else if (const int e = b->interface().find_event_input(p),
+                   o = b->interface().find_event_output(p);
+                   e >= 0 || o >= 0) {
+          const auto n = !m       ? 0
+                         : e >= 0 ? m->counted(b, static_cast<std::uint32_t>(e))
+                                  : m->counted_output(b, static_cast<std::uint32_t>(o));
           events += "<Port name=\"" + p + "\"><Data value=\"" + std::to_string(n) + "\" time=\"" +
                     std::to_string(ms) + "\"/>\n</Port>";
         }

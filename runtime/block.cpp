@@ -151,6 +151,17 @@ void Block::add_remote_sink(int event_output, ConnectionSink* sink) {
   cold_->targets[static_cast<std::size_t>(event_output)].push_back({EventTarget{}, sink});
 }
 
+void Block::attach_emission_sink(int event_output, ConnectionSink* sink) {
+  add_remote_sink(event_output, sink);
+  finish_wiring();
+}
+
+void Block::detach_emission_sink(int event_output, const ConnectionSink* sink) {
+  std::erase_if(cold_->targets[static_cast<std::size_t>(event_output)],
+                [sink](const Target& t) { return t.remote == sink && !t.target.block; });
+  finish_wiring();
+}
+
 int Block::event_output_fanout(int i) const {
   return static_cast<int>(cold_->targets[static_cast<std::size_t>(i)].size());
 }

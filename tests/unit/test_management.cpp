@@ -157,6 +157,10 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
   ASSERT_EQ(d.execute("R", connection(31, "WRITE", "2", "U.IN")), ok(31));
   ASSERT_EQ(d.execute("R", connection(32, "CREATE", "START.COLD", "U.REQ")), ok(32));
   ASSERT_EQ(d.execute("R", connection(3, "CREATE", "U.OUT", "C.PV")), ok(3));
+  // V copies CV at every CUO: what a connection of CV samples.
+  ASSERT_EQ(d.execute("R", create_fb(36, "V", "UINT2UINT")), ok(36));
+  ASSERT_EQ(d.execute("R", connection(37, "CREATE", "C.CUO", "V.REQ")), ok(37));
+  ASSERT_EQ(d.execute("R", connection(38, "CREATE", "C.CV", "V.IN")), ok(38));
   const std::string watch_cv =
       "<Request ID=\"4\" Action=\"CREATE\"><Watch Source=\"C.CV\" Destination=\"*\" /></Request>";
   EXPECT_EQ(d.execute("R", watch_cv), ok(4));
@@ -193,13 +197,20 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
   EXPECT_EQ(d.execute("R",
                       "<Request ID=\"21\" Action=\"CREATE\"><Watch Source=\"C.CUO\" "
                       "Destination=\"*\" /></Request>"),
-            refused(21, "UNSUPPORTED_CMD"));  // an output's count: not kept here
+            ok(21));  // an output's count: E_CTU emits CUO at every CU
   for (int i = 0; i < 2; ++i)
     EXPECT_EQ(d.execute("R", connection(22, "WRITE", "$e", "C.CU")), ok(22));
   EXPECT_TRUE(wait_for([&] {
-    return d.execute("", read).find("<Port name=\"CU\"><Data value=\"2\" time=\"") !=
-           std::string::npos;
+    const std::string w = d.execute("", read);
+    return w.find("<Port name=\"CU\"><Data value=\"2\" time=\"") != std::string::npos &&
+           w.find("<Port name=\"CUO\"><Data value=\"2\" time=\"") != std::string::npos;
   })) << d.execute("", read);
+  // Its watch deleted, CUO emits as before (its counter gone from its wiring).
+  EXPECT_EQ(d.execute("R",
+                      "<Request ID=\"29\" Action=\"DELETE\"><Watch Source=\"C.CUO\" "
+                      "Destination=\"*\" /></Request>"),
+            ok(29));
+  EXPECT_EQ(d.execute("", read).find("name=\"CUO\""), std::string::npos) << d.execute("", read);
   // PV is fed by U (2, sampled at every CU): forced to 10, CU makes CV 6 and Q FALSE; released,
   // the next CU samples 2 again (Q TRUE).
   EXPECT_EQ(d.execute("R", connection(23, "WRITE", "10", "C.PV", " force=\"true\"")), ok(23));
@@ -223,8 +234,36 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
     return w.find("<Port name=\"PV\"><Data value=\"2\" forced=\"false\"/>") != std::string::npos &&
            w.find("<Port name=\"Q\"><Data value=\"TRUE\"") != std::string::npos;
   })) << d.execute("", read);
-  EXPECT_EQ(d.execute("R", connection(28, "WRITE", "1", "C.CV", " force=\"true\"")),
-            refused(28, "UNSUPPORTED_CMD"));  // an output
+  // An output forced: CV shows 1 and stays 1 through a CU; released, the next CU counts on from
+  // it (E_CTU's count is its output, as in FORTE, where a forced output is the block's too).
+  EXPECT_EQ(d.execute("R", connection(28, "WRITE", "1", "C.CV", " force=\"true\"")), ok(28));
+  EXPECT_NE(d.execute("", read).find("<Port name=\"CV\"><Data value=\"1\" forced=\"true\"/>"),
+            std::string::npos)
+      << d.execute("", read);
+  EXPECT_EQ(d.execute("R", connection(33, "WRITE", "$e", "C.CU")), ok(33));
+  EXPECT_TRUE(wait_for([&] {
+    return d.execute("", read).find("<Port name=\"CU\"><Data value=\"5\" time=\"") !=
+           std::string::npos;
+  })) << d.execute("", read);
+  EXPECT_NE(d.execute("", read).find("<Port name=\"CV\"><Data value=\"1\" forced=\"true\"/>"),
+            std::string::npos)
+      << d.execute("", read);
+  // And what CV's connection carried is the forced value, not the block's 8.
+  EXPECT_EQ(
+      d.execute("R",
+                "<Request ID=\"39\" Action=\"READ\"><Connection Source=\"V.OUT\" Destination=\"*\" "
+                "/></Request>"),
+      "<Response ID=\"39\">\n  <Connection Source=\"V.OUT\" Destination=\"1\" />\n</Response>");
+  EXPECT_EQ(d.execute("R", connection(34, "WRITE", "*", "C.CV", " force=\"false\"")), ok(34));
+  EXPECT_EQ(d.execute("R", connection(35, "WRITE", "$e", "C.CU")), ok(35));
+  EXPECT_TRUE(wait_for([&] {
+    return d.execute("", read).find("<Port name=\"CU\"><Data value=\"6\" time=\"") !=
+           std::string::npos;
+  })) << d.execute("", read);
+  const std::string after = d.execute("", read);
+  EXPECT_NE(after.find("<Port name=\"CV\"><Data value=\"2\" forced=\"false\"/>"), std::string::npos)
+      << after;
+  EXPECT_EQ(after.find("forced=\"true\""), std::string::npos) << after;
   // DELETE of a watch; RESET clears the rest: nothing left to show.
   EXPECT_EQ(d.execute("R",
                       "<Request ID=\"12\" Action=\"DELETE\"><Watch Source=\"C.Q\" "

@@ -20,7 +20,8 @@ namespace {
 using test::AllocationCounter;
 
 TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
-  // The same ring with the IDE's monitoring on (jb serve): C0.CU counted, S5.G forced FALSE.
+  // The same ring with the IDE's monitoring on (jb serve): C0.CU and C3.CUO counted, S5.G
+  // forced FALSE.
   // Dispatch through the monitor allocates nothing and takes no lock either.
   using namespace rt;
   test::ManualResource m;
@@ -31,6 +32,10 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
   Block* s5 = built->find("S5");
   management::ResourceMonitor monitor;
   monitor.count(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU")));
+  // And an event output of another block counted by its own sink: C3's CUO.
+  Block* c3 = built->find("C3");
+  const auto cuo = static_cast<std::uint32_t>(c3->interface().find_event_output("CUO"));
+  monitor.count_output(c3, cuo);
   // G is C5's Q, TRUE once C5 has counted to 3 and for good: forced FALSE, it stays FALSE.
   monitor.force(s5, s5->interface().find_data_input("G"), Value::of(false));
   res.set_observer(&monitor);
@@ -46,6 +51,7 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
   EXPECT_NEAR(
       monitor.counted(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU"))),
       201000 / 200, 1);
+  EXPECT_NEAR(monitor.counted_output(c3, cuo), 201000 / 200, 1);
   EXPECT_FALSE(
       *static_cast<const bool*>(s5->data_input_storage(s5->interface().find_data_input("G"))));
   Block* c5 = built->find("C5");  // what S5 would have sampled: TRUE

@@ -97,6 +97,7 @@ class ManagedDevice {
   Reply read(ManagedResource& res, const rt::MgmRequest& r);
   Reply watch(ManagedResource& res, const rt::MgmRequest& r);
   Reply force(ManagedResource& res, rt::Block& b, const std::string& port, const rt::MgmRequest& r);
+  Reply force_output(ManagedResource& res, rt::Block& b, int output, const rt::MgmRequest& r);
   /// An event input's count started (on) or stopped in a started resource.
   void install_event_watch(ManagedResource& res, const std::string& watch, bool on);
   std::string read_watches();

@@ -166,6 +166,12 @@ class alignas(kCacheLine) Block {
   /// A sink called on every emission of `event_output` (after its outputs are published), with
   /// no target of its own: how a link to another process rides on the block's events.
   void add_remote_sink(int event_output, ConnectionSink* sink);
+  /// Once the network runs: a sink told of every emission of `event_output` from now on (a
+  /// watch's counter), or no longer. Each re-wires the block, allocating: call it on the block's
+  /// resource thread between two events, never on the event path. An output with no such sink
+  /// emits as it did before.
+  void attach_emission_sink(int event_output, ConnectionSink* sink);
+  void detach_emission_sink(int event_output, const ConnectionSink* sink);
   /// Whether an event into input `event` from a device in another process is already carried by
   /// a channel of the block's own, so that no link between the processes carries it (both ends
   /// decide alike: every process builds the whole network). The runtime knows no such channel;
