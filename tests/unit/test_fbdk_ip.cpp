@@ -82,21 +82,25 @@ TEST(FbdkIp, ThePublishersDatagramIsFortesEncoding) {
       << "the datagram's last 18 bytes";
 }
 
-TEST(FbdkIp, AClientAndAServerInTwoProcessesOverTcp) {
-  test::ScratchDir dir("jb_fbdk_tcp");
-  ChildProcess server = run_in_background("fbdk_server.fboot", "20s", dir.path / "server.log");
-  // The client connects at INIT, as FORTE's does: wait until the server listens.
+/// The client connects at INIT, as FORTE's does: waits until a server listens on `port`.
+void wait_for_listener(int port) {
   for (int i = 0; i < 200; ++i) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
-    a.sin_port = htons(61601);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     const bool up = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
     ::close(fd);
     if (up) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
+}
+
+TEST(FbdkIp, AClientAndAServerInTwoProcessesOverTcp) {
+  test::ScratchDir dir("jb_fbdk_tcp");
+  ChildProcess server = run_in_background("fbdk_server.fboot", "20s", dir.path / "server.log");
+  wait_for_listener(61601);
   const auto client =
       test::shell(kJb + " run " + (kData / "fbdk_client.fboot").string() + " --for 10s");
   server.stop();
@@ -104,6 +108,30 @@ TEST(FbdkIp, AClientAndAServerInTwoProcessesOverTcp) {
   EXPECT_NE(client.out.find("[TEST_CONDITION_PASSED] fbdk_client.R.ANSWER passed"),
             std::string::npos)
       << client.out;
+}
+
+TEST(FbdkIp, TheFilesRunWithAFortePeerPassBetweenTwoJbProcesses) {
+  // tests/data/forte: the boot files run against FORTE 3 (docs/ide.md), each side by jb here. A
+  // FORTE SUBSCRIBE needs each RD typed by its destination (convert's X2X blocks), and FORTE 3
+  // sends 21 of the 27 elementary types.
+  test::ScratchDir dir("jb_fbdk_forte_files");
+  struct Pair {
+    const char *background, *foreground, *result;
+    int listener;
+  };
+  for (const Pair& p :
+       {Pair{"forte/to_jb_pub.fboot", "forte/to_jb_sub.fboot", "21 passed, 0 failed", 0},
+        Pair{"forte/to_forte_pub.fboot", "forte/to_forte_sub.fboot", "15 passed, 0 failed", 0},
+        Pair{"forte/forte_server.fboot", "fbdk_client.fboot", "1 passed, 0 failed", 61601},
+        Pair{"fbdk_server.fboot", "forte/forte_client.fboot", "1 passed, 0 failed", 61601}}) {
+    SCOPED_TRACE(std::string(p.background) + " with " + p.foreground);
+    ChildProcess bg = run_in_background(p.background, "20s", dir.path / "background.log");
+    if (p.listener) wait_for_listener(p.listener);
+    const auto fg = test::shell(kJb + " run " + (kData / p.foreground).string() + " --for 10s");
+    bg.stop();
+    EXPECT_EQ(fg.code, 0) << fg.out << test::read_file(dir.path / "background.log");
+    EXPECT_NE(fg.out.find(p.result), std::string::npos) << fg.out;
+  }
 }
 
 }  // namespace
