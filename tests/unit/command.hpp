@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,16 @@ struct CommandResult {
   int code;         ///< the exit code (-1: ended by a signal)
   std::string out;  ///< stdout and stderr together
 };
+
+/// The number that follows `prefix` in `line` (-1 if none): a figure read from a log line.
+inline long long number_after(const std::string& line, const std::string& prefix) {
+  const auto at = line.find(prefix);
+  if (at == std::string::npos) return -1;
+  std::size_t end = at + prefix.size();
+  while (end < line.size() && std::isdigit(static_cast<unsigned char>(line[end]))) ++end;
+  if (end == at + prefix.size()) return -1;
+  return std::stoll(line.substr(at + prefix.size(), end - at - prefix.size()));
+}
 
 inline CommandResult shell(const std::string& cmd) {
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");

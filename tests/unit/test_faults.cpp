@@ -37,22 +37,12 @@ long long monotonic_ns() {
   return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
-/// The number that follows `prefix` in `line` (-1 if none).
-long long number_after(const std::string& line, const std::string& prefix) {
-  const auto at = line.find(prefix);
-  if (at == std::string::npos) return -1;
-  std::size_t end = at + prefix.size();
-  while (end < line.size() && std::isdigit(static_cast<unsigned char>(line[end]))) ++end;
-  if (end == at + prefix.size()) return -1;
-  return std::stoll(line.substr(at + prefix.size(), end - at - prefix.size()));
-}
-
 /// When the simulator's device saw its fault (CLOCK_MONOTONIC), or -1.
 long long first_fault_ns(const std::string& out) {
   std::stringstream ss(out);
   for (std::string line; std::getline(ss, line);)
     if (line.rfind("[Sim] ", 0) == 0)
-      if (const long long d = number_after(line, "fault at monotonic "); d > 0) return d;
+      if (const long long d = test::number_after(line, "fault at monotonic "); d > 0) return d;
   return -1;
 }
 
@@ -78,7 +68,7 @@ KillOutcome deploy_and_kill(const std::string& victim, std::chrono::milliseconds
     const std::string line = buf;
     r.out += line;
     if (pid < 0 && line.rfind("jb deploy: ", 0) == 0)
-      pid = static_cast<pid_t>(number_after(line, victim + " pid "));
+      pid = static_cast<pid_t>(test::number_after(line, victim + " pid "));
     if (!killed && pid > 0 && line.find("[Sim] ") == 0 &&
         line.find("every peer is there") != std::string::npos) {
       std::this_thread::sleep_for(delay);
@@ -130,9 +120,9 @@ TEST(Faults, EveryKilledJointIsSeenWithin20msAndTheRestHoldAndReportIt) {
     std::stringstream ss(r.out);
     for (std::string line; std::getline(ss, line);) {
       if (line.rfind("[Sim] ", 0) == 0) {
-        if (const long long d = number_after(line, "fault at monotonic "); d > 0) {
+        if (const long long d = test::number_after(line, "fault at monotonic "); d > 0) {
           detected = d;
-          watchdog_late = std::max(0LL, number_after(line, "the watchdog woke "));
+          watchdog_late = std::max(0LL, test::number_after(line, "the watchdog woke "));
         }
         named = named || (line.find("error: device Sim: cycle ") != std::string::npos &&
                           line.find("device " + victim + " stopped beating") != std::string::npos);

@@ -48,16 +48,6 @@ int count(const std::string& text, const std::string& what) {
   return n;
 }
 
-/// The number that follows `prefix` in `line` (-1 if none).
-long long number_after(const std::string& line, const std::string& prefix) {
-  const auto at = line.find(prefix);
-  if (at == std::string::npos) return -1;
-  std::size_t end = at + prefix.size();
-  while (end < line.size() && std::isdigit(static_cast<unsigned char>(line[end]))) ++end;
-  if (end == at + prefix.size()) return -1;
-  return std::stoll(line.substr(at + prefix.size(), end - at - prefix.size()));
-}
-
 /// The final q of the in-process run of the same application, each value to the last bit.
 const std::string& q_in_one_process() {
   static const std::string q = [] {
@@ -147,7 +137,7 @@ TEST(ScaraFbdk, AJointKilledMidRunIsReportedAndTheArmHeld) {
     const std::string line = buf;
     out += line;
     if (victim < 0 && line.rfind("jb deploy: ", 0) == 0)
-      victim = static_cast<pid_t>(number_after(line, "Joint2 pid "));
+      victim = static_cast<pid_t>(test::number_after(line, "Joint2 pid "));
     // The simulator starts its INIT half a second after every peer is there (BOUND): by 1.2 s
     // the arm has been cycling for a while.
     if (!killed && victim > 0 && line.rfind("[Sim] ", 0) == 0 &&
