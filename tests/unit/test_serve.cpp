@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -314,6 +315,68 @@ TEST(Boot, TheScaraDeployedToAServedDeviceRunsAsJbRunRunsIt) {
   const std::string mark = "drive 'arm' made";
   ASSERT_NE(log.find(mark), std::string::npos) << log;
   EXPECT_EQ(test::final_state(log), test::final_state(run.out));
+}
+
+TEST(Boot, EveryDeviceOfTheExamplesIsDeployedToAServedDeviceAsItsBootFileSays) {
+  // Each device of each examples/ system through jb boot, sent over TCP to a jb serve started in
+  // the file's folder (its relative paths are relative to it): every request answered without a
+  // Reason, and each resource holds the blocks its boot file creates, by name and type.
+  test::ScratchDir dir("jb_boot_examples");
+  int devices = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(JB_EXAMPLES_DIR)) {
+    if (entry.path().extension() != ".sys") continue;
+    const std::string text = test::read_file(entry.path());
+    for (auto at = text.find("<Device Name=\""); at != std::string::npos;
+         at = text.find("<Device Name=\"", at + 1)) {
+      const auto from = at + std::strlen("<Device Name=\"");
+      const std::string device = text.substr(from, text.find('"', from) - from);
+      SCOPED_TRACE(entry.path().filename().string() + ", device " + device);
+      const fs::path boot = dir.path / (device + ".fboot");
+      const auto made = test::shell(kJb + " boot '" + entry.path().string() + "' --device " +
+                                    device + " -o '" + boot.string() + "'");
+      ASSERT_EQ(made.code, 0) << made.out;
+      const int port = test::free_port();
+      const fs::path folder = entry.path().parent_path();
+      ChildProcess p =
+          serve({"--local-bus", "--port", std::to_string(port), "--types", folder.string()},
+                dir.path / "serve.log", folder);
+      test::ManagementClient ide(port);
+      ASSERT_TRUE(ide.connected());
+      EXPECT_TRUE(all_ok(ide.send_boot_file(boot.string())));
+      // What each resource was told to create, and what it says it holds.
+      std::map<std::string, std::set<std::string>> told, holds;
+      std::istringstream lines(test::read_file(boot));
+      for (std::string line; std::getline(lines, line);) {
+        const auto semi = line.find(';');
+        const auto fb = line.find("Action=\"CREATE\"><FB Name=\"");
+        if (semi == 0 || semi == std::string::npos || fb == std::string::npos) continue;
+        const auto name = fb + std::strlen("Action=\"CREATE\"><FB Name=\"");
+        const auto type = line.find("Type=\"", name) + std::strlen("Type=\"");
+        told[line.substr(0, semi)].insert(line.substr(name, line.find('"', name) - name) + ":" +
+                                          line.substr(type, line.find('"', type) - type));
+      }
+      EXPECT_FALSE(told.empty());
+      for (const auto& created : told) {
+        const std::string& resource = created.first;
+        const auto list = ide.request(
+            resource, "<Request ID=\"1\" Action=\"QUERY\"><FB Name=\"*\" Type=\"*\"/></Request>");
+        ASSERT_TRUE(list.has_value());
+        for (auto fb = list->find("<FB name=\""); fb != std::string::npos;
+             fb = list->find("<FB name=\"", fb + 1)) {
+          const auto name = fb + std::strlen("<FB name=\"");
+          const auto type = list->find("type=\"", name) + std::strlen("type=\"");
+          holds[resource].insert(list->substr(name, list->find('"', name) - name) + ":" +
+                                 list->substr(type, list->find('"', type) - type));
+        }
+        holds[resource].erase("START:E_RESTART");  // every resource has it; a boot file makes none
+      }
+      EXPECT_EQ(holds, told);
+      ide.request("", "<Request ID=\"2\" Action=\"KILL\"></Request>");
+      EXPECT_TRUE(wait_end(p, std::chrono::seconds(10)).has_value());
+      ++devices;
+    }
+  }
+  EXPECT_EQ(devices, 15);  // blinky, scara_line, st_blocks: 1 each; the two distributed: 6 each
 }
 
 }  // namespace
