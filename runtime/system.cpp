@@ -94,6 +94,10 @@ Result<std::unique_ptr<System>> System::build_checked(SystemSpec spec,
   loader.prefer_files(options.prefer_type_files);
   if (auto r = loader.resolve(*net, types); !r) return r.error();
 
+  for (const std::string& f : options.foreign_devices)
+    if (std::none_of(sys->devices.begin(), sys->devices.end(),
+                     [&](const DeviceSpec& d) { return d.name == f; }))
+      return Error{"a foreign device '" + f + "' is no device of the system"};
   auto out = std::unique_ptr<System>(new System());
   out->services_ = options.services ? options.services : std::make_shared<SystemServices>();
   if (!file.empty())
@@ -136,7 +140,10 @@ Result<std::unique_ptr<System>> System::build_checked(SystemSpec spec,
       by_address = by_address || (!placement.remote_devices.count(entry.second->resource()) &&
                                   entry.second->talks_to_unnamed_devices());
     if (by_address)
-      for (const auto& d : out->remote_devices_) out->links_->add_unlinked_peer(d->name());
+      for (const auto& d : out->remote_devices_)
+        if (std::find(options.foreign_devices.begin(), options.foreign_devices.end(), d->name()) ==
+            options.foreign_devices.end())
+          out->links_->add_unlinked_peer(d->name());
     if (auto r = out->links_->open(*options.transport); !r) return r.error();
   }
   int ends = 0;

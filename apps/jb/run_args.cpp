@@ -27,6 +27,7 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transp
   }
   opt.application = a.app;
   opt.device = a.device;
+  opt.foreign_devices = a.foreign_devices;
   for (const auto& d : a.type_dirs) opt.type_path.emplace_back(d);
   opt.prefer_type_files = a.prefer_type_files;
   // The joint modules' adapters and composites are always on the path, after the user's own.

@@ -45,18 +45,19 @@ struct RunArgs {
   std::string coverage_dir;
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
-  std::vector<std::string> interfaces;  ///< DDS interfaces (empty: loopback only)
-  std::string fbdk_interface;           ///< where fbdk[].ip multicast goes (empty: loopback)
-  std::vector<std::string> peers;       ///< hosts to discover by unicast (with --interface)
-  std::string wait = "10s";             ///< how long to wait for the other devices
-  std::string watchdog = "15ms";        ///< a lockstep cycle that takes longer is a fault
-  std::string hold = "1s";              ///< how long the simulator holds the arm after one
-  unsigned joint_states_every = 10;     ///< ROS 2's /joint_states every this many cycles (0: off)
-  std::string ros_namespace;            ///< the feed's ROS 2 namespace (empty: the global one)
-  bool rt = false;                      ///< SCHED_FIFO (and --cpu) for this process
-  int cpu = -1;                         ///< with --rt: the CPU to pin to (-1: none)
-  std::string outcome;                  ///< where the run's outcome goes as JSON (empty: nowhere)
-  RunControl* control = nullptr;        ///< a host's, if the run has one (not an option)
+  std::vector<std::string> interfaces;       ///< DDS interfaces (empty: loopback only)
+  std::string fbdk_interface;                ///< where fbdk[].ip multicast goes (empty: loopback)
+  std::vector<std::string> peers;            ///< hosts to discover by unicast (with --interface)
+  std::vector<std::string> foreign_devices;  ///< devices that are no jb process (a FORTE)
+  std::string wait = "10s";                  ///< how long to wait for the other devices
+  std::string watchdog = "15ms";             ///< a lockstep cycle that takes longer is a fault
+  std::string hold = "1s";                   ///< how long the simulator holds the arm after one
+  unsigned joint_states_every = 10;  ///< ROS 2's /joint_states every this many cycles (0: off)
+  std::string ros_namespace;         ///< the feed's ROS 2 namespace (empty: the global one)
+  bool rt = false;                   ///< SCHED_FIFO (and --cpu) for this process
+  int cpu = -1;                      ///< with --rt: the CPU to pin to (-1: none)
+  std::string outcome;               ///< where the run's outcome goes as JSON (empty: nowhere)
+  RunControl* control = nullptr;     ///< a host's, if the run has one (not an option)
 };
 
 /// The system of `a.file` as jb runs it: the joint blocks' types on the path after the user's,

@@ -82,6 +82,9 @@ void add_run_commands(CLI::App& app, int& exit_code) {
   run_cmd->add_option("--peer", args->peers,
                       "with --interface: a host to discover by unicast (repeatable; default: "
                       "multicast discovery)");
+  run_cmd->add_option("--foreign-device", args->foreign_devices,
+                      "with --device: a device of the file that is no jb process (a FORTE "
+                      "device on an fbdk[] link): not waited for or watched (repeatable)");
   run_cmd->add_option("--wait", args->wait, "how long to wait for the other devices")
       ->capture_default_str();
   run_cmd

@@ -2,8 +2,9 @@
 // ID meet on the process's CommBus: in one process the in-process bus, with devices in other
 // processes a bus that carries the same messages over DDS (comm_bus.hpp). Each delivery is posted
 // to the receiving block's resource as bytes, into a mailbox the block closes when it leaves, so
-// no block reads another's memory and nothing reaches a block that has gone. Over FORTE's IP
-// layer the socket's own thread runs a message there and then when the resource is idle.
+// no block reads another's memory and nothing reaches a block that has gone. A SUBSCRIBE over
+// FORTE's IP layer has its socket's thread run a message there and then when the resource is
+// idle (CLIENT and SERVER post theirs: a connection's INIT may run in their replies' burst).
 #include <memory>
 #include <optional>
 #include <vector>
@@ -215,7 +216,7 @@ class Subscriber final : public CommBlock {
     if (!box_) return;
     box_->close();
     if (listener_) {
-      listener_.reset();  // its thread is joined
+      fbdk::UdpListener::retire(std::move(listener_));  // its thread joined, or left to end
     } else {
       bus().unsubscribe(id_, box_.get());
     }
@@ -323,10 +324,9 @@ class Server final : public CommBlock {
           if (*QO) STATUS = "OK";
           (*IND)();
         });
-        auto srv = fbdk::TcpServer::open(*ip_, framer_,
-                                         [box](std::span<const std::byte> m, std::uint64_t c) {
-                                           box->deliver_here_or_post(m, c);
-                                         });
+        auto srv = fbdk::TcpServer::open(
+            *ip_, framer_,
+            [box](std::span<const std::byte> m, std::uint64_t c) { box->deliver(m, c); });
         if (!srv) {
           box->close();
           return init_failed(*INITO, srv.error().message);
@@ -426,10 +426,9 @@ class Client final : public CommBlock {
           if (*QO) STATUS = "OK";
           (*CNF)();
         });
-        auto c = fbdk::TcpClient::open(*ip_, framer_,
-                                       [box = box_](std::span<const std::byte> m, std::uint64_t) {
-                                         box->deliver_here_or_post(m);
-                                       });
+        auto c = fbdk::TcpClient::open(
+            *ip_, framer_,
+            [box = box_](std::span<const std::byte> m, std::uint64_t) { box->deliver(m); });
         if (!c) {
           leave();
           return init_failed(*INITO, c.error().message);

@@ -210,6 +210,16 @@ UdpListener::~UdpListener() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+void UdpListener::retire(std::unique_ptr<UdpListener> listener) {
+  if (!listener || !listener->on_own_thread()) return;  // freed here: its thread joined
+  // The loop checks stopping_ as soon as this message's callback returns, before it touches the
+  // socket again: closing it now is safe, and the object lives until that thread has ended.
+  listener->stopping_.store(true);
+  ::close(listener->fd_);
+  listener->fd_ = -1;
+  std::thread([l = std::move(listener)]() mutable { l.reset(); }).detach();
+}
+
 // ---- TCP ---------------------------------------------------------------------------------------
 
 Result<std::unique_ptr<TcpClient>> TcpClient::open(const IpId& id, Framer framer,

@@ -49,6 +49,8 @@ class Receiver {
  public:
   ~Receiver();
   void stop();
+  /// Whether the caller is this socket's receiving thread (running a message inline).
+  bool on_own_thread() const { return std::this_thread::get_id() == thread_.get_id(); }
 
  protected:
   void start(std::function<void()> loop);
@@ -74,6 +76,10 @@ class UdpListener : public Receiver {
   static Result<std::unique_ptr<UdpListener>> open(const IpId& id, const FbdkNetwork& net,
                                                    OnMessage on_message);
   ~UdpListener();
+  /// Closes a listener from any thread, its own included (a SUBSCRIBE's INIT run inline by its
+  /// socket's thread, which cannot join itself): there the port is closed at once, so that a new
+  /// INIT can bind it, and another thread waits for the loop to return and frees it.
+  static void retire(std::unique_ptr<UdpListener> listener);
 
  private:
   int fd_ = -1;

@@ -367,9 +367,11 @@ void RemoteDrive::report(int joint, Report r) {
 }
 
 void RemoteDrive::write(int joint, std::uint64_t cycle, double tau) {
-  if (cycle == kUnnumberedCycle) {  // the cycle of the state it read (the simulator checks it)
+  if (cycle == kUnnumberedCycle) {
+    // The cycle of the state it read (the simulator checks it). A read that came too late
+    // (NaN, held) read nothing new: the cycle is still the one after its last torque.
     Unnumbered& u = unnumbered_[static_cast<std::size_t>(joint)];
-    cycle = u.written = u.read;
+    cycle = u.written = std::max(u.read, u.written + 1);
   }
   std::byte m[kTorqueBytes];
   const auto j = static_cast<std::uint32_t>(joint);

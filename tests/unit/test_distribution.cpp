@@ -112,6 +112,45 @@ TEST(Distribution, ValuesTravelWithTheirEvent) {
   EXPECT_EQ(describe[0], "App.Src.CNF -> B (event; OUT)");
 }
 
+TEST(Distribution, ADeviceThatTalksByAddressHasEveryDeviceButForeignOnesAsPeers) {
+  // A's PUBLISH names a port, not a device: A cannot tell whom it reaches, so B and C are its
+  // peers; C named a foreign device (a FORTE, without presence) is not. B's bare ID stays on
+  // the bus: no peer of its own.
+  const fs::path file =
+      fs::temp_directory_path() / ("jb_distribution_fbdk_" + std::to_string(::getpid()) + ".sys");
+  std::ofstream(file)
+      << "<System Name=\"S\"><Application Name=\"App\"><SubAppNetwork>"
+         "<FB Name=\"P\" Type=\"PUBLISH_1\"><Parameter Name=\"ID\" "
+         "Value=\"fbdk[].ip[127.0.0.1:61603]\"/></FB>"
+         "<FB Name=\"Q\" Type=\"PUBLISH_1\"><Parameter Name=\"ID\" Value=\"bare\"/></FB>"
+         "<FB Name=\"R\" Type=\"E_SR\"/></SubAppNetwork></Application>"
+         "<Device Name=\"A\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+         "<Device Name=\"B\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+         "<Device Name=\"C\"><Resource Name=\"R\" Type=\"EMB_RES\"/></Device>"
+         "<Mapping From=\"App.P\" To=\"A.R.P\"/><Mapping From=\"App.Q\" To=\"B.R.Q\"/>"
+         "<Mapping From=\"App.R\" To=\"C.R.R\"/></System>";
+  test::MemoryNetwork net;
+  test::MemoryTransport ta(net), tb(net);
+  auto a = load_device(file, "A", ta);
+  auto b = load_device(file, "B", tb);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->links()->peers(), (std::vector<std::string>{"B", "C"}));
+  EXPECT_TRUE(b->links()->peers().empty());
+  SystemOptions o = jb::test::standard_options();
+  o.device = "A";
+  o.transport = &ta;
+  o.manual_clock = true;
+  o.foreign_devices = {"C"};
+  auto with_forte = System::load(file, o);
+  ASSERT_TRUE(with_forte) << with_forte.error().message;
+  EXPECT_EQ((*with_forte)->links()->peers(), (std::vector<std::string>{"B"}));
+  o.foreign_devices = {"D"};
+  auto unknown = System::load(file, o);
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().message.find("'D' is no device"), std::string::npos);
+  fs::remove(file);
+}
+
 TEST(Distribution, ABrokenMessageIsRefusedAndCounted) {
   test::MemoryNetwork net;
   test::MemoryTransport ta(net), tb(net);

@@ -110,6 +110,19 @@ TEST(FbdkIp, AClientAndAServerInTwoProcessesOverTcp) {
       << client.out;
 }
 
+TEST(FbdkIp, ASubscribeInitialisedByItsOwnMessageGoesOnReceiving) {
+  // SUB.IND -> SUB.INIT: each message re-initialises the SUBSCRIBE, and that INIT runs on the
+  // socket's own thread (it runs messages inline on an idle resource), which cannot join itself:
+  // the old socket is closed at once and freed by another thread; five messages still arrive.
+  test::ScratchDir dir("jb_fbdk_reinit");
+  ChildProcess pub = run_in_background("fbdk_reinit_pub.fboot", "20s", dir.path / "pub.log");
+  const auto sub =
+      test::shell(kJb + " run " + (kData / "fbdk_reinit_sub.fboot").string() + " --for 10s");
+  pub.stop();
+  EXPECT_EQ(sub.code, 0) << sub.out;
+  EXPECT_NE(sub.out.find("1 passed, 0 failed"), std::string::npos) << sub.out;
+}
+
 TEST(FbdkIp, TheFilesRunWithAFortePeerPassBetweenTwoJbProcesses) {
   // tests/data/forte: the boot files run against FORTE 3 (docs/ide.md), each side by jb here. A
   // FORTE SUBSCRIBE needs each RD typed by its destination (convert's X2X blocks), and FORTE 3

@@ -38,8 +38,9 @@ class ResourceMonitor final : public rt::DispatchObserver {
   bool forced(const rt::Block* b, int input) const;
   /// Output `output` of `b` holds `value` whatever the block writes: written now, and again
   /// after each emission that publishes it (a sink on each such event output), before anything
-  /// samples it. False, and nothing changed, if its value is carried to another resource or
-  /// process (a mirror would take the block's value first).
+  /// samples it. False, and nothing changed, if its value is carried to another resource (a
+  /// mirror would take the block's value first). A resource of `jb serve` has no link to another
+  /// process, whose sink would read the value before this one writes it.
   bool force_output(rt::Block* b, int output, rt::Value value);
   void release_output(rt::Block* b, int output);
   bool forced_output(const rt::Block* b, int output) const;

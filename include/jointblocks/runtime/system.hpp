@@ -32,6 +32,10 @@ struct SystemOptions {
   /// outlive the system). Null: `device` runs alone and a connection to another device is an
   /// error.
   Transport* transport = nullptr;
+  /// With `device`: devices of the file that are no jointblocks process (a FORTE device): they
+  /// have no presence, so they are never waited for or watched as the peers of a block that
+  /// talks by address (Block::talks_to_unnamed_devices). Each must be a device of the file.
+  std::vector<std::string> foreign_devices;
   /// What its blocks share (drives, buses, the test report): null, one of its own; given, the
   /// caller's (which registered a drive or chose a bus before the load).
   std::shared_ptr<SystemServices> services;
