@@ -28,12 +28,20 @@ T output(const System& s, const char* block, const char* port) {
   return *static_cast<const T*>(b->data_output_storage(b->interface().find_data_output(port)));
 }
 
-std::unique_ptr<System> load_device(const fs::path& file, const char* device, Transport& t) {
+/// `device` of `file`, its links on `t`, on a manual clock; `foreign` as --foreign-device.
+Result<std::unique_ptr<System>> try_load_device(const fs::path& file, const char* device,
+                                                Transport& t,
+                                                std::vector<std::string> foreign = {}) {
   SystemOptions o = jb::test::standard_options();
   o.device = device;
   o.transport = &t;
   o.manual_clock = true;
-  auto s = System::load(file, o);
+  o.foreign_devices = std::move(foreign);
+  return System::load(file, o);
+}
+
+std::unique_ptr<System> load_device(const fs::path& file, const char* device, Transport& t) {
+  auto s = try_load_device(file, device, t);
   EXPECT_TRUE(s) << (s ? "" : s.error().message);
   return s ? std::move(*s) : nullptr;
 }
@@ -136,16 +144,10 @@ TEST(Distribution, ADeviceThatTalksByAddressHasEveryDeviceButForeignOnesAsPeers)
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a->links()->peers(), (std::vector<std::string>{"B", "C"}));
   EXPECT_TRUE(b->links()->peers().empty());
-  SystemOptions o = jb::test::standard_options();
-  o.device = "A";
-  o.transport = &ta;
-  o.manual_clock = true;
-  o.foreign_devices = {"C"};
-  auto with_forte = System::load(file, o);
+  auto with_forte = try_load_device(file, "A", ta, {"C"});
   ASSERT_TRUE(with_forte) << with_forte.error().message;
   EXPECT_EQ((*with_forte)->links()->peers(), (std::vector<std::string>{"B"}));
-  o.foreign_devices = {"D"};
-  auto unknown = System::load(file, o);
+  auto unknown = try_load_device(file, "A", ta, {"D"});
   ASSERT_FALSE(unknown);
   EXPECT_NE(unknown.error().message.find("'D' is no device"), std::string::npos);
   fs::remove(file);

@@ -205,7 +205,7 @@ TEST(ManagedDevice, WatchesShowValuesAndTriggersRunEvents) {
     return w.find("<Port name=\"CU\"><Data value=\"2\" time=\"") != std::string::npos &&
            w.find("<Port name=\"CUO\"><Data value=\"2\" time=\"") != std::string::npos;
   })) << d.execute("", read);
-  // Its watch deleted, CUO emits as before (its counter gone from its wiring).
+  // Its watch deleted, READ shows it no more (test_no_allocation_io checks the wiring).
   EXPECT_EQ(d.execute("R",
                       "<Request ID=\"29\" Action=\"DELETE\"><Watch Source=\"C.CUO\" "
                       "Destination=\"*\" /></Request>"),

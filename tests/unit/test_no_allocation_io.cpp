@@ -35,7 +35,9 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
   // And an event output of another block counted by its own sink: C3's CUO.
   Block* c3 = built->find("C3");
   const auto cuo = static_cast<std::uint32_t>(c3->interface().find_event_output("CUO"));
+  const int fanout = c3->event_output_fanout(static_cast<int>(cuo));
   monitor.count_output(c3, cuo);
+  EXPECT_EQ(c3->event_output_fanout(static_cast<int>(cuo)), fanout + 1);  // its counting sink
   // G is C5's Q, TRUE once C5 has counted to 3 and for good: forced FALSE, it stays FALSE.
   monitor.force(s5, s5->interface().find_data_input("G"), Value::of(false));
   res.set_observer(&monitor);
@@ -52,6 +54,8 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
       monitor.counted(c0, static_cast<std::uint32_t>(c0->interface().find_event_input("CU"))),
       201000 / 200, 1);
   EXPECT_NEAR(monitor.counted_output(c3, cuo), 201000 / 200, 1);
+  monitor.stop_counting_output(c3, cuo);  // and gone from C3's wiring with its watch
+  EXPECT_EQ(c3->event_output_fanout(static_cast<int>(cuo)), fanout);
   EXPECT_FALSE(
       *static_cast<const bool*>(s5->data_input_storage(s5->interface().find_data_input("G"))));
   Block* c5 = built->find("C5");  // what S5 would have sampled: TRUE
