@@ -1,4 +1,4 @@
-add_executable(jb main.cpp robot_command.cpp run_command.cpp run_args.cpp check_command.cpp device_run.cpp device_watch.cpp device_report.cpp
+add_executable(jb main.cpp robot_command.cpp run_command.cpp check_command.cpp device_run.cpp
   types_command.cpp demo_command.cpp demo_modules.cpp demo_plots.cpp demo_report.cpp
   task_options.cpp gen_command.cpp module_command.cpp module_run_command.cpp assemble_command.cpp
   arm_reformation.cpp

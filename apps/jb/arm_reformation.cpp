@@ -97,7 +97,7 @@ class GenerationRun {
         run.watchdog = a.watchdog;
         run.hold = a.hold;
         run.control = &control;
-        codes_[k] = run_device(run, outcomes_[k]);
+        codes_[k] = run_device_with_signals(run, outcomes_[k]);
         ended_.fetch_add(1);
       });
     }

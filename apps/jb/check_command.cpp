@@ -44,8 +44,7 @@ class ListingTransport final : public Transport {
 
 /// What crosses between the devices of a file: each device's outgoing links, one line each.
 Result<std::vector<std::string>> carried_connections(const RunArgs& a) {
-  TypeLibrary types;
-  types.registry = &jb::blocks::joint_block_registry();
+  TypeLibrary types = jb::blocks::joint_type_library();
   auto spec = load_system_file(a.file, types);
   if (!spec) return spec.error();
   std::vector<std::string> out;
@@ -67,8 +66,7 @@ Result<std::vector<std::string>> carried_connections(const RunArgs& a) {
 /// the file is read; what does not load here is said, as a warning. -1: not such a file.
 int check_each_application(const RunArgs& a, const std::string& whole_error) {
   if (!a.app.empty() || !a.device.empty() || fs::path(a.file).extension() != ".sys") return -1;
-  TypeLibrary types;
-  types.registry = &jb::blocks::joint_block_registry();
+  TypeLibrary types = jb::blocks::joint_type_library();
   auto spec = load_system_file(a.file, types);
   if (!spec || spec->applications.size() < 2) return -1;
   std::cout << a.file << ": the whole does not load (" << whole_error

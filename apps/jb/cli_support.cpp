@@ -1,7 +1,5 @@
 #include "cli_support.hpp"
 
-#include "jointblocks/runtime/value.hpp"
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -17,14 +15,6 @@
 extern char** environ;
 
 namespace jb::cli {
-
-std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
-  rt::Value v(*rt::find_builtin_type("TIME"));
-  std::string literal = text;
-  if (literal.find('#') == std::string::npos) literal = "T#" + literal;
-  if (!v.type()->parse(literal, v.data()).empty()) return std::nullopt;
-  return std::chrono::nanoseconds(v.as<rt::Time>().ns);
-}
 
 Result<std::vector<double>> parse_numbers(std::string_view text, std::string_view option) {
   std::vector<double> out;
@@ -107,13 +97,6 @@ bool on_path(const std::string& program) {
 
 bool stderr_is_terminal() {
   return ::isatty(STDERR_FILENO) == 1;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::llround(p * static_cast<double>(v.size() - 1)));
-  return v[k];
 }
 
 }  // namespace jb::cli

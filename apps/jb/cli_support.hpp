@@ -9,12 +9,14 @@
 #include <string_view>
 #include <vector>
 
+#include "jointblocks/common/percentile.hpp"
 #include "jointblocks/common/result.hpp"
+#include "jointblocks/distributed/device_run.hpp"
 
 namespace jb::cli {
 
-/// "2s", "500ms", "T#1m": an IEC 61499 TIME, with or without its T#; nullopt if it is not one.
-std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text);
+/// "2s", "500ms", "T#1m" (the device run's, so that every option reads a duration alike).
+using jb::distributed::parse_duration;
 
 /// "0.1,0.2,-3e-2": every cell a whole finite number (spaces around it allowed), else an error
 /// naming the option and the cell ("--from: '0.7x' is not a finite number").
@@ -36,8 +38,6 @@ bool on_path(const std::string& program);
 /// Whether stderr is a terminal (progress is redrawn in place only there).
 bool stderr_is_terminal();
 
-/// The value at fraction `p` (0..1) of `v` sorted, nearest rank; 0 for none (callers that
-/// print it check for none first).
-double percentile(std::vector<double> v, double p);
+using jb::percentile;
 
 }  // namespace jb::cli

@@ -120,8 +120,7 @@ int type_coverage(const std::string& dir_arg) {
                                  ? std::string(".")
                                  : rel.begin()->string()];
     ++folder.types;
-    TypeLibrary types;
-    types.registry = &jb::blocks::joint_block_registry();
+    TypeLibrary types = jb::blocks::joint_type_library();
     auto tf = load_type_file(f, types);
     if (!tf) {
       folder.missing.emplace_back(rel.string(), "its file does not load: " + tf.error().message);

@@ -55,8 +55,7 @@ void on_signal(int s) {
 
 /// The devices of `file` that would run (those holding blocks of the selected applications).
 Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
-  rt::TypeLibrary types;
-  types.registry = &jb::blocks::joint_block_registry();
+  rt::TypeLibrary types = jb::blocks::joint_type_library();
   auto sys = rt::load_system_file(a.file, types);
   if (!sys) return sys.error();
   auto net = rt::system_network(*sys, a.app, "");

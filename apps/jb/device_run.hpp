@@ -1,5 +1,5 @@
-// `jb run`: a system, or with --device one device of a distributed system (its links to the
-// others over DDS, the start barrier, the watchdog and the hold, the end), run to its outcome.
+// `jb run`: a system, or with --device one device of a distributed system, run to its outcome
+// by the device run (jointblocks/distributed/device_run.hpp), with this process's stop flag.
 #pragma once
 
 #include <atomic>
@@ -14,7 +14,11 @@ namespace jb::cli {
 std::atomic<bool>& stop_requested();
 void stop_on_signals();
 
-/// Runs `a`; returns its exit code (exit_codes.hpp), what a supervisor reads of the run in `out`.
-int run_device(const RunArgs& a, jb::distributed::DeviceOutcome& out);
+/// Runs `a` with stop_requested() as its stop flag (unless it has one); returns its exit code
+/// (exit_codes.hpp), what a supervisor reads of the run in `out`.
+int run_device_with_signals(const RunArgs& a, jb::distributed::DeviceOutcome& out);
+
+using jb::distributed::exact_joint_values;
+using jb::distributed::simulations_ended;
 
 }  // namespace jb::cli

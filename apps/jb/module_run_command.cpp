@@ -125,7 +125,7 @@ int run_placed(const ModuleRunArgs& a, modules::ModuleDescription& m,
     }
   });
   distributed::DeviceOutcome outcome;
-  const int code = run_device(run, outcome);
+  const int code = run_device_with_signals(run, outcome);
   finished.store(true);
   watch.join();
   std::printf("jb module run: module '%s': generation %llu ended (exit code %d)\n", m.id.c_str(),

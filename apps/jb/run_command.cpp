@@ -51,7 +51,7 @@ using namespace jb::rt;
 int run(const RunArgs& a) {
   jb::distributed::DeviceOutcome out;
   out.device = a.device;
-  out.exit_code = run_device(a, out);
+  out.exit_code = run_device_with_signals(a, out);
   if (!a.outcome.empty()) {
     if (auto w = jb::distributed::write_outcome(out, a.outcome); !w) {
       std::cerr << "jb run: " << w.error().message << '\n';

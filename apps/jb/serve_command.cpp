@@ -14,7 +14,6 @@
 
 #include "cli_support.hpp"
 #include "device_run.hpp"
-#include "device_run_phases.hpp"
 #include "jointblocks/blocks/drive.hpp"
 #include "jointblocks/blocks/fbdk_network.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -159,8 +158,7 @@ struct BootArgs {
 };
 
 int boot(const BootArgs& a) {
-  rt::TypeLibrary types;
-  types.registry = &blocks::joint_block_registry();
+  rt::TypeLibrary types = blocks::joint_type_library();
   auto sys = rt::load_system_file(a.file, types);
   if (!sys) {
     std::cerr << "jb boot: " << sys.error().message << '\n';

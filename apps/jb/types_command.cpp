@@ -143,8 +143,7 @@ int list_types(const RunArgs& a) {
     for (const fs::path& f : files) {
       const std::string name = f.stem().string();
       if (registry.contains(name)) continue;  // its C++ implementation wins (listed above)
-      TypeLibrary types;
-      types.registry = &jb::blocks::joint_block_registry();
+      TypeLibrary types = jb::blocks::joint_type_library();
       auto tf = loader.load_file(f, types);
       std::string kind = tf ? kind_name(tf->kind) : "unreadable file", why;
       if (tf && tf->body) {

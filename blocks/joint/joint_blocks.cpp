@@ -31,6 +31,12 @@ const rt::TypeRegistry& joint_block_registry() {
   return *r;
 }
 
+rt::TypeLibrary joint_type_library() {
+  rt::TypeLibrary types;
+  types.registry = &joint_block_registry();
+  return types;
+}
+
 std::filesystem::path joint_types_dir() {
   return data_dir("types");
 }

@@ -5,6 +5,7 @@
 
 #include "jointblocks/blocks/robot_types.hpp"
 #include "jointblocks/common/result.hpp"
+#include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/type_registry.hpp"
 
 namespace jb::rt {
@@ -20,6 +21,9 @@ void register_joint_blocks(rt::TypeRegistry& registry);
 
 /// The standard blocks and the joint-module blocks: what `jb` runs networks with.
 const rt::TypeRegistry& joint_block_registry();
+
+/// An empty type library over joint_block_registry(): what a file jb reads is loaded into.
+rt::TypeLibrary joint_type_library();
 
 /// The directory of the joint modules' type files (the adapters JOINT_PARAMS, KIN_LINK,
 /// DYN_LINK and the composites KINEMATICS, DYNAMICS, JOINT_MODULE): put it on a type path.

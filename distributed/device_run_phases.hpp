@@ -1,6 +1,6 @@
-// The phases of `jb run` (device_run.hpp) as one class: device_run.cpp opens, waits for the
-// peers and arms the watchdog; device_watch.cpp watches the run to its end; device_report.cpp
-// reports it. Only those three files include this.
+// The phases of the device run (jointblocks/distributed/device_run.hpp) as one class:
+// device_run.cpp opens, waits for the peers and arms the watchdog; device_watch.cpp watches the run
+// to its end; device_report.cpp reports it. Only those three files include this.
 #pragma once
 
 #include <algorithm>
@@ -10,7 +10,6 @@
 #include <memory>
 #include <optional>
 
-#include "device_run.hpp"
 #include "jointblocks/blocks/remote_drive.hpp"
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/common/log.hpp"
@@ -18,6 +17,7 @@
 #include "jointblocks/dds/dds_comm_bus.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/device_run.hpp"
 #include "jointblocks/distributed/fault_hold.hpp"
 #include "jointblocks/distributed/joint_state_feed.hpp"
 #include "jointblocks/distributed/peer_watch.hpp"
@@ -26,15 +26,7 @@
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/test_report.hpp"
 
-namespace jb::cli {
-
-/// The arm's joint values, each to the last bit (" %.17g" each): runs compare them as text.
-std::string exact_joint_values(const jb::blocks::SimulatedArm& arm);
-/// SIM_CONTROL made or drove at least one arm of the system, and every one has run its CYCLES.
-/// A generated controller's system ends there, as `jb demo`'s run does.
-bool simulations_ended(const rt::System& system);
-/// The same for every system that shares `services` (a served device's resources).
-bool simulations_ended(rt::SystemServices& services);
+namespace jb::distributed {
 
 /// Prints every dispatched event: the user asked for it (--trace), so it is on the hot path.
 class TracePrinter : public rt::DispatchObserver {
@@ -52,8 +44,8 @@ struct Distribution {
   std::unique_ptr<jb::dds::Participant> participant;
   std::unique_ptr<jb::dds::DdsTransport> transport;
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
-  std::unique_ptr<jb::dds::Presence> presence;  ///< the start barrier and the heartbeat
-  std::unique_ptr<jb::distributed::JointStateFeed> joint_states;  ///< ROS 2's /joint_states
+  std::unique_ptr<jb::dds::Presence> presence;   ///< the start barrier and the heartbeat
+  std::unique_ptr<JointStateFeed> joint_states;  ///< ROS 2's /joint_states
   /// The system's services, which use `bus` (the system is loaded with them).
   std::shared_ptr<jb::rt::SystemServices> services = std::make_shared<jb::rt::SystemServices>();
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
@@ -77,7 +69,7 @@ struct Distribution {
 /// presence), and only then what those callbacks use (members are destroyed in reverse order).
 class DeviceRun {
  public:
-  DeviceRun(const RunArgs& args, jb::distributed::DeviceOutcome& outcome) : a(args), out(outcome) {}
+  DeviceRun(const DeviceRunOptions& args, DeviceOutcome& outcome) : a(args), out(outcome) {}
   ~DeviceRun() {
     if (sys) sys->stop();
     if (dds) dds->close();
@@ -105,15 +97,14 @@ class DeviceRun {
   void report_drives();
   void report_links();
 
-  const RunArgs& a;
-  jb::distributed::DeviceOutcome& out;
+  const DeviceRunOptions& a;
+  DeviceOutcome& out;
   std::optional<std::chrono::nanoseconds> limit;  ///< --for
   std::optional<Distribution> dds;
   std::unique_ptr<jb::blocks::DriveLinks> drives;  ///< outlives the blocks bound to its drives
   std::unique_ptr<rt::System> sys;
-  std::optional<jb::distributed::FaultHold>
-      fault_hold;  ///< the simulator's fault to its hold's end
-  jb::distributed::WatchLimits watch;
+  std::optional<FaultHold> fault_hold;  ///< the simulator's fault to its hold's end
+  WatchLimits watch;
   jb::dds::Presence* presence = nullptr;
   bool hold_asked = false;  ///< RunControl::hold passed on to the drive servers
   TracePrinter trace;
@@ -121,4 +112,4 @@ class DeviceRun {
   int exit_code = kExitOk;
 };
 
-}  // namespace jb::cli
+}  // namespace jb::distributed

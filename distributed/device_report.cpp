@@ -1,12 +1,12 @@
-// `jb run`'s report at the end: events, tests, drives, links, and the outcome its supervisor
+// The device run's report at the end: events, tests, drives, links, and the outcome its supervisor
 // reads.
 #include <cmath>
 #include <cstdio>
 
-#include "cli_support.hpp"
 #include "device_run_phases.hpp"
+#include "jointblocks/common/percentile.hpp"
 
-namespace jb::cli {
+namespace jb::distributed {
 
 namespace fs = std::filesystem;
 using namespace jb::rt;
@@ -142,4 +142,4 @@ void DeviceRun::report_links() {
   }
 }
 
-}  // namespace jb::cli
+}  // namespace jb::distributed

@@ -1,25 +1,23 @@
-// `jb run`'s watch: the resources started, the run watched until it ends (a fault, a failed or
-// departed peer, the tests' end, --for, a signal).
-#include <csignal>
+// The device run's watch: the resources started, the run watched until it ends (a fault, a failed
+// or departed peer, the tests' end, --for, a signal).
 #include <cstdio>
 #include <thread>
 
 #include "device_run_phases.hpp"
 
-namespace jb::cli {
+namespace jb::distributed {
 
 namespace fs = std::filesystem;
 using namespace jb::rt;
 
 int DeviceRun::watch_until_end() {
-  stop_on_signals();
   for (Resource* r : sys->resources()) {
     if (a.trace) r->set_observer(&trace);
   }
   for (Resource* r : sys->resources()) r->start();
   start = std::chrono::steady_clock::now();
   if (a.control) a.control->started.store(true);
-  while (!stop_requested().load() && !sys->test_report().end_requested.load() &&
+  while (!(a.stop && a.stop->load()) && !sys->test_report().end_requested.load() &&
          !(a.control && a.control->end.load()) &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
     // What needs acting on at once does not wait for this loop: the simulator's watchdog holds
@@ -76,14 +74,14 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   if (drives)
     for (const auto& server : drives->servers()) servers.push_back(server.get());
   switch (fault_hold->look(servers, now)) {
-    case jb::distributed::FaultHold::Step::None:
+    case FaultHold::Step::None:
       break;
-    case jb::distributed::FaultHold::Step::Naming:
-    case jb::distributed::FaultHold::Step::Holding:
+    case FaultHold::Step::Naming:
+    case FaultHold::Step::Holding:
       return Verdict::Go;
-    case jb::distributed::FaultHold::Step::Over:
+    case FaultHold::Step::Over:
       return Verdict::End;
-    case jb::distributed::FaultHold::Step::Reported: {
+    case FaultHold::Step::Reported: {
       const auto& f = fault_hold->fault();
       if (!f->requested.empty()) {
         // Asked for by the host (an arm about to be re-formed): no failure, nobody to blame.
@@ -110,7 +108,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   // purpose below: a simulator that held after a fault and left must not end this one's run
   // as if it were done).
   if (sys->links() && now - start > watch.silence) {
-    if (auto p = jb::distributed::failed_peer(*presence, watch.silence)) {
+    if (auto p = failed_peer(*presence, watch.silence)) {
       log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
                  "); this device sends nothing more and stops");
       exit_code = kExitPeerFailed;
@@ -145,7 +143,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   }
   // A device that is silent or gone (not yet failed by the 100 ms above) keeps this one from
   // ending on purpose: a peer that stops because of it says STOPPING too.
-  if (!jb::distributed::silent_peer(*presence, 3).empty()) return Verdict::Go;
+  if (!silent_peer(*presence, 3).empty()) return Verdict::Go;
   // The simulator's device: every arm it serves has run its CYCLES (as in one process).
   if (drives && !drives->servers().empty() &&
       std::all_of(drives->servers().begin(), drives->servers().end(),
@@ -180,4 +178,4 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   return Verdict::Go;
 }
 
-}  // namespace jb::cli
+}  // namespace jb::distributed

@@ -1,21 +1,22 @@
-#include "run_args.hpp"
-
+// The one way jb loads a system to run it, and reads a duration given as text.
 #include <arpa/inet.h>
-
-#include "jointblocks/blocks/fbdk_network.hpp"
-#include "jointblocks/runtime/system_services.hpp"
 
 #include <filesystem>
 
+#include "jointblocks/blocks/fbdk_network.hpp"
 #include "jointblocks/blocks/joint_blocks.hpp"
+#include "jointblocks/distributed/device_run.hpp"
+#include "jointblocks/runtime/system_services.hpp"
+#include "jointblocks/runtime/value.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 
-namespace jb::cli {
+namespace jb::distributed {
 
 using namespace jb::rt;
 
-Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transport* transport,
-                                     std::shared_ptr<SystemServices> services) {
+Result<std::unique_ptr<System>> load_system(const DeviceRunOptions& a, bool manual_clock,
+                                            Transport* transport,
+                                            std::shared_ptr<SystemServices> services) {
   SystemOptions opt;
   opt.transport = transport;
   opt.services = services ? std::move(services) : std::make_shared<SystemServices>();
@@ -35,8 +36,7 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transp
   opt.registry = &jb::blocks::joint_block_registry();
   opt.manual_clock = manual_clock;
   if (std::filesystem::path(a.file).extension() == ".sys") {
-    TypeLibrary types;
-    types.registry = &jb::blocks::joint_block_registry();
+    TypeLibrary types = jb::blocks::joint_type_library();
     auto spec = load_system_file(a.file, types);
     if (!spec) return spec.error();
     if (auto r = jb::blocks::check_chain_tasks(*spec); !r) return r.error();
@@ -44,4 +44,12 @@ Result<std::unique_ptr<System>> load(const RunArgs& a, bool manual_clock, Transp
   return System::load(a.file, opt);
 }
 
-}  // namespace jb::cli
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
+  rt::Value v(*rt::find_builtin_type("TIME"));
+  std::string literal = text;
+  if (literal.find('#') == std::string::npos) literal = "T#" + literal;
+  if (!v.type()->parse(literal, v.data()).empty()) return std::nullopt;
+  return std::chrono::nanoseconds(v.as<rt::Time>().ns);
+}
+
+}  // namespace jb::distributed
