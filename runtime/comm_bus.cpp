@@ -1,5 +1,6 @@
 #include "jointblocks/runtime/comm_bus.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <map>
@@ -105,20 +106,54 @@ void LocalCommBus::respond(const std::string&, std::uint64_t token,
   to->deliver(message);
 }
 
-std::vector<std::byte> encode_values(std::span<const Value> values) {
-  std::vector<std::byte> out;
-  for (const Value& v : values) {
-    const std::string& name = v.type()->name();
-    if (name.size() > 255) return {};
-    out.push_back(static_cast<std::byte>(name.size()));
-    for (char c : name) out.push_back(static_cast<std::byte>(c));
-    const std::size_t at = out.size();
-    out.resize(at + wire_capacity(*v.type()));
-    const std::size_t n = encode_value(*v.type(), v.data(), std::span<std::byte>(out).subspan(at));
-    if (n == 0) return {};
-    out.resize(at + n);
+namespace {
+/// A bus with nothing prepared per ID: each message goes through publish(id, ...).
+class PublishById final : public Publication {
+ public:
+  PublishById(CommBus& bus, std::string id) : bus_(bus), id_(std::move(id)) {}
+  void send(std::span<const std::byte> message) override { bus_.publish(id_, message); }
+
+ private:
+  CommBus& bus_;
+  const std::string id_;
+};
+}  // namespace
+
+std::unique_ptr<Publication> CommBus::publication(const std::string& id) {
+  return std::make_unique<PublishById>(*this, id);
+}
+
+std::size_t values_capacity(std::span<const Value* const> values) {
+  std::size_t n = 0;
+  for (const Value* v : values)
+    if (v->type()) n += 1 + v->type()->name().size() + wire_capacity(*v->type());
+  return std::max<std::size_t>(n, 1);
+}
+
+std::size_t encode_values_into(std::span<const Value* const> values, std::span<std::byte> out) {
+  std::size_t at = 0;
+  for (const Value* v : values) {
+    if (!v->type()) return 0;  // an input of no type yet (ANY, not set)
+    const std::string& name = v->type()->name();
+    if (name.size() > 255 || at + 1 + name.size() > out.size()) return 0;
+    out[at++] = static_cast<std::byte>(name.size());
+    for (char c : name) out[at++] = static_cast<std::byte>(c);
+    const std::size_t n = encode_value(*v->type(), v->data(), out.subspan(at));
+    if (n == 0) return 0;
+    at += n;
   }
-  if (out.empty()) out.push_back(std::byte{0xff});  // no values: a message all the same
+  if (at == 0) {  // no values: a message all the same
+    if (out.empty()) return 0;
+    out[at++] = std::byte{0xff};
+  }
+  return at;
+}
+
+std::vector<std::byte> encode_values(std::span<const Value> values) {
+  std::vector<const Value*> each;
+  for (const Value& v : values) each.push_back(&v);
+  std::vector<std::byte> out(values_capacity(each));
+  out.resize(encode_values_into(each, out));
   return out;
 }
 

@@ -43,9 +43,9 @@ class CommBlock : public BasicBlock {
   /// Its system's bus (INIT and later: the block is on a resource by then).
   CommBus& bus() const { return resource()->services().comm_bus(); }
   /// Empty if `m` fits the bus, else why not (the block's STATUS).
-  std::string too_large(const std::vector<std::byte>& m) const {
-    if (m.size() <= bus().max_message()) return {};
-    return "a message of " + std::to_string(m.size()) + " bytes, over the bus's " +
+  std::string too_large(std::size_t size) const {
+    if (size <= bus().max_message()) return {};
+    return "a message of " + std::to_string(size) + " bytes, over the bus's " +
            std::to_string(bus().max_message());
   }
   void make_inputs(int n) {
@@ -256,7 +256,8 @@ class Publisher final : public CommBlock {
         sender_ = std::move(*s);
       }
       ready_ = *QI;
-      if (ready_ && !sender_) bus().advertise(*ID);
+      publication_.reset();
+      if (ready_ && !sender_) prepare_bus();
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
@@ -276,22 +277,62 @@ class Publisher final : public CommBlock {
       (*CNF)();
       return;
     }
-    const std::vector<std::byte> m = message();
-    const std::string over = m.empty() ? "a value too large to send" : too_large(m);
-    if (!over.empty()) {
+    // The runtime's bus: the buffer and the way out found at INIT; nothing allocated here
+    // unless an input of type ANY took another type since (the buffer is sized again).
+    std::size_t n = encode_values_into(sd_values_, bus_out_);
+    if (n == 0 && sd_types_changed()) {
+      size_bus_buffer();
+      n = encode_values_into(sd_values_, bus_out_);
+    }
+    if (n == 0 || n > bus().max_message()) {
       QO = false;
-      STATUS = over;
+      if (const std::string untyped = untyped_input(); !untyped.empty())
+        STATUS = untyped + " has no type (connect it or give it a value)";
+      else if (n == 0)
+        STATUS = "a value too large to send";
+      else
+        STATUS = too_large(n);
       (*CNF)();
       return;
     }
-    bus().publish(*ID, m);
+    publication_->send(std::span<const std::byte>(bus_out_.data(), n));
     QO = true;
     STATUS = "OK";
     (*CNF)();
   }
-  void on_stop() override { sender_.reset(); }
+  /// At INIT, for the runtime's bus: SD_1..SD_n's values, a buffer for their largest message
+  /// and the bus's way out for this ID.
+  void prepare_bus() {
+    sd_values_.clear();
+    for (const auto& p : sd_) sd_values_.push_back(&p->value());
+    size_bus_buffer();
+    publication_ = bus().publication(*ID);
+  }
+  void size_bus_buffer() {
+    sd_types_.clear();
+    for (const Value* v : sd_values_) sd_types_.push_back(v->type());
+    bus_out_.assign(values_capacity(sd_values_), std::byte{0});
+  }
+  bool sd_types_changed() const {
+    for (std::size_t i = 0; i < sd_values_.size(); ++i)
+      if (sd_values_[i]->type() != sd_types_[i]) return true;
+    return false;
+  }
+  /// The first SD_i of no type, or empty.
+  std::string untyped_input() const {
+    for (std::size_t i = 0; i < sd_values_.size(); ++i)
+      if (!sd_values_[i]->type()) return "SD_" + std::to_string(i + 1);
+    return {};
+  }
+  void on_stop() override {
+    sender_.reset();
+    publication_.reset();
+  }
   bool ready_ = false;
   std::unique_ptr<fbdk::UdpSender> sender_;
+  std::unique_ptr<Publication> publication_;
+  std::vector<std::byte> bus_out_;
+  std::vector<const DataType*> sd_types_;  ///< SD_i's types when bus_out_ was sized
 };
 
 /// SERVER_m_n (4diac's naming, as CLIENT_m_n): m SD inputs (the response), n RD outputs (what
@@ -369,7 +410,7 @@ class Server final : public CommBlock {
       return;
     }
     const std::vector<std::byte> m = message();
-    if (const std::string over = too_large(m); !over.empty()) {
+    if (const std::string over = too_large(m.size()); !over.empty()) {
       // Not sent, and said so in QO and STATUS (RSP has no event of its own to answer with);
       // the client hears nothing, as of a server that does not answer.
       QO = false;
@@ -464,7 +505,7 @@ class Client final : public CommBlock {
       return;
     }
     const std::vector<std::byte> m = ready_ && *QI ? message() : std::vector<std::byte>{};
-    const std::string over = ready_ && *QI ? too_large(m) : std::string();
+    const std::string over = ready_ && *QI ? too_large(m.size()) : std::string();
     if (!ready_ || !*QI || !over.empty() || !bus().request(*ID, m, box_)) {
       QO = false;
       STATUS = !ready_ ? "not initialised" : !over.empty() ? over : "no server for ID " + *ID;

@@ -62,8 +62,24 @@ void DdsCommBus::send(Writer* w, std::uint64_t origin, std::uint64_t token,
   w->write(std::span<const std::byte>(buf.data(), kHeader + m.size()), 0);
 }
 
-void DdsCommBus::advertise(const std::string& id) {
-  writer("pub/" + id);
+/// A PUBLISH of one ID: its subscribers in this process, then its DDS writer, found at INIT.
+class DdsCommBus::DdsPublication final : public rt::Publication {
+ public:
+  DdsPublication(DdsCommBus& bus, std::string id, Writer* writer)
+      : bus_(bus), id_(std::move(id)), writer_(writer) {}
+  void send(std::span<const std::byte> message) override {
+    bus_.deliver_published(id_, message);
+    bus_.send(writer_, bus_.me_, 0, message);
+  }
+
+ private:
+  DdsCommBus& bus_;
+  const std::string id_;
+  Writer* const writer_;
+};
+
+std::unique_ptr<rt::Publication> DdsCommBus::publication(const std::string& id) {
+  return std::make_unique<DdsPublication>(*this, id, writer("pub/" + id));
 }
 
 void DdsCommBus::subscribe(const std::string& id, std::shared_ptr<rt::Mailbox> box) {

@@ -1,17 +1,23 @@
 // What the 4diac IDE's side adds to the event path allocates nothing either
 // (allocation_counter.hpp): dispatch with a watched event and a forced input (jb serve's
-// monitoring), and PUBLISH over FORTE's IP layer (fbdk[].ip: an INIT-sized buffer and one datagram
-// per REQ).
+// monitoring), PUBLISH over FORTE's IP layer (fbdk[].ip: an INIT-sized buffer and one datagram
+// per REQ), and PUBLISH on the runtime's own bus (an INIT-sized buffer and the way out found at
+// INIT: what a DDS bus's REQ does before its writer).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstring>
+
 #include "allocation_counter.hpp"
 #include "jointblocks/management/resource_monitor.hpp"
+#include "jointblocks/runtime/comm_bus.hpp"
 #include "jointblocks/runtime/network.hpp"
 #include "jointblocks/runtime/resource.hpp"
+#include "jointblocks/runtime/system_services.hpp"
 #include "standard_options.hpp"
 
 namespace jb {
@@ -113,6 +119,82 @@ TEST(NoAllocation, APublishOverFortesIpLayer) {
   ASSERT_EQ(n, 21);
   EXPECT_EQ(datagram[0], 0x4B);
   EXPECT_EQ(datagram[9], 0x50);
+}
+
+/// A bus whose publications keep the last message in a fixed buffer: what a PUBLISH hands its
+/// bus, seen without a transport's own costs.
+class KeepingBus final : public rt::LocalCommBus {
+ public:
+  std::array<std::byte, 128> last{};
+  std::size_t last_size = 0;
+  int sent = 0;
+  std::string id;  ///< the ID the publication was asked for
+  std::unique_ptr<rt::Publication> publication(const std::string& asked) override {
+    id = asked;
+    return std::make_unique<Keeping>(*this);
+  }
+
+ private:
+  struct Keeping final : rt::Publication {
+    explicit Keeping(KeepingBus& b) : bus(b) {}
+    void send(std::span<const std::byte> m) override {
+      bus.last_size = m.size() <= bus.last.size() ? m.size() : 0;
+      std::memcpy(bus.last.data(), m.data(), bus.last_size);
+      ++bus.sent;
+    }
+    KeepingBus& bus;
+  };
+};
+
+TEST(NoAllocation, APublishOnTheRuntimesBus) {
+  using namespace rt;
+  test::ManualResource m;
+  KeepingBus bus;
+  m.res.services().use_comm_bus(&bus);
+  NetworkSpec s;
+  s.blocks.push_back({"PUB",
+                      "PUBLISH_2",
+                      {{"QI", "TRUE", {}},
+                       {"ID", "arm/setpoint", {}},
+                       {"SD_1", "LREAL#2.5", {}},
+                       {"SD_2", "STRING#'a message'", {}}},
+                      {},
+                      {}});
+  auto built = m.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  Block* pub = built->find("PUB");
+  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
+  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
+  m.res.start_manual();
+  m.res.enqueue(EventTarget{pub, init});
+  m.res.run_until_idle();
+  EXPECT_EQ(bus.id, "arm/setpoint");
+  for (int i = 0; i < 10; ++i) m.res.enqueue(EventTarget{pub, req});  // warm up
+  m.res.run_until_idle();
+  AllocationCounter counter;
+  for (int i = 0; i < 1000; ++i) {
+    m.res.enqueue(EventTarget{pub, req});
+    m.res.run_until_idle();
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+  m.res.services().use_comm_bus(nullptr);
+  EXPECT_EQ(bus.sent, 1010);
+  // The bus's message format, by hand: per value its type name's length, the name, the value
+  // (LREAL as its 8 bytes, STRING as a 4-byte length and its characters).
+  ASSERT_EQ(bus.last_size, 1u + 5 + 8 + 1 + 6 + 4 + 9);
+  const auto* b = reinterpret_cast<const unsigned char*>(bus.last.data());
+  EXPECT_EQ(b[0], 5);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b + 1), 5), "LREAL");
+  double v = 0;
+  std::memcpy(&v, b + 6, 8);
+  EXPECT_EQ(v, 2.5);
+  EXPECT_EQ(b[14], 6);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b + 15), 6), "STRING");
+  std::uint32_t n = 0;
+  std::memcpy(&n, b + 21, 4);
+  EXPECT_EQ(n, 9u);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b + 25), 9), "a message");
 }
 
 }  // namespace

@@ -32,10 +32,12 @@ class DdsCommBus final : public rt::LocalCommBus {
                std::shared_ptr<rt::Mailbox> replies) override;
   void respond(const std::string& id, std::uint64_t token,
                std::span<const std::byte> message) override;
-  void advertise(const std::string& id) override;
+  /// Its writer made now, so that the first message is not lost to discovery.
+  std::unique_ptr<rt::Publication> publication(const std::string& id) override;
   void advertise_requests(const std::string& id) override;
 
  private:
+  class DdsPublication;
   Writer* writer(const std::string& what);
   void reader(const std::string& what, MessageHandler handler);
   void send(Writer* w, std::uint64_t origin, std::uint64_t token, std::span<const std::byte> m);

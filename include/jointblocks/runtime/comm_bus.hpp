@@ -49,6 +49,14 @@ class Mailbox : public std::enable_shared_from_this<Mailbox> {
   std::atomic<bool> open_{true};
 };
 
+/// Where one PUBLISH's messages go, found once at its INIT (CommBus::publication), so that a REQ
+/// looks up nothing and allocates nothing on its way to the bus's transport.
+class Publication {
+ public:
+  virtual ~Publication() = default;
+  virtual void send(std::span<const std::byte> message) = 0;
+};
+
 class CommBus {
  public:
   virtual ~CommBus() = default;
@@ -65,9 +73,10 @@ class CommBus {
   /// The server's answer to the request that came with `token`.
   virtual void respond(const std::string& id, std::uint64_t token,
                        std::span<const std::byte> message) = 0;
-  /// A PUBLISH (or a CLIENT) of `id` is here and will send: a bus that reaches other processes
-  /// prepares its way there now, at INIT, so that the first message is not lost to discovery.
-  virtual void advertise(const std::string& /*id*/) {}
+  /// A PUBLISH of `id` is here and will send through what this returns: a bus that reaches other
+  /// processes prepares its way there now, at INIT, so that the first message is not lost to
+  /// discovery. The publication lives no longer than the bus.
+  virtual std::unique_ptr<Publication> publication(const std::string& id);
   /// The largest message this bus carries (bytes): a block refuses a larger one with a STATUS
   /// (a bus never drops one in silence).
   virtual std::size_t max_message() const { return SIZE_MAX; }
@@ -115,6 +124,11 @@ std::string unsupported_protocol(std::string_view id);
 /// A value list as a bus message: per value, its type name's length (one byte), the name, the
 /// wire encoding. Empty on failure (a string too long to send).
 std::vector<std::byte> encode_values(std::span<const Value> values);
+/// The most bytes encode_values_into can write for values of these types (a buffer sized once).
+std::size_t values_capacity(std::span<const Value* const> values);
+/// The same message into `out`: its size, 0 if it does not fit (a string too long to send) or a
+/// value has no type.
+std::size_t encode_values_into(std::span<const Value* const> values, std::span<std::byte> out);
 /// Reads a message into `out` (already typed: a block's RD ports); an error says what does not
 /// fit ("RD_2 is INT, received DINT").
 Result<bool> decode_values(std::span<const std::byte> message, std::span<Value*> out);
