@@ -103,6 +103,28 @@ TEST(Compatibility, AMessageOverTheBusesLimitIsRefusedWithAStatusNeverDroppedInS
   EXPECT_EQ(bus.published, 1);  // nothing given to the bus
 }
 
+TEST(Compatibility, APublishOfAnInputOfNoTypeIsRefusedWithAStatus) {
+  // SD_1 is ANY, never connected nor set: nothing to encode. Then given a STRING after INIT, the
+  // buffer sized at INIT for no type is sized again and the message goes.
+  SmallBus bus;
+  auto h = BlockHarness::create("PUBLISH_1", jb::blocks::standard_registry()).value();
+  h->services().use_comm_bus(&bus);
+  h->set("QI", Value::of(true));
+  h->set("ID", wstring("untyped"));
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  auto refused = h->fire("REQ");
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_FALSE(refused[0]["QO"].as<bool>());
+  EXPECT_NE(refused[0]["STATUS"].as<std::string>().find("SD_1 has no type"), std::string::npos)
+      << refused[0]["STATUS"].as<std::string>();
+  EXPECT_EQ(bus.published, 0);
+  h->set("SD_1", Value::of(std::string("abc")));
+  auto sent = h->fire("REQ");
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_TRUE(sent[0]["QO"].as<bool>()) << sent[0]["STATUS"].as<std::string>();
+  EXPECT_EQ(bus.published, 1);
+}
+
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("jb_compat_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }

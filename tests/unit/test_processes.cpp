@@ -7,19 +7,24 @@
 
 #include <array>
 #include <cctype>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "external_data.hpp"
+#include "jointblocks/common/child_process.hpp"
 
 namespace jb {
 namespace {
@@ -192,6 +197,43 @@ TEST(Processes, ADeviceThatCannotFindItsPeersSaysWhoIsMissing) {
   const CommandResult r = run("run " + file + " --device B --wait 300ms --partition jb-alone");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("device B: no answer from A after 300ms"), std::string::npos) << r.out;
+}
+
+// SIGTERM while the device waits for its peers ends the wait at once, with a line that says so
+// (not "no answer after 30s"), and the exit code of a run that did not start for want of peers.
+TEST(Processes, ASignalDuringTheStartBarrierEndsTheWaitAndSaysSo) {
+  const std::string file = std::string(JB_TESTS_DIR) + "/data/ticker.sys";
+  auto p = ChildProcess::spawn_piped(
+      {JB_BINARY, "run", file, "--device", "B", "--wait", "30s", "--partition", "jb-signalled"});
+  ASSERT_TRUE(p) << p.error().message;
+  // Sent once the process catches SIGTERM (/proc's SigCgt), so the default action cannot race.
+  const auto caught = [pid = p->pid()] {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigCgt:", 0) == 0)
+        return (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1) & 1) != 0;
+    return false;
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!caught() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(caught());
+  const auto sent = std::chrono::steady_clock::now();
+  p->signal(SIGTERM);
+  std::optional<int> status;
+  std::string out;
+  while (!(status = p->poll()) &&
+         std::chrono::steady_clock::now() - sent < std::chrono::seconds(10)) {
+    p->read_output(out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  p->read_output(out);
+  ASSERT_TRUE(status) << out;
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(5));
+  ASSERT_TRUE(WIFEXITED(*status)) << out;
+  EXPECT_EQ(WEXITSTATUS(*status), 3) << out;
+  EXPECT_NE(out.find("device B: stopped (a signal) before every peer was there"), std::string::npos)
+      << out;
 }
 
 // jb deploy passes jb run's options on: a system whose types are on a path of the user's runs
