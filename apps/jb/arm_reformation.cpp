@@ -19,6 +19,7 @@
 
 #include "cli_support.hpp"
 #include "device_run.hpp"
+#include "generation_run.hpp"
 #include "jointblocks/common/exit_codes.hpp"
 #include "jointblocks/common/number_text.hpp"
 #include "jointblocks/modules/arm_assembly.hpp"
@@ -64,69 +65,6 @@ std::string listed(const std::vector<std::string>& ids) {
 /// The arm's joint state by module: what a re-formed arm starts from.
 struct HeldState {
   std::map<std::string, std::pair<double, double>> by_module;  ///< id: (q, qd)
-};
-
-/// One generation's Task and Sim devices, each on a thread of its own, under one RunControl.
-class GenerationRun {
- public:
-  GenerationRun(const AssembleArgs& a, const fs::path& system, const std::string& partition,
-                ArmTrace::Generation* trace) {
-    if (trace) {
-      // Preallocated rows: the observer runs on SIM_CONTROL's thread and allocates nothing.
-      control.observe = [trace](std::span<const double> q, std::span<const double> qd,
-                                std::span<const double> tau) {
-        const auto n = static_cast<std::size_t>(trace->dof);
-        const std::size_t k = trace->written.load(std::memory_order_relaxed);
-        if ((k + 1) * 3 * n > trace->rows.size() || q.size() != n) return;
-        double* row = trace->rows.data() + k * 3 * n;
-        std::copy(q.begin(), q.end(), row);
-        std::copy(qd.begin(), qd.end(), row + n);
-        for (std::size_t j = 0; j < n; ++j) row[2 * n + j] = j < tau.size() ? tau[j] : 0.0;
-        trace->written.store(k + 1, std::memory_order_release);
-      };
-    }
-    for (std::size_t k = 0; k < 2; ++k) {
-      threads_[k] = std::thread([this, &a, system, partition, k] {
-        RunArgs run;
-        run.file = system.string();
-        run.device = k == 0 ? "Task" : "Sim";
-        run.domain = a.domain;  // -1: $JB_DDS_DOMAIN or 0, as the announcements
-        run.partition = partition;
-        run.interfaces = a.interfaces;
-        run.peers = a.peers;
-        run.watchdog = a.watchdog;
-        run.hold = a.hold;
-        run.control = &control;
-        codes_[k] = run_device_with_signals(run, outcomes_[k]);
-        ended_.fetch_add(1);
-      });
-    }
-  }
-  ~GenerationRun() { end(); }
-  GenerationRun(const GenerationRun&) = delete;
-  GenerationRun& operator=(const GenerationRun&) = delete;
-
-  RunControl control;
-  /// Both devices have ended on their own (the line done, a start that failed).
-  bool ended() const { return ended_.load() == 2; }
-  /// Ends both now (after the hold, if one was asked for) and waits for them.
-  void end() {
-    control.end.store(true);
-    for (auto& t : threads_)
-      if (t.joinable()) t.join();
-  }
-  int worst_code() const { return std::max(codes_[0], codes_[1]); }
-  /// The simulated arm's state at the end, by joint (absent: the Sim never made one).
-  std::optional<distributed::DeviceOutcome::Drive> arm() const {
-    if (outcomes_[1].drives.empty()) return std::nullopt;
-    return outcomes_[1].drives.front();
-  }
-
- private:
-  std::thread threads_[2];
-  int codes_[2] = {kExitOk, kExitOk};
-  distributed::DeviceOutcome outcomes_[2];
-  std::atomic<int> ended_{0};
 };
 
 /// One arm formed: its modules, its start (as `jb assemble` options: a fresh assembler given
@@ -430,7 +368,7 @@ int ArmReformation::watch() {
     pending = changes_.size() - 1;
     if (!start(std::move(*formed))) {
       std::cerr << "jb assemble: the placement was not sent\n";
-      return 1;
+      return kExitStartFailed;
     }
     held = false;
     looked = false;  // a change that came while it formed is looked at at once

@@ -11,12 +11,12 @@
 #include <optional>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
-#include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/runtime/harness.hpp"
 #include "jointblocks/runtime/service_sequence.hpp"
 #include "jointblocks/runtime/system_services.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
 #include "jointblocks/st/st_block.hpp"
+#include "junit_report.hpp"
 #include "test_drive.hpp"
 
 namespace jb::cli {
@@ -33,12 +33,6 @@ struct TestArgs {
   bool prefer_type_files = false;
   std::string record;  ///< a table of inputs to fire and record as a new sequence
   std::string output;  ///< where the type file with the recorded sequence goes
-};
-
-struct CaseResult {
-  std::string suite, name;
-  SequenceOutcome outcome;
-  double seconds = 0.0;
 };
 
 /// The .fbt files a TYPE argument names: a file, the .fbt files under a folder, or a type name
@@ -113,43 +107,6 @@ std::unique_ptr<BlockHarness> harness_with_test_drive(std::unique_ptr<Block> blo
   jb::blocks::drive_registry(harness->services())
       .add(RestingTestDrive::kName, std::make_shared<RestingTestDrive>());
   return harness;
-}
-
-bool write_junit(const std::string& file, const std::vector<CaseResult>& results) {
-  std::ofstream out(file);
-  if (!out) return false;
-  std::size_t failures = 0, skipped = 0;
-  for (const auto& r : results) {
-    failures += r.outcome.kind == SequenceOutcome::Kind::Failed;
-    skipped += r.outcome.kind == SequenceOutcome::Kind::Skipped;
-  }
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"jb test\" tests=\""
-      << results.size() << "\" failures=\"" << failures << "\" skipped=\"" << skipped << "\">\n";
-  std::string suite;
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const CaseResult& r = results[k];
-    if (k == 0 || r.suite != suite) {
-      if (!suite.empty()) out << "  </testsuite>\n";
-      suite = r.suite;
-      std::size_t n = 0;  // this run of cases of one type (a type in two places is two suites)
-      for (std::size_t q = k; q < results.size() && results[q].suite == suite; ++q) ++n;
-      out << "  <testsuite name=\"" << xml_escape(suite) << "\" tests=\"" << n << "\">\n";
-    }
-    out << "    <testcase classname=\"" << xml_escape(r.suite) << "\" name=\"" << xml_escape(r.name)
-        << "\" time=\"" << r.seconds << "\"";
-    if (r.outcome.kind == SequenceOutcome::Kind::Passed) {
-      out << "/>\n";
-    } else if (r.outcome.kind == SequenceOutcome::Kind::Failed) {
-      out << ">\n      <failure message=\"" << xml_escape(r.outcome.message) << "\"/>\n"
-          << "    </testcase>\n";
-    } else {
-      out << ">\n      <skipped message=\"" << xml_escape(r.outcome.message) << "\"/>\n"
-          << "    </testcase>\n";
-    }
-  }
-  if (!results.empty()) out << "  </testsuite>\n";
-  out << "</testsuites>\n";
-  return static_cast<bool>(out);
 }
 
 /// `--record INPUTS.csv -o OUT.fbt`: the table fired through a fresh block of the one type,
