@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package jointblocks needs to build, test and run its demo.
+# Installs every Debian package jointblocks needs to build, test and run its demo, and the npm
+# packages of the 3D view (view/web's lockfile: three.js, esbuild, puppeteer-core).
 # Idempotent: does nothing (no apt-get update, no install) when all packages are present.
 set -euo pipefail
 
@@ -16,6 +17,7 @@ required=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox              # plots of the demo
   clang-format             # the style check of scripts/test.sh
+  chromium                 # the 3D view's test: headless, WebGL through SwiftShader
 )
 # Optional: an independent dynamics engine used only by the benchmarks and an extra oracle test.
 optional=(libdart-dev)
@@ -31,14 +33,25 @@ if [ "$want_optional" = 1 ]; then
   done
 fi
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+# Node.js and npm bundle the view's script: Debian's, unless the machine has them already (a
+# Node.js of its own, such as NodeSource's, brings its npm and must not meet Debian's npm).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then missing+=(nodejs npm); fi
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  if [ "$(id -u)" != 0 ]; then sudo_cmd="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "setup: done"
 fi
 
-echo "setup: installing ${missing[*]}"
-sudo_cmd=""
-if [ "$(id -u)" != 0 ]; then sudo_cmd="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo_cmd apt-get update -qq
-$sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "setup: done"
+# The view's npm packages, exactly as its lockfile pins them; again only when the lockfile is
+# newer than what is installed.
+web="$(dirname "$0")/../view/web"
+if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+  [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci in view/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi

@@ -12,6 +12,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# setup.sh installed Chromium and the view's npm packages: the browser tests must run, not skip.
+export JB_REQUIRE_BROWSER=1
 jobs=$(nproc)
 
 # Runs one ctest preset and says how many tests were skipped for missing external files; then

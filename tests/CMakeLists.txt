@@ -240,3 +240,20 @@ endif()
 if(JB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The 3D view: its C++ side here; the page in Debian's Chromium (label browser:
+# tests/browser/view_in_browser.sh, which skips with its reason where Chromium or view/web's npm
+# packages are missing, and fails instead under JB_REQUIRE_BROWSER=1).
+jb_test(test_view unit/test_view.cpp)
+target_link_libraries(test_view PRIVATE jb_view jb_robot)
+target_include_directories(test_view PRIVATE ${PROJECT_SOURCE_DIR}/view ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_view PRIVATE JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+if(NOT JB_TSAN)
+  foreach(which scara planar2)
+    add_test(NAME View.TheRunInABrowser.${which}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_in_browser.sh $<TARGET_FILE:jb>
+        ${PROJECT_SOURCE_DIR} ${which})
+    set_tests_properties(View.TheRunInABrowser.${which} PROPERTIES LABELS browser
+      SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
+  endforeach()
+endif()

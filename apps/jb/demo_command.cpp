@@ -1,5 +1,6 @@
 #include "demo_command.hpp"
 #include "jointblocks/common/exit_codes.hpp"
+#include "view_command.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,7 @@ struct DemoArgs : TaskArgs {
   std::string out = "out/scara";
   bool plots = true;
   bool compare = true;
+  bool view = false;  ///< --view: view.html too (jb view)
   bool distributed = false;
   bool modules = false;  ///< the SCARA from its module processes, its quill swapped mid-line
   bool rt = false;
@@ -111,9 +113,10 @@ int fail(const std::string& message) {
 
 int run_demo(const DemoArgs& a) {
   if (a.modules) {
-    if (a.robot != "scara" || a.distributed || a.rt || !a.ros_namespace.empty()) {
+    if (a.robot != "scara" || a.distributed || a.rt || !a.ros_namespace.empty() || a.view) {
       std::cerr << "jb demo: --modules is the SCARA's (examples/modules/scara), and takes none of "
-                   "--distributed, --rt, --ros-namespace\n";
+                   "--distributed, --rt, --ros-namespace, --view (its arm changes mid-run: the "
+                   "3D view draws one arm)\n";
       return kExitBadInput;
     }
     return run_modules_demo(a, a.out, a.plots, a.domain, a.watchdog);
@@ -184,6 +187,12 @@ int run_demo(const DemoArgs& a) {
       !w)
     return fail(w.error().message);
   print_demo_summary(c, r, plain ? &*plain : nullptr);
+  // The run's folder holds its robot: jb view draws it from there.
+  fs::copy_file(task->sim_model, dir / fs::path(task->sim_model).filename(),
+                fs::copy_options::overwrite_existing, ec);
+  if (ec)
+    std::cerr << "jb demo: warning: the model was not copied into " << dir << ": " << ec.message()
+              << "\n";
   bool plotted = false;
   if (a.plots) {
     auto chain = load_robot(task->sim_model, task->base_link, task->tip_link);
@@ -194,6 +203,13 @@ int run_demo(const DemoArgs& a) {
   }
   std::printf("  wrote %s/{summary.json, trace.csv, controller.sys%s}\n", dir.string().c_str(),
               plotted ? ", *.png" : "");
+  if (a.view) {
+    jb::view::ViewOptions v;
+    v.run_dir = dir;
+    v.base_link = task->base_link;
+    v.tip_link = task->tip_link;
+    if (const int code = write_run_view(v, "jb demo"); code != kExitOk) return code;
+  }
   if (r.distributed && !r.distributed->failure.empty()) {
     std::string ended;
     for (const auto& e : r.distributed->ended) ended += (ended.empty() ? "" : "; ") + e;
@@ -215,6 +231,7 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_flag("!--no-plots", args->plots, "do not render plots");
   cmd->add_flag("!--no-compare", args->compare, "do not run the nu = 0 comparison");
+  cmd->add_flag("--view", args->view, "also write view.html: the run in 3D (jb view)");
   cmd->add_flag("--distributed", args->distributed,
                 "one process per joint module (and one for the planner), linked by Fast DDS to "
                 "the simulator, which runs here, in lockstep");

@@ -13,6 +13,7 @@
 #include "run_command.hpp"
 #include "serve_command.hpp"
 #include "test_command.hpp"
+#include "view_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"jointblocks: an IEC 61499 function-block runtime and distributable joint modules"};
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   jb::cli::add_deploy_command(app, exit_code);
   jb::cli::add_serve_commands(app, exit_code);
   jb::cli::add_test_command(app, exit_code);
+  jb::cli::add_view_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

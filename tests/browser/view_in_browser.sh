@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# ctest's View.*InABrowser: jb's 3D view opened in Debian's Chromium (view_check.cjs), for the
+# SCARA demo's run and for a run of tests/data/view/planar2 made from its formulas.
+#   view_in_browser.sh JB SOURCE_DIR scara|planar2
+# Skips (exit 77) with a line saying why where Chromium or view/web's npm packages are missing;
+# JB_REQUIRE_BROWSER=1 (scripts/test.sh, after scripts/setup.sh installed them) makes that a
+# failure.
+set -euo pipefail
+jb=$1
+src=$2
+which=$3
+chromium=${JB_CHROMIUM:-/usr/bin/chromium}
+skip() {
+  if [ "${JB_REQUIRE_BROWSER:-0}" = 1 ]; then
+    echo "view_in_browser: $1 (JB_REQUIRE_BROWSER=1: a failure)"
+    exit 1
+  fi
+  echo "view_in_browser: skipped: $1"
+  exit 77
+}
+[ -x "$chromium" ] || skip "no Chromium at $chromium (scripts/setup.sh installs Debian's chromium)"
+command -v node >/dev/null || skip "no Node.js (scripts/setup.sh installs it)"
+[ -d "$src/view/web/node_modules/puppeteer-core" ] ||
+  skip "view/web's npm packages are not installed (scripts/setup.sh runs npm ci there)"
+
+dir=$(mktemp -d "${TMPDIR:-/tmp}/jb_view_test.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+# Chromium's own profile and caches go to the scratch folder too.
+export HOME="$dir/home" XDG_CONFIG_HOME="$dir/home/.config" XDG_CACHE_HOME="$dir/home/.cache"
+mkdir -p "$HOME"
+if [ "$which" = scara ]; then
+  "$jb" demo scara --no-plots --no-compare --view --out "$dir/run"
+  node "$src/tests/browser/view_check.cjs" "$dir/run/view.html" "$dir/run/trace.csv" "$dir/view.png"
+else
+  node "$src/tests/browser/planar_run.cjs" "$dir/run"
+  "$jb" view "$dir/run"
+  node "$src/tests/browser/view_check.cjs" "$dir/run/view.html" "$dir/run/trace.csv" \
+    "$dir/view.png" --planar2
+fi

@@ -1,0 +1,63 @@
+#include "frame_data.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "jointblocks/robot/algorithms.hpp"
+
+namespace jb::view {
+
+Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double frame_rate,
+                             std::size_t max_bytes) {
+  const auto n = static_cast<std::size_t>(chain.size());
+  std::vector<std::size_t> q_columns;
+  for (std::size_t j = 1; j <= n; ++j) {
+    const auto c = trace.column("q" + std::to_string(j));
+    if (!c)
+      return Error{"trace.csv has no column q" + std::to_string(j) + " (the model has " +
+                   std::to_string(n) + " joints)"};
+    q_columns.push_back(*c);
+  }
+  const std::size_t rows = trace.rows();
+  const std::size_t bodies = n + 1;
+  const std::size_t per_frame = bodies * 7 + trace.columns.size();
+  FrameData f;
+  // The trace's period from its time column (a run records every cycle).
+  if (const auto t = trace.column("t"); t && rows > 1 && frame_rate > 0) {
+    const double dt = (trace.at(rows - 1, *t) - trace.at(0, *t)) / static_cast<double>(rows - 1);
+    if (dt > 0 && std::isfinite(dt))
+      f.stride =
+          std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(1.0 / (frame_rate * dt))));
+  }
+  const std::size_t most_frames = std::max<std::size_t>(2, max_bytes / (per_frame * sizeof(float)));
+  if (rows / f.stride + 1 > most_frames) f.stride = (rows + most_frames - 2) / (most_frames - 1);
+  for (std::size_t r = 0; r < rows; r += f.stride) f.rows.push_back(r);
+  if (f.rows.back() != rows - 1) f.rows.push_back(rows - 1);
+
+  f.values.resize(f.rows.size() * per_frame);
+  std::vector<double> q(n);
+  std::vector<Pose> poses(n);
+  float* out = f.values.data();
+  for (std::size_t k = 0; k < f.rows.size(); ++k) {
+    for (std::size_t j = 0; j < n; ++j) {
+      q[j] = trace.at(f.rows[k], q_columns[j]);
+      if (!std::isfinite(q[j]))
+        return Error{"trace.csv: row " + std::to_string(f.rows[k] + 2) + ": q" +
+                     std::to_string(j + 1) + " is not finite"};
+    }
+    frame_poses(chain, q, poses);
+    for (std::size_t b = 0; b < bodies; ++b) {
+      const Pose p = b == 0 ? Pose::identity() : poses[b - 1];
+      const Eigen::Quaterniond r(p.R);
+      const double v[7] = {p.p.x(), p.p.y(), p.p.z(), r.x(), r.y(), r.z(), r.w()};
+      for (double x : v) *out++ = static_cast<float>(x);
+    }
+  }
+  for (std::size_t k = 0; k < f.rows.size(); ++k)
+    for (std::size_t c = 0; c < trace.columns.size(); ++c)
+      *out++ = static_cast<float>(trace.at(f.rows[k], c));
+  return f;
+}
+
+}  // namespace jb::view
