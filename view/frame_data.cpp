@@ -8,6 +8,24 @@
 
 namespace jb::view {
 
+namespace {
+/// What the page reads of a trace (the rest, the desired rates and the joints' own columns,
+/// would only make the page larger).
+bool shown(const std::string& c) {
+  static const char* kNamed[] = {"t",     "x",     "y",         "z",     "x_des",
+                                 "y_des", "z_des", "deviation", "damped"};
+  for (const char* k : kNamed)
+    if (c == k) return true;
+  for (const char* prefix : {"q", "qd", "tau"}) {
+    const std::string p = prefix;
+    if (c.size() > p.size() && c.compare(0, p.size(), p) == 0 &&
+        c.find_first_not_of("0123456789", p.size()) == std::string::npos)
+      return true;
+  }
+  return false;
+}
+}  // namespace
+
 Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double frame_rate,
                              std::size_t max_bytes) {
   const auto n = static_cast<std::size_t>(chain.size());
@@ -19,10 +37,12 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
                    std::to_string(n) + " joints)"};
     q_columns.push_back(*c);
   }
+  FrameData f;
+  for (std::size_t c = 0; c < trace.columns.size(); ++c)
+    if (shown(trace.columns[c])) f.columns.push_back(c);
   const std::size_t rows = trace.rows();
   const std::size_t bodies = n + 1;
-  const std::size_t per_frame = bodies * 7 + trace.columns.size();
-  FrameData f;
+  const std::size_t per_frame = bodies * 7 + f.columns.size();
   // The trace's period from its time column (a run records every cycle).
   if (const auto t = trace.column("t"); t && rows > 1 && frame_rate > 0) {
     const double dt = (trace.at(rows - 1, *t) - trace.at(0, *t)) / static_cast<double>(rows - 1);
@@ -55,8 +75,7 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
     }
   }
   for (std::size_t k = 0; k < f.rows.size(); ++k)
-    for (std::size_t c = 0; c < trace.columns.size(); ++c)
-      *out++ = static_cast<float>(trace.at(f.rows[k], c));
+    for (std::size_t c : f.columns) *out++ = static_cast<float>(trace.at(f.rows[k], c));
   return f;
 }
 

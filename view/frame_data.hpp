@@ -14,8 +14,12 @@ namespace jb::view {
 
 struct FrameData {
   std::vector<std::size_t> rows;  ///< the trace rows kept, in order (the last always)
+  /// The trace's columns the page shows, in the trace's order: t, q, qd and tau of each joint,
+  /// the flange's x y z and the desired ones, the deviation, damped.
+  std::vector<std::size_t> columns;
   std::size_t stride = 1;
-  /// rows.size() x bodies x 7 (x y z, then the quaternion x y z w), then rows.size() x columns.
+  /// rows.size() x bodies x 7 (x y z, then the quaternion x y z w), then rows.size() x
+  /// columns.size().
   std::vector<float> values;
 };
 

@@ -171,6 +171,8 @@ Result<ViewReport> write_view(const ViewOptions& o) {
   auto frames = frame_data(*chain, *trace, o.frame_rate, o.max_frame_bytes);
   if (!frames) return Error{(o.run_dir / "trace.csv").string() + ": " + frames.error().message};
 
+  Json shown_columns = Json::array();
+  for (std::size_t c : frames->columns) shown_columns.push_back(trace->columns[c]);
   Json body_list = Json::array();
   for (std::size_t b = 0; b < bodies->size(); ++b) {
     Json j = {{"name", (*bodies)[b].name}, {"visuals", Json::array()}};
@@ -191,7 +193,7 @@ Result<ViewReport> write_view(const ViewOptions& o) {
                {"dof", chain->size()},
                {"bodies", body_list},
                {"tip_capsule_end", tip_com.norm() > 1e-6 ? vec_json(2.0 * tip_com) : Json()},
-               {"columns", trace->columns},
+               {"columns", shown_columns},
                {"frames", frames->rows.size()},
                {"stride", frames->stride},
                {"trace_rows", trace->rows()},

@@ -56,7 +56,8 @@ async function main() {
       webgl: !!document.getElementById('jb-canvas').getContext('webgl2'),
     }));
     if (!info.webgl) fail('the page has no WebGL 2 context');
-    // The scene fills the window above the player, and the arm is in it: the share of the
+    // The scene fills the window but for the panel, the header and the player, drawn at its
+    // size, and the arm is in it: the share of the
     // canvas's pixels that are not its background colour (0xeef1f5).
     const drawn = await page.evaluate(() => {
       const c = document.getElementById('jb-canvas');
@@ -69,10 +70,12 @@ async function main() {
       let other = 0;
       for (let i = 0; i < px.length; i += 4)
         if (Math.abs(px[i] - 0xee) + Math.abs(px[i + 1] - 0xf1) + Math.abs(px[i + 2] - 0xf5) > 24) other++;
-      return { share: c.clientWidth / window.innerWidth, height: c.clientHeight / window.innerHeight, other: other / (px.length / 4) };
+      return { share: c.clientWidth / window.innerWidth, height: c.clientHeight / window.innerHeight,
+               sharp: c.width === Math.round(c.clientWidth * devicePixelRatio), other: other / (px.length / 4) };
     });
     console.log(`view_check: the canvas is ${(drawn.share * 100).toFixed(0)} % x ${(drawn.height * 100).toFixed(0)} % of the window; ${(drawn.other * 100).toFixed(1)} % of its pixels drawn`);
-    if (!(drawn.share > 0.99 && drawn.height > 0.8)) fail('the scene does not fill the window');
+    // Beside it only the panel (300 px), above and below the header and the player.
+    if (!(drawn.share > 0.7 && drawn.height > 0.8 && drawn.sharp)) fail('the scene does not fill its part of the window');
     if (!(drawn.other > 0.01)) fail('nothing but the background is drawn');
     if (info.bodies !== joints + 1)
       fail(`${info.bodies} bodies drawn; the trace has ${joints} joints, so ${joints + 1} bodies (the base and one per joint)`);

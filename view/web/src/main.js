@@ -13,7 +13,7 @@ function start() {
   for (let k = 0; k < run.frames; k++) times[k] = run.has('t') ? run.value(k, 't') : k;
   const page = buildPage(run, times);
 
-  const renderer = new THREE.WebGLRenderer({ canvas: page.canvas, antialias: true, preserveDrawingBuffer: true });
+  const renderer = new THREE.WebGLRenderer({ canvas: page.canvas, antialias: false, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xeef1f5);
@@ -26,7 +26,7 @@ function start() {
   grid.rotation.x = Math.PI / 2;  // the floor is z = 0: the robot's frames are z-up
   scene.add(grid);
   const arm = buildArm(run, size);
-  scene.add(arm.bodies, arm.links, buildPaths(run));
+  scene.add(arm.bodies, arm.links, buildPaths(run, size));
 
   const camera = new THREE.PerspectiveCamera(40, 1, size * 0.01, size * 50);
   camera.up.set(0, 0, 1);
@@ -46,10 +46,16 @@ function start() {
   resize();
 
   const state = { frame: 0, playing: false, speed: 1, t: times[0], last: 0, intervals: [] };
-  function show(k) {
+  // While playing, the panel and the player follow ten times a second (each update is a repaint
+  // of its own, which nobody reads at 60 Hz); paused or scrubbed, they show the frame.
+  let shownAt = 0;
+  function show(k, now = 0) {
     state.frame = Math.max(0, Math.min(run.frames - 1, k));
     arm.show(state.frame);
-    page.show(state.frame);
+    if (!state.playing || now - shownAt >= 100 || state.frame === run.frames - 1) {
+      page.show(state.frame);
+      shownAt = now;
+    }
   }
   function setPlaying(on) {
     state.playing = on;
@@ -76,8 +82,11 @@ function start() {
       }
       state.last = now;
       const k = frameAt(times, state.t);
-      if (k !== state.frame) show(k);
-      if (k >= run.frames - 1) setPlaying(false);
+      if (k !== state.frame) show(k, now);
+      if (k >= run.frames - 1) {
+        setPlaying(false);
+        page.show(state.frame);
+      }
     }
     renderer.render(scene, camera);
     requestAnimationFrame(tick);

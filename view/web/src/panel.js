@@ -2,15 +2,20 @@
 // shown, and the player (play/pause, speed, the scrubber over a timeline of the damped spans
 // and the fault and hold moments).
 
+// Nothing lies over the scene: the header, the panel and the player sit beside it (with them
+// over the canvas, hiding all three took a 64-joint replay under SwiftShader from 33 to 17 ms a
+// frame; docs/performance.md, "The 3D view").
 const style = `
 html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.35 system-ui, sans-serif; color: #1d2430; background: #eef1f5; }
-#jb-canvas { position: absolute; left: 0; top: 0; width: 100%; height: calc(100% - 64px); display: block; }
-#jb-head { position: absolute; left: 12px; top: 10px; background: #ffffffd9; padding: 8px 10px; border-radius: 6px; max-width: 46ch; }
-#jb-head h1 { font-size: 15px; margin: 0 0 4px; }
-#jb-panel { position: absolute; right: 12px; top: 10px; background: #ffffffd9; padding: 8px 10px; border-radius: 6px; max-height: calc(100% - 100px); overflow: auto; }
+body { display: grid; grid-template-columns: 1fr 300px; grid-template-rows: auto 1fr 64px; height: 100vh; }
+#jb-head { grid-column: 1 / 3; grid-row: 1; background: #fff; padding: 6px 12px; border-bottom: 1px solid #d8dde4; }
+#jb-head h1 { font-size: 15px; margin: 0 0 2px; display: inline; }
+#jb-head div { display: inline; margin-left: 12px; }
+#jb-canvas { grid-column: 1; grid-row: 2; width: 100%; height: 100%; display: block; min-height: 0; min-width: 0; }
+#jb-panel { grid-column: 2; grid-row: 2; background: #fff; padding: 8px 10px; overflow: auto; border-left: 1px solid #d8dde4; min-height: 0; }
 #jb-panel table { border-collapse: collapse; font-variant-numeric: tabular-nums; }
 #jb-panel td, #jb-panel th { padding: 1px 6px; text-align: right; }
-#jb-player { position: absolute; left: 0; right: 0; bottom: 0; height: 64px; background: #fff; display: grid; grid-template-columns: auto auto auto 1fr; gap: 10px; align-items: center; padding: 0 12px; box-sizing: border-box; }
+#jb-player { grid-column: 1 / 3; grid-row: 3; background: #fff; display: grid; grid-template-columns: auto auto auto 1fr; gap: 10px; align-items: center; padding: 0 12px; border-top: 1px solid #d8dde4; }
 #jb-track { position: relative; height: 40px; }
 #jb-timeline { position: absolute; left: 0; right: 0; top: 24px; height: 12px; width: 100%; }
 #jb-scrub { position: absolute; left: 0; right: 0; top: 2px; width: 100%; margin: 0; }
@@ -70,7 +75,7 @@ export function buildPage(run, times) {
   const timeline = el('canvas', { id: 'jb-timeline' });
   track.append(scrub, timeline);
   player.append(play, speed, clock, track);
-  document.body.append(canvas, head, panel, player);
+  document.body.append(head, canvas, panel, player);
 
   function drawTimeline() {
     const w = (timeline.width = timeline.clientWidth || 600);

@@ -22,12 +22,10 @@ function placed(object, origin) {
 }
 
 function material(rgba) {
-  return new THREE.MeshStandardMaterial({
+  return new THREE.MeshLambertMaterial({
     color: new THREE.Color(rgba[0], rgba[1], rgba[2]),
     opacity: rgba[3],
     transparent: rgba[3] < 1,
-    roughness: 0.6,
-    metalness: 0.1,
   });
 }
 
@@ -52,29 +50,46 @@ function visualObject(v) {
   return object;
 }
 
-/** A capsule of radius r along +y from 0 to 1, stretched and turned onto a segment per frame. */
-function unitCapsule(r, m) {
-  const g = new THREE.CylinderGeometry(r, r, 1, 16, 1, true);
-  g.translate(0, 0.5, 0);
-  const group = new THREE.Group();
-  group.add(new THREE.Mesh(g, m));
-  return group;
-}
-
 const up = new THREE.Vector3(0, 1, 0);
+const one = new THREE.Vector3(1, 1, 1);
 const a = new THREE.Vector3();
 const b = new THREE.Vector3();
 const d = new THREE.Vector3();
+const turn = new THREE.Quaternion();
+const stretch = new THREE.Vector3();
+const m = new THREE.Matrix4();
+const body = new THREE.Matrix4();
 
-/** Puts capsule `c` (unit along +y) from `p` to `q`; hides it when they meet. */
-export function span(c, p, q) {
+/** The matrix that takes a unit capsule along +y from `p` to `q`, `girth` times as thick (a zero
+ *  scale when they meet). */
+function spanMatrix(out, p, q, girth = 1) {
   d.subVectors(q, p);
   const length = d.length();
-  c.visible = length > 1e-6;
-  if (!c.visible) return;
-  c.position.copy(p);
-  c.quaternion.setFromUnitVectors(up, d.divideScalar(length));
-  c.scale.set(1, length, 1);
+  if (length < 1e-6) return out.makeScale(0, 0, 0);
+  turn.setFromUnitVectors(up, d.divideScalar(length));
+  return out.compose(p, turn, stretch.set(girth, length, girth));
+}
+
+/** Per body, how thick its capsule and housing are drawn (1: the arm's radius): a quarter of
+ *  its longer neighbouring link at most, so a 64-joint arm's short links are not buried under
+ *  housings larger than they are (overdraw a software renderer pays for, pixel by pixel). */
+function girths(run, radius) {
+  const out = [];
+  const at = (i) => run.pose(0, i);
+  const seg = (i) => (i < 0 || i + 1 >= run.bodies ? 0
+    : Math.hypot(at(i + 1)[0] - at(i)[0], at(i + 1)[1] - at(i)[1], at(i + 1)[2] - at(i)[2]));
+  for (let i = 0; i < run.bodies; i++) {
+    const near = Math.max(seg(i - 1), seg(i));
+    out.push(near > 0 ? Math.min(1, Math.max(0.15, (0.25 * near) / radius)) : 1);
+  }
+  return out;
+}
+
+/** A capsule of radius r along +y from 0 to 1 (stretched onto a segment by its matrix). */
+function unitCapsuleGeometry(r) {
+  const g = new THREE.CylinderGeometry(r, r, 1, 16, 1, false);
+  g.translate(0, 0.5, 0);
+  return g;
 }
 
 /** The scale of the arm: the longest distance of a body's origin from the base over the run. */
@@ -89,30 +104,39 @@ export function reach(run) {
   return r > 0 ? r : 1;
 }
 
+/** Instances of one geometry, each placed per frame: one draw call for all of them. */
+function instances(geometry, material, count, name) {
+  const mesh = new THREE.InstancedMesh(geometry, material, Math.max(1, count));
+  mesh.count = count;
+  mesh.name = name;
+  mesh.frustumCulled = false;  // its bounds are one instance's, not the arm's
+  mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+  return mesh;
+}
+
 export function buildArm(run, size) {
   const bodies = new THREE.Group();
   bodies.name = 'jb-bodies';
   const links = new THREE.Group();
   links.name = 'jb-links';
   const radius = Math.max(0.004, size * 0.025);
-  const capsules = [];
-  const linkMaterial = new THREE.MeshStandardMaterial({ color: linkColour, roughness: 0.5, metalness: 0.2 });
-  const jointMaterial = new THREE.MeshStandardMaterial({ color: jointColour, roughness: 0.4 });
-  run.meta.bodies.forEach((body, i) => {
+  const linkMaterial = new THREE.MeshLambertMaterial({ color: linkColour });
+  const jointMaterial = new THREE.MeshLambertMaterial({ color: jointColour });
+  const capsules = [];  // [body i]: a capsule from body i to body i + 1
+  const housings = { revolute: [], prismatic: [] };  // [body i, matrix in its frame]
+  const girth = girths(run, radius);
+  run.meta.bodies.forEach((info, i) => {
     const g = new THREE.Group();
-    g.name = body.name;
+    g.name = info.name;
     g.userData.body = i;
-    for (const v of body.visuals) g.add(placed(visualObject(v), v.origin));
-    const drawn = body.visuals.length > 0;
-    if (body.joint && !drawn) {
+    for (const v of info.visuals) g.add(placed(visualObject(v), v.origin));
+    const drawn = info.visuals.length > 0;
+    if (info.joint && !drawn) {
       // The joint's housing on its axis, in this body's frame.
-      const j = body.joint;
-      const housing = j.type === 'revolute'
-        ? new THREE.Mesh(new THREE.CylinderGeometry(radius * 1.6, radius * 1.6, radius * 4, 20), jointMaterial)
-        : new THREE.Mesh(new THREE.BoxGeometry(radius * 2.4, radius * 5, radius * 2.4), jointMaterial);
-      housing.position.set(j.point[0], j.point[1], j.point[2]);
-      housing.quaternion.setFromUnitVectors(up, new THREE.Vector3(j.axis[0], j.axis[1], j.axis[2]));
-      g.add(housing);
+      const j = info.joint;
+      turn.setFromUnitVectors(up, new THREE.Vector3(j.axis[0], j.axis[1], j.axis[2]));
+      const scale = new THREE.Vector3(girth[i], girth[i], girth[i]);
+      housings[j.type].push([i, new THREE.Matrix4().compose(new THREE.Vector3(...j.point), turn.clone(), scale)]);
     }
     if (i === 0 && !drawn) {
       const pedestal = new THREE.Mesh(new THREE.CylinderGeometry(radius * 3, radius * 3.6, radius * 1.5, 28), jointMaterial);
@@ -120,21 +144,22 @@ export function buildArm(run, size) {
       pedestal.position.z = radius * 0.75;
       g.add(pedestal);
     }
-    if (!drawn && i + 1 < run.bodies) {
-      const c = unitCapsule(radius, linkMaterial);
-      c.name = `capsule ${body.name}`;
-      links.add(c);
-      capsules.push([i, c]);
-    }
+    if (!drawn && i + 1 < run.bodies) capsules.push(i);
     if (!drawn && i + 1 === run.bodies && run.meta.tip_capsule_end) {
-      const c = unitCapsule(radius * 0.7, linkMaterial);
-      span(c, new THREE.Vector3(), new THREE.Vector3(...run.meta.tip_capsule_end));
+      const c = new THREE.Mesh(unitCapsuleGeometry(radius * 0.7), linkMaterial);
+      c.applyMatrix4(spanMatrix(m, new THREE.Vector3(), new THREE.Vector3(...run.meta.tip_capsule_end)));
       g.add(c);
     }
     bodies.add(g);
   });
+  const capsuleMesh = instances(unitCapsuleGeometry(radius), linkMaterial, capsules.length, 'capsules');
+  const revolute = instances(new THREE.CylinderGeometry(radius * 1.6, radius * 1.6, radius * 4, 20), jointMaterial,
+    housings.revolute.length, 'revolute housings');
+  const prismatic = instances(new THREE.BoxGeometry(radius * 2.4, radius * 5, radius * 2.4), jointMaterial,
+    housings.prismatic.length, 'prismatic housings');
+  links.add(capsuleMesh, revolute, prismatic);
   const flange = new THREE.Mesh(new THREE.SphereGeometry(radius * 0.9, 16, 12),
-    new THREE.MeshStandardMaterial({ color: 0xd9480f }));
+    new THREE.MeshLambertMaterial({ color: 0xd9480f }));
   flange.name = 'jb-flange';
   bodies.children[bodies.children.length - 1].add(flange);
 
@@ -142,24 +167,34 @@ export function buildArm(run, size) {
     bodies,
     links,
     flange,
-    /** Every body at frame k, and the capsules between them. */
+    /** Every body at frame k, the capsules between them and the joints' housings. */
     show(k) {
       bodies.children.forEach((g, i) => {
         const p = run.pose(k, i);
         g.position.set(p[0], p[1], p[2]);
         g.quaternion.set(p[3], p[4], p[5], p[6]);
       });
-      for (const [i, c] of capsules) {
+      capsules.forEach((i, n) => {
         const p = run.pose(k, i);
         const q = run.pose(k, i + 1);
-        span(c, a.set(p[0], p[1], p[2]), b.set(q[0], q[1], q[2]));
+        capsuleMesh.setMatrixAt(n, spanMatrix(m, a.set(p[0], p[1], p[2]), b.set(q[0], q[1], q[2]), girth[i]));
+      });
+      for (const [mesh, list] of [[revolute, housings.revolute], [prismatic, housings.prismatic]]) {
+        list.forEach(([i, local], n) => {
+          const p = run.pose(k, i);
+          body.compose(a.set(p[0], p[1], p[2]), turn.set(p[3], p[4], p[5], p[6]), one);
+          mesh.setMatrixAt(n, m.multiplyMatrices(body, local));
+        });
+        mesh.instanceMatrix.needsUpdate = true;
       }
+      capsuleMesh.instanceMatrix.needsUpdate = true;
     },
   };
 }
 
 /** The desired line, the flange's path coloured by deviation (green to red), the damped spans. */
-export function buildPaths(run) {
+export function buildPaths(run, size) {
+  const lift = size * 0.006;  // the damped spans just above the path, so both show
   const group = new THREE.Group();
   group.name = 'jb-paths';
   const n = run.frames;
@@ -184,7 +219,8 @@ export function buildPaths(run) {
       const s = worst > 0 ? Math.abs(run.value(k, 'deviation') ?? 0) / worst : 0;
       c.setHSL((1 - s) * 0.33, 0.85, 0.45);
       colours.set([c.r, c.g, c.b], k * 3);
-      if (run.value(k, 'damped') > 0.5) damped.push(pts[k * 3], pts[k * 3 + 1], pts[k * 3 + 2]);
+      if (k > 0 && run.value(k, 'damped') > 0.5)
+        damped.push(pts[k * 3 - 3], pts[k * 3 - 2], pts[k * 3 - 1] + lift, pts[k * 3], pts[k * 3 + 1], pts[k * 3 + 2] + lift);
     }
     const g = new THREE.BufferGeometry()
       .setAttribute('position', new THREE.BufferAttribute(pts, 3))
@@ -194,7 +230,7 @@ export function buildPaths(run) {
     group.add(path);
     if (damped.length) {
       const dg = new THREE.BufferGeometry().setAttribute('position', new THREE.Float32BufferAttribute(damped, 3));
-      const spans = new THREE.Points(dg, new THREE.PointsMaterial({ color: 0xf08c00, size: 5, sizeAttenuation: false }));
+      const spans = new THREE.LineSegments(dg, new THREE.LineBasicMaterial({ color: 0xf08c00 }));
       spans.name = 'damped spans';
       group.add(spans);
     }
