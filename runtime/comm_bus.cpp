@@ -32,6 +32,7 @@ void Mailbox::deliver_here_or_post(std::span<const std::byte> message, std::uint
 void LocalCommBus::subscribe(const std::string& id, std::shared_ptr<Mailbox> box) {
   std::lock_guard lock(mutex_);
   subscribers_.emplace(id, std::move(box));
+  subscribed_.store(subscribers_.size(), std::memory_order_release);
 }
 
 void LocalCommBus::unsubscribe(const std::string& id, const Mailbox* box) {
@@ -40,6 +41,7 @@ void LocalCommBus::unsubscribe(const std::string& id, const Mailbox* box) {
   for (auto it = range.first; it != range.second; ++it) {
     if (it->second.get() == box) {
       subscribers_.erase(it);
+      subscribed_.store(subscribers_.size(), std::memory_order_release);
       return;
     }
   }
@@ -50,6 +52,7 @@ void LocalCommBus::publish(const std::string& id, std::span<const std::byte> mes
 }
 
 void LocalCommBus::deliver_published(const std::string& id, std::span<const std::byte> message) {
+  if (subscribed_.load(std::memory_order_acquire) == 0) return;
   std::lock_guard lock(mutex_);
   auto range = subscribers_.equal_range(id);
   for (auto it = range.first; it != range.second; ++it) it->second->deliver(message);

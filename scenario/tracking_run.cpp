@@ -370,6 +370,9 @@ Result<TrackingRecord> run_tracking(const TrackingTask& task, const PreparedCont
     DistributedStats d = stop_and_count(task, **sys, *drive_links, device.children,
                                         device.child_devices, failure, controlled, cycles);
     d.cycles_per_s = rate;
+    if (!failure.empty() && failed_cycle >= 1 &&
+        static_cast<std::size_t>(failed_cycle) <= rec.t.size())
+      d.failed_at_s = rec.t[static_cast<std::size_t>(failed_cycle - 1)];
     rec.distributed = d;
   }
   if (!failure.empty()) {

@@ -35,7 +35,8 @@ fi
 
 # Node.js and npm bundle the view's script: Debian's, unless the machine has them already (a
 # Node.js of its own, such as NodeSource's, brings its npm and must not meet Debian's npm).
-if ! command -v node >/dev/null || ! command -v npm >/dev/null; then missing+=(nodejs npm); fi
+command -v node >/dev/null || missing+=(nodejs)
+command -v npm >/dev/null || missing+=(npm)
 
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"

@@ -253,7 +253,8 @@ if(NOT JB_TSAN)
     add_test(NAME View.TheRunInABrowser.${which}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_in_browser.sh $<TARGET_FILE:jb>
         ${PROJECT_SOURCE_DIR} ${which})
-    set_tests_properties(View.TheRunInABrowser.${which} PROPERTIES LABELS browser
+    # RUN_SERIAL: Chromium's software renderer takes both cores, and the test times real play.
+    set_tests_properties(View.TheRunInABrowser.${which} PROPERTIES LABELS browser RUN_SERIAL TRUE
       SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
   endforeach()
 endif()

@@ -37,6 +37,10 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
                    std::to_string(n) + " joints)"};
     q_columns.push_back(*c);
   }
+  if (trace.column("q" + std::to_string(n + 1)))
+    return Error{"trace.csv has a column q" + std::to_string(n + 1) +
+                 ": its arm has more joints than the model's " + std::to_string(n) +
+                 " (give the run's model with --model)"};
   FrameData f;
   for (std::size_t c = 0; c < trace.columns.size(); ++c)
     if (shown(trace.columns[c])) f.columns.push_back(c);
@@ -46,9 +50,10 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
   // The trace's period from its time column (a run records every cycle).
   if (const auto t = trace.column("t"); t && rows > 1 && frame_rate > 0) {
     const double dt = (trace.at(rows - 1, *t) - trace.at(0, *t)) / static_cast<double>(rows - 1);
+    // Rounded up: at most frame_rate frames a second (1 kHz at 60: 16.67, kept as 17).
     if (dt > 0 && std::isfinite(dt))
-      f.stride =
-          std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(1.0 / (frame_rate * dt))));
+      f.stride = std::max<std::size_t>(
+          1, static_cast<std::size_t>(std::ceil(1.0 / (frame_rate * dt) - 1e-9)));
   }
   const std::size_t most_frames = std::max<std::size_t>(2, max_bytes / (per_frame * sizeof(float)));
   if (rows / f.stride + 1 > most_frames) f.stride = (rows + most_frames - 2) / (most_frames - 1);
@@ -63,7 +68,7 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
     for (std::size_t j = 0; j < n; ++j) {
       q[j] = trace.at(f.rows[k], q_columns[j]);
       if (!std::isfinite(q[j]))
-        return Error{"trace.csv: row " + std::to_string(f.rows[k] + 2) + ": q" +
+        return Error{"trace.csv:" + std::to_string(trace.lines[f.rows[k]]) + ": q" +
                      std::to_string(j + 1) + " is not finite"};
     }
     frame_poses(chain, q, poses);

@@ -29,11 +29,16 @@ Result<TraceTable> read_trace(const std::filesystem::path& file) {
   if (!in) return Error{file.string() + ": cannot open it (is it a run's folder?)"};
   TraceTable t;
   std::string line;
-  if (!std::getline(in, line) || line.empty()) return Error{file.string() + ":1: no header line"};
+  const auto chomp = [](std::string& l) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();  // a file that went through Windows
+  };
+  if (std::getline(in, line)) chomp(line);
+  if (line.empty()) return Error{file.string() + ":1: no header line"};
   for (const auto cell : cells_of(line)) t.columns.emplace_back(cell);
   std::size_t number = 1;
   while (std::getline(in, line)) {
     ++number;
+    chomp(line);
     if (line.empty()) continue;
     const auto cells = cells_of(line);
     if (cells.size() != t.columns.size())
@@ -48,6 +53,7 @@ Result<TraceTable> read_trace(const std::filesystem::path& file) {
                      ": '" + std::string(cells[c]) + "' is not a number"};
       t.values.push_back(v);
     }
+    t.lines.push_back(number);
   }
   if (t.rows() == 0) return Error{file.string() + ": no rows after the header"};
   return t;

@@ -12,7 +12,8 @@ namespace jb::view {
 
 struct TraceTable {
   std::vector<std::string> columns;
-  std::vector<double> values;  ///< row-major, columns.size() a row
+  std::vector<double> values;      ///< row-major, columns.size() a row
+  std::vector<std::size_t> lines;  ///< each row's line in the file (for messages)
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
   double at(std::size_t row, std::size_t column) const {
     return values[row * columns.size() + column];

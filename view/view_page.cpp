@@ -1,5 +1,6 @@
 // write_view: the run's files read, the frames computed, and the page put together: the meta
 // (bodies, columns, events) as JSON, the frames as base64 float32, the viewer's bundle.
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -92,6 +93,11 @@ Json joint_json(const JointModel& j, const std::string& name) {
           {"point", vec_json(inv.p)}};
 }
 
+/// `j[key]` if it is a number, else null (not recorded).
+Json number_or_null(const Json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key] : Json();
+}
+
 /// The moments a page marks: a device's failure (the hold after it) and each re-formation's
 /// hold, from summary.json, in the run's time where it was recorded.
 Json events_json(const Json& summary) {
@@ -99,29 +105,34 @@ Json events_json(const Json& summary) {
   if (summary.contains("distributed") && summary["distributed"].is_object()) {
     const Json& d = summary["distributed"];
     if (d.contains("failure") && d["failure"].is_string())
-      events.push_back({{"kind", "fault"},
-                        {"t", d.contains("failed_at_s") ? d["failed_at_s"] : Json()},
-                        {"text", d["failure"]}});
+      events.push_back(
+          {{"kind", "fault"}, {"t", number_or_null(d, "failed_at_s")}, {"text", d["failure"]}});
   }
   if (summary.contains("reconfigurations") && summary["reconfigurations"].is_array())
     for (const Json& r : summary["reconfigurations"])
-      events.push_back({{"kind", "hold"},
-                        {"t", r.contains("held_at_s") ? r["held_at_s"] : Json()},
-                        {"text", r.contains("change") ? r["change"] : Json("re-formed")}});
+      events.push_back(
+          {{"kind", "hold"},
+           {"t", number_or_null(r, "held_at_s")},
+           {"text",
+            r.contains("change") && r["change"].is_string() ? r["change"] : Json("re-formed")}});
   return events;
 }
 
 Result<Json> read_summary(const fs::path& file) {
   std::ifstream in(file);
   if (!in) return Json::object();  // a trace without a summary: no model named, no events
+  Json j;
   try {
-    return Json::parse(in);
+    j = Json::parse(in);
   } catch (const std::exception& e) {
     return Error{file.string() + ": not JSON (" + e.what() + ")"};
   }
+  if (!j.is_object()) return Error{file.string() + ": not a run's summary (a JSON object)"};
+  return j;
 }
 
-/// The options' model, else summary.json's sim_model: the run folder's copy first.
+/// The options' model, else summary.json's sim_model where it still is (its meshes beside it),
+/// else the run folder's copy.
 Result<fs::path> model_of(const ViewOptions& o, const Json& summary) {
   std::error_code ec;
   if (!o.model.empty()) return o.model;
@@ -129,25 +140,51 @@ Result<fs::path> model_of(const ViewOptions& o, const Json& summary) {
     return Error{(o.run_dir / "summary.json").string() +
                  ": names no sim_model: give the robot with --model FILE"};
   const fs::path named = summary["sim_model"].get<std::string>();
-  if (fs::is_regular_file(o.run_dir / named.filename(), ec)) return o.run_dir / named.filename();
   if (fs::is_regular_file(named, ec)) return named;
+  if (fs::is_regular_file(o.run_dir / named.filename(), ec)) return o.run_dir / named.filename();
   return Error{(o.run_dir / "summary.json").string() + ": its sim_model " + named.string() +
                " is neither in the run's folder nor there: give it with --model FILE"};
 }
 
-/// JSON in a script element: "</" only appears in its strings, where "<\/" reads the same.
-std::string json_in_script(std::string text) {
-  for (std::size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 3)
-    text.replace(at, 2, "<\\/");
+/// JSON in a script element: every '<' as \u003c (the same character to a JSON reader), so no
+/// "</script" or "<!--" can end or change the element.
+std::string json_in_script(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
+  }
+  return out;
+}
+
+/// The bundle in a script element: a "</script" (any case) can only be in one of its strings,
+/// where "<\/script" reads the same; nothing else in it can close the element.
+std::string code_in_script(std::string text) {
+  for (std::size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 2) {
+    std::string next = text.substr(at + 2, 6);
+    for (char& c : next) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (next == "script") text.replace(at, 2, "<\\/");
+  }
   return text;
 }
 
-/// The bundle in a script element: a "</script" can only be in one of its strings (where
-/// "<\/script" reads the same); nothing else in it can close the element.
-std::string code_in_script(std::string text) {
-  for (std::size_t at = 0; (at = text.find("</script", at)) != std::string::npos; at += 3)
-    text.replace(at, 2, "<\\/");
-  return text;
+/// Text in HTML (the page's title).
+std::string html_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
+  }
+  return out;
 }
 
 }  // namespace
@@ -164,7 +201,9 @@ Result<ViewReport> write_view(const ViewOptions& o) {
   auto chain = load_robot(model->string(), o.base_link, o.tip_link);
   if (!chain) return chain.error();
   Result<std::vector<BodyGeometry>> bodies = bare_bodies(*chain);
-  if (model->extension() == ".urdf") bodies = urdf_body_geometry(*model, *chain, report.notes);
+  std::string extension = model->extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".urdf") bodies = urdf_body_geometry(*model, *chain, report.notes);
   if (!bodies) return bodies.error();
   auto trace = read_trace(o.run_dir / "trace.csv");
   if (!trace) return trace.error();
@@ -199,9 +238,8 @@ Result<ViewReport> write_view(const ViewOptions& o) {
                {"trace_rows", trace->rows()},
                {"events", events_json(*summary)},
                {"summary",
-                {{"max_path_deviation_mm", summary->value("max_path_deviation_mm", Json())},
-                 {"final_error_mm", summary->value("final_error_mm", Json())},
-                 {"damped_fraction", summary->value("damped_fraction", Json())}}},
+                {{"max_path_deviation_mm", number_or_null(*summary, "max_path_deviation_mm")},
+                 {"final_error_mm", number_or_null(*summary, "final_error_mm")}}},
                {"notes", report.notes}};
 
   std::ifstream bundle_in(*bundle_path);
@@ -213,8 +251,8 @@ Result<ViewReport> write_view(const ViewOptions& o) {
     std::ofstream out(partial, std::ios::binary);
     out << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
         << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-        << "<title>jb view: " << chain->name << " (" << o.run_dir.filename().string()
-        << ")</title>\n</head><body>\n"
+        << "<title>jb view: " << html_text(chain->name) << " ("
+        << html_text(o.run_dir.filename().string()) << ")</title>\n</head><body>\n"
         << "<script type=\"application/json\" id=\"jb-meta\">" << json_in_script(meta.dump())
         << "</script>\n<script type=\"text/plain\" id=\"jb-frames\">"
         << base64(frames->values.data(), frames->values.size() * sizeof(float))
@@ -237,7 +275,8 @@ Result<ViewReport> write_view(const ViewOptions& o) {
   report.frames = frames->rows.size();
   report.stride = frames->stride;
   report.bodies = bodies->size();
-  report.page_bytes = static_cast<std::size_t>(fs::file_size(page, ec));
+  const auto bytes = fs::file_size(page, ec);
+  report.page_bytes = ec ? 0 : static_cast<std::size_t>(bytes);
   return report;
 }
 

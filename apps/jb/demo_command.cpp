@@ -121,6 +121,13 @@ int run_demo(const DemoArgs& a) {
     }
     return run_modules_demo(a, a.out, a.plots, a.domain, a.watchdog);
   }
+  if (a.view) {
+    // Before the run: a view that cannot be made is said now, not after it.
+    if (auto bundle = jb::view::viewer_bundle(); !bundle) {
+      std::cerr << "jb demo: --view: " << bundle.error().message << "\n";
+      return kExitBadInput;
+    }
+  }
   auto task = make_demo_task(a);
   if (!task) {
     std::cerr << "jb demo: " << task.error().message << "\n";
@@ -203,12 +210,15 @@ int run_demo(const DemoArgs& a) {
   }
   std::printf("  wrote %s/{summary.json, trace.csv, controller.sys%s}\n", dir.string().c_str(),
               plotted ? ", *.png" : "");
+  // The view of a run that failed shows its fault; a view that fails does not hide the run's
+  // own outcome.
+  int view_code = kExitOk;
   if (a.view) {
     jb::view::ViewOptions v;
     v.run_dir = dir;
     v.base_link = task->base_link;
     v.tip_link = task->tip_link;
-    if (const int code = write_run_view(v, "jb demo"); code != kExitOk) return code;
+    view_code = write_run_view(v, "jb demo");
   }
   if (r.distributed && !r.distributed->failure.empty()) {
     std::string ended;
@@ -217,7 +227,7 @@ int run_demo(const DemoArgs& a) {
               << task->distribution.hold_s << " s (" << ended << ")\n";
     return kExitPeerFailed;
   }
-  return 0;
+  return view_code;
 }
 
 }  // namespace

@@ -194,6 +194,8 @@ nlohmann::ordered_json demo_summary(const std::string& robot, const TrackingTask
         {"late_events", d.late_events},
         {"failure",
          d.failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(d.failure)},
+        {"failed_at_s",
+         d.failed_at_s ? nlohmann::ordered_json(*d.failed_at_s) : nlohmann::ordered_json()},
         {"ended", d.ended}};
   }
   j["safety"] = {{"torque_saturations", r.events.torque_saturations},

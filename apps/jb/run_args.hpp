@@ -3,13 +3,18 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "jointblocks/distributed/device_run.hpp"
 
 namespace jb::cli {
 
 using RunControl = jb::distributed::RunControl;
-using RunArgs = jb::distributed::DeviceRunOptions;
+/// The device run's options, and `jb types`' own.
+struct RunArgs : jb::distributed::DeviceRunOptions {
+  std::string export_dir;    ///< jb types --export
+  std::string coverage_dir;  ///< jb types --coverage
+};
 
 /// The system of `a.file` as jb runs it (distributed::load_system).
 inline Result<std::unique_ptr<rt::System>> load(

@@ -43,6 +43,13 @@ class CommBlock : public BasicBlock {
   /// Its system's bus (INIT and later: the block is on a resource by then).
   CommBus& bus() const { return resource()->services().comm_bus(); }
   /// Empty if `m` fits the bus, else why not (the block's STATUS).
+  /// Why SD_1..SD_n make no message: an input of no type, else a value too large to send.
+  std::string unsendable() const {
+    for (std::size_t i = 0; i < sd_.size(); ++i)
+      if (!sd_[i]->value().type())
+        return "SD_" + std::to_string(i + 1) + " has no type (connect it or give it a value)";
+    return "a value too large to send";
+  }
   std::string too_large(std::size_t size) const {
     if (size <= bus().max_message()) return {};
     return "a message of " + std::to_string(size) + " bytes, over the bus's " +
@@ -257,7 +264,13 @@ class Publisher final : public CommBlock {
       }
       ready_ = *QI;
       publication_.reset();
-      if (ready_ && !sender_) prepare_bus();
+      if (ready_ && !sender_) {
+        prepare_bus();
+        if (!publication_) {
+          ready_ = false;
+          return init_failed(*INITO, "the bus cannot publish ID " + *ID);
+        }
+      }
       QO = *QI;
       STATUS = *QI ? "OK" : "terminated";
       (*INITO)();
@@ -277,6 +290,12 @@ class Publisher final : public CommBlock {
       (*CNF)();
       return;
     }
+    if (!publication_) {  // not reachable while ready_; a REQ must never find it null
+      QO = false;
+      STATUS = "not initialised";
+      (*CNF)();
+      return;
+    }
     // The runtime's bus: the buffer and the way out found at INIT; nothing allocated here
     // unless an input of type ANY took another type since (the buffer is sized again).
     std::size_t n = encode_values_into(sd_values_, bus_out_);
@@ -286,12 +305,7 @@ class Publisher final : public CommBlock {
     }
     if (n == 0 || n > bus().max_message()) {
       QO = false;
-      if (const std::string untyped = untyped_input(); !untyped.empty())
-        STATUS = untyped + " has no type (connect it or give it a value)";
-      else if (n == 0)
-        STATUS = "a value too large to send";
-      else
-        STATUS = too_large(n);
+      STATUS = n == 0 ? unsendable() : too_large(n);
       (*CNF)();
       return;
     }
@@ -314,17 +328,15 @@ class Publisher final : public CommBlock {
     bus_out_.assign(values_capacity(sd_values_), std::byte{0});
   }
   bool sd_types_changed() const {
+    if (sd_types_.size() != sd_values_.size()) return true;
     for (std::size_t i = 0; i < sd_values_.size(); ++i)
       if (sd_values_[i]->type() != sd_types_[i]) return true;
     return false;
   }
-  /// The first SD_i of no type, or empty.
-  std::string untyped_input() const {
-    for (std::size_t i = 0; i < sd_values_.size(); ++i)
-      if (!sd_values_[i]->type()) return "SD_" + std::to_string(i + 1);
-    return {};
-  }
   void on_stop() override {
+    // Events may still come after the stop (E_RESTART's STOP): a REQ then answers "not
+    // initialised", as before INIT.
+    ready_ = false;
     sender_.reset();
     publication_.reset();
   }
@@ -410,7 +422,7 @@ class Server final : public CommBlock {
       return;
     }
     const std::vector<std::byte> m = message();
-    if (const std::string over = too_large(m.size()); !over.empty()) {
+    if (const std::string over = m.empty() ? unsendable() : too_large(m.size()); !over.empty()) {
       // Not sent, and said so in QO and STATUS (RSP has no event of its own to answer with);
       // the client hears nothing, as of a server that does not answer.
       QO = false;
@@ -505,7 +517,8 @@ class Client final : public CommBlock {
       return;
     }
     const std::vector<std::byte> m = ready_ && *QI ? message() : std::vector<std::byte>{};
-    const std::string over = ready_ && *QI ? too_large(m.size()) : std::string();
+    const std::string over =
+        ready_ && *QI ? (m.empty() ? unsendable() : too_large(m.size())) : std::string();
     if (!ready_ || !*QI || !over.empty() || !bus().request(*ID, m, box_)) {
       QO = false;
       STATUS = !ready_ ? "not initialised" : !over.empty() ? over : "no server for ID " + *ID;

@@ -79,7 +79,9 @@ class DdsCommBus::DdsPublication final : public rt::Publication {
 };
 
 std::unique_ptr<rt::Publication> DdsCommBus::publication(const std::string& id) {
-  return std::make_unique<DdsPublication>(*this, id, writer("pub/" + id));
+  Writer* w = writer("pub/" + id);
+  if (!w) return nullptr;  // the reason is logged; the PUBLISH's INIT fails
+  return std::make_unique<DdsPublication>(*this, id, w);
 }
 
 void DdsCommBus::subscribe(const std::string& id, std::shared_ptr<rt::Mailbox> box) {

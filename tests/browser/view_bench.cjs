@@ -5,10 +5,7 @@
 //   node view_bench.cjs VIEW_HTML [REPEAT]
 'use strict';
 const path = require('path');
-const { createRequire } = require('module');
-
-const web = path.resolve(__dirname, '../../view/web');
-const puppeteer = createRequire(path.join(web, 'package.json'))('puppeteer-core');
+const { launch } = require('./chromium.cjs');
 
 const quantile = (v, p) => {
   const s = [...v].sort((a, b) => a - b);
@@ -48,13 +45,7 @@ async function once(browser, file) {
 
 async function main() {
   const [file, repeat = '3'] = process.argv.slice(2);
-  const browser = await puppeteer.launch({
-    executablePath: process.env.JB_CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-           '--ignore-gpu-blocklist', '--window-size=1280,800'],
-    defaultViewport: { width: 1280, height: 800 },
-  });
+  const browser = await launch();
   try {
     const runs = [];
     for (let i = 0; i < Number(repeat); i++) runs.push(await once(browser, file));

@@ -9,10 +9,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { createRequire } = require('module');
-
-const web = path.resolve(__dirname, '../../view/web');
-const puppeteer = createRequire(path.join(web, 'package.json'))('puppeteer-core');
+const { launch } = require('./chromium.cjs');
 
 function fail(message) {
   console.error(`view_check: FAILED: ${message}`);
@@ -30,13 +27,7 @@ async function main() {
   const [page_file, trace_file, shot, planar] = process.argv.slice(2);
   const trace = readTrace(trace_file);
   const joints = trace.columns.filter((c) => /^q\d+$/.test(c)).length;
-  const browser = await puppeteer.launch({
-    executablePath: process.env.JB_CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-           '--ignore-gpu-blocklist', '--window-size=1280,800'],
-    defaultViewport: { width: 1280, height: 800 },
-  });
+  const browser = await launch();
   try {
     const page = await browser.newPage();
     const errors = [];

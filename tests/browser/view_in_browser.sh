@@ -23,8 +23,13 @@ command -v node >/dev/null || skip "no Node.js (scripts/setup.sh installs it)"
 [ -d "$src/view/web/node_modules/puppeteer-core" ] ||
   skip "view/web's npm packages are not installed (scripts/setup.sh runs npm ci there)"
 
+bundle="$(dirname "$jb")/../share/jointblocks/view/viewer.js"
+[ -f "$bundle" ] || skip "this build has no viewer bundle ($bundle): configure again after setup.sh's npm ci"
+
 dir=$(mktemp -d "${TMPDIR:-/tmp}/jb_view_test.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
+# Puppeteer's Chromium profile goes to TMPDIR: here, so a killed run leaves nothing behind.
+export TMPDIR="$dir"
 # Chromium's own profile and caches go to the scratch folder too.
 export HOME="$dir/home" XDG_CONFIG_HOME="$dir/home/.config" XDG_CACHE_HOME="$dir/home/.cache"
 mkdir -p "$HOME"

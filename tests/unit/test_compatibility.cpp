@@ -125,6 +125,39 @@ TEST(Compatibility, APublishOfAnInputOfNoTypeIsRefusedWithAStatus) {
   EXPECT_EQ(bus.published, 1);
 }
 
+TEST(Compatibility, APublishAskedToSendAfterItsResourceStoppedSaysSoInsteadOfCrashing) {
+  // E_RESTART's STOP comes after every block's on_stop: a REQ then must not reach the bus's
+  // publication, gone with the stop.
+  SmallBus bus;
+  auto h = BlockHarness::create("PUBLISH_1", jb::blocks::standard_registry()).value();
+  h->services().use_comm_bus(&bus);
+  h->set("QI", Value::of(true));
+  h->set("ID", wstring("stopping"));
+  h->set("SD_1", Value::of(2.5));
+  ASSERT_TRUE(h->fire("INIT")[0]["QO"].as<bool>());
+  ASSERT_TRUE(h->fire("REQ")[0]["QO"].as<bool>());
+  h->block().on_stop();
+  auto after = h->fire("REQ");
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_FALSE(after[0]["QO"].as<bool>());
+  EXPECT_EQ(after[0]["STATUS"].as<std::string>(), "not initialised");
+  EXPECT_EQ(bus.published, 1);
+}
+
+TEST(Compatibility, AClientOfAnInputOfNoTypeIsRefusedWithAStatus) {
+  SmallBus bus;
+  auto h = BlockHarness::create("CLIENT_1_1", jb::blocks::standard_registry()).value();
+  h->services().use_comm_bus(&bus);
+  h->set("QI", Value::of(true));
+  h->set("ID", wstring("untyped_client"));
+  h->fire("INIT");
+  auto refused = h->fire("REQ");
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_FALSE(refused[0]["QO"].as<bool>());
+  EXPECT_NE(refused[0]["STATUS"].as<std::string>().find("SD_1 has no type"), std::string::npos)
+      << refused[0]["STATUS"].as<std::string>();
+}
+
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("jb_compat_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }

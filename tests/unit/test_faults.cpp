@@ -243,6 +243,12 @@ TEST(Faults, AJointKilledUnderJbDemoDistributedIsReportedAndTheArmHeld) {
       << failure;
   ASSERT_EQ(j["final_q"].size(), 4u) << j.dump(1);
   for (const auto& q : j["final_q"]) EXPECT_TRUE(q.is_number()) << j["final_q"];
+  // When, in the arm's time: within the line (20 s and the settling), where the 3D view marks
+  // it.
+  const auto at = j["distributed"]["failed_at_s"];
+  ASSERT_TRUE(at.is_number()) << j["distributed"].dump(1);
+  EXPECT_GT(at.get<double>(), 0.0);
+  EXPECT_LT(at.get<double>(), 20.5);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // (allocation_counter.hpp): dispatch with a watched event and a forced input (jb serve's
 // monitoring), PUBLISH over FORTE's IP layer (fbdk[].ip: an INIT-sized buffer and one datagram
 // per REQ), and PUBLISH on the runtime's own bus (an INIT-sized buffer and the way out found at
-// INIT: what a DDS bus's REQ does before its writer).
+// INIT; with no SUBSCRIBE in the process, no lock either).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -195,6 +195,41 @@ TEST(NoAllocation, APublishOnTheRuntimesBus) {
   std::memcpy(&n, b + 21, 4);
   EXPECT_EQ(n, 9u);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b + 25), 9), "a message");
+}
+
+TEST(NoAllocation, APublishOnTheInProcessBusWithNoSubscriber) {
+  // The bus a device of a distributed system builds on, with its SUBSCRIBEs all elsewhere: the
+  // default publication, through LocalCommBus::publish: no lock, no lookup, no allocation.
+  using namespace rt;
+  test::ManualResource m;
+  LocalCommBus bus;
+  m.res.services().use_comm_bus(&bus);
+  NetworkSpec s;
+  s.blocks.push_back({"PUB",
+                      "PUBLISH_1",
+                      {{"QI", "TRUE", {}}, {"ID", "nobody/here", {}}, {"SD_1", "LREAL#1.5", {}}},
+                      {},
+                      {}});
+  auto built = m.build(s);
+  ASSERT_TRUE(built) << built.error().message;
+  Block* pub = built->find("PUB");
+  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
+  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
+  m.res.start_manual();
+  m.res.enqueue(EventTarget{pub, init});
+  m.res.run_until_idle();
+  for (int i = 0; i < 10; ++i) m.res.enqueue(EventTarget{pub, req});
+  m.res.run_until_idle();
+  AllocationCounter counter;
+  for (int i = 0; i < 1000; ++i) {
+    m.res.enqueue(EventTarget{pub, req});
+    m.res.run_until_idle();
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.locks(), 0);
+  EXPECT_TRUE(
+      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
+  m.res.services().use_comm_bus(nullptr);
 }
 
 }  // namespace

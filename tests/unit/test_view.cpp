@@ -136,6 +136,7 @@ TEST(View, FramesKeepTheLastRowAndPlaceTheTipByTheArmsFormula) {
   TraceTable t;
   t.columns = {"t", "q1", "q2"};
   for (int k = 0; k <= 1000; ++k) {  // 1 s at 1 kHz
+    t.lines.push_back(static_cast<std::size_t>(k) + 2);
     t.values.push_back(k * 1e-3);
     t.values.push_back(0.7 * std::sin(k * 1e-3));
     t.values.push_back(0.3 + 0.5 * k * 1e-3);
@@ -165,6 +166,12 @@ TEST(View, FramesKeepTheLastRowAndPlaceTheTipByTheArmsFormula) {
   auto none = frame_data(*chain, t, 60.0, std::size_t{1} << 30);
   ASSERT_FALSE(none);
   EXPECT_NE(none.error().message.find("no column q2 (the model has 2 joints)"), std::string::npos);
+  // A trace of an arm with more joints than the model is refused, not drawn with the wrong arm.
+  t.columns = {"t", "q1", "q2", "q3"};
+  t.values.resize(t.values.size() / 3 * 4);
+  auto more = frame_data(*chain, t, 60.0, std::size_t{1} << 30);
+  ASSERT_FALSE(more);
+  EXPECT_NE(more.error().message.find("column q3: its arm has more joints"), std::string::npos);
 }
 
 TEST(View, APageIsWrittenWholeOrNotAtAll) {
@@ -178,11 +185,19 @@ TEST(View, APageIsWrittenWholeOrNotAtAll) {
   o.run_dir = run;
   auto r = write_view(o);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("row 3: q2 is not finite"), std::string::npos)
+  EXPECT_NE(r.error().message.find("trace.csv:3: q2 is not finite"), std::string::npos)
       << r.error().message;
   EXPECT_FALSE(fs::exists(run / "view.html"));
   EXPECT_FALSE(fs::exists(run / "view.html.partial"));
-  std::ofstream(run / "trace.csv") << "t,q1,q2\n0,0,0\n0.01,0.1,0.2\n";
+  // CRLF line ends and a blank line are read as any trace.
+  std::ofstream(run / "trace.csv") << "t,q1,q2\r\n0,0,0\r\n\r\n0.01,0.1,0.2\r\n";
+  // A page that cannot be written (its folder is not there) leaves nothing, not even a part.
+  o.page = s.path / "no_such_folder" / "view.html";
+  auto unwritable = write_view(o);
+  ASSERT_FALSE(unwritable);
+  EXPECT_NE(unwritable.error().message.find("cannot write it"), std::string::npos);
+  EXPECT_FALSE(fs::exists(s.path / "no_such_folder"));
+  o.page.clear();
   auto ok = write_view(o);
   ASSERT_TRUE(ok) << ok.error().message;
   EXPECT_EQ(ok->frames, 2u);

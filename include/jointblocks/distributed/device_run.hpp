@@ -52,8 +52,6 @@ struct DeviceRunOptions {
   bool trace = false;
   std::vector<std::string> type_dirs;
   bool prefer_type_files = false;
-  std::string export_dir;
-  std::string coverage_dir;
   int domain = -1;        ///< DDS domain (-1: $JB_DDS_DOMAIN or 0)
   std::string partition;  ///< DDS partition (empty: $JB_DDS_PARTITION or jb-<file stem>)
   std::vector<std::string> interfaces;       ///< DDS interfaces (empty: loopback only)

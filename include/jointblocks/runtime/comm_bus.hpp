@@ -75,7 +75,8 @@ class CommBus {
                        std::span<const std::byte> message) = 0;
   /// A PUBLISH of `id` is here and will send through what this returns: a bus that reaches other
   /// processes prepares its way there now, at INIT, so that the first message is not lost to
-  /// discovery. The publication lives no longer than the bus.
+  /// discovery. The publication lives no longer than the bus; null if the bus cannot publish
+  /// `id` (its INIT then fails).
   virtual std::unique_ptr<Publication> publication(const std::string& id);
   /// The largest message this bus carries (bytes): a block refuses a larger one with a STATUS
   /// (a bus never drops one in silence).
@@ -110,6 +111,9 @@ class LocalCommBus : public CommBus {
  private:
   std::mutex mutex_;
   std::multimap<std::string, std::shared_ptr<Mailbox>> subscribers_;
+  /// subscribers_.size(), read without the lock: a process whose SUBSCRIBEs are all elsewhere
+  /// (a device of a distributed system) publishes without the lock or a lookup.
+  std::atomic<std::size_t> subscribed_{0};
   std::map<std::string, std::shared_ptr<Mailbox>> servers_;
   std::map<std::uint64_t, std::shared_ptr<Mailbox>> pending_;
   std::uint64_t next_token_ = 0;

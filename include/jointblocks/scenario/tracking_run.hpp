@@ -100,6 +100,9 @@ struct DistributedStats {
   /// A device that failed during the run (the watchdog's report; empty: none). The record then
   /// holds the cycles up to it and the hold after it.
   std::string failure;
+  /// With a failure: the arm's time (s) of the cycle that did not complete, where the record
+  /// reached it.
+  std::optional<double> failed_at_s;
   std::vector<std::string> ended;  ///< how each other device's process ended ("J3: exit 5")
 };
 

@@ -59,7 +59,7 @@ function start() {
   }
   function setPlaying(on) {
     state.playing = on;
-    state.last = 0;
+    state.last = performance.now();  // the time until the next animation frame counts
     if (on && state.frame >= run.frames - 1) state.t = times[0];
     page.play.textContent = on ? 'pause' : 'play';
   }
@@ -76,10 +76,9 @@ function start() {
 
   function tick(now) {
     if (state.playing) {
-      if (state.last) {
-        state.intervals.push(now - state.last);
-        state.t += ((now - state.last) / 1000) * state.speed;
-      }
+      const dt = Math.max(0, now - state.last);
+      state.intervals.push(dt);
+      state.t += (dt / 1000) * state.speed;
       state.last = now;
       const k = frameAt(times, state.t);
       if (k !== state.frame) show(k, now);
