@@ -69,6 +69,38 @@ TEST(NoAllocation, EventDispatchWithAWatchedEventAndAForcedInput) {
       *static_cast<const bool*>(c5->data_output_storage(c5->interface().find_data_output("Q"))));
 }
 
+/// PUBLISH `pub` on `res`: INIT, ten REQs to warm up, then 1000 REQs counted (allocations,
+/// locks); QO after INIT and after the last REQ.
+struct PublishCost {
+  long allocations = -1, locks = -1;
+  bool initialised = false, sent = false;
+};
+PublishCost publish_thousand(rt::Resource& res, rt::Block* pub) {
+  using rt::EventTarget;
+  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
+  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
+  const auto qo = [pub] {
+    return *static_cast<const bool*>(
+        pub->data_output_storage(pub->interface().find_data_output("QO")));
+  };
+  PublishCost cost;
+  res.start_manual();
+  res.enqueue(EventTarget{pub, init});
+  res.run_until_idle();
+  cost.initialised = qo();
+  for (int i = 0; i < 10; ++i) res.enqueue(EventTarget{pub, req});
+  res.run_until_idle();
+  AllocationCounter counter;
+  for (int i = 0; i < 1000; ++i) {
+    res.enqueue(EventTarget{pub, req});
+    res.run_until_idle();
+  }
+  cost.allocations = counter.count();
+  cost.locks = counter.locks();
+  cost.sent = qo();
+  return cost;
+}
+
 TEST(NoAllocation, APublishOverFortesIpLayer) {
   // PUBLISH_2 with an fbdk[].ip ID: each REQ encodes LREAL and STRING into the buffer sized at
   // INIT and sends one datagram, to a port of loopback this test reads.
@@ -93,25 +125,11 @@ TEST(NoAllocation, APublishOverFortesIpLayer) {
   at.sin_port = htons(61719);
   at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
-  Block* pub = built->find("PUB");
-  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
-  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
-  res.start_manual();
-  res.enqueue(EventTarget{pub, init});
-  res.run_until_idle();
-  ASSERT_TRUE(
-      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
-  for (int i = 0; i < 10; ++i) res.enqueue(EventTarget{pub, req});  // warm up
-  res.run_until_idle();
-  AllocationCounter counter;
-  for (int i = 0; i < 1000; ++i) {
-    res.enqueue(EventTarget{pub, req});
-    res.run_until_idle();
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_EQ(counter.locks(), 0);
-  EXPECT_TRUE(
-      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
+  const PublishCost cost = publish_thousand(res, built->find("PUB"));
+  ASSERT_TRUE(cost.initialised);
+  EXPECT_EQ(cost.allocations, 0);
+  EXPECT_EQ(cost.locks, 0);
+  EXPECT_TRUE(cost.sent);
   // LREAL 2.5 and STRING 'a message', FORTE's encoding: 9 + 12 bytes.
   unsigned char datagram[64];
   const ssize_t n = ::recv(listener, datagram, sizeof datagram, 0);
@@ -162,22 +180,12 @@ TEST(NoAllocation, APublishOnTheRuntimesBus) {
                       {}});
   auto built = m.build(s);
   ASSERT_TRUE(built) << built.error().message;
-  Block* pub = built->find("PUB");
-  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
-  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
-  m.res.start_manual();
-  m.res.enqueue(EventTarget{pub, init});
-  m.res.run_until_idle();
+  const PublishCost cost = publish_thousand(m.res, built->find("PUB"));
   EXPECT_EQ(bus.id, "arm/setpoint");
-  for (int i = 0; i < 10; ++i) m.res.enqueue(EventTarget{pub, req});  // warm up
-  m.res.run_until_idle();
-  AllocationCounter counter;
-  for (int i = 0; i < 1000; ++i) {
-    m.res.enqueue(EventTarget{pub, req});
-    m.res.run_until_idle();
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_EQ(counter.locks(), 0);
+  ASSERT_TRUE(cost.initialised);
+  EXPECT_EQ(cost.allocations, 0);
+  EXPECT_EQ(cost.locks, 0);
+  EXPECT_TRUE(cost.sent);
   m.res.services().use_comm_bus(nullptr);
   EXPECT_EQ(bus.sent, 1010);
   // The bus's message format, by hand: per value its type name's length, the name, the value
@@ -212,23 +220,11 @@ TEST(NoAllocation, APublishOnTheInProcessBusWithNoSubscriber) {
                       {}});
   auto built = m.build(s);
   ASSERT_TRUE(built) << built.error().message;
-  Block* pub = built->find("PUB");
-  const auto init = static_cast<std::uint32_t>(pub->interface().find_event_input("INIT"));
-  const auto req = static_cast<std::uint32_t>(pub->interface().find_event_input("REQ"));
-  m.res.start_manual();
-  m.res.enqueue(EventTarget{pub, init});
-  m.res.run_until_idle();
-  for (int i = 0; i < 10; ++i) m.res.enqueue(EventTarget{pub, req});
-  m.res.run_until_idle();
-  AllocationCounter counter;
-  for (int i = 0; i < 1000; ++i) {
-    m.res.enqueue(EventTarget{pub, req});
-    m.res.run_until_idle();
-  }
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_EQ(counter.locks(), 0);
-  EXPECT_TRUE(
-      *static_cast<const bool*>(pub->data_output_storage(pub->interface().find_data_output("QO"))));
+  const PublishCost cost = publish_thousand(m.res, built->find("PUB"));
+  ASSERT_TRUE(cost.initialised);
+  EXPECT_EQ(cost.allocations, 0);
+  EXPECT_EQ(cost.locks, 0);
+  EXPECT_TRUE(cost.sent);
   m.res.services().use_comm_bus(nullptr);
 }
 
