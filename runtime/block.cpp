@@ -136,8 +136,9 @@ DataChannel* Block::data_output_channel(int i) {
   OutputSlot& o = cold_->outputs[static_cast<std::size_t>(i)];
   if (!o.channel) {
     o.channel = std::make_unique<DataChannel>(*o.type);
-    // A destination that samples before the first publish sees the output's initial value.
-    o.type->copy(o.channel->data(), o.storage);
+    // A destination that samples before the first publish sees the output's initial value
+    // (an output of no type yet, an ANY nothing typed, has none: it holds no storage).
+    if (o.storage) o.type->copy(o.channel->data(), o.storage);
   }
   return o.channel.get();
 }
@@ -202,7 +203,7 @@ void Block::finish_wiring() {
     }
     for (int d : list) {
       OutputSlot& out = cold_->outputs[static_cast<std::size_t>(d)];
-      if (!out.channel) continue;
+      if (!out.channel || !out.storage) continue;  // no storage: an output of no type, no value
       if (out.storage == out.channel->data()) {
         // Written in place: nothing to copy, only its mirrors (if any) to be told.
         if (out.channel->has_mirrors())

@@ -11,6 +11,7 @@
 
 #include "body_geometry.hpp"
 #include "frame_data.hpp"
+#include "jointblocks/common/xml_escape.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/view/run_view.hpp"
 #include "trace_table.hpp"
@@ -171,22 +172,6 @@ std::string code_in_script(std::string text) {
   return text;
 }
 
-/// Text in HTML (the page's title).
-std::string html_text(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 }  // namespace
 
 Result<ViewReport> write_view(const ViewOptions& o) {
@@ -251,8 +236,8 @@ Result<ViewReport> write_view(const ViewOptions& o) {
     std::ofstream out(partial, std::ios::binary);
     out << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
         << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-        << "<title>jb view: " << html_text(chain->name) << " ("
-        << html_text(o.run_dir.filename().string()) << ")</title>\n</head><body>\n"
+        << "<title>jb view: " << xml_escape(chain->name) << " ("
+        << xml_escape(o.run_dir.filename().string()) << ")</title>\n</head><body>\n"
         << "<script type=\"application/json\" id=\"jb-meta\">" << json_in_script(meta.dump())
         << "</script>\n<script type=\"text/plain\" id=\"jb-frames\">"
         << base64(frames->values.data(), frames->values.size() * sizeof(float))

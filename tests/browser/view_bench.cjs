@@ -1,7 +1,9 @@
 // The 3D view's benchmark (docs/performance.md, scripts/bench_view.sh): a page jb wrote, opened
 // in Debian's Chromium headless (WebGL through SwiftShader) REPEAT times; each time, how long it
 // took to load (navigation start to the page ready, the scene drawn once) and, over 10 s of play
-// at 1x, the median and 99th percentile interval between animation frames. Prints one JSON line.
+// at 1x, the median and 99th percentile interval between animation frames; and the cost of one
+// frame drawn: jbView.setFrame (the arm placed, the panel, the scene rendered) with a one-pixel
+// read-back that waits for the renderer, over 20 frames, the least of three. Prints one JSON line.
 //   node view_bench.cjs VIEW_HTML [REPEAT]
 'use strict';
 const path = require('path');
@@ -22,19 +24,31 @@ async function once(browser, file) {
   const r = await page.evaluate(async () => {
     const ready = performance.now();  // since navigation start
     const v = window.jbView;
+    const gl = document.getElementById('jb-canvas').getContext('webgl2');
+    const pixel = new Uint8Array(4);
+    const twenty = () => {
+      const t0 = performance.now();
+      for (let i = 0; i < 20; i++) {
+        v.setFrame((i * 97) % v.frames);
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+      }
+      return (performance.now() - t0) / 20;
+    };
+    const render = Math.min(twenty(), twenty(), twenty());
     v.setFrame(0);
     v.setSpeed(1);
     v.resetIntervals();
     v.play();
     await new Promise((res) => setTimeout(res, 10000));
     v.pause();
-    return { load_ms: ready, script_ms: v.loadMs, intervals: v.intervals(), frames: v.frames, bodies: v.bodyCount() };
+    return { load_ms: ready, script_ms: v.loadMs, render_ms: render, intervals: v.intervals(), frames: v.frames, bodies: v.bodyCount() };
   });
   await page.close();
   if (errors.length) throw new Error(`console errors: ${errors.join(' | ')}`);
   return {
     load_ms: r.load_ms,
     script_ms: r.script_ms,
+    render_ms: r.render_ms,
     frame_interval_median_ms: quantile(r.intervals, 0.5),
     frame_interval_p99_ms: quantile(r.intervals, 0.99),
     animation_frames: r.intervals.length,
@@ -53,6 +67,7 @@ async function main() {
       page: file,
       load_ms_median: quantile(runs.map((r) => r.load_ms), 0.5),
       frame_interval_median_ms_median: quantile(runs.map((r) => r.frame_interval_median_ms), 0.5),
+      render_ms_median: quantile(runs.map((r) => r.render_ms), 0.5),
       runs,
     }));
   } finally {

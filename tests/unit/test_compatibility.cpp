@@ -145,9 +145,10 @@ TEST(Compatibility, APublishAskedToSendAfterItsResourceStoppedSaysSoInsteadOfCra
 }
 
 TEST(Compatibility, AClientOfAnInputOfNoTypeIsRefusedWithAStatus) {
-  // CLIENT_1_0: no RD, whose output of no type the harness would publish with CNF.
+  // CLIENT_1_1: its RD_1 has no type either; the harness wires it, and CNF carries it (an
+  // output of no type has no value to copy: it is left out of the wiring).
   SmallBus bus;
-  auto h = BlockHarness::create("CLIENT_1_0", jb::blocks::standard_registry()).value();
+  auto h = BlockHarness::create("CLIENT_1_1", jb::blocks::standard_registry()).value();
   h->services().use_comm_bus(&bus);
   h->set("QI", Value::of(true));
   h->set("ID", wstring("untyped_client"));

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "body_geometry.hpp"
+#include "command.hpp"
 #include "frame_data.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/view/run_view.hpp"
@@ -22,27 +23,20 @@ namespace fs = std::filesystem;
 const fs::path kPlanar =
     fs::path(JB_TESTS_DIR) / "data" / "view" / "planar2" / "urdf" / "planar2.urdf";
 
-struct Scratch {
-  fs::path path = fs::temp_directory_path() / ("jb_view_" + std::to_string(::getpid()));
-  Scratch() { fs::create_directories(path); }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return path / name;
-  }
-};
+/// A file of `text` in `dir`.
+fs::path write(const test::ScratchDir& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir.path / name) << text;
+  return dir.path / name;
+}
 
 TEST(View, ATraceThatIsNotNumbersIsRefusedNamingItsLineAndColumn) {
-  Scratch s;
-  auto t = read_trace(s.write("trace.csv", "t,q1\n0,0.5\n0.001,zero\n"));
+  test::ScratchDir s("jb_view");
+  auto t = read_trace(write(s, "trace.csv", "t,q1\n0,0.5\n0.001,zero\n"));
   ASSERT_FALSE(t);
   EXPECT_NE(t.error().message.find("trace.csv:3: column q1: 'zero' is not a number"),
             std::string::npos)
       << t.error().message;
-  auto w = read_trace(s.write("wide.csv", "t,q1\n0,0.5,7\n"));
+  auto w = read_trace(write(s, "wide.csv", "t,q1\n0,0.5,7\n"));
   ASSERT_FALSE(w);
   EXPECT_NE(w.error().message.find("wide.csv:2: 3 cells, the header has 2"), std::string::npos);
 }
@@ -87,7 +81,7 @@ TEST(View, EachVisualRidesOnItsBodyThroughFixedJoints) {
 }
 
 TEST(View, AMeshThatIsNotThereOrOfAnotherFormatIsSaidNotDrawn) {
-  Scratch s;
+  test::ScratchDir s("jb_view");
   std::string urdf;
   {
     std::ifstream in(kPlanar);
@@ -97,7 +91,7 @@ TEST(View, AMeshThatIsNotThereOrOfAnotherFormatIsSaidNotDrawn) {
   const auto at = urdf.find(tool);
   std::string missing = urdf;
   missing.replace(at, tool.size(), "package://planar2/meshes/none.dae");
-  const fs::path file = s.write("moved.urdf", missing);
+  const fs::path file = write(s, "moved.urdf", missing);
   auto chain = load_robot(file.string());
   ASSERT_TRUE(chain) << chain.error().message;
   std::vector<std::string> notes;
@@ -110,7 +104,7 @@ TEST(View, AMeshThatIsNotThereOrOfAnotherFormatIsSaidNotDrawn) {
   // A file that is there, of a format the page does not read.
   std::string other = urdf;
   other.replace(at, tool.size(), "package://planar2/urdf/planar2.urdf");
-  const fs::path elsewhere = s.write("other.urdf", other);
+  const fs::path elsewhere = write(s, "other.urdf", other);
   // Beside the original's folders no more: package:// finds planar2 from $ROS_PACKAGE_PATH.
   ::setenv("ROS_PACKAGE_PATH", kPlanar.parent_path().parent_path().parent_path().c_str(), 1);
   notes.clear();
@@ -122,7 +116,7 @@ TEST(View, AMeshThatIsNotThereOrOfAnotherFormatIsSaidNotDrawn) {
   EXPECT_EQ((*o)[2].visuals.size(), 2u);  // fore's two; not the mesh
   std::string bad = urdf;
   bad.replace(bad.find("<box size=\"0.5 0.05 0.04\"/>"), 27, "<box size=\"0.5 0.05\"/>");
-  const fs::path broken = s.write("broken.urdf", bad);
+  const fs::path broken = write(s, "broken.urdf", bad);
   auto b = urdf_body_geometry(broken, *chain, notes);
   ASSERT_FALSE(b);
   EXPECT_NE(b.error().message.find("broken.urdf:"), std::string::npos) << b.error().message;
@@ -175,7 +169,7 @@ TEST(View, FramesKeepTheLastRowAndPlaceTheTipByTheArmsFormula) {
 }
 
 TEST(View, APageIsWrittenWholeOrNotAtAll) {
-  Scratch s;
+  test::ScratchDir s("jb_view");
   const fs::path run = s.path / "run";
   fs::create_directories(run);
   std::ofstream(run / "summary.json") << "{\"sim_model\": \"" << kPlanar.string() << "\"}";
