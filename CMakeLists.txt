@@ -89,9 +89,10 @@ set_target_properties(jb_joint_blocks PROPERTIES EXPORT_NAME joint_blocks)
 set_target_properties(jb_distributed PROPERTIES EXPORT_NAME distributed)
 set_target_properties(jb_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(jb_view PROPERTIES EXPORT_NAME view)
+set_target_properties(jb_live_view PROPERTIES EXPORT_NAME live_view)
 set_target_properties(jb_bullet PROPERTIES EXPORT_NAME bullet)
 set_target_properties(jb_dds PROPERTIES EXPORT_NAME dds)
-install(TARGETS jb_common jb_robot jb_modules jb_sim jb_runtime jb_management jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_view jb_bullet jb_dds
+install(TARGETS jb_common jb_robot jb_modules jb_sim jb_runtime jb_management jb_standard_blocks jb_joint_blocks jb_distributed jb_scenario jb_view jb_live_view jb_bullet jb_dds
   EXPORT jointblocksTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

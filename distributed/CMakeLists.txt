@@ -4,7 +4,7 @@
 # its options to its outcome), which `jb run`, `jb module run` and `jb assemble` call.
 add_library(jb_distributed start_barrier.cpp peer_watch.cpp fault_hold.cpp joint_state_feed.cpp
   device_outcome.cpp device_supervisor.cpp module_announcement.cpp load_system.cpp device_run.cpp
-  device_watch.cpp device_report.cpp)
+  device_watch.cpp device_report.cpp device_status.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(jb_distributed PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -113,6 +113,13 @@ int DeviceRun::open() {
     else if (!drives->servers().empty() && a.joint_states_every > 0)
       dds->joint_states = std::make_unique<JointStateFeed>(*dds->participant, *drives,
                                                            a.joint_states_every, a.ros_namespace);
+    auto beacon = StatusBeacon::create(*dds->participant, fs::path(a.file).stem().string(),
+                                       [this] { return status_now(); });
+    if (!beacon) {
+      std::cerr << "jb run: the status topic: " << beacon.error().message << '\n';
+      return kExitBadInput;
+    }
+    dds->status = std::move(*beacon);
   }
   return kExitOk;
 }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "jointblocks/blocks/remote_drive.hpp"
@@ -18,6 +19,7 @@
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
 #include "jointblocks/distributed/device_run.hpp"
+#include "jointblocks/distributed/device_status.hpp"
 #include "jointblocks/distributed/fault_hold.hpp"
 #include "jointblocks/distributed/joint_state_feed.hpp"
 #include "jointblocks/distributed/peer_watch.hpp"
@@ -46,11 +48,13 @@ struct Distribution {
   std::unique_ptr<jb::dds::DdsCommBus> bus;  ///< PUBLISH/SUBSCRIBE, CLIENT/SERVER across processes
   std::unique_ptr<jb::dds::Presence> presence;   ///< the start barrier and the heartbeat
   std::unique_ptr<JointStateFeed> joint_states;  ///< ROS 2's /joint_states
+  std::unique_ptr<StatusBeacon> status;          ///< the device's state and cycle times
   /// The system's services, which use `bus` (the system is loaded with them).
   std::shared_ptr<jb::rt::SystemServices> services = std::make_shared<jb::rt::SystemServices>();
   /// In this order: no more messages in (the participant's threads stop), then the bus goes.
   void close() {
     if (bus) services->use_comm_bus(nullptr);
+    status.reset();
     joint_states.reset();
     presence.reset();
     transport.reset();
@@ -78,16 +82,26 @@ class DeviceRun {
   DeviceRun& operator=(const DeviceRun&) = delete;
 
   int run() {
+    const int code = run_phases();
+    // The status's last word, which the beacon publishes as it goes (with dds, in ~DeviceRun).
+    phase.store(code == kExitStartFailed ? DeviceState::Failed : DeviceState::Stopped);
+    return code;
+  }
+
+ private:
+  enum class Verdict { Go, End };
+  int run_phases() {
     if (const int c = open(); c != kExitOk) return c;
     if (a.control) a.control->loaded.store(true);
     if (const int c = await_peers(); c != kExitOk) return c;
     if (const int c = arm_watchdog(); c != kExitOk) return c;
     return report_end(watch_until_end());
   }
-
- private:
-  enum class Verdict { Go, End };
   int open();
+  /// The device's status now, for its beacon (on the beacon's thread).
+  DeviceStatus status_now();
+  /// This device stops because `failed` did: the presence and the status say so.
+  void stop_for(const std::string& failed);
   int await_peers();
   int arm_watchdog();
   int watch_until_end();
@@ -108,6 +122,9 @@ class DeviceRun {
   jb::dds::Presence* presence = nullptr;
   bool hold_asked = false;  ///< RunControl::hold passed on to the drive servers
   TracePrinter trace;
+  std::atomic<DeviceState> phase{DeviceState::Starting};
+  std::mutex blamed_mutex;
+  std::string blamed;  ///< under blamed_mutex: the device this one stopped for
   std::chrono::steady_clock::time_point start;
   int exit_code = kExitOk;
 };

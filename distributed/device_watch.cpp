@@ -17,6 +17,8 @@ int DeviceRun::watch_until_end() {
   for (Resource* r : sys->resources()) r->start();
   start = std::chrono::steady_clock::now();
   if (a.control) a.control->started.store(true);
+  phase.store(DeviceState::Running);
+  if (dds && dds->status) dds->status->changed();
   while (!(a.stop && a.stop->load()) && !sys->test_report().end_requested.load() &&
          !(a.control && a.control->end.load()) &&
          (!limit || std::chrono::steady_clock::now() - start < *limit)) {
@@ -33,7 +35,7 @@ int DeviceRun::watch_until_end() {
         out.start_failures.push_back({f.block, f.reason});
       }
       exit_code = kExitStartFailed;
-      if (presence) presence->stop_for_failure(a.device);
+      if (presence) stop_for(a.device);
       break;
     }
     if (!presence) {
@@ -100,7 +102,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
                    static_cast<long long>(f->cycle_began_ns),
                    static_cast<long long>(f->watchdog_late_ns));
       exit_code = kExitPeerFailed;
-      presence->stop_for_failure(f->who.empty() ? a.device : f->who);
+      stop_for(f->who.empty() ? a.device : f->who);
       return Verdict::Go;
     }
   }
@@ -112,7 +114,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
       log::error("device " + a.device + ": device " + p->device + " failed (" + p->why +
                  "); this device sends nothing more and stops");
       exit_code = kExitPeerFailed;
-      presence->stop_for_failure(p->device);
+      stop_for(p->device);
       return Verdict::End;
     }
   }
@@ -137,7 +139,7 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
               : "device " + failed + " failed (reported by " + by + ")";
       log::error("device " + a.device + ": " + what + "; this device sends nothing more and stops");
       exit_code = kExitPeerFailed;
-      presence->stop_for_failure(failed);
+      stop_for(failed);
       return Verdict::End;
     }
   }
@@ -176,6 +178,42 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
     }
   }
   return Verdict::Go;
+}
+
+}  // namespace jb::distributed
+
+namespace jb::distributed {
+
+void DeviceRun::stop_for(const std::string& failed) {
+  {
+    std::lock_guard lock(blamed_mutex);
+    if (blamed.empty()) blamed = failed;
+  }
+  presence->stop_for_failure(failed);
+  if (dds && dds->status) dds->status->changed();
+}
+
+DeviceStatus DeviceRun::status_now() {
+  DeviceStatus s;
+  s.device = a.device;
+  s.state = phase.load();
+  {
+    std::lock_guard lock(blamed_mutex);
+    s.blames = blamed;
+  }
+  if (drives && !drives->servers().empty()) {
+    // The simulator's device: its (first) arm's lockstep cycles.
+    const auto& server = *drives->servers().front();
+    if (server.faulted()) {
+      if (s.state == DeviceState::Running) s.state = DeviceState::Held;
+      if (auto f = server.fault(); f && s.blames.empty() && f->requested.empty()) s.blames = f->who;
+    }
+    const CycleHistogram& h = server.cycle_times();
+    s.cycles = h.cycles();
+    if (*s.cycles > 0) s.last_cycle_us = static_cast<double>(h.last_ns()) / 1e3;
+    s.histogram = h.counts();
+  }
+  return s;
 }
 
 }  // namespace jb::distributed

@@ -48,6 +48,10 @@ Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system
   auto p = dds::Presence::create(*participant, system_file.stem().string(), "Sim");
   if (!p) return p.error();
   presence = std::move(*p);
+  auto beacon = distributed::StatusBeacon::create(*participant, system_file.stem().string(),
+                                                  [this] { return status_now(); });
+  if (!beacon) return beacon.error();
+  status = std::move(*beacon);
   auto ready = distributed::start_barrier(
       *system.links(), drive_links.get(), *presence,
       std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
@@ -61,11 +65,34 @@ Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system
     server->watch(std::chrono::microseconds(static_cast<long>(task.distribution.watchdog_s * 1e6)),
                   std::chrono::microseconds(static_cast<long>(period_ns / 1000)),
                   [heard] { return distributed::silent_peer(*heard, 3, true); });
+  phase.store(distributed::DeviceState::Running);
+  status->changed();
   return true;
+}
+
+distributed::DeviceStatus SimulatorDevice::status_now() const {
+  distributed::DeviceStatus s;
+  s.device = "Sim";
+  s.state = phase.load();
+  if (drive_links && !drive_links->servers().empty()) {
+    const auto& server = *drive_links->servers().front();
+    if (server.faulted()) {
+      if (s.state == distributed::DeviceState::Running) s.state = distributed::DeviceState::Held;
+      if (auto f = server.fault(); f && f->requested.empty()) s.blames = f->who;
+    }
+    const CycleHistogram& h = server.cycle_times();
+    s.cycles = h.cycles();
+    if (*s.cycles > 0) s.last_cycle_us = static_cast<double>(h.last_ns()) / 1e3;
+    s.histogram = h.counts();
+  }
+  return s;
 }
 
 void SimulatorDevice::close(rt::System& system) {
   system.stop();
+  if (phase.load() != distributed::DeviceState::Failed)
+    phase.store(distributed::DeviceState::Stopped);
+  status.reset();  // its last record first: stopped (and whom a fault blamed, if one did)
   joint_states.reset();
   presence.reset();
   transport.reset();

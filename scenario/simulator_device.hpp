@@ -6,6 +6,7 @@
 // links and the other devices go last, with this object. Internal to the scenario library.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 #include "jointblocks/common/child_process.hpp"
 #include "jointblocks/dds/dds_transport.hpp"
 #include "jointblocks/dds/presence.hpp"
+#include "jointblocks/distributed/device_status.hpp"
 #include "jointblocks/distributed/joint_state_feed.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
@@ -29,6 +31,8 @@ struct SimulatorDevice {
   std::unique_ptr<distributed::JointStateFeed>
       joint_states;  ///< ROS 2's /joint_states, every 10th cycle
   std::unique_ptr<dds::Presence> presence;
+  std::unique_ptr<distributed::StatusBeacon> status;  ///< "Sim"'s state and cycle times
+  std::atomic<distributed::DeviceState> phase{distributed::DeviceState::Starting};
   std::vector<ChildProcess> children;  ///< every other device, a `jb run --device` each
   std::vector<std::string> child_devices;
 
@@ -42,6 +46,8 @@ struct SimulatorDevice {
                      const std::filesystem::path& system_file, std::int64_t period_ns);
   /// The system stopped, then what DDS's threads call into (see above).
   void close(rt::System& system);
+  /// "Sim"'s status now (on the beacon's thread).
+  distributed::DeviceStatus status_now() const;
 };
 
 }  // namespace jb::scenario

@@ -35,7 +35,7 @@ target_include_directories(jb_test_main PRIVATE ${PROJECT_SOURCE_DIR}/tests/supp
 set(JB_TSAN_TESTS test_resource test_network test_distribution test_service_sequences
     test_standard_blocks test_standard_fbs test_st_blocks test_compatibility
     test_function_library test_forte_system_tests test_joint_blocks test_scara_controller
-    test_systems_side_by_side test_management)
+    test_systems_side_by_side test_management test_live_view)
 if(JB_TSAN)
   add_custom_target(jb_tsan_tests)
 endif()
@@ -248,6 +248,9 @@ jb_test(test_view unit/test_view.cpp)
 target_link_libraries(test_view PRIVATE jb_view jb_robot)
 target_include_directories(test_view PRIVATE ${PROJECT_SOURCE_DIR}/view ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_view PRIVATE JB_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+jb_test(test_live_view unit/test_live_view.cpp)
+target_link_libraries(test_live_view PRIVATE jb_live_view)
+target_include_directories(test_live_view PRIVATE ${PROJECT_SOURCE_DIR}/view)
 if(NOT JB_TSAN)
   foreach(which scara planar2)
     add_test(NAME View.TheRunInABrowser.${which}
@@ -256,5 +259,15 @@ if(NOT JB_TSAN)
     # RUN_SERIAL: Chromium's software renderer takes both cores, and the test times real play.
     set_tests_properties(View.TheRunInABrowser.${which} PROPERTIES LABELS browser RUN_SERIAL TRUE
       SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
+  endforeach()
+  # The live view: jb demo --distributed --view and jb deploy --view (a joint killed mid-run),
+  # followed in the browser to their ends (tests/browser/live_check.cjs).
+  foreach(which demo deploy_fault)
+    add_test(NAME View.TheLiveViewInABrowser.${which}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_in_browser.sh $<TARGET_FILE:jb>
+        ${PROJECT_SOURCE_DIR} live_${which})
+    set_tests_properties(View.TheLiveViewInABrowser.${which} PROPERTIES
+      LABELS "browser;processes" RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 240
+      ENVIRONMENT "TMPDIR=${JB_TEST_TMPDIR}")
   endforeach()
 endif()

@@ -5,7 +5,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyxml2 REQUIRED)
 set(JB_VIEW_BUNDLE ${PROJECT_BINARY_DIR}/share/jointblocks/view/viewer.js)
-add_library(jb_view view_page.cpp trace_table.cpp body_geometry.cpp frame_data.cpp)
+add_library(jb_view view_page.cpp page_parts.cpp trace_table.cpp body_geometry.cpp frame_data.cpp)
 target_include_directories(jb_view PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(jb_view PRIVATE JB_VIEW_BUNDLE_BUILT="${JB_VIEW_BUNDLE}"
@@ -28,3 +28,11 @@ else()
   message(STATUS "jb view: view/web/node_modules is not there (scripts/setup.sh runs npm ci): "
     "the 3D view's script is not built, and jb view says so")
 endif()
+
+# The live view (jb_live_view): the page served on loopback and fed from a deployment's DDS
+# topics (the joint-state feed and the devices' status).
+add_library(jb_live_view live/live_view.cpp live/stream_server.cpp)
+target_include_directories(jb_live_view PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(jb_live_view PUBLIC jb_view jb_dds jb_distributed
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:jb_warnings>)

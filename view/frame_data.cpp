@@ -1,10 +1,9 @@
 #include "frame_data.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "jointblocks/robot/algorithms.hpp"
+#include "page_parts.hpp"
 
 namespace jb::view {
 
@@ -71,13 +70,8 @@ Result<FrameData> frame_data(const Chain& chain, const TraceTable& trace, double
         return Error{"trace.csv:" + std::to_string(trace.lines[f.rows[k]]) + ": q" +
                      std::to_string(j + 1) + " is not finite"};
     }
-    frame_poses(chain, q, poses);
-    for (std::size_t b = 0; b < bodies; ++b) {
-      const Pose p = b == 0 ? Pose::identity() : poses[b - 1];
-      const Eigen::Quaterniond r(p.R);
-      const double v[7] = {p.p.x(), p.p.y(), p.p.z(), r.x(), r.y(), r.z(), r.w()};
-      for (double x : v) *out++ = static_cast<float>(x);
-    }
+    body_poses(chain, q, poses, out);
+    out += bodies * 7;
   }
   for (std::size_t k = 0; k < f.rows.size(); ++k)
     for (std::size_t c : f.columns) *out++ = static_cast<float>(trace.at(f.rows[k], c));

@@ -1,5 +1,6 @@
 #include "demo_command.hpp"
 #include "jointblocks/common/exit_codes.hpp"
+#include "live_view_setup.hpp"
 #include "view_command.hpp"
 
 #include <algorithm>
@@ -13,15 +14,18 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "cli_support.hpp"
 #include "demo_modules.hpp"
 #include "demo_plots.hpp"
 #include "demo_report.hpp"
 #include "jointblocks/common/data_dir.hpp"
+#include "jointblocks/dds/participant.hpp"
 #include "jointblocks/robot/algorithms.hpp"
 #include "jointblocks/robot/dh_table.hpp"
 #include "jointblocks/scenario/tracking_run.hpp"
+#include "jointblocks/view/live_view.hpp"
 #include "task_options.hpp"
 
 namespace jb::cli {
@@ -35,7 +39,9 @@ struct DemoArgs : TaskArgs {
   std::string out = "out/scara";
   bool plots = true;
   bool compare = true;
-  bool view = false;  ///< --view: view.html too (jb view)
+  bool view = false;        ///< --view: view.html too (jb view)
+  std::string view_port;    ///< --view PORT (with --distributed): the live view too
+  bool view_first = false;  ///< --view-first: the run starts once a page has opened it
   bool distributed = false;
   bool modules = false;  ///< the SCARA from its module processes, its quill swapped mid-line
   bool rt = false;
@@ -89,6 +95,36 @@ Result<TrackingTask> make_demo_task(const DemoArgs& a) {
   return made;
 }
 
+/// --view PORT: the live view of the distributed run, listening before its devices start (with
+/// --view-first, once a page has opened it); null without a port.
+Result<std::unique_ptr<view::LiveView>> open_live_view(const DemoArgs& a, TrackingTask& task) {
+  if (a.view_port.empty()) return std::unique_ptr<view::LiveView>();
+  auto port = parse_view_port(a.view_port);
+  if (!port) return port.error();
+  // The run's partition is chosen here, so the view can join it before the devices start.
+  if (task.distribution.partition.empty()) task.distribution.partition = dds::own_partition("demo");
+  view::LiveViewOptions o;
+  o.port = *port;
+  o.model = task.sim_model;
+  o.base_link = task.base_link;
+  o.tip_link = task.tip_link;
+  o.system = "controller";  // the system file the run writes: controller.sys
+  o.domain = task.distribution.domain;
+  o.partition = task.distribution.partition;
+  o.ros_namespace = task.distribution.ros_namespace;
+  o.title = a.robot + " (jb demo --distributed)";
+  auto v = view::LiveView::start(o);
+  if (!v) return v.error();
+  std::printf("jb demo: live view at %s\n", (*v)->url().c_str());
+  std::fflush(stdout);
+  if (a.view_first) {
+    std::printf("jb demo: --view-first: the run starts once a page has opened it\n");
+    std::fflush(stdout);
+    while ((*v)->pages() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return v;
+}
+
 /// Progress of a run on stderr: redrawn in place on a terminal, one line per 10 % otherwise (a
 /// log or a pipe gets ten lines, not a thousand carriage returns).
 std::function<void(long, long)> progress(const char* label) {
@@ -120,6 +156,16 @@ int run_demo(const DemoArgs& a) {
       return kExitBadInput;
     }
     return run_modules_demo(a, a.out, a.plots, a.domain, a.watchdog);
+  }
+  if (!a.view_port.empty() && !a.distributed) {
+    std::cerr << "jb demo: --view " << a.view_port
+              << ": the live view is of a distributed run (--distributed); without a port, "
+                 "--view writes view.html at the end\n";
+    return kExitBadInput;
+  }
+  if (a.view_first && a.view_port.empty()) {
+    std::cerr << "jb demo: --view-first is an option of --view PORT\n";
+    return kExitBadInput;
   }
   if (a.view) {
     // Before the run: a view that cannot be made is said now, not after it.
@@ -162,8 +208,19 @@ int run_demo(const DemoArgs& a) {
                 prepared->controller_chain.joint_names[static_cast<std::size_t>(timing.worst_joint)]
                     .c_str(),
                 timing.worst_time);
+  auto live = open_live_view(a, *task);
+  if (!live) {
+    std::cerr << "jb demo: " << live.error().message << "\n";
+    return kExitBadInput;
+  }
   auto main_run =
       scenario::run_tracking(*task, *prepared, dir / "controller.sys", progress("torque control"));
+  if (*live)
+    (*live)->finish(!main_run ? "the run failed: " + main_run.error().message
+                    : main_run->distributed && !main_run->distributed->failure.empty()
+                        ? "the run failed: " + main_run->distributed->failure
+                        : "the run ended",
+                    std::chrono::seconds(2));
   if (!main_run) return fail(main_run.error().message);
   const TrackingRecord& r = *main_run;
   // The same task without the orthogonal error (the paper's Fig. 3 b).
@@ -241,7 +298,12 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_flag("!--no-plots", args->plots, "do not render plots");
   cmd->add_flag("!--no-compare", args->compare, "do not run the nu = 0 comparison");
-  cmd->add_flag("--view", args->view, "also write view.html: the run in 3D (jb view)");
+  cmd->add_option("--view", args->view_port,
+                  "also write view.html: the run in 3D (jb view); with a PORT and --distributed, "
+                  "serve the live view on 127.0.0.1:PORT while it runs too (0: any free port)")
+      ->expected(0, 1);
+  cmd->add_flag("--view-first", args->view_first,
+                "with --view PORT: start the run once a page has opened the view");
   cmd->add_flag("--distributed", args->distributed,
                 "one process per joint module (and one for the planner), linked by Fast DDS to "
                 "the simulator, which runs here, in lockstep");
@@ -260,7 +322,10 @@ void add_demo_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--ros-namespace", args->ros_namespace,
                   "with --distributed: publish the joint states as /NS/joint_states (two runs "
                   "on one domain with the default share /joint_states)");
-  cmd->callback([args, &exit_code] { exit_code = run_demo(*args); });
+  cmd->callback([cmd, args, &exit_code] {
+    args->view = cmd->count("--view") > 0;
+    exit_code = run_demo(*args);
+  });
 }
 
 }  // namespace jb::cli

@@ -16,6 +16,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "jointblocks/blocks/joint_blocks.hpp"
@@ -24,6 +25,8 @@
 #include "jointblocks/distributed/device_outcome.hpp"
 #include "jointblocks/distributed/device_supervisor.hpp"
 #include "jointblocks/runtime/xml_loader.hpp"
+#include "jointblocks/view/live_view.hpp"
+#include "live_view_setup.hpp"
 
 namespace jb::cli {
 namespace {
@@ -46,6 +49,8 @@ struct DeployArgs {
   bool prefer_type_files = false;
   std::string joint_states_every;  ///< empty: jb run's default
   std::string ros_namespace;
+  std::string view;         ///< --view PORT: the live view (empty: none)
+  bool view_first = false;  ///< --view-first: the devices start once a page is open
 };
 
 std::atomic<int> g_signal{0};
@@ -53,26 +58,77 @@ void on_signal(int s) {
   g_signal.store(s);
 }
 
-/// The devices of `file` that would run (those holding blocks of the selected applications).
-Result<std::vector<std::string>> devices_of(const DeployArgs& a) {
+/// What a deployment runs: the devices of `file` that hold blocks of the selected
+/// applications, and with --view, the arm its SIM_CONTROL simulates.
+struct DeployPlan {
+  std::vector<std::string> devices;
+  SimulatedArmModel arm;
+};
+
+Result<DeployPlan> plan_of(const DeployArgs& a) {
   rt::TypeLibrary types = jb::blocks::joint_type_library();
   auto sys = rt::load_system_file(a.file, types);
   if (!sys) return sys.error();
   auto net = rt::system_network(*sys, a.app, "");
   if (!net) return net.error();
+  DeployPlan plan;
   std::set<std::string> used;
   for (const auto& b : net->blocks) used.insert(b.resource.substr(0, b.resource.find('.')));
-  std::vector<std::string> out;
   for (const auto& d : sys->devices)
-    if (used.count(d.name)) out.push_back(d.name);  // file order
-  if (out.empty()) return Error{a.file + ": no device has anything to run"};
-  return out;
+    if (used.count(d.name)) plan.devices.push_back(d.name);  // file order
+  if (plan.devices.empty()) return Error{a.file + ": no device has anything to run"};
+  if (!a.view.empty()) {
+    if (a.joint_states_every == "0")
+      return Error{"--view draws the arm from the joint-state feed: --joint-states 0 turns it off"};
+    auto arm = simulated_arm_of(*net, a.file);
+    if (!arm) return arm.error();
+    plan.arm = std::move(*arm);
+  }
+  return plan;
 }
 
+/// --view: the live view, listening before any device starts (and with --view-first, once a
+/// page has opened it); null without --view.
+Result<std::unique_ptr<view::LiveView>> open_view(const DeployArgs& a, const DeployPlan& plan,
+                                                  const std::string& partition) {
+  if (a.view.empty()) return std::unique_ptr<view::LiveView>();
+  auto port = parse_view_port(a.view);
+  if (!port) return port.error();
+  view::LiveViewOptions o;
+  o.port = *port;
+  o.model = plan.arm.model;
+  o.base_link = plan.arm.base;
+  o.tip_link = plan.arm.tip;
+  o.system = fs::path(a.file).stem().string();
+  o.domain = a.domain;
+  if (o.domain < 0) {
+    const char* env = std::getenv("JB_DDS_DOMAIN");
+    o.domain = env ? std::atoi(env) : 0;
+  }
+  o.partition = partition;
+  o.ros_namespace = a.ros_namespace;
+  o.devices = plan.devices;
+  o.title = o.system;
+  auto v = view::LiveView::start(o);
+  if (!v) return v.error();
+  std::printf("jb deploy: live view at %s\n", (*v)->url().c_str());
+  std::fflush(stdout);
+  if (a.view_first) {
+    std::printf("jb deploy: --view-first: the devices start once a page has opened it\n");
+    std::fflush(stdout);
+    while ((*v)->pages() == 0 && g_signal.load() == 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return v;
+}
+
+int deploy_devices(const DeployArgs& a, const std::vector<std::string>& devices,
+                   const std::string& partition, const std::string& self);
+
 int deploy(const DeployArgs& a) {
-  auto devices = devices_of(a);
-  if (!devices) {
-    std::cerr << "jb deploy: " << devices.error().message << '\n';
+  auto plan = plan_of(a);
+  if (!plan) {
+    std::cerr << "jb deploy: " << plan.error().message << '\n';
     return kExitBadInput;
   }
   // A partition of its own: two deployments on one host never see each other.
@@ -87,6 +143,19 @@ int deploy(const DeployArgs& a) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
+  auto view = open_view(a, *plan, partition);
+  if (!view) {
+    std::cerr << "jb deploy: " << view.error().message << '\n';
+    return kExitBadInput;
+  }
+  if (g_signal.load() != 0) return kExitOk;  // stopped while waiting for a page
+  const int code = deploy_devices(a, plan->devices, partition, self);
+  if (*view) (*view)->finish(outcome_words(code), std::chrono::seconds(2));
+  return code;
+}
+
+int deploy_devices(const DeployArgs& a, const std::vector<std::string>& devices,
+                   const std::string& partition, const std::string& self) {
   // Each device says how it ended in a file of its own (JSON), read when it has ended.
   struct OutcomeDir {
     fs::path path = fs::temp_directory_path() / ("jb_deploy_" + std::to_string(getpid()));
@@ -97,7 +166,7 @@ int deploy(const DeployArgs& a) {
     }
   } outcomes;
   std::vector<distributed::SupervisedDevice> children;
-  for (const std::string& d : *devices) {
+  for (const std::string& d : devices) {
     std::vector<std::string> argv = {self, "--log-level", "info",    "run",    a.file, "--device",
                                      d,    "--partition", partition, "--wait", a.wait};
     if (!a.app.empty()) argv.insert(argv.end(), {"--app", a.app});
@@ -209,7 +278,20 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--ros-namespace", args->ros_namespace,
                   "publish the joint states as /NS/joint_states (two deployments on one domain "
                   "with the default share /joint_states)");
-  cmd->callback([args, &exit_code] { exit_code = deploy(*args); });
+  cmd->add_option("--view", args->view,
+                  "serve the live view on 127.0.0.1:PORT (0: any free port; the URL is printed): "
+                  "the simulated arm as it runs, each device's state and the cycle times "
+                  "(a system with a SIM_CONTROL)");
+  cmd->add_flag("--view-first", args->view_first,
+                "with --view: start the devices once a page has opened the view");
+  cmd->callback([args, &exit_code] {
+    if (args->view_first && args->view.empty()) {
+      std::cerr << "jb deploy: --view-first is an option of --view PORT\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    exit_code = deploy(*args);
+  });
 }
 
 }  // namespace jb::cli

@@ -274,8 +274,11 @@ void DriveServer::apply(std::size_t joint) {
   reported_limited_[joint] = p.limited.load(std::memory_order_relaxed) ? 1 : 0;
   arm_->write(static_cast<int>(joint), p.tau.load(std::memory_order_relaxed));
   counters_.torques.fetch_add(1, std::memory_order_relaxed);
-  torques_in_.fetch_add(1);
-  last_torque_.store(monotonic_ns());
+  const std::int64_t now = monotonic_ns();
+  // The cycle's time, states out to its last torque in: what the live view's histogram shows.
+  if (torques_in_.fetch_add(1) + 1 == dof_)
+    cycle_times_.record(now - cycle_began_.load(std::memory_order_acquire));
+  last_torque_.store(now);
   torque_written_();
 }
 

@@ -46,6 +46,43 @@ class CdrWriter {
   std::vector<std::byte>& out_;
 };
 
+// The reader's side of the same rules; every read is bounds-checked.
+class CdrReader {
+ public:
+  explicit CdrReader(std::span<const std::byte> in) : in_(in) {}
+  bool align(std::size_t n) {
+    at_ = (at_ + n - 1) / n * n;
+    return at_ <= in_.size();
+  }
+  template <class T>
+  bool get(T& v) {
+    if (!align(sizeof(T)) || in_.size() - at_ < sizeof(T)) return false;
+    std::memcpy(&v, in_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return true;
+  }
+  bool get_string(std::string& s) {
+    std::uint32_t n = 0;
+    if (!get(n) || n == 0 || in_.size() - at_ < n) return false;
+    s.assign(reinterpret_cast<const char*>(in_.data() + at_), n - 1);  // without its NUL
+    at_ += n;
+    return true;
+  }
+  bool get_doubles(std::vector<double>& v) {
+    std::uint32_t n = 0;
+    if (!get(n) || n > (in_.size() - at_) / 8) return false;
+    v.resize(n);
+    for (double& x : v)
+      if (!get(x)) return false;
+    return true;
+  }
+  std::size_t at() const { return at_; }
+
+ private:
+  std::span<const std::byte> in_;
+  std::size_t at_ = 0;
+};
+
 void patch(std::vector<std::byte>& bytes, std::size_t at, std::size_t n,
            std::span<const double> v) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -121,6 +158,37 @@ void JointStatePublisher::publish(std::span<const double> position,
   sample_.set(static_cast<std::int32_t>(now.tv_sec), static_cast<std::uint32_t>(now.tv_nsec),
               position, velocity, effort);
   if (writer_->write(sample_.bytes(), 0)) ++published_;
+}
+
+}  // namespace jb::dds
+
+namespace jb::dds {
+
+Result<JointStateMessage> decode_joint_state(std::span<const std::byte> bytes) {
+  CdrReader r(bytes);
+  JointStateMessage m;
+  std::uint32_t names = 0;
+  if (!r.get(m.sec) || !r.get(m.nanosec) || !r.get_string(m.frame_id))
+    return Error{"a JointState that ends in its header"};
+  if (!r.get(names) || names > bytes.size() / 5)  // a name is at least 5 bytes
+    return Error{"a JointState whose name list is cut short"};
+  m.names.resize(names);
+  for (auto& n : m.names)
+    if (!r.get_string(n)) return Error{"a JointState whose names end too soon"};
+  if (!r.get_doubles(m.position) || !r.get_doubles(m.velocity) || !r.get_doubles(m.effort))
+    return Error{"a JointState whose position, velocity or effort ends too soon (at byte " +
+                 std::to_string(r.at()) + " of " + std::to_string(bytes.size()) + ")"};
+  return m;
+}
+
+Result<Reader*> read_joint_states(Participant& participant, const std::string& ros_namespace,
+                                  std::function<void(const JointStateMessage&)> on_state) {
+  auto topic = joint_state_topic(ros_namespace);
+  if (!topic) return topic.error();
+  return participant.foreign_reader(*topic, kJointStateType, kJointStateReadBytes,
+                                    [on_state = std::move(on_state)](const MessageView& m) {
+                                      if (auto s = decode_joint_state(m.bytes)) on_state(*s);
+                                    });
 }
 
 }  // namespace jb::dds

@@ -149,7 +149,15 @@ class ForeignType final : public fdds::TopicDataType {
     payload->encapsulation = 1;
     return true;
   }
-  bool deserialize(SerializedPayload_t*, void*) override { return false; }  // written only
+  bool deserialize(SerializedPayload_t* payload, void* data) override {
+    auto* m = static_cast<Serialised*>(data);
+    // Plain CDR little-endian only (what ROS 2's default and foreign_writer send).
+    if (payload->length < 4 || payload->data[1] != 0x01 || payload->length - 4 > capacity_)
+      return false;
+    m->length = payload->length - 4;
+    std::memcpy(m->data.get(), payload->data + 4, m->length);
+    return true;
+  }
   std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
     const auto* m = static_cast<const Serialised*>(data);
     return [m] { return 4 + m->length; };
@@ -194,6 +202,34 @@ class ForeignWriter final : public Writer {
   fdds::DataWriter* writer_;
   std::size_t capacity_;
   std::unique_ptr<Serialised> sample_;
+};
+
+/// Hands each sample of a foreign type to the handler, as its serialised bytes.
+class ForeignListener final : public fdds::DataReaderListener, public Reader {
+ public:
+  ForeignListener(fdds::TypeSupport& type, MessageHandler on_message)
+      : on_message_(std::move(on_message)) {
+    sample_.reset(static_cast<Serialised*>(type.create_data()));
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      on_message_(MessageView{0, 0,
+                              std::span<const std::byte>(sample_->data.get(), sample_->length),
+                              writer_id(info.publication_handle)});
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+  int matched() const override { return matched_.load(); }
+
+ private:
+  MessageHandler on_message_;
+  std::unique_ptr<Serialised> sample_;
+  std::atomic<int> matched_{0};
 };
 
 class DdsWriter final : public Writer {
@@ -389,6 +425,33 @@ class DdsParticipant final : public Participant {
     return foreign_writers_.back().get();
   }
 
+  Result<Reader*> foreign_reader(const std::string& topic, const std::string& type_name,
+                                 std::size_t capacity, MessageHandler on_message) override {
+    std::lock_guard lock(mutex_);
+    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
+    if (!plain_subscriber_) {
+      plain_subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+      if (!plain_subscriber_) return Error{"cannot create a DDS subscriber without partition"};
+    }
+    auto& type = foreign_types_.emplace_back(new ForeignType(type_name, capacity));
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      return Error{"cannot register the DDS type " + type_name};
+    fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) return Error{"cannot create the DDS topic " + topic};
+    topics_[topic] = t;
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+    q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.data_sharing().off();
+    foreign_listeners_.push_back(std::make_unique<ForeignListener>(type, std::move(on_message)));
+    fdds::DataReader* r = plain_subscriber_->create_datareader(
+        t, q, foreign_listeners_.back().get(), fdds::StatusMask::all());
+    if (!r) return Error{"cannot create a DDS reader for " + topic};
+    return static_cast<Reader*>(foreign_listeners_.back().get());
+  }
+
   Result<RecordWriter*> record_writer(const std::string& topic, std::size_t capacity,
                                       std::chrono::milliseconds lease) override {
     std::lock_guard lock(mutex_);
@@ -464,6 +527,8 @@ class DdsParticipant final : public Participant {
   fdds::Publisher* plain_publisher_ = nullptr;  ///< no partition: topics of other programs
   std::vector<fdds::TypeSupport> foreign_types_;
   std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
+  fdds::Subscriber* plain_subscriber_ = nullptr;
+  std::vector<std::unique_ptr<ForeignListener>> foreign_listeners_;
   std::vector<std::unique_ptr<Listener>> listeners_;
   std::map<std::size_t, fdds::TypeSupport> record_types_;
   std::vector<std::unique_ptr<detail::DdsRecordWriter>> record_writers_;

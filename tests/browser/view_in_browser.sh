@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # ctest's View.*InABrowser: jb's 3D view opened in Debian's Chromium (view_check.cjs), for the
 # SCARA demo's run and for a run of tests/data/view/planar2 made from its formulas.
-#   view_in_browser.sh JB SOURCE_DIR scara|planar2
+# With live_demo and live_deploy_fault, the live view of jb demo --distributed and of jb deploy
+# (a joint killed mid-run), followed to the run's end (live_check.cjs).
+#   view_in_browser.sh JB SOURCE_DIR scara|planar2|live_demo|live_deploy_fault
 # Skips (exit 77) with a line saying why where Chromium or view/web's npm packages are missing;
 # JB_REQUIRE_BROWSER=1 (scripts/test.sh, after scripts/setup.sh installed them) makes that a
 # failure.
@@ -33,7 +35,17 @@ export TMPDIR="$dir"
 # Chromium's own profile and caches go to the scratch folder too.
 export HOME="$dir/home" XDG_CONFIG_HOME="$dir/home/.config" XDG_CACHE_HOME="$dir/home/.cache"
 mkdir -p "$HOME"
-if [ "$which" = scara ]; then
+devices=Sim,Task,Joint1,Joint2,Joint3,Joint4  # both systems' devices, and their 1500 cycles
+ns="jb_live_$$"  # a ROS 2 namespace of its own: another run's /joint_states are not this one's
+if [ "$which" = live_demo ]; then
+  node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --trace "$dir/run/trace.csv" -- \
+    "$jb" demo scara --distributed --no-plots --no-compare --view 0 --view-first \
+    --ros-namespace "$ns" --out "$dir/run"
+  [ -f "$dir/run/view.html" ] || { echo "view_in_browser: jb demo --view 0 wrote no view.html"; exit 1; }
+elif [ "$which" = live_deploy_fault ]; then
+  node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --kill Joint2 -- \
+    "$jb" deploy "$src/examples/scara_distributed.sys" --view 0 --view-first --ros-namespace "$ns"
+elif [ "$which" = scara ]; then
   "$jb" demo scara --no-plots --no-compare --view --out "$dir/run"
   node "$src/tests/browser/view_check.cjs" "$dir/run/view.html" "$dir/run/trace.csv" "$dir/view.png"
 else

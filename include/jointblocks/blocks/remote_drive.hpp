@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "jointblocks/blocks/simulated_arm.hpp"
+#include "jointblocks/common/cycle_histogram.hpp"
 #include "jointblocks/runtime/resource.hpp"
 #include "jointblocks/runtime/system.hpp"
 #include "jointblocks/runtime/transport.hpp"
@@ -97,6 +98,8 @@ class DriveServer {
   void on_attach(std::function<void(const SimulatedArm&)> f) { on_attach_ = std::move(f); }
 
   const DriveLinkCounters& counters() const { return counters_; }
+  /// Each completed cycle's time, from its states sent to its last torque taken.
+  const CycleHistogram& cycle_times() const { return cycle_times_; }
   int dof() const { return dof_; }
   const std::string& name() const { return name_; }
   /// What each joint reported with its torque of the cycle being stepped (RemoteDrive::report):
@@ -160,6 +163,7 @@ class DriveServer {
   std::atomic<std::int64_t> last_torque_{0};
   std::atomic<int> torques_in_{0};
   DriveLinkCounters counters_;
+  CycleHistogram cycle_times_;
   std::function<void()> hold_;
   StateObserver state_observer_;
   unsigned observe_every_ = 1;

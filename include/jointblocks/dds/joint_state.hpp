@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -69,5 +70,26 @@ class JointStatePublisher {
   Writer* writer_ = nullptr;
   std::uint64_t published_ = 0;
 };
+
+/// A JointState sample as read back (decode_joint_state).
+struct JointStateMessage {
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+  std::string frame_id;
+  std::vector<std::string> names;
+  std::vector<double> position, velocity, effort;
+};
+
+/// Reads a serialised JointState (plain CDR, little-endian, no encapsulation header); an error
+/// says where it ends too soon or what is out of bounds. Allocates: for a watcher, not a cycle.
+Result<JointStateMessage> decode_joint_state(std::span<const std::byte> bytes);
+
+/// The largest JointState sample a reader of read_joint_states takes (64 joints of long names).
+inline constexpr std::size_t kJointStateReadBytes = 64 * 1024;
+
+/// Reads /joint_states in `ros_namespace` (joint_state_topic): `on_state` for each sample that
+/// decodes, on a DDS thread. Best-effort, keep-last 1 (participant.hpp's foreign_reader).
+Result<Reader*> read_joint_states(Participant& participant, const std::string& ros_namespace,
+                                  std::function<void(const JointStateMessage&)> on_state);
 
 }  // namespace jb::dds

@@ -126,6 +126,12 @@ class Participant {
   /// default profile expects.
   virtual Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
                                          std::size_t capacity) = 0;
+  /// Reads a topic of another program's type (as foreign_writer writes one): `on_message` gets
+  /// each sample's serialised bytes (without the encapsulation header; sequence and cycle 0), on
+  /// a DDS thread. Outside the partition; best-effort, keep-last 1: a reader that only shows the
+  /// latest state never slows the writer down.
+  virtual Result<Reader*> foreign_reader(const std::string& topic, const std::string& type_name,
+                                         std::size_t capacity, MessageHandler on_message) = 0;
   /// A keyed topic of records (docs/modules.md): reliable, transient-local, keep-last 1 per key,
   /// so that a reader that joins late receives the last record of every key still there; the
   /// writers' liveliness is leased (`lease`), so a reader learns that a key's process is gone

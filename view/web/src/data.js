@@ -28,6 +28,15 @@ export function readRun(doc) {
       const at = (k * bodies + b) * 7;
       return poses.subarray(at, at + 7);
     },
+    /** The live page's one frame becomes `pose` (bodies x 7 numbers) and the columns of
+     *  `named` (name: number, null for not recorded). */
+    setFrame0(pose, named) {
+      poses.set(pose, 0);
+      for (const [name, v] of Object.entries(named)) {
+        const c = index.get(name);
+        if (c !== undefined) table[c] = v == null ? NaN : v;
+      }
+    },
     has(name) {
       return index.has(name);
     },

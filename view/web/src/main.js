@@ -1,49 +1,23 @@
 // jb view's page: the run read from the page itself, the arm drawn, replayed in real time.
 // window.jbView is what a test (or a user's console) reads and drives.
 import * as THREE from 'three';
-import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { readRun, frameAt } from './data.js';
-import { buildArm, buildPaths, reach } from './scene.js';
+import { buildStage } from './stage.js';
 import { buildPage } from './panel.js';
+import { startLive } from './live.js';
 
 function start() {
   const loadStart = performance.now();
   const run = readRun(document);
+  if (run.meta.live) {
+    startLive(run, loadStart);
+    return;
+  }
   const times = new Float64Array(run.frames);
   for (let k = 0; k < run.frames; k++) times[k] = run.has('t') ? run.value(k, 't') : k;
   const page = buildPage(run, times);
 
-  const renderer = new THREE.WebGLRenderer({ canvas: page.canvas, antialias: false, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xeef1f5);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 2.2));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-  sun.position.set(2, -3, 4);
-  scene.add(sun);
-  const size = reach(run);
-  const grid = new THREE.GridHelper(size * 3, 30, 0xaab3bf, 0xd0d6de);
-  grid.rotation.x = Math.PI / 2;  // the floor is z = 0: the robot's frames are z-up
-  scene.add(grid);
-  const arm = buildArm(run, size);
-  scene.add(arm.bodies, arm.links, buildPaths(run, size));
-
-  const camera = new THREE.PerspectiveCamera(40, 1, size * 0.01, size * 50);
-  camera.up.set(0, 0, 1);
-  camera.position.set(size * 1.6, -size * 2.2, size * 1.5);
-  const controls = new OrbitControls(camera, page.canvas);
-  controls.target.set(0, 0, size * 0.3);
-  controls.update();
-
-  function resize() {
-    const w = page.canvas.clientWidth;
-    const h = page.canvas.clientHeight;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / Math.max(1, h);
-    camera.updateProjectionMatrix();
-  }
-  window.addEventListener('resize', resize);
-  resize();
+  const { renderer, scene, camera, arm } = buildStage(run, page.canvas);
 
   const state = { frame: 0, playing: false, speed: 1, t: times[0], last: 0, intervals: [] };
   // While playing, the panel and the player follow ten times a second (each update is a repaint

@@ -5,7 +5,7 @@
 // Nothing lies over the scene: the header, the panel and the player sit beside it (with them
 // over the canvas, hiding all three took a 64-joint replay under SwiftShader from 33 to 17 ms a
 // frame; docs/performance.md, "The 3D view").
-const style = `
+export const style = `
 html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.35 system-ui, sans-serif; color: #1d2430; background: #eef1f5; }
 body { display: grid; grid-template-columns: 1fr 300px; grid-template-rows: auto 1fr 64px; height: 100vh; }
 #jb-head { grid-column: 1 / 3; grid-row: 1; background: #fff; padding: 6px 12px; border-bottom: 1px solid #d8dde4; }
@@ -22,14 +22,14 @@ body { display: grid; grid-template-columns: 1fr 300px; grid-template-rows: auto
 .jb-event-fault { color: #c92a2a; } .jb-event-hold { color: #1971c2; }
 `;
 
-function el(tag, attrs = {}, text = '') {
+export function el(tag, attrs = {}, text = '') {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
   if (text) e.textContent = text;
   return e;
 }
 
-const fixed = (v, digits) => (v === undefined || v === null || Number.isNaN(v) ? '–' : v.toFixed(digits));
+export const fixed = (v, digits) => (v === undefined || v === null || Number.isNaN(v) ? '–' : v.toFixed(digits));
 
 export function buildPage(run, times) {
   document.head.append(el('style', {}, style));
