@@ -14,7 +14,8 @@ using namespace jb::rt;
 int DeviceRun::report_end(int code) {
   exit_code = code;
   // The status's last word, published as the transport closes below.
-  phase.store(code == kExitStartFailed ? DeviceState::Failed : DeviceState::Stopped);
+  phase.store(code == kExitStartFailed || code == kExitBadInput ? DeviceState::Failed
+                                                                : DeviceState::Stopped);
   std::uint64_t events = 0;
   std::size_t dropped = 0;
   for (Resource* r : sys->resources()) {

@@ -84,7 +84,8 @@ class DeviceRun {
   int run() {
     const int code = run_phases();
     // The status's last word, which the beacon publishes as it goes (with dds, in ~DeviceRun).
-    phase.store(code == kExitStartFailed ? DeviceState::Failed : DeviceState::Stopped);
+    phase.store(code == kExitStartFailed || code == kExitBadInput ? DeviceState::Failed
+                                                                  : DeviceState::Stopped);
     return code;
   }
 

@@ -79,10 +79,17 @@ struct StatusBeacon::Impl {
   bool changed = false, stop = false;
   std::thread thread;
 
+  bool refused = false;  ///< said once: a record DDS refused (too long a device name)
+
   void publish() {
     const DeviceStatus s = sample();
     const std::string text = encode_status(s);
-    writer->publish(s.device, std::as_bytes(std::span(text.data(), text.size())));
+    if (!writer->publish(s.device, std::as_bytes(std::span(text.data(), text.size()))) &&
+        !refused) {
+      refused = true;
+      log::warn("device " + s.device + ": its status (" + std::to_string(text.size()) +
+                " bytes) was not published: watchers do not see it");
+    }
   }
   void run() {
     std::unique_lock lock(mutex);

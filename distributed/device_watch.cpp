@@ -180,12 +180,8 @@ DeviceRun::Verdict DeviceRun::verdict(std::chrono::steady_clock::time_point now)
   return Verdict::Go;
 }
 
-}  // namespace jb::distributed
-
-namespace jb::distributed {
-
 void DeviceRun::stop_for(const std::string& failed) {
-  {
+  if (failed != a.device) {  // a device that stops on its own fault blames nobody else
     std::lock_guard lock(blamed_mutex);
     if (blamed.empty()) blamed = failed;
   }

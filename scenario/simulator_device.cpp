@@ -55,10 +55,12 @@ Result<bool> SimulatorDevice::start(const TrackingTask& task, rt::System& system
   auto ready = distributed::start_barrier(
       *system.links(), drive_links.get(), *presence,
       std::chrono::milliseconds(static_cast<long>(task.distribution.wait_s * 1000)));
-  if (!ready)
+  if (!ready) {
+    phase.store(distributed::DeviceState::Failed);  // it did not start: its status says so
     return Error{"the simulator's device: " + ready.error().message + " after " +
                  std::to_string(task.distribution.wait_s) + " s (see " +
                  task.distribution.logs.string() + ")"};
+  }
   // The watchdog on the cycle numbers (the heartbeat names whom to blame).
   dds::Presence* heard = presence.get();
   for (const auto& server : drive_links->servers())

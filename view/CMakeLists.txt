@@ -31,7 +31,7 @@ endif()
 
 # The live view (jb_live_view): the page served on loopback and fed from a deployment's DDS
 # topics (the joint-state feed and the devices' status).
-add_library(jb_live_view live/live_view.cpp live/stream_server.cpp)
+add_library(jb_live_view live/live_view.cpp live/stream_server.cpp live/device_states.cpp)
 target_include_directories(jb_live_view PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(jb_live_view PUBLIC jb_view jb_dds jb_distributed

@@ -95,6 +95,20 @@ Result<TrackingTask> make_demo_task(const DemoArgs& a) {
   return made;
 }
 
+/// --view and --view-first as the run can have them; before the run: a view that cannot be
+/// made is said now, not after it.
+Result<bool> check_view_options(const DemoArgs& a) {
+  if (!a.view_port.empty() && !a.distributed)
+    return Error{"--view " + a.view_port +
+                 ": the live view is of a distributed run (--distributed); without a port, "
+                 "--view writes view.html at the end"};
+  if (a.view_first && a.view_port.empty()) return Error{"--view-first is an option of --view PORT"};
+  if (a.view)
+    if (auto bundle = jb::view::viewer_bundle(); !bundle)
+      return Error{"--view: " + bundle.error().message};
+  return true;
+}
+
 /// --view PORT: the live view of the distributed run, listening before its devices start (with
 /// --view-first, once a page has opened it); null without a port.
 Result<std::unique_ptr<view::LiveView>> open_live_view(const DemoArgs& a, TrackingTask& task) {
@@ -157,22 +171,9 @@ int run_demo(const DemoArgs& a) {
     }
     return run_modules_demo(a, a.out, a.plots, a.domain, a.watchdog);
   }
-  if (!a.view_port.empty() && !a.distributed) {
-    std::cerr << "jb demo: --view " << a.view_port
-              << ": the live view is of a distributed run (--distributed); without a port, "
-                 "--view writes view.html at the end\n";
+  if (auto checked = check_view_options(a); !checked) {
+    std::cerr << "jb demo: " << checked.error().message << "\n";
     return kExitBadInput;
-  }
-  if (a.view_first && a.view_port.empty()) {
-    std::cerr << "jb demo: --view-first is an option of --view PORT\n";
-    return kExitBadInput;
-  }
-  if (a.view) {
-    // Before the run: a view that cannot be made is said now, not after it.
-    if (auto bundle = jb::view::viewer_bundle(); !bundle) {
-      std::cerr << "jb demo: --view: " << bundle.error().message << "\n";
-      return kExitBadInput;
-    }
   }
   auto task = make_demo_task(a);
   if (!task) {
@@ -215,12 +216,14 @@ int run_demo(const DemoArgs& a) {
   }
   auto main_run =
       scenario::run_tracking(*task, *prepared, dir / "controller.sys", progress("torque control"));
-  if (*live)
+  if (*live) {
     (*live)->finish(!main_run ? "the run failed: " + main_run.error().message
                     : main_run->distributed && !main_run->distributed->failure.empty()
                         ? "the run failed: " + main_run->distributed->failure
                         : "the run ended",
                     std::chrono::seconds(2));
+    live->reset();  // the nu = 0 comparison's joint states are not this run's
+  }
   if (!main_run) return fail(main_run.error().message);
   const TrackingRecord& r = *main_run;
   // The same task without the orthogonal error (the paper's Fig. 3 b).
@@ -324,6 +327,13 @@ void add_demo_command(CLI::App& app, int& exit_code) {
                   "on one domain with the default share /joint_states)");
   cmd->callback([cmd, args, &exit_code] {
     args->view = cmd->count("--view") > 0;
+    // `jb demo --view scara`: CLI11 gives an option's optional value the next word, before an
+    // optional positional; a word that is no port and no robot given is the robot, as before
+    // --view took a port.
+    if (!args->view_port.empty() && cmd->count("robot") == 0 && !parse_view_port(args->view_port)) {
+      args->robot = args->view_port;
+      args->view_port.clear();
+    }
     exit_code = run_demo(*args);
   });
 }

@@ -106,6 +106,8 @@ Result<std::unique_ptr<view::LiveView>> open_view(const DeployArgs& a, const Dep
     o.domain = env ? std::atoi(env) : 0;
   }
   o.partition = partition;
+  o.interfaces = a.interfaces;
+  o.peers = a.peers;
   o.ros_namespace = a.ros_namespace;
   o.devices = plan.devices;
   o.title = o.system;
@@ -148,9 +150,14 @@ int deploy(const DeployArgs& a) {
     std::cerr << "jb deploy: " << view.error().message << '\n';
     return kExitBadInput;
   }
-  if (g_signal.load() != 0) return kExitOk;  // stopped while waiting for a page
+  if (g_signal.load() != 0) {
+    std::printf("jb deploy: stopped (a signal) before a page opened the view: nothing ran\n");
+    return kExitOk;
+  }
   const int code = deploy_devices(a, plan->devices, partition, self);
-  if (*view) (*view)->finish(outcome_words(code), std::chrono::seconds(2));
+  if (*view)
+    (*view)->finish(g_signal.load() != 0 ? "the run was stopped (a signal)" : outcome_words(code),
+                    std::chrono::seconds(2));
   return code;
 }
 

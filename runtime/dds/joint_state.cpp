@@ -160,10 +160,6 @@ void JointStatePublisher::publish(std::span<const double> position,
   if (writer_->write(sample_.bytes(), 0)) ++published_;
 }
 
-}  // namespace jb::dds
-
-namespace jb::dds {
-
 Result<JointStateMessage> decode_joint_state(std::span<const std::byte> bytes) {
   CdrReader r(bytes);
   JointStateMessage m;
@@ -181,14 +177,20 @@ Result<JointStateMessage> decode_joint_state(std::span<const std::byte> bytes) {
   return m;
 }
 
-Result<Reader*> read_joint_states(Participant& participant, const std::string& ros_namespace,
-                                  std::function<void(const JointStateMessage&)> on_state) {
+Result<Reader*> read_joint_states(
+    Participant& participant, const std::string& ros_namespace,
+    std::function<void(const JointStateMessage&, std::uint64_t writer)> on_state,
+    std::function<void(const std::string& why)> on_bad) {
   auto topic = joint_state_topic(ros_namespace);
   if (!topic) return topic.error();
-  return participant.foreign_reader(*topic, kJointStateType, kJointStateReadBytes,
-                                    [on_state = std::move(on_state)](const MessageView& m) {
-                                      if (auto s = decode_joint_state(m.bytes)) on_state(*s);
-                                    });
+  return participant.foreign_reader(
+      *topic, kJointStateType, kJointStateReadBytes,
+      [on_state = std::move(on_state), on_bad = std::move(on_bad)](const MessageView& m) {
+        if (auto s = decode_joint_state(m.bytes))
+          on_state(*s, m.writer);
+        else if (on_bad)
+          on_bad(s.error().message);
+      });
 }
 
 }  // namespace jb::dds

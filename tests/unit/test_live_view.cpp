@@ -10,12 +10,15 @@
 
 #include <chrono>
 #include <cstring>
+#include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "jointblocks/common/cycle_histogram.hpp"
 #include "jointblocks/dds/joint_state.hpp"
 #include "jointblocks/distributed/device_status.hpp"
+#include "live/device_states.hpp"
 #include "live/stream_server.hpp"
 
 namespace {
@@ -102,6 +105,87 @@ TEST(LiveView, AJointStateReadsBackAndACutOneIsRefused) {
     EXPECT_FALSE(jb::dds::decode_joint_state(bytes.first(cut))) << "cut at " << cut;
 }
 
+TEST(LiveView, AJointStateWrittenByHandInPlainCdrReads) {
+  // sensor_msgs/JointState of one joint "j", by hand from the CDR rules (every primitive
+  // aligned to its size from the data's start; a string: its length with the NUL, the bytes,
+  // the NUL): sec 1 @0, nanosec 2 @4, frame_id "" (length 1, NUL) @8..12, names: count 1 @16,
+  // "j" (length 2, 'j', NUL) @20..25, position: count 1 @28, 0.5 @32, velocity: count @40,
+  // -2 @48, effort: count @56, 9.81 @64; 72 bytes.
+  std::vector<std::byte> b(72, std::byte{0});
+  auto put32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); };
+  auto put64 = [&](std::size_t at, double v) { std::memcpy(b.data() + at, &v, 8); };
+  put32(0, 1);
+  put32(4, 2);
+  put32(8, 1);
+  put32(16, 1);
+  put32(20, 2);
+  b[24] = std::byte{'j'};
+  put32(28, 1);
+  put64(32, 0.5);
+  put32(40, 1);
+  put64(48, -2.0);
+  put32(56, 1);
+  put64(64, 9.81);
+  auto m = jb::dds::decode_joint_state(b);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->sec, 1);
+  EXPECT_EQ(m->nanosec, 2u);
+  EXPECT_EQ(m->frame_id, "");
+  ASSERT_EQ(m->names.size(), 1u);
+  EXPECT_EQ(m->names[0], "j");
+  EXPECT_EQ(m->position, std::vector<double>{0.5});
+  EXPECT_EQ(m->velocity, std::vector<double>{-2.0});
+  EXPECT_EQ(m->effort, std::vector<double>{9.81});
+  // The project's own writer makes the same bytes.
+  jb::dds::JointStateSample sample({"j"});
+  const double q[] = {0.5}, qd[] = {-2.0}, tau[] = {9.81};
+  sample.set(1, 2, q, qd, tau);
+  ASSERT_EQ(sample.bytes().size(), b.size());
+  EXPECT_EQ(std::memcmp(sample.bytes().data(), b.data(), b.size()), 0);
+}
+
+jb::view::HeardDevice heard(const std::string& device, jb::distributed::DeviceState state,
+                            const std::string& blames = "", bool gone = false) {
+  jb::view::HeardDevice h;
+  h.status.device = device;
+  h.status.state = state;
+  h.status.blames = blames;
+  h.gone = gone;
+  return h;
+}
+
+TEST(LiveView, ADeviceIsFailedWhenAnotherNamesItOrItGoesWhileRunning) {
+  using S = jb::distributed::DeviceState;
+  std::map<std::string, jb::view::HeardDevice> h;
+  h["Sim"] = heard("Sim", S::Held, "Joint2");
+  h["Joint1"] = heard("Joint1", S::Stopped, "Joint2", true);  // left on purpose, for Joint2
+  h["Joint2"] = heard("Joint2", S::Running);                  // its last word before it died
+  h["Joint3"] = heard("Joint3", S::Running, "", true);        // gone while running
+  h["Joint4"] = heard("Joint4", S::Failed);                   // its own start failed
+  const std::vector<std::string> order = {"Sim", "Joint1", "Joint2", "Joint3", "Joint4", "Task"};
+  auto v = jb::view::device_views(order, h, false);
+  ASSERT_EQ(v.size(), 6u);
+  EXPECT_EQ(v[0].state, "held");
+  EXPECT_EQ(v[0].why, "for Joint2");
+  EXPECT_EQ(v[1].state, "stopped");
+  EXPECT_EQ(v[2].state, "failed");
+  EXPECT_EQ(v[2].why.rfind("named by ", 0), 0u) << v[2].why;
+  EXPECT_EQ(v[3].state, "failed");
+  EXPECT_NE(v[3].why.find("gone"), std::string::npos);
+  EXPECT_EQ(v[4].state, "failed");
+  EXPECT_EQ(v[5].state, "starting");  // not heard from yet
+  EXPECT_EQ(v[5].status, nullptr);
+  // At the end, one never heard from failed before it could say anything; one named by
+  // another is failed even unheard.
+  h["Joint1"].status.blames = "Task";
+  v = jb::view::device_views(order, h, true);
+  EXPECT_EQ(v[5].state, "failed");
+  EXPECT_EQ(v[5].why, "named by Joint1");
+  h["Joint1"].status.blames = "";
+  v = jb::view::device_views(order, h, true);
+  EXPECT_EQ(v[5].why, "never heard from");
+}
+
 /// One HTTP exchange with the server on loopback: the request sent, everything read until the
 /// server closes or `until` appears.
 std::string http_exchange(int port, const std::string& request, const std::string& until = "") {
@@ -164,11 +248,15 @@ TEST(LiveView, ThePageServerAnswersItsTwoPathsToLoopbackNamesOnly) {
   ASSERT_NE(opened, std::string::npos) << stream;
   ASSERT_NE(state, std::string::npos) << stream;
   EXPECT_LT(opened, state);  // what a stream gets first comes first
-  // The end: an open stream gets the last words, then the server closes it.
+  // The end: an open stream gets the last words, then the server closes it. (The stream
+  // above is closed first: the server has to have seen it go.)
+  for (int i = 0; i < 2500 && (*server)->streams() != 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ((*server)->streams(), 0u);
   std::string ended;
   std::thread reader(
       [&] { ended = http_exchange(port, "GET /stream HTTP/1.1\r\n" + host + "\r\n"); });
-  for (int i = 0; i < 500 && (*server)->streams() == 0; ++i)
+  for (int i = 0; i < 2500 && (*server)->streams() == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   EXPECT_EQ((*server)->streams(), 1u);
   (*server)->finish("event: end\ndata: {\"outcome\":\"done\"}\n\n", std::chrono::seconds(2));

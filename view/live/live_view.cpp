@@ -3,6 +3,7 @@
 // events for the pages on the server's thread, at most 30 a second (a state) and 4 (the devices).
 #include "jointblocks/view/live_view.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "../page_parts.hpp"
+#include "device_states.hpp"
 #include "jointblocks/common/cycle_histogram.hpp"
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/dds/joint_state.hpp"
@@ -31,37 +33,49 @@ struct LiveView::Impl {
   std::unique_ptr<StreamServer> server;
   std::unique_ptr<dds::Participant> participant;
 
-  // Taken on DDS's threads, read on the server's.
+  // Taken on DDS's threads; read under the mutex by the server's thread and by finish().
   mutable std::mutex mutex;
   dds::JointStateMessage latest;
   std::uint64_t version = 0;  ///< of `latest`
   std::size_t taken = 0;
   double first_stamp = std::numeric_limits<double>::quiet_NaN();
-  std::string mismatch;  ///< why the feed's states are not this arm's (said once)
-  struct Heard {
-    distributed::DeviceStatus status;
-    bool gone = false;
-  };
-  std::map<std::string, Heard> heard;
+  std::uint64_t feed_writer = 0;   ///< the feed shown: the first writer heard (0: none yet)
+  std::vector<std::string> notes;  ///< what the page is told once (a feed not shown, and why)
+  std::map<std::string, HeardDevice> heard;
   std::vector<std::string> order;  ///< the options' devices, then others as heard
   std::uint64_t status_version = 0;
+  bool ended = false;
 
-  // The server thread's own.
+  // The server thread's own (and finish()'s, once that thread has stopped ticking).
   std::uint64_t sent_version = 0, sent_status = 0;
   std::chrono::steady_clock::time_point status_sent{};
   std::vector<Pose> poses;
   std::vector<float> pose_values;
 
-  void take_state(const dds::JointStateMessage& m) {
+  void note_once(const std::string& text) {
+    if (std::find(notes.begin(), notes.end(), text) != notes.end()) return;
+    notes.push_back(text);
+    log::warn("jb view: " + text);
+    ++status_version;
+  }
+
+  void take_state(const dds::JointStateMessage& m, std::uint64_t writer) {
     std::lock_guard lock(mutex);
     if (m.names != arm.chain.joint_names || m.position.size() != m.names.size()) {
-      if (mismatch.empty()) {
-        mismatch = "the joint states on the feed are not of this arm (" +
-                   std::to_string(m.names.size()) + " joints" +
-                   (m.names.empty() ? std::string() : ", the first '" + m.names.front() + "'") +
-                   "): not shown";
-        log::warn("jb view: " + mismatch);
-      }
+      note_once("the joint states on the feed are not of this arm (" +
+                std::to_string(m.names.size()) + " joints" +
+                (m.names.empty() ? std::string() : ", the first '" + m.names.front() + "'") +
+                "): not shown");
+      return;
+    }
+    // Two feeds of this arm on the topic: two deployments on one domain in one ROS 2
+    // namespace. The first is shown, not a mix of both.
+    if (feed_writer == 0) feed_writer = writer;
+    if (writer != feed_writer) {
+      note_once(
+          "a second feed of this arm is on the joint-state topic (another deployment in "
+          "the same domain and ROS 2 namespace): the first is shown; give each its own "
+          "--ros-namespace");
       return;
     }
     for (double q : m.position)
@@ -72,11 +86,15 @@ struct LiveView::Impl {
     ++taken;
   }
 
+  void bad_state(const std::string& why) {
+    std::lock_guard lock(mutex);
+    note_once("a joint state that does not read: " + why);
+  }
+
   void take_status(const distributed::DeviceStatus& s) {
     std::lock_guard lock(mutex);
-    if (!heard.count(s.device) && std::find(order.begin(), order.end(), s.device) == order.end())
-      order.push_back(s.device);
-    heard[s.device] = Heard{s, false};
+    if (std::find(order.begin(), order.end(), s.device) == order.end()) order.push_back(s.device);
+    heard[s.device] = HeardDevice{s, false};
     ++status_version;
   }
 
@@ -110,38 +128,17 @@ struct LiveView::Impl {
   /// Each device's state as a watcher can tell it (under the mutex).
   std::string status_event() {
     Json devices = Json::array();
-    for (const std::string& d : order) {
-      Json j = {{"name", d}};
-      auto it = heard.find(d);
-      std::string blamer;
-      for (const auto& [other, h] : heard)
-        if (other != d && h.status.blames == d) blamer = other;
-      if (it == heard.end()) {
-        j["state"] = "starting";
-        j["why"] = "not heard from yet";
-      } else {
-        const auto& s = it->second.status;
-        if (s.state == distributed::DeviceState::Failed) {
-          j["state"] = "failed";
-          j["why"] = "its start failed";
-        } else if (!blamer.empty()) {
-          j["state"] = "failed";
-          j["why"] = "named by " + blamer;
-        } else if (it->second.gone && s.state != distributed::DeviceState::Stopped) {
-          j["state"] = "failed";
-          j["why"] = "its process is gone (its status lapsed while " +
-                     std::string(distributed::device_state_name(s.state)) + ")";
-        } else {
-          j["state"] = distributed::device_state_name(s.state);
-          j["why"] = s.blames.empty() ? "" : "for " + s.blames;
-        }
-        j["cycles"] = s.cycles ? Json(*s.cycles) : Json();
-        j["last_cycle_us"] = s.last_cycle_us ? Json(*s.last_cycle_us) : Json();
-        j["histogram"] = s.histogram ? Json(*s.histogram) : Json();
-      }
+    for (const DeviceView& d : device_views(order, heard, ended)) {
+      Json j = {{"name", d.name}, {"state", d.state}, {"why", d.why}};
+      const auto* s = d.status;
+      j["cycles"] = s && s->cycles ? Json(*s->cycles) : Json();
+      j["last_cycle_us"] = s && s->last_cycle_us ? Json(*s->last_cycle_us) : Json();
+      j["histogram"] = s && s->histogram ? Json(*s->histogram) : Json();
       devices.push_back(std::move(j));
     }
-    return event("status", {{"devices", devices}, {"note", mismatch}});
+    std::string note;
+    for (const auto& n : notes) note += (note.empty() ? "" : "; ") + n;
+    return event("status", {{"devices", devices}, {"note", note}});
   }
 
   std::string tick() {
@@ -213,6 +210,8 @@ Result<std::unique_ptr<LiveView>> LiveView::start(const LiveViewOptions& o) {
   dds::DdsOptions d;
   d.domain = o.domain;
   d.partition = o.partition;
+  d.interfaces = o.interfaces;  // where the deployment's devices are (default: loopback)
+  d.peers = o.peers;
   auto p = dds::Participant::create(d);
   if (!p) return p.error();
   m.participant = std::move(*p);
@@ -220,8 +219,10 @@ Result<std::unique_ptr<LiveView>> LiveView::start(const LiveViewOptions& o) {
       *m.participant, o.system, [&m](const distributed::DeviceStatus& s) { m.take_status(s); },
       [&m](const std::string& device) { m.gone(device); });
   if (!status) return status.error();
-  auto states = dds::read_joint_states(*m.participant, o.ros_namespace,
-                                       [&m](const dds::JointStateMessage& s) { m.take_state(s); });
+  auto states = dds::read_joint_states(
+      *m.participant, o.ros_namespace,
+      [&m](const dds::JointStateMessage& s, std::uint64_t writer) { m.take_state(s, writer); },
+      [&m](const std::string& why) { m.bad_state(why); });
   if (!states) return states.error();
   h.opened = [&m] { return m.opened(); };
   h.tick = [&m] { return m.tick(); };
@@ -259,6 +260,7 @@ void LiveView::finish(const std::string& outcome, std::chrono::milliseconds ling
   std::string last;
   {
     std::lock_guard lock(impl_->mutex);
+    impl_->ended = true;
     if (impl_->version > 0) last += impl_->state_event();
     last += impl_->status_event();
   }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -18,26 +19,32 @@ namespace {
 constexpr std::size_t kMaxRequest = 8192;
 constexpr std::size_t kMaxBehind = std::size_t{4} << 20;
 
+constexpr auto kRequestTimeout = std::chrono::seconds(10);
+
 std::string response(const char* status, const char* type, const std::string& body,
                      bool keep_open = false) {
-  std::string r = std::string("HTTP/1.1 ") + status + "\r\nContent-Type: " + type +
-                  "\r\nCache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n";
+  std::string r = std::string("HTTP/1.1 ") + status + "\r\nCache-Control: no-store\r\n";
+  if (type) r += std::string("Content-Type: ") + type + "\r\nX-Content-Type-Options: nosniff\r\n";
   if (keep_open)
     r += "Connection: keep-alive\r\n\r\n";
-  else
+  else if (type)
     r += "Content-Length: " + std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n";
+  else
+    r += "Connection: close\r\n\r\n";  // 204: no body, and no Content-Length (RFC 9110)
   return r + body;
 }
 
-/// The request's Host names this server's loopback address (any port given matches ours).
+/// The request's Host names this server: 127.0.0.1 or localhost, with our port.
 bool from_loopback_name(const std::string& request, int port) {
   std::string lower = request;
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const auto at = lower.find("\r\nhost:");
   if (at == std::string::npos) return false;
-  auto begin = lower.find_first_not_of(' ', at + 7);
-  const auto end = lower.find("\r\n", begin);
-  if (begin == std::string::npos || end == std::string::npos) return false;
+  const auto begin = lower.find_first_not_of(" \t", at + 7);
+  if (begin == std::string::npos) return false;
+  const auto line_end = lower.find("\r\n", begin);
+  if (line_end == std::string::npos) return false;
+  const auto end = lower.find_last_not_of(" \t", line_end - 1) + 1;
   const std::string host = lower.substr(begin, end - begin);
   const std::string p = ":" + std::to_string(port);
   return host == "127.0.0.1" + p || host == "localhost" + p;
@@ -50,6 +57,9 @@ struct StreamServer::Connection {
   std::size_t sent = 0;      ///< of `out` (a page of megabytes is not moved after every send)
   bool stream = false;       ///< an event stream: kept open
   bool close_after = false;  ///< a page or an error: closed once `out` is sent
+  bool fresh = false;        ///< became a stream this turn: it has the latest already
+  bool read_done = false;    ///< the client sent all it will (it half-closed)
+  std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
 };
 
 Result<std::unique_ptr<StreamServer>> StreamServer::listen(int port) {
@@ -118,7 +128,10 @@ void StreamServer::run() {
     std::vector<pollfd> fds;
     fds.push_back({listen_fd_, static_cast<short>(finished ? 0 : POLLIN), 0});
     for (const auto& c : connections)
-      fds.push_back({c.fd, static_cast<short>(POLLIN | (c.sent < c.out.size() ? POLLOUT : 0)), 0});
+      fds.push_back(
+          {c.fd,
+           static_cast<short>((c.read_done ? 0 : POLLIN) | (c.sent < c.out.size() ? POLLOUT : 0)),
+           0});
     ::poll(fds.data(), fds.size(), 10);
     if (!finished && (fds[0].revents & POLLIN)) {
       for (;;) {
@@ -137,12 +150,22 @@ void StreamServer::run() {
       Connection& c = connections[i];
       const short revents = i + 1 < fds.size() ? fds[i + 1].revents : short(0);
       bool drop = (revents & (POLLERR | POLLNVAL)) != 0;
-      if (!drop && (revents & (POLLIN | POLLHUP))) {
+      c.fresh = false;
+      if (!drop && !c.read_done && (revents & (POLLIN | POLLHUP))) {
         char buf[2048];
         const ssize_t n = ::recv(c.fd, buf, sizeof buf, 0);
-        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) drop = true;
+        if (n < 0 && errno != EAGAIN && errno != EINTR) drop = true;
+        // The client has sent all it will: a stream's page has gone; a page's request may
+        // still be answered (a client may half-close after its request).
+        if (n == 0) {
+          c.read_done = true;
+          if (c.stream || (!c.close_after && c.in.find("\r\n\r\n") == std::string::npos))
+            drop = true;
+        }
         if (n > 0 && !c.stream && !c.close_after) c.in.append(buf, static_cast<std::size_t>(n));
       }
+      // A request that never completes holds nothing for long.
+      if (!drop && !c.stream && !c.close_after && now - c.opened > kRequestTimeout) drop = true;
       if (!drop && !c.stream && !c.close_after && c.in.find("\r\n\r\n") != std::string::npos) {
         const std::string line = c.in.substr(0, c.in.find("\r\n"));
         if (!from_loopback_name(c.in, port_)) {
@@ -153,9 +176,10 @@ void StreamServer::run() {
           c.out = response("200 OK", "text/event-stream", "", true) + "retry: 500\n\n" +
                   (handlers_.opened ? handlers_.opened() : std::string());
           c.stream = true;
+          c.fresh = true;
           streams_.fetch_add(1);
         } else if (line.rfind("GET /favicon.ico ", 0) == 0) {
-          c.out = response("204 No Content", "image/x-icon", "");  // none: no error in the page
+          c.out = response("204 No Content", nullptr, "");  // none: no error in the page
         } else if (line.rfind("GET ", 0) == 0) {
           c.out = response("404 Not Found", "text/plain", "the live view has / and /stream\n");
         } else {
@@ -166,7 +190,7 @@ void StreamServer::run() {
       } else if (!drop && c.in.size() > kMaxRequest) {
         drop = true;
       }
-      if (!drop && c.stream && !ticked.empty() && !c.close_after) c.out += ticked;
+      if (!drop && c.stream && !c.fresh && !ticked.empty() && !c.close_after) c.out += ticked;
       if (!drop && c.out.size() - c.sent > kMaxBehind && c.stream) drop = true;  // it reconnects
       while (!drop && c.sent < c.out.size()) {
         const ssize_t n = ::send(c.fd, c.out.data() + c.sent, c.out.size() - c.sent, MSG_NOSIGNAL);

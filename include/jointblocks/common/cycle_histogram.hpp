@@ -1,8 +1,9 @@
-// A histogram of cycle times that the cycle's own thread fills and any other thread reads, with
-// no lock and no allocation: fixed bins, one relaxed atomic each. The bins are log-spaced, ten a
-// decade from 10 us to 100 ms (bin i holds [edge(i), edge(i+1)), edge(i) = 10 us * 10^(i/10));
-// a time under 10 us counts in the first bin, one of 100 ms or more in the last. A 1 kHz
-// lockstep cycle of a few hundred us and a 15 ms watchdog both fall well inside.
+// A histogram of cycle times that one thread at a time fills (the one that completes a cycle)
+// and any other thread reads, with no lock and no allocation: fixed bins, one relaxed atomic
+// each. The bins are log-spaced, ten a decade from 10 us to 100 ms (bin i holds
+// [edge(i), edge(i+1)), edge(i) = 10 us * 10^(i/10)); a time under 10 us counts in the first
+// bin, one of 100 ms or more in the last. A lockstep cycle of a few hundred us and a 15 ms
+// watchdog both fall well inside.
 #pragma once
 
 #include <algorithm>
@@ -22,7 +23,7 @@ class CycleHistogram {
     return 10.0 * std::pow(10.0, static_cast<double>(i) / 10.0);
   }
 
-  /// One cycle of `ns` nanoseconds (from the cycle's own thread; wait-free).
+  /// One cycle of `ns` nanoseconds (wait-free).
   void record(std::int64_t ns) {
     counts_[bin_of(ns)].fetch_add(1, std::memory_order_relaxed);
     last_ns_.store(ns, std::memory_order_relaxed);

@@ -88,8 +88,11 @@ Result<JointStateMessage> decode_joint_state(std::span<const std::byte> bytes);
 inline constexpr std::size_t kJointStateReadBytes = 64 * 1024;
 
 /// Reads /joint_states in `ros_namespace` (joint_state_topic): `on_state` for each sample that
-/// decodes, on a DDS thread. Best-effort, keep-last 1 (participant.hpp's foreign_reader).
-Result<Reader*> read_joint_states(Participant& participant, const std::string& ros_namespace,
-                                  std::function<void(const JointStateMessage&)> on_state);
+/// decodes, with the writer that sent it (MessageView's id); `on_bad` with why for one that does
+/// not. On a DDS thread; best-effort, keep-last 1 (participant.hpp's foreign_reader).
+Result<Reader*> read_joint_states(
+    Participant& participant, const std::string& ros_namespace,
+    std::function<void(const JointStateMessage&, std::uint64_t writer)> on_state,
+    std::function<void(const std::string& why)> on_bad);
 
 }  // namespace jb::dds

@@ -24,7 +24,8 @@ struct LiveViewOptions {
   std::string system;               ///< the system's name (its topics' "jb/<system>/...")
   int domain = 0;                   ///< the deployment's DDS domain and partition
   std::string partition;
-  std::string ros_namespace;         ///< where its /joint_states are
+  std::vector<std::string> interfaces, peers;  ///< as the devices' (empty: loopback only)
+  std::string ros_namespace;                   ///< where its /joint_states are
   std::vector<std::string> devices;  ///< the devices to show, in order (others heard are added)
   std::string title;                 ///< the page's heading (empty: the robot's name)
 };

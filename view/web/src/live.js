@@ -27,6 +27,9 @@ export function histogramMedian(counts, edges) {
   return edges[edges.length - 1];
 }
 
+/** Microseconds as a reader wants them: 412 µs, 1.26 ms. */
+const duration = (us) => (us == null ? '–' : us >= 1000 ? `${(us / 1000).toFixed(2)} ms` : `${us.toFixed(0)} µs`);
+
 function drawHistogram(canvas, counts, edges) {
   const w = (canvas.width = canvas.clientWidth || 280);
   const h = (canvas.height = canvas.clientHeight || 120);
@@ -46,7 +49,8 @@ function drawHistogram(canvas, counts, edges) {
   for (const us of [10, 100, 1000, 10000, 100000]) {
     const i = Math.round(10 * Math.log10(us / 10));
     const label = us >= 1000 ? `${us / 1000} ms` : `${us} µs`;
-    g.fillText(label, Math.min(w - 28, i * bar), h - 2);
+    const width = g.measureText(label).width;
+    g.fillText(label, Math.max(0, Math.min(w - width, i * bar - width / 2)), h - 2);
   }
 }
 
@@ -141,8 +145,8 @@ export function startLive(run, loadStart) {
     }
     if (timed) {
       const median = histogramMedian(timed.histogram, m.histogram_edges_us);
-      cycleLine.textContent = `${timed.name}: ${timed.cycles} cycles, last ${fixed(timed.last_cycle_us, 0)} µs` +
-        (median == null ? '' : `, median under ${fixed(median, 0)} µs`);
+      cycleLine.textContent = `${timed.name}: ${timed.cycles} cycles, last ${duration(timed.last_cycle_us)}` +
+        (median == null ? '' : `, median under ${duration(median)}`);
       drawHistogram(histogram, timed.histogram, m.histogram_edges_us);
     } else {
       drawHistogram(histogram, null, m.histogram_edges_us);
