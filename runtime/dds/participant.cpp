@@ -400,17 +400,13 @@ class DdsParticipant final : public Participant {
   Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
                                  std::size_t capacity) override {
     std::lock_guard lock(mutex_);
-    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
     if (!plain_publisher_) {
       plain_publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
       if (!plain_publisher_) return Error{"cannot create a DDS publisher without partition"};
     }
-    auto& type = foreign_types_.emplace_back(new ForeignType(type_name, capacity));
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      return Error{"cannot register the DDS type " + type_name};
-    fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (!t) return Error{"cannot create the DDS topic " + topic};
-    topics_[topic] = t;
+    auto made = make_foreign_topic(topic, type_name, capacity);
+    if (!made) return made.error();
+    auto [t, type] = *made;
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -421,31 +417,27 @@ class DdsParticipant final : public Participant {
     q.data_sharing().off();
     fdds::DataWriter* w = plain_publisher_->create_datawriter(t, q);
     if (!w) return Error{"cannot create a DDS writer for " + topic};
-    foreign_writers_.push_back(std::make_unique<ForeignWriter>(w, type, capacity));
+    foreign_writers_.push_back(std::make_unique<ForeignWriter>(w, *type, capacity));
     return foreign_writers_.back().get();
   }
 
   Result<Reader*> foreign_reader(const std::string& topic, const std::string& type_name,
                                  std::size_t capacity, MessageHandler on_message) override {
     std::lock_guard lock(mutex_);
-    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
     if (!plain_subscriber_) {
       plain_subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
       if (!plain_subscriber_) return Error{"cannot create a DDS subscriber without partition"};
     }
-    auto& type = foreign_types_.emplace_back(new ForeignType(type_name, capacity));
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      return Error{"cannot register the DDS type " + type_name};
-    fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (!t) return Error{"cannot create the DDS topic " + topic};
-    topics_[topic] = t;
+    auto made = make_foreign_topic(topic, type_name, capacity);
+    if (!made) return made.error();
+    auto [t, type] = *made;
     fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
     q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.data_sharing().off();
-    foreign_listeners_.push_back(std::make_unique<ForeignListener>(type, std::move(on_message)));
+    foreign_listeners_.push_back(std::make_unique<ForeignListener>(*type, std::move(on_message)));
     fdds::DataReader* r = plain_subscriber_->create_datareader(
         t, q, foreign_listeners_.back().get(), fdds::StatusMask::all());
     if (!r) return Error{"cannot create a DDS reader for " + topic};
@@ -503,6 +495,21 @@ class DdsParticipant final : public Participant {
     return t;
   }
 
+  /// A topic of another program's type (foreign_writer, foreign_reader): its type registered
+  /// under `type_name`, samples of at most `capacity` bytes. Under mutex_.
+  Result<std::pair<fdds::Topic*, fdds::TypeSupport*>> make_foreign_topic(
+      const std::string& topic, const std::string& type_name, std::size_t capacity) {
+    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
+    auto type = std::make_unique<fdds::TypeSupport>(new ForeignType(type_name, capacity));
+    if (type->register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      return Error{"cannot register the DDS type " + type_name};
+    fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) return Error{"cannot create the DDS topic " + topic};
+    topics_[topic] = t;
+    foreign_types_.push_back(std::move(type));
+    return std::pair{t, foreign_types_.back().get()};
+  }
+
   Result<fdds::Topic*> make_record_topic(const std::string& name, std::size_t capacity) {
     if (auto it = topics_.find(name); it != topics_.end()) return it->second;
     auto type = record_types_.find(capacity);
@@ -525,7 +532,7 @@ class DdsParticipant final : public Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<DdsWriter>> writers_;
   fdds::Publisher* plain_publisher_ = nullptr;  ///< no partition: topics of other programs
-  std::vector<fdds::TypeSupport> foreign_types_;
+  std::vector<std::unique_ptr<fdds::TypeSupport>> foreign_types_;  ///< stay put: samples use them
   std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
   fdds::Subscriber* plain_subscriber_ = nullptr;
   std::vector<std::unique_ptr<ForeignListener>> foreign_listeners_;

@@ -4,7 +4,7 @@
 // replay: the page does no kinematics. When the run ends, the page keeps what it shows.
 import * as THREE from 'three';
 import { buildStage } from './stage.js';
-import { style, el, fixed } from './panel.js';
+import { style, el, fixed, jointTable } from './panel.js';
 
 const liveStyle = `
 body { grid-template-rows: auto 1fr 44px; }
@@ -65,16 +65,7 @@ export function startLive(run, loadStart) {
   for (const n of m.notes) head.append(el('div', {}, `note: ${n}`));
 
   const panel = el('div', { id: 'jb-panel' });
-  const table = el('table');
-  table.appendChild(el('tr')).append(el('th', {}, 'joint'), el('th', {}, 'q'), el('th', {}, 'q̇'), el('th', {}, 'τ'));
-  const cells = [];
-  for (let j = 1; j <= m.dof; j++) {
-    const tr = table.appendChild(el('tr'));
-    tr.append(el('td', {}, m.bodies[j].joint ? m.bodies[j].joint.name : `q${j}`));
-    const row = [el('td'), el('td'), el('td')];
-    tr.append(...row);
-    cells.push(row);
-  }
+  const { table, cells } = jointTable(m);
   const clock = el('div', {}, 'no joint state yet');
   const devices = el('table', { id: 'jb-devices' });
   const cycleLine = el('div', {}, 'cycle times: not recorded yet');

@@ -31,6 +31,21 @@ export function el(tag, attrs = {}, text = '') {
 
 export const fixed = (v, digits) => (v === undefined || v === null || Number.isNaN(v) ? '–' : v.toFixed(digits));
 
+/** The table of each joint's q, q̇ and τ: its cells per joint, to be filled. */
+export function jointTable(m) {
+  const table = el('table');
+  table.appendChild(el('tr')).append(el('th', {}, 'joint'), el('th', {}, 'q'), el('th', {}, 'q̇'), el('th', {}, 'τ'));
+  const cells = [];
+  for (let j = 1; j <= m.dof; j++) {
+    const tr = table.appendChild(el('tr'));
+    tr.append(el('td', {}, m.bodies[j].joint ? m.bodies[j].joint.name : `q${j}`));
+    const row = [el('td'), el('td'), el('td')];
+    tr.append(...row);
+    cells.push(row);
+  }
+  return { table, cells };
+}
+
 export function buildPage(run, times) {
   document.head.append(el('style', {}, style));
   const canvas = el('canvas', { id: 'jb-canvas' });
@@ -48,16 +63,7 @@ export function buildPage(run, times) {
   for (const n of m.notes) head.append(el('div', {}, `note: ${n}`));
 
   const panel = el('div', { id: 'jb-panel' });
-  const table = el('table');
-  table.appendChild(el('tr')).append(el('th', {}, 'joint'), el('th', {}, 'q'), el('th', {}, 'q̇'), el('th', {}, 'τ'));
-  const cells = [];
-  for (let j = 1; j <= m.dof; j++) {
-    const tr = table.appendChild(el('tr'));
-    tr.append(el('td', {}, m.bodies[j].joint ? m.bodies[j].joint.name : `q${j}`));
-    const row = [el('td'), el('td'), el('td')];
-    tr.append(...row);
-    cells.push(row);
-  }
+  const { table, cells } = jointTable(m);
   const status = el('div');
   panel.append(status, table);
 
