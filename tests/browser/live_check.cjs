@@ -146,6 +146,8 @@ async function main() {
       if (!/ended/.test(last.ended)) fail(`the end says "${last.ended}"`);
     }
     if (sim && counted !== sim.cycles) fail(`the histogram counts ${counted} cycles, the device says ${sim.cycles}`);
+    await until('jb to exit', () => jb.seen.exited, 30000);
+    // jb demo writes trace.csv after the run, once the view has had its end: read it now.
     if (o.trace) {
       // The trace row whose q is the last state's (the feed sends the arm's q exactly).
       const trace = readTrace(o.trace);
@@ -156,14 +158,13 @@ async function main() {
         const d = Math.max(...qc.map((c, j) => Math.abs(r[c] - last.state.q[j])));
         if (d <= bestD) { bestD = d; best = i; }  // the last of equals: an arm at rest at the end
       });
-      if (bestD > 1e-6) fail(`no trace row has the last state's q (nearest ${bestD} rad off)`);
+      if (best < 0 || bestD > 1e-6) throw new Error(`no trace row of ${o.trace} has the last state's q (nearest ${bestD} rad off)`);
       const r = trace.rows[best];
       const want = [r[trace.col('x')], r[trace.col('y')], r[trace.col('z')]];
       const off = Math.hypot(...want.map((v, i) => v - last.flange[i]));
       console.log(`live_check: the last state is trace row ${best + 1} of ${trace.rows.length}; the drawn flange is ${(off * 1e6).toFixed(2)} µm from its x y z (q within ${bestD.toExponential(1)} rad)`);
       if (off > 10e-6) fail(`the drawn flange is ${(off * 1e6).toFixed(1)} µm from trace.csv's (bound 10 µm)`);
     }
-    await until('jb to exit', () => jb.seen.exited, 30000);
     const expected = o.kill ? 5 : 0;
     if (jb.seen.exited.code !== expected) fail(`jb exited ${JSON.stringify(jb.seen.exited)}, not ${expected}`);
   } finally {
