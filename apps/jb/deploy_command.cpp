@@ -151,7 +151,7 @@ int deploy(const DeployArgs& a) {
     return kExitBadInput;
   }
   if (g_signal.load() != 0) {
-    std::printf("jb deploy: stopped (a signal) before a page opened the view: nothing ran\n");
+    std::printf("jb deploy: stopped (a signal) before the devices started: nothing ran\n");
     return kExitOk;
   }
   const int code = deploy_devices(a, plan->devices, partition, self);

@@ -532,7 +532,7 @@ class DdsParticipant final : public Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<DdsWriter>> writers_;
   fdds::Publisher* plain_publisher_ = nullptr;  ///< no partition: topics of other programs
-  std::vector<std::unique_ptr<fdds::TypeSupport>> foreign_types_;  ///< stay put: samples use them
+  std::vector<std::unique_ptr<fdds::TypeSupport>> foreign_types_;
   std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
   fdds::Subscriber* plain_subscriber_ = nullptr;
   std::vector<std::unique_ptr<ForeignListener>> foreign_listeners_;

@@ -241,7 +241,7 @@ TEST(LiveView, ThePageServerAnswersItsTwoPathsToLoopbackNamesOnly) {
   EXPECT_EQ(http_exchange(port, "POST / HTTP/1.1\r\n" + host + "\r\n").rfind("HTTP/1.1 405", 0),
             0u);
   const std::string stream =
-      http_exchange(port, "GET /stream HTTP/1.1\r\n" + host + "\r\n", "data: 3\n\n");
+      http_exchange(port, "GET /stream HTTP/1.1\r\n" + host + "\r\n", "event: state\ndata: ");
   EXPECT_NE(stream.find("Content-Type: text/event-stream"), std::string::npos) << stream;
   const auto opened = stream.find("event: status\ndata: {}\n\n");
   const auto state = stream.find("event: state\ndata: ");

@@ -53,7 +53,8 @@ struct LiveView::Impl {
   std::vector<float> pose_values;
 
   void note_once(const std::string& text) {
-    if (std::find(notes.begin(), notes.end(), text) != notes.end()) return;
+    // A few notes say what is wrong; a feed that is wrong in ever new ways says no more.
+    if (notes.size() >= 4 || std::find(notes.begin(), notes.end(), text) != notes.end()) return;
     notes.push_back(text);
     log::warn("jb view: " + text);
     ++status_version;
