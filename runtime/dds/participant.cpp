@@ -27,6 +27,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <set>
 
 namespace jb::dds {
 
@@ -124,12 +125,21 @@ void common_qos(Qos& q, std::size_t depth, Liveliness liveliness) {
 using detail::writer_id;
 
 /// A type another program defines: the sample is its serialised bytes (ForeignWriter writes
-/// them), behind the CDR little-endian encapsulation header.
+/// them), behind the CDR little-endian encapsulation header. Each endpoint's sample carries its
+/// own capacity, so one registration of a type name serves endpoints of every size: Fast DDS
+/// refuses a type name registered again with another size (two arms of different joint counts,
+/// each with its own /joint_states, in one participant).
 struct Serialised {
+  explicit Serialised(std::size_t bytes)
+      : capacity(bytes), data(std::make_unique<std::byte[]>(std::max<std::size_t>(bytes, 1))) {}
+  std::size_t capacity;
   std::uint32_t length = 0;
   std::unique_ptr<std::byte[]> data;
 };
 
+/// The type is unbounded to Fast DDS (is_bounded() is false): a sample's size comes from
+/// getSerializedSizeProvider, and the payload pools, sized first from the first endpoint's
+/// capacity, grow (PREALLOCATED_WITH_REALLOC, the DDS layer's default).
 class ForeignType final : public fdds::TopicDataType {
  public:
   ForeignType(const std::string& name, std::size_t capacity) : capacity_(capacity) {
@@ -139,7 +149,7 @@ class ForeignType final : public fdds::TopicDataType {
   }
   bool serialize(void* data, SerializedPayload_t* payload) override {
     const auto* m = static_cast<const Serialised*>(data);
-    if (m->length > capacity_ || payload->max_size < 4 + m->length) return false;
+    if (m->length > m->capacity || payload->max_size < 4 + m->length) return false;
     auto* out = payload->data;
     out[0] = 0x00;  // encapsulation: CDR, little-endian
     out[1] = 0x01;
@@ -152,7 +162,7 @@ class ForeignType final : public fdds::TopicDataType {
   bool deserialize(SerializedPayload_t* payload, void* data) override {
     auto* m = static_cast<Serialised*>(data);
     // Plain CDR little-endian only (what ROS 2's default and foreign_writer send).
-    if (payload->length < 4 || payload->data[1] != 0x01 || payload->length - 4 > capacity_)
+    if (payload->length < 4 || payload->data[1] != 0x01 || payload->length - 4 > m->capacity)
       return false;
     m->length = payload->length - 4;
     std::memcpy(m->data.get(), payload->data + 4, m->length);
@@ -162,26 +172,20 @@ class ForeignType final : public fdds::TopicDataType {
     const auto* m = static_cast<const Serialised*>(data);
     return [m] { return 4 + m->length; };
   }
-  void* createData() override {
-    auto* m = new Serialised();
-    m->data = std::make_unique<std::byte[]>(std::max<std::size_t>(capacity_, 1));
-    return m;
-  }
+  void* createData() override { return new Serialised(capacity_); }
   void deleteData(void* data) override { delete static_cast<Serialised*>(data); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 
  private:
-  std::size_t capacity_;
+  std::size_t capacity_;  ///< of the endpoint that registered the type: createData's default
 };
 
 class ForeignWriter final : public Writer {
  public:
-  ForeignWriter(fdds::DataWriter* w, fdds::TypeSupport& type, std::size_t capacity)
-      : writer_(w), capacity_(capacity) {
-    sample_.reset(static_cast<Serialised*>(type.create_data()));
-  }
+  ForeignWriter(fdds::DataWriter* w, std::size_t capacity)
+      : writer_(w), sample_(std::make_unique<Serialised>(capacity)) {}
   bool write(std::span<const std::byte> bytes, std::uint64_t) override {
-    if (bytes.size() > capacity_) return false;
+    if (bytes.size() > sample_->capacity) return false;
     sample_->length = static_cast<std::uint32_t>(bytes.size());
     std::memcpy(sample_->data.get(), bytes.data(), bytes.size());
     return writer_->write(sample_.get());
@@ -200,17 +204,14 @@ class ForeignWriter final : public Writer {
 
  private:
   fdds::DataWriter* writer_;
-  std::size_t capacity_;
-  std::unique_ptr<Serialised> sample_;
+  std::unique_ptr<Serialised> sample_;  ///< of this writer's capacity
 };
 
 /// Hands each sample of a foreign type to the handler, as its serialised bytes.
 class ForeignListener final : public fdds::DataReaderListener, public Reader {
  public:
-  ForeignListener(fdds::TypeSupport& type, MessageHandler on_message)
-      : on_message_(std::move(on_message)) {
-    sample_.reset(static_cast<Serialised*>(type.create_data()));
-  }
+  ForeignListener(std::size_t capacity, MessageHandler on_message)
+      : on_message_(std::move(on_message)), sample_(std::make_unique<Serialised>(capacity)) {}
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
@@ -228,7 +229,7 @@ class ForeignListener final : public fdds::DataReaderListener, public Reader {
 
  private:
   MessageHandler on_message_;
-  std::unique_ptr<Serialised> sample_;
+  std::unique_ptr<Serialised> sample_;  ///< of this reader's capacity: a larger sample is dropped
   std::atomic<int> matched_{0};
 };
 
@@ -404,9 +405,11 @@ class DdsParticipant final : public Participant {
       plain_publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
       if (!plain_publisher_) return Error{"cannot create a DDS publisher without partition"};
     }
-    auto made = make_foreign_topic(topic, type_name, capacity);
-    if (!made) return made.error();
-    auto [t, type] = *made;
+    if (foreign_written_.count(topic))
+      return Error{"the DDS topic " + topic +
+                   " has a writer in this process already (two would reach a reader mixed)"};
+    auto t = make_foreign_topic(topic, type_name, capacity);
+    if (!t) return t.error();
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -415,9 +418,10 @@ class DdsParticipant final : public Participant {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 10;
     q.data_sharing().off();
-    fdds::DataWriter* w = plain_publisher_->create_datawriter(t, q);
+    fdds::DataWriter* w = plain_publisher_->create_datawriter(*t, q);
     if (!w) return Error{"cannot create a DDS writer for " + topic};
-    foreign_writers_.push_back(std::make_unique<ForeignWriter>(w, *type, capacity));
+    foreign_writers_.push_back(std::make_unique<ForeignWriter>(w, capacity));
+    foreign_written_.insert(topic);
     return foreign_writers_.back().get();
   }
 
@@ -428,18 +432,18 @@ class DdsParticipant final : public Participant {
       plain_subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
       if (!plain_subscriber_) return Error{"cannot create a DDS subscriber without partition"};
     }
-    auto made = make_foreign_topic(topic, type_name, capacity);
-    if (!made) return made.error();
-    auto [t, type] = *made;
+    auto t = make_foreign_topic(topic, type_name, capacity);
+    if (!t) return t.error();
     fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
     q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.data_sharing().off();
-    foreign_listeners_.push_back(std::make_unique<ForeignListener>(*type, std::move(on_message)));
+    foreign_listeners_.push_back(
+        std::make_unique<ForeignListener>(capacity, std::move(on_message)));
     fdds::DataReader* r = plain_subscriber_->create_datareader(
-        t, q, foreign_listeners_.back().get(), fdds::StatusMask::all());
+        *t, q, foreign_listeners_.back().get(), fdds::StatusMask::all());
     if (!r) return Error{"cannot create a DDS reader for " + topic};
     return static_cast<Reader*>(foreign_listeners_.back().get());
   }
@@ -495,19 +499,27 @@ class DdsParticipant final : public Participant {
     return t;
   }
 
-  /// A topic of another program's type (foreign_writer, foreign_reader): its type registered
-  /// under `type_name`, samples of at most `capacity` bytes. Under mutex_.
-  Result<std::pair<fdds::Topic*, fdds::TypeSupport*>> make_foreign_topic(
-      const std::string& topic, const std::string& type_name, std::size_t capacity) {
-    if (topics_.count(topic)) return Error{"the DDS topic " + topic + " exists already"};
-    auto type = std::make_unique<fdds::TypeSupport>(new ForeignType(type_name, capacity));
-    if (type->register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      return Error{"cannot register the DDS type " + type_name};
+  /// A topic of another program's type (foreign_writer, foreign_reader), made once for all its
+  /// endpoints; its type registered under `type_name` once for every endpoint of that name
+  /// (ForeignType says why). Under mutex_.
+  Result<fdds::Topic*> make_foreign_topic(const std::string& topic, const std::string& type_name,
+                                          std::size_t capacity) {
+    if (auto it = topics_.find(topic); it != topics_.end()) {
+      // A reader of a topic this participant writes, or reads already: the same topic.
+      if (it->second->get_type_name() == type_name) return it->second;
+      return Error{"the DDS topic " + topic + " exists already, of the type " +
+                   it->second->get_type_name() + ", not " + type_name};
+    }
+    if (!foreign_types_.count(type_name)) {
+      fdds::TypeSupport type(new ForeignType(type_name, capacity));
+      if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+        return Error{"cannot register the DDS type " + type_name};
+      foreign_types_.emplace(type_name, std::move(type));
+    }
     fdds::Topic* t = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
     if (!t) return Error{"cannot create the DDS topic " + topic};
     topics_[topic] = t;
-    foreign_types_.push_back(std::move(type));
-    return std::pair{t, foreign_types_.back().get()};
+    return t;
   }
 
   Result<fdds::Topic*> make_record_topic(const std::string& name, std::size_t capacity) {
@@ -532,8 +544,9 @@ class DdsParticipant final : public Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<DdsWriter>> writers_;
   fdds::Publisher* plain_publisher_ = nullptr;  ///< no partition: topics of other programs
-  std::vector<std::unique_ptr<fdds::TypeSupport>> foreign_types_;
+  std::map<std::string, fdds::TypeSupport> foreign_types_;  ///< by type name
   std::vector<std::unique_ptr<ForeignWriter>> foreign_writers_;
+  std::set<std::string> foreign_written_;  ///< the foreign topics written: one writer each
   fdds::Subscriber* plain_subscriber_ = nullptr;
   std::vector<std::unique_ptr<ForeignListener>> foreign_listeners_;
   std::vector<std::unique_ptr<Listener>> listeners_;

@@ -122,8 +122,10 @@ class Participant {
   /// A topic whose type another program defines (ROS 2's, docs/distribution.md): `type_name`
   /// is that type's DDS name and write() takes a sample already in its serialised form (plain
   /// CDR, little-endian, without the encapsulation header; the cycle is not sent). Outside the
-  /// deployment's partition (ROS 2 uses none); reliable, keep-last 1, volatile, as ROS 2's
-  /// default profile expects.
+  /// deployment's partition (ROS 2 uses none); reliable, keep-last 10, volatile, as ROS 2's
+  /// default profile is. Samples of at most `capacity` bytes; the topics of one type name may
+  /// each have their own capacity (two arms of different joint counts in one process). One
+  /// writer per topic in a participant: a second is refused (two would reach a reader mixed).
   virtual Result<Writer*> foreign_writer(const std::string& topic, const std::string& type_name,
                                          std::size_t capacity) = 0;
   /// Reads a topic of another program's type (as foreign_writer writes one): `on_message` gets
