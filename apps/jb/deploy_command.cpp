@@ -155,9 +155,12 @@ int deploy(const DeployArgs& a) {
     return kExitOk;
   }
   const int code = deploy_devices(a, plan->devices, partition, self);
-  if (*view)
-    (*view)->finish(g_signal.load() != 0 ? "the run was stopped (a signal)" : outcome_words(code),
-                    std::chrono::seconds(2));
+  if (*view) {
+    const bool signalled = g_signal.load() != 0;
+    (*view)->finish(signalled ? "the run was stopped (a signal)" : outcome_words(code),
+                    std::chrono::seconds(2),
+                    signalled ? view::RunEnd::Interrupted : view::RunEnd::Ended);
+  }
   return code;
 }
 

@@ -163,7 +163,7 @@ TEST(LiveView, ADeviceIsFailedWhenAnotherNamesItOrItGoesWhileRunning) {
   h["Joint3"] = heard("Joint3", S::Running, "", true);        // gone while running
   h["Joint4"] = heard("Joint4", S::Failed);                   // its own start failed
   const std::vector<std::string> order = {"Sim", "Joint1", "Joint2", "Joint3", "Joint4", "Task"};
-  auto v = jb::view::device_views(order, h, false);
+  auto v = jb::view::device_views(order, h, std::nullopt);
   ASSERT_EQ(v.size(), 6u);
   EXPECT_EQ(v[0].state, "held");
   EXPECT_EQ(v[0].why, "for Joint2");
@@ -178,12 +178,20 @@ TEST(LiveView, ADeviceIsFailedWhenAnotherNamesItOrItGoesWhileRunning) {
   // At the end, one never heard from failed before it could say anything; one named by
   // another is failed even unheard.
   h["Joint1"].status.blames = "Task";
-  v = jb::view::device_views(order, h, true);
+  v = jb::view::device_views(order, h, jb::view::RunEnd::Ended);
   EXPECT_EQ(v[5].state, "failed");
   EXPECT_EQ(v[5].why, "named by Joint1");
   h["Joint1"].status.blames = "";
-  v = jb::view::device_views(order, h, true);
+  v = jb::view::device_views(order, h, jb::view::RunEnd::Ended);
+  EXPECT_EQ(v[5].state, "failed");
   EXPECT_EQ(v[5].why, "never heard from");
+  // A signal that stopped the run before a device was heard from is no failure of its; what
+  // the others said stands.
+  v = jb::view::device_views(order, h, jb::view::RunEnd::Interrupted);
+  EXPECT_EQ(v[5].state, "stopped");
+  EXPECT_EQ(v[5].why, "never heard from: a signal stopped the run first");
+  EXPECT_EQ(v[2].state, "failed");
+  EXPECT_EQ(v[3].state, "failed");
 }
 
 /// One HTTP exchange with the server on loopback: the request sent, everything read until the

@@ -3,7 +3,8 @@
 namespace jb::view {
 
 std::vector<DeviceView> device_views(const std::vector<std::string>& order,
-                                     const std::map<std::string, HeardDevice>& heard, bool ended) {
+                                     const std::map<std::string, HeardDevice>& heard,
+                                     std::optional<RunEnd> end) {
   std::vector<DeviceView> out;
   for (const std::string& d : order) {
     DeviceView v;
@@ -19,9 +20,15 @@ std::vector<DeviceView> device_views(const std::vector<std::string>& order,
     if (!blamer.empty()) {
       v.state = "failed";
       v.why = "named by " + blamer;
+    } else if (!v.status && !end) {
+      v.state = "starting";
+      v.why = "not heard from yet";
+    } else if (!v.status && *end == RunEnd::Interrupted) {
+      v.state = "stopped";
+      v.why = "never heard from: a signal stopped the run first";
     } else if (!v.status) {
-      v.state = ended ? "failed" : "starting";
-      v.why = ended ? "never heard from" : "not heard from yet";
+      v.state = "failed";
+      v.why = "never heard from";
     } else if (v.status->state == distributed::DeviceState::Failed) {
       v.state = "failed";
       v.why = "its start failed";

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "jointblocks/distributed/device_status.hpp"
+#include "jointblocks/view/live_view.hpp"
 
 namespace jb::view {
 
@@ -24,9 +26,10 @@ struct DeviceView {
   const distributed::DeviceStatus* status = nullptr;  ///< its last record (null: none heard)
 };
 
-/// Each device of `order`, in order. `ended`: the run is over (a device never heard from then
-/// failed before it could say anything).
+/// Each device of `order`, in order. `end`: how the run ended, if it has (a device never heard
+/// from is starting while it runs; at the end, failed, or stopped when a signal stopped the run).
 std::vector<DeviceView> device_views(const std::vector<std::string>& order,
-                                     const std::map<std::string, HeardDevice>& heard, bool ended);
+                                     const std::map<std::string, HeardDevice>& heard,
+                                     std::optional<RunEnd> end);
 
 }  // namespace jb::view

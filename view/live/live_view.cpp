@@ -44,7 +44,7 @@ struct LiveView::Impl {
   std::map<std::string, HeardDevice> heard;
   std::vector<std::string> order;  ///< the options' devices, then others as heard
   std::uint64_t status_version = 0;
-  bool ended = false;
+  std::optional<RunEnd> ended;  ///< set by finish()
 
   // The server thread's own (and finish()'s, once that thread has stopped ticking).
   std::uint64_t sent_version = 0, sent_status = 0;
@@ -254,14 +254,14 @@ std::size_t LiveView::states() const {
   return impl_->taken;
 }
 
-void LiveView::finish(const std::string& outcome, std::chrono::milliseconds linger) {
+void LiveView::finish(const std::string& outcome, std::chrono::milliseconds linger, RunEnd end) {
   // What the devices said last is on its way: their last statuses are acknowledged before
   // they leave, the feed's last state is sent before; a moment lets both be taken.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   std::string last;
   {
     std::lock_guard lock(impl_->mutex);
-    impl_->ended = true;
+    impl_->ended = end;
     if (impl_->version > 0) last += impl_->state_event();
     last += impl_->status_event();
   }

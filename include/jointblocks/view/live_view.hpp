@@ -17,6 +17,10 @@
 
 namespace jb::view {
 
+/// How a run ended, for what the page says of a device never heard from: it failed before it
+/// could say anything (Ended), or a signal stopped the run before it started (Interrupted).
+enum class RunEnd { Ended, Interrupted };
+
 struct LiveViewOptions {
   int port = 0;                     ///< on 127.0.0.1; 0: one the kernel picks (port() says which)
   std::filesystem::path model;      ///< the simulated arm's (SIM_CONTROL's MODEL)
@@ -47,7 +51,8 @@ class LiveView {
   /// The run has ended (`outcome` in a line): every page gets the last state, the devices' last
   /// statuses and an end event with the outcome, within `linger`; then the streams close. The
   /// page keeps what it shows.
-  void finish(const std::string& outcome, std::chrono::milliseconds linger);
+  void finish(const std::string& outcome, std::chrono::milliseconds linger,
+              RunEnd end = RunEnd::Ended);
 
  private:
   LiveView() = default;
