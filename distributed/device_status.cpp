@@ -1,6 +1,7 @@
 #include "jointblocks/distributed/device_status.hpp"
 
 #include <condition_variable>
+#include <cstdio>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -30,6 +31,13 @@ std::string encode_status(const DeviceStatus& s) {
   j["last_cycle_us"] =
       s.last_cycle_us ? nlohmann::ordered_json(*s.last_cycle_us) : nlohmann::ordered_json();
   j["histogram"] = s.histogram ? nlohmann::ordered_json(*s.histogram) : nlohmann::ordered_json();
+  if (s.feed_writer) {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(*s.feed_writer));
+    j["feed_writer"] = hex;
+  } else {
+    j["feed_writer"] = nullptr;
+  }
   return j.dump();
 }
 
@@ -67,6 +75,13 @@ Result<DeviceStatus> decode_status(std::string_view text) {
       h[i] = j["histogram"][i].get<std::uint64_t>();
     }
     s.histogram = h;
+  }
+  if (j.contains("feed_writer") && !j["feed_writer"].is_null()) {
+    const auto& w = j["feed_writer"];
+    const std::string hex = w.is_string() ? w.get<std::string>() : "";
+    if (hex.size() != 16 || hex.find_first_not_of("0123456789abcdef") != std::string::npos)
+      return Error{"device " + s.device + ": a feed writer that is not 16 hex digits"};
+    s.feed_writer = std::stoull(hex, nullptr, 16);
   }
   return s;
 }

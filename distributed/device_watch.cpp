@@ -209,6 +209,7 @@ DeviceStatus DeviceRun::status_now() {
     if (*s.cycles > 0) s.last_cycle_us = static_cast<double>(h.last_ns()) / 1e3;
     s.histogram = h.counts();
   }
+  if (dds && dds->joint_states) s.feed_writer = dds->joint_states->writer();
   return s;
 }
 

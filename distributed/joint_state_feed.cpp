@@ -22,6 +22,7 @@ JointStateFeed::JointStateFeed(dds::Participant& participant, const blocks::Driv
             return;
           }
           publishers_[i] = std::move(*p);
+          if (i == 0) writer_.store(publishers_[i]->writer(), std::memory_order_release);
           dds::JointStatePublisher* publisher = publishers_[i].get();
           server->observe_states(
               [publisher](std::span<const double> q, std::span<const double> qd,
@@ -47,6 +48,12 @@ std::uint64_t JointStateFeed::published() const {
   for (const auto& p : publishers_)
     if (p) n += p->published();
   return n;
+}
+
+std::optional<std::uint64_t> JointStateFeed::writer() const {
+  const std::uint64_t w = writer_.load(std::memory_order_acquire);
+  if (w == 0) return std::nullopt;
+  return w;
 }
 
 }  // namespace jb::distributed

@@ -87,6 +87,7 @@ distributed::DeviceStatus SimulatorDevice::status_now() const {
     if (*s.cycles > 0) s.last_cycle_us = static_cast<double>(h.last_ns()) / 1e3;
     s.histogram = h.counts();
   }
+  if (joint_states) s.feed_writer = joint_states->writer();
   return s;
 }
 

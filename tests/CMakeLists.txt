@@ -264,7 +264,7 @@ if(NOT JB_TSAN)
   endforeach()
   # The live view: jb demo --distributed --view and jb deploy --view (a joint killed mid-run),
   # followed in the browser to their ends (tests/browser/live_check.cjs).
-  foreach(which demo deploy_fault)
+  foreach(which demo deploy_fault demo_beside)
     add_test(NAME View.TheLiveViewInABrowser.${which}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_in_browser.sh $<TARGET_FILE:jb>
         ${PROJECT_SOURCE_DIR} live_${which})

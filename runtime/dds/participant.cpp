@@ -183,7 +183,9 @@ class ForeignType final : public fdds::TopicDataType {
 class ForeignWriter final : public Writer {
  public:
   ForeignWriter(fdds::DataWriter* w, std::size_t capacity)
-      : writer_(w), sample_(std::make_unique<Serialised>(capacity)) {}
+      : writer_(w),
+        sample_(std::make_unique<Serialised>(capacity)),
+        id_(writer_id(w->get_instance_handle())) {}
   bool write(std::span<const std::byte> bytes, std::uint64_t) override {
     if (bytes.size() > sample_->capacity) return false;
     sample_->length = static_cast<std::uint32_t>(bytes.size());
@@ -201,10 +203,12 @@ class ForeignWriter final : public Writer {
                static_cast<std::int32_t>(ms / 1000),
                static_cast<std::uint32_t>((ms % 1000) * 1'000'000))) == ReturnCode_t::RETCODE_OK;
   }
+  std::uint64_t id() const override { return id_; }
 
  private:
   fdds::DataWriter* writer_;
   std::unique_ptr<Serialised> sample_;  ///< of this writer's capacity
+  std::uint64_t id_;                    ///< of its GUID, as readers see it (publication_handle)
 };
 
 /// Hands each sample of a foreign type to the handler, as its serialised bytes.

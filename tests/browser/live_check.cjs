@@ -8,8 +8,10 @@
 //  - with a trace (jb demo), the drawn flange at the last state is where the simulator's
 //    flange was (trace.csv's x y z from Bullet, at the row whose q is the state's);
 //  - with --kill DEVICE: that device is killed (SIGKILL) mid-run, and the page shows it failed,
-//    the simulator held, and the run's end a failure.
-//   node live_check.cjs SCREENSHOT_PNG CYCLES DEVICES [--trace TRACE_CSV] [--kill DEVICE] -- JB ARGS...
+//    the simulator held, and the run's end a failure;
+//  - with --note TEXT: the page's note at the end holds TEXT (another deployment's feed, seen).
+//   node live_check.cjs SCREENSHOT_PNG CYCLES DEVICES [--trace TRACE_CSV] [--kill DEVICE]
+//        [--note TEXT] -- JB ARGS...
 'use strict';
 const fs = require('fs');
 const { spawn } = require('child_process');
@@ -27,6 +29,7 @@ function parseArgs(argv) {
   for (let i = 3; i < own.length; i += 2) {
     if (own[i] === '--trace') o.trace = own[i + 1];
     if (own[i] === '--kill') o.kill = own[i + 1];
+    if (own[i] === '--note') o.note = own[i + 1];
   }
   return o;
 }
@@ -118,9 +121,12 @@ async function main() {
     const last = await page.evaluate(() => ({
       devices: window.jbView.devices(), ended: window.jbView.ended(), states: window.jbView.states(),
       trail: window.jbView.trailPoints(), flange: window.jbView.flange(), state: window.jbView.lastState(),
+      note: window.jbView.note(),
     }));
     console.log(`live_check: ${last.states} states shown, the end: "${last.ended}"`);
     for (const d of last.devices) console.log(`live_check:   ${d.name}: ${d.state}${d.why ? ' (' + d.why + ')' : ''}, seen ${[...everSeen[d.name]].join(' ')}`);
+    if (last.note) console.log(`live_check: the page's note: "${last.note}"`);
+    if (o.note && !last.note.includes(o.note)) fail(`the page's note "${last.note}" does not say "${o.note}"`);
     if (errors.length) fail(`console errors: ${errors.join(' | ')}`);
     if (!shot) fail('the run ended before a third of its cycles was seen (no screenshot)');
     if (last.states < 5) fail(`only ${last.states} joint states reached the page`);

@@ -2,8 +2,10 @@
 # ctest's View.*InABrowser: jb's 3D view opened in Debian's Chromium (view_check.cjs), for the
 # SCARA demo's run and for a run of tests/data/view/planar2 made from its formulas.
 # With live_demo and live_deploy_fault, the live view of jb demo --distributed and of jb deploy
-# (a joint killed mid-run), followed to the run's end (live_check.cjs).
-#   view_in_browser.sh JB SOURCE_DIR scara|planar2|live_demo|live_deploy_fault
+# (a joint killed mid-run), followed to the run's end (live_check.cjs). With live_demo_beside,
+# the live view of a demo while another deployment's feed of the same arm is on the same ROS 2
+# topic: only its own is shown.
+#   view_in_browser.sh JB SOURCE_DIR scara|planar2|live_demo|live_deploy_fault|live_demo_beside
 # Skips (exit 77) with a line saying why where Chromium or view/web's npm packages are missing;
 # JB_REQUIRE_BROWSER=1 (scripts/test.sh, after scripts/setup.sh installed them) makes that a
 # failure.
@@ -42,6 +44,25 @@ if [ "$which" = live_demo ]; then
     "$jb" demo scara --distributed --no-plots --no-compare --view 0 --view-first \
     --ros-namespace "$ns" --out "$dir/run"
   [ -f "$dir/run/view.html" ] || { echo "view_in_browser: jb demo --view 0 wrote no view.html"; exit 1; }
+elif [ "$which" = live_demo_beside ]; then
+  # The other deployment: the same arm, domain and ROS 2 namespace, paced over 20 s so that its
+  # feed is on the topic from before this view starts to after the run it watches ends. Its
+  # watchdog is 2 s: twelve processes share two cores.
+  "$jb" demo scara --distributed --no-plots --no-compare --paced --duration 20 --watchdog 2s \
+    --ros-namespace "$ns" --from=0.738,0.307,0.160 --to=-0.300,-0.700,0.16 --out "$dir/other" \
+    >"$dir/other.log" 2>&1 &
+  other=$!
+  # Should this test fail first: the other jb demo goes, and its devices with it (they see
+  # their simulator go).
+  trap 'kill $other 2>/dev/null || true; wait $other 2>/dev/null || true; rm -rf "$dir"' EXIT
+  sleep 3  # its feed is most likely up before this view hears its own simulator name its own
+  node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --trace "$dir/run/trace.csv" \
+    --note "another deployment's feed" -- \
+    "$jb" demo scara --distributed --no-plots --no-compare --view 0 --view-first --watchdog 2s \
+    --ros-namespace "$ns" --out "$dir/run"
+  # What the other run did is not checked here (paced beside this one, it may be late); that
+  # its feed was on the topic while this one ran is, by the page's note.
+  wait $other || true
 elif [ "$which" = live_deploy_fault ]; then
   node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --kill Joint2 -- \
     "$jb" deploy "$src/examples/scara_distributed.sys" --view 0 --view-first --ros-namespace "$ns"

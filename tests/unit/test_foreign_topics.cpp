@@ -26,11 +26,13 @@ using namespace std::chrono_literals;
 struct Heard {
   std::mutex mutex;
   JointStateMessage last;
+  std::uint64_t writer = 0;  ///< the last state's, as the reader was told it
   int states = 0;
   std::function<void(const JointStateMessage&, std::uint64_t)> handler() {
-    return [this](const JointStateMessage& m, std::uint64_t) {
+    return [this](const JointStateMessage& m, std::uint64_t w) {
       std::lock_guard lock(mutex);
       last = m;
+      writer = w;
       ++states;
     };
   }
@@ -106,15 +108,20 @@ TEST(ForeignTopics, TwoArmsOfDifferentJointCountsShareOneParticipant) {
   ASSERT_GT(own_heard.count(), 0);
   ASSERT_GT(cut_small_heard.count(), 0);
   ASSERT_GT((*too_small)->matched(), 0);  // the larger arm's writer sends to it
+  // Each writer knows itself as its readers see it (the simulator's status names its feed's).
+  EXPECT_NE((*large)->writer(), 0u);
+  EXPECT_NE((*large)->writer(), (*small)->writer());
   for (Heard* h : {&large_heard, &own_heard}) {
     std::lock_guard lock(h->mutex);
     EXPECT_EQ(h->last.names, large_names);
     EXPECT_EQ(h->last.position, q_large);
+    EXPECT_EQ(h->writer, (*large)->writer());
   }
   {
     std::lock_guard lock(small_heard.mutex);
     EXPECT_EQ(small_heard.last.names, small_names);
     EXPECT_EQ(small_heard.last.position, q_small);
+    EXPECT_EQ(small_heard.writer, (*small)->writer());
   }
   EXPECT_EQ(too_small_read.load(), 0);
   cut->reset();

@@ -19,6 +19,7 @@
 #include "jointblocks/dds/joint_state.hpp"
 #include "jointblocks/distributed/device_status.hpp"
 #include "live/device_states.hpp"
+#include "live/feed_choice.hpp"
 #include "live/stream_server.hpp"
 
 namespace {
@@ -60,8 +61,12 @@ TEST(LiveView, ADeviceStatusReadsBackAndWhatIsNotRecordedStaysNull) {
   s.last_cycle_us = 412.5;
   s.histogram.emplace();
   (*s.histogram)[15] = 314;
-  const auto back = jb::distributed::decode_status(jb::distributed::encode_status(s));
+  s.feed_writer = 0x00a1b2c3d4e5f607ull;
+  const std::string sim_text = jb::distributed::encode_status(s);
+  EXPECT_NE(sim_text.find("\"feed_writer\":\"00a1b2c3d4e5f607\""), std::string::npos) << sim_text;
+  const auto back = jb::distributed::decode_status(sim_text);
   ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->feed_writer, 0x00a1b2c3d4e5f607ull);
   EXPECT_EQ(back->device, "Sim");
   EXPECT_EQ(back->state, jb::distributed::DeviceState::Held);
   EXPECT_EQ(back->blames, "Joint2");
@@ -73,10 +78,12 @@ TEST(LiveView, ADeviceStatusReadsBackAndWhatIsNotRecordedStaysNull) {
   const std::string text = jb::distributed::encode_status(joint);
   EXPECT_NE(text.find("\"cycles\":null"), std::string::npos) << text;
   EXPECT_NE(text.find("\"histogram\":null"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"feed_writer\":null"), std::string::npos) << text;
   const auto j = jb::distributed::decode_status(text);
   ASSERT_TRUE(j);
   EXPECT_FALSE(j->cycles);
   EXPECT_FALSE(j->histogram);
+  EXPECT_FALSE(j->feed_writer);
   // What this jb cannot read is said, not guessed.
   auto bad = jb::distributed::decode_status(R"({"device":"X","state":"dancing"})");
   ASSERT_FALSE(bad);
@@ -84,6 +91,42 @@ TEST(LiveView, ADeviceStatusReadsBackAndWhatIsNotRecordedStaysNull) {
   EXPECT_FALSE(
       jb::distributed::decode_status(R"({"device":"X","state":"running","histogram":[1,2]})"));
   EXPECT_FALSE(jb::distributed::decode_status("not json"));
+  for (const char* w : {R"("a1b2")", R"("00A1B2C3D4E5F607")", "12345", R"("00a1b2c3d4e5f60g")"}) {
+    auto f = jb::distributed::decode_status(std::string(R"({"device":"Sim","state":"running",)") +
+                                            R"("feed_writer":)" + w + "}");
+    ASSERT_FALSE(f) << w;
+    EXPECT_EQ(f.error().message, "device Sim: a feed writer that is not 16 hex digits");
+  }
+}
+
+TEST(LiveView, OnlyTheFeedTheSimulatorsStatusNamesIsShown) {
+  // Heard before any status: the first writer is shown, a second is not.
+  jb::view::FeedChoice c;
+  EXPECT_TRUE(c.shows(7));
+  EXPECT_FALSE(c.shows(9));
+  EXPECT_TRUE(c.shows(7));
+  EXPECT_TRUE(c.other_heard());
+  EXPECT_FALSE(c.switched());
+  EXPECT_FALSE(c.known());
+  // The status names 9: the view leaves 7 for it, once.
+  c.own(9);
+  EXPECT_TRUE(c.known());
+  EXPECT_TRUE(c.switched());
+  EXPECT_FALSE(c.shows(7));
+  EXPECT_TRUE(c.shows(9));
+  // Named before any state: the other is never shown, there is nothing to leave.
+  jb::view::FeedChoice d;
+  d.own(5);
+  EXPECT_FALSE(d.shows(3));
+  EXPECT_TRUE(d.shows(5));
+  EXPECT_TRUE(d.other_heard());
+  EXPECT_FALSE(d.switched());
+  // Named the one already shown: no switch, nothing else heard.
+  jb::view::FeedChoice e;
+  EXPECT_TRUE(e.shows(4));
+  e.own(4);
+  EXPECT_FALSE(e.switched());
+  EXPECT_FALSE(e.other_heard());
 }
 
 TEST(LiveView, AJointStateReadsBackAndACutOneIsRefused) {

@@ -12,6 +12,7 @@
 
 #include "../page_parts.hpp"
 #include "device_states.hpp"
+#include "feed_choice.hpp"
 #include "jointblocks/common/cycle_histogram.hpp"
 #include "jointblocks/common/log.hpp"
 #include "jointblocks/dds/joint_state.hpp"
@@ -39,7 +40,7 @@ struct LiveView::Impl {
   std::uint64_t version = 0;  ///< of `latest`
   std::size_t taken = 0;
   double first_stamp = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t feed_writer = 0;   ///< the feed shown: the first writer heard (0: none yet)
+  FeedChoice feed;                 ///< whose joint states are shown
   std::vector<std::string> notes;  ///< what the page is told once (a feed not shown, and why)
   std::map<std::string, HeardDevice> heard;
   std::vector<std::string> order;  ///< the options' devices, then others as heard
@@ -70,13 +71,14 @@ struct LiveView::Impl {
       return;
     }
     // Two feeds of this arm on the topic: two deployments on one domain in one ROS 2
-    // namespace. The first is shown, not a mix of both.
-    if (feed_writer == 0) feed_writer = writer;
-    if (writer != feed_writer) {
-      note_once(
-          "a second feed of this arm is on the joint-state topic (another deployment in "
-          "the same domain and ROS 2 namespace): the first is shown; give each its own "
-          "--ros-namespace");
+    // namespace. Only this deployment's is shown, not a mix of both (feed_choice.hpp).
+    if (!feed.shows(writer)) {
+      note_once(feed.known()
+                    ? "another deployment's feed of this arm is on the joint-state topic (the "
+                      "same domain and ROS 2 namespace): not shown"
+                    : "a second feed of this arm is on the joint-state topic (another deployment "
+                      "in the same domain and ROS 2 namespace): the first is shown until the "
+                      "simulator's status names its own");
       return;
     }
     for (double q : m.position)
@@ -96,6 +98,18 @@ struct LiveView::Impl {
     std::lock_guard lock(mutex);
     if (std::find(order.begin(), order.end(), s.device) == order.end()) order.push_back(s.device);
     heard[s.device] = HeardDevice{s, false};
+    if (s.feed_writer) {
+      const bool was = feed.switched();
+      feed.own(*s.feed_writer);
+      if (feed.switched() && !was) {
+        // The states shown were another deployment's: start again from this one's.
+        first_stamp = std::numeric_limits<double>::quiet_NaN();
+        taken = 0;  // and the other's last state is not sent again (tick, opened, finish)
+        note_once(
+            "the states first shown were another deployment's feed (the same domain and "
+            "ROS 2 namespace); this deployment's are shown since its status named it");
+      }
+    }
     ++status_version;
   }
 
@@ -146,7 +160,7 @@ struct LiveView::Impl {
     std::lock_guard lock(mutex);
     std::string out;
     if (version != sent_version) {
-      out += state_event();
+      if (taken > 0) out += state_event();
       sent_version = version;
     }
     const auto now = std::chrono::steady_clock::now();
@@ -160,7 +174,7 @@ struct LiveView::Impl {
 
   std::string opened() {
     std::lock_guard lock(mutex);
-    return (version > 0 ? state_event() : std::string()) + status_event();
+    return (taken > 0 ? state_event() : std::string()) + status_event();
   }
 };
 
@@ -262,7 +276,7 @@ void LiveView::finish(const std::string& outcome, std::chrono::milliseconds ling
   {
     std::lock_guard lock(impl_->mutex);
     impl_->ended = end;
-    if (impl_->version > 0) last += impl_->state_event();
+    if (impl_->taken > 0) last += impl_->state_event();
     last += impl_->status_event();
   }
   last += event("end", {{"outcome", outcome}});

@@ -61,6 +61,9 @@ class JointStatePublisher {
   void publish(std::span<const double> position, std::span<const double> velocity,
                std::span<const double> effort);
   std::uint64_t published() const { return published_; }
+  /// Its writer as a reader of the feed sees it (MessageView::writer): the simulator names it in
+  /// its status record, so that a watcher shows its own deployment's feed.
+  std::uint64_t writer() const { return writer_->id(); }
   /// Waits up to `timeout` for the readers to have every sample (before the process leaves).
   bool flush(std::chrono::milliseconds timeout) { return writer_->acknowledged(timeout); }
 

@@ -5,9 +5,13 @@
 // that joins late gets every device's last record, and learns within the lease when a process
 // is gone. The record is JSON text:
 //   {"device": "J1", "state": "running", "blames": "", "cycles": 1234 | null,
-//    "last_cycle_us": 371.2 | null, "histogram": [40 counts] | null}
+//    "last_cycle_us": 371.2 | null, "histogram": [40 counts] | null,
+//    "feed_writer": "9f2c0e4b7a1d3e55" | null}
 // Only a device that simulates an arm times cycles (a lockstep cycle is the simulator's, from the
-// arm's state sent to its last torque in); the others' cycle fields are null: not recorded.
+// arm's state sent to its last torque in); the others' cycle fields are null: not recorded. It
+// also names its joint-state feed's DDS writer (16 hex digits of dds::Writer::id): the feed is
+// outside the partition, this topic inside, so a watcher tells its own deployment's feed from
+// another's on the same ROS 2 topic.
 #pragma once
 
 #include <array>
@@ -41,6 +45,7 @@ struct DeviceStatus {
   std::optional<std::uint64_t> cycles;
   std::optional<double> last_cycle_us;
   std::optional<std::array<std::uint64_t, CycleHistogram::kBins>> histogram;
+  std::optional<std::uint64_t> feed_writer;  ///< its /joint_states writer, where it has one
 };
 
 inline constexpr std::size_t kDeviceStatusBytes = 2048;

@@ -3,7 +3,10 @@
 // `every`-th cycle and at the end, from SIM_CONTROL's thread, after the cycle's own state message.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "jointblocks/blocks/remote_drive.hpp"
@@ -22,10 +25,14 @@ class JointStateFeed {
   JointStateFeed& operator=(const JointStateFeed&) = delete;
   /// Samples published so far, over all arms.
   std::uint64_t published() const;
+  /// The first arm's feed's writer (JointStatePublisher::writer), once SIM_CONTROL attached it;
+  /// any thread.
+  std::optional<std::uint64_t> writer() const;
 
  private:
   std::vector<blocks::DriveServer*> servers_;
   std::vector<std::unique_ptr<dds::JointStatePublisher>> publishers_;  ///< one per server
+  std::atomic<std::uint64_t> writer_{0};                               ///< writer(); 0: none yet
 };
 
 }  // namespace jb::distributed

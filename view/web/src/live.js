@@ -98,6 +98,9 @@ export function startLive(run, loadStart) {
     run.setFrame0(s.poses, named);
     stage.arm.show(0);
     const f = stage.flange();
+    // The count starts again when the view leaves another deployment's feed for its own: so
+    // does the trail.
+    if (live.lastState && s.count < live.lastState.count) trailCount = 0;
     if (trailCount === trailMax) {
       trailPoints.copyWithin(0, 3);
       trailCount -= 1;
@@ -196,6 +199,7 @@ export function startLive(run, loadStart) {
     ended: () => live.ended,
     connected: () => live.connected,
     trailPoints: () => trailCount,
+    note: () => foot.textContent,
     ready: true,
   };
 }
