@@ -67,8 +67,8 @@ class Writer {
   /// what was written (a process about to leave lets its last sample arrive); true at once for
   /// a best-effort one.
   virtual bool acknowledged(std::chrono::milliseconds) { return true; }
-  /// This writer as its readers see it (MessageView::writer, RecordView::writer): a watcher
-  /// told the id elsewhere can tell its samples from another writer's. 0: not known.
+  /// This writer as its readers see it (MessageView::writer): a watcher told the id elsewhere
+  /// can tell its samples from another writer's. 0: not known (foreign_writer's know theirs).
   virtual std::uint64_t id() const { return 0; }
 };
 
