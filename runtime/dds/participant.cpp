@@ -144,33 +144,42 @@ class ForeignType final : public fdds::TopicDataType {
  public:
   ForeignType(const std::string& name, std::size_t capacity) : capacity_(capacity) {
     setName(name.c_str());
-    m_typeSize = static_cast<std::uint32_t>(4 + capacity);
+    m_typeSize = static_cast<std::uint32_t>(4 + capacity + 3);  // header, sample, padding
     m_isGetKeyDefined = false;
   }
+  // RTPS submessages are 4-byte aligned, and Fast DDS hands its reader a payload's length
+  // padded to whole words (a 54-byte payload was read as 56). So a sample of another length is
+  // padded here, and the encapsulation's options say by how much (their last two bits, as
+  // DDS-XTypes 1.3 has it): a reader gets back exactly the bytes written.
+  static std::uint32_t padding(std::uint32_t length) { return (4 - length % 4) % 4; }
   bool serialize(void* data, SerializedPayload_t* payload) override {
     const auto* m = static_cast<const Serialised*>(data);
-    if (m->length > m->capacity || payload->max_size < 4 + m->length) return false;
+    const std::uint32_t pad = padding(m->length);
+    if (m->length > m->capacity || payload->max_size < 4 + m->length + pad) return false;
     auto* out = payload->data;
     out[0] = 0x00;  // encapsulation: CDR, little-endian
     out[1] = 0x01;
-    out[2] = out[3] = 0x00;
+    out[2] = 0x00;
+    out[3] = static_cast<std::uint8_t>(pad);
     std::memcpy(out + 4, m->data.get(), m->length);
-    payload->length = 4 + m->length;
+    std::memset(out + 4 + m->length, 0, pad);
+    payload->length = 4 + m->length + pad;
     payload->encapsulation = 1;
     return true;
   }
   bool deserialize(SerializedPayload_t* payload, void* data) override {
     auto* m = static_cast<Serialised*>(data);
     // Plain CDR little-endian only (what ROS 2's default and foreign_writer send).
-    if (payload->length < 4 || payload->data[1] != 0x01 || payload->length - 4 > m->capacity)
-      return false;
-    m->length = payload->length - 4;
+    if (payload->length < 4 || payload->data[1] != 0x01) return false;
+    const std::uint32_t pad = payload->data[3] & 0x03u;
+    if (payload->length - 4 < pad || payload->length - 4 - pad > m->capacity) return false;
+    m->length = payload->length - 4 - pad;
     std::memcpy(m->data.get(), payload->data + 4, m->length);
     return true;
   }
   std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
     const auto* m = static_cast<const Serialised*>(data);
-    return [m] { return 4 + m->length; };
+    return [m] { return 4 + m->length + padding(m->length); };
   }
   void* createData() override { return new Serialised(capacity_); }
   void deleteData(void* data) override { delete static_cast<Serialised*>(data); }
@@ -410,8 +419,9 @@ class DdsParticipant final : public Participant {
       if (!plain_publisher_) return Error{"cannot create a DDS publisher without partition"};
     }
     if (foreign_written_.count(topic))
-      return Error{"the DDS topic " + topic +
-                   " has a writer in this process already (two would reach a reader mixed)"};
+      return Error{
+          "the DDS topic " + topic +
+          " has a writer in this DDS participant already (two would reach a reader mixed)"};
     auto t = make_foreign_topic(topic, type_name, capacity);
     if (!t) return t.error();
     fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;

@@ -48,13 +48,22 @@ elif [ "$which" = live_demo_beside ]; then
   # The other deployment: the same arm, domain and ROS 2 namespace, paced over 20 s so that its
   # feed is on the topic from before this view starts to after the run it watches ends. Its
   # watchdog is 2 s: twelve processes share two cores.
-  "$jb" demo scara --distributed --no-plots --no-compare --paced --duration 20 --watchdog 2s \
-    --ros-namespace "$ns" --from=0.738,0.307,0.160 --to=-0.300,-0.700,0.16 --out "$dir/other" \
-    >"$dir/other.log" 2>&1 &
+  # In a session of its own, so that it and its devices can be stopped together.
+  setsid "$jb" demo scara --distributed --no-plots --no-compare --paced --duration 20 \
+    --watchdog 2s --ros-namespace "$ns" --from=0.738,0.307,0.160 --to=-0.300,-0.700,0.16 \
+    --out "$dir/other" >"$dir/other.log" 2>&1 &
   other=$!
-  # Should this test fail first: the other jb demo goes, and its devices with it (they see
-  # their simulator go).
-  trap 'kill $other 2>/dev/null || true; wait $other 2>/dev/null || true; rm -rf "$dir"' EXIT
+  # Should this test fail first: the other demo and its devices are stopped (SIGTERM to its
+  # process group), and what it printed is shown.
+  trap 'if [ -n "${other:-}" ]; then
+          kill -TERM -- -"$other" 2>/dev/null || true
+          wait "$other" 2>/dev/null || true
+          sleep 1
+          kill -KILL -- -"$other" 2>/dev/null || true
+          echo "view_in_browser: the other deployment printed:"
+          tail -20 "$dir/other.log" || true
+        fi
+        rm -rf "$dir"' EXIT
   sleep 3  # its feed is most likely up before this view hears its own simulator name its own
   node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --trace "$dir/run/trace.csv" \
     --note "another deployment's feed" -- \
@@ -62,7 +71,8 @@ elif [ "$which" = live_demo_beside ]; then
     --ros-namespace "$ns" --out "$dir/run"
   # What the other run did is not checked here (paced beside this one, it may be late); that
   # its feed was on the topic while this one ran is, by the page's note.
-  wait $other || true
+  wait "$other" || true
+  other=
 elif [ "$which" = live_deploy_fault ]; then
   node "$src/tests/browser/live_check.cjs" "$dir/live.png" 1500 "$devices" --kill Joint2 -- \
     "$jb" deploy "$src/examples/scara_distributed.sys" --view 0 --view-first --ros-namespace "$ns"

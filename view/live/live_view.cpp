@@ -41,6 +41,7 @@ struct LiveView::Impl {
   std::size_t taken = 0;
   double first_stamp = std::numeric_limits<double>::quiet_NaN();
   FeedChoice feed;                 ///< whose joint states are shown
+  int feed_generation = 0;         ///< counts the feeds shown: the page starts its trail again
   std::vector<std::string> notes;  ///< what the page is told once (a feed not shown, and why)
   std::map<std::string, HeardDevice> heard;
   std::vector<std::string> order;  ///< the options' devices, then others as heard
@@ -105,6 +106,7 @@ struct LiveView::Impl {
         // The states shown were another deployment's: start again from this one's.
         first_stamp = std::numeric_limits<double>::quiet_NaN();
         taken = 0;  // and the other's last state is not sent again (tick, opened, finish)
+        ++feed_generation;
         note_once(
             "the states first shown were another deployment's feed (the same domain and "
             "ROS 2 namespace); this deployment's are shown since its status named it");
@@ -137,7 +139,8 @@ struct LiveView::Impl {
                            {"q", numbers(latest.position)},
                            {"qd", numbers(latest.velocity)},
                            {"tau", numbers(latest.effort)},
-                           {"count", taken}});
+                           {"count", taken},
+                           {"feed", feed_generation}});
   }
 
   /// Each device's state as a watcher can tell it (under the mutex).

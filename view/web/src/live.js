@@ -98,9 +98,8 @@ export function startLive(run, loadStart) {
     run.setFrame0(s.poses, named);
     stage.arm.show(0);
     const f = stage.flange();
-    // The count starts again when the view leaves another deployment's feed for its own: so
-    // does the trail.
-    if (live.lastState && s.count < live.lastState.count) trailCount = 0;
+    // The view left another deployment's feed for its own: the trail starts again.
+    if (live.lastState && s.feed !== live.lastState.feed) trailCount = 0;
     if (trailCount === trailMax) {
       trailPoints.copyWithin(0, 3);
       trailCount -= 1;
